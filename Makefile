@@ -1,0 +1,135 @@
+# skein build. Targets: all (default: build/libskein.a, build/skein), test, bench, demo,
+# install, clean. Knobs: PRESET=small|oocyte|large  PORT=posix|null  LA=openblas|ref
+# B=<build dir> (default build; helpers may use their own)  CC, CFLAGS, LDFLAGS, PREFIX.
+PRESET ?= oocyte
+PORT   ?= posix
+LA     ?= openblas
+B      ?= build
+PREFIX ?= /usr/local
+TEST_PRESET ?= small
+
+OPT  ?= -O3 -march=native -fno-math-errno
+WARN := -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+        -Wcast-qual -Wpointer-arith -Wvla -Werror
+# FMA contraction is fixed explicitly (gcc's ISO mode would otherwise turn it off): it is
+# part of the determinism contract, the same in every build of a preset.
+FPFLAGS := -ffp-contract=fast -fopenmp-simd
+
+ifeq ($(filter $(PRESET),small oocyte large),)
+$(error PRESET must be small, oocyte or large (got '$(PRESET)'))
+endif
+ifeq ($(filter $(PORT),posix null),)
+$(error PORT must be posix or null (got '$(PORT)'))
+endif
+ifeq ($(filter $(LA),openblas ref),)
+$(error LA must be openblas or ref (got '$(LA)'))
+endif
+
+PRESET_DEF := -DSKEIN_PRESET_$(shell echo $(PRESET) | tr a-z A-Z)
+LA_NAME    := $(if $(filter ref,$(LA)),reference,openblas)
+DEFS := $(PRESET_DEF) -DSKEIN_PORT_NAME='"$(PORT)"' -DSKEIN_LA_NAME='"$(LA_NAME)"' -DSKEIN_FP_CONTRACT=1
+INC  := -Iinclude -Iport -Icore -Itools
+
+ALL_CFLAGS := $(WARN) $(OPT) $(FPFLAGS) -g $(DEFS) $(INC) $(CFLAGS)
+HOST_CFLAGS := $(ALL_CFLAGS) -D_POSIX_C_SOURCE=200809L
+
+LIBS_LA  := $(if $(filter openblas,$(LA)),-lopenblas,)
+LIBS_SYS := $(LIBS_LA) -lm $(if $(filter posix,$(PORT)),-lpthread,)
+HOST_LIBS := $(LIBS_SYS) $(shell pkg-config --libs libtiff-4 2>/dev/null || echo -ltiff)
+
+O := $(B)/obj/$(PRESET)-$(PORT)-$(LA)
+
+CORE_SRC  := $(sort $(wildcard core/*.c))
+PORT_SRC  := $(sort $(wildcard port/$(PORT)/*.c)) port/linalg/la_$(LA).c
+TOOLS_SRC := $(filter-out tools/main.c,$(sort $(wildcard tools/*.c)))
+TEST_SRC  := $(sort $(wildcard tests/test_*.c))
+BENCH_SRC := $(sort $(wildcard tests/bench_*.c))
+
+CORE_OBJ  := $(CORE_SRC:%.c=$(O)/%.o)
+PORT_OBJ  := $(PORT_SRC:%.c=$(O)/%.o)
+TOOLS_OBJ := $(TOOLS_SRC:%.c=$(O)/%.o)
+TEST_BIN  := $(TEST_SRC:tests/%.c=$(O)/tests/%)
+BENCH_BIN := $(BENCH_SRC:tests/%.c=$(O)/tests/%)
+
+LIB      := $(O)/libskein.a
+TOOLSLIB := $(O)/libskeintools.a
+DRIVER   := $(O)/skein
+
+.PHONY: all lib driver test tests bench demo install clean deps check-names info
+.SUFFIXES:
+.DELETE_ON_ERROR:
+
+all: $(B)/libskein.a $(B)/skein
+
+$(B)/libskein.a: $(LIB)
+	cp $< $@
+$(B)/skein: $(DRIVER)
+	cp $< $@
+
+lib: $(LIB)
+driver: $(DRIVER)
+
+$(O)/core/%.o: core/%.c
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -MMD -MP -c $< -o $@
+$(O)/port/%.o: port/%.c
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(if $(filter posix,$(PORT)),-D_POSIX_C_SOURCE=200809L -pthread,) -MMD -MP -c $< -o $@
+$(O)/tools/%.o: tools/%.c
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(shell pkg-config --cflags libtiff-4 2>/dev/null) -MMD -MP -c $< -o $@
+$(O)/tests/%.o: tests/%.c
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) -Itests -MMD -MP -c $< -o $@
+
+$(LIB): $(CORE_OBJ) $(PORT_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+	sh tests/check_symbols.sh $@ $(O)/core
+
+$(TOOLSLIB): $(TOOLS_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(DRIVER): $(O)/tools/main.o $(TOOLSLIB) $(LIB)
+	$(CC) $(ALL_CFLAGS) -o $@ $^ $(HOST_LIBS) $(LDFLAGS)
+
+# Test binaries: every allocation inside the process's own objects goes through the wrap
+# in tests/skein_test.c, which fails the test unless the test asked for heap explicitly.
+WRAP := -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
+$(O)/tests/test_%: $(O)/tests/test_%.o $(O)/tests/skein_test.o $(TOOLSLIB) $(LIB)
+	$(CC) $(ALL_CFLAGS) -o $@ $^ -lcmocka $(HOST_LIBS) $(WRAP) $(LDFLAGS)
+$(O)/tests/bench_%: $(O)/tests/bench_%.o $(TOOLSLIB) $(LIB)
+	$(CC) $(ALL_CFLAGS) -o $@ $^ $(HOST_LIBS) $(LDFLAGS)
+
+tests: $(TEST_BIN) $(DRIVER)
+
+deps:
+	@sh tools/deps.sh
+
+# make test: install missing packages, build the test preset, run every unit test, CLI
+# test and check; the last line reads "N passed, N failed".
+test: deps
+	$(MAKE) --no-print-directory all
+	$(MAKE) --no-print-directory PRESET=$(TEST_PRESET) tests
+	sh tests/run_all.sh $(B)/obj/$(TEST_PRESET)-$(PORT)-$(LA) $(B)
+
+bench: deps
+	$(MAKE) --no-print-directory PRESET=$(PRESET) $(BENCH_BIN) $(DRIVER)
+	sh tests/run_bench.sh $(O)
+
+demo: deps
+	$(MAKE) --no-print-directory all
+	sh tools/demo.sh $(B)/skein
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/skein $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 644 $(B)/libskein.a $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 include/*.h $(DESTDIR)$(PREFIX)/include/skein/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|'`sed -n 's/^#define SKEIN_VERSION_STRING "\(.*\)"/\1/p' include/skein_build.h`'|' \
+	    -e 's|@LIBS@|$(LIBS_SYS)|' -e 's|@CFLAGS@|$(PRESET_DEF)|' tools/skein.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/skein.pc
+
+clean:
+	rm -rf $(B)
+
+-include $(shell find $(B)/obj -name '*.d' 2>/dev/null)

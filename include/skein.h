@@ -1,0 +1,15 @@
+/* skein.h: the one header an embedding program includes.
+ * skein is an allocation-free C99 library: every object is a struct whose size is fixed by
+ * skein_config.h; the caller owns all memory (static storage works); every fallible call
+ * returns skein_status; the library never prints, exits, allocates or reads a clock. */
+#ifndef SKEIN_H
+#define SKEIN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "skein_config.h"
+#include "skein_status.h"
+#include "skein_build.h"
+
+#endif

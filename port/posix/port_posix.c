@@ -1,0 +1,174 @@
+/* POSIX port: a persistent pthreads pool. The caller of parallel_for runs chunk 0 itself;
+ * workers 1..T-1 take the other chunks. A generation counter under one mutex hands out
+ * work, so there is no lock-free trickery to reason about. */
+#define _POSIX_C_SOURCE 200809L
+#include <pthread.h>
+#include <time.h>
+#include <unistd.h>
+#include "skein_config.h"
+#include "skein_port.h"
+
+
+
+static struct {
+    pthread_mutex_t mu;
+    pthread_cond_t work_cv, done_cv;
+    pthread_t tid[SKEIN_MAX_THREADS];
+    int nthreads;           /* workers incl. the caller */
+    int busy;               /* inside a parallel_for */
+    int stop;
+    unsigned long generation;
+    int remaining;
+    size_t n;
+    skein_port_range_fn fn;
+    void *ctx;
+    skein_port_trace_fn trace;
+    void *trace_user;
+} pool = { PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, PTHREAD_COND_INITIALIZER,
+           {0}, 1, 0, 0, 0UL, 0, 0, 0, 0, 0, 0 };
+
+static void chunk_bounds(size_t n, int parts, int k, size_t *b, size_t *e)
+{
+    *b = (size_t)((unsigned long long)n * (unsigned)k / (unsigned)parts);
+    *e = (size_t)((unsigned long long)n * (unsigned)(k + 1) / (unsigned)parts);
+}
+
+static void *worker_main(void *arg)
+{
+    int id = (int)(size_t)arg;
+    unsigned long seen = 0;
+    for (;;) {
+        size_t b, e, n;
+        skein_port_range_fn fn;
+        void *ctx;
+        int parts;
+        pthread_mutex_lock(&pool.mu);
+        while (!pool.stop && pool.generation == seen)
+            pthread_cond_wait(&pool.work_cv, &pool.mu);
+        if (pool.stop) {
+            pthread_mutex_unlock(&pool.mu);
+            return 0;
+        }
+        seen = pool.generation;
+        n = pool.n;
+        fn = pool.fn;
+        ctx = pool.ctx;
+        parts = pool.nthreads;
+        pthread_mutex_unlock(&pool.mu);
+        chunk_bounds(n, parts, id, &b, &e);
+        if (e > b)
+            fn(ctx, b, e, id);
+        pthread_mutex_lock(&pool.mu);
+        if (--pool.remaining == 0)
+            pthread_cond_signal(&pool.done_cv);
+        pthread_mutex_unlock(&pool.mu);
+    }
+}
+
+skein_status skein_port_parallel_for(size_t n, skein_port_range_fn fn, void *ctx)
+{
+    size_t b, e;
+    int parts;
+    if (!fn)
+        return SKEIN_ERR_ARG;
+    if (n == 0)
+        return SKEIN_OK;
+    pthread_mutex_lock(&pool.mu);
+    if (pool.busy || pool.nthreads == 1 || n == 1) {
+        pthread_mutex_unlock(&pool.mu);
+        fn(ctx, 0, n, 0);
+        return SKEIN_OK;
+    }
+    pool.busy = 1;
+    pool.n = n;
+    pool.fn = fn;
+    pool.ctx = ctx;
+    pool.remaining = pool.nthreads - 1;
+    parts = pool.nthreads;
+    pool.generation++;
+    pthread_cond_broadcast(&pool.work_cv);
+    pthread_mutex_unlock(&pool.mu);
+
+    chunk_bounds(n, parts, 0, &b, &e);
+    if (e > b)
+        fn(ctx, b, e, 0);
+
+    pthread_mutex_lock(&pool.mu);
+    while (pool.remaining > 0)
+        pthread_cond_wait(&pool.done_cv, &pool.mu);
+    pool.busy = 0;
+    pthread_mutex_unlock(&pool.mu);
+    return SKEIN_OK;
+}
+
+int skein_port_threads(void)
+{
+    int t;
+    pthread_mutex_lock(&pool.mu);
+    t = pool.nthreads;
+    pthread_mutex_unlock(&pool.mu);
+    return t;
+}
+
+void skein_port_shutdown(void)
+{
+    int i, t;
+    pthread_mutex_lock(&pool.mu);
+    t = pool.nthreads;
+    pool.stop = 1;
+    pthread_cond_broadcast(&pool.work_cv);
+    pthread_mutex_unlock(&pool.mu);
+    for (i = 1; i < t; i++)
+        pthread_join(pool.tid[i], 0);
+    pthread_mutex_lock(&pool.mu);
+    pool.nthreads = 1;
+    pool.stop = 0;
+    pthread_mutex_unlock(&pool.mu);
+}
+
+skein_status skein_port_set_threads(int n)
+{
+    int i;
+    if (n == 0) {
+        long c = sysconf(_SC_NPROCESSORS_ONLN);
+        n = c < 1 ? 1 : (c > SKEIN_MAX_THREADS ? SKEIN_MAX_THREADS : (int)c);
+    }
+    if (n < 1 || n > SKEIN_MAX_THREADS)
+        return SKEIN_ERR_ARG;
+    skein_port_shutdown();
+    pthread_mutex_lock(&pool.mu);
+    pool.generation = 0;
+    pthread_mutex_unlock(&pool.mu);
+    for (i = 1; i < n; i++) {
+        if (pthread_create(&pool.tid[i], 0, worker_main, (void *)(size_t)i) != 0) {
+            pthread_mutex_lock(&pool.mu);
+            pool.nthreads = i;   /* so shutdown joins the ones that started */
+            pthread_mutex_unlock(&pool.mu);
+            skein_port_shutdown();
+            return SKEIN_ERR_PORT;
+        }
+    }
+    pthread_mutex_lock(&pool.mu);
+    pool.nthreads = n;
+    pthread_mutex_unlock(&pool.mu);
+    return SKEIN_OK;
+}
+
+uint64_t skein_port_clock_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+void skein_port_set_trace(skein_port_trace_fn fn, void *user)
+{
+    pool.trace = fn;
+    pool.trace_user = user;
+}
+
+void skein_port_trace(const char *region, int phase)
+{
+    if (pool.trace)
+        pool.trace(pool.trace_user, region, phase);
+}

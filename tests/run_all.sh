@@ -1,0 +1,35 @@
+#!/bin/sh
+# Runs every test: cmocka unit-test binaries in OBJDIR/tests, then tests/cli_*.sh scripts
+# (given SKEIN=<driver of the test preset> and SKEIN_MAIN=<build/skein>).
+# Prints a summary whose last line is "N passed, N failed".
+# usage: run_all.sh OBJDIR BUILDDIR [filter]
+objdir=$1; bdir=$2; filter=${3:-}
+passed=0; failed=0; failed_names=""
+log_dir="$objdir/test-logs"; mkdir -p "$log_dir"
+export SKEIN="$objdir/skein" SKEIN_MAIN="$bdir/skein" SKEIN_OBJDIR="$objdir" SKEIN_BUILD="$bdir"
+for t in "$objdir"/tests/test_*; do
+    [ -x "$t" ] || continue
+    case "$t" in *.o|*.d) continue;; esac
+    name=$(basename "$t")
+    [ -n "$filter" ] && case "$name" in *$filter*) ;; *) continue;; esac
+    "$t" > "$log_dir/$name.log" 2>&1; rc=$?
+    cat "$log_dir/$name.log"
+    p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log_dir/$name.log" | tail -n 1)
+    f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log_dir/$name.log" | tail -n 1)
+    passed=$((passed + ${p:-0})); failed=$((failed + ${f:-0}))
+    if [ $rc -ne 0 ] && [ "${f:-0}" -eq 0 ]; then failed=$((failed + 1)); fi
+    [ $rc -ne 0 ] && failed_names="$failed_names $name"
+done
+for s in tests/cli_*.sh; do
+    [ -f "$s" ] || continue
+    name=$(basename "$s" .sh)
+    [ -n "$filter" ] && case "$name" in *$filter*) ;; *) continue;; esac
+    sh "$s" > "$log_dir/$name.log" 2>&1; rc=$?
+    sed 's/^/  /' "$log_dir/$name.log" | tail -n 40
+    if [ $rc -eq 0 ]; then echo "[ CLI OK   ] $name"; passed=$((passed + 1));
+    else echo "[ CLI FAIL ] $name (exit $rc, log $log_dir/$name.log)"; failed=$((failed + 1)); failed_names="$failed_names $name"; fi
+done
+echo "----------------------------------------"
+[ -n "$failed_names" ] && echo "failed:$failed_names"
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]

@@ -1,0 +1,123 @@
+/* Foundation: status list, build info, port parallel-for, no-allocation wrap. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <string.h>
+#include <cmocka.h>
+#include "skein.h"
+#include "skein_port.h"
+#include "skein_test.h"
+
+static void status_strings_are_distinct_and_total(void **state)
+{
+    static const int codes[] = {
+#define X_(name, value, text) value,
+        SKEIN_STATUS_LIST(X_)
+#undef X_
+    };
+    size_t i, j, n = sizeof codes / sizeof codes[0];
+    (void)state;
+    assert_int_equal(SKEIN_OK, 0);
+    for (i = 0; i < n; i++) {
+        assert_true(i == 0 || codes[i] < 0);
+        assert_non_null(skein_status_str((skein_status)codes[i]));
+        assert_string_not_equal(skein_status_str((skein_status)codes[i]), "unknown status");
+        assert_int_equal(strncmp(skein_status_name((skein_status)codes[i]), "SKEIN_", 6), 0);
+        for (j = i + 1; j < n; j++)
+            assert_int_not_equal(codes[i], codes[j]);
+    }
+    assert_string_equal(skein_status_str((skein_status)-9999), "unknown status");
+    assert_string_equal(skein_status_name(SKEIN_ERR_DT_MIN), "SKEIN_ERR_DT_MIN");
+}
+
+static void build_info_matches_config(void **state)
+{
+    const skein_build_info_t *b = skein_build_info();
+    (void)state;
+    assert_string_equal(b->version, SKEIN_VERSION_STRING);
+    assert_int_equal(b->max_fibers, SKEIN_MAX_FIBERS);
+    assert_int_equal(b->fiber_nodes, SKEIN_FIBER_NODES);
+    assert_int_equal(b->max_wall_nodes, SKEIN_MAX_WALL_NODES);
+    assert_int_equal(b->max_point_forces, SKEIN_MAX_POINT_FORCES);
+    assert_int_equal(b->gmres_restart, SKEIN_GMRES_RESTART);
+    assert_string_equal(b->preset, SKEIN_PRESET_NAME);
+}
+
+typedef struct {
+    double *out;
+    int hits[SKEIN_MAX_THREADS];
+} pf_ctx;
+
+static void square_range(void *c, size_t b, size_t e, int worker)
+{
+    pf_ctx *ctx = c;
+    size_t i;
+    for (i = b; i < e; i++)
+        ctx->out[i] += (double)i * (double)i;
+    ctx->hits[worker]++;
+}
+
+static void parallel_for_covers_every_index_once(void **state)
+{
+    static double out[10007];
+    static pf_ctx ctx;
+    int threads[] = {1, 2, 3};
+    size_t t, i;
+    (void)state;
+    for (t = 0; t < sizeof threads / sizeof threads[0]; t++) {
+        skein_status s = skein_port_set_threads(threads[t]);
+        if (s == SKEIN_ERR_UNSUPPORTED) /* null port: serial only */
+            continue;
+        assert_int_equal(s, SKEIN_OK);
+        memset(out, 0, sizeof out);
+        memset(&ctx, 0, sizeof ctx);
+        ctx.out = out;
+        assert_int_equal(skein_port_parallel_for(10007, square_range, &ctx), SKEIN_OK);
+        for (i = 0; i < 10007; i++)
+            assert_true(out[i] == (double)i * (double)i);
+        assert_int_equal(skein_port_threads(), threads[t]);
+    }
+    assert_int_equal(skein_port_parallel_for(0, square_range, &ctx), SKEIN_OK);
+    assert_int_equal(skein_port_parallel_for(5, 0, &ctx), SKEIN_ERR_ARG);
+    skein_port_shutdown();
+    assert_int_equal(skein_port_threads(), 1);
+}
+
+static void clock_is_monotonic(void **state)
+{
+    uint64_t a = skein_port_clock_ns(), b = skein_port_clock_ns();
+    (void)state;
+    assert_true(b >= a);
+}
+
+static int trace_calls;
+static void trace_cb(void *user, const char *region, int phase)
+{
+    (void)user;
+    (void)region;
+    (void)phase;
+    trace_calls++;
+}
+
+static void trace_hook_fires_and_can_be_removed(void **state)
+{
+    (void)state;
+    skein_port_set_trace(trace_cb, 0);
+    skein_port_trace("x", 1);
+    skein_port_trace("x", 0);
+    skein_port_set_trace(0, 0);
+    skein_port_trace("x", 1);
+    assert_int_equal(trace_calls, 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(status_strings_are_distinct_and_total),
+        cmocka_unit_test(build_info_matches_config),
+        cmocka_unit_test(parallel_for_covers_every_index_once),
+        cmocka_unit_test(clock_is_monotonic),
+        cmocka_unit_test(trace_hook_fires_and_can_be_removed),
+    };
+    return cmocka_run_group_tests_name("foundation", tests, 0, 0);
+}

@@ -1,0 +1,38 @@
+/* skein info: what this binary was built for. */
+#include <stdio.h>
+#include "skein.h"
+#include "skein_tools.h"
+#include "skein_footprint.h"
+
+int skein_cmd_info(int argc, char **argv)
+{
+    const skein_build_info_t *b = skein_build_info();
+    const skein_tool_footprint *f;
+    double total = 0;
+    (void)argv;
+    if (argc > 1) {
+        fprintf(stderr, "skein info: takes no arguments\n");
+        return SKEIN_EXIT_USAGE;
+    }
+    printf("skein %s\n", b->version);
+    printf("preset                 %s\n", b->preset);
+    printf("port                   %s\n", b->port);
+    printf("dense algebra          %s\n", b->linalg);
+    printf("fp contraction (FMA)   %s\n", b->fp_contract ? "on" : "off");
+    printf("compile-time sizes:\n");
+    printf("  SKEIN_MAX_FIBERS       %ld\n", b->max_fibers);
+    printf("  SKEIN_FIBER_NODES      %ld\n", b->fiber_nodes);
+    printf("  SKEIN_MAX_WALL_NODES   %ld\n", b->max_wall_nodes);
+    printf("  SKEIN_MAX_POINT_FORCES %ld\n", b->max_point_forces);
+    printf("  SKEIN_GMRES_RESTART    %ld\n", b->gmres_restart);
+    printf("  SKEIN_MAX_THREADS      %ld\n", b->max_threads);
+    for (f = skein_tool_extra_sizes; f->name; f++)
+        printf("  %-22s %ld\n", f->name, (long)f->bytes);
+    printf("memory footprint of the caller-owned objects (bytes, MiB):\n");
+    for (f = skein_tool_footprints; f->name; f++) {
+        printf("  %-28s %14lu  %10.1f\n", f->name, (unsigned long)f->bytes, f->bytes / 1048576.0);
+        total += (double)f->bytes;
+    }
+    printf("  %-28s %14.0f  %10.1f\n", "total", total, total / 1048576.0);
+    return SKEIN_EXIT_OK;
+}
