@@ -1,0 +1,31 @@
+/* Crash-safe output files: every file skein writes goes to "PATH.tmp.PID", is flushed and
+ * fsync'd, then renamed over PATH, so a reader never sees a torn file whatever instant the
+ * process dies at (rename is atomic on POSIX file systems). */
+#ifndef SKEIN_TOOLS_FILEIO_H
+#define SKEIN_TOOLS_FILEIO_H
+
+#include <stdio.h>
+
+typedef struct skein_tool_afile {
+    FILE *f;            /* write through this */
+    char path[1200];    /* final name */
+    char tmp[1240];     /* temporary name */
+} skein_tool_afile;
+
+/* Open PATH's temporary for writing ("wb"). Returns the FILE or NULL (errno set). */
+FILE *skein_tool_afile_open(skein_tool_afile *af, const char *path);
+
+/* Flush, fsync, close and rename onto the final name (then fsync the directory).
+ * Returns 0, or -1 (the temporary is removed, errno set). */
+int skein_tool_afile_commit(skein_tool_afile *af);
+
+/* Close and remove the temporary, leaving any previous PATH untouched. */
+void skein_tool_afile_abort(skein_tool_afile *af);
+
+/* mkdir -p; returns 0 or -1. */
+int skein_tool_mkdirs(const char *dir);
+
+/* Join dir and name into out ("dir/name"); returns 0, or -1 if it does not fit. */
+int skein_tool_path_join(char *out, size_t outlen, const char *dir, const char *name);
+
+#endif

@@ -1,0 +1,12 @@
+/* Models `skein run` can drive, chosen by the config: [carpet] selects the active carpet,
+ * everything else (fibers, point forces, free space) is the fiber model. */
+#include <stddef.h>
+#include "model.h"
+
+const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg);
+
+const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg)
+{
+    (void)cfg;
+    return NULL; /* rows are added as the models land: see tools/model_*.c */
+}
