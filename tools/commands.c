@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "skein_tools.h"
+#include "config.h"
 
 static const char info_usage[] =
     "usage: skein info\n"
@@ -12,7 +13,17 @@ static const char help_usage[] =
     "  Without argument: list the commands. `skein help config` lists every configuration\n"
     "  key with its type, default and allowed range.\n";
 
+static const char run_usage[] =
+    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume] [--quiet]\n"
+    "  Runs the simulation CONFIG describes (fibers, point forces or the active carpet) and\n"
+    "  writes DIR (default CONFIG without .ini plus .out): run.ini (resolved config),\n"
+    "  series.csv (one row per output interval, step 0 first), frames/*.vtp, wall.vtp,\n"
+    "  checkpoint.skc and log.txt. Ctrl-C writes a checkpoint; --resume continues from it.\n"
+    "  -t THREADS overrides [run] threads (0 = all cores); results do not depend on it.\n"
+    "  Exit: 0 done, 1 numerical or I/O failure, 2 bad input, 128+signal when interrupted.\n";
+
 const skein_cmd skein_tool_commands[] = {
+    {"run", skein_cmd_run, "run a simulation from a config file", run_usage},
     {"info", skein_cmd_info, "build info, compile-time sizes and memory footprint", info_usage},
     {"help", skein_cmd_help, "help on commands and configuration keys", help_usage},
     {0, 0, 0, 0}
@@ -50,6 +61,10 @@ int skein_cmd_help(int argc, char **argv)
 {
     if (argc < 2) {
         list_commands(stdout);
+        return SKEIN_EXIT_OK;
+    }
+    if (!strcmp(argv[1], "config")) {
+        skein_cfg_print_keys(stdout);
         return SKEIN_EXIT_OK;
     }
     if (skein_tool_print_usage(argv[1], stdout) == 0)

@@ -27,6 +27,7 @@ int skein_tool_wants_help(int argc, char **argv);
 int skein_tool_print_usage(const char *command, FILE *to);
 
 int skein_cmd_info(int argc, char **argv);
+int skein_cmd_run(int argc, char **argv);
 int skein_cmd_help(int argc, char **argv);
 
 #endif
