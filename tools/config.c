@@ -129,7 +129,18 @@ typedef struct parser {
     int seen[S_COUNT];  /* line of the first header of each section (0 = not seen) */
     /* lines at which each key of the current section instance was set (0 = not yet) */
     int set_line[NKEYS];
+    int key_line[NKEYS]; /* line of each key of the single sections, for semantic errors */
 } parser;
+
+/* Line at which section s key name was set (0 if it was left at its default). */
+static int line_of(const parser *p, int s, const char *name)
+{
+    size_t i;
+    for (i = 0; i < NKEYS; i++)
+        if (keys[i].section == s && !strcmp(keys[i].name, name))
+            return p->key_line[i];
+    return 0;
+}
 
 static int fail(parser *p, const char *fmt, ...)
 {
@@ -416,8 +427,10 @@ static int set_key(parser *p, const char *name, const char *value)
         return fail(p, "[%s] %s: given twice in this section (first at line %d)", section_names[p->section],
                     name, p->set_line[i]);
     p->set_line[i] = p->line;
-    if (!*value)
+    if (!*value && keys[i].type != K_PATH)
         return fail(p, "[%s] %s: empty value", section_names[p->section], name);
+    if (p->section != S_FIBER && p->section != S_POINT_FORCE)
+        p->key_line[i] = p->line;
     return set_value(p, &keys[i], section_base(p->cfg, p->section), value);
 }
 
@@ -425,16 +438,20 @@ static int semantic_checks(parser *p)
 {
     skein_cfg *c = p->cfg;
     long i;
-    p->line = 0;
+    p->line = line_of(p, S_RUN, "dt_min");
     if (c->run.dt_min > c->run.dt_max)
         return fail(p, "[run] dt_min = %g > dt_max = %g", c->run.dt_min, c->run.dt_max);
+    p->line = line_of(p, S_RUN, "dt");
     if (c->run.dt < c->run.dt_min || c->run.dt > c->run.dt_max)
         return fail(p, "[run] dt = %g: outside [dt_min, dt_max] = [%g, %g]", c->run.dt, c->run.dt_min, c->run.dt_max);
+    p->line = line_of(p, S_PERIPHERY, "axes");
     if (c->periphery.shape == SKEIN_CFG_SHAPE_SPHEROID && c->periphery.axes[1] != c->periphery.axes[2])
         return fail(p, "[periphery] axes = %g %g %g: a spheroid needs b = c (use shape = ellipsoid)",
                     c->periphery.axes[0], c->periphery.axes[1], c->periphery.axes[2]);
+    p->line = line_of(p, S_PERIPHERY, "shape");
     if (c->periphery.shape == SKEIN_CFG_SHAPE_REVOLUTION && !c->periphery.profile[0])
         return fail(p, "[periphery] shape = revolution needs a profile = FILE of x,r samples");
+    p->line = line_of(p, S_FIBERS, "count");
     if (c->fibers.count + c->n_fiber > SKEIN_MAX_FIBERS)
         return fail(p, "[fibers] count = %ld plus %ld [fiber] sections: above SKEIN_MAX_FIBERS = %d of this build (preset %s)",
                     c->fibers.count, c->n_fiber, SKEIN_MAX_FIBERS, SKEIN_PRESET_NAME);
