@@ -55,7 +55,7 @@ LIB      := $(O)/libskein.a
 TOOLSLIB := $(O)/libskeintools.a
 DRIVER   := $(O)/skein
 
-.PHONY: all lib driver test tests bench demo install clean deps check-names info
+.PHONY: all lib driver test tests bench demo install clean deps sanitize fuzz
 .SUFFIXES:
 .DELETE_ON_ERROR:
 
@@ -121,6 +121,18 @@ bench: deps
 demo: deps
 	$(MAKE) --no-print-directory all
 	sh tools/demo.sh $(B)/skein
+
+# Bad-input and CLI tests under AddressSanitizer + UndefinedBehaviorSanitizer (part of CI).
+SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+sanitize: deps
+	$(MAKE) --no-print-directory B=$(B)/asan PRESET=$(TEST_PRESET) OPT="-O1 -march=native -fno-math-errno" \
+	    CFLAGS="$(SAN)" LDFLAGS="$(SAN)" tests
+	ASAN_OPTIONS=detect_leaks=0 sh tests/run_all.sh $(B)/asan/obj/$(TEST_PRESET)-$(PORT)-$(LA) $(B)/asan cli_
+
+# libFuzzer (clang) on the config parser and the checkpoint reader; FUZZ_SECONDS each.
+FUZZ_SECONDS ?= 300
+fuzz: deps
+	sh tests/fuzz/run.sh $(FUZZ_SECONDS) $(B)/fuzz
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/skein $(DESTDIR)$(PREFIX)/lib/pkgconfig

@@ -485,7 +485,7 @@ int skein_cfg_load_string(const char *name, const char *text, skein_cfg *cfg, ch
     p.section = -1;
     err[0] = 0;
     snprintf(cfg->path, sizeof cfg->path, "%s", name);
-    if (!memcmp(s, "\xEF\xBB\xBF", 3))
+    if (!strncmp(s, "\xEF\xBB\xBF", 3)) /* strncmp: the input may be shorter than 3 bytes */
         s += 3;
     while (*s) {
         const char *nl = strchr(s, '\n');
