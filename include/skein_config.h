@@ -91,12 +91,189 @@
 #define SKEIN_GMRES_RESTART 50
 #endif
 
+/* ---- wall solver (stokes module) ------------------------------------------------------ */
+
+/* Maximum rings (Gauss-Legendre nodes in the meridian) of a wall ring grid. Range 2..512.
+ * Preset small: 56, oocyte: 64, large: 78 (so that 2 x rings^2 fills SKEIN_MAX_WALL_NODES).
+ * Changes struct layout; the axisymmetric factor grows like rings^2 x azimuths. */
+#ifndef SKEIN_WALL_MAX_RINGS
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_WALL_MAX_RINGS 56
+#elif defined(SKEIN_PRESET_LARGE)
+#define SKEIN_WALL_MAX_RINGS 78
+#else
+#define SKEIN_WALL_MAX_RINGS 64
+#endif
+#endif
+
+/* Maximum azimuthal nodes per ring. Range 4..1024. Default 2 x SKEIN_WALL_MAX_RINGS (the
+ * ring grid skein_wall_ring_grid picks). Changes struct layout. */
+#ifndef SKEIN_WALL_MAX_AZIMUTH
+#define SKEIN_WALL_MAX_AZIMUTH (2 * SKEIN_WALL_MAX_RINGS)
+#endif
+
+/* Maximum wall nodes of the dense-LU wall path (non-axisymmetric shapes, cross-checks).
+ * Range 1..16384. Preset small: 768, others 2048. Only sizes skein_wall_dense
+ * (72 x nodes^2 bytes: 302 MB at 2048), which only users of that path provide. */
+#ifndef SKEIN_MAX_DENSE_WALL_NODES
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_MAX_DENSE_WALL_NODES 768
+#else
+#define SKEIN_MAX_DENSE_WALL_NODES 2048
+#endif
+#endif
+
+/* Maximum samples of a surface-of-revolution profile ([periphery] profile). Range 4..65536.
+ * Default 1024. Changes struct layout. */
+#ifndef SKEIN_WALL_MAX_PROFILE
+#define SKEIN_WALL_MAX_PROFILE 1024
+#endif
+
+/* Derived: doubles and pivots of the axisymmetric wall factor, (azimuths/2 + 1) complex
+ * blocks of size 3 x rings (oocyte: 38 MB). Not meant to be overridden. */
+#define SKEIN_WALL_AXI_DOUBLES \
+    (2 * (SKEIN_WALL_MAX_AZIMUTH / 2 + 1) * (3 * SKEIN_WALL_MAX_RINGS) * (3 * SKEIN_WALL_MAX_RINGS))
+#define SKEIN_WALL_AXI_PIVOTS ((SKEIN_WALL_MAX_AZIMUTH / 2 + 1) * 3 * SKEIN_WALL_MAX_RINGS)
+
+/* ---- anchors (fiber placement) ------------------------------------------------------- */
+
+/* Resolution of the area-density table used for equal-area anchor placement: rows in the
+ * pole-to-pole parameter and columns in azimuth (columns are used only for surfaces that
+ * are not of revolution). Range 8..65536 each. Defaults 1024 x 256 (workspace 4 MB).
+ * The placement error is O(1/U^2) in area fraction. Changes skein_anchor_work's layout. */
+#ifndef SKEIN_ANCHOR_TABLE_U
+#define SKEIN_ANCHOR_TABLE_U 1024
+#endif
+#ifndef SKEIN_ANCHOR_TABLE_V
+#define SKEIN_ANCHOR_TABLE_V 256
+#endif
+
 /* ---- platform -------------------------------------------------------------------------- */
 
 /* Maximum worker threads the port layer may run (the calling thread included). Range 1..1024.
  * Default 64. Results never depend on the thread count actually used. */
 #ifndef SKEIN_MAX_THREADS
 #define SKEIN_MAX_THREADS 64
+#endif
+
+/* ---- tracking (skein_track.h) ----------------------------------------------------------- */
+
+/* Maximum spots handed to one linker call (all frames of a movie). Range 16..16777216.
+ * Preset small: 8192, otherwise 262144. Changes the size of skein_track_link_ws. */
+#ifndef SKEIN_TRACK_MAX_SPOTS
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_TRACK_MAX_SPOTS 8192
+#else
+#define SKEIN_TRACK_MAX_SPOTS 262144
+#endif
+#endif
+
+/* Maximum frame index + 1 (time points of a movie). Range 2..1048576. Default 4096. */
+#ifndef SKEIN_TRACK_MAX_FRAMES
+#define SKEIN_TRACK_MAX_FRAMES 4096
+#endif
+
+/* Maximum voxels of one frame given to the detector (nx*ny*nz). Range 9..268435456.
+ * Preset small: 524288 (256x256x8), otherwise 4194304 (512x512x16). Three float images
+ * of this size make skein_track_detect_ws. */
+#ifndef SKEIN_TRACK_MAX_VOXELS
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_TRACK_MAX_VOXELS 524288
+#else
+#define SKEIN_TRACK_MAX_VOXELS 4194304
+#endif
+#endif
+
+/* Maximum Gaussian half-kernel length (taps per side + 1) of the detector. Range 3..65536.
+ * Default 1024 (sigma up to ~340 px). */
+#ifndef SKEIN_TRACK_MAX_KERNEL
+#define SKEIN_TRACK_MAX_KERNEL 1024
+#endif
+
+/* Maximum image side (nx, ny and nz each) of the detector's line buffer. Range 3..1048576.
+ * Default 8192. */
+#ifndef SKEIN_TRACK_MAX_LINE
+#define SKEIN_TRACK_MAX_LINE 8192
+#endif
+
+/* Maximum candidate pairs of one linking stage (all frame pairs, or all segment pairs).
+ * Range 16..268435456. Preset small: 131072, otherwise 1048576. */
+#ifndef SKEIN_TRACK_MAX_CANDIDATES
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_TRACK_MAX_CANDIDATES 131072
+#else
+#define SKEIN_TRACK_MAX_CANDIDATES 1048576
+#endif
+#endif
+
+/* Largest connected component of one assignment problem: rows (sources), columns
+ * (targets) and dense cells (rows x columns). Ranges 1..65536, 1..65536, 1..268435456.
+ * Preset small: 512, 1024, 262144; otherwise 2048, 4096, 2097152. */
+#ifndef SKEIN_TRACK_LAP_MAX_ROWS
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_TRACK_LAP_MAX_ROWS 512
+#else
+#define SKEIN_TRACK_LAP_MAX_ROWS 2048
+#endif
+#endif
+#ifndef SKEIN_TRACK_LAP_MAX_COLS
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_TRACK_LAP_MAX_COLS 1024
+#else
+#define SKEIN_TRACK_LAP_MAX_COLS 4096
+#endif
+#endif
+#ifndef SKEIN_TRACK_LAP_MAX_CELLS
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_TRACK_LAP_MAX_CELLS 262144
+#else
+#define SKEIN_TRACK_LAP_MAX_CELLS 2097152
+#endif
+#endif
+
+/* Maximum flow-angle bins along the long axis. Range 1..4096. Default 64. */
+#ifndef SKEIN_TRACK_MAX_BINS
+#define SKEIN_TRACK_MAX_BINS 64
+#endif
+
+/* ---- active carpet (include/skein_carpet.h) ------------------------------------------- */
+
+/* Maximum wall nodes of the active carpet (ring grids hold 2 rings^2 nodes). Range 32..131072.
+ * Preset small: 1152 (24 rings), oocyte: 2048 (32 rings), large: 3200 (40 rings).
+ * Changes struct layout. The carpet's dense LU is (3 (this + SKEIN_MAX_NUCLEUS_NODES))^2
+ * doubles: small 149 MB, oocyte 472 MB, large 1.15 GB of (lazily touched) storage. */
+#ifndef SKEIN_MAX_CARPET_NODES
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_MAX_CARPET_NODES 1152
+#elif defined(SKEIN_PRESET_LARGE)
+#define SKEIN_MAX_CARPET_NODES 3200
+#else
+#define SKEIN_MAX_CARPET_NODES 2048
+#endif
+#endif
+
+/* Maximum nucleus nodes of the active carpet. Range 32..131072. Preset small: 288
+ * (12 rings), oocyte: 512 (16 rings), large: 800 (20 rings). Changes struct layout. */
+#ifndef SKEIN_MAX_NUCLEUS_NODES
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_MAX_NUCLEUS_NODES 288
+#elif defined(SKEIN_PRESET_LARGE)
+#define SKEIN_MAX_NUCLEUS_NODES 800
+#else
+#define SKEIN_MAX_NUCLEUS_NODES 512
+#endif
+#endif
+
+/* Largest refinement factor (per angle) of the carpet's upsampled forcing-surface grid.
+ * Range 1..8. Default 4. Fine-grid arrays hold this^2 x SKEIN_MAX_CARPET_NODES points. */
+#ifndef SKEIN_CARPET_MAX_UPSAMPLE
+#define SKEIN_CARPET_MAX_UPSAMPLE 4
+#endif
+
+/* Maximum interior points of the carpet's Omega / energy point set. Range 64..1048576.
+ * Default 4096. */
+#ifndef SKEIN_CARPET_MAX_INTERIOR
+#define SKEIN_CARPET_MAX_INTERIOR 4096
 #endif
 
 /* ======================================================================================== */
@@ -117,8 +294,65 @@
 #if SKEIN_GMRES_RESTART < 2 || SKEIN_GMRES_RESTART > 1000
 #error "skein: SKEIN_GMRES_RESTART must be in 2..1000"
 #endif
+#if SKEIN_WALL_MAX_RINGS < 2 || SKEIN_WALL_MAX_RINGS > 512
+#error "skein: SKEIN_WALL_MAX_RINGS must be in 2..512"
+#endif
+#if SKEIN_WALL_MAX_AZIMUTH < 4 || SKEIN_WALL_MAX_AZIMUTH > 1024
+#error "skein: SKEIN_WALL_MAX_AZIMUTH must be in 4..1024"
+#endif
+#if SKEIN_MAX_DENSE_WALL_NODES < 1 || SKEIN_MAX_DENSE_WALL_NODES > 16384
+#error "skein: SKEIN_MAX_DENSE_WALL_NODES must be in 1..16384"
+#endif
+#if SKEIN_WALL_MAX_PROFILE < 4 || SKEIN_WALL_MAX_PROFILE > 65536
+#error "skein: SKEIN_WALL_MAX_PROFILE must be in 4..65536"
+#endif
 #if SKEIN_MAX_THREADS < 1 || SKEIN_MAX_THREADS > 1024
 #error "skein: SKEIN_MAX_THREADS must be in 1..1024"
+#endif
+
+#if SKEIN_TRACK_MAX_SPOTS < 16 || SKEIN_TRACK_MAX_SPOTS > 16777216
+#error "skein: SKEIN_TRACK_MAX_SPOTS must be in 16..16777216"
+#endif
+#if SKEIN_TRACK_MAX_FRAMES < 2 || SKEIN_TRACK_MAX_FRAMES > 1048576
+#error "skein: SKEIN_TRACK_MAX_FRAMES must be in 2..1048576"
+#endif
+#if SKEIN_TRACK_MAX_VOXELS < 9 || SKEIN_TRACK_MAX_VOXELS > 268435456
+#error "skein: SKEIN_TRACK_MAX_VOXELS must be in 9..268435456"
+#endif
+#if SKEIN_TRACK_MAX_KERNEL < 3 || SKEIN_TRACK_MAX_KERNEL > 65536
+#error "skein: SKEIN_TRACK_MAX_KERNEL must be in 3..65536"
+#endif
+#if SKEIN_TRACK_MAX_LINE < 3 || SKEIN_TRACK_MAX_LINE > 1048576
+#error "skein: SKEIN_TRACK_MAX_LINE must be in 3..1048576"
+#endif
+#if SKEIN_TRACK_MAX_CANDIDATES < 16 || SKEIN_TRACK_MAX_CANDIDATES > 268435456
+#error "skein: SKEIN_TRACK_MAX_CANDIDATES must be in 16..268435456"
+#endif
+#if SKEIN_TRACK_LAP_MAX_ROWS < 1 || SKEIN_TRACK_LAP_MAX_ROWS > 65536 || SKEIN_TRACK_LAP_MAX_COLS < 1 || SKEIN_TRACK_LAP_MAX_COLS > 65536
+#error "skein: SKEIN_TRACK_LAP_MAX_ROWS and _COLS must be in 1..65536"
+#endif
+#if SKEIN_TRACK_LAP_MAX_CELLS < 1 || SKEIN_TRACK_LAP_MAX_CELLS > 268435456
+#error "skein: SKEIN_TRACK_LAP_MAX_CELLS must be in 1..268435456"
+#endif
+#if SKEIN_TRACK_MAX_BINS < 1 || SKEIN_TRACK_MAX_BINS > 4096
+#error "skein: SKEIN_TRACK_MAX_BINS must be in 1..4096"
+#endif
+
+#if SKEIN_MAX_CARPET_NODES < 32 || SKEIN_MAX_CARPET_NODES > 131072
+#error "skein: SKEIN_MAX_CARPET_NODES must be in 32..131072"
+#endif
+#if SKEIN_MAX_NUCLEUS_NODES < 32 || SKEIN_MAX_NUCLEUS_NODES > 131072
+#error "skein: SKEIN_MAX_NUCLEUS_NODES must be in 32..131072"
+#endif
+#if SKEIN_CARPET_MAX_UPSAMPLE < 1 || SKEIN_CARPET_MAX_UPSAMPLE > 8
+#error "skein: SKEIN_CARPET_MAX_UPSAMPLE must be in 1..8"
+#endif
+#if SKEIN_CARPET_MAX_INTERIOR < 64 || SKEIN_CARPET_MAX_INTERIOR > 1048576
+#error "skein: SKEIN_CARPET_MAX_INTERIOR must be in 64..1048576"
+#endif
+
+#if SKEIN_ANCHOR_TABLE_U < 8 || SKEIN_ANCHOR_TABLE_U > 65536 || SKEIN_ANCHOR_TABLE_V < 8 || SKEIN_ANCHOR_TABLE_V > 65536
+#error "skein: SKEIN_ANCHOR_TABLE_U and SKEIN_ANCHOR_TABLE_V must be in 8..65536"
 #endif
 
 /* C99 static assert: a negative array size stops the build with the name in the message. */
