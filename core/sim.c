@@ -1,0 +1,573 @@
+/* Coupled fiber-fluid-wall stepping (the method is described in include/skein_sim.h). */
+#include <math.h>
+#include <string.h>
+#include "skein_sim.h"
+#include "skein_port.h"
+
+void skein_sim_params_default(skein_sim_params *p)
+{
+    skein_fiber_params_default(&p->fiber);
+    skein_fiber_stepper_default(&p->stepper);
+    p->hydro = SKEIN_HYDRO_IMPLICIT;
+    p->gmres_tol = 1e-8;
+    p->gmres_max_iter = 300;
+    p->lagged_corrections = 0;
+}
+
+static int nodes_of(const skein_sim *s) { return s->set.disc.n; }
+static size_t unknowns_of(const skein_sim *s) { return (size_t)s->set.count * (size_t)(4 * nodes_of(s)); }
+
+/* ---- per-fiber parallel passes ------------------------------------------------------------ */
+
+typedef struct pass_ctx {
+    skein_sim *s;
+    skein_sim_work *w;
+    const double *z;   /* Z (fiber-major, 4n each) */
+    double *y;         /* output vector (fiber-major) */
+    skein_status st[SKEIN_MAX_THREADS];
+} pass_ctx;
+
+/* Frozen geometry: node positions SoA, and block factorisation, for fibers [b, e). */
+static void build_range(void *c, size_t b, size_t e, int worker)
+{
+    pass_ctx *p = c;
+    skein_sim *s = p->s;
+    skein_sim_work *w = p->w;
+    int n = nodes_of(s), j;
+    size_t i;
+    for (i = b; i < e; i++) {
+        double *x3 = w->nodes3[worker];
+        skein_status st = skein_fiber_block_build(&s->set.disc, &s->set.params, &s->set.fiber[i],
+                                                  w->dt, &w->block[i]);
+        if (st != SKEIN_OK && p->st[worker] == SKEIN_OK)
+            p->st[worker] = st;
+        skein_fiber_nodes(&s->set.disc, &s->set.fiber[i], x3);
+        for (j = 0; j < n; j++) {
+            size_t k = i * (size_t)n + (size_t)j;
+            w->x[k] = x3[3 * j];
+            w->y[k] = x3[3 * j + 1];
+            w->z[k] = x3[3 * j + 2];
+        }
+    }
+}
+
+/* Weighted fluid forces of z at the frozen nodes, into w->fx.. */
+static void force_range(void *c, size_t b, size_t e, int worker)
+{
+    pass_ctx *p = c;
+    const skein_sim *s = p->s;
+    skein_sim_work *w = p->w;
+    int n = nodes_of(s), j;
+    size_t i;
+    for (i = b; i < e; i++) {
+        double *f3 = w->force3[worker];
+        skein_fiber_block_force(&s->set.disc, &w->block[i], p->z + i * (size_t)(4 * n), f3);
+        for (j = 0; j < n; j++) {
+            size_t k = i * (size_t)n + (size_t)j;
+            double wt = s->set.disc.w[j];
+            w->fx[k] = wt * f3[3 * j];
+            w->fy[k] = wt * f3[3 * j + 1];
+            w->fz[k] = wt * f3[3 * j + 2];
+        }
+    }
+}
+
+/* Flow at fiber i's nodes from every other fiber: two source ranges around fiber i, so the
+ * own fiber is excluded exactly (its local term is in the mobility). */
+static void fiber_fiber_range(void *c, size_t b, size_t e, int worker)
+{
+    pass_ctx *p = c;
+    const skein_sim *s = p->s;
+    skein_sim_work *w = p->w;
+    size_t n = (size_t)nodes_of(s), N = (size_t)s->set.count * n, i;
+    double mu = s->set.params.viscosity;
+    for (i = b; i < e; i++) {
+        size_t o = i * n, k;
+        skein_status st;
+        for (k = o; k < o + n; k++)
+            w->ux[k] = w->uy[k] = w->uz[k] = 0.0;
+        st = skein_stokeslet_sum(n, w->x + o, w->y + o, w->z + o, o, w->x, w->y, w->z, w->fx, w->fy,
+                                 w->fz, mu, w->ux + o, w->uy + o, w->uz + o);
+        if (st == SKEIN_OK)
+            st = skein_stokeslet_sum(n, w->x + o, w->y + o, w->z + o, N - o - n, w->x + o + n,
+                                     w->y + o + n, w->z + o + n, w->fx + o + n, w->fy + o + n,
+                                     w->fz + o + n, mu, w->ux + o, w->uy + o, w->uz + o);
+        if (st != SKEIN_OK && p->st[worker] == SKEIN_OK)
+            p->st[worker] = st;
+    }
+}
+
+static skein_status first_error(const pass_ctx *p)
+{
+    int t;
+    for (t = 0; t < SKEIN_MAX_THREADS; t++)
+        if (p->st[t] != SKEIN_OK)
+            return p->st[t];
+    return SKEIN_OK;
+}
+
+static skein_status run_pass(skein_sim *s, skein_sim_work *w, skein_port_range_fn fn,
+                             const double *z, double *y)
+{
+    static const pass_ctx zero;
+    pass_ctx p = zero;
+    skein_status st;
+    p.s = s;
+    p.w = w;
+    p.z = z;
+    p.y = y;
+    st = skein_port_parallel_for((size_t)s->set.count, fn, &p);
+    return st != SKEIN_OK ? st : first_error(&p);
+}
+
+/* Velocity at the fiber nodes (w->ux..) linear in the weighted forces w->fx..: other
+ * fibers + the wall's response (q left in w->wq*). */
+static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
+{
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), nw, k;
+    double mu = s->set.params.viscosity;
+    skein_status st = run_pass(s, w, fiber_fiber_range, 0, 0);
+    if (st != SKEIN_OK || !s->wall)
+        return st;
+    nw = s->wall->n;
+    for (k = 0; k < nw; k++)
+        w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
+    st = skein_stokeslet_sum(nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z, w->fx,
+                             w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
+    if (st == SKEIN_OK)
+        st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
+    if (st == SKEIN_OK)
+        st = skein_wall_velocity(s->wall, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, w->ux, w->uy,
+                                 w->uz);
+    return st;
+}
+
+/* u^pf at the fiber nodes at time t: free field of the point forces plus the wall's
+ * response to it. */
+static skein_status point_force_flow(skein_sim *s, skein_sim_work *w, double t)
+{
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), k, nw;
+    double mu = s->set.params.viscosity;
+    skein_status st;
+    for (k = 0; k < N; k++)
+        w->pfx[k] = w->pfy[k] = w->pfz[k] = 0.0;
+    if (s->npf == 0)
+        return SKEIN_OK;
+    st = skein_point_force_velocity(s->npf, s->pf, t, mu, N, w->x, w->y, w->z, w->pfx, w->pfy, w->pfz);
+    if (st != SKEIN_OK || !s->wall)
+        return st;
+    nw = s->wall->n;
+    for (k = 0; k < nw; k++)
+        w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
+    st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y, s->wall->z,
+                                    w->wux, w->wuy, w->wuz);
+    if (st == SKEIN_OK)
+        st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
+    if (st == SKEIN_OK)
+        st = skein_wall_velocity(s->wall, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, w->pfx, w->pfy,
+                                 w->pfz);
+    return st;
+}
+
+/* ---- the GMRES operator and preconditioner ------------------------------------------------ */
+
+typedef struct apply_ctx {
+    skein_sim *s;
+    skein_sim_work *w;
+    const double *z;
+    double *y;
+} apply_ctx;
+
+static void apply_range(void *c, size_t b, size_t e, int worker)
+{
+    apply_ctx *a = c;
+    const skein_sim *s = a->s;
+    skein_sim_work *w = a->w;
+    int n = nodes_of(s), j;
+    size_t i;
+    (void)worker;
+    for (i = b; i < e; i++) {
+        size_t o = i * (size_t)(4 * n), k0 = i * (size_t)n;
+        double *y = a->y + o;
+        skein_fiber_block_apply(&s->set.disc, &w->block[i], a->z + o, y);
+        for (j = 0; j < n; j++) {
+            y[3 * j] -= w->ux[k0 + (size_t)j];
+            y[3 * j + 1] -= w->uy[k0 + (size_t)j];
+            y[3 * j + 2] -= w->uz[k0 + (size_t)j];
+        }
+    }
+}
+
+static skein_status op_coupled(void *ctx, const double *z, double *y)
+{
+    apply_ctx *a = ctx;
+    skein_status st = run_pass(a->s, a->w, force_range, z, 0);
+    if (st == SKEIN_OK)
+        st = linear_flow(a->s, a->w);
+    if (st != SKEIN_OK)
+        return st;
+    a->z = z;
+    a->y = y;
+    return skein_port_parallel_for((size_t)a->s->set.count, apply_range, a);
+}
+
+static void precond_range(void *c, size_t b, size_t e, int worker)
+{
+    apply_ctx *a = c;
+    int n = nodes_of(a->s);
+    size_t i;
+    (void)worker;
+    for (i = b; i < e; i++) {
+        size_t o = i * (size_t)(4 * n);
+        memcpy(a->y + o, a->z + o, sizeof(double) * (size_t)(4 * n));
+        skein_fiber_block_inverse(&a->w->block[i], a->y + o);
+    }
+}
+
+static skein_status op_precond(void *ctx, const double *z, double *y)
+{
+    apply_ctx *a = ctx;
+    a->z = z;
+    a->y = y;
+    return skein_port_parallel_for((size_t)a->s->set.count, precond_range, a);
+}
+
+/* rhs = r_i + P (u_i), u = w->ux.. (+ w->pfx..) per fiber. */
+typedef struct rhs_ctx {
+    skein_sim *s;
+    skein_sim_work *w;
+    int with_linear; /* include w->ux (lagged mode) */
+} rhs_ctx;
+
+static void rhs_range(void *c, size_t b, size_t e, int worker)
+{
+    rhs_ctx *r = c;
+    const skein_sim *s = r->s;
+    skein_sim_work *w = r->w;
+    int n = nodes_of(s), j;
+    size_t i;
+    double *u3 = w->nodes3[worker];
+    for (i = b; i < e; i++) {
+        size_t k0 = i * (size_t)n;
+        for (j = 0; j < n; j++) {
+            size_t k = k0 + (size_t)j;
+            u3[3 * j] = w->pfx[k] + (r->with_linear ? w->ux[k] : 0.0);
+            u3[3 * j + 1] = w->pfy[k] + (r->with_linear ? w->uy[k] : 0.0);
+            u3[3 * j + 2] = w->pfz[k] + (r->with_linear ? w->uz[k] : 0.0);
+        }
+        skein_fiber_block_rhs(&w->block[i], u3, w->rhs + i * (size_t)(4 * n));
+    }
+}
+
+/* Current (W, Q) of every fiber into zz: the initial guess and the lagged forces. */
+static void state_to_z(const skein_sim *s, double *zz)
+{
+    int n = nodes_of(s), i;
+    for (i = 0; i < s->set.count; i++) {
+        double *z = zz + (size_t)i * (size_t)(4 * n);
+        memcpy(z, s->set.fiber[i].w, sizeof(double) * (size_t)(3 * n));
+        memcpy(z + 3 * n, s->set.fiber[i].q, sizeof(double) * (size_t)n);
+    }
+}
+
+static void store_flow(skein_sim *s, const skein_sim_work *w, double t)
+{
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), nw = s->wall ? s->wall->n : 0;
+    s->nsrc = N;
+    memcpy(s->sx, w->x, N * sizeof(double));
+    memcpy(s->sy, w->y, N * sizeof(double));
+    memcpy(s->sz, w->z, N * sizeof(double));
+    memcpy(s->fx, w->fx, N * sizeof(double));
+    memcpy(s->fy, w->fy, N * sizeof(double));
+    memcpy(s->fz, w->fz, N * sizeof(double));
+    s->flow_t = t;
+    if (nw == 0)
+        return;
+    memcpy(s->qx, w->wqx, nw * sizeof(double));
+    memcpy(s->qy, w->wqy, nw * sizeof(double));
+    memcpy(s->qz, w->wqz, nw * sizeof(double));
+}
+
+/* Forces of zz at the frozen geometry and the full wall density (fibers + point forces)
+ * they imply, stored as the flow of the state. */
+static skein_status finish_flow(skein_sim *s, skein_sim_work *w, const double *zz, double t)
+{
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), nw, k;
+    double mu = s->set.params.viscosity;
+    skein_status st = run_pass(s, w, force_range, zz, 0);
+    if (st != SKEIN_OK)
+        return st;
+    if (s->wall) {
+        nw = s->wall->n;
+        for (k = 0; k < nw; k++)
+            w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
+        st = skein_stokeslet_sum(nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z, w->fx,
+                                 w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
+        if (st == SKEIN_OK && s->npf)
+            st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y,
+                                            s->wall->z, w->wux, w->wuy, w->wuz);
+        if (st == SKEIN_OK)
+            st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
+        if (st != SKEIN_OK)
+            return st;
+    }
+    store_flow(s, w, t);
+    return SKEIN_OK;
+}
+
+/* ---- public ------------------------------------------------------------------------------ */
+
+skein_status skein_sim_refresh_flow(skein_sim *s, skein_sim_work *w)
+{
+    skein_status st;
+    if (!s || !w)
+        return SKEIN_ERR_ARG;
+    w->dt = s->set.dt;
+    st = run_pass(s, w, build_range, 0, 0);
+    if (st != SKEIN_OK)
+        return st;
+    state_to_z(s, w->zz);
+    return finish_flow(s, w, w->zz, s->set.t);
+}
+
+skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_params *p,
+                            int count, const double *anchors, const double *dirs,
+                            const skein_wall_geom *wall, skein_wall_solver *wsolver,
+                            size_t npf, const skein_point_force *pf, double dt0)
+{
+    skein_status st;
+    if (!s || !w || !p || (count > 0 && (!anchors || !dirs)) || (npf && !pf) || !(dt0 > 0))
+        return SKEIN_ERR_ARG;
+    if (npf > SKEIN_MAX_POINT_FORCES || count > SKEIN_MAX_FIBERS)
+        return SKEIN_ERR_LIMIT;
+    if (wall && (!wsolver || !wsolver->ready))
+        return SKEIN_ERR_STATE;
+    if (p->hydro < SKEIN_HYDRO_IMPLICIT || p->hydro > SKEIN_HYDRO_NONE || !(p->gmres_tol > 0) ||
+        p->gmres_max_iter < 1 || p->lagged_corrections < 0)
+        return SKEIN_ERR_ARG;
+    s->p = *p;
+    st = skein_fiber_set_init(&s->set, &p->fiber, &p->stepper, count, anchors, dirs, dt0);
+    if (st != SKEIN_OK)
+        return st;
+    s->wall = wall;
+    s->wsolver = wsolver;
+    s->npf = npf;
+    if (npf)
+        memcpy(s->pf, pf, npf * sizeof *pf);
+    s->gmres_iters = 0;
+    s->gmres_residual = 0;
+    w->sim = s;
+    return skein_sim_refresh_flow(s, w);
+}
+
+static double max_length_error(const skein_sim *s, const skein_fiber *f, int *worst)
+{
+    int i;
+    double e = 0;
+    *worst = -1;
+    for (i = 0; i < s->set.count; i++) {
+        double ei = skein_fiber_length_error(&s->set.disc, &f[i]);
+        if (!(ei <= e)) { /* also catches NaN */
+            e = ei;
+            *worst = i;
+            if (isnan(ei))
+                return ei;
+        }
+    }
+    return e;
+}
+
+typedef struct update_ctx {
+    skein_sim *s;
+    skein_sim_work *w;
+} update_ctx;
+
+static void update_range(void *c, size_t b, size_t e, int worker)
+{
+    update_ctx *u = c;
+    int n = nodes_of(u->s);
+    size_t i;
+    (void)worker;
+    for (i = b; i < e; i++)
+        skein_fiber_block_update(&u->s->set.disc, &u->w->block[i], &u->s->set.fiber[i],
+                                 u->w->zz + i * (size_t)(4 * n), &u->w->trial[i]);
+}
+
+typedef struct solve_ctx {
+    skein_sim *s;
+    skein_sim_work *w;
+    skein_status st[SKEIN_MAX_THREADS];
+} solve_ctx;
+
+static void solve_range(void *c, size_t b, size_t e, int worker)
+{
+    solve_ctx *p = c;
+    int n = nodes_of(p->s);
+    size_t i;
+    for (i = b; i < e; i++) {
+        size_t o = i * (size_t)(4 * n);
+        skein_status st;
+        memcpy(p->w->zz + o, p->w->rhs + o, sizeof(double) * (size_t)(4 * n));
+        st = skein_fiber_block_inverse(&p->w->block[i], p->w->zz + o);
+        if (st != SKEIN_OK && p->st[worker] == SKEIN_OK)
+            p->st[worker] = st;
+    }
+}
+
+/* Solve one trial step of size dt into w->trial; returns the solver status. */
+static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
+{
+    size_t nz = unknowns_of(s);
+    skein_status st;
+    apply_ctx a;
+    rhs_ctx r;
+    skein_gmres_info info;
+    update_ctx u;
+    w->dt = dt;
+    w->t_new = s->set.t + dt;
+    st = run_pass(s, w, build_range, 0, 0);
+    if (st == SKEIN_OK)
+        st = point_force_flow(s, w, w->t_new);
+    if (st != SKEIN_OK)
+        return st;
+    state_to_z(s, w->zz);
+    r.s = s;
+    r.w = w;
+    r.with_linear = 0;
+    s->gmres_iters = 0;
+    s->gmres_residual = 0;
+    if (s->p.hydro == SKEIN_HYDRO_LAGGED) {
+        /* flow of the current (W, Q) at the frozen geometry, then per-fiber solves */
+        solve_ctx sc;
+        int t;
+        st = run_pass(s, w, force_range, w->zz, 0);
+        if (st == SKEIN_OK)
+            st = linear_flow(s, w);
+        if (st != SKEIN_OK)
+            return st;
+        r.with_linear = 1;
+        skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
+        sc.s = s;
+        sc.w = w;
+        for (t = 0; t < SKEIN_MAX_THREADS; t++)
+            sc.st[t] = SKEIN_OK;
+        skein_port_parallel_for((size_t)s->set.count, solve_range, &sc);
+        for (t = 0; t < SKEIN_MAX_THREADS; t++)
+            if (sc.st[t] != SKEIN_OK)
+                return sc.st[t];
+        if (s->p.lagged_corrections > 0) {
+            r.with_linear = 0;
+            skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
+            a.s = s;
+            a.w = w;
+            st = skein_gmres_solve(nz, op_coupled, &a, op_precond, &a, w->rhs, w->zz, s->p.gmres_tol,
+                                   s->p.lagged_corrections, w->gmres, sizeof w->gmres / sizeof w->gmres[0],
+                                   &info);
+            s->gmres_iters = info.iterations;
+            s->gmres_residual = info.residual;
+            if (st == SKEIN_ERR_NO_CONVERGENCE)
+                st = SKEIN_OK; /* a fixed number of corrections, not a convergence test */
+            if (st != SKEIN_OK)
+                return st;
+        }
+    } else if (s->p.hydro == SKEIN_HYDRO_NONE) {
+        solve_ctx sc;
+        int t;
+        skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
+        sc.s = s;
+        sc.w = w;
+        for (t = 0; t < SKEIN_MAX_THREADS; t++)
+            sc.st[t] = SKEIN_OK;
+        skein_port_parallel_for((size_t)s->set.count, solve_range, &sc);
+        for (t = 0; t < SKEIN_MAX_THREADS; t++)
+            if (sc.st[t] != SKEIN_OK)
+                return sc.st[t];
+    } else {
+        skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
+        a.s = s;
+        a.w = w;
+        st = skein_gmres_solve(nz, op_coupled, &a, op_precond, &a, w->rhs, w->zz, s->p.gmres_tol,
+                               s->p.gmres_max_iter, w->gmres, sizeof w->gmres / sizeof w->gmres[0], &info);
+        s->gmres_iters = info.iterations;
+        s->gmres_residual = info.residual;
+        if (st != SKEIN_OK)
+            return st;
+    }
+    u.s = s;
+    u.w = w;
+    return skein_port_parallel_for((size_t)s->set.count, update_range, &u);
+}
+
+skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber)
+{
+    skein_fiber_stepper *c;
+    if (!s || !w)
+        return SKEIN_ERR_ARG;
+    c = &s->set.stepper;
+    if (bad_fiber)
+        *bad_fiber = -1;
+    if (!(t_stop > s->set.t))
+        return SKEIN_ERR_ARG;
+    for (;;) {
+        double dt = s->set.dt, dt_try = fmin(dt, t_stop - s->set.t), err;
+        int clipped = dt_try < dt, worst = -1;
+        skein_status st = trial_step(s, w, dt_try);
+        err = st == SKEIN_OK ? max_length_error(s, w->trial, &worst) : NAN;
+        if (st == SKEIN_OK && err <= c->length_tol) {
+            size_t bytes = (size_t)s->set.count * sizeof(skein_fiber);
+            memcpy(s->set.fiber, w->trial, bytes);
+            s->set.t = clipped ? t_stop : s->set.t + dt_try;
+            s->set.steps++;
+            s->set.last_length_error = err;
+            if (!clipped && c->adaptive && err < 0.25 * c->length_tol)
+                s->set.dt = fmin(dt * c->grow, c->dt_max);
+            /* the flow of this step: forces of the solution at the frozen geometry */
+            return finish_flow(s, w, w->zz, w->t_new);
+        }
+        if (bad_fiber)
+            *bad_fiber = worst;
+        if (!c->adaptive)
+            return st != SKEIN_OK ? st : (isnan(err) ? SKEIN_ERR_NAN : SKEIN_ERR_DT_MIN);
+        s->set.rejected++;
+        if (0.5 * dt_try < c->dt_min)
+            return SKEIN_ERR_DT_MIN;
+        s->set.dt = 0.5 * dt_try;
+    }
+}
+
+skein_status skein_sim_flow(const skein_sim *s, size_t nt, const double *tx, const double *ty,
+                            const double *tz, double *ux, double *uy, double *uz)
+{
+    size_t k;
+    skein_status st;
+    double mu;
+    if (!s || (nt && (!tx || !ty || !tz || !ux || !uy || !uz)))
+        return SKEIN_ERR_ARG;
+    mu = s->set.params.viscosity;
+    for (k = 0; k < nt; k++)
+        ux[k] = uy[k] = uz[k] = 0.0;
+    st = skein_stokeslet_sum(nt, tx, ty, tz, s->nsrc, s->sx, s->sy, s->sz, s->fx, s->fy, s->fz, mu, ux,
+                             uy, uz);
+    if (st == SKEIN_OK && s->npf)
+        st = skein_point_force_velocity(s->npf, s->pf, s->flow_t, mu, nt, tx, ty, tz, ux, uy, uz);
+    if (st == SKEIN_OK && s->wall)
+        st = skein_wall_velocity(s->wall, s->qx, s->qy, s->qz, nt, tx, ty, tz, ux, uy, uz);
+    return st;
+}
+
+void skein_sim_net_force(const skein_sim *s, double f[3])
+{
+    size_t k;
+    double pf[3] = {0, 0, 0};
+    f[0] = f[1] = f[2] = 0.0;
+    for (k = 0; k < s->nsrc; k++) {
+        f[0] += s->fx[k];
+        f[1] += s->fy[k];
+        f[2] += s->fz[k];
+    }
+    if (s->npf && skein_point_force_total(s->npf, s->pf, s->flow_t, pf) == SKEIN_OK) {
+        f[0] += pf[0];
+        f[1] += pf[1];
+        f[2] += pf[2];
+    }
+}

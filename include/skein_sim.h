@@ -1,0 +1,136 @@
+/* skein_sim.h: many fibers in a cell, coupled through the Stokes flow (issue "twister").
+ *
+ * Unknowns of a step: every fiber's z_i = (W_i, Q_i) (skein_fiber.h: the linearly implicit
+ * block at frozen geometry X^n) and the wall density q. The flow at fiber i's nodes is
+ *   u_i = sum_{j != i} G * F_j   +   D[q]   +   u_pf,
+ * F_j = w_s * (fluid force density of fiber j from z_j) the point forces of fiber j's nodes,
+ * G the Stokeslet, D[q] the completed double layer of the wall whose density solves
+ *   W q = -(sum_j G * F_j + u_pf) at the wall nodes
+ * exactly (skein_wall_solve: the FFT ring-grid direct solve, or dense LU). Eliminating q
+ * this way leaves one linear system in Z = (z_1..z_N):
+ *   A_i z_i - P u_i^lin(Z) = r_i + P u_i^pf          (i = 1..N)
+ * solved by GMRES (fixed restart SKEIN_GMRES_RESTART, static workspace), right
+ * preconditioned by the per-fiber LU factors A_i^-1, with the previous step's (W, Q) as the
+ * initial guess. u^lin is linear in Z (fiber-fiber + wall response); u^pf is the point
+ * forces' free field plus the wall's response to it.
+ *
+ * Modes (enum skein_sim_hydro):
+ *  IMPLICIT  the system above (fully implicit hydrodynamics);
+ *  LAGGED    u^lin evaluated once per step from the fibers' current (W, Q) at the frozen
+ *            geometry, then each fiber solves its own block: one flow evaluation per step;
+ *            optionally `lagged_corrections` GMRES iterations of the implicit system from
+ *            that start;
+ *  NONE      fibers feel only the point forces and the wall's response to them.
+ *
+ * Time step: linearly implicit backward Euler with adaptive dt (the fiber set's stepper):
+ * a step is accepted when GMRES converged, every fiber is finite and the length error is
+ * <= length_tol; otherwise dt is halved and the step redone (SKEIN_ERR_DT_MIN below dt_min,
+ * the state kept at the last accepted step). dt grows by `grow` after steps with an error
+ * under tol/4. Steps are clipped at t_stop without changing the proposed dt.
+ *
+ * "The flow of the state": after every accepted step the sim stores the weighted forces F
+ * it used, their positions (the frozen geometry of that step) and the wall density, so the
+ * flow anywhere (skein_sim_flow) is the flow of the last step, consistent with the fibers'
+ * motion over it. Initially (step 0) it is the flow of the straight fibers' forces at t = 0.
+ *
+ * Determinism: parallel loops over fibers (port parallel_for) and kernels over targets;
+ * GMRES reductions are serial; bit-identical for any thread count.
+ * Memory: skein_sim (state) and skein_sim_work (scratch) are caller-owned structs sized by
+ * SKEIN_MAX_FIBERS, SKEIN_FIBER_NODES, SKEIN_MAX_WALL_NODES; the wall geometry and solver
+ * are the caller's (set up once, they must outlive the sim). */
+#ifndef SKEIN_SIM_H
+#define SKEIN_SIM_H
+
+#include <stddef.h>
+#include "skein_config.h"
+#include "skein_status.h"
+#include "skein_fiber.h"
+#include "skein_gmres.h"
+#include "skein_stokes.h"
+#include "skein_wall.h"
+
+enum skein_sim_hydro { SKEIN_HYDRO_IMPLICIT = 0, SKEIN_HYDRO_LAGGED = 1, SKEIN_HYDRO_NONE = 2 };
+
+#define SKEIN_SIM_SOURCES (SKEIN_MAX_FIBERS * SKEIN_FIBER_NODES)
+#define SKEIN_SIM_UNKNOWNS ((size_t)SKEIN_MAX_FIBERS * SKEIN_FIBER_UNKNOWNS)
+
+typedef struct skein_sim_params {
+    skein_fiber_params fiber;
+    skein_fiber_stepper stepper;
+    int hydro;                /* enum skein_sim_hydro */
+    double gmres_tol;         /* relative residual (default 1e-8) */
+    int gmres_max_iter;       /* default 300 */
+    int lagged_corrections;   /* LAGGED: GMRES iterations after the lagged solve (default 0) */
+} skein_sim_params;
+
+typedef struct skein_sim {
+    skein_sim_params p;
+    skein_fiber_set set;                 /* fibers, t, dt, steps, rejected */
+    const skein_wall_geom *wall;         /* NULL: free space */
+    skein_wall_solver *wsolver;          /* set up by the caller for `wall` */
+    size_t npf;
+    skein_point_force pf[SKEIN_MAX_POINT_FORCES > 0 ? SKEIN_MAX_POINT_FORCES : 1];
+    /* the flow of the last step */
+    size_t nsrc;                         /* count * nodes */
+    double sx[SKEIN_SIM_SOURCES], sy[SKEIN_SIM_SOURCES], sz[SKEIN_SIM_SOURCES];
+    double fx[SKEIN_SIM_SOURCES], fy[SKEIN_SIM_SOURCES], fz[SKEIN_SIM_SOURCES];
+    double qx[SKEIN_MAX_WALL_NODES], qy[SKEIN_MAX_WALL_NODES], qz[SKEIN_MAX_WALL_NODES];
+    double flow_t;                       /* time at which the point forces of that flow act */
+    /* statistics of the last accepted step */
+    int gmres_iters;
+    double gmres_residual;
+} skein_sim;
+
+typedef struct skein_sim_work {
+    skein_fiber_block block[SKEIN_MAX_FIBERS];
+    skein_fiber trial[SKEIN_MAX_FIBERS];
+    double nodes3[SKEIN_MAX_THREADS][3 * SKEIN_FIBER_NODES];  /* per-worker scratch */
+    double force3[SKEIN_MAX_THREADS][3 * SKEIN_FIBER_NODES];
+    double x[SKEIN_SIM_SOURCES], y[SKEIN_SIM_SOURCES], z[SKEIN_SIM_SOURCES]; /* frozen nodes */
+    double fx[SKEIN_SIM_SOURCES], fy[SKEIN_SIM_SOURCES], fz[SKEIN_SIM_SOURCES];
+    double ux[SKEIN_SIM_SOURCES], uy[SKEIN_SIM_SOURCES], uz[SKEIN_SIM_SOURCES];
+    double pfx[SKEIN_SIM_SOURCES], pfy[SKEIN_SIM_SOURCES], pfz[SKEIN_SIM_SOURCES]; /* u^pf */
+    double wux[SKEIN_MAX_WALL_NODES], wuy[SKEIN_MAX_WALL_NODES], wuz[SKEIN_MAX_WALL_NODES];
+    double wqx[SKEIN_MAX_WALL_NODES], wqy[SKEIN_MAX_WALL_NODES], wqz[SKEIN_MAX_WALL_NODES];
+    double zz[SKEIN_SIM_UNKNOWNS], rhs[SKEIN_SIM_UNKNOWNS];
+    double gmres[SKEIN_GMRES_WORK_DOUBLES(SKEIN_SIM_UNKNOWNS)];
+    skein_wall_work wallw;
+    double dt;                           /* dt of the blocks being solved */
+    double t_new;                        /* time of the step's end (point forces act then) */
+    const skein_sim *sim;
+} skein_sim_work;
+
+/* Defaults: fiber and stepper defaults of skein_fiber.h, IMPLICIT, gmres_tol 1e-8,
+ * gmres_max_iter 300, lagged_corrections 0. */
+void skein_sim_params_default(skein_sim_params *p);
+
+/* Straight fibers at anchors/dirs (3 count doubles each, fiber-major); wall/wsolver may be
+ * NULL (free space; wsolver must be set up when wall is given); npf point forces.
+ * Computes the step-0 flow (forces of the straight fibers) so skein_sim_flow works at once.
+ * SKEIN_ERR_LIMIT (counts above the maxima), SKEIN_ERR_ARG, SKEIN_ERR_STATE (wall solver not
+ * set up), or a status of the first flow evaluation. */
+skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_params *p,
+                            int count, const double *anchors, const double *dirs,
+                            const skein_wall_geom *wall, skein_wall_solver *wsolver,
+                            size_t npf, const skein_point_force *pf, double dt0);
+
+/* One accepted step (see above), never past t_stop. *bad_fiber (may be NULL) names a
+ * fiber responsible for a failure. Returns SKEIN_OK, SKEIN_ERR_DT_MIN, SKEIN_ERR_NAN,
+ * SKEIN_ERR_NO_CONVERGENCE (fixed dt only), or a kernel/wall status. */
+skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber);
+
+/* Recompute the stored flow from the fibers' current (W, Q) at the current geometry (used
+ * after loading a state, and by tests). */
+skein_status skein_sim_refresh_flow(skein_sim *s, skein_sim_work *w);
+
+/* Velocity of the stored flow at nt targets (overwritten): Stokeslets of the stored fiber
+ * forces + wall double layer + point forces active at flow_t. Targets at a source node
+ * get no self contribution from it. */
+skein_status skein_sim_flow(const skein_sim *s, size_t nt, const double *tx, const double *ty,
+                            const double *tz, double *ux, double *uy, double *uz);
+
+/* Sum of the stored fiber forces and of the active point forces (the net force the fluid
+ * receives, which the wall must balance); 3 doubles. */
+void skein_sim_net_force(const skein_sim *s, double f[3]);
+
+#endif
