@@ -77,6 +77,7 @@ static const key keys[] = {
     {S_FIBERS, "min_spacing", K_REAL, OFF(skein_cfg_fibers, min_spacing), "0.1", 0, 1e9, 0, 0, 0, 0, "random placement: minimum anchor distance"},
     {S_FIBERS, "perturbation", K_REAL, OFF(skein_cfg_fibers, perturbation), "1e-4", 0, 1, 0, 0, 0, 0, "amplitude of the deterministic initial perturbation (fraction of L)"},
     {S_FIBERS, "mobility", K_ENUM, OFF(skein_cfg_fibers, mobility), "sbt", 0, 0, 0, 0, "sbt|leading", 0, "local slender-body mobility: full local SBT or leading order"},
+    {S_FIBERS, "initial_state", K_PATH, OFF(skein_cfg_fibers, initial_state), "", 0, 0, 0, 0, 0, 0, "start from these fiber shapes (a .skc state, e.g. from skein perturb; relative to this file) instead of straight fibers"},
     /* [fiber] (repeatable) */
     {S_FIBER, "anchor", K_VEC3, OFF(skein_cfg_fiber, anchor), "0 0 0", -1e9, 1e9, 0, 0, 0, 0, "clamped minus end position"},
     {S_FIBER, "direction", K_VEC3, OFF(skein_cfg_fiber, direction), "0 0 1", -1e9, 1e9, 0, 0, 0, 0, "clamp direction (normalised)"},
