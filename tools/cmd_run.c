@@ -425,7 +425,8 @@ int skein_cmd_run(int argc, char **argv)
         r.ops->destroy(r.model);
         return 128 + (int)interrupted;
     }
-    progress(&r, 1);
+    if (r.tty && !r.quiet)
+        progress(&r, 1);
     fprintf(stderr, "skein run: done, t = %.6g after %ld steps; results in %s/ (series.csv, frames/, run.ini, checkpoint.skc)\n",
             r.ops->time(r.model), r.ops->steps(r.model), r.dir);
     if (r.log)
