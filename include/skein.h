@@ -11,5 +11,11 @@
 #include "skein_config.h"
 #include "skein_status.h"
 #include "skein_build.h"
+#include "skein_stokes.h"
+#include "skein_gmres.h"
+#include "skein_wall.h"
+#include "skein_fiber.h"
+#include "skein_carpet.h"
+#include "skein_track.h"
 
 #endif

@@ -24,7 +24,7 @@
 #if defined(SKEIN_PRESET_SMALL)
 #define SKEIN_PRESET_NAME "small"
 #ifndef SKEIN_MAX_FIBERS
-#define SKEIN_MAX_FIBERS 64
+#define SKEIN_MAX_FIBERS 1024
 #endif
 #ifndef SKEIN_FIBER_NODES
 #define SKEIN_FIBER_NODES 64
@@ -56,7 +56,7 @@
 /* ---- fibers --------------------------------------------------------------------------- */
 
 /* Maximum number of fibers (microtubules) in one simulation. Range 1..1048576.
- * Preset small: 64, oocyte: 3072, large: 10240. Changes struct layout. */
+ * Preset small: 1024, oocyte: 3072, large: 10240. Changes struct layout. */
 #ifndef SKEIN_MAX_FIBERS
 #define SKEIN_MAX_FIBERS 3072
 #endif
@@ -276,6 +276,29 @@
 #define SKEIN_CARPET_MAX_INTERIOR 4096
 #endif
 
+/* ---- analysis (include/skein_analysis.h) ------------------------------------------- */
+
+/* Maximum rows (theta, pole to pole) and columns (phi) of the surface polarity grid.
+ * Ranges 4..1024 and 8..2048. Defaults 64 x 128 (the grid struct holds ~21 doubles per
+ * cell: 1.4 MB). Changes struct layout. */
+#ifndef SKEIN_ANALYSIS_MAX_THETA
+#define SKEIN_ANALYSIS_MAX_THETA 64
+#endif
+#ifndef SKEIN_ANALYSIS_MAX_PHI
+#define SKEIN_ANALYSIS_MAX_PHI 128
+#endif
+
+/* Maximum defects (nonzero winding number) reported per field. Range 2..1024. Default 16. */
+#ifndef SKEIN_ANALYSIS_MAX_DEFECTS
+#define SKEIN_ANALYSIS_MAX_DEFECTS 16
+#endif
+
+/* Maximum points of a resampled curve (finite-difference and Chebyshev energies).
+ * Range 4..4096. Default 257. */
+#ifndef SKEIN_ANALYSIS_MAX_CURVE
+#define SKEIN_ANALYSIS_MAX_CURVE 257
+#endif
+
 /* ======================================================================================== */
 /* Consistency checks: the only place where bad combinations stop the build.               */
 /* ======================================================================================== */
@@ -353,6 +376,16 @@
 
 #if SKEIN_ANCHOR_TABLE_U < 8 || SKEIN_ANCHOR_TABLE_U > 65536 || SKEIN_ANCHOR_TABLE_V < 8 || SKEIN_ANCHOR_TABLE_V > 65536
 #error "skein: SKEIN_ANCHOR_TABLE_U and SKEIN_ANCHOR_TABLE_V must be in 8..65536"
+#endif
+
+#if SKEIN_ANALYSIS_MAX_THETA < 4 || SKEIN_ANALYSIS_MAX_THETA > 1024 || SKEIN_ANALYSIS_MAX_PHI < 8 || SKEIN_ANALYSIS_MAX_PHI > 2048
+#error "skein: SKEIN_ANALYSIS_MAX_THETA must be in 4..1024 and SKEIN_ANALYSIS_MAX_PHI in 8..2048"
+#endif
+#if SKEIN_ANALYSIS_MAX_DEFECTS < 2 || SKEIN_ANALYSIS_MAX_DEFECTS > 1024
+#error "skein: SKEIN_ANALYSIS_MAX_DEFECTS must be in 2..1024"
+#endif
+#if SKEIN_ANALYSIS_MAX_CURVE < 4 || SKEIN_ANALYSIS_MAX_CURVE > 4096
+#error "skein: SKEIN_ANALYSIS_MAX_CURVE must be in 4..4096"
 #endif
 
 /* C99 static assert: a negative array size stops the build with the name in the message. */

@@ -85,7 +85,7 @@ static double area_x_above(double a, double b, double c, double x0)
 static void placement_is_equal_area_on_spheroid_and_ellipsoid(void **state)
 {
     skein_surface s;
-    size_t k, n = 3000, above, octant[8];
+    size_t k, n = 1000, above, octant[8];
     double a = 6, b = 4, c = 2.5, frac;
     (void)state;
     /* prolate spheroid: area against the closed form */

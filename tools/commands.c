@@ -22,8 +22,58 @@ static const char run_usage[] =
     "  -t THREADS overrides [run] threads (0 = all cores); results do not depend on it.\n"
     "  Exit: 0 done, 1 numerical or I/O failure, 2 bad input, 128+signal when interrupted.\n";
 
+static const char sample_usage[] =
+    "usage: skein sample (CONFIG.ini | DIR) --points FILE.csv [-o OUT.csv]\n"
+    "  Flow velocity at the points of FILE.csv (header x,y,z) for the t = 0 state of CONFIG\n"
+    "  (or DIR/run.ini): point forces and torques as exact singular Stokeslets/rotlets plus\n"
+    "  the no-slip wall's response. Writes x,y,z,ux,uy,uz (%.17g) to OUT.csv or stdout.\n"
+    "  Every point must lie strictly inside the wall surface (offset x [periphery] surface);\n"
+    "  a point outside is an error naming its line (exit 2).\n";
+
+static const char track_usage[] =
+    "usage: skein track detect STACK --radius R --threshold Q [--median] [--3d] [--channel C]\n"
+    "                   [--pixel-size P] [--z-step Z] [--frame-interval T] -o spots.csv\n"
+    "       skein track link spots.csv [--max-link D] [--gap-closing --max-gap-frames G\n"
+    "                   --max-gap-distance D2] [--splitting D] [--merging D] [--linker lap|nn]\n"
+    "                   [--alt-factor 1.05] [--percentile 0.9] [--min-spots N] [--min-frames N]\n"
+    "                   [--frame-interval T] -o links.csv\n"
+    "       skein track flow links.csv [--boundary points.csv --posterior X,Y] [--grid H]\n"
+    "                   [--interp-radius 5] [--min-vectors 30] [--window 0.75] [--bins 10]\n"
+    "                   [--slab-side +1|-1] [--max-curl C] -o DIR\n"
+    "       skein track STACK [all of the above] -o DIR\n"
+    "  The experimental pipeline (docs/tracking.md). STACK: an ImageJ TIFF (hyperstack XYCZT,\n"
+    "  8/16/32-bit, either byte order) or a folder of TIFFs, one per frame, sorted by name;\n"
+    "  calibration from the ImageJ metadata unless given. detect: TrackMate's DoG detector\n"
+    "  (radius in physical units) on the max projection over z (--3d: in 3D), sub-pixel.\n"
+    "  link: TrackMate's LAP tracker (default max link 15, like TrackMate); spots from any CSV\n"
+    "  with id, frame, x,y[,z] or position_x,... columns, or a TrackMate XML. links.csv has\n"
+    "  source_id,target_id,cost,track_id and per-link midpoint and velocity. flow: vectors\n"
+    "  on a grid (radius grows until min-vectors), the cell frame from an ellipse fit of the\n"
+    "  boundary (posterior end given), theta per long-axis bin, handedness (sign of the\n"
+    "  rotation about the posterior-pointing axis; slab on the +z or -z side), max curl.\n"
+    "  STACK: everything: spots, links, tracks, grid, bins CSV, summary.txt, tracks.xml\n"
+    "  (TrackMate), projection.png, tracks.svg, field.svg. Exit 2 on bad input (message\n"
+    "  names the file), 1 on runtime failure.\n";
+
+static const char synth_usage[] =
+    "usage: skein synth -o movie.tif [--boundary outline.csv] [--flow rotation|csv:FILE]\n"
+    "                   [--phi DEG] [--omega W] [--cell A,B,C] [--slab D] [--slab-side +1|-1]\n"
+    "                   [--tracers N] [--frames T] [--dt S] [--pixel-size P] [--psf-sigma S]\n"
+    "                   [--noise SD] [--background B] [--amplitude A] [--z-slices NZ] [--seed N]\n"
+    "  Synthetic microscopy: tracers advected in a cortical slab (depth D at the +z or -z\n"
+    "  side) of an ellipsoidal cell (semi-axes um, x = long axis) by a rigid rotation w (rad/s)\n"
+    "  about an axis in the x-y plane at phi degrees to the long axis (expected theta =\n"
+    "  90 - phi) or by the sampled flow of a `skein sample` CSV (x,y,z,ux,uy,uz relative to the\n"
+    "  cell centre); Gaussian PSF, background and noise; a 16-bit ImageJ hyperstack with pixel\n"
+    "  size and frame interval. Defaults: cell 60,30,30, slab 12, 150 tracers, 20 frames,\n"
+    "  dt 4 s, pixel 0.5 um, PSF sigma 0.7 um, w 0.005. --boundary writes the cell outline\n"
+    "  for `skein track --boundary` (its first line names the posterior point).\n";
+
 const skein_cmd skein_tool_commands[] = {
     {"run", skein_cmd_run, "run a simulation from a config file", run_usage},
+    {"sample", skein_cmd_sample, "flow velocity at given points (t = 0 state)", sample_usage},
+    {"track", skein_cmd_track, "tracer tracking pipeline: detect, link, flow statistics", track_usage},
+    {"synth", skein_cmd_synth, "synthetic tracer movie from a known flow", synth_usage},
     {"info", skein_cmd_info, "build info, compile-time sizes and memory footprint", info_usage},
     {"help", skein_cmd_help, "help on commands and configuration keys", help_usage},
     {0, 0, 0, 0}

@@ -111,7 +111,7 @@ static const key keys[] = {
 /* Compile-time maxima of the shipped presets (skein_config.h), to say which preset fits a
  * count that is too large. tests/cli_config.sh checks the running preset's row. */
 static const struct { const char *macro; long small, oocyte, large; } preset_limits[] = {
-    {"SKEIN_MAX_FIBERS", 64, 3072, 10240},
+    {"SKEIN_MAX_FIBERS", 1024, 3072, 10240},
     {"SKEIN_FIBER_NODES", 64, 32, 32},
     {"SKEIN_MAX_WALL_NODES", 6400, 8192, 12288},
     {"SKEIN_MAX_POINT_FORCES", 16, 16, 16},

@@ -5,9 +5,39 @@
 
 const skein_tool_footprint skein_tool_footprints[] = {
     {"skein_build_info_t", sizeof(skein_build_info_t)},
+    {"skein_wall_geom", sizeof(skein_wall_geom)},
+    {"skein_wall_solver", sizeof(skein_wall_solver)},
+    {"skein_wall_work", sizeof(skein_wall_work)},
+    {"skein_wall_dense", sizeof(skein_wall_dense)},
+    {"skein_fiber_set", sizeof(skein_fiber_set)},
+    {"skein_fiber_workspace", sizeof(skein_fiber_workspace)},
+    {"skein_fiber_block", sizeof(skein_fiber_block)},
+    {"skein_carpet", sizeof(skein_carpet)},
+    {"skein_carpet_work", sizeof(skein_carpet_work)},
+    {"skein_track_detect_ws", sizeof(skein_track_detect_ws)},
+    {"skein_track_link_ws", sizeof(skein_track_link_ws)},
+    {"skein_track_bins", sizeof(skein_track_bins)},
     {0, 0}
 };
 
 const skein_tool_footprint skein_tool_extra_sizes[] = {
+    {"SKEIN_WALL_MAX_RINGS", SKEIN_WALL_MAX_RINGS},
+    {"SKEIN_WALL_MAX_AZIMUTH", SKEIN_WALL_MAX_AZIMUTH},
+    {"SKEIN_MAX_DENSE_WALL_NODES", SKEIN_MAX_DENSE_WALL_NODES},
+    {"SKEIN_WALL_MAX_PROFILE", SKEIN_WALL_MAX_PROFILE},
+    {"SKEIN_MAX_CARPET_NODES", SKEIN_MAX_CARPET_NODES},
+    {"SKEIN_MAX_NUCLEUS_NODES", SKEIN_MAX_NUCLEUS_NODES},
+    {"SKEIN_CARPET_MAX_UPSAMPLE", SKEIN_CARPET_MAX_UPSAMPLE},
+    {"SKEIN_CARPET_MAX_INTERIOR", SKEIN_CARPET_MAX_INTERIOR},
+    {"SKEIN_TRACK_MAX_SPOTS", SKEIN_TRACK_MAX_SPOTS},
+    {"SKEIN_TRACK_MAX_FRAMES", SKEIN_TRACK_MAX_FRAMES},
+    {"SKEIN_TRACK_MAX_VOXELS", SKEIN_TRACK_MAX_VOXELS},
+    {"SKEIN_TRACK_MAX_LINE", SKEIN_TRACK_MAX_LINE},
+    {"SKEIN_TRACK_MAX_KERNEL", SKEIN_TRACK_MAX_KERNEL},
+    {"SKEIN_TRACK_MAX_CANDIDATES", SKEIN_TRACK_MAX_CANDIDATES},
+    {"SKEIN_TRACK_LAP_MAX_ROWS", SKEIN_TRACK_LAP_MAX_ROWS},
+    {"SKEIN_TRACK_LAP_MAX_COLS", SKEIN_TRACK_LAP_MAX_COLS},
+    {"SKEIN_TRACK_LAP_MAX_CELLS", SKEIN_TRACK_LAP_MAX_CELLS},
+    {"SKEIN_TRACK_MAX_BINS", SKEIN_TRACK_MAX_BINS},
     {0, 0}
 };

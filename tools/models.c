@@ -7,6 +7,7 @@ const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg);
 
 const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg)
 {
-    (void)cfg;
-    return NULL; /* rows are added as the models land: see tools/model_*.c */
+    if (!cfg->has_carpet)
+        return &skein_model_fibers;
+    return &skein_model_carpet;
 }

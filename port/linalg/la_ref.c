@@ -2,6 +2,7 @@
  * OpenBLAS for large n but exact to the same LAPACK semantics, so the two are tested
  * against each other. */
 #include <math.h>
+#include <stddef.h>
 #include "skein_la.h"
 
 #define A_(i, j) a[(size_t)(j) * (size_t)lda + (size_t)(i)]

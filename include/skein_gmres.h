@@ -1,0 +1,49 @@
+/* skein_gmres.h: matrix-free restarted GMRES(m), m = SKEIN_GMRES_RESTART, right
+ * preconditioned (the residual it monitors is the true residual of A x = b).
+ * Deterministic: every dot product and norm is a serial sum in index order (blocked in a
+ * fixed pattern independent of threads), so for deterministic callbacks the iterates are
+ * bit-identical on every run and thread count. Memory: the caller passes a work array of
+ * at least SKEIN_GMRES_WORK_DOUBLES(n) doubles. */
+#ifndef SKEIN_GMRES_H
+#define SKEIN_GMRES_H
+
+#include <stddef.h>
+#include "skein_config.h"
+#include "skein_status.h"
+
+/* y = Op(x), both length n; must not keep x or y. Non-OK statuses stop the solve and are
+ * returned unchanged. */
+typedef skein_status (*skein_gmres_op)(void *ctx, const double *x, double *y);
+
+/* Work doubles for n unknowns: the Krylov basis (m + 1 vectors), the preconditioned
+ * vector, the residual, plus the Hessenberg matrix and Givens rotations. */
+#define SKEIN_GMRES_WORK_DOUBLES(n) \
+    ((size_t)(SKEIN_GMRES_RESTART + 3) * (size_t)(n) + \
+     (size_t)(SKEIN_GMRES_RESTART + 1) * (SKEIN_GMRES_RESTART + 5))
+
+typedef struct skein_gmres_info {
+    int iterations;        /* total inner iterations (operator applications) */
+    int restarts;          /* completed restart cycles */
+    double residual;       /* final ||b - A x|| / ||b|| (recomputed from x) */
+} skein_gmres_info;
+
+/* Runtime twin of SKEIN_GMRES_WORK_DOUBLES. */
+size_t skein_gmres_work_doubles(size_t n);
+
+/* Solve A x = b. x holds the initial guess on entry (zeros are fine) and the solution on
+ * exit. prec (may be NULL) is a right preconditioner M^-1 applied as x = M^-1 z.
+ * Stops when ||b - A x|| <= rtol ||b|| (b = 0 gives x = 0 at once) or after max_iter inner
+ * iterations. info may be NULL.
+ * SKEIN_OK; SKEIN_ERR_ARG (NULL, n == 0, rtol <= 0, max_iter < 1); SKEIN_ERR_LIMIT
+ * (work_len < SKEIN_GMRES_WORK_DOUBLES(n)); SKEIN_ERR_NO_CONVERGENCE (x is the best iterate);
+ * SKEIN_ERR_NAN (non-finite value in b or during iteration); or a callback's status. */
+skein_status skein_gmres_solve(size_t n, skein_gmres_op op, void *op_ctx, skein_gmres_op prec,
+                               void *prec_ctx, const double *b, double *x, double rtol,
+                               int max_iter, double *work, size_t work_len,
+                               skein_gmres_info *info);
+
+/* Deterministic dot product and 2-norm used by the solver (exposed for other modules). */
+double skein_gmres_dot(size_t n, const double *a, const double *b);
+double skein_gmres_norm(size_t n, const double *a);
+
+#endif

@@ -1,0 +1,213 @@
+/* skein_wall.h: the no-slip wall (periphery) of the cell: quadrature surface and the
+ * completed double-layer solver for the interior Stokes problem.
+ *
+ * Representation (numerics.md). The wall's flow inside the cell is the double layer
+ *   D[q](x) = int_S T(x - y) : q(y) n(y) dS_y          (kernel: skein_stresslet_sum)
+ * of a density q on the wall S (n outward). Its interior limit on S is q/2 + PV D[q]; the
+ * discrete equation solved at the wall nodes x_i is the completed second-kind system
+ *   q_i + sum_{j != i} w_j T(x_i - x_j) : (q_j - q_i) n_j  +  n_i sum_j w_j n_j . q_j
+ *        = -u_other(x_i)
+ * (singularity subtraction: D applied to a constant density is exactly the constant inside
+ * a closed surface; the rank-one term N[q] = n (int n.q dS) removes the one-dimensional
+ * deficiency of the interior double layer). For data with zero net flux, which every Stokes
+ * flow of sources inside the cell has, the exact solution has int n.q dS = 0, so off the wall
+ * the wall's field is D[q] alone; skein_wall_flux() reports the discrete residue.
+ *
+ * Ring grids. Every shape is discretised on n_rings x n_az nodes: n_rings Gauss-Legendre
+ * nodes in a meridian parameter times n_az equispaced azimuths phi_m = 2 pi m / n_az about
+ * the x axis (x = the long axis; node index = ring * n_az + m). For surfaces of revolution
+ * (sphere, spheroid, profile) the discrete operator is block-circulant in azimuth in local
+ * cylindrical frames: a DFT in m splits it into n_az/2 + 1 independent complex blocks of
+ * size 3 n_rings (SKEIN_WALL_AXI), factorised once by skein_la_zgetrf; the rank-one term
+ * lives only in mode 0 there, so it enters that block exactly. Non-axisymmetric shapes
+ * (triaxial ellipsoid) use a dense LU (SKEIN_WALL_DENSE, n <= SKEIN_MAX_DENSE_WALL_NODES)
+ * or matrix-free GMRES (SKEIN_WALL_GMRES). No method forms an inverse.
+ *
+ * Accuracy: smooth quadrature of D is spectrally accurate for targets farther than ~2
+ * node spacings from the wall; closer, the nearest-node subtraction used by
+ * skein_wall_velocity keeps errors O(spacing) (docs/validation/stokes.md gives numbers).
+ *
+ * Memory: everything is caller-owned; sizes come from skein_config.h. The solver holds the
+ * axisymmetric factor (SKEIN_WALL_AXI_DOUBLES doubles); a dense factor is a separate
+ * struct (skein_wall_dense) that only users of the dense path provide.
+ * Threads: through skein_port_parallel_for; results are bit-identical for any thread
+ * count. A geometry, solver and work struct may be used by one call at a time. */
+#ifndef SKEIN_WALL_H
+#define SKEIN_WALL_H
+
+#include <stddef.h>
+#include "skein_config.h"
+#include "skein_status.h"
+#include "skein_gmres.h"
+
+enum skein_wall_shape {
+    SKEIN_WALL_SHAPE_SPHERE = 1,
+    SKEIN_WALL_SHAPE_SPHEROID,
+    SKEIN_WALL_SHAPE_ELLIPSOID,
+    SKEIN_WALL_SHAPE_REVOLUTION
+};
+
+/* Solver methods for skein_wall_setup. AUTO: AXI for surfaces of revolution, else DENSE if a
+ * dense factor is given and the node count fits, else GMRES. */
+enum skein_wall_method {
+    SKEIN_WALL_AUTO = 0,
+    SKEIN_WALL_AXI,
+    SKEIN_WALL_DENSE,
+    SKEIN_WALL_GMRES
+};
+
+/* Wall quadrature surface (all lengths are the WALL surface: the caller applies the
+ * [periphery] offset, e.g. radius * offset). */
+typedef struct skein_wall_geom {
+    int shape;          /* enum skein_wall_shape */
+    int axisymmetric;   /* 1: surface of revolution about the x axis (ring data valid) */
+    int n_rings, n_az;  /* ring grid */
+    size_t n;           /* nodes = n_rings * n_az */
+    double axes[3];     /* semi-axes a (x), b (y), c (z) of sphere/spheroid/ellipsoid; for a
+                           revolution: half length in x, max radius, max radius */
+    double area;        /* sum of the weights */
+    double spacing;     /* typical node spacing sqrt(area / n) */
+    /* per ring (axisymmetric shapes): axial position, distance from the axis, normal
+       components along x and radially outward, per-node weight */
+    double ring_x[SKEIN_WALL_MAX_RINGS], ring_rho[SKEIN_WALL_MAX_RINGS];
+    double ring_nx[SKEIN_WALL_MAX_RINGS], ring_nrho[SKEIN_WALL_MAX_RINGS];
+    double ring_w[SKEIN_WALL_MAX_RINGS];
+    /* nodes: position, outward unit normal, quadrature weight (area) */
+    double x[SKEIN_MAX_WALL_NODES], y[SKEIN_MAX_WALL_NODES], z[SKEIN_MAX_WALL_NODES];
+    double nx[SKEIN_MAX_WALL_NODES], ny[SKEIN_MAX_WALL_NODES], nz[SKEIN_MAX_WALL_NODES];
+    double w[SKEIN_MAX_WALL_NODES];
+    /* normals times weights (what skein_stresslet_sum takes) */
+    double nwx[SKEIN_MAX_WALL_NODES], nwy[SKEIN_MAX_WALL_NODES], nwz[SKEIN_MAX_WALL_NODES];
+    /* revolution: the scaled meridian polygon (x, r) used by skein_wall_contains, and the
+       closed periodic cubic spline through it (chord parameter u, second derivatives) */
+    size_t n_profile;
+    double prof_x[SKEIN_WALL_MAX_PROFILE], prof_r[SKEIN_WALL_MAX_PROFILE];
+    double spl_u[2 * SKEIN_WALL_MAX_PROFILE], spl_x[2 * SKEIN_WALL_MAX_PROFILE];
+    double spl_r[2 * SKEIN_WALL_MAX_PROFILE], spl_x2[2 * SKEIN_WALL_MAX_PROFILE];
+    double spl_r2[2 * SKEIN_WALL_MAX_PROFILE];
+    double spl_scratch[6 * SKEIN_WALL_MAX_PROFILE]; /* scratch of the spline fit */
+} skein_wall_geom;
+
+/* Dense LU factor of the 3n x 3n wall operator (only for SKEIN_WALL_DENSE). Large: 72 n^2
+ * bytes at n = SKEIN_MAX_DENSE_WALL_NODES; hosts usually allocate it on the heap. */
+typedef struct skein_wall_dense {
+    double a[9 * (size_t)SKEIN_MAX_DENSE_WALL_NODES * SKEIN_MAX_DENSE_WALL_NODES];
+    int ipiv[3 * SKEIN_MAX_DENSE_WALL_NODES];
+} skein_wall_dense;
+
+/* Scratch of setup and solve; never read as results. */
+typedef struct skein_wall_work {
+    double cmat[9 * SKEIN_WALL_MAX_RINGS * SKEIN_WALL_MAX_AZIMUTH];
+    double twiddle[2 * SKEIN_WALL_MAX_AZIMUTH * (SKEIN_WALL_MAX_AZIMUTH / 2 + 1)];
+    double modes[2 * 9 * SKEIN_WALL_MAX_RINGS * (SKEIN_WALL_MAX_AZIMUTH / 2 + 1)];
+    double rhs[2 * 3 * SKEIN_WALL_MAX_RINGS * (SKEIN_WALL_MAX_AZIMUTH / 2 + 1)];
+    double v[3 * SKEIN_MAX_WALL_NODES], b[3 * SKEIN_MAX_WALL_NODES];
+    double gmres[SKEIN_GMRES_WORK_DOUBLES(3 * SKEIN_MAX_WALL_NODES)];
+} skein_wall_work;
+
+typedef struct skein_wall_solver {
+    int method;                   /* enum skein_wall_method actually used */
+    int ready;                    /* 1 after a successful setup */
+    const skein_wall_geom *geom;  /* the caller's geometry; must outlive the solver */
+    skein_wall_dense *dense;      /* the caller's dense factor (DENSE only) */
+    int nk, n3;                   /* AXI: modes 0..nk-1 stored, block size 3 n_rings */
+    double gmres_tol;             /* GMRES: relative residual tolerance (default 1e-12) */
+    int gmres_max_iter;           /* GMRES: iteration cap (default 500) */
+    skein_gmres_info last;        /* GMRES: statistics of the last solve */
+    double blocks[SKEIN_WALL_AXI_DOUBLES];  /* AXI: LU factors of the mode blocks */
+    int ipiv[SKEIN_WALL_AXI_PIVOTS];
+} skein_wall_solver;
+
+/* ---- geometry ------------------------------------------------------------------------ */
+
+/* Ring grid for about `nodes` nodes: n_rings = round(sqrt(nodes / 2)), n_az = 2 n_rings,
+ * (so 2 n_rings^2 nodes). SKEIN_ERR_ARG for nodes < 32; SKEIN_ERR_LIMIT if the grid exceeds
+ * SKEIN_WALL_MAX_RINGS, SKEIN_WALL_MAX_AZIMUTH or SKEIN_MAX_WALL_NODES. */
+skein_status skein_wall_ring_grid(long nodes, int *n_rings, int *n_az);
+
+/* Same with a chosen shape of the cells: n_az ~ ratio x n_rings, n_rings = round(sqrt(nodes /
+ * ratio)), n_az rounded to even. ratio = 2 pi r_max / (meridian length, pole to pole) gives
+ * square cells at the widest ring (2 for a sphere, ~1.27 for a 2:1 prolate spheroid);
+ * skein_wall_meridian_ratio computes it. SKEIN_ERR_ARG for ratio outside [0.25, 8]. */
+skein_status skein_wall_ring_grid_ratio(long nodes, double ratio, int *n_rings, int *n_az);
+
+/* The ratio above for a spheroid with semi-axes a (x) and b (Ramanujan's perimeter), or for
+ * a meridian polygon (px, pr) of np samples (its length and max radius). 2.0 on bad input. */
+double skein_wall_meridian_ratio_spheroid(double a, double b);
+double skein_wall_meridian_ratio_profile(size_t np, const double *px, const double *pr);
+
+/* Sphere of radius r (> 0) centred at the origin; Gauss-Legendre in cos(theta).
+ * All geometry constructors: SKEIN_ERR_ARG for NULL/non-positive sizes or n_rings < 2,
+ * n_az < 4; SKEIN_ERR_LIMIT for n_rings > SKEIN_WALL_MAX_RINGS, n_az >
+ * SKEIN_WALL_MAX_AZIMUTH or n_rings * n_az > SKEIN_MAX_WALL_NODES. */
+skein_status skein_wall_geom_sphere(skein_wall_geom *g, double r, int n_rings, int n_az);
+
+/* Spheroid x^2/a^2 + (y^2 + z^2)/b^2 = 1 (prolate a > b, oblate a < b). */
+skein_status skein_wall_geom_spheroid(skein_wall_geom *g, double a, double b, int n_rings,
+                                      int n_az);
+
+/* Triaxial ellipsoid x^2/a^2 + y^2/b^2 + z^2/c^2 = 1 (not axisymmetric unless b == c). */
+skein_status skein_wall_geom_ellipsoid(skein_wall_geom *g, double a, double b, double c,
+                                       int n_rings, int n_az);
+
+/* Surface of revolution about the x axis from meridian samples (px[k], pr[k]), k = 0..np-1,
+ * going from one pole to the other: pr[0] = pr[np-1] = 0, pr[k] > 0 inside, the polygon
+ * simple. Every sample is scaled by `scale` (> 0; the [periphery] offset) about the origin.
+ * The meridian is a closed periodic cubic spline (chord-length parameter) through the
+ * samples and their mirror image across the axis, so it is smooth through the poles;
+ * Gauss-Legendre in that parameter. SKEIN_ERR_LIMIT for np > SKEIN_WALL_MAX_PROFILE;
+ * SKEIN_ERR_GEOMETRY for np < 4, non-zero end radii, negative/zero interior radii or
+ * repeated samples. */
+skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const double *px,
+                                        const double *pr, double scale, int n_rings,
+                                        int n_az);
+
+/* 1 if (x, y, z) is strictly inside the wall surface (revolution: inside the meridian
+ * polygon of the scaled samples), else 0. */
+int skein_wall_contains(const skein_wall_geom *g, double x, double y, double z);
+
+/* ---- solver -------------------------------------------------------------------------- */
+
+/* Build and factorise the wall operator of g (GMRES: nothing to factorise; the solve
+ * iterates with the matrix-free operator, tolerance s->gmres_tol, cap s->gmres_max_iter). method: enum skein_wall_method; dense: the
+ * caller's dense factor for SKEIN_WALL_DENSE (may be NULL otherwise). Keeps a pointer to g.
+ * SKEIN_ERR_ARG: NULL s/g/ws, unknown method; SKEIN_ERR_UNSUPPORTED: AXI on a
+ * non-axisymmetric geometry, DENSE without a dense factor; SKEIN_ERR_LIMIT: DENSE with
+ * n > SKEIN_MAX_DENSE_WALL_NODES; SKEIN_ERR_SINGULAR from the factorisation. */
+skein_status skein_wall_setup(skein_wall_solver *s, const skein_wall_geom *g, int method,
+                              skein_wall_dense *dense, skein_wall_work *ws);
+
+/* Given u_other (uox, uoy, uoz: velocity induced at the wall nodes by every other source,
+ * length n), find the density q (qx, qy, qz, length n) so that u_other + wall velocity = 0
+ * at the wall nodes. SKEIN_ERR_STATE before setup; SKEIN_ERR_ARG for NULL;
+ * SKEIN_ERR_NO_CONVERGENCE (GMRES); SKEIN_ERR_NAN for non-finite data. */
+skein_status skein_wall_solve(skein_wall_solver *s, const double *uox, const double *uoy,
+                              const double *uoz, double *qx, double *qy, double *qz,
+                              skein_wall_work *ws);
+
+/* The discrete wall operator: velocity (ux, uy, uz, OVERWRITTEN, length n) of the wall at
+ * its own nodes for density q (the left-hand side above). Used by GMRES and tests. */
+skein_status skein_wall_apply(const skein_wall_geom *g, const double *qx, const double *qy,
+                              const double *qz, double *ux, double *uy, double *uz);
+
+/* u(t) += D[q](t) at nt targets (accumulates; vectorised stresslet kernel), with the
+ * density at a node next to each target subtracted (and added back exactly: D[1] = 1
+ * inside), which keeps near-wall targets accurate and makes wall nodes themselves exact.
+ * The node: for ring grids of surfaces of revolution the nearest ring in the meridian
+ * plane at the rounded azimuth (O(n_rings) per target), else the nearest node. Cost ~1.1x
+ * one stresslet sum. Targets must be inside or on the wall (not checked; see
+ * skein_wall_contains). SKEIN_ERR_ARG for NULL. */
+skein_status skein_wall_velocity(const skein_wall_geom *g, const double *qx, const double *qy,
+                                 const double *qz, size_t nt, const double *tx,
+                                 const double *ty, const double *tz, double *ux, double *uy,
+                                 double *uz);
+
+/* Net flux  sum_i w_i n_i . v_i  of a field v given at the wall nodes (a density q, or the
+ * computed velocity at the nodes). SKEIN_ERR_ARG for NULL. */
+skein_status skein_wall_flux(const skein_wall_geom *g, const double *vx, const double *vy,
+                             const double *vz, double *flux);
+
+/* Bytes of the factor storage a setup of g with `method` actually uses (for reports). */
+size_t skein_wall_factor_bytes(const skein_wall_geom *g, int method);
+
+#endif

@@ -1,0 +1,59 @@
+#!/bin/sh
+# skein run with [carpet]: a tiny sphere with a nucleus runs, series.csv has the carpet
+# columns and a step-0 row, the swirl_z start turns the fluid about +z, frames are written,
+# a resume continues, and bad carpet input exits 2 with a message naming the file.
+set -u
+S=${SKEIN:?SKEIN must name the skein driver}
+d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cat > "$d/c.ini" <<'INI'
+[run]
+dt = 0.05
+t_final = 0.2
+output_interval = 0.1
+checkpoint_interval = 0.1
+adaptive = false
+[periphery]
+shape = sphere
+radius = 1
+offset = 1
+[carpet]
+activity = 3
+offset = 0.15
+nodes = 288
+initial = swirl_z
+[nucleus]
+center = 0 0 0.1
+radius = 0.25
+nodes = 72
+[output]
+flow_slices = 1
+flow_resolution = 8
+INI
+"$S" run "$d/c.ini" -o "$d/out" --quiet > "$d/log" 2>&1 || { cat "$d/log"; fail "run exit $?"; }
+h=$(head -n 1 "$d/out/series.csv")
+for col in step omega_z phi_deg max_speed rigid_fraction nucleus_fx nucleus_tz defect1_x; do
+    echo "$h" | tr ',' '\n' | grep -qx "$col" || fail "series.csv lacks column $col"
+done
+[ "$(sed -n 2p "$d/out/series.csv" | cut -d, -f1)" = 0 ] || fail "first row is not step 0"
+[ "$(wc -l < "$d/out/series.csv")" -eq 4 ] || fail "expected 3 rows (t = 0, 0.1, 0.2)"
+oz=$(sed -n 2p "$d/out/series.csv" | cut -d, -f7)
+awk -v v="$oz" 'BEGIN { exit !(v > 0) }' || fail "swirl_z should turn the fluid about +z (omega_z = $oz)"
+for f in frames/carpet_000000.vtp frames/defects_000002.vtp frames/flow_000001.vtp wall.vtp nucleus.vtp; do
+    [ -s "$d/out/$f" ] || fail "missing $f"
+done
+# resume to a later time gives the same rows as far as they overlap
+sed 's/t_final = 0.2/t_final = 0.3/' "$d/c.ini" > "$d/c2.ini"
+"$S" run "$d/c2.ini" -o "$d/out" --resume --quiet > "$d/log2" 2>&1 || { cat "$d/log2"; fail "resume exit"; }
+[ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.29999999999999999 ] ||
+    [ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.30000000000000004 ] ||
+    [ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.29999999999999993 ] || fail "resume did not reach t = 0.3"
+# bad input: carpet without a closed wall, and a nucleus reaching into the carpet
+sed 's/shape = sphere/shape = none/' "$d/c.ini" > "$d/bad1.ini"
+"$S" run "$d/bad1.ini" -o "$d/b1" --quiet > "$d/e1" 2>&1; rc=$?
+[ $rc -eq 2 ] || fail "shape = none: exit $rc, expected 2"
+grep -q "bad1.ini" "$d/e1" || fail "message does not name the file: $(cat "$d/e1")"
+sed 's/center = 0 0 0.1/center = 0 0 0.7/' "$d/c.ini" > "$d/bad2.ini"
+"$S" run "$d/bad2.ini" -o "$d/b2" --quiet > "$d/e2" 2>&1; rc=$?
+[ $rc -eq 2 ] || fail "nucleus in the carpet: exit $rc, expected 2"
+echo "ok"

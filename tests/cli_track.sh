@@ -1,0 +1,121 @@
+#!/bin/sh
+# skein track / skein synth end to end: FakeTracks detection and linking counts (TrackMate
+# 3.4.2: 133 spots; 128 links), synthetic movies of phi = 0 and phi = 90 degree rigid
+# rotations (theta and handedness recovered), the detect -> link -> flow chain against the
+# one-shot pipeline, 3D (--3d, nn linker, ellipsoid), and bad input (exit 2 naming the file).
+# env: SKEIN = driver of the test preset.
+set -u
+S=${SKEIN:-build/skein}
+T=$(mktemp -d "${TMPDIR:-/tmp}/skein-cli-track.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+val() { sed -n "s/^$2 = \([^ ]*\).*/\1/p" "$1" | head -n 1; }
+expect_usage() { # name, expected text, command...
+    name=$1; text=$2; shift 2
+    "$@" > "$T/out" 2> "$T/err"; rc=$?
+    if [ $rc -eq 2 ] && grep -q -- "$text" "$T/err"; then echo "ok   $name (exit 2: $(head -c 160 "$T/err"))";
+    else echo "FAIL $name (exit $rc): $(cat "$T/err")"; fail=1; fi
+}
+
+# ---- FakeTracks (skipped when ../shared/data is absent) ----------------------------------
+FT=../shared/data/faketracks
+if [ -d "$FT/frames" ]; then
+    $S track detect "$FT/frames" --radius 5 --threshold 5 -o "$T/ft_spots.csv" 2> "$T/err"
+    check "FakeTracks DoG r5 t5: 133 spots (TrackMate 3.4.2)" '[ $(($(wc -l < "$T/ft_spots.csv") - 1)) -eq 133 ]'
+    $S track link "$T/ft_spots.csv" --max-link 15 --gap-closing --max-gap-frames 2 --max-gap-distance 15 -o "$T/ft_links.csv" 2> "$T/err"
+    check "FakeTracks simple LAP: 128 links (TrackMate 3.4.2)" '[ $(($(wc -l < "$T/ft_links.csv") - 1)) -eq 128 ]'
+    $S track "$FT/frames" --radius 2.5 --threshold 4 --gap-closing --splitting 15 --merging 15 -o "$T/ft" 2> "$T/err"
+    check "FakeTracks r2.5 t4 pipeline: 243 spots, 230 links" '[ "$(val "$T/ft/summary.txt" spots)" = 243 ] && [ "$(val "$T/ft/summary.txt" links)" = 230 ]'
+    check "pipeline outputs" 'for f in spots.csv links.csv tracks.csv grid.csv summary.txt tracks.xml projection.png tracks.svg field.svg; do [ -s "$T/ft/$f" ] || exit 1; done'
+    check "TrackMate XML has 243 spots" '[ $(grep -c "<Spot " "$T/ft/tracks.xml") -eq 243 ]'
+    $S track link "$T/ft/tracks.xml" --gap-closing --splitting 15 --merging 15 -o "$T/ft_relink.csv" 2> "$T/err"
+    check "our XML reads back and relinks to the same 230 links" '[ $(($(wc -l < "$T/ft_relink.csv") - 1)) -eq 230 ]'
+else
+    echo "skip FakeTracks: $FT not found (CI needs shared/ beside the repository)"
+fi
+
+# ---- synthetic movies: theta and handedness of known flows -----------------------------
+for phi in 0 90; do
+    $S synth -o "$T/syn$phi.tif" --boundary "$T/out$phi.csv" --phi $phi --seed $((phi + 3)) 2> "$T/err" || { cat "$T/err"; fail=1; }
+    P=$(sed -n 's/.*at \([0-9.]*,[0-9.]*\)$/\1/p' "$T/out$phi.csv" | head -n 1)
+    $S track "$T/syn$phi.tif" --radius 1.0 --threshold 20 --max-link 2 --boundary "$T/out$phi.csv" --posterior "$P" -o "$T/s$phi" 2> "$T/err" || { cat "$T/err"; fail=1; }
+    th=$(val "$T/s$phi/summary.txt" theta_deg); hd=$(val "$T/s$phi/summary.txt" handedness)
+    echo "     synth phi=$phi: theta=$th handedness=$hd links=$(val "$T/s$phi/summary.txt" links)"
+    if [ $phi = 0 ]; then
+        check "phi 0: theta within 5 deg of 90, handedness +1" "awk -v t=$th 'BEGIN{exit !(t > 85 && t <= 90)}' && [ '$hd' = '+1' ]"
+    else
+        check "phi 90: theta within 5 deg of 0" "awk -v t=$th 'BEGIN{exit !(t >= 0 && t < 5)}'"
+    fi
+done
+$S synth -o "$T/synm.tif" --boundary "$T/outm.csv" --omega -0.005 --seed 11 2> /dev/null
+P=$(sed -n 's/.*at \([0-9.]*,[0-9.]*\)$/\1/p' "$T/outm.csv" | head -n 1)
+$S track "$T/synm.tif" --radius 1.0 --threshold 20 --max-link 2 --boundary "$T/outm.csv" --posterior "$P" -o "$T/sm" 2> /dev/null
+check "reversed rotation: handedness -1" '[ "$(val "$T/sm/summary.txt" handedness)" = -1 ]'
+$S track "$T/synm.tif" --radius 1.0 --threshold 20 --max-link 2 --boundary "$T/outm.csv" --posterior "$P" --slab-side -1 -o "$T/sm2" 2> /dev/null
+check "slab on the -z side flips the reading: handedness +1" '[ "$(val "$T/sm2/summary.txt" handedness)" = +1 ]'
+
+# ---- a sampled flow (the CSV `skein sample` writes): the same rotation on a grid ---------
+awk 'BEGIN{print "x,y,z,ux,uy,uz"; w=0.005; for(x=-60;x<=60;x+=6) for(y=-30;y<=30;y+=6) for(z=16;z<=30;z+=2) printf "%g,%g,%g,%g,%g,%g\n",x,y,z,0,-w*z,w*y}' > "$T/samp.csv"
+$S synth -o "$T/sc.tif" --boundary "$T/sc.csv" --flow "csv:$T/samp.csv" --seed 5 2> "$T/err" || { cat "$T/err"; fail=1; }
+P=$(sed -n 's/.*at \([0-9.]*,[0-9.]*\)$/\1/p' "$T/sc.csv" | head -n 1)
+$S track "$T/sc.tif" --radius 1.0 --threshold 20 --max-link 2 --boundary "$T/sc.csv" --posterior "$P" -o "$T/scout" 2> /dev/null
+check "synth from a sampled-flow CSV: theta near 90, handedness +1" "awk -v t=$(val "$T/scout/summary.txt" theta_deg) 'BEGIN{exit !(t > 85)}' && [ '$(val "$T/scout/summary.txt" handedness)' = '+1' ]"
+printf 'x,y,z,ux\n0,0,0,1\n' > "$T/badflow.csv"
+expect_usage "sampled flow without uy" "badflow.csv: missing column" $S synth -o "$T/x.tif" --flow "csv:$T/badflow.csv"
+
+# ---- the chain detect -> link -> flow gives the pipeline's numbers ----------------------
+P=$(sed -n 's/.*at \([0-9.]*,[0-9.]*\)$/\1/p' "$T/out0.csv" | head -n 1)
+$S track detect "$T/syn0.tif" --radius 1.0 --threshold 20 -o "$T/c_spots.csv" 2> /dev/null
+$S track link "$T/c_spots.csv" --max-link 2 --frame-interval 4 -o "$T/c_links.csv" 2> /dev/null
+$S track flow "$T/c_links.csv" --boundary "$T/out0.csv" --posterior "$P" -o "$T/c_flow" 2> "$T/err" || cat "$T/err"
+check "chain theta = pipeline theta" '[ "$(val "$T/c_flow/summary.txt" theta_deg)" = "$(val "$T/s0/summary.txt" theta_deg)" ]'
+check "chain bins = pipeline bins" 'cmp -s "$T/c_flow/bins.csv" "$T/s0/bins.csv"'
+
+# ---- 3D: z stack, 3D detection, nn linker, ellipsoid from slice outlines ----------------
+$S synth -o "$T/s3.tif" --boundary "$T/o3.csv" --z-slices 6 --tracers 100 --seed 7 2> /dev/null
+P=$(sed -n 's/.*at \([0-9.]*,[0-9.]*\)$/\1/p' "$T/o3.csv" | head -n 1)
+$S track "$T/s3.tif" --3d --radius 1.2 --threshold 15 --max-link 2.5 --linker nn --boundary "$T/o3.csv" --posterior "$P" -o "$T/s3" 2> "$T/err" || cat "$T/err"
+check "3D: ellipsoid c recovered (30 um) and v_y dominant" "awk -v c=$(val "$T/s3/summary.txt" ellipsoid_c) -v y=$(val "$T/s3/summary.txt" v3d_rel_y) 'BEGIN{exit !(c > 29 && c < 31 && y > 0.5)}'"
+
+# ---- bad input: exit 2 with a message naming the file ----------------------------------
+printf 'not a tiff at all' > "$T/bad.tif"
+expect_usage "unreadable TIFF" "bad.tif" $S track detect "$T/bad.tif" --radius 1 --threshold 1 -o "$T/x.csv"
+head -c 20000 "$T/syn0.tif" > "$T/trunc.tif"
+expect_usage "truncated TIFF" "trunc.tif" $S track detect "$T/trunc.tif" --radius 1 --threshold 1 -o "$T/x.csv"
+if command -v python3 > /dev/null 2>&1; then
+    python3 - "$T/rgb.tif" <<'EOF'
+import struct, sys
+w = h = 4
+data = bytes(range(w * h * 3))
+ents = [(256, 3, 1, w), (257, 3, 1, h), (258, 3, 1, 8), (259, 3, 1, 1), (262, 3, 1, 2),
+        (273, 4, 1, 8), (277, 3, 1, 3), (279, 4, 1, len(data))]
+ifd = 8 + len(data)
+out = b'II' + struct.pack('<HI', 42, ifd) + data + struct.pack('<H', len(ents))
+for tag, typ, cnt, val in ents:
+    out += struct.pack('<HHI', tag, typ, cnt) + (struct.pack('<HH', val, 0) if typ == 3 else struct.pack('<I', val))
+out += struct.pack('<I', 0)
+open(sys.argv[1], 'wb').write(out)
+EOF
+    expect_usage "unsupported sample format (RGB)" "unsupported sample format" $S track detect "$T/rgb.tif" --radius 1 --threshold 1 -o "$T/x.csv"
+fi
+expect_usage "missing stack" "nonexistent.tif" $S track detect "$T/nonexistent.tif" --radius 1 --threshold 1 -o "$T/x.csv"
+: > "$T/empty.csv"
+expect_usage "empty spots file" "empty.csv: empty file" $S track link "$T/empty.csv" -o "$T/x.csv"
+echo "id,frame,x,y" > "$T/header.csv"
+expect_usage "spots file with no rows" "header.csv: no spots" $S track link "$T/header.csv" -o "$T/x.csv"
+printf 'id,x,y\n1,2,3\n' > "$T/nofr.csv"
+expect_usage "missing frame column" "nofr.csv: missing column 'frame" $S track link "$T/nofr.csv" -o "$T/x.csv"
+printf 'ID,FRAME,POSITION_X\n1,0,3\n' > "$T/noy.csv"
+expect_usage "missing y column" "noy.csv: missing column 'y" $S track link "$T/noy.csv" -o "$T/x.csv"
+printf 'id,frame,x,y\n1,0,1,1\n1,1,2,2\n' > "$T/dup.csv"
+expect_usage "duplicate ids" "dup.csv: linking failed" $S track link "$T/dup.csv" -o "$T/x.csv"
+printf 'mid_x,mid_y,vx\n1,2,3\n' > "$T/novy.csv"
+expect_usage "links without vy" "novy.csv: missing column 'vy'" $S track flow "$T/novy.csv" -o "$T/xf"
+printf 'x,y\n0,0\n1,1\n2,2\n3,3\n4,4\n5,5\n' > "$T/line.csv"
+expect_usage "collinear boundary" "line.csv: ellipse fit" $S track flow "$T/c_links.csv" --boundary "$T/line.csv" --posterior 1,1 -o "$T/xf"
+expect_usage "bad option value" "--radius" $S track detect "$T/syn0.tif" --radius -3 --threshold 1 -o "$T/x.csv"
+expect_usage "missing parameters" "needs" $S track detect "$T/syn0.tif" -o "$T/x.csv"
+expect_usage "synth bad cell" "--cell" $S synth -o "$T/x.tif" --cell 1,2
+
+exit $fail

@@ -1,0 +1,456 @@
+/* Active carpet: quadrature, the closed-form toroidal flows of an offset sphere in a no-slip
+ * sphere, the concentric-spheres drag and torque (Happel & Brenner), no slip and zero flux on
+ * the wall, the linear growth rate of the twister mode, conventions (swirl_z turns the fluid
+ * about +z), |P| = 1, determinism over thread counts and the error codes. Derivations and the
+ * measured numbers: docs/validation/carpet.md. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <string.h>
+#include <cmocka.h>
+#include "skein.h"
+#include "skein_port.h"
+#include "skein_test.h"
+
+#define PI_ 3.14159265358979323846
+
+static skein_carpet C;
+static skein_carpet_work W;
+static double fx[SKEIN_MAX_CARPET_NODES], fy[SKEIN_MAX_CARPET_NODES], fz[SKEIN_MAX_CARPET_NODES];
+
+static void sphere_params(skein_carpet_params *p, int rings)
+{
+    skein_carpet_params_default(p);
+    p->wall_rings = rings;
+}
+
+/* ---- quadrature ---------------------------------------------------------------------- */
+
+static void gauss_legendre_is_exact(void **state)
+{
+    double x[20], w[20];
+    int k, i;
+    (void)state;
+    SKEIN_ASSERT_OK(skein_quad_gauss_legendre(10, x, w));
+    for (k = 0; k <= 19; k++) {
+        double s = 0.0, exact = (k % 2) ? 0.0 : 2.0 / (k + 1);
+        for (i = 0; i < 10; i++)
+            s += w[i] * pow(x[i], k);
+        SKEIN_ASSERT_NEAR(s, exact, 1e-14);
+    }
+    assert_int_equal(skein_quad_gauss_legendre(0, x, w), SKEIN_ERR_ARG);
+}
+
+static void ring_grid_areas_and_curvature(void **state)
+{
+    static double w[4000], K[4000], H[4000], x[4000], nx[4000];
+    double ax[3] = {1.7, 1.0, 1.0}, tri[3] = {1.5, 1.1, 0.8};
+    double A = 0, GK = 0, e, exact;
+    int i;
+    (void)state;
+    /* prolate spheroid area 2 pi b^2 (1 + a asin(e) / (b e)) */
+    SKEIN_ASSERT_OK(skein_quad_ring_ellipsoid(ax, NULL, 24, 48, -1.0, x, NULL, NULL, nx, NULL, NULL, w, H, K));
+    for (i = 0; i < 24 * 48; i++) {
+        A += w[i];
+        GK += w[i] * K[i];
+    }
+    e = sqrt(1.0 - 1.0 / (1.7 * 1.7));
+    exact = 2.0 * PI_ * (1.0 + 1.7 * asin(e) / e);
+    SKEIN_ASSERT_NEAR(A, exact, 1e-12 * exact);
+    SKEIN_ASSERT_NEAR(GK, 4.0 * PI_, 1e-10); /* Gauss-Bonnet */
+    assert_true(nx[0] * x[0] < 0); /* sign -1: inward */
+    /* triaxial: Gauss-Bonnet again, and the mean curvature of a sphere */
+    A = GK = 0;
+    SKEIN_ASSERT_OK(skein_quad_ring_ellipsoid(tri, NULL, 32, 64, 1.0, NULL, NULL, NULL, NULL, NULL, NULL, w, H, K));
+    for (i = 0; i < 32 * 64; i++)
+        GK += w[i] * K[i];
+    SKEIN_ASSERT_NEAR(GK, 4.0 * PI_, 1e-8);
+    ax[0] = ax[1] = ax[2] = 2.0;
+    SKEIN_ASSERT_OK(skein_quad_ring_ellipsoid(ax, NULL, 6, 12, 1.0, NULL, NULL, NULL, NULL, NULL, NULL, w, H, K));
+    SKEIN_ASSERT_NEAR(H[7], 0.5, 1e-14);
+    SKEIN_ASSERT_NEAR(K[7], 0.25, 1e-14);
+}
+
+/* Harmonic polynomials are spherical harmonics whatever the pole: degree <= lmax passes,
+ * degree > lmax is removed. */
+static void ring_filter_projects_by_degree(void **state)
+{
+    static double x[24 * 48], y[24 * 48], z[24 * 48], v[24 * 48], scr[4096];
+    const double one[3] = {1, 1, 1};
+    double err = 0, rem = 0;
+    int i;
+    (void)state;
+    SKEIN_ASSERT_OK(skein_quad_ring_ellipsoid(one, NULL, 24, 48, 1.0, x, y, z, NULL, NULL, NULL, NULL, NULL, NULL));
+    for (i = 0; i < 24 * 48; i++)
+        v[i] = 1.0 + x[i] * y[i] * z[i] + (3 * z[i] * z[i] - 1) + x[i];
+    SKEIN_ASSERT_OK(skein_quad_ring_filter(24, 48, 3, v, scr));
+    for (i = 0; i < 24 * 48; i++)
+        err = fmax(err, fabs(v[i] - (1.0 + x[i] * y[i] * z[i] + (3 * z[i] * z[i] - 1) + x[i])));
+    assert_true(err < 1e-13);
+    for (i = 0; i < 24 * 48; i++) {
+        double re = pow(y[i], 5) - 10 * pow(y[i], 3) * z[i] * z[i] + 5 * y[i] * pow(z[i], 4); /* Re (y + iz)^5 */
+        v[i] = x[i] + re;
+    }
+    SKEIN_ASSERT_OK(skein_quad_ring_filter(24, 48, 4, v, scr));
+    for (i = 0; i < 24 * 48; i++)
+        rem = fmax(rem, fabs(v[i] - x[i]));
+    assert_true(rem < 1e-13);
+}
+
+/* ---- closed-form toroidal flows ---------------------------------------------------------
+ * Forcing f = F Phi_l on the sphere s inside the no-slip sphere R, Phi_l = rhat x grad chi
+ * with chi a solid harmonic of degree l: u = A r^l Phi inside s, A = F (s^(1-l) -
+ * s^(l+2)/R^(2l+1)) / ((2l+1) mu), and the wall shear d_n u = F (s/R)^(l+2) Phi / mu. */
+static void phi_l(int l, double x, double y, double z, double *px, double *py, double *pz)
+{
+    if (l == 1) { /* chi = z, Phi = -(z x rhat): use +z x rhat (F -> -F) */
+        *px = -y;
+        *py = x;
+        *pz = 0;
+    } else { /* chi = x z: x cross grad chi = (x y, z^2 - x^2, -y z) */
+        *px = x * y;
+        *py = z * z - x * x;
+        *pz = -y * z;
+    }
+}
+
+static void toroidal_errors(int l, int rings, int upsample, double *shear_err, double *flow_err, double *omega_err,
+                            double *rigid)
+{
+    static double px[600], py[600], pz[600], ux[600], uy[600], uz[600];
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    const double F = 1.3, R = 1.0;
+    double s, A, e = 0, m = 0, eu = 0, mu_ = 0;
+    int i, n = 0;
+    sphere_params(&p, rings);
+    p.upsample = upsample;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    s = R - p.offset;
+    for (i = 0; i < C.nw; i++) {
+        phi_l(l, C.sx[i] / s, C.sy[i] / s, C.sz[i] / s, &fx[i], &fy[i], &fz[i]);
+        fx[i] *= F;
+        fy[i] *= F;
+        fz[i] *= F;
+    }
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, NULL));
+    for (i = 0; i < C.nw; i++) {
+        double ex, ey, ez, fac = F * pow(s / R, l + 2);
+        phi_l(l, C.wx[i], C.wy[i], C.wz[i], &ex, &ey, &ez);
+        e = fmax(e, sqrt(pow(C.dux[i] - fac * ex, 2) + pow(C.duy[i] - fac * ey, 2) + pow(C.duz[i] - fac * ez, 2)));
+        m = fmax(m, fac * sqrt(ex * ex + ey * ey + ez * ez));
+    }
+    /* interior points up to 0.9 s (a golden-spiral set, independent of the grids) */
+    for (i = 0; i < 600; i++) {
+        double r = 0.9 * s * cbrt((i % 37 + 0.5) / 37.0), ct = 2.0 * fmod(i * 0.6180339887, 1.0) - 1.0,
+               ph = 2.399963 * i, st = sqrt(1 - ct * ct);
+        px[n] = r * st * cos(ph);
+        py[n] = r * st * sin(ph);
+        pz[n] = r * ct;
+        n++;
+    }
+    SKEIN_ASSERT_OK(skein_carpet_velocity(&C, (size_t)n, px, py, pz, ux, uy, uz));
+    A = F * (pow(s, 1 - l) - pow(s, l + 2) / pow(R, 2 * l + 1)) / (2 * l + 1);
+    for (i = 0; i < n; i++) {
+        double ex, ey, ez;
+        phi_l(l, px[i], py[i], pz[i], &ex, &ey, &ez); /* u = A x cross grad chi */
+        eu = fmax(eu, sqrt(pow(ux[i] - A * ex, 2) + pow(uy[i] - A * ey, 2) + pow(uz[i] - A * ez, 2)));
+        mu_ = fmax(mu_, A * sqrt(ex * ex + ey * ey + ez * ez));
+    }
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    *shear_err = e / m;
+    *flow_err = eu / mu_;
+    *omega_err = l == 1 ? fabs(o.omega[2] / A - 1.0) + fabs(o.omega[0] / A) + fabs(o.omega[1] / A) : 0.0;
+    *rigid = o.rigid_fraction;
+}
+
+static void toroidal_l1_rotates_rigidly(void **state)
+{
+    double es, eu, eo, rig, es0, eu0, eo0, rig0;
+    (void)state;
+    toroidal_errors(1, 12, 3, &es0, &eu0, &eo0, &rig0);
+    toroidal_errors(1, 20, 3, &es, &eu, &eo, &rig);
+    print_message("l=1 rings 12: shear %.2e flow %.2e omega %.2e | rings 20: shear %.2e flow %.2e omega %.2e rigid 1-%.1e\n",
+                  es0, eu0, eo0, es, eu, eo, 1 - rig);
+    assert_true(es < 1e-4 && eu < 2e-5 && eo < 2e-5);
+    assert_true(1.0 - rig < 1e-8);
+    assert_true(es < es0 / 30 && eu < eu0 / 30); /* spectral convergence, not a fixed floor */
+}
+
+static void toroidal_l2_matches_closed_form(void **state)
+{
+    double es, eu, eo, rig;
+    (void)state;
+    toroidal_errors(2, 20, 3, &es, &eu, &eo, &rig);
+    print_message("l=2 rings 20: shear %.2e flow %.2e\n", es, eu);
+    assert_true(es < 1e-4 && eu < 2e-5);
+}
+
+/* Upsampling the near-singular S -> D integral is what makes it converge. */
+static void upsampling_fixes_near_singular_forcing(void **state)
+{
+    double es1, eu1, es3, eu3, eo, rig;
+    (void)state;
+    toroidal_errors(1, 20, 1, &es1, &eu1, &eo, &rig);
+    toroidal_errors(1, 20, 3, &es3, &eu3, &eo, &rig);
+    print_message("rings 20: upsample 1 shear %.2e flow %.2e | upsample 3 shear %.2e flow %.2e\n", es1, eu1, es3, eu3);
+    assert_true(es1 > 1e-3 && es3 < es1 / 100);
+}
+
+/* ---- nucleus: sphere a at the centre of the no-slip sphere b ---------------------------
+ * Torque on a sphere turning at W: -8 pi mu a^3 W / (1 - lambda^3); drag on a sphere moving
+ * at U: -6 pi mu a U K, K = (1 - lambda^5) / (1 - 9/4 lambda + 5/2 lambda^3 - 9/4 lambda^5 +
+ * lambda^6), lambda = a/b (Happel & Brenner, Low Reynolds Number Hydrodynamics, 4-22; Haberman
+ * & Sayre 1958). */
+static void nucleus_concentric_torque_and_drag(void **state)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    const double a = 0.4, lam = 0.4, mu = 1.5;
+    double rot[6] = {0, 0, 0, 0, 0, 0.7}, tr[6] = {0.3, 0, 0, 0, 0, 0};
+    double T, K, Fd;
+    int i;
+    (void)state;
+    sphere_params(&p, 16);
+    p.viscosity = mu;
+    p.has_nucleus = 1;
+    p.nucleus_radius = a;
+    p.nucleus_rings = 12;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    for (i = 0; i < C.nw; i++)
+        fx[i] = fy[i] = fz[i] = 0.0;
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, rot));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    T = -8.0 * PI_ * mu * a * a * a * 0.7 / (1.0 - lam * lam * lam);
+    print_message("torque %.12g exact %.12g rel %.2e\n", o.nucleus_torque[2], T, fabs(o.nucleus_torque[2] / T - 1));
+    SKEIN_ASSERT_NEAR(o.nucleus_torque[2], T, 1e-6 * fabs(T));
+    SKEIN_ASSERT_NEAR(o.nucleus_force[0], 0.0, 1e-9);
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, tr));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    K = (1 - pow(lam, 5)) / (1 - 2.25 * lam + 2.5 * pow(lam, 3) - 2.25 * pow(lam, 5) + pow(lam, 6));
+    Fd = -6.0 * PI_ * mu * a * 0.3 * K;
+    print_message("drag %.12g exact %.12g rel %.2e\n", o.nucleus_force[0], Fd, fabs(o.nucleus_force[0] / Fd - 1));
+    SKEIN_ASSERT_NEAR(o.nucleus_force[0], Fd, 1e-5 * fabs(Fd));
+    SKEIN_ASSERT_NEAR(o.nucleus_torque[2], 0.0, 1e-9);
+}
+
+/* No slip between the nodes (on a different grid) on the wall and on an off-centre nucleus,
+ * and zero flux through the wall, for a generic (random) polarity in a prolate cell. */
+static void no_slip_and_zero_flux(void **state)
+{
+    static double x[1200], y[1200], z[1200], nx[1200], ny[1200], nz[1200], w[1200], ux[1200], uy[1200], uz[1200];
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    double umax = 0, flux = 0, area = 0, ax[3] = {1.5, 1.0, 1.0}, na[3];
+    int i;
+    (void)state;
+    skein_carpet_params_default(&p);
+    p.shape = SKEIN_CARPET_SPHEROID;
+    p.axes[0] = 1.5;
+    p.axes[1] = p.axes[2] = 1.0;
+    p.wall_rings = 20;
+    p.has_nucleus = 1;
+    p.nucleus_radius = 0.3;
+    p.nucleus_center[0] = 0.6;
+    p.nucleus_center[1] = 0.1;
+    p.nucleus_rings = 10;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_SWIRL_Y, 0.0, 3));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    assert_true(o.max_speed > 1e-3);
+    /* wall: 17 x 34 grid, none of its rings on the 20-ring grid */
+    SKEIN_ASSERT_OK(skein_quad_ring_ellipsoid(ax, NULL, 17, 34, 1.0, x, y, z, nx, ny, nz, w, NULL, NULL));
+    SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 17 * 34, x, y, z, ux, uy, uz));
+    for (i = 0; i < 17 * 34; i++) {
+        umax = fmax(umax, sqrt(ux[i] * ux[i] + uy[i] * uy[i] + uz[i] * uz[i]));
+        flux += w[i] * (ux[i] * nx[i] + uy[i] * ny[i] + uz[i] * nz[i]);
+        area += w[i];
+    }
+    print_message("wall: max |u| / max speed %.2e, flux / (area max speed) %.2e\n", umax / o.max_speed,
+                  flux / (area * o.max_speed));
+    assert_true(umax < 2e-3 * o.max_speed);
+    assert_true(fabs(flux) < 1e-5 * area * o.max_speed);
+    na[0] = na[1] = na[2] = 0.3;
+    SKEIN_ASSERT_OK(skein_quad_ring_ellipsoid(na, p.nucleus_center, 9, 18, 1.0, x, y, z, NULL, NULL, NULL, NULL,
+                                              NULL, NULL));
+    SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 9 * 18, x, y, z, ux, uy, uz));
+    umax = 0;
+    for (i = 0; i < 9 * 18; i++)
+        umax = fmax(umax, sqrt(ux[i] * ux[i] + uy[i] * uy[i] + uz[i] * uz[i]));
+    print_message("nucleus: max |u| / max speed %.2e\n", umax / o.max_speed);
+    assert_true(umax < 2e-3 * o.max_speed);
+}
+
+/* ---- dynamics -------------------------------------------------------------------------- */
+
+static double growth_rate(double chi)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    double l0 = 0, l1 = 0;
+    int s;
+    sphere_params(&p, 12);
+    p.activity = 2.0;
+    p.chi = chi;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_NORMAL, 1e-5, 7));
+    for (s = 0; s <= 60; s++) {
+        if (s == 20 || s == 60) {
+            SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+            double lo = log(sqrt(o.omega[0] * o.omega[0] + o.omega[1] * o.omega[1] + o.omega[2] * o.omega[2]));
+            if (s == 20)
+                l0 = lo;
+            else
+                l1 = lo;
+        }
+        if (s < 60)
+            SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.1));
+    }
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    assert_true(o.length_error < 1e-14);
+    return (l1 - l0) / 4.0;
+}
+
+/* gamma_1 = rho (sigma0 - chi k) (s/R)^3 / mu - k (docs/carpet.md) against |Omega|(t). */
+static void twister_growth_rate_matches_linear_theory(void **state)
+{
+    skein_carpet_params p;
+    double g0, g1, e0, e1;
+    (void)state;
+    sphere_params(&p, 12);
+    p.activity = 2.0;
+    e0 = skein_carpet_toroidal_rate(&p, 1);
+    p.chi = 0.5;
+    e1 = skein_carpet_toroidal_rate(&p, 1);
+    g0 = growth_rate(0.0);
+    g1 = growth_rate(0.5);
+    print_message("growth rate chi=0: %.6f theory %.6f | chi=0.5: %.6f theory %.6f\n", g0, e0, g1, e1);
+    SKEIN_ASSERT_NEAR(g0, e0, 0.01 * fabs(e0));
+    SKEIN_ASSERT_NEAR(g1, e1, 0.01 * fabs(e1));
+    /* the threshold is where the rate vanishes */
+    p.activity = skein_carpet_threshold_activity(&p);
+    SKEIN_ASSERT_NEAR(skein_carpet_toroidal_rate(&p, 1), 0.0, 1e-12);
+    assert_true(skein_carpet_toroidal_rate(&p, 2) < 0.0);
+}
+
+/* Below threshold a perturbed bed relaxes back to the normal. */
+static void below_threshold_decays(void **state)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o0, o1;
+    int s;
+    (void)state;
+    sphere_params(&p, 12);
+    p.activity = 0.8 * skein_carpet_threshold_activity(&p);
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_NORMAL, 1e-3, 2));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o0));
+    for (s = 0; s < 60; s++)
+        SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.1));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o1));
+    assert_true(o1.mean_tilt < 0.5 * o0.mean_tilt);
+}
+
+static void swirl_z_turns_fluid_about_plus_z(void **state)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    (void)state;
+    sphere_params(&p, 12);
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_SWIRL_Z, 0.0, 0));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    assert_true(o.omega[2] > 0.0);
+    assert_true(fabs(o.omega[0]) < 1e-8 * o.omega[2] && fabs(o.omega[1]) < 1e-8 * o.omega[2]);
+    SKEIN_ASSERT_NEAR(o.phi_deg, 90.0, 1e-6);
+    SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_SWIRL_X, 0.0, 0));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    assert_true(o.omega[0] > 0.0);
+    SKEIN_ASSERT_NEAR(o.phi_deg, 0.0, 1e-6);
+}
+
+static void same_bits_for_any_thread_count(void **state)
+{
+    static double p1[3][288];
+    skein_carpet_params p;
+    int t, s, i;
+    (void)state;
+    sphere_params(&p, 12);
+    p.activity = 3.0;
+    p.chi = 0.3;
+    for (t = 1; t <= 2; t++) {
+        if (skein_port_set_threads(t) != SKEIN_OK) {
+            skip();
+            return;
+        }
+        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+        SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_RANDOM, 0.0, 11));
+        for (s = 0; s < 3; s++)
+            SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.05));
+        for (i = 0; i < C.nw; i++) {
+            if (t == 1) {
+                p1[0][i] = C.px[i];
+                p1[1][i] = C.py[i];
+                p1[2][i] = C.pz[i];
+            } else {
+                assert_true(p1[0][i] == C.px[i] && p1[1][i] == C.py[i] && p1[2][i] == C.pz[i]);
+            }
+        }
+    }
+    skein_port_set_threads(0);
+}
+
+static void errors_are_reported(void **state)
+{
+    skein_carpet_params p;
+    double u;
+    (void)state;
+    sphere_params(&p, 12);
+    assert_int_equal(skein_carpet_init(NULL, &p, &W), SKEIN_ERR_ARG);
+    p.wall_rings = 1000;
+    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_LIMIT);
+    sphere_params(&p, 12);
+    p.offset = 0.6;
+    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_GEOMETRY);
+    sphere_params(&p, 12);
+    p.has_nucleus = 1;
+    p.nucleus_radius = 0.3;
+    p.nucleus_center[2] = 0.65; /* reaches into the carpet */
+    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_GEOMETRY);
+    sphere_params(&p, 12);
+    p.viscosity = 0;
+    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_ARG);
+    sphere_params(&p, 12);
+    p.upsample = SKEIN_CARPET_MAX_UPSAMPLE + 1;
+    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_ARG);
+    sphere_params(&p, 12);
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    assert_int_equal(skein_carpet_velocity(&C, 1, &u, &u, &u, &u, &u, &u), SKEIN_ERR_STATE);
+    assert_int_equal(skein_carpet_step(&C, &W, 0.0), SKEIN_ERR_ARG);
+    assert_int_equal(skein_carpet_set_polarity(&C, 99, 0.0, 0), SKEIN_ERR_ARG);
+    skein_carpet_deinit(&C);
+    skein_carpet_deinit(NULL);
+    assert_int_equal(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_NORMAL, 0.0, 0), SKEIN_ERR_STATE);
+    assert_true(skein_carpet_bytes() == sizeof(skein_carpet));
+    assert_true(skein_carpet_work_bytes() == sizeof(skein_carpet_work));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(gauss_legendre_is_exact),
+        cmocka_unit_test(ring_grid_areas_and_curvature),
+        cmocka_unit_test(ring_filter_projects_by_degree),
+        cmocka_unit_test(toroidal_l1_rotates_rigidly),
+        cmocka_unit_test(toroidal_l2_matches_closed_form),
+        cmocka_unit_test(upsampling_fixes_near_singular_forcing),
+        cmocka_unit_test(nucleus_concentric_torque_and_drag),
+        cmocka_unit_test(no_slip_and_zero_flux),
+        cmocka_unit_test(twister_growth_rate_matches_linear_theory),
+        cmocka_unit_test(below_threshold_decays),
+        cmocka_unit_test(swirl_z_turns_fluid_about_plus_z),
+        cmocka_unit_test(same_bits_for_any_thread_count),
+        cmocka_unit_test(errors_are_reported),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
