@@ -34,7 +34,7 @@ skein_status skein_fiber_params_check(const skein_fiber_params *p)
     if (!(p->radius > 0) || !(log(exp(1.0) * (p->radius / p->length) * (p->radius / p->length)) < 0))
         return SKEIN_ERR_ARG;
     for (k = 0; k < 3; k++)
-        if (!isfinite(p->body_force[k]))
+        if (!isfinite(p->body_force[k]) || !isfinite(p->tip_force[k]))
             return SKEIN_ERR_ARG;
     if (p->mobility != SKEIN_FIBER_MOB_SBT && p->mobility != SKEIN_FIBER_MOB_LEADING)
         return SKEIN_ERR_ARG;
@@ -150,9 +150,13 @@ void skein_fiber_eval(const skein_fiber_disc *d, const skein_fiber *f, int deriv
         out[3 * p + 2] = a2;
         for (k = 0; k < 3; k++) {
             if (deriv == 0)
-                out[3 * p + k] += f->anchor[k] + d->s[p] * f->dir[k];
+                out[3 * p + k] += f->anchor[k] + d->s[p] * f->dir[k] + f->tip_c[k] * d->tip_x[p];
             else if (deriv == 1)
-                out[3 * p + k] += f->dir[k];
+                out[3 * p + k] += f->dir[k] + f->tip_c[k] * d->tip_xs[p];
+            else if (deriv == 2)
+                out[3 * p + k] += f->tip_c[k] * d->tip_xss[p];
+            else
+                out[3 * p + k] += f->tip_c[k];
         }
     }
 }
@@ -171,8 +175,22 @@ void skein_fiber_tension_points(const skein_fiber_disc *d, const skein_fiber *f,
         double a = 0;
         for (m = 0; m < n; m++)
             a += d->ten[p][m] * f->q[m];
-        t[p] = a;
+        t[p] = a + f->tip_tension;
     }
+}
+
+void skein_fiber_velocity_points(const skein_fiber_disc *d, const skein_fiber *f, double *v)
+{
+    int n = d->n, p, m, k;
+    for (p = 0; p < n + 2; p++)
+        for (k = 0; k < 3; k++) {
+            double a = 0;
+            if (f->dt_prev > 0)
+                for (m = 0; m < n; m++)
+                    a += d->x[p][m] * (f->w[3 * m + k] - f->w_prev[3 * m + k]);
+            a += (f->tip_c[k] - f->tip_c_prev[k]) * d->tip_x[p];
+            v[3 * p + k] = f->dt_prev > 0 ? a / f->dt_prev : 0.0;
+        }
 }
 
 void skein_fiber_tip(const skein_fiber_disc *d, const skein_fiber *f, double tip[3])
@@ -180,7 +198,7 @@ void skein_fiber_tip(const skein_fiber_disc *d, const skein_fiber *f, double tip
     int n = d->n, m, k;
     const double *row = d->x[n + 1];
     for (k = 0; k < 3; k++) {
-        double a = f->anchor[k] + d->length * f->dir[k];
+        double a = f->anchor[k] + d->length * f->dir[k] + f->tip_c[k] * d->tip_x[n + 1];
         for (m = 0; m < n; m++)
             a += row[m] * f->w[3 * m + k];
         tip[k] = a;

@@ -46,7 +46,7 @@ static void mat3_vec(const double *m, const double *v, double *out)
 skein_status skein_fiber_block_build(const skein_fiber_disc *d, const skein_fiber_params *p,
                                      const skein_fiber *f, double dt, skein_fiber_block *b)
 {
-    double xw[3 * SKEIN_FIBER_NODES], wg[3 * SKEIN_FIBER_NODES];
+    double xw[3 * SKEIN_FIBER_NODES], wg[3 * SKEIN_FIBER_NODES], cg[3], tl[3], tl2, ft;
     double perp, par, idt, cs;
     int n, N4, j, k, l, m;
     if (!d || !p || !f || !b || !(dt > 0) || !isfinite(dt) || p->nodes != d->n)
@@ -74,20 +74,45 @@ skein_status skein_fiber_block_build(const skein_fiber_disc *d, const skein_fibe
         b->a0 = (1.0 + 2.0 * r) / (1.0 + r);
         for (j = 0; j < 3 * n; j++)
             wg[j] = (1.0 + r) * f->w[j] - r * f->w_prev[j];
+        for (k = 0; k < 3; k++)
+            cg[k] = (1.0 + r) * f->tip_c[k] - r * f->tip_c_prev[k];
         apply_rows(d->x, n, f->w, xw);
         apply_rows(d->x, n, f->w_prev, xp);
-        for (j = 0; j < 3 * n; j++)
-            xw[j] = a1 * xw[j] - a2 * xp[j];
+        for (j = 0; j < n; j++)
+            for (k = 0; k < 3; k++)
+                xw[3 * j + k] = a1 * (xw[3 * j + k] + f->tip_c[k] * d->tip_x[j + 1]) -
+                                a2 * (xp[3 * j + k] + f->tip_c_prev[k] * d->tip_x[j + 1]);
     } else {
         b->a0 = 1.0;
         memcpy(wg, f->w, sizeof(double) * 3 * (size_t)n);
+        for (k = 0; k < 3; k++)
+            cg[k] = f->tip_c[k];
         apply_rows(d->x, n, f->w, xw);
+        for (j = 0; j < n; j++)
+            for (k = 0; k < 3; k++)
+                xw[3 * j + k] += f->tip_c[k] * d->tip_x[j + 1];
     }
     apply_rows(d->xs, n, wg, b->t);
     apply_rows(d->xss, n, wg, b->kappa);
+    /* tip load, explicit in the end tangent: -E c + T_L t_L = F with c . t_L = 0 (X_ss(L) = 0
+     * makes X_sss(L) normal to the tangent) */
+    for (k = 0; k < 3; k++) {
+        double a = f->dir[k] + cg[k] * d->tip_xs[n + 1];
+        for (m = 0; m < n; m++)
+            a += d->xs[n + 1][m] * wg[3 * m + k];
+        tl[k] = a;
+    }
+    tl2 = tl[0] * tl[0] + tl[1] * tl[1] + tl[2] * tl[2];
+    ft = p->tip_force[0] * tl[0] + p->tip_force[1] * tl[1] + p->tip_force[2] * tl[2];
+    if (!(tl2 > 0) || !isfinite(tl2))
+        return SKEIN_ERR_NAN;
+    b->tip_tension = ft / tl2;
+    for (k = 0; k < 3; k++)
+        b->tip_c[k] = (b->tip_tension * tl[k] - p->tip_force[k]) / b->e;
     for (j = 0; j < n; j++)
         for (k = 0; k < 3; k++) {
-            b->t[3 * j + k] += f->dir[k];
+            b->t[3 * j + k] += f->dir[k] + cg[k] * d->tip_xs[j + 1];
+            b->kappa[3 * j + k] += cg[k] * d->tip_xss[j + 1];
             if (!isfinite(b->t[3 * j + k]) || !isfinite(b->kappa[3 * j + k]) || !isfinite(xw[3 * j + k]))
                 return SKEIN_ERR_NAN;
         }
@@ -125,13 +150,17 @@ skein_status skein_fiber_block_build(const skein_fiber_disc *d, const skein_fibe
             for (l = 0; l < 3; l++)
                 b->lu[3 * n + j + (size_t)(3 * m + l) * N4] = cs * t[l] * d->xs[j + 1][m];
         for (k = 0; k < 3; k++)
-            g[k] = -b->sigma * t[k] + b->body[k];
+            g[k] = -b->sigma * t[k] + b->body[k] + b->tip_tension * b->kappa[3 * j + k];
         mat3_vec(mob, g, mg);
         for (k = 0; k < 3; k++)
-            b->rhs[3 * j + k] = idt * xw[3 * j + k] + mg[k];
+            b->rhs[3 * j + k] = idt * (xw[3 * j + k] - b->a0 * b->tip_c[k] * d->tip_x[j + 1]) + mg[k];
         tt = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
-        b->rhs[3 * n + j] =
-            cs * (0.5 * (1.0 + tt) - (t[0] * f->dir[0] + t[1] * f->dir[1] + t[2] * f->dir[2]));
+        {
+            double known = 0; /* t . X_s^{n+1} parts not carried by W: dir and the tip term */
+            for (k = 0; k < 3; k++)
+                known += t[k] * (f->dir[k] + b->tip_c[k] * d->tip_xs[j + 1]);
+            b->rhs[3 * n + j] = cs * (0.5 * (1.0 + tt) - known);
+        }
     }
     if (skein_la_dgetrf(N4, b->lu, N4, b->ipiv) != SKEIN_OK)
         return SKEIN_ERR_SINGULAR;
@@ -205,7 +234,7 @@ void skein_fiber_block_force(const skein_fiber_disc *d, const skein_fiber_block 
     for (j = 0; j < n; j++)
         for (k = 0; k < 3; k++) {
             double t = b->t[3 * j + k];
-            double fk = -b->e * w[3 * j + k] + q[j] * t + ten[j] * b->kappa[3 * j + k] + b->body[k];
+            double fk = -b->e * w[3 * j + k] + q[j] * t + (ten[j] + b->tip_tension) * b->kappa[3 * j + k] + b->body[k];
             if (!b->cargo_reaction)
                 fk -= b->sigma * t;
             force[3 * j + k] = fk;
@@ -218,15 +247,28 @@ void skein_fiber_block_update(const skein_fiber_disc *d, const skein_fiber_block
     double xo[3 * SKEIN_FIBER_NODES], xn[3 * SKEIN_FIBER_NODES];
     int n = b->n, j;
     double mx = 0;
+    int k;
     apply_rows(d->x, n, old->w, xo);
     apply_rows(d->x, n, z, xn);
+    for (j = 0; j < n; j++)
+        for (k = 0; k < 3; k++) {
+            xo[3 * j + k] += old->tip_c[k] * d->tip_x[j + 1];
+            xn[3 * j + k] += b->tip_c[k] * d->tip_x[j + 1];
+        }
     if (out != old)
         *out = *old;
     memcpy(out->w_prev, old->w, sizeof(double) * 3 * (size_t)n);
     out->dt_prev = b->dt;
+    for (k = 0; k < 3; k++) {
+        out->tip_c_prev[k] = old->tip_c[k];
+        out->tip_c[k] = b->tip_c[k];
+    }
+    out->tip_tension = b->tip_tension;
     memcpy(out->w, z, sizeof(double) * 3 * (size_t)n);
     memcpy(out->q, z + 3 * n, sizeof(double) * (size_t)n);
     apply_rows1(d->ten, n, out->q, out->tension);
+    for (j = 0; j < n; j++)
+        out->tension[j] += b->tip_tension;
     for (j = 0; j < n; j++) {
         double a = xn[3 * j] - xo[3 * j], c = xn[3 * j + 1] - xo[3 * j + 1], e = xn[3 * j + 2] - xo[3 * j + 2];
         double v = sqrt(a * a + c * c + e * e) / b->dt;

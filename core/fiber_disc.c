@@ -99,6 +99,12 @@ skein_status skein_fiber_disc_init(skein_fiber_disc *d, int n, double length)
     d->s[0] = 0.0;
     d->s[n + 1] = length;
 
+    for (p = 0; p < n + 2; p++) {
+        double sp = d->s[p];
+        d->tip_xss[p] = -(length - sp);
+        d->tip_xs[p] = -(length * sp - 0.5 * sp * sp);
+        d->tip_x[p] = -(0.5 * length * sp * sp - sp * sp * sp / 6.0);
+    }
     for (m = 0; m < n; m++) {
         memset(e, 0, sizeof e);
         e[m] = 1.0;

@@ -5,6 +5,7 @@
 #include <string.h>
 #include "skein.h"
 #include "skein_la.h"
+#include "skein_port.h"
 
 void skein_track_detect_params_default(skein_track_detect_params *p)
 {
@@ -89,16 +90,18 @@ static void half_kernel(double sigma, int len, double *k)
         k[x] /= sum;
 }
 
-/* In-place 1D convolution of every line along axis `ax` of img with a symmetric half
- * kernel; the line is copied first so the pass can overwrite it. */
-static void convolve_axis(float *img, int nx, int ny, int nz, int ax, const double *k, int len,
-                          double *line)
+/* In-place 1D convolution of lines [l0, l1) along axis `ax` of img with a symmetric half
+ * kernel; each line is copied first so the pass can overwrite it. Lines are independent, so
+ * the result does not depend on how they are split between workers. */
+static void convolve_lines(float *img, int nx, int ny, int nz, int ax, const double *k, int len,
+                           double *line, long l0, long l1)
 {
     long n = ax == 0 ? nx : ax == 1 ? ny : nz;
     long stride = ax == 0 ? 1 : ax == 1 ? nx : (long)nx * ny;
-    long nlines = (long)nx * ny * nz / n, l, i;
+    long l, i;
     int t;
-    for (l = 0; l < nlines; l++) {
+    (void)nz;
+    for (l = l0; l < l1; l++) {
         long base;
         if (ax == 0)
             base = l * nx;
@@ -120,6 +123,36 @@ static void convolve_axis(float *img, int nx, int ny, int nz, int ax, const doub
             img[base + i * stride] = (float)acc;
         }
     }
+}
+
+typedef struct conv_job {
+    float *img;
+    int nx, ny, nz, ax, len;
+    const double *k;
+    skein_track_detect_ws *ws;
+} conv_job;
+
+static void conv_range(void *ctx, size_t b, size_t e, int worker)
+{
+    conv_job *j = (conv_job *)ctx;
+    convolve_lines(j->img, j->nx, j->ny, j->nz, j->ax, j->k, j->len, j->ws->line[worker], (long)b,
+                   (long)e);
+}
+
+static skein_status convolve_axis(float *img, int nx, int ny, int nz, int ax, const double *k,
+                                  int len, skein_track_detect_ws *ws)
+{
+    conv_job j;
+    long n = ax == 0 ? nx : ax == 1 ? ny : nz;
+    j.img = img;
+    j.nx = nx;
+    j.ny = ny;
+    j.nz = nz;
+    j.ax = ax;
+    j.len = len;
+    j.k = k;
+    j.ws = ws;
+    return skein_port_parallel_for((size_t)((long)nx * ny * nz / n), conv_range, &j);
 }
 
 static void sort9(float *v, int n)
@@ -264,9 +297,13 @@ skein_status skein_track_detect(const skein_track_detect_params *p, const float 
     memcpy(ws->c, ws->a, (size_t)nv * sizeof(float));
     for (ax = 0; ax < ndim; ax++) {
         half_kernel(ss[ax], hs[ax], ws->kernel);
-        convolve_axis(ws->b, nx, ny, nz, ax, ws->kernel, hs[ax], ws->line);
+        st = convolve_axis(ws->b, nx, ny, nz, ax, ws->kernel, hs[ax], ws);
+        if (st != SKEIN_OK)
+            return st;
         half_kernel(sl[ax], hl[ax], ws->kernel);
-        convolve_axis(ws->c, nx, ny, nz, ax, ws->kernel, hl[ax], ws->line);
+        st = convolve_axis(ws->c, nx, ny, nz, ax, ws->kernel, hl[ax], ws);
+        if (st != SKEIN_OK)
+            return st;
     }
     for (i = 0; i < nv; i++)
         ws->c[i] = ws->b[i] - ws->c[i];

@@ -178,6 +178,37 @@ static double sqdist(const skein_track_spot *a, const skein_track_spot *b)
     return dx * dx + dy * dy + dz * dz;
 }
 
+/* Within each frame the spots are kept sorted by x so that candidate searches sweep only
+ * the targets with |dx| <= the maximum distance (a superset of the candidates: the
+ * candidate set, and so the result, is the same as an all-pairs search). */
+static int cmp_x_id(const void *ctx, long a, long b)
+{
+    const skein_track_spot *s = (const skein_track_spot *)ctx;
+    if (s[a].x != s[b].x)
+        return s[a].x < s[b].x ? -1 : 1;
+    return s[a].id < s[b].id ? -1 : s[a].id > s[b].id ? 1 : 0;
+}
+
+static void sort_frames_by_x(const skein_track_spot *s, skein_track_link_ws *ws, int fmax)
+{
+    int f;
+    for (f = 0; f <= fmax; f++)
+        heapsort_idx(ws->order + ws->first[f], ws->first[f + 1] - ws->first[f], cmp_x_id, s);
+}
+
+/* First index in [lo, hi) of ws->order whose spot has x >= x0. */
+static long first_x(const skein_track_spot *s, const long *ord, long lo, long hi, double x0)
+{
+    while (lo < hi) {
+        long mid = lo + (hi - lo) / 2;
+        if (s[ord[mid]].x < x0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 /* ---- exact assignment of one component ------------------------------------------------- */
 
 /* Rows 0..nr-1, real columns 0..nc-1 with dense costs cell[r*nc+c] (INFINITY = no
@@ -522,14 +553,18 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
     st = unique_ids(s, n, ws);
     if (st != SKEIN_OK)
         return st;
+    sort_frames_by_x(s, ws, fmax);
     /* Frame to frame. */
     for (f = 0; f < fmax; f++) {
         long a0 = ws->first[f], a1 = ws->first[f + 1], b1 = ws->first[f + 2], a, b;
         long nc = 0, before = nl;
         double thr = p->max_link * p->max_link, cmax = 0.0;
-        for (a = a0; a < a1; a++)
-            for (b = a1; b < b1; b++) {
-                long sa = ws->order[a], sb = ws->order[b];
+        for (a = a0; a < a1; a++) {
+            long sa = ws->order[a];
+            double xa = s[sa].x;
+            for (b = first_x(s, ws->order, a1, b1, xa - p->max_link);
+                 b < b1 && s[ws->order[b]].x <= xa + p->max_link; b++) {
+                long sb = ws->order[b];
                 double c = sqdist(&s[sa], &s[sb]);
                 if (!(c < thr))
                     continue;
@@ -542,6 +577,7 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
                     cmax = c;
                 nc++;
             }
+        }
         st = solve_candidates(s, ws, nc, p->alt_factor * cmax, links, max_links, &nl);
         if (st != SKEIN_OK)
             return st;
@@ -572,8 +608,12 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
                     long flast = fe + p->max_gap_frames;
                     if (flast > fmax)
                         flast = fmax;
-                    if (fe + 1 <= flast)
-                        for (b = ws->first[fe + 1]; b < ws->first[flast + 1]; b++) {
+                    long g;
+                    for (g = fe + 1; g <= flast; g++)
+                        for (b = first_x(s, ws->order, ws->first[g], ws->first[g + 1],
+                                         s[e].x - p->max_gap_distance);
+                             b < ws->first[g + 1] && s[ws->order[b]].x <= s[e].x + p->max_gap_distance;
+                             b++) {
                             long t = ws->order[b];
                             double c;
                             if (ws->role[t] != 1)
@@ -590,7 +630,9 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
                 }
                 if (p->merging && fe + 1 <= fmax) {
                     double thr = p->merging_distance * p->merging_distance;
-                    for (b = ws->first[fe + 1]; b < ws->first[fe + 2]; b++) {
+                    for (b = first_x(s, ws->order, ws->first[fe + 1], ws->first[fe + 2],
+                                     s[e].x - p->merging_distance);
+                         b < ws->first[fe + 2] && s[ws->order[b]].x <= s[e].x + p->merging_distance; b++) {
                         long t = ws->order[b];
                         double c;
                         if (ws->role[t] != 4)
@@ -607,7 +649,9 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
                 }
             } else if (ws->role[e] == 4 && p->splitting && fe + 1 <= fmax) {
                 double thr = p->splitting_distance * p->splitting_distance;
-                for (b = ws->first[fe + 1]; b < ws->first[fe + 2]; b++) {
+                for (b = first_x(s, ws->order, ws->first[fe + 1], ws->first[fe + 2],
+                                 s[e].x - p->splitting_distance);
+                     b < ws->first[fe + 2] && s[ws->order[b]].x <= s[e].x + p->splitting_distance; b++) {
                     long t = ws->order[b];
                     double c;
                     if (ws->role[t] != 1)
@@ -660,14 +704,18 @@ skein_status skein_track_nn_link(const skein_track_link_params *p, const skein_t
     st = unique_ids(s, n, ws);
     if (st != SKEIN_OK)
         return st;
+    sort_frames_by_x(s, ws, fmax);
     ctx.s = s;
     ctx.ws = ws;
     for (f = 0; f < fmax; f++) {
         long a0 = ws->first[f], a1 = ws->first[f + 1], b1 = ws->first[f + 2], a, b, nc = 0;
         double thr = p->max_link * p->max_link;
-        for (a = a0; a < a1; a++)
-            for (b = a1; b < b1; b++) {
-                long sa = ws->order[a], sb = ws->order[b];
+        for (a = a0; a < a1; a++) {
+            long sa = ws->order[a];
+            double xa = s[sa].x;
+            for (b = first_x(s, ws->order, a1, b1, xa - p->max_link);
+                 b < b1 && s[ws->order[b]].x <= xa + p->max_link; b++) {
+                long sb = ws->order[b];
                 double c = sqdist(&s[sa], &s[sb]);
                 if (!(c < thr))
                     continue;
@@ -677,6 +725,7 @@ skein_status skein_track_nn_link(const skein_track_link_params *p, const skein_t
                 ws->cdst[nc] = sb;
                 ws->ccost[nc++] = c;
             }
+        }
         for (k = 0; k < nc; k++)
             ws->cperm[k] = k;
         heapsort_idx(ws->cperm, nc, cmp_nn, &ctx);

@@ -401,6 +401,21 @@ skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const dou
     return SKEIN_OK;
 }
 
+skein_status skein_wall_meridian(const skein_wall_geom *g, double f, double *x, double *r,
+                                 double *dx, double *dr)
+{
+    double half;
+    if (!g || !x || !r || !dx || !dr || !(f >= 0.0 && f <= 1.0))
+        return SKEIN_ERR_ARG;
+    if (g->shape != SKEIN_WALL_SHAPE_REVOLUTION || g->n_profile < 4)
+        return SKEIN_ERR_UNSUPPORTED;
+    half = g->spl_u[g->n_profile - 1];
+    spline_eval(g, 2 * ((int)g->n_profile - 1), f * half, x, r, dx, dr);
+    *dx *= half;
+    *dr *= half;
+    return SKEIN_OK;
+}
+
 int skein_wall_contains(const skein_wall_geom *g, double x, double y, double z)
 {
     if (!g || !isfinite(x) || !isfinite(y) || !isfinite(z))

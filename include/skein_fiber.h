@@ -30,7 +30,9 @@
  *               (time_order 2: (a0 X^{n+1} - a1 X^n + a2 X^{n-1}) / dt, geometry extrapolated)
  *               f = -E W + Q t + T kappa   (t = X_s^n, kappa = X_ss^n, frozen)
  *   rows 3n+j:  (L/dt) [ t_j . X_s^{n+1}(s_j) - (1 + |t_j|^2)/2 ] = 0
- * (the Newton linearisation of |X_s|^2 = 1, so length errors do not accumulate). */
+ * (the Newton linearisation of |X_s|^2 = 1, so length errors do not accumulate).
+ * A tip point load adds known (explicit) end terms X_sss(L) = c, T(L) = T_L to the right
+ * side; the unknowns and the operator are unchanged. */
 #ifndef SKEIN_FIBER_H
 #define SKEIN_FIBER_H
 
@@ -55,6 +57,10 @@ typedef struct skein_fiber_params {
     double viscosity;        /* mu > 0 */
     double motor_force;      /* sigma (finite; > 0 compresses): follower force density -sigma X_s */
     double body_force[3];    /* dead-load force density b (fixed direction), default 0 */
+    double tip_force[3];     /* dead point load F at the plus end (force), default 0: enters the
+                                end conditions -E X_sss(L) + T(L) X_s(L) = F, X_ss(L) = 0
+                                (explicitly, with X_s(L) frozen); its reaction on the fluid is
+                                not part of block_force */
     int cargo_reaction;      /* 1 (default): fluid force density = f; 0: f - sigma X_s */
     int mobility;            /* enum skein_fiber_mobility */
     int time_order;          /* 1 (default): backward Euler; 2: variable-step BDF2 with the
@@ -73,6 +79,8 @@ typedef struct skein_fiber_disc {
     double xs[SKEIN_FIBER_POINTS][SKEIN_FIBER_NODES];   /* W -> X_s - tau0 */
     double xss[SKEIN_FIBER_POINTS][SKEIN_FIBER_NODES];  /* W -> X_ss */
     double xsss[SKEIN_FIBER_POINTS][SKEIN_FIBER_NODES]; /* W -> X_sss */
+    /* tip-load shape: X_sss gains c (constant), X_ss c tip_xss, X_s c tip_xs, X c tip_x */
+    double tip_x[SKEIN_FIBER_POINTS], tip_xs[SKEIN_FIBER_POINTS], tip_xss[SKEIN_FIBER_POINTS];
     double ten[SKEIN_FIBER_POINTS][SKEIN_FIBER_NODES];  /* Q -> T */
 } skein_fiber_disc;
 
@@ -86,6 +94,8 @@ typedef struct skein_fiber {
     double speed;                        /* max node speed over the last step */
     double w_prev[3 * SKEIN_FIBER_NODES]; /* W one accepted step back (time_order 2) */
     double dt_prev;                      /* that step's dt; 0 = no history (next step is BE) */
+    double tip_c[3], tip_c_prev[3];      /* X_sss(L) set by the tip load (now, one step back) */
+    double tip_tension;                  /* T(L) = F . X_s(L) from the tip load */
 } skein_fiber;
 
 /* One fiber's implicit block at frozen geometry: LU factors and right side. */
@@ -100,6 +110,7 @@ typedef struct skein_fiber_block {
     double kappa[3 * SKEIN_FIBER_NODES]; /* frozen X_ss at nodes */
     double mob[9 * SKEIN_FIBER_NODES];   /* 3x3 row-major mobility per node */
     double sigma, body[3];
+    double tip_c[3], tip_tension;        /* end values of the new step (tip load) */
     int cargo_reaction;
 } skein_fiber_block;
 
@@ -145,6 +156,10 @@ void skein_fiber_eval(const skein_fiber_disc *d, const skein_fiber *f, int deriv
 void skein_fiber_nodes(const skein_fiber_disc *d, const skein_fiber *f, double *x);
 
 /* Tension at the output points (n + 2 doubles) from the last step's Q. */
+/* Velocity over the last accepted step, (X^n - X^{n-1}) / dt_prev, at the output points
+ * (3 (n + 2) doubles); zero when there is no history (dt_prev = 0). */
+void skein_fiber_velocity_points(const skein_fiber_disc *d, const skein_fiber *f, double *v);
+
 void skein_fiber_tension_points(const skein_fiber_disc *d, const skein_fiber *f, double *t);
 
 /* Plus-end position X(L). */
@@ -195,8 +210,8 @@ void skein_fiber_block_update(const skein_fiber_disc *d, const skein_fiber_block
 typedef struct skein_fiber_stepper {
     double dt_min, dt_max;   /* 0 < dt_min <= dt_max */
     double length_tol;       /* accept a step only if length error <= length_tol */
-    int adaptive;            /* 0: fixed dt (fail with SKEIN_ERR_DT_MIN style codes is off:
-                                a rejected fixed step returns the reason) */
+    int adaptive;            /* 1: halve/grow dt as below; 0: fixed dt, a rejected step is
+                                final and returns its reason */
     double grow;             /* dt *= grow after an accepted step with error < tol / 4 (1.2) */
 } skein_fiber_stepper;
 

@@ -34,14 +34,14 @@ typedef struct skein_track_detect_params {
 /* radius 1, threshold 0, no median, subpixel on, calibration 1. */
 void skein_track_detect_params_default(skein_track_detect_params *p);
 
-/* Scratch of the detector: three float images of SKEIN_TRACK_MAX_VOXELS, kernels and a
- * line buffer of SKEIN_TRACK_MAX_LINE (every image side must fit). */
+/* Scratch of the detector: three float images of SKEIN_TRACK_MAX_VOXELS, a kernel and one
+ * line buffer of SKEIN_TRACK_MAX_LINE per port worker (every image side must fit). */
 typedef struct skein_track_detect_ws {
     float a[SKEIN_TRACK_MAX_VOXELS]; /* input (median filtered if asked) */
     float b[SKEIN_TRACK_MAX_VOXELS]; /* small Gaussian */
     float c[SKEIN_TRACK_MAX_VOXELS]; /* large Gaussian, then the DoG */
     double kernel[SKEIN_TRACK_MAX_KERNEL];
-    double line[SKEIN_TRACK_MAX_LINE];
+    double line[SKEIN_MAX_THREADS][SKEIN_TRACK_MAX_LINE];
 } skein_track_detect_ws;
 
 /* The two Gaussian sigmas (pixels, after the 0.5 px blur correction) and half kernel lengths
@@ -58,7 +58,9 @@ skein_status skein_track_dog_sigmas(const skein_track_detect_params *p, int ndim
  * SKEIN_ERR_LIMIT: nx*ny*nz > SKEIN_TRACK_MAX_VOXELS, a side > SKEIN_TRACK_MAX_LINE, a
  * kernel longer than
  * SKEIN_TRACK_MAX_KERNEL, or more than max_out peaks (out holds the first max_out);
- * SKEIN_ERR_NAN: a non-finite pixel. */
+ * SKEIN_ERR_NAN: a non-finite pixel; SKEIN_ERR_PORT from the thread pool. The Gaussian passes
+ * run on the port's workers, split over image lines: results are bit-identical for any
+ * thread count. */
 skein_status skein_track_detect(const skein_track_detect_params *p, const float *img, int nx,
                                 int ny, int nz, int frame, long first_id,
                                 skein_track_detect_ws *ws, skein_track_spot *out, long max_out,
@@ -101,7 +103,7 @@ typedef struct skein_track_link {
  * SKEIN_TRACK_LAP_MAX_ROWS rows, SKEIN_TRACK_LAP_MAX_COLS columns and
  * SKEIN_TRACK_LAP_MAX_CELLS >= rows x cols dense entries. */
 typedef struct skein_track_link_ws {
-    long order[SKEIN_TRACK_MAX_SPOTS];     /* spots sorted by (frame, id) */
+    long order[SKEIN_TRACK_MAX_SPOTS];     /* spots by frame, within a frame by x (then id) */
     long first[SKEIN_TRACK_MAX_FRAMES + 1];/* order[first[f]..first[f+1]) is frame f */
     long rowmap[SKEIN_TRACK_MAX_SPOTS];
     long colmap[SKEIN_TRACK_MAX_SPOTS];

@@ -162,6 +162,13 @@ skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const dou
                                         const double *pr, double scale, int n_rings,
                                         int n_az);
 
+/* Surface of revolution: the meridian point at fraction f in [0, 1] of the spline parameter
+ * from the first profile pole to the other: axial position x, radius r >= 0, and their
+ * derivatives with respect to f (the same smooth curve the quadrature uses). SKEIN_ERR_ARG
+ * for f outside [0, 1] or NULL; SKEIN_ERR_UNSUPPORTED for other shapes. */
+skein_status skein_wall_meridian(const skein_wall_geom *g, double f, double *x, double *r,
+                                 double *dx, double *dr);
+
 /* 1 if (x, y, z) is strictly inside the wall surface (revolution: inside the meridian
  * polygon of the scaled samples), else 0. */
 int skein_wall_contains(const skein_wall_geom *g, double x, double y, double z);

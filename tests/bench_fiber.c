@@ -1,7 +1,7 @@
 /* Fiber benchmarks and sweeps too long for `make test` (numbers go to docs/validation/fibers.md):
  *  1. flutter threshold by bisection with the time stepper (Re lambda extrapolated to dt -> 0)
  *     vs the power-series linear stability analysis, for several N; onset frequency;
- *  2. Greenhill threshold by bisection with the time stepper;
+ *  2. Greenhill (distributed) and Euler (tip) dead-load thresholds by bisection with the stepper;
  *  3. beam relaxation rates vs N;
  *  4. the nonlinear state above the flutter threshold (planar beating or whirling);
  *  5. timings: block build + solve per fiber, and a many-fiber step at 1 and 2 threads. */
@@ -105,6 +105,21 @@ static void greenhill_bisection(void)
     printf("greenhill: power series q_c = %.8f; time stepper (N = 20) bisection q_c = %.8f (rel %.1e); "
            "classical 7.837\n",
            qc, 0.5 * (lo + hi), 0.5 * (lo + hi) / qc - 1);
+    {
+        const double pc = 0.25 * 3.14159265358979323846 * 3.14159265358979323846;
+        lo = 2.0;
+        hi = 3.0;
+        for (it = 0; it < 30; it++) {
+            double mid = 0.5 * (lo + hi);
+            fa_measure(20, mid, 2, 0, 1e-3, 300, 300, &re, &im);
+            if (re < 0)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        printf("euler (tip dead load): pi^2/4 = %.8f; time stepper (N = 20) bisection P_c = %.8f (rel %.1e)\n", pc,
+               0.5 * (lo + hi), 0.5 * (lo + hi) / pc - 1);
+    }
 }
 
 static void relaxation_vs_n(void)
@@ -259,7 +274,8 @@ static void timings(void)
 
 int main(void)
 {
-    flutter_bisection();
+    if (!getenv("SKEIN_BENCH_FIBER_QUICK"))
+        flutter_bisection();
     greenhill_bisection();
     relaxation_vs_n();
     printf("state above the flutter threshold (N = 20, adaptive dt, length_tol 1e-5):\n");

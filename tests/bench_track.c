@@ -47,6 +47,7 @@ static void bench_detect(int nx, int ny, int nz, skein_track_detect_ws *ws)
     skein_track_detect_params_default(&p);
     p.radius = sb * sqrt(nz > 1 ? 3.0 : 2.0);
     p.threshold = 15;
+    skein_track_detect(&p, img, nx, ny, nz, 0, 0, ws, sp, 100000, &n); /* warm-up: page faults */
     t0 = skein_port_clock_ns();
     for (rep = 0; rep < 3; rep++)
         if (skein_track_detect(&p, img, nx, ny, nz, 0, 0, ws, sp, 100000, &n) != SKEIN_OK)
@@ -122,9 +123,19 @@ int main(void)
     skein_track_link_ws *lws = malloc(sizeof *lws);
     if (!dws || !lws)
         return 1;
-    bench_detect(512, 512, 1, dws);
-    if (256L * 256 * 16 <= SKEIN_TRACK_MAX_VOXELS)
-        bench_detect(256, 256, 16, dws);
+    {
+        int th;
+        for (th = 1; th <= 2; th++) {
+            if (skein_port_set_threads(th) != SKEIN_OK)
+                break;
+            printf("threads %d:\n", th);
+            rs = 99;
+            bench_detect(512, 512, 1, dws);
+            if (256L * 256 * 16 <= SKEIN_TRACK_MAX_VOXELS)
+                bench_detect(256, 256, 16, dws);
+        }
+        skein_port_set_threads(1);
+    }
     bench_link(200, 100, lws);
     if (1000L * 100 <= SKEIN_TRACK_MAX_SPOTS)
         bench_link(1000, 100, lws);

@@ -78,6 +78,26 @@ P=$(sed -n 's/.*at \([0-9.]*,[0-9.]*\)$/\1/p' "$T/o3.csv" | head -n 1)
 $S track "$T/s3.tif" --3d --radius 1.2 --threshold 15 --max-link 2.5 --linker nn --boundary "$T/o3.csv" --posterior "$P" -o "$T/s3" 2> "$T/err" || cat "$T/err"
 check "3D: ellipsoid c recovered (30 um) and v_y dominant" "awk -v c=$(val "$T/s3/summary.txt" ellipsoid_c) -v y=$(val "$T/s3/summary.txt" v3d_rel_y) 'BEGIN{exit !(c > 29 && c < 31 && y > 0.5)}'"
 
+# ---- determinism: a second run and a 2-thread run give byte-identical results ----------
+P=$(sed -n 's/.*at \([0-9.]*,[0-9.]*\)$/\1/p' "$T/out0.csv" | head -n 1)
+$S track "$T/syn0.tif" --radius 1.0 --threshold 20 --max-link 2 --boundary "$T/out0.csv" --posterior "$P" -t 2 -o "$T/s0b" 2> /dev/null
+check "2 threads: identical spots, links, grid, bins" 'for f in spots.csv links.csv grid.csv bins.csv tracks.xml; do cmp -s "$T/s0/$f" "$T/s0b/$f" || exit 1; done'
+if command -v python3 > /dev/null 2>&1 && [ -s "$T/s0/projection.png" ]; then
+    check "projection.png is a valid PNG (CRCs, zlib stream, 260x140 grey)" "python3 - '$T/s0/projection.png' <<'EOF'
+import struct, sys, zlib
+b = open(sys.argv[1], 'rb').read()
+assert b[:8] == b'\\x89PNG\\r\\n\\x1a\\n'
+p, idat, w = 8, b'', None
+while p < len(b):
+    n, = struct.unpack('>I', b[p:p + 4]); t = b[p + 4:p + 8]; d = b[p + 8:p + 8 + n]
+    assert struct.unpack('>I', b[p + 8 + n:p + 12 + n])[0] == zlib.crc32(t + d) & 0xffffffff
+    if t == b'IHDR': w, h = struct.unpack('>II', d[:8])
+    if t == b'IDAT': idat += d
+    p += 12 + n
+assert (w, h) == (260, 140) and len(zlib.decompress(idat)) == h * (w + 1)
+EOF"
+fi
+
 # ---- bad input: exit 2 with a message naming the file ----------------------------------
 printf 'not a tiff at all' > "$T/bad.tif"
 expect_usage "unreadable TIFF" "bad.tif" $S track detect "$T/bad.tif" --radius 1 --threshold 1 -o "$T/x.csv"

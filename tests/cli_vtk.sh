@@ -41,8 +41,8 @@ INI
         grep -q 'format="binary"' "$d/out_$bin/frames/fibers_000000.vtp" || fail "binary frame is not binary"
     fi
     "$py" "$here/check_vtp.py" --points 36 --lines 3 --array tension --array curvature --array tangent \
-        --array arclength --cell-array fiber_id "$d/out_$bin/frames"/fibers_*.vtp || fail "VTK check failed (vtk_binary = $bin)"
-    head -n 1 "$d/out_$bin/series.csv" | grep -q '^step,t,dt,energy,omega_x,omega_y,omega_z,phi_deg,max_speed,length_error,gmres_iters,tip_x,tip_y,tip_z$' \
+        --array arclength --array velocity --cell-array fiber_id --cell-array polarity "$d/out_$bin/frames"/fibers_*.vtp || fail "VTK check failed (vtk_binary = $bin)"
+    head -n 1 "$d/out_$bin/series.csv" | grep -q '^step,t,dt,energy,omega_x,omega_y,omega_z,phi_deg,max_speed,length_error,gmres_iters,tip_x,tip_y,tip_z' \
         || fail "series.csv header: $(head -n 1 "$d/out_$bin/series.csv")"
     rows=$(($(wc -l < "$d/out_$bin/series.csv") - 1))
     [ "$rows" -eq 5 ] || fail "series.csv has $rows rows, expected 5"

@@ -93,7 +93,8 @@ static double fa_hist[400000];
 static int fa_order = 1; /* time_order of the stepper used by fa_measure */
 
 /* Leading eigenvalue of the discrete (in s) linearised dynamics at load S: follower
- * (alpha = 0, motor_force = S) or dead load (alpha = -1, body force -S dir). complex_pair:
+ * (dead = 0, motor_force = S), distributed dead load (dead = 1, body force -S dir) or tip
+ * dead load (dead = 2, tip force -S dir). complex_pair:
  * fit a 2-term recurrence (oscillatory), else 1-term. Returns 0 on success. */
 static int fa_measure(int n, double S, int dead, int complex_pair, double dt, long transient, long window,
                       double *re, double *im)
@@ -105,7 +106,9 @@ static int fa_measure(int n, double S, int dead, int complex_pair, double dt, lo
         return -1;
     fa_unit_params(&p, n);
     p.time_order = fa_order;
-    if (dead)
+    if (dead == 2)
+        p.tip_force[2] = -S; /* dead point load at the tip */
+    else if (dead)
         p.body_force[2] = -S;
     else
         p.motor_force = S;

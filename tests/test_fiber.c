@@ -169,6 +169,49 @@ static void greenhill_buckling_threshold(void **state)
     SKEIN_ASSERT_NEAR(re, 0.0, 1e-3);
 }
 
+/* Euler buckling of the clamped-free column under a dead tip load: P L^2 / E = pi^2 / 4. The
+ * stepper's leading real eigenvalue vanishes there (any consistent scheme keeps the neutral
+ * mode), decays at 0.97 P_c, grows at 1.03 P_c. Also checks the end conditions the tip load
+ * sets: T(L) = F . X_s(L), E X_sss(L) = T(L) X_s(L) - F, X_ss(L) = 0. */
+static void euler_tip_load_buckling(void **state)
+{
+    const double pc = 0.25 * 3.14159265358979323846 * 3.14159265358979323846;
+    double re, im, t[SKEIN_FIBER_POINTS], x2[3 * SKEIN_FIBER_POINTS], x3[3 * SKEIN_FIBER_POINTS],
+        x1[3 * SKEIN_FIBER_POINTS];
+    skein_fiber_params p;
+    int n = 20, k;
+    (void)state;
+    assert_int_equal(fa_measure(n, 0.97 * pc, 2, 0, 1e-3, 300, 300, &re, &im), 0);
+    assert_true(re < 0);
+    assert_int_equal(fa_measure(n, 1.03 * pc, 2, 0, 1e-3, 300, 300, &re, &im), 0);
+    assert_true(re > 0);
+    assert_int_equal(fa_measure(n, pc, 2, 0, 1e-3, 300, 300, &re, &im), 0);
+    print_message("Euler P_c = pi^2/4: dynamic growth rate at P_c: %.3g\n", re);
+    SKEIN_ASSERT_NEAR(re, 0.0, 1e-3);
+    /* a bent fiber under an oblique tip load: end conditions after one step */
+    fa_unit_params(&p, n);
+    p.tip_force[0] = 0.3;
+    p.tip_force[2] = -1.2;
+    SKEIN_ASSERT_OK(skein_fiber_disc_init(&disc, n, 1.0));
+    SKEIN_ASSERT_OK(skein_fiber_init(&fib, &disc, A0, DZ));
+    SKEIN_ASSERT_OK(skein_fiber_add_mode(&fib, &disc, 1, 0.05, EX));
+    for (k = 0; k < 20; k++)
+        step_one(&p, &fib, 1e-4, NULL);
+    skein_fiber_tension_points(&disc, &fib, t);
+    skein_fiber_eval(&disc, &fib, 1, x1);
+    skein_fiber_eval(&disc, &fib, 2, x2);
+    skein_fiber_eval(&disc, &fib, 3, x3);
+    {
+        const double *tl = x1 + 3 * (n + 1);
+        double ft = 0.3 * tl[0] - 1.2 * tl[2];
+        SKEIN_ASSERT_NEAR(t[n + 1], ft, 1e-3); /* tangent frozen one step back: O(dt) */
+        for (k = 0; k < 3; k++) {
+            SKEIN_ASSERT_NEAR(x2[3 * (n + 1) + k], 0.0, 1e-12);
+            SKEIN_ASSERT_NEAR(x3[3 * (n + 1) + k], t[n + 1] * tl[k] - p.tip_force[k], 2e-3);
+        }
+    }
+}
+
 /* Flutter under the follower force. Power series: Hopf at S_c ~ 76.1 with Lam = i Om_c.
  * Dynamic code: leading complex eigenvalue from the tip history at two dt, extrapolated to
  * dt -> 0 (the scheme is first order); decays at S = 72, grows at S = 80, and at S_c its real
@@ -382,6 +425,19 @@ static void block_apply_matches_factored_solve(void **state)
     skein_fiber_block_force(&disc, &blk, z, f0);
     for (i = 0; i < 3 * n; i++)
         SKEIN_ASSERT_NEAR(f0[i] - f1[i], -20 * blk.t[i], 1e-12 * (1 + fabs(f1[i])));
+    /* the new state's velocity over the step is (X^{n+1} - X^n) / dt: its max at the nodes
+     * is the recorded speed, and it vanishes at the clamp */
+    {
+        double vp[3 * SKEIN_FIBER_POINTS], mx = 0;
+        skein_fiber_block_update(&disc, &blk, &fib, z, &fib2);
+        skein_fiber_velocity_points(&disc, &fib2, vp);
+        for (i = 1; i <= n; i++)
+            mx = fmax(mx, sqrt(vp[3 * i] * vp[3 * i] + vp[3 * i + 1] * vp[3 * i + 1] + vp[3 * i + 2] * vp[3 * i + 2]));
+        assert_true(mx > 0);
+        SKEIN_ASSERT_NEAR(mx, fib2.speed, 1e-12 * mx);
+        SKEIN_ASSERT_NEAR(vp[0], 0.0, 1e-12 * mx);
+        SKEIN_ASSERT_NEAR(vp[2], 0.0, 1e-12 * mx);
+    }
     assert_int_equal(skein_fiber_block_build(&disc, &p, &fib, 0.0, &blk), SKEIN_ERR_ARG);
 }
 
@@ -549,6 +605,7 @@ int main(void)
         cmocka_unit_test(straight_fiber_axial_flow_exact_sbt_drag),
         cmocka_unit_test(beam_relaxation_rates_match_theory),
         cmocka_unit_test(greenhill_buckling_threshold),
+        cmocka_unit_test(euler_tip_load_buckling),
         cmocka_unit_test(flutter_threshold_and_frequency),
         cmocka_unit_test(convergence_in_dt_is_first_order),
         cmocka_unit_test(convergence_in_dt_is_second_order_bdf2),

@@ -14,6 +14,7 @@
 #include <cmocka.h>
 #include "skein.h"
 #include "skein_test.h"
+#include "skein_port.h"
 #include "tiff.h"
 #include "track_io.h"
 
@@ -423,6 +424,29 @@ static void tiff_reader_formats_and_errors(void **state)
     skein_test_allow_heap(0);
 }
 
+/* The Gaussian passes run on the port's workers: spots bit-identical for 1 and 2 threads. */
+static void detect_thread_count_independent(void **state)
+{
+    static skein_track_spot one[64], two[64];
+    double pos[3 * 5] = {10.3, 12.7, 3.2, 30.1, 8.4, 5.9, 22.2, 30.6, 8.1, 5.5, 33.3, 2.2, 35.8, 35.1, 6.6};
+    skein_track_detect_params p;
+    long n1, n2;
+    (void)state;
+    rng_state = 5;
+    render(img, 40, 40, 10, pos, 5, 1.8, 100, 2.0);
+    skein_track_detect_params_default(&p);
+    p.radius = 1.8 * sqrt(3.0);
+    p.threshold = 5;
+    SKEIN_ASSERT_OK(skein_port_set_threads(1));
+    SKEIN_ASSERT_OK(skein_track_detect(&p, img, 40, 40, 10, 0, 0, &dws, one, 64, &n1));
+    SKEIN_ASSERT_OK(skein_port_set_threads(2));
+    SKEIN_ASSERT_OK(skein_track_detect(&p, img, 40, 40, 10, 0, 0, &dws, two, 64, &n2));
+    SKEIN_ASSERT_OK(skein_port_set_threads(1));
+    assert_int_equal(n1, n2);
+    assert_true(n1 >= 5);
+    assert_memory_equal(one, two, (size_t)n1 * sizeof one[0]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -432,6 +456,7 @@ int main(void)
         cmocka_unit_test(median_removes_salt_noise),
         cmocka_unit_test(subpixel_histogram_counts),
         cmocka_unit_test(tiff_reader_formats_and_errors),
+        cmocka_unit_test(detect_thread_count_independent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -22,8 +22,6 @@
 #include "fileio.h"
 #include "model.h"
 
-const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg);
-
 static volatile sig_atomic_t interrupted;
 
 static void on_signal(int sig)

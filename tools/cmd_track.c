@@ -6,6 +6,7 @@
 #include <string.h>
 #include "skein.h"
 #include "skein_tools.h"
+#include "skein_port.h"
 #include "fileio.h"
 #include "tiff.h"
 #include "track_io.h"
@@ -22,7 +23,7 @@ typedef struct track_opts {
     int have_post;
     double grid, interp_radius, window, max_curl;
     long min_vectors;
-    int bins, slab_side;
+    int bins, slab_side, threads;
     const char *out;
     const char *input;
 } track_opts;
@@ -169,6 +170,12 @@ static int parse(int argc, char **argv, int first, track_opts *o)
             i++;
         } else if (!strcmp(a, "--max-curl"))
             VAL(max_curl, 0);
+        else if (!strcmp(a, "-t") || !strcmp(a, "--threads")) {
+            NUM(0);
+            o->threads = (int)x;
+            if (x > SKEIN_MAX_THREADS)
+                return usage_err("%s: at most SKEIN_MAX_THREADS, got '%s'", a, v);
+        }
         else if (a[0] == '-' && a[1])
             return usage_err("unknown option '%s'%s", a, "");
         else if (!o->input)
@@ -869,6 +876,9 @@ int skein_cmd_track(int argc, char **argv)
     rc = parse(argc, argv, first, &o);
     if (rc)
         return rc;
+    /* results never depend on the thread count (the detector splits over image lines) */
+    if (skein_port_set_threads(o.threads) != SKEIN_OK)
+        skein_port_set_threads(1);
     if (mode == 1)
         return run_detect(&o);
     if (mode == 2)

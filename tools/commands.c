@@ -40,7 +40,7 @@ static const char track_usage[] =
     "       skein track flow links.csv [--boundary points.csv --posterior X,Y] [--grid H]\n"
     "                   [--interp-radius 5] [--min-vectors 30] [--window 0.75] [--bins 10]\n"
     "                   [--slab-side +1|-1] [--max-curl C] -o DIR\n"
-    "       skein track STACK [all of the above] -o DIR\n"
+    "       skein track STACK [all of the above] [-t THREADS] -o DIR\n"
     "  The experimental pipeline (docs/tracking.md). STACK: an ImageJ TIFF (hyperstack XYCZT,\n"
     "  8/16/32-bit, either byte order) or a folder of TIFFs, one per frame, sorted by name;\n"
     "  calibration from the ImageJ metadata unless given. detect: TrackMate's DoG detector\n"
@@ -53,7 +53,8 @@ static const char track_usage[] =
     "  rotation about the posterior-pointing axis; slab on the +z or -z side), max curl.\n"
     "  STACK: everything: spots, links, tracks, grid, bins CSV, summary.txt, tracks.xml\n"
     "  (TrackMate), projection.png, tracks.svg, field.svg. Exit 2 on bad input (message\n"
-    "  names the file), 1 on runtime failure.\n";
+    "  names the file), 1 on runtime failure. -t: worker threads (0 = all cores); results do\n"
+    "  not depend on it.\n";
 
 static const char synth_usage[] =
     "usage: skein synth -o movie.tif [--boundary outline.csv] [--flow rotation|csv:FILE]\n"
@@ -69,11 +70,39 @@ static const char synth_usage[] =
     "  dt 4 s, pixel 0.5 um, PSF sigma 0.7 um, w 0.005. --boundary writes the cell outline\n"
     "  for `skein track --boundary` (its first line names the posterior point).\n";
 
+static const char analyze_usage[] =
+    "usage: skein analyze DIR [--grid NT NP] [--width W] [--threshold F] [--fd-points M]\n"
+    "                     [--fit-from T] [--fit-offset] [--fit-defects] [--plateau-window W]\n"
+    "                     [--plateau-rtol R] [--slab-normal X Y Z] [--slab-thickness T]\n"
+    "                     [--slab-depth D] [--slab-window F] [--no-vtp] [--quiet]\n"
+    "  Reads a fiber run directory (run.ini, series.csv, frames/fibers_*.vtp, frames/flow_*.vtp)\n"
+    "  and writes DIR/analysis.csv (per frame: energy spectral and 2nd-order FD, phi from the\n"
+    "  defect pair and from the flow, defects and their indices, |p| statistics, Hodge split,\n"
+    "  cortical-slab mean |v_x| |v_y| |v_z|), DIR/analysis_summary.txt (steady state, fit of\n"
+    "  phi(t) = phi0 exp(-(t - T)/lambda) [+ offset] with standard errors, handedness),\n"
+    "  DIR/frames/polarity_*.vtp and energy.svg, phi.svg, omega.svg. Defaults: grid 32 x 64,\n"
+    "  width 1.5 x the mean anchor spacing, threshold 0.5 (x max |p|), 33 FD points, plateau\n"
+    "  window 1/4 of the run with rtol 0.01, slab normal z, thickness 0.2 c, window 0.75.\n"
+    "  See docs/analysis.md. Exit: 0 ok, 1 write failure, 2 bad directory or files.\n";
+
+static const char perturb_usage[] =
+    "usage: skein perturb DIR --aspect AR -o NEW.ini\n"
+    "  From the last checkpoint of a sphere run DIR (checkpoint.skc, run.ini, series.csv):\n"
+    "  the prolate spheroid with the sphere's surface area and a/b = AR (AR >= 1), its long axis\n"
+    "  perpendicular to the current rotation axis (last omega of series.csv), every anchor\n"
+    "  moved by the equal-area map, every fiber rotated rigidly so it is clamped along the new\n"
+    "  inward normal, everything in the frame where x is the long axis and the rotation axis\n"
+    "  is z (phi = 90 deg). Writes NEW.ini (the run's config with [periphery] shape = spheroid,\n"
+    "  axes, [fibers] count = 0 and initial_state) and NEW.skc next to it. See docs/analysis.md.\n"
+    "  Exit: 0 ok, 1 write failure, 2 bad arguments or run directory.\n";
+
 const skein_cmd skein_tool_commands[] = {
     {"run", skein_cmd_run, "run a simulation from a config file", run_usage},
     {"sample", skein_cmd_sample, "flow velocity at given points (t = 0 state)", sample_usage},
     {"track", skein_cmd_track, "tracer tracking pipeline: detect, link, flow statistics", track_usage},
     {"synth", skein_cmd_synth, "synthetic tracer movie from a known flow", synth_usage},
+    {"analyze", skein_cmd_analyze, "measures of a fiber run: energy, polarity defects, phi, slab flow, fits", analyze_usage},
+    {"perturb", skein_cmd_perturb, "sphere run -> equal-area prolate spheroid start (the paper's protocol)", perturb_usage},
     {"info", skein_cmd_info, "build info, compile-time sizes and memory footprint", info_usage},
     {"help", skein_cmd_help, "help on commands and configuration keys", help_usage},
     {0, 0, 0, 0}

@@ -30,9 +30,18 @@ typedef struct skein_model_ops {
     size_t (*state_bytes)(const void *self);                       /* checkpoint payload size */
     int (*save_state)(const void *self, unsigned char *buf, size_t len);
     int (*load_state)(void *self, const unsigned char *buf, size_t len);
+    /* velocity of the current state's flow at n points (may be NULL: `sample` unsupported).
+     * Returns 0, 2 for a point outside the cell (*bad = its index, message in err), 1 on
+     * failure. */
+    int (*sample)(void *self, size_t n, const double *x, const double *y, const double *z,
+                  double *ux, double *uy, double *uz, long *bad, char *err, size_t errlen);
 } skein_model_ops;
 
+/* The model that runs cfg (tools/models.c). */
+const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg);
+
 extern const skein_model_ops skein_model_fibers;
+extern const skein_model_ops skein_model_cell;
 extern const skein_model_ops skein_model_carpet;
 
 #endif

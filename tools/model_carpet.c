@@ -642,7 +642,7 @@ static int cm_load(void *self, const unsigned char *buf, size_t len)
 
 const skein_model_ops skein_model_carpet = {
     "carpet", cm_create, cm_destroy, cm_step, cm_time, cm_dt, cm_steps, cm_header, cm_row,
-    cm_frame, cm_static, cm_state_bytes, cm_save, cm_load,
+    cm_frame, cm_static, cm_state_bytes, cm_save, cm_load, NULL,
 };
 
 int skein_tool_carpet_sample(const skein_cfg *cfg, size_t n, const double *x, const double *y, const double *z,

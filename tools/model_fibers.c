@@ -298,6 +298,7 @@ static int fm_frame(void *self, const char *frames_dir, long index, char *err, s
     int n = s->disc.n, np = n + 2, i, p, k;
     long npts = (long)s->count * np;
     double *pts = NULL, *tan = NULL, *ten = NULL, *curv = NULL, *arc = NULL, *id = NULL, *tipd = NULL;
+    double *vel = NULL, *pol = NULL;
     long *conn = NULL, *off = NULL;
     double buf[3 * SKEIN_FIBER_POINTS];
     char name[64], path[1200];
@@ -313,7 +314,9 @@ static int fm_frame(void *self, const char *frames_dir, long index, char *err, s
     off = (long *)malloc((size_t)(s->count > 0 ? s->count : 1) * sizeof(long));
     id = (double *)malloc((size_t)(s->count > 0 ? s->count : 1) * sizeof(double));
     tipd = (double *)malloc(3 * (size_t)(s->count > 0 ? s->count : 1) * sizeof(double));
-    if (!pts || !tan || !ten || !curv || !arc || !conn || !off || !id || !tipd) {
+    pol = (double *)malloc(3 * (size_t)(s->count > 0 ? s->count : 1) * sizeof(double));
+    vel = (double *)malloc(3 * nz * sizeof(double));
+    if (!pts || !tan || !ten || !curv || !arc || !conn || !off || !id || !tipd || !pol || !vel) {
         snprintf(err, errlen, "%s: out of memory for frame %ld", frames_dir, index);
         goto done;
     }
@@ -326,14 +329,24 @@ static int fm_frame(void *self, const char *frames_dir, long index, char *err, s
         for (p = 0; p < np; p++)
             curv[base + p] = sqrt(buf[3 * p] * buf[3 * p] + buf[3 * p + 1] * buf[3 * p + 1] + buf[3 * p + 2] * buf[3 * p + 2]);
         skein_fiber_tension_points(&s->disc, f, ten + base);
+        skein_fiber_velocity_points(&s->disc, f, vel + 3 * base);
         for (p = 0; p < np; p++) {
             arc[base + p] = s->disc.s[p];
             conn[base + p] = base + p;
         }
         off[i] = base + np;
         id[i] = i;
-        for (k = 0; k < 3; k++)
-            tipd[3 * i + k] = pts[3 * (base + np - 1) + k] - f->anchor[k];
+        {
+            double nrm = 0;
+            for (k = 0; k < 3; k++) {
+                tipd[3 * i + k] = pts[3 * (base + np - 1) + k] - f->anchor[k];
+                nrm += tipd[3 * i + k] * tipd[3 * i + k];
+            }
+            nrm = nrm > 0 ? 1.0 / sqrt(nrm) : 0.0;
+            /* polarity: unit vector from the minus (clamped) end to the plus end */
+            for (k = 0; k < 3; k++)
+                pol[3 * i + k] = tipd[3 * i + k] * nrm;
+        }
     }
     skein_vtk_poly_init(&poly);
     poly.n_points = npts;
@@ -345,8 +358,10 @@ static int fm_frame(void *self, const char *frames_dir, long index, char *err, s
     skein_vtk_add_point_data(&poly, "curvature", 1, curv);
     skein_vtk_add_point_data(&poly, "arclength", 1, arc);
     skein_vtk_add_point_data(&poly, "tangent", 3, tan);
+    skein_vtk_add_point_data(&poly, "velocity", 3, vel);
     skein_vtk_add_cell_data(&poly, "fiber_id", 1, id);
     skein_vtk_add_cell_data(&poly, "tip_displacement", 3, tipd);
+    skein_vtk_add_cell_data(&poly, "polarity", 3, pol);
     snprintf(name, sizeof name, "fibers_%06ld.vtp", index);
     if (skein_tool_path_join(path, sizeof path, frames_dir, name) != 0) {
         snprintf(err, errlen, "%s: path too long", frames_dir);
@@ -363,6 +378,8 @@ done:
     free(off);
     free(id);
     free(tipd);
+    free(pol);
+    free(vel);
     return rc;
 }
 
@@ -434,5 +451,5 @@ static int fm_load(void *self, const unsigned char *buf, size_t len)
 
 const skein_model_ops skein_model_fibers = {
     "fibers", fm_create, fm_destroy, fm_step, fm_time, fm_dt, fm_steps, fm_header, fm_row,
-    fm_frame, NULL, fm_state_bytes, fm_save, fm_load,
+    fm_frame, NULL, fm_state_bytes, fm_save, fm_load, NULL,
 };

@@ -3,11 +3,9 @@
 #include <stddef.h>
 #include "model.h"
 
-const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg);
-
 const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg)
 {
     if (!cfg->has_carpet)
-        return &skein_model_fibers;
+        return &skein_model_cell;
     return &skein_model_carpet;
 }

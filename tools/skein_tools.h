@@ -39,5 +39,7 @@ int skein_cmd_run(int argc, char **argv);
 int skein_cmd_help(int argc, char **argv);
 int skein_cmd_track(int argc, char **argv);
 int skein_cmd_synth(int argc, char **argv);
+int skein_cmd_analyze(int argc, char **argv);
+int skein_cmd_perturb(int argc, char **argv);
 
 #endif

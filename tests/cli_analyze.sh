@@ -1,0 +1,135 @@
+#!/bin/sh
+# skein analyze / skein perturb end to end.
+# A: a synthetic run directory with a known answer: 400 fibers on a sphere of radius 3, each a
+#    circular arc of curvature 0.8 bent along omega x x (a rigid-rotation bed about an axis at
+#    30 deg to x) and flow samples of the rigid rotation: analyze must find two +1 defects on
+#    the axis (phi 30 deg), phi from the flow 30 deg, the exact arc energy N (E/2) k^2 L.
+# B: a tiny real run -> analyze -> perturb --aspect 1.5 -> run continues from the state
+#    (the energy of the first frame equals the sphere's last: fibers moved rigidly).
+# C: bad input exits 2.
+. "$(dirname "$0")/lib_cli.sh"
+d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
+command -v python3 >/dev/null || { echo "python3 missing: skipped"; exit 0; }
+
+mkdir -p "$d/syn/frames"
+cat > "$d/syn/run.ini" <<INI
+[periphery]
+shape = sphere
+radius = 3
+[fibers]
+length = 1
+nodes = 12
+bending_rigidity = 0.0025
+INI
+python3 - "$d/syn" <<'PY' || fail "generator failed"
+import math, sys
+out = sys.argv[1]
+N, R, L, k, n = 400, 3.0, 1.0, 0.8, 12
+ang = math.radians(30.0)
+om = (math.cos(ang), math.sin(ang) * math.cos(0.4), math.sin(ang) * math.sin(0.4))
+def cross(a, b): return (a[1]*b[2]-a[2]*b[1], a[2]*b[0]-a[0]*b[2], a[0]*b[1]-a[1]*b[0])
+def unit(a):
+    m = math.sqrt(sum(c*c for c in a)); return tuple(c/m for c in a)
+s_pts = [0.0] + [L*(1-math.cos(math.pi*(j+0.5)/n))/2 for j in range(n)] + [L]
+pts, tan, cur, arc = [], [], [], []
+ga = math.pi*(3-math.sqrt(5))
+for i in range(N):
+    z = 1-2*(i+0.5)/N; r = math.sqrt(1-z*z)
+    a = (R*z, R*r*math.cos(ga*i), R*r*math.sin(ga*i))
+    nin = tuple(-c/R for c in a)
+    e = unit(cross(om, a))
+    for s in s_pts:
+        pts.append(tuple(a[c] + math.sin(k*s)/k*nin[c] + (1-math.cos(k*s))/k*e[c] for c in range(3)))
+        tan.append(tuple(math.cos(k*s)*nin[c] + math.sin(k*s)*e[c] for c in range(3)))
+        cur.append(k); arc.append(s)
+npt = len(pts); m = n + 2
+def arr(name, vals, comps, typ="Float64"):
+    body = " ".join(repr(v) for v in vals)
+    return '<DataArray type="%s" Name="%s" NumberOfComponents="%d" format="ascii">\n%s\n</DataArray>\n' % (typ, name, comps, body)
+with open(out + "/frames/fibers_000000.vtp", "w") as f:
+    f.write('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" header_type="UInt64">\n<PolyData>\n')
+    f.write('<Piece NumberOfPoints="%d" NumberOfVerts="0" NumberOfLines="%d" NumberOfStrips="0" NumberOfPolys="0">\n' % (npt, N))
+    f.write("<PointData>\n" + arr("tension", [0.0]*npt, 1) + arr("curvature", cur, 1) + arr("arclength", arc, 1)
+            + arr("tangent", [c for t in tan for c in t], 3) + "</PointData>\n<CellData>\n</CellData>\n")
+    f.write("<Points>\n" + arr("Points", [c for p in pts for c in p], 3) + "</Points>\n")
+    f.write('<Lines>\n<DataArray type="Int64" Name="connectivity" format="ascii">\n%s\n</DataArray>\n' % " ".join(str(i) for i in range(npt)))
+    f.write('<DataArray type="Int64" Name="offsets" format="ascii">\n%s\n</DataArray>\n</Lines>\n' % " ".join(str(m*(i+1)) for i in range(N)))
+    f.write("</Piece>\n</PolyData>\n</VTKFile>\n")
+fp, fv = [], []
+for i in range(-5, 6):
+    for j in range(-5, 6):
+        for l in range(-5, 6):
+            x = (0.5*i, 0.5*j, 0.5*l)
+            if sum(c*c for c in x) < 2.9**2:
+                fp.append(x); fv.append(cross(om, x))
+with open(out + "/frames/flow_000000.vtp", "w") as f:
+    f.write('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" header_type="UInt64">\n<PolyData>\n')
+    f.write('<Piece NumberOfPoints="%d" NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="0">\n' % len(fp))
+    f.write("<PointData>\n" + arr("velocity", [c for v in fv for c in v], 3) + "</PointData>\n<CellData>\n</CellData>\n")
+    f.write("<Points>\n" + arr("Points", [c for p in fp for c in p], 3) + "</Points>\n</Piece>\n</PolyData>\n</VTKFile>\n")
+PY
+"$SKEIN" analyze "$d/syn" --quiet || fail "analyze (synthetic) exited $?"
+for f in analysis.csv analysis_summary.txt energy.svg phi.svg omega.svg frames/polarity_000000.vtp; do
+    [ -s "$d/syn/$f" ] || fail "missing $f"
+done
+python3 - "$d/syn/analysis.csv" <<'PY' || fail "synthetic answers wrong"
+import csv, math, sys
+r = list(csv.DictReader(open(sys.argv[1])))[0]
+exact = 400 * 0.5 * 0.0025 * 0.8**2 * 1.0
+checks = [
+    ("energy_spectral", abs(float(r["energy_spectral"]) - exact) / exact < 1e-12),
+    ("energy_fd", abs(float(r["energy_fd"]) - exact) / exact < 1e-3),
+    ("n_defects", int(r["n_defects"]) == 2), ("index_sum", int(r["index_sum"]) == 2),
+    ("phi_defects", abs(float(r["phi_defects"]) - 30) < 2.0),
+    ("phi_flow", abs(float(r["phi_flow"]) - 30) < 1e-6),
+    ("rigid_fraction", abs(float(r["rigid_fraction"]) - 1) < 1e-9),
+    ("psi_defect_angle", float(r["psi_defect_angle"]) < 3.0),
+]
+print("synthetic:", {k: r[k] for k in ("energy_spectral", "energy_fd", "phi_defects", "phi_flow", "psi_defect_angle")})
+bad = [n for n, ok in checks if not ok]
+if bad: print("failed:", bad); sys.exit(1)
+PY
+
+# B: real tiny run, perturbation, continuation
+cat > "$d/tiny.ini" <<INI
+[run]
+dt = 0.01
+t_final = 0.5
+output_interval = 0.25
+checkpoint_interval = 0.5
+threads = 1
+[periphery]
+shape = sphere
+radius = 2
+nodes = 200
+[fibers]
+count = 24
+nodes = 12
+motor_force = 0.2
+perturbation = 0.05
+[output]
+flow_slices = 1
+INI
+"$SKEIN" run "$d/tiny.ini" -o "$d/tiny.out" --quiet > /dev/null 2>&1 || fail "tiny run exited $?"
+"$SKEIN" analyze "$d/tiny.out" --quiet || fail "analyze (tiny run) exited $?"
+[ "$(wc -l < "$d/tiny.out/analysis.csv")" -ge 3 ] || fail "analysis.csv has too few rows"
+"$SKEIN" perturb "$d/tiny.out" --aspect 1.5 -o "$d/p15.ini" > "$d/perturb.txt" || fail "perturb exited $?"
+[ -s "$d/p15.skc" ] || fail "no p15.skc"
+grep -q "^shape = spheroid" "$d/p15.ini" || fail "p15.ini is not a spheroid"
+grep -q "^initial_state = p15.skc" "$d/p15.ini" || fail "p15.ini does not start from p15.skc"
+"$SKEIN" run "$d/p15.ini" -o "$d/p15.out" --quiet > /dev/null 2>&1 || fail "run from the perturbed state exited $?"
+python3 - "$d/tiny.out/series.csv" "$d/p15.out/series.csv" <<'PY' || fail "perturbed run did not start from the moved fibers"
+import csv, sys
+a = list(csv.DictReader(open(sys.argv[1])))[-1]
+b = list(csv.DictReader(open(sys.argv[2])))[0]
+ea, eb = float(a["energy"]), float(b["energy"])
+print("energy: sphere last %.12g, spheroid first %.12g" % (ea, eb))
+sys.exit(0 if abs(ea - eb) <= 1e-9 * abs(ea) else 1)
+PY
+
+# C: bad input
+"$SKEIN" analyze "$d/nonexistent" 2>/dev/null; [ $? -eq 2 ] || fail "analyze on a missing dir should exit 2"
+"$SKEIN" perturb "$d/tiny.out" -o "$d/x.ini" 2>/dev/null; [ $? -eq 2 ] || fail "perturb without --aspect should exit 2"
+"$SKEIN" perturb "$d/p15.out" --aspect 1.5 -o "$d/x.ini" 2>/dev/null; [ $? -eq 2 ] || fail "perturb of a spheroid run should exit 2"
+"$SKEIN" analyze "$d/syn" --grid 3 8 2>/dev/null; [ $? -eq 2 ] || fail "bad --grid should exit 2"
+echo "cli_analyze: ok"

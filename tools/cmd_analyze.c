@@ -1,0 +1,690 @@
+/* skein analyze DIR: per-frame measures of a fiber run (docs/analysis.md). */
+#include <errno.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include "skein.h"
+#include "skein_analysis.h"
+#include "skein_flowfit.h"
+#include "skein_tools.h"
+#include "config.h"
+#include "fileio.h"
+#include "plot_svg.h"
+#include "run_series.h"
+#include "vtk.h"
+#include "vtp_read.h"
+
+#define PI_ 3.14159265358979323846
+
+typedef struct an_opts {
+    const char *dir;
+    int n_theta, n_phi, fd_points, fit_offset, quiet, with_vtp;
+    double width, threshold, fit_from, plateau_window, plateau_rtol;
+    skein_analysis_slab_params slab;
+    int fit_source;       /* 0 auto (series phi, else defects), 1 defects */
+} an_opts;
+
+typedef struct frame_row {
+    double t, e_series, e_spec, e_fd, phi_def, phi_flow, phi_series, om[3], frac;
+    int n_def, index_sum;
+    double d[2][3];
+    int d_index[2];
+    double pmean, pmin, pmax, psi_dev, div_free, curl_free;
+    long slab_n;
+    double slab[3];
+} frame_row;
+
+static int file_exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+static int usage_error(const char *msg, const char *arg)
+{
+    fprintf(stderr, "skein analyze: %s%s%s\n", msg, arg ? ": " : "", arg ? arg : "");
+    return SKEIN_EXIT_USAGE;
+}
+
+static int parse_args(int argc, char **argv, an_opts *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    o->n_theta = 32;
+    o->n_phi = 64;
+    o->fd_points = 33;
+    o->threshold = 0.5;
+    o->fit_from = NAN;
+    o->plateau_window = NAN;
+    o->plateau_rtol = 1e-2;
+    o->with_vtp = 1;
+    skein_analysis_slab_params_default(&o->slab);
+    o->slab.thickness = NAN;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int more = i + 1 < argc;
+#define NUM(dst) do { char *e_; if (!more) return usage_error("missing value after", a); (dst) = strtod(argv[++i], &e_); if (*e_) return usage_error("not a number", argv[i]); } while (0)
+        if (!strcmp(a, "--grid")) {
+            double t1, t2;
+            NUM(t1);
+            NUM(t2);
+            o->n_theta = (int)t1;
+            o->n_phi = (int)t2;
+        } else if (!strcmp(a, "--width")) NUM(o->width);
+        else if (!strcmp(a, "--threshold")) NUM(o->threshold);
+        else if (!strcmp(a, "--fd-points")) { double v; NUM(v); o->fd_points = (int)v; }
+        else if (!strcmp(a, "--fit-from")) NUM(o->fit_from);
+        else if (!strcmp(a, "--fit-offset")) o->fit_offset = 1;
+        else if (!strcmp(a, "--fit-defects")) o->fit_source = 1;
+        else if (!strcmp(a, "--plateau-window")) NUM(o->plateau_window);
+        else if (!strcmp(a, "--plateau-rtol")) NUM(o->plateau_rtol);
+        else if (!strcmp(a, "--slab-thickness")) NUM(o->slab.thickness);
+        else if (!strcmp(a, "--slab-depth")) NUM(o->slab.depth);
+        else if (!strcmp(a, "--slab-window")) NUM(o->slab.window);
+        else if (!strcmp(a, "--slab-normal")) { NUM(o->slab.normal[0]); NUM(o->slab.normal[1]); NUM(o->slab.normal[2]); }
+        else if (!strcmp(a, "--no-vtp")) o->with_vtp = 0;
+        else if (!strcmp(a, "--quiet")) o->quiet = 1;
+        else if (a[0] == '-') return usage_error("unknown option", a);
+        else if (!o->dir) o->dir = a;
+        else return usage_error("more than one run directory", a);
+#undef NUM
+    }
+    if (!o->dir)
+        return usage_error("missing run directory (usage: skein analyze DIR)", NULL);
+    if (o->n_theta < 4 || o->n_theta > SKEIN_ANALYSIS_MAX_THETA || o->n_phi < 8 || o->n_phi > SKEIN_ANALYSIS_MAX_PHI || o->n_phi % 2)
+        return usage_error("--grid NT NP out of range (4..SKEIN_ANALYSIS_MAX_THETA, even 8..SKEIN_ANALYSIS_MAX_PHI; see skein info)", NULL);
+    if (o->fd_points < 4 || o->fd_points > SKEIN_ANALYSIS_MAX_CURVE)
+        return usage_error("--fd-points out of range 4..SKEIN_ANALYSIS_MAX_CURVE", NULL);
+    if (!(o->threshold > 0) || o->width < 0 || !(o->plateau_rtol > 0))
+        return usage_error("--threshold and --plateau-rtol must be > 0, --width >= 0", NULL);
+    return 0;
+}
+
+/* the polarity grid as a surface (quads between cell centres, polygons closing the poles),
+   with the defects as short spikes along the outward normal */
+static int write_polarity_vtp(const char *path, const skein_analysis_grid *g, const skein_analysis_defects *d,
+                              int binary, char *err, size_t errlen)
+{
+    long nc = g->cells, np = nc + 2L * d->count, nq = (long)(g->n_theta - 1) * g->n_phi + 2, i, j, k;
+    double *pts = malloc(3 * (size_t)np * sizeof(double)), *pv = calloc(3 * (size_t)np, sizeof(double));
+    double *pm = calloc((size_t)np, sizeof(double)), *u = calloc((size_t)np, sizeof(double));
+    double *ps = calloc((size_t)np, sizeof(double)), *di = calloc((size_t)np, sizeof(double));
+    long *pc = malloc((size_t)(4 * nq + 2 * g->n_phi) * sizeof(long)), *po = malloc((size_t)nq * sizeof(long));
+    long *lc = malloc((size_t)(2 * d->count + 1) * sizeof(long)), *lo = malloc((size_t)(d->count + 1) * sizeof(long));
+    long q = 0, nn = 0;
+    skein_vtk_poly poly;
+    int rc = -1;
+    if (!pts || !pv || !pm || !u || !ps || !di || !pc || !po || !lc || !lo) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        goto done;
+    }
+    for (i = 0; i < nc; i++) {
+        for (k = 0; k < 3; k++) {
+            pts[3 * i + k] = g->x[i][k];
+            pv[3 * i + k] = g->p[i][k];
+        }
+        pm[i] = g->pmag[i];
+        u[i] = g->u[i];
+        ps[i] = g->psi[i];
+    }
+    for (i = 0; i < d->count; i++) {
+        double xs[3], nr[3];
+        skein_analysis_ellipsoid_project(g->axes, d->x[i], xs, nr);
+        for (k = 0; k < 3; k++) {
+            pts[3 * (nc + 2 * i) + k] = xs[k];
+            pts[3 * (nc + 2 * i + 1) + k] = xs[k] + 0.1 * g->axes[0] * nr[k];
+        }
+        di[nc + 2 * i] = di[nc + 2 * i + 1] = d->index[i];
+        pm[nc + 2 * i] = pm[nc + 2 * i + 1] = d->pmag[i];
+        lc[2 * i] = nc + 2 * i;
+        lc[2 * i + 1] = nc + 2 * i + 1;
+        lo[i] = 2 * (i + 1);
+    }
+    for (i = 0; i + 1 < g->n_theta; i++)
+        for (j = 0; j < g->n_phi; j++) {
+            long jn = (j + 1) % g->n_phi;
+            pc[nn++] = i * g->n_phi + j;
+            pc[nn++] = i * g->n_phi + jn;
+            pc[nn++] = (i + 1) * g->n_phi + jn;
+            pc[nn++] = (i + 1) * g->n_phi + j;
+            po[q++] = nn;
+        }
+    for (j = 0; j < g->n_phi; j++)
+        pc[nn++] = j;
+    po[q++] = nn;
+    for (j = g->n_phi; j-- > 0;)
+        pc[nn++] = (long)(g->n_theta - 1) * g->n_phi + j;
+    po[q++] = nn;
+    skein_vtk_poly_init(&poly);
+    poly.n_points = np;
+    poly.points = pts;
+    poly.n_lines = d->count;
+    poly.line_conn = lc;
+    poly.line_offsets = lo;
+    poly.n_polys = q;
+    poly.poly_conn = pc;
+    poly.poly_offsets = po;
+    skein_vtk_add_point_data(&poly, "polarity", 3, pv);
+    skein_vtk_add_point_data(&poly, "pmag", 1, pm);
+    skein_vtk_add_point_data(&poly, "potential_U", 1, u);
+    skein_vtk_add_point_data(&poly, "stream_function", 1, ps);
+    skein_vtk_add_point_data(&poly, "defect_index", 1, di);
+    rc = skein_vtk_write(path, &poly, binary, err, errlen);
+done:
+    free(pts); free(pv); free(pm); free(u); free(ps); free(di); free(pc); free(po); free(lc); free(lo);
+    return rc;
+}
+
+static double angle_lines(const double a[3], const double b[3])
+{
+    double c = fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) /
+               sqrt((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
+    return acos(c > 1 ? 1 : c) * 180 / PI_;
+}
+
+/* One frame: read fibers (and flow samples), compute the row. Returns 0, -1 (no such frame),
+   2 (bad input), 1 (runtime). */
+static int do_frame(const an_opts *o, const skein_cfg *cfg, long k, skein_analysis_grid *g,
+                    skein_analysis_hodge_ws *hws, double axes[3], frame_row *row, char *err, size_t errlen)
+{
+    char name[64], path[1400];
+    skein_tool_vtp v;
+    const double *pts, *tan, *curv, *arc, *off;
+    long npts, nl, i, cnt;
+    int rc, comps;
+    double *pos = NULL, *pv = NULL, e_spec = 0, e_fd = 0, width;
+    static skein_fiber_disc disc;
+    int disc_n = -1;
+    skein_analysis_defects def;
+    skein_analysis_hodge h;
+    skein_status st;
+    snprintf(name, sizeof name, "frames/fibers_%06ld.vtp", k);
+    skein_tool_path_join(path, sizeof path, o->dir, name);
+    if (!file_exists(path))
+        return -1;
+    if ((rc = skein_tool_vtp_read(path, &v, err, errlen)) != 0)
+        return rc < 0 ? 2 : rc;
+    pts = skein_tool_vtp_get(&v, "Points", 2, &comps, &npts);
+    tan = skein_tool_vtp_get(&v, "tangent", 0, NULL, NULL);
+    curv = skein_tool_vtp_get(&v, "curvature", 0, NULL, NULL);
+    arc = skein_tool_vtp_get(&v, "arclength", 0, NULL, NULL);
+    off = skein_tool_vtp_get(&v, "offsets", 4, NULL, &nl);
+    if (!pts || comps != 3 || !tan || !curv || !arc || !off || nl != v.n_lines || npts != 3 * v.n_points || nl < 1) {
+        snprintf(err, errlen, "%s: not a fiber frame (needs Points, lines and point data tangent, curvature, arclength)", path);
+        skein_tool_vtp_free(&v);
+        return 2;
+    }
+    pos = malloc(3 * (size_t)nl * sizeof(double));
+    pv = malloc(3 * (size_t)nl * sizeof(double));
+    if (!pos || !pv) {
+        snprintf(err, errlen, "out of memory");
+        rc = 1;
+        goto done;
+    }
+    for (i = 0; i < nl; i++) {
+        long b = i ? (long)off[i - 1] : 0, e = (long)off[i], np = e - b, j, c;
+        double L, tip[3], nrm[3], dn = 0, m = 0, fd, rs[3 * SKEIN_ANALYSIS_MAX_CURVE];
+        if (np < 6 || np - 2 > SKEIN_FIBER_NODES || e > v.n_points || b < 0) {
+            snprintf(err, errlen, "%s: fiber %ld has %ld points (needs 6..%d)", path, i, np, SKEIN_FIBER_NODES + 2);
+            rc = 2;
+            goto done;
+        }
+        L = arc[e - 1];
+        if ((int)(np - 2) != disc_n || fabs(disc.length - L) > 1e-12 * L) {
+            if (skein_fiber_disc_init(&disc, (int)(np - 2), L) != SKEIN_OK) {
+                snprintf(err, errlen, "%s: fiber %ld: bad length %g", path, i, L);
+                rc = 2;
+                goto done;
+            }
+            disc_n = (int)(np - 2);
+        }
+        for (j = 0; j < np - 2; j++)
+            e_spec += 0.5 * cfg->fibers.bending_rigidity * disc.w[j] * curv[b + 1 + j] * curv[b + 1 + j];
+        st = skein_analysis_resample_points(arc + b, pts + 3 * b, (int)np, L, o->fd_points, rs);
+        if (st == SKEIN_OK)
+            st = skein_analysis_energy_fd(rs, o->fd_points, L / (o->fd_points - 1), cfg->fibers.bending_rigidity, &fd);
+        if (st != SKEIN_OK) {
+            snprintf(err, errlen, "%s: fiber %ld: %s", path, i, skein_status_str(st));
+            rc = 2;
+            goto done;
+        }
+        e_fd += fd;
+        for (c = 0; c < 3; c++) {
+            pos[3 * i + c] = pts[3 * b + c];
+            tip[c] = pts[3 * (e - 1) + c] - pts[3 * b + c];
+            nrm[c] = tan[3 * b + c];
+            m += nrm[c] * nrm[c];
+        }
+        m = sqrt(m);
+        for (c = 0; c < 3; c++) {
+            nrm[c] /= m;
+            dn += tip[c] * nrm[c];
+        }
+        for (c = 0; c < 3; c++)
+            pv[3 * i + c] = (tip[c] - dn * nrm[c]) / L;
+    }
+    row->e_spec = e_spec;
+    row->e_fd = e_fd;
+    if (!(axes[0] > 0)) { /* no shape in the config: a sphere through the mean anchor radius */
+        double r = 0;
+        for (i = 0; i < nl; i++)
+            r += sqrt(pos[3 * i] * pos[3 * i] + pos[3 * i + 1] * pos[3 * i + 1] + pos[3 * i + 2] * pos[3 * i + 2]);
+        axes[0] = axes[1] = axes[2] = r / nl;
+    }
+    {
+        double area = axes[1] == axes[2] ? skein_analysis_spheroid_area(axes[0], axes[1])
+                                         : 4 * PI_ * pow(axes[0] * axes[1] * axes[2], 2.0 / 3.0);
+        width = o->width > 0 ? o->width : 1.5 * sqrt(area / nl);
+    }
+    if ((st = skein_analysis_grid_init(g, axes, o->n_theta, o->n_phi, width)) != SKEIN_OK ||
+        (st = skein_analysis_grid_average(g, (size_t)nl, pos, pv)) != SKEIN_OK) {
+        snprintf(err, errlen, "%s: polarity grid: %s", path, skein_status_str(st));
+        rc = 1;
+        goto done;
+    }
+    st = skein_analysis_find_defects(g, (size_t)nl, pos, pv, o->threshold, 0, 0, &def);
+    if (st != SKEIN_OK && st != SKEIN_ERR_LIMIT) {
+        snprintf(err, errlen, "%s: defects: %s", path, skein_status_str(st));
+        rc = 1;
+        goto done;
+    }
+    row->n_def = def.count;
+    row->index_sum = def.index_sum;
+    {
+        double axis[3];
+        int a = 0, c;
+        row->d_index[0] = row->d_index[1] = 0;
+        for (c = 0; c < 3; c++)
+            row->d[0][c] = row->d[1][c] = NAN;
+        for (i = 0; i < def.count && a < 2; i++)
+            if (def.index[i] == 1) {
+                for (c = 0; c < 3; c++)
+                    row->d[a][c] = def.x[i][c];
+                row->d_index[a++] = 1;
+            }
+        skein_analysis_defect_axis(&def, axis, &row->phi_def);
+        row->psi_dev = row->div_free = row->curl_free = NAN;
+        if (skein_analysis_hodge_solve(g, hws, 0, 0, &h) == SKEIN_OK) {
+            double pa[3] = {h.psi_max_x[0] - h.psi_min_x[0], h.psi_max_x[1] - h.psi_min_x[1], h.psi_max_x[2] - h.psi_min_x[2]};
+            row->div_free = h.div_free;
+            row->curl_free = h.curl_free;
+            if (isfinite(row->phi_def))
+                row->psi_dev = angle_lines(pa, axis);
+        }
+    }
+    {
+        double s = 0, a = 0, mn = INFINITY, mx = 0;
+        int c;
+        for (c = 0; c < g->cells; c++) {
+            s += g->area[c] * g->pmag[c];
+            a += g->area[c];
+            if (g->pmag[c] < mn) mn = g->pmag[c];
+            if (g->pmag[c] > mx) mx = g->pmag[c];
+        }
+        row->pmean = s / a;
+        row->pmin = mn;
+        row->pmax = mx;
+    }
+    if (o->with_vtp) {
+        snprintf(name, sizeof name, "frames/polarity_%06ld.vtp", k);
+        skein_tool_path_join(path, sizeof path, o->dir, name);
+        if (write_polarity_vtp(path, g, &def, cfg->output.vtk_binary, err, errlen) != 0) {
+            rc = 1;
+            goto done;
+        }
+    }
+    /* flow samples, when the run wrote them */
+    row->phi_flow = row->frac = NAN;
+    row->om[0] = row->om[1] = row->om[2] = NAN;
+    row->slab_n = 0;
+    row->slab[0] = row->slab[1] = row->slab[2] = NAN;
+    skein_tool_vtp_free(&v);
+    snprintf(name, sizeof name, "frames/flow_%06ld.vtp", k);
+    skein_tool_path_join(path, sizeof path, o->dir, name);
+    if (file_exists(path)) {
+        const double *fx, *fv;
+        long nf, nv;
+        if ((rc = skein_tool_vtp_read(path, &v, err, errlen)) != 0) {
+            rc = 2;
+            goto done;
+        }
+        fx = skein_tool_vtp_get(&v, "Points", 2, NULL, &nf);
+        fv = skein_tool_vtp_get(&v, "velocity", 0, &comps, &nv);
+        if (!fx || !fv || comps != 3 || nv != nf) {
+            snprintf(err, errlen, "%s: flow frame needs Points and a 3-component point array 'velocity'", path);
+            rc = 2;
+            goto done;
+        }
+        cnt = nf / 3;
+        {
+            double *x = malloc(3 * (size_t)cnt * sizeof(double)), c0[3] = {0, 0, 0};
+            skein_rigid_fit fit;
+            skein_analysis_slab sl;
+            if (!x) {
+                rc = 1;
+                goto done;
+            }
+            for (i = 0; i < cnt; i++) {
+                x[i] = fx[3 * i];
+                x[cnt + i] = fx[3 * i + 1];
+                x[2 * cnt + i] = fx[3 * i + 2];
+            }
+            {
+                double *u = malloc(3 * (size_t)cnt * sizeof(double));
+                if (u) {
+                    for (i = 0; i < cnt; i++) {
+                        u[i] = fv[3 * i];
+                        u[cnt + i] = fv[3 * i + 1];
+                        u[2 * cnt + i] = fv[3 * i + 2];
+                    }
+                    if (cnt >= 3 && skein_flow_rigid_fit((size_t)cnt, x, x + cnt, x + 2 * cnt, NULL, u, u + cnt, u + 2 * cnt,
+                                                         c0, &fit) == SKEIN_OK) {
+                        row->phi_flow = fit.phi_deg;
+                        row->frac = fit.fraction;
+                        memcpy(row->om, fit.omega, sizeof row->om);
+                    }
+                    free(u);
+                }
+            }
+            free(x);
+            {
+                skein_analysis_slab_params sp = o->slab;
+                memcpy(sp.axes, axes, sizeof sp.axes);
+                if (!(sp.thickness > 0))
+                    sp.thickness = 0.2 * axes[2];
+                if (skein_analysis_slab_stats(&sp, (size_t)cnt, fx, fv, &sl) == SKEIN_OK) {
+                    row->slab_n = sl.count;
+                    memcpy(row->slab, sl.mean_abs, sizeof row->slab);
+                }
+            }
+        }
+    }
+    rc = 0;
+done:
+    skein_tool_vtp_free(&v);
+    free(pos);
+    free(pv);
+    return rc;
+}
+
+static void summary_line(FILE *f, FILE *echo, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vfprintf(f, fmt, ap);
+    va_end(ap);
+    if (echo) {
+        va_start(ap, fmt);
+        vfprintf(echo, fmt, ap);
+        va_end(ap);
+    }
+}
+
+int skein_cmd_analyze(int argc, char **argv)
+{
+    an_opts o;
+    skein_cfg *cfg = NULL;
+    skein_tool_series ser;
+    skein_analysis_grid *g = NULL;
+    skein_analysis_hodge_ws *hws = NULL;
+    frame_row *rows = NULL;
+    long nfr = 0, cap = 0, k;
+    char err[SKEIN_CFG_ERR_MAX + 200], path[1400];
+    double axes[3] = {0, 0, 0};
+    int rc, ret = SKEIN_EXIT_RUNTIME, have_series;
+    skein_tool_afile af;
+    FILE *f;
+    memset(&ser, 0, sizeof ser);
+    if ((rc = parse_args(argc, argv, &o)) != 0)
+        return rc;
+    cfg = malloc(sizeof *cfg);
+    g = malloc(sizeof *g);
+    hws = malloc(sizeof *hws);
+    if (!cfg || !g || !hws) {
+        fprintf(stderr, "skein analyze: out of memory\n");
+        goto out;
+    }
+    skein_tool_path_join(path, sizeof path, o.dir, "run.ini");
+    if (skein_cfg_load(path, cfg, err, sizeof err) != 0) {
+        fprintf(stderr, "skein analyze: %s\n", err);
+        ret = SKEIN_EXIT_USAGE;
+        goto out;
+    }
+    if (cfg->has_carpet) {
+        fprintf(stderr, "skein analyze: %s: an active-carpet run (analyze reads fiber runs)\n", path);
+        ret = SKEIN_EXIT_USAGE;
+        goto out;
+    }
+    if (cfg->periphery.shape == SKEIN_CFG_SHAPE_SPHERE)
+        axes[0] = axes[1] = axes[2] = cfg->periphery.radius;
+    else if (cfg->periphery.shape == SKEIN_CFG_SHAPE_SPHEROID || cfg->periphery.shape == SKEIN_CFG_SHAPE_ELLIPSOID)
+        memcpy(axes, cfg->periphery.axes, sizeof axes);
+    skein_tool_path_join(path, sizeof path, o.dir, "series.csv");
+    have_series = file_exists(path);
+    if (have_series && skein_tool_series_read(path, &ser, err, sizeof err) != 0) {
+        fprintf(stderr, "skein analyze: %s\n", err);
+        ret = SKEIN_EXIT_USAGE;
+        goto out;
+    }
+    for (k = 0;; k++) {
+        frame_row r;
+        memset(&r, 0, sizeof r);
+        rc = do_frame(&o, cfg, k, g, hws, axes, &r, err, sizeof err);
+        if (rc == -1)
+            break;
+        if (rc != 0) {
+            fprintf(stderr, "skein analyze: %s\n", err);
+            ret = rc == 2 ? SKEIN_EXIT_USAGE : SKEIN_EXIT_RUNTIME;
+            goto out;
+        }
+        r.t = have_series ? skein_tool_series_get(&ser, k, "t") : (double)k;
+        if (!isfinite(r.t))
+            r.t = (double)k;
+        r.e_series = skein_tool_series_get(&ser, k, "energy");
+        r.phi_series = skein_tool_series_get(&ser, k, "phi_deg");
+        if (!isfinite(r.om[0])) {
+            r.om[0] = skein_tool_series_get(&ser, k, "omega_x");
+            r.om[1] = skein_tool_series_get(&ser, k, "omega_y");
+            r.om[2] = skein_tool_series_get(&ser, k, "omega_z");
+        }
+        if (nfr == cap) {
+            frame_row *nr;
+            cap = cap ? 2 * cap : 64;
+            nr = realloc(rows, (size_t)cap * sizeof *rows);
+            if (!nr) {
+                fprintf(stderr, "skein analyze: out of memory\n");
+                goto out;
+            }
+            rows = nr;
+        }
+        rows[nfr++] = r;
+    }
+    if (nfr == 0) {
+        fprintf(stderr, "skein analyze: %s: no frames/fibers_000000.vtp (is this a fiber run directory?)\n", o.dir);
+        ret = SKEIN_EXIT_USAGE;
+        goto out;
+    }
+    skein_tool_path_join(path, sizeof path, o.dir, "analysis.csv");
+    if (!(f = skein_tool_afile_open(&af, path))) {
+        fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
+        goto out;
+    }
+    fputs("frame,t,energy_series,energy_spectral,energy_fd,phi_defects,phi_flow,phi_series,omega_x,omega_y,omega_z,"
+          "rigid_fraction,n_defects,index_sum,d1_x,d1_y,d1_z,d1_index,d2_x,d2_y,d2_z,d2_index,pmag_mean,pmag_min,"
+          "pmag_max,psi_defect_angle,hodge_div_free,hodge_curl_free,slab_count,slab_vx,slab_vy,slab_vz\n", f);
+    for (k = 0; k < nfr; k++) {
+        const frame_row *r = &rows[k];
+        fprintf(f, "%ld,%.10g,%.10g,%.10g,%.10g,%.6f,%.6f,%.6f,%.10g,%.10g,%.10g,%.6f,%d,%d,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%d,"
+                   "%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%ld,%.6g,%.6g,%.6g\n",
+                k, r->t, r->e_series, r->e_spec, r->e_fd, r->phi_def, r->phi_flow, r->phi_series, r->om[0], r->om[1],
+                r->om[2], r->frac, r->n_def, r->index_sum, r->d[0][0], r->d[0][1], r->d[0][2], r->d_index[0],
+                r->d[1][0], r->d[1][1], r->d[1][2], r->d_index[1], r->pmean, r->pmin, r->pmax, r->psi_dev, r->div_free,
+                r->curl_free, r->slab_n, r->slab[0], r->slab[1], r->slab[2]);
+    }
+    if (ferror(f) || skein_tool_afile_commit(&af) != 0) {
+        fprintf(stderr, "skein analyze: %s: write failed\n", path);
+        goto out;
+    }
+    /* time series over all series rows when present (more samples than frames) */
+    {
+        long n = have_series && ser.nrow > 0 ? ser.nrow : nfr, i, m = 0, first_i;
+        double *t = malloc((size_t)n * sizeof(double)), *e = malloc((size_t)n * sizeof(double));
+        double *ph = malloc((size_t)n * sizeof(double)), *om = malloc((size_t)n * sizeof(double));
+        double *ft = malloc((size_t)n * sizeof(double)), *fy = malloc((size_t)n * sizeof(double));
+        double *ct = malloc((size_t)(nfr + 1) * sizeof(double)), *c1 = malloc((size_t)(nfr + 1) * sizeof(double));
+        double *c2 = malloc((size_t)(nfr + 1) * sizeof(double)), *c3 = malloc((size_t)(nfr + 1) * sizeof(double));
+        double *fc = malloc(200 * sizeof(double)), *fcx = malloc(200 * sizeof(double));
+        skein_analysis_expfit fit;
+        int fit_ok = 0, at_end = 0, use_series_phi = 0;
+        size_t first = 0;
+        FILE *sf;
+        skein_tool_afile saf;
+        skein_tool_plot pl;
+        memset(&fit, 0, sizeof fit);
+        if (!t || !e || !ph || !om || !ft || !fy || !ct || !c1 || !c2 || !c3 || !fc || !fcx) {
+            fprintf(stderr, "skein analyze: out of memory\n");
+            goto series_done;
+        }
+        for (i = 0; i < n; i++) {
+            if (have_series && ser.nrow > 0) {
+                double ox = skein_tool_series_get(&ser, i, "omega_x"), oy = skein_tool_series_get(&ser, i, "omega_y");
+                double oz = skein_tool_series_get(&ser, i, "omega_z");
+                t[i] = skein_tool_series_get(&ser, i, "t");
+                e[i] = skein_tool_series_get(&ser, i, "energy");
+                ph[i] = skein_tool_series_get(&ser, i, "phi_deg");
+                om[i] = sqrt(ox * ox + oy * oy + oz * oz);
+            } else {
+                t[i] = rows[i].t;
+                e[i] = rows[i].e_spec;
+                ph[i] = rows[i].phi_def;
+                om[i] = NAN;
+            }
+            if (isfinite(ph[i]))
+                use_series_phi++;
+        }
+        use_series_phi = o.fit_source == 0 && use_series_phi >= 4;
+        for (i = 0; i < nfr; i++) {
+            ct[i] = rows[i].t;
+            c1[i] = rows[i].e_spec;
+            c2[i] = rows[i].e_fd;
+            c3[i] = rows[i].phi_def;
+        }
+        /* plateau on the energy */
+        {
+            double win = o.plateau_window;
+            long ok = 0;
+            for (i = 0; i < n; i++)
+                ok += isfinite(e[i]) && isfinite(t[i]);
+            if (!(win > 0))
+                win = 0.25 * (t[n - 1] - t[0]);
+            first = (size_t)n;
+            if (ok == n && n >= 3 && win > 0)
+                skein_analysis_plateau((size_t)n, t, e, win, o.plateau_rtol, &first, &at_end);
+        }
+        /* exponential fit of phi from fit_from (default: the first sample) */
+        first_i = 0;
+        {
+            double t0 = isfinite(o.fit_from) ? o.fit_from : (use_series_phi ? t[0] : ct[0]);
+            long src_n = use_series_phi ? n : nfr;
+            const double *st = use_series_phi ? t : ct, *sy = use_series_phi ? ph : c3;
+            for (i = 0; i < src_n; i++)
+                if (st[i] >= t0 && isfinite(sy[i])) {
+                    ft[m] = st[i] - t0;
+                    fy[m] = sy[i];
+                    m++;
+                }
+            first_i = m;
+            if (m >= 4 && skein_analysis_exp_fit((size_t)m, ft, fy, o.fit_offset, &fit) == SKEIN_OK)
+                fit_ok = 1;
+            for (i = 0; i < 200; i++) {
+                fcx[i] = t0 + (m > 0 ? ft[m - 1] : 0) * i / 199.0;
+                fc[i] = fit_ok ? fit.phi0 * exp(-(fcx[i] - t0) / fit.lambda) + fit.offset : NAN;
+            }
+            skein_tool_path_join(path, sizeof path, o.dir, "analysis_summary.txt");
+            if (!(sf = skein_tool_afile_open(&saf, path))) {
+                fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
+                goto series_done;
+            }
+            summary_line(sf, o.quiet ? NULL : stdout, "frames = %ld\n", nfr);
+            summary_line(sf, o.quiet ? NULL : stdout, "attachment_axes = %.10g %.10g %.10g\n", axes[0], axes[1], axes[2]);
+            summary_line(sf, o.quiet ? NULL : stdout, "steady_state_t = %.10g\n", first < (size_t)n ? t[first] : NAN);
+            summary_line(sf, o.quiet ? NULL : stdout, "plateau_at_end = %d\n", at_end);
+            summary_line(sf, o.quiet ? NULL : stdout, "final_energy = %.10g\n", e[n - 1]);
+            summary_line(sf, o.quiet ? NULL : stdout, "fit_source = %s\n", use_series_phi ? "series phi_deg (flow fit)" : "defects");
+            summary_line(sf, o.quiet ? NULL : stdout, "fit_t0 = %.10g\nfit_samples = %ld\n", t0, first_i);
+            summary_line(sf, o.quiet ? NULL : stdout, "fit_ok = %d\nfit_phi0 = %.10g\nfit_se_phi0 = %.10g\n", fit_ok, fit.phi0, fit.se_phi0);
+            summary_line(sf, o.quiet ? NULL : stdout, "fit_lambda = %.10g\nfit_se_lambda = %.10g\n", fit.lambda, fit.se_lambda);
+            summary_line(sf, o.quiet ? NULL : stdout, "fit_offset = %.10g\nfit_se_offset = %.10g\nfit_rms = %.10g\n", fit.offset,
+                         fit.se_offset, fit.rms);
+            summary_line(sf, o.quiet ? NULL : stdout, "final_phi_defects = %.6f\nfinal_phi_series = %.6f\n", rows[nfr - 1].phi_def,
+                         rows[nfr - 1].phi_series);
+            summary_line(sf, o.quiet ? NULL : stdout, "final_omega = %.10g %.10g %.10g\n", rows[nfr - 1].om[0], rows[nfr - 1].om[1],
+                         rows[nfr - 1].om[2]);
+            /* handedness against the +x direction: clockwise seen from +x looking at the centre */
+            summary_line(sf, o.quiet ? NULL : stdout, "handedness_x = %s\n",
+                         !isfinite(rows[nfr - 1].om[0]) || rows[nfr - 1].om[0] == 0 ? "none"
+                         : rows[nfr - 1].om[0] < 0 ? "clockwise" : "counterclockwise");
+            summary_line(sf, o.quiet ? NULL : stdout, "final_n_defects = %d\nfinal_index_sum = %d\n", rows[nfr - 1].n_def,
+                         rows[nfr - 1].index_sum);
+            if (ferror(sf) || skein_tool_afile_commit(&saf) != 0) {
+                fprintf(stderr, "skein analyze: %s: write failed\n", path);
+                goto series_done;
+            }
+        }
+        memset(&pl, 0, sizeof pl);
+        pl.title = "Elastic energy";
+        pl.xlabel = "t";
+        pl.ylabel = "E";
+        pl.n_series = 0;
+        if (have_series)
+            pl.s[pl.n_series++] = (skein_tool_plot_series){"series (spectral)", (size_t)n, t, e, 0};
+        pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, spectral", (size_t)nfr, ct, c1, 1};
+        pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, 2nd-order FD", (size_t)nfr, ct, c2, 1};
+        skein_tool_path_join(path, sizeof path, o.dir, "energy.svg");
+        if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
+            fprintf(stderr, "skein analyze: %s\n", err);
+            goto series_done;
+        }
+        memset(&pl, 0, sizeof pl);
+        pl.title = "Angle phi of the rotation axis to the long (x) axis";
+        pl.xlabel = "t";
+        pl.ylabel = "phi (degrees)";
+        if (have_series)
+            pl.s[pl.n_series++] = (skein_tool_plot_series){"flow fit (series)", (size_t)n, t, ph, 0};
+        pl.s[pl.n_series++] = (skein_tool_plot_series){"defect pair", (size_t)nfr, ct, c3, 1};
+        if (fit_ok)
+            pl.s[pl.n_series++] = (skein_tool_plot_series){"exponential fit", 200, fcx, fc, 0};
+        skein_tool_path_join(path, sizeof path, o.dir, "phi.svg");
+        if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
+            fprintf(stderr, "skein analyze: %s\n", err);
+            goto series_done;
+        }
+        memset(&pl, 0, sizeof pl);
+        pl.title = "|Omega| of the best-fit rigid rotation";
+        pl.xlabel = "t";
+        pl.ylabel = "|Omega|";
+        for (i = 0; i < nfr; i++)
+            c1[i] = sqrt(rows[i].om[0] * rows[i].om[0] + rows[i].om[1] * rows[i].om[1] + rows[i].om[2] * rows[i].om[2]);
+        if (have_series)
+            pl.s[pl.n_series++] = (skein_tool_plot_series){"series", (size_t)n, t, om, 0};
+        pl.s[pl.n_series++] = (skein_tool_plot_series){"frames", (size_t)nfr, ct, c1, 1};
+        skein_tool_path_join(path, sizeof path, o.dir, "omega.svg");
+        if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
+            fprintf(stderr, "skein analyze: %s\n", err);
+            goto series_done;
+        }
+        ret = SKEIN_EXIT_OK;
+    series_done:
+        free(t); free(e); free(ph); free(om); free(ft); free(fy); free(ct); free(c1); free(c2); free(c3); free(fc); free(fcx);
+    }
+out:
+    skein_tool_series_free(&ser);
+    free(rows);
+    free(cfg);
+    free(g);
+    free(hws);
+    return ret;
+}
