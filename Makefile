@@ -109,23 +109,24 @@ deps:
 
 # make test: install missing packages, build the test preset, run every unit test, CLI
 # test and check; the last line reads "N passed, N failed".
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 test: deps
-	$(MAKE) --no-print-directory all
-	$(MAKE) --no-print-directory PRESET=$(TEST_PRESET) tests
+	$(MAKE) --no-print-directory -j$(JOBS) all
+	$(MAKE) --no-print-directory -j$(JOBS) PRESET=$(TEST_PRESET) tests
 	sh tests/run_all.sh $(B)/obj/$(TEST_PRESET)-$(PORT)-$(LA) $(B)
 
 bench: deps
-	$(MAKE) --no-print-directory PRESET=$(PRESET) $(BENCH_BIN) $(DRIVER)
+	$(MAKE) --no-print-directory -j$(JOBS) PRESET=$(PRESET) $(BENCH_BIN) $(DRIVER)
 	sh tests/run_bench.sh $(O)
 
 demo: deps
-	$(MAKE) --no-print-directory all
+	$(MAKE) --no-print-directory -j$(JOBS) all
 	sh tools/demo.sh $(B)/skein
 
 # Bad-input and CLI tests under AddressSanitizer + UndefinedBehaviorSanitizer (part of CI).
 SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 sanitize: deps
-	$(MAKE) --no-print-directory B=$(B)/asan PRESET=$(TEST_PRESET) OPT="-O1 -march=native -fno-math-errno" \
+	$(MAKE) --no-print-directory -j$(JOBS) B=$(B)/asan PRESET=$(TEST_PRESET) OPT="-O1 -march=native -fno-math-errno" \
 	    CFLAGS="$(SAN)" LDFLAGS="$(SAN)" tests
 	ASAN_OPTIONS=detect_leaks=0 sh tests/run_all.sh $(B)/asan/obj/$(TEST_PRESET)-$(PORT)-$(LA) $(B)/asan cli_
 

@@ -17,5 +17,6 @@
 #include "skein_fiber.h"
 #include "skein_carpet.h"
 #include "skein_track.h"
+#include "skein_analysis.h"
 
 #endif

@@ -97,8 +97,8 @@ skein_status skein_analysis_grid_init(skein_analysis_grid *g, const double axes[
 /* Polarity field at surface point x (need not be a grid point; it is projected to the
  * ellipsoid radially): the Gaussian-weighted average sum w_k p_k / sum w_k of the n input
  * vectors pv (3n) located at pos (3n), w_k = exp(-|x - pos_k|^2 / (2 width^2)) (chord
- * distance), projected on the tangent plane at x. A point with no input within ~38 width
- * gets 0. SKEIN_ERR_ARG for NULL or n = 0. */
+ * distance), projected on the tangent plane at x. Inputs farther than 8 widths are skipped
+ * (relative weight < e^-32); a point with none gets 0. SKEIN_ERR_ARG for NULL or n = 0. */
 skein_status skein_analysis_field_at(const skein_analysis_grid *g, size_t n, const double *pos,
                                      const double *pv, const double x[3], double out[3]);
 

@@ -279,8 +279,8 @@
 /* ---- analysis (include/skein_analysis.h) ------------------------------------------- */
 
 /* Maximum rows (theta, pole to pole) and columns (phi) of the surface polarity grid.
- * Ranges 4..1024 and 8..2048. Defaults 64 x 128 (the grid struct holds ~21 doubles per
- * cell: 1.4 MB). Changes struct layout. */
+ * Ranges 4..1024 and 8..2048. Defaults 64 x 128 (the grid struct holds 19 doubles per
+ * cell: 1.2 MB; the Hodge workspace 8: 0.5 MB). Changes struct layout. */
 #ifndef SKEIN_ANALYSIS_MAX_THETA
 #define SKEIN_ANALYSIS_MAX_THETA 64
 #endif

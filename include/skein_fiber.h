@@ -9,9 +9,10 @@
  *   X_s   = tau0 + I_0 X_ss    (X_s(0) = tau0: clamp direction)
  *   X     = anchor + I_0 X_s   (X(0) = anchor)
  * with I_0 g = int_0^s g and I_L g = int_s^L g. The tension is T = -I_L Q with unknown
- * Q = T_s, so T(L) = 0 (zero end force). Every operator is an integral operator, so the
- * implicit block has a condition number bounded independently of N (no N^8 growth of 4th
- * derivative collocation).
+ * Q = T_s, so T(L) = 0 (zero end force). Every operator is an integral operator: the
+ * bending part of the implicit block is second kind, and the block's condition number grows
+ * only through the inextensibility rows (~N^6 measured, vs ~N^9 for collocation of the bare
+ * beam operator; docs/fibers.md).
  *
  * Units (consistent; the examples use um, pN, s): length L, bending rigidity E (force x
  * length^2), viscosity mu (force x time / length^2), motor force density sigma (force /
@@ -155,12 +156,12 @@ void skein_fiber_eval(const skein_fiber_disc *d, const skein_fiber *f, int deriv
 /* Node positions only (3n doubles, the collocation points, for Stokeslet sums). */
 void skein_fiber_nodes(const skein_fiber_disc *d, const skein_fiber *f, double *x);
 
-/* Tension at the output points (n + 2 doubles) from the last step's Q. */
+/* Tension at the output points (n + 2 doubles) from the last step's Q (and tip load). */
+void skein_fiber_tension_points(const skein_fiber_disc *d, const skein_fiber *f, double *t);
+
 /* Velocity over the last accepted step, (X^n - X^{n-1}) / dt_prev, at the output points
  * (3 (n + 2) doubles); zero when there is no history (dt_prev = 0). */
 void skein_fiber_velocity_points(const skein_fiber_disc *d, const skein_fiber *f, double *v);
-
-void skein_fiber_tension_points(const skein_fiber_disc *d, const skein_fiber *f, double *t);
 
 /* Plus-end position X(L). */
 void skein_fiber_tip(const skein_fiber_disc *d, const skein_fiber *f, double tip[3]);
@@ -193,8 +194,9 @@ void skein_fiber_block_apply(const skein_fiber_disc *d, const skein_fiber_block 
 skein_status skein_fiber_block_inverse(const skein_fiber_block *b, double *z);
 
 /* (4) Force density the fiber exerts on the fluid at its nodes (3n) for solution z:
- * f = -E W + Q t + T kappa (cargo_reaction = 1) or f - sigma t (0). Multiply by d->w[j]
- * for the point forces of a Stokeslet sum. */
+ * f + b = -E W + Q t + T kappa + b (cargo_reaction = 1) or f + b - sigma t (0), with T
+ * including the tip-load tension. Multiply by d->w[j] for the point forces of a Stokeslet
+ * sum. */
 void skein_fiber_block_force(const skein_fiber_disc *d, const skein_fiber_block *b,
                              const double *z, double *force);
 
@@ -254,8 +256,8 @@ skein_status skein_fiber_set_init(skein_fiber_set *s, const skein_fiber_params *
  * or SKEIN_ERR_DT_MIN when dt would fall below dt_min (state kept at the last accepted
  * step; *bad_fiber names a culprit), or with adaptive = 0 the failing fiber's status
  * (SKEIN_ERR_SINGULAR, SKEIN_ERR_NAN, or SKEIN_ERR_DT_MIN for a length error over the
- * tolerance). Parallel over fibers; bit-identical for any thread count. bad_fiber may be
- * NULL. */
+ * tolerance). SKEIN_ERR_ARG for NULL or t_stop <= t; SKEIN_ERR_PORT from the thread pool.
+ * Parallel over fibers; bit-identical for any thread count. bad_fiber may be NULL. */
 skein_status skein_fiber_set_step(skein_fiber_set *s, skein_fiber_workspace *ws, const double *u,
                                   double t_stop, int *bad_fiber);
 

@@ -4,13 +4,15 @@
  *  2. Greenhill (distributed) and Euler (tip) dead-load thresholds by bisection with the stepper;
  *  3. beam relaxation rates vs N;
  *  4. the nonlinear state above the flutter threshold (planar beating or whirling);
- *  5. timings: block build + solve per fiber, and a many-fiber step at 1 and 2 threads. */
+ *  5. condition numbers of the block vs plain collocation;
+ *  6. timings: block build + solve per fiber, and a many-fiber step at 1 and 2 threads. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "skein.h"
 #include "skein_fiber.h"
 #include "skein_port.h"
+#include "skein_la.h"
 #include "fiber_analysis.h"
 
 static skein_fiber_set bset;
@@ -208,6 +210,109 @@ static void state_above_threshold(void)
     }
 }
 
+/* 1-norm condition numbers: the skein block (assembled column by column from the
+ * matrix-free product) vs Chebyshev-Lobatto collocation of the scalar beam operator
+ * I/dt + D^4 with its four boundary rows (the formulation the integral form replaces). */
+static double cb_a[SKEIN_FIBER_UNKNOWNS * SKEIN_FIBER_UNKNOWNS], cb_lu[SKEIN_FIBER_UNKNOWNS * SKEIN_FIBER_UNKNOWNS];
+static double cb_d[SKEIN_FIBER_NODES * SKEIN_FIBER_NODES], cb_d2[SKEIN_FIBER_NODES * SKEIN_FIBER_NODES],
+    cb_d3[SKEIN_FIBER_NODES * SKEIN_FIBER_NODES], cb_d4[SKEIN_FIBER_NODES * SKEIN_FIBER_NODES];
+
+static double cond1(int m, const double *a)
+{
+    static int ipiv[SKEIN_FIBER_UNKNOWNS];
+    static double e[SKEIN_FIBER_UNKNOWNS];
+    double na = 0, ni = 0;
+    int i, j;
+    for (j = 0; j < m; j++) {
+        double c = 0;
+        for (i = 0; i < m; i++)
+            c += fabs(a[i + j * m]);
+        if (c > na)
+            na = c;
+    }
+    memcpy(cb_lu, a, sizeof(double) * (size_t)m * (size_t)m);
+    if (skein_la_dgetrf(m, cb_lu, m, ipiv) != SKEIN_OK)
+        return INFINITY;
+    for (j = 0; j < m; j++) {
+        double c = 0;
+        for (i = 0; i < m; i++)
+            e[i] = i == j;
+        skein_la_dgetrs(m, 1, cb_lu, m, ipiv, e, m);
+        for (i = 0; i < m; i++)
+            c += fabs(e[i]);
+        if (c > ni)
+            ni = c;
+    }
+    return na * ni;
+}
+
+static void matmul(int n, const double *x, const double *y, double *z)
+{
+    int i, j, k;
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            double acc = 0;
+            for (k = 0; k < n; k++)
+                acc += x[i + k * n] * y[k + j * n];
+            z[i + j * n] = acc;
+        }
+}
+
+static void conditioning(void)
+{
+    static const int ns[5] = {8, 16, 24, 32, 48};
+    int a, i, j;
+    printf("conditioning (1-norm, dt = 1e-4 tau, bent fiber, sigma L^3/E = 30):\n");
+    for (a = 0; a < 5; a++) {
+        int n = ns[a];
+        skein_fiber_params p;
+        double a0[3] = {0, 0, 0}, dz[3] = {0, 0, 1}, ex[3] = {1, 0, 0}, dt = 1e-4, x[SKEIN_FIBER_NODES], c[SKEIN_FIBER_NODES];
+        static double z[SKEIN_FIBER_UNKNOWNS], y[SKEIN_FIBER_UNKNOWNS];
+        if (n > SKEIN_FIBER_NODES)
+            continue;
+        fa_unit_params(&p, n);
+        p.motor_force = 30;
+        skein_fiber_disc_init(&fa_disc, n, 1.0);
+        skein_fiber_init(&fa_fib, &fa_disc, a0, dz);
+        skein_fiber_add_mode(&fa_fib, &fa_disc, 1, 0.2, ex);
+        skein_fiber_block_build(&fa_disc, &p, &fa_fib, dt, &fa_block);
+        for (j = 0; j < 4 * n; j++) {
+            for (i = 0; i < 4 * n; i++)
+                z[i] = i == j;
+            skein_fiber_block_apply(&fa_disc, &fa_block, z, y);
+            for (i = 0; i < 4 * n; i++)
+                cb_a[i + j * 4 * n] = y[i];
+        }
+        for (i = 0; i < n; i++) {
+            x[i] = cos(3.14159265358979323846 * i / (n - 1));
+            c[i] = ((i == 0 || i == n - 1) ? 2.0 : 1.0) * ((i % 2) ? -1.0 : 1.0);
+        }
+        for (i = 0; i < n; i++) {
+            double sum = 0;
+            for (j = 0; j < n; j++)
+                if (i != j) {
+                    cb_d[i + j * n] = 2.0 * c[i] / c[j] / (x[i] - x[j]); /* s = (1 + x) / 2 */
+                    sum += cb_d[i + j * n];
+                }
+            cb_d[i + i * n] = -sum;
+        }
+        matmul(n, cb_d, cb_d, cb_d2);
+        matmul(n, cb_d2, cb_d, cb_d3);
+        matmul(n, cb_d3, cb_d, cb_d4);
+        for (j = 0; j < n; j++)
+            for (i = 0; i < n; i++)
+                cb_d4[i + j * n] += (i == j) / dt;
+        for (j = 0; j < n; j++) { /* x = 1 is s = L (free end), x = -1 is s = 0 (clamp) */
+            cb_d4[0 + j * n] = cb_d2[0 + j * n];
+            cb_d4[1 + j * n] = cb_d3[0 + j * n];
+            cb_d4[(n - 2) + j * n] = j == n - 1;
+            cb_d4[(n - 1) + j * n] = cb_d[(n - 1) + j * n];
+        }
+        printf("  n = %2d: skein block (4n) %.2e   collocation I/dt + D^4 (n) %.2e\n", n, cond1(4 * n, cb_a),
+               cond1(n, cb_d4));
+    }
+}
+
 static void timings(void)
 {
     static const int ns[3] = {16, 24, 32};
@@ -280,6 +385,7 @@ int main(void)
     relaxation_vs_n();
     printf("state above the flutter threshold (N = 20, adaptive dt, length_tol 1e-5):\n");
     state_above_threshold();
+    conditioning();
     timings();
     return 0;
 }

@@ -124,6 +124,9 @@ expect_usage "missing stack" "nonexistent.tif" $S track detect "$T/nonexistent.t
 expect_usage "empty spots file" "empty.csv: empty file" $S track link "$T/empty.csv" -o "$T/x.csv"
 echo "id,frame,x,y" > "$T/header.csv"
 expect_usage "spots file with no rows" "header.csv: no spots" $S track link "$T/header.csv" -o "$T/x.csv"
+printf 'LABEL,ID,TRACK_ID,QUALITY,POSITION_X,POSITION_Y,POSITION_Z,POSITION_T,FRAME\nLabel,Spot ID,Track ID,Quality,X,Y,Z,T,Frame\nLabel,Spot ID,Track ID,Quality,X,Y,Z,T,Frame\n,,,(quality),(micron),(micron),(micron),(sec),\nID0,0,0,1,1.0,1.0,0,0,0\nID1,1,0,1,2.0,1.5,0,1,1\nID2,2,0,1,3.0,2.0,0,2,2\n' > "$T/tm7.csv"
+$S track link "$T/tm7.csv" --max-link 3 -o "$T/tm7_links.csv" 2> "$T/err"
+check "TrackMate 7 CSV export (4 header lines) reads: 2 links" '[ $(($(wc -l < "$T/tm7_links.csv") - 1)) -eq 2 ]'
 printf 'id,x,y\n1,2,3\n' > "$T/nofr.csv"
 expect_usage "missing frame column" "nofr.csv: missing column 'frame" $S track link "$T/nofr.csv" -o "$T/x.csv"
 printf 'ID,FRAME,POSITION_X\n1,0,3\n' > "$T/noy.csv"

@@ -122,6 +122,15 @@ static void straight_fiber_axial_flow_exact_sbt_drag(void **state)
         for (j = 0; j < 14; j++)
             SKEIN_ASSERT_NEAR(t[j], (1.0 - disc.s[j]) * 0.7 / par, 1e-12 * 0.7 / par);
         SKEIN_ASSERT_NEAR(fib.speed, 0.0, 1e-12);
+        /* the same rod pulled by a uniform axial force density f0 instead: the clamp takes
+         * the whole load, T = f0 (L - s), and nothing moves */
+        p.body_force[2] = 0.4;
+        SKEIN_ASSERT_OK(skein_fiber_init(&fib, &disc, A0, DZ));
+        step_one(&p, &fib, 0.1, NULL);
+        skein_fiber_tension_points(&disc, &fib, t);
+        for (j = 0; j < 14; j++)
+            SKEIN_ASSERT_NEAR(t[j], 0.4 * (1.0 - disc.s[j]), 1e-12);
+        SKEIN_ASSERT_NEAR(fib.speed, 0.0, 1e-12);
     }
 }
 
@@ -150,6 +159,24 @@ static void beam_relaxation_rates_match_theory(void **state)
         lh = (tip0[0] / tip1[0] - 1.0) / dt;
         print_message("mode %d: lambda_h = %.10g, beam theory %.10g, rel err %.2e\n", mode, lh, lam, lh / lam - 1);
         SKEIN_ASSERT_NEAR(lh / lam, 1.0, 1e-6);
+    }
+    /* leading-order mobility: the same modes decay with its perpendicular mobility -c/(8 pi mu) */
+    {
+        double perp, par, bk = skein_fiber_beam_root(2), lam, dt, tip0[3], tip1[3], lh;
+        p.mobility = SKEIN_FIBER_MOB_LEADING;
+        skein_fiber_mobility_coeffs(&p, &perp, &par);
+        lam = perp * pow(bk, 4);
+        dt = 1e-3 / lam;
+        SKEIN_ASSERT_OK(skein_fiber_init(&fib, &disc, A0, DZ));
+        SKEIN_ASSERT_OK(skein_fiber_add_mode(&fib, &disc, 2, 1e-6, EY));
+        for (it = 0; it < 20; it++) {
+            skein_fiber_tip(&disc, &fib, tip0);
+            step_one(&p, &fib, dt, NULL);
+        }
+        skein_fiber_tip(&disc, &fib, tip1);
+        lh = (tip0[1] / tip1[1] - 1.0) / dt;
+        SKEIN_ASSERT_NEAR(lh / lam, 1.0, 1e-6);
+        SKEIN_ASSERT_NEAR(perp, -log(exp(1.0) * p.radius * p.radius) / (8 * 3.14159265358979323846 * p.viscosity), 1e-14);
     }
 }
 
@@ -221,6 +248,15 @@ static void flutter_threshold_and_frequency(void **state)
     double Sc, Om, re1, im1, re2, im2, re, im;
     const double dt1 = 1e-4, dt2 = 5e-5;
     (void)state;
+    /* the power-series analysis itself: at S = 0 its roots are the beam modes -b_k^4 */
+    {
+        int k;
+        for (k = 1; k <= 3; k++) {
+            double lam = -pow(skein_fiber_beam_root(k), 4);
+            double scale = cabs(fa_det(0, 0, 0.9 * lam));
+            assert_true(cabs(fa_det(0, 0, lam)) < 1e-8 * scale);
+        }
+    }
     fa_hopf(&Sc, &Om);
     print_message("linear stability: S_c = %.6f, Om_c = %.6f\n", Sc, Om);
     assert_true(Sc > 72 && Sc < 80);

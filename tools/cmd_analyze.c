@@ -22,7 +22,7 @@
 typedef struct an_opts {
     const char *dir;
     int n_theta, n_phi, fd_points, fit_offset, quiet, with_vtp;
-    double width, threshold, fit_from, plateau_window, plateau_rtol;
+    double width, threshold, fit_from, fit_below, plateau_window, plateau_rtol;
     skein_analysis_slab_params slab;
     int fit_source;       /* 0 auto (series phi, else defects), 1 defects */
 } an_opts;
@@ -58,6 +58,7 @@ static int parse_args(int argc, char **argv, an_opts *o)
     o->fd_points = 33;
     o->threshold = 0.5;
     o->fit_from = NAN;
+    o->fit_below = NAN;
     o->plateau_window = NAN;
     o->plateau_rtol = 1e-2;
     o->with_vtp = 1;
@@ -77,6 +78,7 @@ static int parse_args(int argc, char **argv, an_opts *o)
         else if (!strcmp(a, "--threshold")) NUM(o->threshold);
         else if (!strcmp(a, "--fd-points")) { double v; NUM(v); o->fd_points = (int)v; }
         else if (!strcmp(a, "--fit-from")) NUM(o->fit_from);
+        else if (!strcmp(a, "--fit-below")) NUM(o->fit_below);
         else if (!strcmp(a, "--fit-offset")) o->fit_offset = 1;
         else if (!strcmp(a, "--fit-defects")) o->fit_source = 1;
         else if (!strcmp(a, "--plateau-window")) NUM(o->plateau_window);
@@ -587,9 +589,23 @@ int skein_cmd_analyze(int argc, char **argv)
         /* exponential fit of phi from fit_from (default: the first sample) */
         first_i = 0;
         {
-            double t0 = isfinite(o.fit_from) ? o.fit_from : (use_series_phi ? t[0] : ct[0]);
+            double t0 = isfinite(o.fit_from) ? o.fit_from : (use_series_phi ? t[0] : ct[0]), t45 = NAN;
             long src_n = use_series_phi ? n : nfr;
             const double *st = use_series_phi ? t : ct, *sy = use_series_phi ? ph : c3;
+            /* --fit-below: start where phi first drops below the given angle (the start at
+               phi = 90 is an unstable equilibrium, flat at first, not exponential) */
+            if (isfinite(o.fit_below) && !isfinite(o.fit_from))
+                for (i = 0; i < src_n; i++)
+                    if (isfinite(sy[i]) && sy[i] < o.fit_below) {
+                        t0 = st[i];
+                        break;
+                    }
+            /* model-free relaxation time: first crossing of 45 degrees (linear interpolation) */
+            for (i = 1; i < src_n; i++)
+                if (isfinite(sy[i - 1]) && isfinite(sy[i]) && sy[i - 1] > 45 && sy[i] <= 45) {
+                    t45 = st[i - 1] + (st[i] - st[i - 1]) * (sy[i - 1] - 45) / (sy[i - 1] - sy[i]);
+                    break;
+                }
             for (i = 0; i < src_n; i++)
                 if (st[i] >= t0 && isfinite(sy[i])) {
                     ft[m] = st[i] - t0;
@@ -614,6 +630,7 @@ int skein_cmd_analyze(int argc, char **argv)
             summary_line(sf, o.quiet ? NULL : stdout, "plateau_at_end = %d\n", at_end);
             summary_line(sf, o.quiet ? NULL : stdout, "final_energy = %.10g\n", e[n - 1]);
             summary_line(sf, o.quiet ? NULL : stdout, "fit_source = %s\n", use_series_phi ? "series phi_deg (flow fit)" : "defects");
+            summary_line(sf, o.quiet ? NULL : stdout, "t_phi45 = %.10g\n", t45);
             summary_line(sf, o.quiet ? NULL : stdout, "fit_t0 = %.10g\nfit_samples = %ld\n", t0, first_i);
             summary_line(sf, o.quiet ? NULL : stdout, "fit_ok = %d\nfit_phi0 = %.10g\nfit_se_phi0 = %.10g\n", fit_ok, fit.phi0, fit.se_phi0);
             summary_line(sf, o.quiet ? NULL : stdout, "fit_lambda = %.10g\nfit_se_lambda = %.10g\n", fit.lambda, fit.se_lambda);

@@ -96,6 +96,12 @@ static void seed(synth *s, double *r)
     } while (!inside(s, r));
 }
 
+static void free_flow(synth *s)
+{
+    free(s->fx); free(s->fy); free(s->fz); free(s->fu); free(s->fv); free(s->fw);
+    s->fx = s->fy = s->fz = s->fu = s->fv = s->fw = NULL;
+}
+
 static int uerr(const char *msg, const char *arg)
 {
     fprintf(stderr, "skein synth: %s%s%s (skein synth --help)\n", msg, arg ? " " : "", arg ? arg : "");
@@ -217,18 +223,24 @@ int skein_cmd_synth(int argc, char **argv)
         }
         if (!s.fz) {
             fprintf(stderr, "skein synth: %s: missing column 'z'\n", csv);
+            free_flow(&s);
             return SKEIN_EXIT_USAGE;
         }
         {
             skein_tool_tcsv tb;
             int cu, cv, cw;
-            skein_tool_tcsv_read(csv, &tb, err, sizeof err);
+            if (skein_tool_tcsv_read(csv, &tb, err, sizeof err) != 0) {
+                fprintf(stderr, "skein synth: %s\n", err);
+                free_flow(&s);
+                return SKEIN_EXIT_USAGE;
+            }
             cu = skein_tool_tcsv_col(&tb, "ux");
             cv = skein_tool_tcsv_col(&tb, "uy");
             cw = skein_tool_tcsv_col(&tb, "uz");
             if (cu < 0 || cv < 0 || cw < 0) {
                 fprintf(stderr, "skein synth: %s: missing column 'ux', 'uy' or 'uz'\n", csv);
                 skein_tool_tcsv_free(&tb);
+                free_flow(&s);
                 return SKEIN_EXIT_USAGE;
             }
             s.fu = malloc((size_t)s.nflow * sizeof(double));
@@ -241,6 +253,7 @@ int skein_cmd_synth(int argc, char **argv)
                 if (!isfinite(s.fu[k]) || !isfinite(s.fv[k]) || !isfinite(s.fw[k])) {
                     fprintf(stderr, "skein synth: %s: data row %ld: bad velocity\n", csv, k + 1);
                     skein_tool_tcsv_free(&tb);
+                    free_flow(&s);
                     return SKEIN_EXIT_USAGE;
                 }
             }
@@ -249,8 +262,10 @@ int skein_cmd_synth(int argc, char **argv)
     }
     nx = (int)ceil((2 * s.a + 2 * margin) / px);
     ny = (int)ceil((2 * s.b + 2 * margin) / px);
-    if ((double)nx * ny * nz * frames > 4.0e8)
+    if ((double)nx * ny * nz * frames > 4.0e8) {
+        free_flow(&s);
         return uerr("movie too large (pixels x slices x frames > 4e8)", NULL);
+    }
     cxp = 0.5 * nx * px;
     cyp = 0.5 * ny * px;
     sig = psf / px;
@@ -259,6 +274,9 @@ int skein_cmd_synth(int argc, char **argv)
     pos = malloc((size_t)ntr * 3 * sizeof(double));
     if (!img || !pos) {
         fprintf(stderr, "skein synth: out of memory\n");
+        free(img);
+        free(pos);
+        free_flow(&s);
         return SKEIN_EXIT_RUNTIME;
     }
     for (k = 0; k < ntr; k++)
@@ -358,13 +376,14 @@ int skein_cmd_synth(int argc, char **argv)
                 nz, frames, px, dt, out);
         if (!csv)
             fprintf(stderr, "skein synth: rigid rotation w = %.4g rad/s about an axis at phi = %.4g deg "
-                            "to the long axis; expected theta = %.4g deg, handedness %+d "
+                            "to the long axis; expected theta = %.4g deg, handedness %s "
                             "(posterior = +x end at %.4f,%.4f)\n",
                     s.w, s.phi * 180 / 3.14159265358979323846, 90 - fabs(s.phi * 180 / 3.14159265358979323846),
-                    s.w * cos(s.phi) > 0 ? 1 : -1, cxp + s.a, cyp);
+                    fabs(s.w * cos(s.phi)) <= 1e-9 * fabs(s.w) ? "undefined (no rotation about the long axis)"
+                    : s.w * cos(s.phi) > 0 ? "+1" : "-1", cxp + s.a, cyp);
     }
     free(img);
     free(pos);
-    free(s.fx); free(s.fy); free(s.fz); free(s.fu); free(s.fv); free(s.fw);
+    free_flow(&s);
     return rc;
 }

@@ -72,7 +72,8 @@ static const char synth_usage[] =
 
 static const char analyze_usage[] =
     "usage: skein analyze DIR [--grid NT NP] [--width W] [--threshold F] [--fd-points M]\n"
-    "                     [--fit-from T] [--fit-offset] [--fit-defects] [--plateau-window W]\n"
+    "                     [--fit-from T | --fit-below DEG] [--fit-offset] [--fit-defects]\n"
+    "                     [--plateau-window W]\n"
     "                     [--plateau-rtol R] [--slab-normal X Y Z] [--slab-thickness T]\n"
     "                     [--slab-depth D] [--slab-window F] [--no-vtp] [--quiet]\n"
     "  Reads a fiber run directory (run.ini, series.csv, frames/fibers_*.vtp, frames/flow_*.vtp)\n"

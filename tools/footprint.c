@@ -17,6 +17,8 @@ const skein_tool_footprint skein_tool_footprints[] = {
     {"skein_track_detect_ws", sizeof(skein_track_detect_ws)},
     {"skein_track_link_ws", sizeof(skein_track_link_ws)},
     {"skein_track_bins", sizeof(skein_track_bins)},
+    {"skein_analysis_grid", sizeof(skein_analysis_grid)},
+    {"skein_analysis_hodge_ws", sizeof(skein_analysis_hodge_ws)},
     {0, 0}
 };
 
@@ -38,6 +40,10 @@ const skein_tool_footprint skein_tool_extra_sizes[] = {
     {"SKEIN_TRACK_LAP_MAX_ROWS", SKEIN_TRACK_LAP_MAX_ROWS},
     {"SKEIN_TRACK_LAP_MAX_COLS", SKEIN_TRACK_LAP_MAX_COLS},
     {"SKEIN_TRACK_LAP_MAX_CELLS", SKEIN_TRACK_LAP_MAX_CELLS},
+    {"SKEIN_ANALYSIS_MAX_THETA", SKEIN_ANALYSIS_MAX_THETA},
+    {"SKEIN_ANALYSIS_MAX_PHI", SKEIN_ANALYSIS_MAX_PHI},
+    {"SKEIN_ANALYSIS_MAX_DEFECTS", SKEIN_ANALYSIS_MAX_DEFECTS},
+    {"SKEIN_ANALYSIS_MAX_CURVE", SKEIN_ANALYSIS_MAX_CURVE},
     {"SKEIN_TRACK_MAX_BINS", SKEIN_TRACK_MAX_BINS},
     {0, 0}
 };

@@ -260,9 +260,25 @@ static int find_defects(const skein_carpet *c, int *out, int max_out)
             dv[k - 1] = tv;
             di[k - 1] = ti;
         }
-    for (i = 0; i < n && i < max_out; i++)
-        out[i] = di[i];
-    return n < max_out ? n : max_out;
+    /* the deepest, then the deepest of those at least half the smallest semi-axis from the
+     * ones kept (on an axisymmetric state a whole polar ring ties: keep one per pole) */
+    {
+        const double *a = c->par.axes;
+        double sep = 0.5 * (a[0] < a[1] ? (a[0] < a[2] ? a[0] : a[2]) : (a[1] < a[2] ? a[1] : a[2]));
+        int kept = 0;
+        for (i = 0; i < n && kept < max_out; i++) {
+            int q, far = 1;
+            for (q = 0; q < kept; q++) {
+                double dx = c->wx[di[i]] - c->wx[out[q]], dy = c->wy[di[i]] - c->wy[out[q]],
+                       dz = c->wz[di[i]] - c->wz[out[q]];
+                if (dx * dx + dy * dy + dz * dz < sep * sep)
+                    far = 0;
+            }
+            if (far)
+                out[kept++] = di[i];
+        }
+        return kept;
+    }
 }
 
 static int cm_row(void *self, char *buf, size_t len)

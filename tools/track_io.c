@@ -221,9 +221,13 @@ int skein_tool_read_spots(const char *path, skein_track_spot **spots, long *n, i
         return 2;
     }
     *spots = calloc((size_t)t.nrow, sizeof(skein_track_spot));
-    for (i = 0; i < t.nrow; i++) {
+    for (i = 0, *n = 0; i < t.nrow; i++) {
         const double *r = t.v + i * t.ncol;
-        skein_track_spot *s = &(*spots)[i];
+        skein_track_spot *s = &(*spots)[*n];
+        /* TrackMate's CSV export repeats the header as names, short names and units: rows
+         * right after the header with neither a numeric id nor frame are skipped */
+        if (i < 3 && *n == 0 && isnan(r[cid]) && isnan(r[cf]))
+            continue;
         if (!isfinite(r[cid]) || !isfinite(r[cf]) || !isfinite(r[cx]) || !isfinite(r[cy]) ||
             (cz >= 0 && !isfinite(r[cz])) || r[cf] < 0 || r[cf] != floor(r[cf])) {
             snprintf(err, errlen, "%s: data row %ld: bad id, frame or position", path, i + 1);
@@ -238,8 +242,15 @@ int skein_tool_read_spots(const char *path, skein_track_spot **spots, long *n, i
         s->y = r[cy];
         s->z = cz >= 0 ? r[cz] : 0.0;
         s->quality = cq >= 0 && isfinite(r[cq]) ? r[cq] : 0.0;
+        (*n)++;
     }
-    *n = t.nrow;
+    if (*n == 0) {
+        snprintf(err, errlen, "%s: no spots (no numeric rows)", path);
+        free(*spots);
+        *spots = NULL;
+        skein_tool_tcsv_free(&t);
+        return 2;
+    }
     if (has_z)
         *has_z = cz >= 0;
     skein_tool_tcsv_free(&t);
