@@ -48,6 +48,16 @@ sed 's/t_final = 0.2/t_final = 0.3/' "$d/c.ini" > "$d/c2.ini"
 [ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.29999999999999999 ] ||
     [ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.30000000000000004 ] ||
     [ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.29999999999999993 ] || fail "resume did not reach t = 0.3"
+# skein sample: the t = 0 flow of the config at given points; a point outside the fluid exits 2
+printf 'x,y,z\n0,0,0.5\n0.5,0,0\n' > "$d/pts.csv"
+"$S" sample "$d/c.ini" --points "$d/pts.csv" -o "$d/u.csv" > "$d/ls" 2>&1 || { cat "$d/ls"; fail "sample exit"; }
+[ "$(wc -l < "$d/u.csv")" -eq 3 ] || fail "sample wrote $(wc -l < "$d/u.csv") lines"
+# (0.5, 0, 0) is on the x axis: swirl_z moves it along +y
+uy=$(sed -n 3p "$d/u.csv" | cut -d, -f5)
+awk -v v="$uy" 'BEGIN { exit !(v > 0) }' || fail "sampled u_y at (0.5,0,0) = $uy, expected > 0"
+printf 'x,y,z\n0,0,0.1\n' > "$d/bad.csv"
+"$S" sample "$d/c.ini" --points "$d/bad.csv" > "$d/ls2" 2>&1; rc=$?
+[ $rc -eq 2 ] || fail "sample of a point inside the nucleus: exit $rc, expected 2"
 # bad input: carpet without a closed wall, and a nucleus reaching into the carpet
 sed 's/shape = sphere/shape = none/' "$d/c.ini" > "$d/bad1.ini"
 "$S" run "$d/bad1.ini" -o "$d/b1" --quiet > "$d/e1" 2>&1; rc=$?

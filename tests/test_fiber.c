@@ -602,25 +602,25 @@ static void model_checkpoint_round_trip(void **state)
     (void)state;
     skein_test_allow_heap(1);
     assert_int_equal(skein_cfg_load_string("t.ini", ini, &cfg, err, sizeof err), 0);
-    assert_int_equal(skein_model_fibers.create(&cfg, &m1, err, sizeof err), 0);
-    assert_int_equal(skein_model_fibers.create(&cfg, &m2, err, sizeof err), 0);
+    assert_int_equal(skein_model_cell.create(&cfg, &m1, err, sizeof err), 0);
+    assert_int_equal(skein_model_cell.create(&cfg, &m2, err, sizeof err), 0);
     for (k = 0; k < 5; k++)
-        assert_int_equal(skein_model_fibers.step(m1, 10.0, err, sizeof err), 0);
-    len = skein_model_fibers.state_bytes(m1);
+        assert_int_equal(skein_model_cell.step(m1, 10.0, err, sizeof err), 0);
+    len = skein_model_cell.state_bytes(m1);
     buf = (unsigned char *)skein_test_alloc(len);
-    assert_int_equal(skein_model_fibers.save_state(m1, buf, len), 0);
-    assert_int_equal(skein_model_fibers.load_state(m2, buf, len), 0);
+    assert_int_equal(skein_model_cell.save_state(m1, buf, len), 0);
+    assert_int_equal(skein_model_cell.load_state(m2, buf, len), 0);
     buf[0] ^= 1;
-    assert_int_not_equal(skein_model_fibers.load_state(m2, buf, len), 0);
+    assert_int_not_equal(skein_model_cell.load_state(m2, buf, len), 0);
     buf[0] ^= 1;
     for (k = 0; k < 5; k++) {
-        assert_int_equal(skein_model_fibers.step(m1, 10.0, err, sizeof err), 0);
-        assert_int_equal(skein_model_fibers.step(m2, 10.0, err, sizeof err), 0);
+        assert_int_equal(skein_model_cell.step(m1, 10.0, err, sizeof err), 0);
+        assert_int_equal(skein_model_cell.step(m2, 10.0, err, sizeof err), 0);
     }
-    assert_int_equal(skein_model_fibers.series_row(m1, row1, sizeof row1), 0);
-    assert_int_equal(skein_model_fibers.series_row(m2, row2, sizeof row2), 0);
+    assert_int_equal(skein_model_cell.series_row(m1, row1, sizeof row1), 0);
+    assert_int_equal(skein_model_cell.series_row(m2, row2, sizeof row2), 0);
     assert_string_equal(row1, row2);
-    h = skein_model_fibers.series_header(m1);
+    h = skein_model_cell.series_header(m1);
     for (k = 0; h[k]; k++)
         commas_h += h[k] == ',';
     for (k = 0; row1[k]; k++)
@@ -628,8 +628,8 @@ static void model_checkpoint_round_trip(void **state)
     assert_int_equal(commas_h, commas_r);
     assert_non_null(strstr(h, "tip_x,tip_y,tip_z"));
     skein_test_free(buf);
-    skein_model_fibers.destroy(m1);
-    skein_model_fibers.destroy(m2);
+    skein_model_cell.destroy(m1);
+    skein_model_cell.destroy(m2);
     skein_test_allow_heap(0);
 }
 

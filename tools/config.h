@@ -32,6 +32,7 @@ typedef struct skein_cfg_run {
     int adaptive;
     double dt_min, dt_max, length_tol, gmres_tol;
     int implicit_hydro;   /* enum skein_cfg_hydro */
+    long time_order;      /* 1 backward Euler, 2 variable-step BDF2 */
 } skein_cfg_run;
 
 typedef struct skein_cfg_periphery {

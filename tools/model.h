@@ -1,6 +1,6 @@
 /* A model that `skein run` can drive (tools/run.c owns the loop, output directory,
  * series.csv, frames numbering, progress, signals and checkpoints; a model owns physics).
- * Models: tools/model_fibers.c (discrete fibers; also point forces only) and
+ * Models: tools/model_cell.c (discrete fibers coupled by the flow; also point forces only) and
  * tools/model_carpet.c (active carpet). All functions return 0 on success; create returns
  * 2 for bad input (message in err) and 1 for runtime failure. step returns a skein_status;
  * on failure err says what and where ("step 120, t = 1.2, fiber 17: tension is NaN"). */
@@ -40,8 +40,7 @@ typedef struct skein_model_ops {
 /* The model that runs cfg (tools/models.c). */
 const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg);
 
-extern const skein_model_ops skein_model_fibers;
-extern const skein_model_ops skein_model_cell;
+extern const skein_model_ops skein_model_cell;   /* fibers + point forces + wall (model_cell.c) */
 extern const skein_model_ops skein_model_carpet;
 
 #endif

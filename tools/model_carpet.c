@@ -656,9 +656,33 @@ static int cm_load(void *self, const unsigned char *buf, size_t len)
     return 0;
 }
 
+static int cm_sample(void *self, size_t n, const double *x, const double *y, const double *z, double *ux,
+                     double *uy, double *uz, long *bad, char *err, size_t errlen)
+{
+    carpet_model *m = (carpet_model *)self;
+    skein_status st;
+    size_t k;
+    *bad = -1;
+    for (k = 0; k < n; k++)
+        if (!inside_cell(m->c, x[k], y[k], z[k])) {
+            *bad = (long)k;
+            snprintf(err, errlen, "point (%.17g, %.17g, %.17g) is not in the fluid (outside the wall or inside the "
+                     "nucleus)", x[k], y[k], z[k]);
+            return 2;
+        }
+    st = m->c->solved ? SKEIN_OK : skein_carpet_solve(m->c, m->ws);
+    if (st == SKEIN_OK)
+        st = skein_carpet_velocity(m->c, n, x, y, z, ux, uy, uz);
+    if (st != SKEIN_OK) {
+        snprintf(err, errlen, "carpet flow at t = %.9g: %s", m->c->t, skein_status_str(st));
+        return 1;
+    }
+    return 0;
+}
+
 const skein_model_ops skein_model_carpet = {
     "carpet", cm_create, cm_destroy, cm_step, cm_time, cm_dt, cm_steps, cm_header, cm_row,
-    cm_frame, cm_static, cm_state_bytes, cm_save, cm_load, NULL,
+    cm_frame, cm_static, cm_state_bytes, cm_save, cm_load, cm_sample,
 };
 
 int skein_tool_carpet_sample(const skein_cfg *cfg, size_t n, const double *x, const double *y, const double *z,

@@ -218,6 +218,7 @@ static int fiber_params(const skein_cfg *cfg, skein_sim_params *sp, char *err, s
     p->motor_force = cfg->fibers.motor_force;
     p->cargo_reaction = cfg->fibers.cargo_reaction ? 1 : 0;
     p->mobility = cfg->fibers.mobility == SKEIN_CFG_MOB_LEADING ? SKEIN_FIBER_MOB_LEADING : SKEIN_FIBER_MOB_SBT;
+    p->time_order = (int)cfg->run.time_order;
     s = skein_fiber_params_check(p);
     if (s != SKEIN_OK) {
         snprintf(err, errlen, "%s: [fibers]: invalid parameters (%s; radius must be < length / sqrt(e))",

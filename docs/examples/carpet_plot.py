@@ -104,7 +104,7 @@ def main():
     W, H, S = 1280, 420, 110.0  # canvas, panel height, pixels per length unit
     svg = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" '
            'font-size="13">' % (W, H), '<rect width="100%" height="100%" fill="white"/>',
-           '<text x="10" y="18">%s: t = %s, max speed %.3g (run units)</text>'
+           '<text x="10" y="18">%s: frame %s, max speed in the planes %.3g (run units)</text>'
            % (title, re.search(r'_(\d+)\.vtp', flows[-1]).group(1), umax)]
 
     def outline(cx, cy, ra, rb):

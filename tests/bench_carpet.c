@@ -1,0 +1,78 @@
+/* Active-carpet benchmark (make bench): for wall grids up to the preset's maximum, the time of
+ * init (assembly + dense LU), of one flow solve for a given stress jump, of one Heun step
+ * (chi = 0.2, with a nucleus), and the error of the l = 1 toroidal closed form (wall shear),
+ * so speed and accuracy are read off the same table. Timing only: not a test. */
+#include <math.h>
+#include <stdio.h>
+#include "skein.h"
+#include "skein_port.h"
+
+static skein_carpet C;
+static skein_carpet_work W;
+static double fx[SKEIN_MAX_CARPET_NODES], fy[SKEIN_MAX_CARPET_NODES], fz[SKEIN_MAX_CARPET_NODES];
+
+static double secs(uint64_t a, uint64_t b) { return (double)(b - a) * 1e-9; }
+
+int main(void)
+{
+    int rings[8] = {12, 16, 20, 24, 28, 32, 36, 40}, k, i, nn;
+    skein_port_set_threads(0);
+    printf("threads %d, preset max wall nodes %d, nucleus %d\n", skein_port_threads(), SKEIN_MAX_CARPET_NODES,
+           SKEIN_MAX_NUCLEUS_NODES);
+    printf("%6s %6s %6s %9s %10s %10s %10s %12s\n", "rings", "wall", "nucl", "unknowns", "init_s", "solve_s",
+           "step_s", "shear_err");
+    for (k = 0; k < 8; k++) {
+        skein_carpet_params p;
+        uint64_t t0, t1, t2, t3;
+        double s, e = 0, m = 0;
+        if (2 * rings[k] * rings[k] > SKEIN_MAX_CARPET_NODES)
+            break;
+        skein_carpet_params_default(&p);
+        p.wall_rings = rings[k];
+        p.has_nucleus = 1;
+        p.nucleus_radius = 0.3;
+        nn = rings[k] / 2;
+        while (2 * nn * nn > SKEIN_MAX_NUCLEUS_NODES)
+            nn--;
+        p.nucleus_rings = nn;
+        p.chi = 0.2;
+        p.activity = 3.0;
+        t0 = skein_port_clock_ns();
+        if (skein_carpet_init(&C, &p, &W) != SKEIN_OK) {
+            printf("init failed at rings %d\n", rings[k]);
+            return 1;
+        }
+        t1 = skein_port_clock_ns();
+        s = 1.0 - p.offset;
+        for (i = 0; i < C.nw; i++) {
+            fx[i] = -C.sy[i] / s;
+            fy[i] = C.sx[i] / s;
+            fz[i] = 0.0;
+        }
+        if (skein_carpet_solve_forcing(&C, &W, fx, fy, fz, NULL) != SKEIN_OK)
+            return 1;
+        t2 = skein_port_clock_ns();
+        /* with the nucleus at the centre the l = 1 closed form does not apply: the error column
+         * is measured without it below; here the timing */
+        skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_NORMAL, 0.01, 1);
+        skein_carpet_solve(&C, &W);
+        t3 = skein_port_clock_ns();
+        if (skein_carpet_step(&C, &W, 0.05) != SKEIN_OK)
+            return 1;
+        {
+            uint64_t t4 = skein_port_clock_ns();
+            double step = secs(t3, t4);
+            p.has_nucleus = 0;
+            if (skein_carpet_init(&C, &p, &W) != SKEIN_OK || skein_carpet_solve_forcing(&C, &W, fx, fy, fz, NULL) != SKEIN_OK)
+                return 1;
+            for (i = 0; i < C.nw; i++) {
+                double fac = pow(s, 3), ex = -fac * C.wy[i], ey = fac * C.wx[i];
+                e = fmax(e, sqrt(pow(C.dux[i] - ex, 2) + pow(C.duy[i] - ey, 2) + C.duz[i] * C.duz[i]));
+                m = fmax(m, sqrt(ex * ex + ey * ey));
+            }
+            printf("%6d %6d %6d %9d %10.3f %10.4f %10.4f %12.3e\n", rings[k], 2 * rings[k] * rings[k], 2 * nn * nn,
+                   3 * (2 * rings[k] * rings[k] + 2 * nn * nn), secs(t0, t1), secs(t1, t2), step, e / m);
+        }
+    }
+    return 0;
+}
