@@ -24,9 +24,10 @@ static const char run_usage[] =
 
 static const char sample_usage[] =
     "usage: skein sample (CONFIG.ini | DIR) --points FILE.csv [-o OUT.csv]\n"
-    "  Flow velocity at the points of FILE.csv (header x,y,z) for the t = 0 state of CONFIG\n"
-    "  (or DIR/run.ini): point forces and torques as exact singular Stokeslets/rotlets plus\n"
-    "  the no-slip wall's response. Writes x,y,z,ux,uy,uz (%.17g) to OUT.csv or stdout.\n"
+    "  Flow velocity at the points of FILE.csv (header x,y,z) for the t = 0 state of CONFIG,\n"
+    "  or for the latest checkpoint of a run directory DIR (with DIR/run.ini): the fibers'\n"
+    "  forces, point forces and torques (exact singular Stokeslets/rotlets) and the no-slip\n"
+    "  wall's response; carpet configs give the carpet's flow. Writes x,y,z,ux,uy,uz (%.17g).\n"
     "  Every point must lie strictly inside the wall surface (offset x [periphery] surface);\n"
     "  a point outside is an error naming its line (exit 2).\n";
 
@@ -99,7 +100,7 @@ static const char perturb_usage[] =
 
 const skein_cmd skein_tool_commands[] = {
     {"run", skein_cmd_run, "run a simulation from a config file", run_usage},
-    {"sample", skein_cmd_sample, "flow velocity at given points (t = 0 state)", sample_usage},
+    {"sample", skein_cmd_sample, "flow velocity at given points (t = 0 or a run's checkpoint)", sample_usage},
     {"track", skein_cmd_track, "tracer tracking pipeline: detect, link, flow statistics", track_usage},
     {"synth", skein_cmd_synth, "synthetic tracer movie from a known flow", synth_usage},
     {"analyze", skein_cmd_analyze, "measures of a fiber run: energy, polarity defects, phi, slab flow, fits", analyze_usage},
