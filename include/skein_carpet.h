@@ -57,7 +57,7 @@ typedef struct skein_carpet_params {
     double density;         /* rho >= 0, MTs per unit area */
     double activity;        /* sigma0, motor force per MT (any sign) */
     double restoring;       /* k >= 0, restoring rate (1/time) */
-    double chi;             /* rod-response coefficient (force x time / length ... see docs) */
+    double chi;             /* rod-response coefficient (force x time per MT: rho chi times a rate is a stress) */
     double offset;          /* MT length l > 0: S = D moved l along the inward normal */
     int has_nucleus;        /* 0 = no nucleus */
     double nucleus_center[3];
@@ -67,8 +67,8 @@ typedef struct skein_carpet_params {
     double source_distance; /* Stokeslet displacement in mean node spacings (default 4) */
     int interior_shells;    /* radial Gauss points of the Omega/energy point set (default 8) */
     int interior_rings;     /* rings of each shell (2 rings^2 points per shell; default 10) */
-    double interior_extent; /* outer shell at this fraction of the wall axes minus 1.5 l (see docs);
-                             * 0 = automatic (default) */
+    double interior_extent; /* outer shell at this fraction of the wall axes (0 < . <= 1);
+                             * 0 = automatic (default): 1 - 1.5 offset / smallest semi-axis */
     double filter;          /* keep degrees <= filter (rings - 1) of fbar and of the wall shear
                              * (0 < filter <= 1; default 2/3; docs/carpet.md: removes the
                              * node-scale modes the wall grid cannot resolve) */
@@ -166,7 +166,8 @@ size_t skein_carpet_work_bytes(void);
  * SKEIN_ERR_LIMIT (2 rings^2 above SKEIN_MAX_CARPET_NODES / SKEIN_MAX_NUCLEUS_NODES, too
  * many interior points, rings > SKEIN_CARPET_RINGS_CAP), SKEIN_ERR_GEOMETRY (offset not
  * smaller than the smallest radius of curvature / 2, nucleus not inside S with a gap of
- * at least one offset), SKEIN_ERR_SINGULAR (the collocation matrix). c must not be
+ * at least half an offset: every nucleus node inside the ellipsoid of semi-axes a_k - 1.5 offset),
+ * SKEIN_ERR_SINGULAR (the collocation matrix). c must not be
  * moved while in use. Threads: via skein_port_parallel_for. */
 skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, skein_carpet_work *ws);
 
@@ -196,8 +197,9 @@ skein_status skein_carpet_solve_forcing(skein_carpet *c, skein_carpet_work *ws, 
  * large for this iteration; docs/carpet.md), SKEIN_ERR_NAN, SKEIN_ERR_STATE. */
 skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws);
 
-/* Velocity of the last solution at n points (SoA, u overwritten). Accurate away from S and D
- * by about one fine / coarse node spacing. SKEIN_ERR_STATE if nothing was solved yet. */
+/* Velocity of the last solution at n points (SoA, u overwritten). Spectrally accurate on D and
+ * inside S; within about a quarter offset of S itself the smooth rule loses accuracy (1e-2 at
+ * l/4, O(1) on S: docs/validation/carpet.md). SKEIN_ERR_STATE if nothing was solved yet. */
 skein_status skein_carpet_velocity(const skein_carpet *c, size_t n, const double *x, const double *y,
                                    const double *z, double *ux, double *uy, double *uz);
 

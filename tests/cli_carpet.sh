@@ -48,6 +48,9 @@ sed 's/t_final = 0.2/t_final = 0.3/' "$d/c.ini" > "$d/c2.ini"
 [ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.29999999999999999 ] ||
     [ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.30000000000000004 ] ||
     [ "$(tail -n 1 "$d/out/series.csv" | cut -d, -f2)" = 0.29999999999999993 ] || fail "resume did not reach t = 0.3"
+# exact resume: the uninterrupted run to t = 0.3 has the same series bytes
+"$S" run "$d/c2.ini" -o "$d/straight" --quiet > "$d/log3" 2>&1 || fail "straight run"
+cmp -s "$d/straight/series.csv" "$d/out/series.csv" || { diff "$d/straight/series.csv" "$d/out/series.csv" | head -5; fail "resumed series differs from the straight run"; }
 # skein sample: the t = 0 flow of the config at given points; a point outside the fluid exits 2
 printf 'x,y,z\n0,0,0.5\n0.5,0,0\n' > "$d/pts.csv"
 "$S" sample "$d/c.ini" --points "$d/pts.csv" -o "$d/u.csv" > "$d/ls" 2>&1 || { cat "$d/ls"; fail "sample exit"; }
@@ -66,4 +69,7 @@ grep -q "bad1.ini" "$d/e1" || fail "message does not name the file: $(cat "$d/e1
 sed 's/center = 0 0 0.1/center = 0 0 0.7/' "$d/c.ini" > "$d/bad2.ini"
 "$S" run "$d/bad2.ini" -o "$d/b2" --quiet > "$d/e2" 2>&1; rc=$?
 [ $rc -eq 2 ] || fail "nucleus in the carpet: exit $rc, expected 2"
+sed 's/activity = 3/activity = 3\nrestoring = 50/' "$d/c.ini" > "$d/bad3.ini"
+"$S" run "$d/bad3.ini" -o "$d/b3" --quiet > "$d/e3" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "restoring x dt < 2" "$d/e3" || fail "dt above the explicit limit: exit $rc: $(cat "$d/e3")"
 echo "ok"

@@ -20,7 +20,7 @@
 #define PI_ 3.14159265358979323846
 
 typedef struct an_opts {
-    const char *dir;
+    const char *dir, *flow_csv;
     int n_theta, n_phi, fd_points, fit_offset, quiet, with_vtp;
     double width, threshold, fit_from, fit_below, plateau_window, plateau_rtol;
     skein_analysis_slab_params slab;
@@ -88,6 +88,7 @@ static int parse_args(int argc, char **argv, an_opts *o)
         else if (!strcmp(a, "--slab-window")) NUM(o->slab.window);
         else if (!strcmp(a, "--slab-normal")) { NUM(o->slab.normal[0]); NUM(o->slab.normal[1]); NUM(o->slab.normal[2]); }
         else if (!strcmp(a, "--no-vtp")) o->with_vtp = 0;
+        else if (!strcmp(a, "--flow-csv")) { if (!more) return usage_error("missing value after", a); o->flow_csv = argv[++i]; }
         else if (!strcmp(a, "--quiet")) o->quiet = 1;
         else if (a[0] == '-') return usage_error("unknown option", a);
         else if (!o->dir) o->dir = a;
@@ -425,6 +426,85 @@ static void summary_line(FILE *f, FILE *echo, const char *fmt, ...)
     }
 }
 
+/* --flow-csv: rigid fit and cortical slab of samples x,y,z,ux,uy,uz (what skein sample
+   writes), printed as key = value */
+static int flow_csv_mode(const an_opts *o, const double axes[3])
+{
+    FILE *f = fopen(o->flow_csv, "r");
+    char line[1024];
+    double *x = NULL, *v = NULL, *c = NULL;
+    long n = 0, cap = 0, lineno = 1, i;
+    int ret = SKEIN_EXIT_USAGE;
+    skein_rigid_fit fit;
+    skein_analysis_slab sl;
+    skein_analysis_slab_params sp = o->slab;
+    double c0[3] = {0, 0, 0};
+    if (!f) {
+        fprintf(stderr, "skein analyze: %s: %s\n", o->flow_csv, strerror(errno));
+        return SKEIN_EXIT_USAGE;
+    }
+    if (!fgets(line, sizeof line, f) || strncmp(line, "x,y,z,ux,uy,uz", 14)) {
+        fprintf(stderr, "skein analyze: %s:1: header must be x,y,z,ux,uy,uz\n", o->flow_csv);
+        goto done;
+    }
+    while (fgets(line, sizeof line, f)) {
+        double q[6];
+        lineno++;
+        if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", &q[0], &q[1], &q[2], &q[3], &q[4], &q[5]) != 6) {
+            fprintf(stderr, "skein analyze: %s:%ld: expected 6 numbers\n", o->flow_csv, lineno);
+            goto done;
+        }
+        if (n == cap) {
+            double *nx, *nv;
+            cap = cap ? 2 * cap : 1024;
+            nx = realloc(x, 3 * (size_t)cap * sizeof(double));
+            if (nx) x = nx;
+            nv = realloc(v, 3 * (size_t)cap * sizeof(double));
+            if (nv) v = nv;
+            if (!nx || !nv) {
+                ret = SKEIN_EXIT_RUNTIME;
+                goto done;
+            }
+        }
+        memcpy(x + 3 * n, q, 3 * sizeof(double));
+        memcpy(v + 3 * n, q + 3, 3 * sizeof(double));
+        n++;
+    }
+    if (n < 3 || !(c = malloc(6 * (size_t)n * sizeof(double)))) {
+        fprintf(stderr, "skein analyze: %s: needs at least 3 samples\n", o->flow_csv);
+        goto done;
+    }
+    for (i = 0; i < n; i++) {
+        c[i] = x[3 * i];
+        c[n + i] = x[3 * i + 1];
+        c[2 * n + i] = x[3 * i + 2];
+        c[3 * n + i] = v[3 * i];
+        c[4 * n + i] = v[3 * i + 1];
+        c[5 * n + i] = v[3 * i + 2];
+    }
+    memcpy(sp.axes, axes, sizeof sp.axes);
+    if (!(sp.thickness > 0))
+        sp.thickness = 0.2 * axes[2];
+    if (skein_flow_rigid_fit((size_t)n, c, c + n, c + 2 * n, NULL, c + 3 * n, c + 4 * n, c + 5 * n, c0, &fit) != SKEIN_OK ||
+        skein_analysis_slab_stats(&sp, (size_t)n, x, v, &sl) != SKEIN_OK) {
+        fprintf(stderr, "skein analyze: %s: rigid fit or slab failed (bad slab options?)\n", o->flow_csv);
+        goto done;
+    }
+    printf("samples = %ld\nomega = %.10g %.10g %.10g\nphi_flow = %.6f\nrigid_fraction = %.6f\nmax_speed = %.10g\n", n,
+           fit.omega[0], fit.omega[1], fit.omega[2], fit.phi_deg, fit.fraction, fit.max_speed);
+    printf("slab_normal = %g %g %g\nslab_thickness = %g\nslab_depth = %g\nslab_window = %g\n", sp.normal[0], sp.normal[1],
+           sp.normal[2], sp.thickness, sp.depth, sp.window);
+    printf("slab_count = %ld\nslab_vx = %.10g\nslab_vy = %.10g\nslab_vz = %.10g\n", sl.count, sl.mean_abs[0], sl.mean_abs[1],
+           sl.mean_abs[2]);
+    ret = SKEIN_EXIT_OK;
+done:
+    fclose(f);
+    free(x);
+    free(v);
+    free(c);
+    return ret;
+}
+
 int skein_cmd_analyze(int argc, char **argv)
 {
     an_opts o;
@@ -464,6 +544,14 @@ int skein_cmd_analyze(int argc, char **argv)
         axes[0] = axes[1] = axes[2] = cfg->periphery.radius;
     else if (cfg->periphery.shape == SKEIN_CFG_SHAPE_SPHEROID || cfg->periphery.shape == SKEIN_CFG_SHAPE_ELLIPSOID)
         memcpy(axes, cfg->periphery.axes, sizeof axes);
+    if (o.flow_csv) {
+        if (!(axes[0] > 0)) {
+            fprintf(stderr, "skein analyze: --flow-csv needs a [periphery] shape in %s/run.ini\n", o.dir);
+            ret = SKEIN_EXIT_USAGE;
+        } else
+            ret = flow_csv_mode(&o, axes);
+        goto out;
+    }
     skein_tool_path_join(path, sizeof path, o.dir, "series.csv");
     have_series = file_exists(path);
     if (have_series && skein_tool_series_read(path, &ser, err, sizeof err) != 0) {

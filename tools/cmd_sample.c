@@ -134,24 +134,9 @@ int skein_cmd_sample(int argc, char **argv)
         rc = SKEIN_EXIT_USAGE;
         goto done;
     }
-    if (cfg->has_carpet) {
-        /* the active-carpet model owns its wall and nucleus (tools/model_carpet.c) */
-        if (cfg->n_point_force > 0)
-            fprintf(stderr, "skein sample: note: %s: [point_force] sections are not part of the "
-                    "carpet model's flow and are ignored\n", cfgpath);
-        for (i = 0; i < 3; i++)
-            if (!(u[i] = calloc(n ? n : 1, sizeof *u[i]))) {
-                fprintf(stderr, "skein sample: out of memory\n");
-                rc = SKEIN_EXIT_RUNTIME;
-                goto done;
-            }
-        rc = skein_tool_carpet_sample(cfg, n, p[0], p[1], p[2], u[0], u[1], u[2], err, sizeof err);
-        if (rc) {
-            fprintf(stderr, "skein sample: %s: %s\n", pts_path, err);
-            goto done;
-        }
-        goto write;
-    }
+    if (cfg->has_carpet && cfg->n_point_force > 0)
+        fprintf(stderr, "skein sample: note: %s: [point_force] sections are not part of the "
+                "carpet model's flow and are ignored\n", cfgpath);
     if (cfg->run.threads >= 0 && skein_port_set_threads((int)cfg->run.threads) != SKEIN_OK)
         skein_port_set_threads(1);
     rc = sample_model(cfg, cfg_is_dir ? cfg_arg : NULL, n, p, u, &bad, err, sizeof err);
@@ -164,7 +149,6 @@ int skein_cmd_sample(int argc, char **argv)
         fprintf(stderr, "skein sample: %s\n", err);
         goto done;
     }
-write:
     if (out_path && !(out = skein_tool_afile_open(&af, out_path))) {
         fprintf(stderr, "skein sample: %s: cannot write: %s\n", out_path, strerror(errno));
         rc = SKEIN_EXIT_RUNTIME;

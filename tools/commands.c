@@ -77,6 +77,7 @@ static const char analyze_usage[] =
     "                     [--plateau-window W]\n"
     "                     [--plateau-rtol R] [--slab-normal X Y Z] [--slab-thickness T]\n"
     "                     [--slab-depth D] [--slab-window F] [--no-vtp] [--quiet]\n"
+    "       skein analyze DIR --flow-csv FLOW.csv [slab options]\n"
     "  Reads a fiber run directory (run.ini, series.csv, frames/fibers_*.vtp, frames/flow_*.vtp)\n"
     "  and writes DIR/analysis.csv (per frame: energy spectral and 2nd-order FD, phi from the\n"
     "  defect pair and from the flow, defects and their indices, |p| statistics, Hodge split,\n"
@@ -85,6 +86,8 @@ static const char analyze_usage[] =
     "  DIR/frames/polarity_*.vtp and energy.svg, phi.svg, omega.svg. Defaults: grid 32 x 64,\n"
     "  width 1.5 x the mean anchor spacing, threshold 0.5 (x max |p|), 33 FD points, plateau\n"
     "  window 1/4 of the run with rtol 0.01, slab normal z, thickness 0.2 c, window 0.75.\n"
+    "  --flow-csv: only the rigid fit and the slab statistics of the samples in FLOW.csv\n"
+    "  (x,y,z,ux,uy,uz as skein sample writes), printed as key = value; the shape from DIR.\n"
     "  See docs/analysis.md. Exit: 0 ok, 1 write failure, 2 bad directory or files.\n";
 
 static const char perturb_usage[] =

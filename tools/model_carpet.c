@@ -165,12 +165,22 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
         snprintf(err, errlen, "%s: out of memory", cfg->path);
         return 1;
     }
+    if (cfg->carpet.restoring * cfg->run.dt >= 2.0) {
+        snprintf(err, errlen, "%s: [run] dt = %g with [carpet] restoring = %g: the explicit Heun step needs "
+                 "restoring x dt < 2 (use dt < %g)", cfg->path, cfg->run.dt, cfg->carpet.restoring,
+                 2.0 / cfg->carpet.restoring);
+        free(m);
+        return 2;
+    }
     rc = carpet_build(cfg, &m->c, &m->ws, err, errlen);
     if (rc) {
         cm_destroy(m);
         return rc;
     }
     m->dt = cfg->run.dt;
+    if (cfg->run.adaptive)
+        fprintf(stderr, "skein run: note: %s: the carpet model steps with the fixed [run] dt = %g "
+                "(adaptive = true is ignored; the explicit step needs k dt < 2)\n", cfg->path, m->dt);
     m->vtk_binary = cfg->output.vtk_binary;
     m->flow_slices = cfg->output.flow_slices > 3 ? 3 : cfg->output.flow_slices;
     m->flow_res = cfg->output.flow_resolution > 1 ? cfg->output.flow_resolution : 32;
@@ -685,34 +695,3 @@ const skein_model_ops skein_model_carpet = {
     cm_frame, cm_static, cm_state_bytes, cm_save, cm_load, cm_sample,
 };
 
-int skein_tool_carpet_sample(const skein_cfg *cfg, size_t n, const double *x, const double *y, const double *z,
-                             double *ux, double *uy, double *uz, char *err, size_t errlen)
-{
-    skein_carpet *c = NULL;
-    skein_carpet_work *w = NULL;
-    skein_status st;
-    size_t k;
-    int rc = carpet_build(cfg, &c, &w, err, errlen);
-    if (rc == 0) {
-        for (k = 0; k < n; k++)
-            if (!inside_cell(c, x[k], y[k], z[k])) {
-                snprintf(err, errlen, "point %lu (%.17g, %.17g, %.17g) is not in the fluid (outside the wall or "
-                         "inside the nucleus)", (unsigned long)k + 1, x[k], y[k], z[k]);
-                rc = 2;
-                break;
-            }
-    }
-    if (rc == 0) {
-        st = skein_carpet_solve(c, w);
-        if (st == SKEIN_OK)
-            st = skein_carpet_velocity(c, n, x, y, z, ux, uy, uz);
-        if (st != SKEIN_OK) {
-            snprintf(err, errlen, "%s: carpet flow: %s", cfg->path, skein_status_str(st));
-            rc = 1;
-        }
-    }
-    skein_carpet_deinit(c);
-    free(c);
-    free(w);
-    return rc;
-}

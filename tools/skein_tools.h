@@ -28,12 +28,8 @@ int skein_tool_print_usage(const char *command, FILE *to);
 
 int skein_cmd_info(int argc, char **argv);
 
-/* Active carpet (tools/model_carpet.c): flow velocity at n points for the t = 0 polarity of a
- * [carpet] config, for `skein sample`. Returns 0, 2 (bad input: a point outside the fluid,
- * bad [carpet]/[nucleus]) or 1 (runtime failure), with a one-line message in err. */
 struct skein_cfg;
-int skein_tool_carpet_sample(const struct skein_cfg *cfg, size_t n, const double *x, const double *y,
-                             const double *z, double *ux, double *uy, double *uz, char *err, size_t errlen);
+
 int skein_cmd_sample(int argc, char **argv);
 int skein_cmd_run(int argc, char **argv);
 int skein_cmd_help(int argc, char **argv);
