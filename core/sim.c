@@ -120,22 +120,35 @@ static skein_status run_pass(skein_sim *s, skein_sim_work *w, skein_port_range_f
     return st != SKEIN_OK ? st : first_error(&p);
 }
 
+/* The wall density that cancels, at the wall nodes, the flow of the fibers' weighted forces
+ * w->fx.. (with_fibers) plus the point forces at time t (with_pf); left in w->wq*. */
+static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibers, int with_pf, double t)
+{
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), nw = s->wall->n, k;
+    double mu = s->set.params.viscosity;
+    skein_status st = SKEIN_OK;
+    for (k = 0; k < nw; k++)
+        w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
+    if (with_fibers)
+        st = skein_stokeslet_sum(nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z, w->fx,
+                                 w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
+    if (st == SKEIN_OK && with_pf && s->npf)
+        st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y, s->wall->z,
+                                        w->wux, w->wuy, w->wuz);
+    if (st == SKEIN_OK)
+        st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
+    return st;
+}
+
 /* Velocity at the fiber nodes (w->ux..) linear in the weighted forces w->fx..: other
  * fibers + the wall's response (q left in w->wq*). */
 static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
 {
-    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), nw, k;
-    double mu = s->set.params.viscosity;
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
     skein_status st = run_pass(s, w, fiber_fiber_range, 0, 0);
     if (st != SKEIN_OK || !s->wall)
         return st;
-    nw = s->wall->n;
-    for (k = 0; k < nw; k++)
-        w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
-    st = skein_stokeslet_sum(nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z, w->fx,
-                             w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
-    if (st == SKEIN_OK)
-        st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
+    st = wall_response(s, w, 1, 0, 0.0);
     if (st == SKEIN_OK)
         st = skein_wall_velocity(s->wall, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, w->ux, w->uy,
                                  w->uz);
@@ -146,7 +159,7 @@ static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
  * response to it. */
 static skein_status point_force_flow(skein_sim *s, skein_sim_work *w, double t)
 {
-    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), k, nw;
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), k;
     double mu = s->set.params.viscosity;
     skein_status st;
     for (k = 0; k < N; k++)
@@ -156,13 +169,7 @@ static skein_status point_force_flow(skein_sim *s, skein_sim_work *w, double t)
     st = skein_point_force_velocity(s->npf, s->pf, t, mu, N, w->x, w->y, w->z, w->pfx, w->pfy, w->pfz);
     if (st != SKEIN_OK || !s->wall)
         return st;
-    nw = s->wall->n;
-    for (k = 0; k < nw; k++)
-        w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
-    st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y, s->wall->z,
-                                    w->wux, w->wuy, w->wuz);
-    if (st == SKEIN_OK)
-        st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
+    st = wall_response(s, w, 0, 1, t);
     if (st == SKEIN_OK)
         st = skein_wall_velocity(s->wall, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, w->pfx, w->pfy,
                                  w->pfz);
@@ -292,25 +299,11 @@ static void store_flow(skein_sim *s, const skein_sim_work *w, double t)
  * they imply, stored as the flow of the state. */
 static skein_status finish_flow(skein_sim *s, skein_sim_work *w, const double *zz, double t)
 {
-    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), nw, k;
-    double mu = s->set.params.viscosity;
     skein_status st = run_pass(s, w, force_range, zz, 0);
+    if (st == SKEIN_OK && s->wall)
+        st = wall_response(s, w, 1, 1, t);
     if (st != SKEIN_OK)
         return st;
-    if (s->wall) {
-        nw = s->wall->n;
-        for (k = 0; k < nw; k++)
-            w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
-        st = skein_stokeslet_sum(nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z, w->fx,
-                                 w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
-        if (st == SKEIN_OK && s->npf)
-            st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y,
-                                            s->wall->z, w->wux, w->wuy, w->wuz);
-        if (st == SKEIN_OK)
-            st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
-        if (st != SKEIN_OK)
-            return st;
-    }
     store_flow(s, w, t);
     return SKEIN_OK;
 }

@@ -3,43 +3,10 @@
 #include <math.h>
 #include <string.h>
 #include "skein_wall.h"
+#include "skein_quad.h"
 
 #define SK_PI 3.14159265358979323846
 
-/* Gauss-Legendre nodes/weights on [-1, 1] by Newton on P_n from the Chebyshev guess;
- * deterministic and accurate to a few ulps for n <= 512. */
-static void gauss_legendre(int n, double *t, double *wt)
-{
-    int i, it, k;
-    for (i = 0; i < (n + 1) / 2; i++) {
-        double z = cos(SK_PI * (i + 0.75) / (n + 0.5)), dp = 1.0;
-        for (it = 0; it < 100; it++) {
-            double p0 = 1.0, p1 = z, dz;
-            for (k = 2; k <= n; k++) {
-                double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n * (z * p1 - p0) / (z * z - 1.0);
-            dz = p1 / dp;
-            z -= dz;
-            if (fabs(dz) < 1e-16)
-                break;
-        }
-        {
-            double p0 = 1.0, p1 = z;
-            for (k = 2; k <= n; k++) {
-                double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n * (z * p1 - p0) / (z * z - 1.0);
-        }
-        t[i] = -z;
-        t[n - 1 - i] = z;
-        wt[i] = wt[n - 1 - i] = 2.0 / ((1.0 - z * z) * dp * dp);
-    }
-}
 
 skein_status skein_wall_ring_grid(long nodes, int *n_rings, int *n_az)
 {
@@ -158,7 +125,7 @@ skein_status skein_wall_geom_spheroid(skein_wall_geom *g, double a, double b, in
     g->n_az = n_az;
     g->axes[0] = a;
     g->axes[1] = g->axes[2] = b;
-    gauss_legendre(n_rings, t, wt);
+    skein_quad_gauss_legendre(n_rings, t, wt);
     for (i = 0; i < n_rings; i++) {
         /* x = a t, rho = b sqrt(1 - t^2): dS = b sqrt(a^2 (1 - t^2) + b^2 t^2) dt dphi */
         double s = sqrt(1.0 - t[i] * t[i]), nxr = t[i] / a, nrr = s / b,
@@ -206,7 +173,7 @@ skein_status skein_wall_geom_ellipsoid(skein_wall_geom *g, double a, double b, d
     g->axes[0] = a;
     g->axes[1] = b;
     g->axes[2] = c;
-    gauss_legendre(n_rings, t, wt);
+    skein_quad_gauss_legendre(n_rings, t, wt);
     for (i = 0; i < n_rings; i++) {
         double s = sqrt(1.0 - t[i] * t[i]);
         for (m = 0; m < n_az; m++) {
@@ -382,7 +349,7 @@ skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const dou
     }
     cyclic_spline_solve(q, g->spl_u, g->spl_x2, g->spl_r2, g->spl_scratch);
     half = g->spl_u[np - 1];
-    gauss_legendre(n_rings, t, wt);
+    skein_quad_gauss_legendre(n_rings, t, wt);
     for (i = 0; i < n_rings; i++) {
         double v = 0.5 * half * (1.0 + t[i]), x, r, dx, dr, tn;
         spline_eval(g, q, v, &x, &r, &dx, &dr);

@@ -34,6 +34,7 @@
 #include <stddef.h>
 #include "skein_config.h"
 #include "skein_status.h"
+#include "skein_quad.h"
 
 /* Derived sizes. */
 #define SKEIN_CARPET_FINE_MAX (SKEIN_CARPET_MAX_UPSAMPLE * SKEIN_CARPET_MAX_UPSAMPLE * SKEIN_MAX_CARPET_NODES)
@@ -228,9 +229,7 @@ double skein_carpet_threshold_activity(const skein_carpet_params *p);
 
 /* ---- quadrature on ring grids (core/quad_ring.c) ---------------------------------------- */
 
-/* n-point Gauss-Legendre nodes (ascending) and weights on [-1, 1]; n in 1..4*RINGS_CAP.
- * SKEIN_ERR_ARG otherwise. Newton on the three-term recurrence: ~1e-15 accurate. */
-skein_status skein_quad_gauss_legendre(int n, double *x, double *w);
+/* skein_quad_gauss_legendre: include/skein_quad.h */
 
 /* Ring grid on the ellipsoid centre + (a cos t, b sin t cos p, c sin t sin p): nt rings at
  * the Gauss-Legendre nodes of cos t, np azimuths p_j = 2 pi j / np; node k = i np + j.

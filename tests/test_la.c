@@ -45,7 +45,7 @@ static void dgetrf_dgetrs_solves(void **state)
 
 static void dgetrf_reports_singular(void **state)
 {
-    double a[9] = {1, 2, 3, 2, 4, 6, 0, 1, 1}; /* columns 1 and 2 parallel */
+    double a[9] = {1, 2, 4, 2, 4, 8, 0, 1, 1}; /* columns 1 and 2 parallel; powers of two keep the zero pivot exact */
     int ipiv[3];
     (void)state;
     assert_int_equal(skein_la_dgetrf(3, a, 3, ipiv), SKEIN_ERR_SINGULAR);
