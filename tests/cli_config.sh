@@ -36,6 +36,13 @@ expect_bad spheroid_axes ":3: [periphery] axes = 3 2 1: a spheroid needs b = c" 
 expect_bad empty_file "empty config file" ''
 expect_bad binary_garbage "contains NUL bytes" '\001\002\000\377garbage\n'
 
+# model-level input errors (the config parses, the model refuses it)
+expect_bad fibers_do_not_fit "do not fit on the attachment surface" '[periphery]\nradius = 1\nnodes = 200\n[fibers]\ncount = 400\nplacement = random\nmin_spacing = 0.5\n'
+expect_bad fibonacci_too_dense "the Fibonacci lattice is too dense" '[periphery]\nradius = 1\nnodes = 200\n[fibers]\ncount = 200\nmin_spacing = 0.5\n'
+expect_bad point_force_outside ":4: [point_force] position = 0 0 7 is not inside the cell wall" '[periphery]\nradius = 5\nnodes = 200\n[point_force]\nposition = 0 0 7\nforce = 1 0 0\n'
+expect_bad fiber_outside "[fiber] anchor = 9 0 0 is not inside the cell wall" '[periphery]\nradius = 5\nnodes = 200\n[fiber]\nanchor = 9 0 0\n'
+expect_bad placement_without_wall "needs a wall to place them on" '[periphery]\nshape = none\n[fibers]\ncount = 10\n'
+
 out=$("$SKEIN" run "$d/missing.ini" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "missing file: exit $rc"
 case "$out" in *"missing.ini: cannot open config"*) echo "ok  missing file: $out";; *) fail "missing file: $out";; esac
