@@ -350,17 +350,13 @@ static int write_surface(const char *path, int nt, int np, long n, const double 
     double *pts = malloc(sizeof(double) * 3 * (size_t)n);
     long *conn = malloc(sizeof(long) * (size_t)(4 * nt * np + 2 * np));
     long *off = malloc(sizeof(long) * (size_t)(nt * np + 2));
-    long npoly = 0, i;
+    long npoly = 0;
     int rc = -1, a;
     if (!pts || !conn || !off) {
         snprintf(err, errlen, "%s: out of memory", path);
         goto done;
     }
-    for (i = 0; i < n; i++) {
-        pts[3 * i] = x[i];
-        pts[3 * i + 1] = y[i];
-        pts[3 * i + 2] = z[i];
-    }
+    skein_vtk_interleave((size_t)(n), x, y, z, pts);
     ring_polys(nt, np, 0, conn, off, &npoly);
     skein_vtk_poly_init(&poly);
     poly.n_points = n;

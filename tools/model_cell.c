@@ -594,7 +594,6 @@ static int flow_frame(cell_model *m, const char *frames_dir, long index, char *e
 {
     double *pts = malloc(3 * (m->nf ? m->nf : 1) * sizeof(double)), *vel = malloc(3 * (m->nf ? m->nf : 1) * sizeof(double));
     skein_vtk_poly poly;
-    size_t k;
     int rc = -1;
     if (!pts || !vel) {
         snprintf(err, errlen, "out of memory for flow frame");
@@ -604,14 +603,8 @@ static int flow_frame(cell_model *m, const char *frames_dir, long index, char *e
         snprintf(err, errlen, "flow evaluation for frame %ld failed", index);
         goto done;
     }
-    for (k = 0; k < m->nf; k++) {
-        pts[3 * k] = m->fx[k];
-        pts[3 * k + 1] = m->fy[k];
-        pts[3 * k + 2] = m->fz[k];
-        vel[3 * k] = m->fux[k];
-        vel[3 * k + 1] = m->fuy[k];
-        vel[3 * k + 2] = m->fuz[k];
-    }
+    skein_vtk_interleave(m->nf, m->fx, m->fy, m->fz, pts);
+    skein_vtk_interleave(m->nf, m->fux, m->fuy, m->fuz, vel);
     skein_vtk_poly_init(&poly);
     poly.n_points = (long)m->nf;
     poly.points = pts;
@@ -637,7 +630,7 @@ static int cm_static(void *self, const char *dir, char *err, size_t errlen)
 {
     cell_model *m = self;
     const skein_wall_geom *g = m->wall.geom;
-    size_t n, k;
+    size_t n;
     long nq, r, a, c = 0, o = 0, *conn, *off;
     int nr, na, rc;
     double *pts, *nrm;
@@ -657,14 +650,8 @@ static int cm_static(void *self, const char *dir, char *err, size_t errlen)
         snprintf(err, errlen, "out of memory for wall.vtp");
         return -1;
     }
-    for (k = 0; k < n; k++) {
-        pts[3 * k] = g->x[k];
-        pts[3 * k + 1] = g->y[k];
-        pts[3 * k + 2] = g->z[k];
-        nrm[3 * k] = g->nx[k];
-        nrm[3 * k + 1] = g->ny[k];
-        nrm[3 * k + 2] = g->nz[k];
-    }
+    skein_vtk_interleave(n, g->x, g->y, g->z, pts);
+    skein_vtk_interleave(n, g->nx, g->ny, g->nz, nrm);
     for (r = 0; r + 1 < nr; r++)
         for (a = 0; a < na; a++) {
             long a1 = (a + 1) % na;

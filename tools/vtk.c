@@ -7,6 +7,16 @@
 #include "fileio.h"
 #include "vtk.h"
 
+void skein_vtk_interleave(size_t n, const double *x, const double *y, const double *z, double *out)
+{
+    size_t k;
+    for (k = 0; k < n; k++) {
+        out[3 * k] = x[k];
+        out[3 * k + 1] = y[k];
+        out[3 * k + 2] = z[k];
+    }
+}
+
 void skein_vtk_poly_init(skein_vtk_poly *p)
 {
     memset(p, 0, sizeof *p);

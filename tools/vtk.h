@@ -44,6 +44,10 @@ typedef struct skein_vtk_poly {
     skein_vtk_array cell_data[SKEIN_VTK_MAX_ARRAYS];  /* each n_lines + n_polys entries */
 } skein_vtk_poly;
 
+/* out[3k..3k+2] = (x[k], y[k], z[k]) for k < n: structure-of-arrays (the core's layout) to the
+ * interleaved triples VTK arrays take. */
+void skein_vtk_interleave(size_t n, const double *x, const double *y, const double *z, double *out);
+
 /* Zero a description (no points, no cells, no arrays). */
 void skein_vtk_poly_init(skein_vtk_poly *p);
 
