@@ -62,6 +62,10 @@ for i in range(-5, 6):
             x = (0.5*i, 0.5*j, 0.5*l)
             if sum(c*c for c in x) < 2.9**2:
                 fp.append(x); fv.append(cross(om, x))
+with open(out + "/flow.csv", "w") as f:
+    f.write("x,y,z,ux,uy,uz\n")
+    for p, v in zip(fp, fv):
+        f.write("%r,%r,%r,%r,%r,%r\n" % (p + v))
 with open(out + "/frames/flow_000000.vtp", "w") as f:
     f.write('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" header_type="UInt64">\n<PolyData>\n')
     f.write('<Piece NumberOfPoints="%d" NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="0">\n' % len(fp))
@@ -90,6 +94,26 @@ bad = [n for n, ok in checks if not ok]
 if bad: print("failed:", bad); sys.exit(1)
 PY
 
+# the polarity surface loads in VTK 9 when it is installed: 32 x 64 grid points + 2 per defect,
+# 31 x 64 quads + 2 pole caps, one line per defect
+if /usr/bin/python3 -c "import vtk" 2>/dev/null; then
+    /usr/bin/python3 - "$d/syn/frames/polarity_000000.vtp" <<'PY' || fail "polarity vtp does not load as expected in VTK"
+import sys, vtk
+r = vtk.vtkXMLPolyDataReader(); r.SetFileName(sys.argv[1]); r.Update()
+p = r.GetOutput()
+names = [p.GetPointData().GetArrayName(i) for i in range(p.GetPointData().GetNumberOfArrays())]
+ok = p.GetNumberOfPoints() == 2048 + 4 and p.GetNumberOfPolys() == 31 * 64 + 2 and p.GetNumberOfLines() == 2
+ok = ok and all(n in names for n in ("polarity", "pmag", "potential_U", "stream_function", "defect_index"))
+print("polarity vtp:", p.GetNumberOfPoints(), p.GetNumberOfPolys(), p.GetNumberOfLines(), names)
+sys.exit(0 if ok else 1)
+PY
+fi
+
+# --flow-csv: the same flow samples as CSV (skein sample's format)
+"$SKEIN" analyze "$d/syn" --flow-csv "$d/syn/flow.csv" > "$d/flow.txt" || fail "analyze --flow-csv exited $?"
+awk -F' = ' '$1 == "phi_flow" { if ($2 < 29.999999 || $2 > 30.000001) exit 1; found = 1 } END { exit !found }' "$d/flow.txt" \
+    || fail "--flow-csv phi_flow: $(cat "$d/flow.txt")"
+
 # B: real tiny run, perturbation, continuation
 cat > "$d/tiny.ini" <<INI
 [run]
@@ -109,10 +133,18 @@ motor_force = 0.2
 perturbation = 0.05
 [output]
 flow_slices = 1
+vtk_binary = true
 INI
 "$SKEIN" run "$d/tiny.ini" -o "$d/tiny.out" --quiet > /dev/null 2>&1 || fail "tiny run exited $?"
 "$SKEIN" analyze "$d/tiny.out" --quiet || fail "analyze (tiny run) exited $?"
 [ "$(wc -l < "$d/tiny.out/analysis.csv")" -ge 3 ] || fail "analysis.csv has too few rows"
+# binary frames read back: the spectral energy from the frames' curvature is the run's own
+python3 - "$d/tiny.out/analysis.csv" <<'PY' || fail "energy from binary frames differs from the series"
+import csv, sys
+for r in csv.DictReader(open(sys.argv[1])):
+    a, b = float(r["energy_spectral"]), float(r["energy_series"])
+    if abs(a - b) > 1e-9 * abs(b): print("frame", r["frame"], a, b); sys.exit(1)
+PY
 "$SKEIN" perturb "$d/tiny.out" --aspect 1.5 -o "$d/p15.ini" > "$d/perturb.txt" || fail "perturb exited $?"
 [ -s "$d/p15.skc" ] || fail "no p15.skc"
 grep -q "^shape = spheroid" "$d/p15.ini" || fail "p15.ini is not a spheroid"

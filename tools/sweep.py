@@ -177,18 +177,21 @@ def cmd_aspect(args, skein):
         w.writeheader()
         w.writerows(rows)
     with open(os.path.join(args.out, "aspect_summary.csv"), "w") as f:
-        f.write("aspect,n,lambda_mean,lambda_sem,t_phi45_mean,energy_end_mean,phi_end_mean\n")
+        f.write("aspect,n_fit,lambda_mean,lambda_sem,n_phi45,t_phi45_mean,energy_end_mean,phi_end_mean\n")
         for ar in aspects:
-            rs = [r for r in rows if r["aspect"] == ar and r["fit_ok"] == "1"]
+            # a fit counts only when phi reached the decay regime (below --fit-below)
+            rs = [r for r in rows if r["aspect"] == ar and r["fit_ok"] == "1" and
+                  (not args.fit_below or float(r["phi_end"]) < args.fit_below)]
             lam = [float(r["lambda"]) for r in rs]
             en = [float(r["energy_end"]) for r in rows if r["aspect"] == ar]
             ph = [float(r["phi_end"]) for r in rows if r["aspect"] == ar]
             m = sum(lam) / len(lam) if lam else float("nan")
             sem = (math.sqrt(sum((x - m) ** 2 for x in lam) / (len(lam) - 1) / len(lam)) if len(lam) > 1
                    else (float(rs[0]["se_lambda"]) if rs else float("nan")))
-            t45 = [float(r["t_phi45"]) for r in rows if r["aspect"] == ar]
-            f.write("%.2f,%d,%.6g,%.6g,%.6g,%.6g,%.6g\n" % (ar, len(lam), m, sem, sum(t45) / len(t45), sum(en) / len(en),
-                                                        sum(ph) / len(ph)))
+            t45 = [float(r["t_phi45"]) for r in rows if r["aspect"] == ar and math.isfinite(float(r["t_phi45"]))]
+            f.write("%.2f,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g\n" % (ar, len(lam), m, sem, len(t45),
+                                                           sum(t45) / len(t45) if t45 else float("nan"),
+                                                           sum(en) / len(en), sum(ph) / len(ph)))
     print(open(os.path.join(args.out, "aspect_summary.csv")).read())
 
 
