@@ -43,6 +43,15 @@ skein_status skein_gmres_solve(size_t n, skein_gmres_op op, void *op_ctx, skein_
                                int max_iter, double *work, size_t work_len,
                                skein_gmres_info *info)
 {
+    return skein_gmres_solve_flags(n, op, op_ctx, prec, prec_ctx, b, x, rtol, max_iter, work,
+                                   work_len, 0, info);
+}
+
+skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, skein_gmres_op prec,
+                                     void *prec_ctx, const double *b, double *x, double rtol,
+                                     int max_iter, double *work, size_t work_len, unsigned flags,
+                                     skein_gmres_info *info)
+{
     double *V, *w, *z, *H, *cs, *sn, *g, *y;
     double bnorm, beta = 0.0;
     skein_gmres_info loc = {0, 0, 0.0};
@@ -164,6 +173,12 @@ skein_status skein_gmres_solve(size_t n, skein_gmres_op op, void *op_ctx, skein_
         for (i = 0; i < n; i++)
             x[i] += z[i];
         loc.restarts++;
+        if ((flags & SKEIN_GMRES_TRUST_ESTIMATE) && fabs(g[k]) <= rtol * bnorm) {
+            /* the Givens estimate equals the true residual in exact arithmetic: skip the
+               operator application that would only confirm it */
+            loc.residual = fabs(g[k]) / bnorm;
+            break;
+        }
     }
     if (info)
         *info = loc;

@@ -479,8 +479,9 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
         skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
         a.s = s;
         a.w = w;
-        st = skein_gmres_solve(nz, op_coupled, &a, op_precond, &a, w->rhs, w->zz, s->p.gmres_tol,
-                               s->p.gmres_max_iter, w->gmres, sizeof w->gmres / sizeof w->gmres[0], &info);
+        st = skein_gmres_solve_flags(nz, op_coupled, &a, op_precond, &a, w->rhs, w->zz, s->p.gmres_tol,
+                                     s->p.gmres_max_iter, w->gmres, sizeof w->gmres / sizeof w->gmres[0],
+                                     SKEIN_GMRES_TRUST_ESTIMATE, &info);
         s->gmres_iters = info.iterations;
         s->gmres_residual = info.residual;
         if (st != SKEIN_OK)

@@ -42,6 +42,17 @@ skein_status skein_gmres_solve(size_t n, skein_gmres_op op, void *op_ctx, skein_
                                int max_iter, double *work, size_t work_len,
                                skein_gmres_info *info);
 
+/* Flags of skein_gmres_solve_flags. TRUST_ESTIMATE: accept a cycle whose Givens residual
+ * estimate meets rtol without recomputing b - A x (saves one operator application per
+ * solve; info->residual is then the estimate, equal to the true residual up to rounding). */
+#define SKEIN_GMRES_TRUST_ESTIMATE 1u
+
+/* skein_gmres_solve with flags (0 gives skein_gmres_solve exactly). */
+skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, skein_gmres_op prec,
+                                     void *prec_ctx, const double *b, double *x, double rtol,
+                                     int max_iter, double *work, size_t work_len, unsigned flags,
+                                     skein_gmres_info *info);
+
 /* Deterministic dot product and 2-norm used by the solver (exposed for other modules). */
 double skein_gmres_dot(size_t n, const double *a, const double *b);
 double skein_gmres_norm(size_t n, const double *a);

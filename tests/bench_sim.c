@@ -3,7 +3,7 @@
  * nodes, fully implicit (GMRES tolerance 1e-8) and lagged, on all cores. Reference-code
  * figures on this machine (issue text): 0.75 / 1.95 / 5 / 22 s per step for 50-800 fibers,
  * 9 -> 24 GMRES iterations, 576 MB for the dense wall operator at 2000 nodes.
- * usage: bench_sim [max_fibers] [steps] */
+ * usage: bench_sim [max_fibers] [steps] [threads] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <math.h>
@@ -68,7 +68,7 @@ int main(int argc, char **argv)
     int counts[] = {50, 200, 400, 800, 2000}, k, steps = argc > 2 ? atoi(argv[2]) : 2;
     int maxn = argc > 1 ? atoi(argv[1]) : 2000, nr, na;
     double R = 5.0;
-    skein_port_set_threads(0);
+    skein_port_set_threads(argc > 3 ? atoi(argv[3]) : 0);
     if (skein_wall_ring_grid(2000, &nr, &na) != SKEIN_OK ||
         skein_wall_geom_sphere(&geom, 1.04 * R, nr, na) != SKEIN_OK ||
         skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork) != SKEIN_OK) {

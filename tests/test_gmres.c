@@ -91,6 +91,40 @@ static void solves_to_tolerance(void **state)
     assert_true(e < 1e-10);
 }
 
+static int applications;
+static skein_status counting_a(void *ctx, const double *in, double *out)
+{
+    applications++;
+    return apply_a(ctx, in, out);
+}
+
+/* TRUST_ESTIMATE saves exactly the confirming operator application and still meets rtol
+ * in the true residual (checked here independently). */
+static void trusting_the_estimate_saves_one_application(void **state)
+{
+    skein_gmres_info i0, i1;
+    int a0, a1;
+    (void)state;
+    build(3.0);
+    memset(x, 0, sizeof x);
+    applications = 0;
+    SKEIN_ASSERT_OK(skein_gmres_solve_flags(N, counting_a, NULL, jacobi, NULL, b, x, 1e-10, 1000, work,
+                                            sizeof work / sizeof work[0], 0, &i0));
+    a0 = applications;
+    memcpy(xr, x, sizeof x);
+    memset(x, 0, sizeof x);
+    applications = 0;
+    SKEIN_ASSERT_OK(skein_gmres_solve_flags(N, counting_a, NULL, jacobi, NULL, b, x, 1e-10, 1000, work,
+                                            sizeof work / sizeof work[0], SKEIN_GMRES_TRUST_ESTIMATE, &i1));
+    a1 = applications;
+    print_message("operator applications: %d confirmed, %d trusting the estimate; true residual %.2e\n", a0,
+                  a1, true_residual());
+    assert_int_equal(i0.iterations, i1.iterations);
+    assert_int_equal(a1, a0 - 1);
+    assert_memory_equal(x, xr, sizeof x); /* the same iterate, only the confirmation is skipped */
+    assert_true(true_residual() <= 1.01e-10);
+}
+
 static void restarts_and_preconditioning(void **state)
 {
     skein_gmres_info plain, prec;
@@ -160,6 +194,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(solves_to_tolerance),
         cmocka_unit_test(restarts_and_preconditioning),
+        cmocka_unit_test(trusting_the_estimate_saves_one_application),
         cmocka_unit_test(reports_failures),
         cmocka_unit_test(bit_reproducible),
     };
