@@ -48,7 +48,7 @@ skein_status skein_analysis_resample_points(const double *s, const double *pts, 
 /* Second-order finite-difference bending energy of a curve given by m >= 4 points pts (3m)
  * equispaced in arclength with spacing h: kappa_k = |X_{k+1} - 2 X_k + X_{k-1}| / h^2 at the
  * interior points, linearly extrapolated to the two ends, trapezoidal rule for
- * (E/2) int kappa^2 ds. Error O(h^2) for a smooth curve (docs/validation/analysis.md).
+ * (E/2) int kappa^2 ds. Error O(h^2) for a smooth curve (docs/validation.md (analysis section)).
  * SKEIN_ERR_ARG for NULL, m < 4 or h <= 0. */
 skein_status skein_analysis_energy_fd(const double *pts, int m, double h, double e, double *energy);
 

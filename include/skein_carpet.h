@@ -13,7 +13,7 @@
  * integrated by Heun's method (RK2) with a projection back to |P| = 1 after each stage.
  * Conventions, derivations and the twister threshold: docs/carpet.md.
  *
- * Discretisation (docs/carpet.md, docs/validation/carpet.md):
+ * Discretisation (docs/carpet.md, docs/validation.md (carpet section)):
  *  - ring grids: Gauss-Legendre in cos(theta) x 2*rings equispaced azimuths, the pole on x
  *    (the cell's long axis), on the ellipsoid x = a cos t, y = b sin t cos p, z = c sin t sin p;
  *    spectrally accurate for smooth integrands (core/quad_ring.c);
@@ -200,7 +200,7 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws);
 
 /* Velocity of the last solution at n points (SoA, u overwritten). Spectrally accurate on D and
  * inside S; within about a quarter offset of S itself the smooth rule loses accuracy (1e-2 at
- * l/4, O(1) on S: docs/validation/carpet.md). SKEIN_ERR_STATE if nothing was solved yet. */
+ * l/4, O(1) on S: docs/validation.md (carpet section)). SKEIN_ERR_STATE if nothing was solved yet. */
 skein_status skein_carpet_velocity(const skein_carpet *c, size_t n, const double *x, const double *y,
                                    const double *z, double *ux, double *uy, double *uz);
 

@@ -25,7 +25,7 @@
  *
  * Accuracy: smooth quadrature of D is spectrally accurate for targets farther than ~2
  * node spacings from the wall; closer, the nearest-node subtraction used by
- * skein_wall_velocity keeps errors O(spacing) (docs/validation/stokes.md gives numbers).
+ * skein_wall_velocity keeps errors O(spacing) (docs/validation.md (stokes section) gives numbers).
  *
  * Memory: everything is caller-owned; sizes come from skein_config.h. The solver holds the
  * axisymmetric factor (SKEIN_WALL_AXI_DOUBLES doubles); a dense factor is a separate

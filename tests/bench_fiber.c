@@ -1,4 +1,4 @@
-/* Fiber benchmarks and sweeps too long for `make test` (numbers go to docs/validation/fibers.md):
+/* Fiber benchmarks and sweeps too long for `make test` (numbers go to docs/validation.md (fibers section)):
  *  1. flutter threshold by bisection with the time stepper (Re lambda extrapolated to dt -> 0)
  *     vs the power-series linear stability analysis, for several N; onset frequency;
  *  2. Greenhill (distributed) and Euler (tip) dead-load thresholds by bisection with the stepper;

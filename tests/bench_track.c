@@ -1,4 +1,4 @@
-/* Tracking benchmarks (make bench; numbers in docs/validation/tracking.md):
+/* Tracking benchmarks (make bench; numbers in docs/validation.md (tracking section)):
  *  1. DoG detection time per frame: 2D 512x512 and 3D 256x256x16, 400 blobs;
  *  2. LAP linking (frame-to-frame, then gap closing) and the nn linker on random-walk scenes of
  *     200..1000 tracers x 100 frames; the fraction of true links recovered. */

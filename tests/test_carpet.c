@@ -2,7 +2,7 @@
  * sphere, the concentric-spheres drag and torque (Happel & Brenner), no slip and zero flux on
  * the wall, the linear growth rate of the twister mode, conventions (swirl_z turns the fluid
  * about +z), |P| = 1, determinism over thread counts and the error codes. Derivations and the
- * measured numbers: docs/validation/carpet.md. */
+ * measured numbers: docs/validation.md (carpet section). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>

@@ -3,7 +3,7 @@
  * solutions from exterior Stokeslets (off-centre, any shape), reciprocity of the confined
  * Green's function, zero flux, no slip on the wall, convergence order, axisymmetric vs
  * dense LU vs GMRES on the same grid, and 1- vs 2-thread bit identity.
- * Measured numbers are printed (print_message) and recorded in docs/validation/stokes.md. */
+ * Measured numbers are printed (print_message) and recorded in docs/validation.md (stokes section). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -357,7 +357,7 @@ static void exterior_stokeslet_convergence(void **state)
 }
 
 /* Error against distance from the wall in node spacings (exact exterior-Stokeslet data):
- * the documented near-wall statement of docs/validation/stokes.md. */
+ * the documented near-wall statement of docs/validation.md (stokes section). */
 static double shell_error(double r)
 {
     const double ys[3] = {1.6, 0.3, 0.2}, F[3] = {1.0, 0.5, -0.3};
