@@ -163,16 +163,7 @@ skein_status skein_analysis_winding(const skein_analysis_grid *g, size_t n, cons
 
 static int cell_of(const skein_analysis_grid *g, int row, int col)
 {
-    int nphi = g->n_phi;
-    col = ((col % nphi) + nphi) % nphi;
-    if (row < 0) {
-        row = 0;
-        col = (col + nphi / 2) % nphi;
-    } else if (row >= g->n_theta) {
-        row = g->n_theta - 1;
-        col = (col + nphi / 2) % nphi;
-    }
-    return row * nphi + col;
+    return skein_analysis_grid_cell(g, row, col);
 }
 
 static int is_grid_min(const skein_analysis_grid *g, int i, int j)

@@ -166,7 +166,7 @@ void skein_analysis_param_of(const skein_analysis_grid *g, const double x[3], do
 
 /* cell value of a virtual row: rows -1 and n_theta are the first/last row seen across the
    pole (column shifted by half a turn) */
-static const double *cell_p(const skein_analysis_grid *g, int row, int col)
+int skein_analysis_grid_cell(const skein_analysis_grid *g, int row, int col)
 {
     int nphi = g->n_phi;
     col = ((col % nphi) + nphi) % nphi;
@@ -177,7 +177,12 @@ static const double *cell_p(const skein_analysis_grid *g, int row, int col)
         row = g->n_theta - 1;
         col = (col + nphi / 2) % nphi;
     }
-    return g->p[row * nphi + col];
+    return row * nphi + col;
+}
+
+static const double *cell_p(const skein_analysis_grid *g, int row, int col)
+{
+    return g->p[skein_analysis_grid_cell(g, row, col)];
 }
 
 skein_status skein_analysis_field_eval(const skein_analysis_grid *g, size_t n, const double *pos,

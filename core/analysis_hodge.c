@@ -4,6 +4,7 @@
  * faces), solved by Jacobi-preconditioned conjugate gradients on the zero-mean subspace. */
 #include <math.h>
 #include "skein_analysis.h"
+#include "analysis_internal.h"
 
 /* |X_theta| and |X_phi| of the spheroid X = (a cos t, b sin t cos p, b sin t sin p) */
 static double h_theta(const skein_analysis_grid *g, double t)
@@ -33,16 +34,7 @@ static void point_at(const skein_analysis_grid *g, double t, double p, double x[
 
 static int nb(const skein_analysis_grid *g, int row, int col)
 {
-    int nphi = g->n_phi;
-    col = ((col % nphi) + nphi) % nphi;
-    if (row < 0) {
-        row = 0;
-        col = (col + nphi / 2) % nphi;
-    } else if (row >= g->n_theta) {
-        row = g->n_theta - 1;
-        col = (col + nphi / 2) % nphi;
-    }
-    return row * nphi + col;
+    return skein_analysis_grid_cell(g, row, col);
 }
 
 /* face coefficients: ct[i] for the theta face below row i+1, cp[i] for phi faces of row i */
