@@ -310,6 +310,16 @@ static skein_status finish_flow(skein_sim *s, skein_sim_work *w, const double *z
 
 /* ---- public ------------------------------------------------------------------------------ */
 
+void skein_sim_deinit(skein_sim *s)
+{
+    if (!s)
+        return;
+    s->wall = 0;
+    s->wsolver = 0;
+    s->set.count = 0;
+    s->nsrc = 0;
+}
+
 skein_status skein_sim_refresh_flow(skein_sim *s, skein_sim_work *w)
 {
     skein_status st;

@@ -119,6 +119,10 @@ skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_par
  * SKEIN_ERR_NO_CONVERGENCE (fixed dt only), or a kernel/wall status. */
 skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber);
 
+/* End of the lifecycle: the sim owns no resources (all memory is the caller's); this only
+ * detaches the wall so a stale sim cannot be stepped. Accepts NULL. */
+void skein_sim_deinit(skein_sim *s);
+
 /* Recompute the stored flow from the fibers' current (W, Q) at the current geometry (used
  * after loading a state, and by tests). */
 skein_status skein_sim_refresh_flow(skein_sim *s, skein_sim_work *w);

@@ -34,5 +34,7 @@ int skein_cmd_info(int argc, char **argv)
         total += (double)f->bytes;
     }
     printf("  %-28s %14.0f  %10.1f\n", "total", total, total / 1048576.0);
+    printf("(static sizes for the compile-time maxima; the pages a run touches scale with its\n"
+           " actual counts: 800 fibers x 32 nodes in a 2048-node wall peak at ~137 MB)\n");
     return SKEIN_EXIT_OK;
 }

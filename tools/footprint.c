@@ -12,6 +12,10 @@ const skein_tool_footprint skein_tool_footprints[] = {
     {"skein_fiber_set", sizeof(skein_fiber_set)},
     {"skein_fiber_workspace", sizeof(skein_fiber_workspace)},
     {"skein_fiber_block", sizeof(skein_fiber_block)},
+    {"skein_sim (coupled state)", sizeof(skein_sim)},
+    {"skein_sim_work (coupled scratch)", sizeof(skein_sim_work)},
+    {"skein_anchors", sizeof(skein_anchors)},
+    {"skein_anchor_work", sizeof(skein_anchor_work)},
     {"skein_carpet", sizeof(skein_carpet)},
     {"skein_carpet_work", sizeof(skein_carpet_work)},
     {"skein_track_detect_ws", sizeof(skein_track_detect_ws)},
@@ -23,6 +27,8 @@ const skein_tool_footprint skein_tool_footprints[] = {
 };
 
 const skein_tool_footprint skein_tool_extra_sizes[] = {
+    {"SKEIN_ANCHOR_TABLE_U", SKEIN_ANCHOR_TABLE_U},
+    {"SKEIN_ANCHOR_TABLE_V", SKEIN_ANCHOR_TABLE_V},
     {"SKEIN_WALL_MAX_RINGS", SKEIN_WALL_MAX_RINGS},
     {"SKEIN_WALL_MAX_AZIMUTH", SKEIN_WALL_MAX_AZIMUTH},
     {"SKEIN_MAX_DENSE_WALL_NODES", SKEIN_MAX_DENSE_WALL_NODES},
