@@ -11,6 +11,7 @@ export PKG_CONFIG_PATH="$d/prefix/lib/pkgconfig"
 flags=$(pkg-config --cflags --libs skein) || fail "pkg-config does not know skein"
 cc -std=c99 -Wall -Werror -o "$d/embed" docs/examples/embed.c $flags || fail "embed.c does not build: cc ... $flags"
 "$d/embed" > "$d/out.txt" || fail "embed did not run"
-X
+grep -q "^skein $(sed -n 's/^#define SKEIN_VERSION_STRING "\(.*\)"/\1/p' include/skein_build.h): t = .* after 20 steps, energy" "$d/out.txt" \
+    || fail "unexpected output: $(cat "$d/out.txt")"
 cat "$d/out.txt"
 echo "install + pkg-config build ok ($flags)"
