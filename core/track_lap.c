@@ -541,6 +541,30 @@ static skein_status finish(const skein_track_link_params *p, const skein_track_s
     return SKEIN_OK;
 }
 
+/* Segment-joining candidates: links from spot e to the spots of role `role` in frame g whose
+ * squared distance is within thr (x-sorted window of half width d); cost = squared distance. */
+static skein_status add_candidates(const skein_track_spot *s, skein_track_link_ws *ws, long e, long g,
+                                   double d, double thr, int role, long *nc)
+{
+    long b;
+    for (b = first_x(s, ws->order, ws->first[g], ws->first[g + 1], s[e].x - d);
+         b < ws->first[g + 1] && s[ws->order[b]].x <= s[e].x + d; b++) {
+        long t = ws->order[b];
+        double c;
+        if (ws->role[t] != role)
+            continue;
+        c = sqdist(&s[e], &s[t]);
+        if (c > thr)
+            continue;
+        if (*nc >= SKEIN_TRACK_MAX_CANDIDATES)
+            return SKEIN_ERR_LIMIT;
+        ws->csrc[*nc] = e;
+        ws->cdst[*nc] = t;
+        ws->ccost[(*nc)++] = c;
+    }
+    return SKEIN_OK;
+}
+
 skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_track_spot *s,
                                   long n, skein_track_link_ws *ws, skein_track_link *links,
                                   long max_links, long *n_links)
@@ -601,7 +625,7 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
             ws->role[j] = 2;
         }
         for (k = 0; k < n; k++) {
-            long e = ws->order[k], fe = s[e].frame, b;
+            long e = ws->order[k], fe = s[e].frame;
             if (ws->role[e] == 2) {
                 if (p->gap_closing) {
                     double thr = p->max_gap_distance * p->max_gap_distance;
@@ -610,61 +634,18 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
                         flast = fmax;
                     long g;
                     for (g = fe + 1; g <= flast; g++)
-                        for (b = first_x(s, ws->order, ws->first[g], ws->first[g + 1],
-                                         s[e].x - p->max_gap_distance);
-                             b < ws->first[g + 1] && s[ws->order[b]].x <= s[e].x + p->max_gap_distance;
-                             b++) {
-                            long t = ws->order[b];
-                            double c;
-                            if (ws->role[t] != 1)
-                                continue;
-                            c = sqdist(&s[e], &s[t]);
-                            if (c > thr)
-                                continue;
-                            if (nc >= SKEIN_TRACK_MAX_CANDIDATES)
-                                return SKEIN_ERR_LIMIT;
-                            ws->csrc[nc] = e;
-                            ws->cdst[nc] = t;
-                            ws->ccost[nc++] = c;
-                        }
+                        if (add_candidates(s, ws, e, g, p->max_gap_distance, thr, 1, &nc) != SKEIN_OK)
+                            return SKEIN_ERR_LIMIT;
                 }
                 if (p->merging && fe + 1 <= fmax) {
                     double thr = p->merging_distance * p->merging_distance;
-                    for (b = first_x(s, ws->order, ws->first[fe + 1], ws->first[fe + 2],
-                                     s[e].x - p->merging_distance);
-                         b < ws->first[fe + 2] && s[ws->order[b]].x <= s[e].x + p->merging_distance; b++) {
-                        long t = ws->order[b];
-                        double c;
-                        if (ws->role[t] != 4)
-                            continue;
-                        c = sqdist(&s[e], &s[t]);
-                        if (c > thr)
-                            continue;
-                        if (nc >= SKEIN_TRACK_MAX_CANDIDATES)
-                            return SKEIN_ERR_LIMIT;
-                        ws->csrc[nc] = e;
-                        ws->cdst[nc] = t;
-                        ws->ccost[nc++] = c;
-                    }
+                    if (add_candidates(s, ws, e, fe + 1, p->merging_distance, thr, 4, &nc) != SKEIN_OK)
+                        return SKEIN_ERR_LIMIT;
                 }
             } else if (ws->role[e] == 4 && p->splitting && fe + 1 <= fmax) {
                 double thr = p->splitting_distance * p->splitting_distance;
-                for (b = first_x(s, ws->order, ws->first[fe + 1], ws->first[fe + 2],
-                                 s[e].x - p->splitting_distance);
-                     b < ws->first[fe + 2] && s[ws->order[b]].x <= s[e].x + p->splitting_distance; b++) {
-                    long t = ws->order[b];
-                    double c;
-                    if (ws->role[t] != 1)
-                        continue;
-                    c = sqdist(&s[e], &s[t]);
-                    if (c > thr)
-                        continue;
-                    if (nc >= SKEIN_TRACK_MAX_CANDIDATES)
-                        return SKEIN_ERR_LIMIT;
-                    ws->csrc[nc] = e;
-                    ws->cdst[nc] = t;
-                    ws->ccost[nc++] = c;
-                }
+                if (add_candidates(s, ws, e, fe + 1, p->splitting_distance, thr, 1, &nc) != SKEIN_OK)
+                    return SKEIN_ERR_LIMIT;
             }
         }
         if (nc > 0) {
