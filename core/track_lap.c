@@ -541,6 +541,35 @@ static skein_status finish(const skein_track_link_params *p, const skein_track_s
     return SKEIN_OK;
 }
 
+/* Frame-to-frame candidates: every pair (spot of frame f, spot of frame f + 1) closer than
+ * max_link (strictly), cost = squared distance, from the x-sorted windows; *cmax gets the
+ * largest candidate cost. Used by the LAP and the nearest-neighbour linkers alike. */
+static skein_status frame_candidates(const skein_track_spot *s, skein_track_link_ws *ws, long f,
+                                     double max_link, long *nc, double *cmax)
+{
+    long a0 = ws->first[f], a1 = ws->first[f + 1], b1 = ws->first[f + 2], a, b;
+    double thr = max_link * max_link;
+    for (a = a0; a < a1; a++) {
+        long sa = ws->order[a];
+        double xa = s[sa].x;
+        for (b = first_x(s, ws->order, a1, b1, xa - max_link); b < b1 && s[ws->order[b]].x <= xa + max_link;
+             b++) {
+            long sb = ws->order[b];
+            double c = sqdist(&s[sa], &s[sb]);
+            if (!(c < thr))
+                continue;
+            if (*nc >= SKEIN_TRACK_MAX_CANDIDATES)
+                return SKEIN_ERR_LIMIT;
+            ws->csrc[*nc] = sa;
+            ws->cdst[*nc] = sb;
+            ws->ccost[(*nc)++] = c;
+            if (c > *cmax)
+                *cmax = c;
+        }
+    }
+    return SKEIN_OK;
+}
+
 /* Segment-joining candidates: links from spot e to the spots of role `role` in frame g whose
  * squared distance is within thr (x-sorted window of half width d); cost = squared distance. */
 static skein_status add_candidates(const skein_track_spot *s, skein_track_link_ws *ws, long e, long g,
@@ -580,28 +609,10 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
     sort_frames_by_x(s, ws, fmax);
     /* Frame to frame. */
     for (f = 0; f < fmax; f++) {
-        long a0 = ws->first[f], a1 = ws->first[f + 1], b1 = ws->first[f + 2], a, b;
         long nc = 0, before = nl;
-        double thr = p->max_link * p->max_link, cmax = 0.0;
-        for (a = a0; a < a1; a++) {
-            long sa = ws->order[a];
-            double xa = s[sa].x;
-            for (b = first_x(s, ws->order, a1, b1, xa - p->max_link);
-                 b < b1 && s[ws->order[b]].x <= xa + p->max_link; b++) {
-                long sb = ws->order[b];
-                double c = sqdist(&s[sa], &s[sb]);
-                if (!(c < thr))
-                    continue;
-                if (nc >= SKEIN_TRACK_MAX_CANDIDATES)
-                    return SKEIN_ERR_LIMIT;
-                ws->csrc[nc] = sa;
-                ws->cdst[nc] = sb;
-                ws->ccost[nc] = c;
-                if (c > cmax)
-                    cmax = c;
-                nc++;
-            }
-        }
+        double cmax = 0.0;
+        if (frame_candidates(s, ws, f, p->max_link, &nc, &cmax) != SKEIN_OK)
+            return SKEIN_ERR_LIMIT;
         st = solve_candidates(s, ws, nc, p->alt_factor * cmax, links, max_links, &nl);
         if (st != SKEIN_OK)
             return st;
@@ -689,24 +700,10 @@ skein_status skein_track_nn_link(const skein_track_link_params *p, const skein_t
     ctx.s = s;
     ctx.ws = ws;
     for (f = 0; f < fmax; f++) {
-        long a0 = ws->first[f], a1 = ws->first[f + 1], b1 = ws->first[f + 2], a, b, nc = 0;
-        double thr = p->max_link * p->max_link;
-        for (a = a0; a < a1; a++) {
-            long sa = ws->order[a];
-            double xa = s[sa].x;
-            for (b = first_x(s, ws->order, a1, b1, xa - p->max_link);
-                 b < b1 && s[ws->order[b]].x <= xa + p->max_link; b++) {
-                long sb = ws->order[b];
-                double c = sqdist(&s[sa], &s[sb]);
-                if (!(c < thr))
-                    continue;
-                if (nc >= SKEIN_TRACK_MAX_CANDIDATES)
-                    return SKEIN_ERR_LIMIT;
-                ws->csrc[nc] = sa;
-                ws->cdst[nc] = sb;
-                ws->ccost[nc++] = c;
-            }
-        }
+        long nc = 0;
+        double cmax = 0.0;
+        if (frame_candidates(s, ws, f, p->max_link, &nc, &cmax) != SKEIN_OK)
+            return SKEIN_ERR_LIMIT;
         for (k = 0; k < nc; k++)
             ws->cperm[k] = k;
         heapsort_idx(ws->cperm, nc, cmp_nn, &ctx);
