@@ -28,10 +28,13 @@ endif
 PRESET_DEF := -DSKEIN_PRESET_$(shell echo $(PRESET) | tr a-z A-Z)
 LA_NAME    := $(if $(filter ref,$(LA)),reference,openblas)
 DEFS := $(PRESET_DEF) -DSKEIN_PORT_NAME='"$(PORT)"' -DSKEIN_LA_NAME='"$(LA_NAME)"' -DSKEIN_FP_CONTRACT=1
-INC  := -Iinclude -Iport -Icore -Itools
+# Include paths narrowed per layer: the kernel (core/, port/) sees only the public headers and
+# the port; host code (tools/) and tests see the tools' headers too.
+CORE_INC := -Iinclude -Iport
+HOST_INC := $(CORE_INC) -Itools -Itools/track
 
-ALL_CFLAGS := $(WARN) $(OPT) $(FPFLAGS) -g $(DEFS) $(INC) $(CFLAGS)
-HOST_CFLAGS := $(ALL_CFLAGS) -D_POSIX_C_SOURCE=200809L
+ALL_CFLAGS := $(WARN) $(OPT) $(FPFLAGS) -g $(DEFS) $(CORE_INC) $(CFLAGS)
+HOST_CFLAGS := $(WARN) $(OPT) $(FPFLAGS) -g $(DEFS) $(HOST_INC) $(CFLAGS) -D_POSIX_C_SOURCE=200809L
 
 LIBS_LA  := $(if $(filter openblas,$(LA)),-lopenblas,)
 LIBS_SYS := $(LIBS_LA) -lm $(if $(filter posix,$(PORT)),-lpthread,)
@@ -39,19 +42,23 @@ HOST_LIBS := $(LIBS_SYS) $(shell pkg-config --libs libtiff-4 2>/dev/null || echo
 
 O := $(B)/obj/$(PRESET)-$(PORT)-$(LA)
 
-CORE_SRC  := $(sort $(wildcard core/*.c))
+# The simulator kernel: every module folder of core/ but tracking, which is its own library.
+CORE_SRC  := $(sort $(filter-out core/track/%,$(wildcard core/*/*.c)))
+TRACK_SRC := $(sort $(wildcard core/track/*.c))
 PORT_SRC  := $(sort $(wildcard port/$(PORT)/*.c)) port/linalg/la_$(LA).c
-TOOLS_SRC := $(filter-out tools/main.c,$(sort $(wildcard tools/*.c)))
+TOOLS_SRC := $(filter-out tools/main.c,$(sort $(wildcard tools/*.c tools/*/*.c)))
 TEST_SRC  := $(sort $(wildcard tests/test_*.c))
 BENCH_SRC := $(sort $(wildcard tests/bench_*.c))
 
 CORE_OBJ  := $(CORE_SRC:%.c=$(O)/%.o)
+TRACK_OBJ := $(TRACK_SRC:%.c=$(O)/%.o)
 PORT_OBJ  := $(PORT_SRC:%.c=$(O)/%.o)
 TOOLS_OBJ := $(TOOLS_SRC:%.c=$(O)/%.o)
 TEST_BIN  := $(TEST_SRC:tests/%.c=$(O)/tests/%)
 BENCH_BIN := $(BENCH_SRC:tests/%.c=$(O)/tests/%)
 
 LIB      := $(O)/libskein.a
+TRACKLIB := $(O)/libskein_track.a
 TOOLSLIB := $(O)/libskeintools.a
 DRIVER   := $(O)/skein
 
@@ -59,14 +66,16 @@ DRIVER   := $(O)/skein
 .SUFFIXES:
 .DELETE_ON_ERROR:
 
-all: $(B)/libskein.a $(B)/skein
+all: $(B)/libskein.a $(B)/libskein_track.a $(B)/skein
 
 $(B)/libskein.a: $(LIB)
+	cp $< $@
+$(B)/libskein_track.a: $(TRACKLIB)
 	cp $< $@
 $(B)/skein: $(DRIVER)
 	cp $< $@
 
-lib: $(LIB)
+lib: $(LIB) $(TRACKLIB)
 driver: $(DRIVER)
 
 $(O)/core/%.o: core/%.c
@@ -86,20 +95,26 @@ $(LIB): $(CORE_OBJ) $(PORT_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 	sh tests/check_symbols.sh $@ $(O)/core
+	@if nm -g --defined-only $@ | grep -q ' skein_track_'; then echo "libskein.a must not define skein_track_ symbols" >&2; exit 1; fi
+
+$(TRACKLIB): $(TRACK_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+	sh tests/check_symbols.sh $@ $(O)/core/track
 
 $(TOOLSLIB): $(TOOLS_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(DRIVER): $(O)/tools/main.o $(TOOLSLIB) $(LIB)
+$(DRIVER): $(O)/tools/main.o $(TOOLSLIB) $(TRACKLIB) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(HOST_LIBS) $(LDFLAGS)
 
 # Test binaries: every allocation inside the process's own objects goes through the wrap
 # in tests/skein_test.c, which fails the test unless the test asked for heap explicitly.
 WRAP := -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free
-$(O)/tests/test_%: $(O)/tests/test_%.o $(O)/tests/skein_test.o $(TOOLSLIB) $(LIB)
+$(O)/tests/test_%: $(O)/tests/test_%.o $(O)/tests/skein_test.o $(TOOLSLIB) $(TRACKLIB) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $^ -lcmocka $(HOST_LIBS) $(WRAP) $(LDFLAGS)
-$(O)/tests/bench_%: $(O)/tests/bench_%.o $(TOOLSLIB) $(LIB)
+$(O)/tests/bench_%: $(O)/tests/bench_%.o $(TOOLSLIB) $(TRACKLIB) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(HOST_LIBS) $(LDFLAGS)
 
 tests: $(TEST_BIN) $(DRIVER)
@@ -137,7 +152,7 @@ fuzz: deps
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/skein $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 $(B)/libskein.a $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 $(B)/libskein.a $(B)/libskein_track.a $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 include/*.h $(DESTDIR)$(PREFIX)/include/skein/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|'`sed -n 's/^#define SKEIN_VERSION_STRING "\(.*\)"/\1/p' include/skein_build.h`'|' \
 	    -e 's|@LIBS@|$(LIBS_SYS)|' -e 's|@CFLAGS@|$(PRESET_DEF)|' tools/skein.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/skein.pc

@@ -21,7 +21,6 @@
 #include "skein_rng.h"
 #include "skein_quad.h"
 #include "skein_carpet.h"
-#include "skein_track.h"
 #include "skein_analysis.h"
 
 #endif

@@ -156,86 +156,6 @@
 #define SKEIN_MAX_THREADS 64
 #endif
 
-/* ---- tracking (skein_track.h) ----------------------------------------------------------- */
-
-/* Maximum spots handed to one linker call (all frames of a movie). Range 16..16777216.
- * Preset small: 8192, otherwise 262144. Changes the size of skein_track_link_ws. */
-#ifndef SKEIN_TRACK_MAX_SPOTS
-#if defined(SKEIN_PRESET_SMALL)
-#define SKEIN_TRACK_MAX_SPOTS 8192
-#else
-#define SKEIN_TRACK_MAX_SPOTS 262144
-#endif
-#endif
-
-/* Maximum frame index + 1 (time points of a movie). Range 2..1048576. Default 4096. */
-#ifndef SKEIN_TRACK_MAX_FRAMES
-#define SKEIN_TRACK_MAX_FRAMES 4096
-#endif
-
-/* Maximum voxels of one frame given to the detector (nx*ny*nz). Range 9..268435456.
- * Preset small: 524288 (256x256x8), otherwise 4194304 (512x512x16). Three float images
- * of this size make skein_track_detect_ws. */
-#ifndef SKEIN_TRACK_MAX_VOXELS
-#if defined(SKEIN_PRESET_SMALL)
-#define SKEIN_TRACK_MAX_VOXELS 524288
-#else
-#define SKEIN_TRACK_MAX_VOXELS 4194304
-#endif
-#endif
-
-/* Maximum Gaussian half-kernel length (taps per side + 1) of the detector. Range 3..65536.
- * Default 1024 (sigma up to ~340 px). */
-#ifndef SKEIN_TRACK_MAX_KERNEL
-#define SKEIN_TRACK_MAX_KERNEL 1024
-#endif
-
-/* Maximum image side (nx, ny and nz each) of the detector's line buffer. Range 3..1048576.
- * Default 8192. */
-#ifndef SKEIN_TRACK_MAX_LINE
-#define SKEIN_TRACK_MAX_LINE 8192
-#endif
-
-/* Maximum candidate pairs of one linking stage (all frame pairs, or all segment pairs).
- * Range 16..268435456. Preset small: 131072, otherwise 1048576. */
-#ifndef SKEIN_TRACK_MAX_CANDIDATES
-#if defined(SKEIN_PRESET_SMALL)
-#define SKEIN_TRACK_MAX_CANDIDATES 131072
-#else
-#define SKEIN_TRACK_MAX_CANDIDATES 1048576
-#endif
-#endif
-
-/* Largest connected component of one assignment problem: rows (sources), columns
- * (targets) and dense cells (rows x columns). Ranges 1..65536, 1..65536, 1..268435456.
- * Preset small: 512, 1024, 262144; otherwise 2048, 4096, 2097152. */
-#ifndef SKEIN_TRACK_LAP_MAX_ROWS
-#if defined(SKEIN_PRESET_SMALL)
-#define SKEIN_TRACK_LAP_MAX_ROWS 512
-#else
-#define SKEIN_TRACK_LAP_MAX_ROWS 2048
-#endif
-#endif
-#ifndef SKEIN_TRACK_LAP_MAX_COLS
-#if defined(SKEIN_PRESET_SMALL)
-#define SKEIN_TRACK_LAP_MAX_COLS 1024
-#else
-#define SKEIN_TRACK_LAP_MAX_COLS 4096
-#endif
-#endif
-#ifndef SKEIN_TRACK_LAP_MAX_CELLS
-#if defined(SKEIN_PRESET_SMALL)
-#define SKEIN_TRACK_LAP_MAX_CELLS 262144
-#else
-#define SKEIN_TRACK_LAP_MAX_CELLS 2097152
-#endif
-#endif
-
-/* Maximum flow-angle bins along the long axis. Range 1..4096. Default 64. */
-#ifndef SKEIN_TRACK_MAX_BINS
-#define SKEIN_TRACK_MAX_BINS 64
-#endif
-
 /* ---- active carpet (include/skein_carpet.h) ------------------------------------------- */
 
 /* Maximum wall nodes of the active carpet (ring grids hold 2 rings^2 nodes). Range 32..131072.
@@ -331,34 +251,6 @@
 #endif
 #if SKEIN_MAX_THREADS < 1 || SKEIN_MAX_THREADS > 1024
 #error "skein: SKEIN_MAX_THREADS must be in 1..1024"
-#endif
-
-#if SKEIN_TRACK_MAX_SPOTS < 16 || SKEIN_TRACK_MAX_SPOTS > 16777216
-#error "skein: SKEIN_TRACK_MAX_SPOTS must be in 16..16777216"
-#endif
-#if SKEIN_TRACK_MAX_FRAMES < 2 || SKEIN_TRACK_MAX_FRAMES > 1048576
-#error "skein: SKEIN_TRACK_MAX_FRAMES must be in 2..1048576"
-#endif
-#if SKEIN_TRACK_MAX_VOXELS < 9 || SKEIN_TRACK_MAX_VOXELS > 268435456
-#error "skein: SKEIN_TRACK_MAX_VOXELS must be in 9..268435456"
-#endif
-#if SKEIN_TRACK_MAX_KERNEL < 3 || SKEIN_TRACK_MAX_KERNEL > 65536
-#error "skein: SKEIN_TRACK_MAX_KERNEL must be in 3..65536"
-#endif
-#if SKEIN_TRACK_MAX_LINE < 3 || SKEIN_TRACK_MAX_LINE > 1048576
-#error "skein: SKEIN_TRACK_MAX_LINE must be in 3..1048576"
-#endif
-#if SKEIN_TRACK_MAX_CANDIDATES < 16 || SKEIN_TRACK_MAX_CANDIDATES > 268435456
-#error "skein: SKEIN_TRACK_MAX_CANDIDATES must be in 16..268435456"
-#endif
-#if SKEIN_TRACK_LAP_MAX_ROWS < 1 || SKEIN_TRACK_LAP_MAX_ROWS > 65536 || SKEIN_TRACK_LAP_MAX_COLS < 1 || SKEIN_TRACK_LAP_MAX_COLS > 65536
-#error "skein: SKEIN_TRACK_LAP_MAX_ROWS and _COLS must be in 1..65536"
-#endif
-#if SKEIN_TRACK_LAP_MAX_CELLS < 1 || SKEIN_TRACK_LAP_MAX_CELLS > 268435456
-#error "skein: SKEIN_TRACK_LAP_MAX_CELLS must be in 1..268435456"
-#endif
-#if SKEIN_TRACK_MAX_BINS < 1 || SKEIN_TRACK_MAX_BINS > 4096
-#error "skein: SKEIN_TRACK_MAX_BINS must be in 1..4096"
 #endif
 
 #if SKEIN_MAX_CARPET_NODES < 32 || SKEIN_MAX_CARPET_NODES > 131072

@@ -6,12 +6,14 @@
  * Units: positions in physical units (um: pixel index x calibration), frames are integer
  * indices, time in seconds (frame interval dt). Images are float arrays, x fastest:
  * img[(z * ny + y) * nx + x]. All work is allocation-free: every buffer is a caller-owned
- * struct whose arrays are sized by the SKEIN_TRACK_* macros of skein_config.h (a workspace
+ * struct whose arrays are sized by the SKEIN_TRACK_* macros of skein_track_config.h (a workspace
  * may be `static`; tools allocate them once on the heap). */
 #ifndef SKEIN_TRACK_H
 #define SKEIN_TRACK_H
 
-#include "skein.h"
+#include "skein_status.h"
+#include "skein_config.h" /* SKEIN_MAX_THREADS: the port's worker count */
+#include "skein_track_config.h"
 
 /* One detected (or imported) spot. */
 typedef struct skein_track_spot {

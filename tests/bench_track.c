@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include "skein.h"
+#include "skein_track.h"
 #include "skein_port.h"
 
 static unsigned long long rs = 99;

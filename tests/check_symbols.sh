@@ -10,7 +10,7 @@ if [ -n "$bad" ]; then
     rc=1
 fi
 forbidden='^(malloc|calloc|realloc|free|printf|fprintf|vprintf|vfprintf|puts|fputs|putchar|perror|exit|_exit|abort|rand|srand|random|drand48|time|clock|clock_gettime|gettimeofday|getenv|fopen|fwrite|fread)$'
-for o in "$core"/*.o; do
+for o in $(find "$core" -name "*.o"); do
     [ -f "$o" ] || continue
     hits=$(nm -u "$o" | awk '{print $NF}' | grep -E "$forbidden")
     if [ -n "$hits" ]; then

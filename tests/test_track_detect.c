@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 #include "skein.h"
+#include "skein_track.h"
 #include "skein_test.h"
 #include "skein_port.h"
 #include "tiff.h"

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <cmocka.h>
 #include "skein.h"
+#include "skein_track.h"
 #include "skein_test.h"
 
 #define PI 3.14159265358979323846

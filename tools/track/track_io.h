@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 #include "skein.h"
+#include "skein_track.h"
 
 /* A parsed CSV table of numbers: header names and rows x cols values (NaN if empty). */
 typedef struct skein_tool_tcsv {

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "skein.h"
+#include "skein_track.h"
 #include "skein_tools.h"
 #include "skein_port.h"
 #include "fileio.h"

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "skein.h"
+#include "skein_track.h"
 #include "skein_tools.h"
 #include "fileio.h"
 #include "tiff.h"

@@ -3,7 +3,7 @@
  * our spots can be compared with TrackMate's one to one (tracking.md). */
 #include <math.h>
 #include <string.h>
-#include "skein.h"
+#include "skein_track.h"
 #include "skein_la.h"
 #include "skein_port.h"
 

@@ -3,7 +3,7 @@
  * fit, binned flow angle, handedness and the maximum curl. */
 #include <math.h>
 #include <string.h>
-#include "skein.h"
+#include "skein_track.h"
 #include "skein_la.h"
 
 #define SKEIN_TRACK_PI_ 3.14159265358979323846

@@ -14,7 +14,7 @@
 #include <limits.h>
 #include <math.h>
 #include <string.h>
-#include "skein.h"
+#include "skein_track.h"
 
 void skein_track_link_params_default(skein_track_link_params *p)
 {

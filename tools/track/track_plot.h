@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 #include "skein.h"
+#include "skein_track.h"
 
 /* Encode a grey image (values scaled between their min and max to 0..255) as PNG into a
  * malloc'd buffer; returns its length, 0 on failure. */
