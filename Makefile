@@ -1,5 +1,5 @@
 # skein build. Targets: all (default: build/libskein.a, build/skein), test, bench, demo,
-# install, clean. Knobs: PRESET=small|oocyte|large  PORT=posix|null  LA=openblas|ref
+# install, clean. Knobs: PRESET=small|fine|oocyte|large  PORT=posix|null  LA=openblas|ref
 # B=<build dir> (default build; helpers may use their own)  CC, CFLAGS, LDFLAGS, PREFIX.
 PRESET ?= oocyte
 PORT   ?= posix
@@ -15,8 +15,8 @@ WARN := -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-
 # part of the determinism contract, the same in every build of a preset.
 FPFLAGS := -ffp-contract=fast -fopenmp-simd
 
-ifeq ($(filter $(PRESET),small oocyte large),)
-$(error PRESET must be small, oocyte or large (got '$(PRESET)'))
+ifeq ($(filter $(PRESET),small fine oocyte large),)
+$(error PRESET must be small, fine, oocyte or large (got '$(PRESET)'))
 endif
 ifeq ($(filter $(PORT),posix null),)
 $(error PORT must be posix or null (got '$(PORT)'))

@@ -23,4 +23,10 @@
 #include "skein_carpet.h"
 #include "skein_analysis.h"
 
+/* ABI guard (skein_build.h): this reference makes a program compiled with other sizes than
+ * the library fail to link. */
+#if defined(__GNUC__) || defined(__clang__)
+static const char *const skein_abi_guard_ __attribute__((used, unused)) = SKEIN_ABI_SYMBOL;
+#endif
+
 #endif

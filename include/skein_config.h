@@ -16,8 +16,9 @@
 #include SKEIN_USER_CONFIG
 #endif
 
-#if defined(SKEIN_PRESET_SMALL) + defined(SKEIN_PRESET_OOCYTE) + defined(SKEIN_PRESET_LARGE) > 1
-#error "skein: define at most one of SKEIN_PRESET_SMALL, SKEIN_PRESET_OOCYTE, SKEIN_PRESET_LARGE"
+#if defined(SKEIN_PRESET_SMALL) + defined(SKEIN_PRESET_OOCYTE) + defined(SKEIN_PRESET_LARGE) + \
+    defined(SKEIN_PRESET_FINE) > 1
+#error "skein: define at most one of SKEIN_PRESET_SMALL, _OOCYTE, _LARGE, _FINE"
 #endif
 
 /* ---- presets: only supply defaults, each still overridable one by one ---------------- */
@@ -34,6 +35,19 @@
 #endif
 #ifndef SKEIN_GMRES_RESTART
 #define SKEIN_GMRES_RESTART 40
+#endif
+#elif defined(SKEIN_PRESET_FINE)
+/* The reference code's finely resolved case: 2000 fibers x 64 nodes in an 8000-node wall
+ * (its 7.5 x 4 x 4 ellipsoid example). */
+#define SKEIN_PRESET_NAME "fine"
+#ifndef SKEIN_MAX_FIBERS
+#define SKEIN_MAX_FIBERS 2048
+#endif
+#ifndef SKEIN_FIBER_NODES
+#define SKEIN_FIBER_NODES 64
+#endif
+#ifndef SKEIN_MAX_WALL_NODES
+#define SKEIN_MAX_WALL_NODES 8192
 #endif
 #elif defined(SKEIN_PRESET_LARGE)
 #define SKEIN_PRESET_NAME "large"
@@ -56,13 +70,14 @@
 /* ---- fibers --------------------------------------------------------------------------- */
 
 /* Maximum number of fibers (microtubules) in one simulation. Range 1..1048576.
- * Preset small: 1024, oocyte: 3072, large: 10240. Changes struct layout. */
+ * Preset small: 1024, fine: 2048, oocyte: 3072, large: 10240. Changes struct layout. */
 #ifndef SKEIN_MAX_FIBERS
 #define SKEIN_MAX_FIBERS 3072
 #endif
 
 /* Maximum number of discretisation nodes per fiber (the [fibers] nodes key must be <= this).
- * Range 4..128. Preset small: 64 (room for convergence studies), oocyte/large: 32.
+ * Range 4..128. Preset small and fine: 64 (convergence studies, the reference code's
+ * 64-node case), oocyte/large: 32.
  * Changes struct layout; per-fiber implicit blocks scale with its square. */
 #ifndef SKEIN_FIBER_NODES
 #define SKEIN_FIBER_NODES 32
@@ -71,7 +86,7 @@
 /* ---- wall (periphery) ----------------------------------------------------------------- */
 
 /* Maximum number of quadrature nodes on the no-slip wall. Range 0..262144.
- * Preset small: 6400, oocyte: 8192, large: 12288. Changes struct layout. */
+ * Preset small: 6400, fine/oocyte: 8192, large: 12288. Changes struct layout. */
 #ifndef SKEIN_MAX_WALL_NODES
 #define SKEIN_MAX_WALL_NODES 8192
 #endif
@@ -94,22 +109,32 @@
 /* ---- wall solver (stokes module) ------------------------------------------------------ */
 
 /* Maximum rings (Gauss-Legendre nodes in the meridian) of a wall ring grid. Range 2..512.
- * Preset small: 56, oocyte: 64, large: 78 (so that 2 x rings^2 fills SKEIN_MAX_WALL_NODES).
- * Changes struct layout; the axisymmetric factor grows like rings^2 x azimuths. */
+ * Preset small: 80, fine/oocyte: 96, large: 112: enough for SKEIN_MAX_WALL_NODES on prolate
+ * shapes down to a meridian ratio (circumference / half meridian) of 1, i.e. aspect ratio ~3
+ * (an oocyte-sized spheroid 3.75 x 2.79 x 2.79 at 8000 nodes needs 69 rings x 116 azimuths).
+ * Changes struct layout; the axisymmetric factor grows like rings^2 x azimuths, but only the
+ * part a run's grid uses is touched (static storage pages a run does not touch cost nothing). */
 #ifndef SKEIN_WALL_MAX_RINGS
 #if defined(SKEIN_PRESET_SMALL)
-#define SKEIN_WALL_MAX_RINGS 56
+#define SKEIN_WALL_MAX_RINGS 80
 #elif defined(SKEIN_PRESET_LARGE)
-#define SKEIN_WALL_MAX_RINGS 78
+#define SKEIN_WALL_MAX_RINGS 112
 #else
-#define SKEIN_WALL_MAX_RINGS 64
+#define SKEIN_WALL_MAX_RINGS 96
 #endif
 #endif
 
-/* Maximum azimuthal nodes per ring. Range 4..1024. Default 2 x SKEIN_WALL_MAX_RINGS (the
- * ring grid skein_wall_ring_grid picks). Changes struct layout. */
+/* Maximum azimuthal nodes per ring. Range 4..1024. Preset small: 160, fine/oocyte: 192,
+ * large: 224 (twice the rings: a sphere's grid is rings x 2 rings; a prolate shape uses more
+ * rings and fewer azimuths, skein_wall_ring_grid_ratio). Changes struct layout. */
 #ifndef SKEIN_WALL_MAX_AZIMUTH
-#define SKEIN_WALL_MAX_AZIMUTH (2 * SKEIN_WALL_MAX_RINGS)
+#if defined(SKEIN_PRESET_SMALL)
+#define SKEIN_WALL_MAX_AZIMUTH 160
+#elif defined(SKEIN_PRESET_LARGE)
+#define SKEIN_WALL_MAX_AZIMUTH 224
+#else
+#define SKEIN_WALL_MAX_AZIMUTH 192
+#endif
 #endif
 
 /* Maximum wall nodes of the dense-LU wall path (non-axisymmetric shapes, cross-checks).

@@ -29,6 +29,12 @@ skein_status skein_wall_ring_grid_ratio(long nodes, double ratio, int *n_rings, 
         return SKEIN_ERR_ARG;
     nr = (long)floor(sqrt((double)nodes / ratio) + 0.5);
     na = 2 * (long)floor(0.5 * ratio * (double)nr + 0.5);
+    /* Rounding both factors up can overshoot the build's node maximum by a few percent for a
+     * request at the maximum: take the next smaller grid of the same ratio instead. */
+    while (nodes <= SKEIN_MAX_WALL_NODES && nr > 2 && nr * na > SKEIN_MAX_WALL_NODES) {
+        nr--;
+        na = 2 * (long)floor(0.5 * ratio * (double)nr + 0.5);
+    }
     if (nr < 2)
         nr = 2;
     if (na < 4)
