@@ -38,7 +38,7 @@ HOST_CFLAGS := $(WARN) $(OPT) $(FPFLAGS) -g $(DEFS) $(HOST_INC) $(CFLAGS) -D_POS
 
 LIBS_LA  := $(if $(filter openblas,$(LA)),-lopenblas,)
 LIBS_SYS := $(LIBS_LA) -lm $(if $(filter posix,$(PORT)),-lpthread,)
-HOST_LIBS := $(LIBS_SYS) $(shell pkg-config --libs libtiff-4 2>/dev/null || echo -ltiff)
+HOST_LIBS := $(LIBS_SYS) $(shell pkg-config --libs libtiff-4 2>/dev/null || echo -ltiff) -lexpat
 
 O := $(B)/obj/$(PRESET)-$(PORT)-$(LA)
 

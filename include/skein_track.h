@@ -179,7 +179,8 @@ skein_status skein_track_velocities(const skein_track_spot *s, long n_spots,
                                     const skein_track_link *links, long n_links, double dt,
                                     skein_track_vec *vec);
 
-/* Grid interpolation: node k at (gx[k], gy[k]) averages every vector within radius r0 of
+/* Grid interpolation with a growing radius (an option; the paper's rule is the box grid
+ * below): node k at (gx[k], gy[k]) averages every vector within radius r0 of
  * it (2D distance); if fewer than min_count vectors lie within r0, the radius grows to the
  * distance of the min_count-th nearest vector (all of them if fewer exist). Outputs per
  * node: mean velocity gvx, gvy, number used cnt and radius used rad. scratch holds n_vec
@@ -188,6 +189,15 @@ skein_status skein_track_grid_interp(const skein_track_vec *vec, long n_vec, con
                                      const double *gy, long n_nodes, double r0, long min_count,
                                      double *scratch, double *gvx, double *gvy, long *cnt,
                                      double *rad);
+
+/* The paper's grid rule: box (i, j) covers [x0 + i h, x0 + (i+1) h) x [y0 + j h,
+ * y0 + (j+1) h) (i < nx, j < ny, box k = j nx + i, its node at the box centre); cnt[k] is
+ * the number of vectors inside, and gvx, gvy their mean velocity if cnt[k] >= min_count,
+ * else NaN (the box is dropped: no velocity). Vectors outside every box are ignored.
+ * SKEIN_ERR_ARG on NULL, n_vec < 0, nx or ny < 1, h <= 0, non-finite x0/y0, min_count < 1. */
+skein_status skein_track_grid_boxes(const skein_track_vec *vec, long n_vec, double x0, double y0,
+                                    double h, int nx, int ny, long min_count, double *gvx,
+                                    double *gvy, long *cnt);
 
 /* An ellipse: centre, semi-axes a >= b, angle of the a axis from +x (radians, (-pi/2,pi/2]),
  * and the conic A x^2 + B xy + C y^2 + D x + E y + F = 0 (unit norm, in the input frame). */

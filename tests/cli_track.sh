@@ -11,6 +11,7 @@ trap 'rm -rf "$T"' EXIT
 fail=0
 check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
 val() { sed -n "s/^$2 = \([^ ]*\).*/\1/p" "$1" | head -n 1; }
+rows() { grep -v '^#' "$1" | tail -n +2 | wc -l; } # data rows under the provenance lines
 expect_usage() { # name, expected text, command...
     name=$1; text=$2; shift 2
     "$@" > "$T/out" 2> "$T/err"; rc=$?
@@ -22,15 +23,22 @@ expect_usage() { # name, expected text, command...
 FT=../shared/data/faketracks
 if [ -d "$FT/frames" ]; then
     $S track detect "$FT/frames" --radius 5 --threshold 5 -o "$T/ft_spots.csv" 2> "$T/err"
-    check "FakeTracks DoG r5 t5: 133 spots (TrackMate 3.4.2)" '[ $(($(wc -l < "$T/ft_spots.csv") - 1)) -eq 133 ]'
+    check "FakeTracks DoG r5 t5: 133 spots (TrackMate 3.4.2)" '[ $(rows "$T/ft_spots.csv") -eq 133 ]'
     $S track link "$T/ft_spots.csv" --max-link 15 --gap-closing --max-gap-frames 2 --max-gap-distance 15 -o "$T/ft_links.csv" 2> "$T/err"
-    check "FakeTracks simple LAP: 128 links (TrackMate 3.4.2)" '[ $(($(wc -l < "$T/ft_links.csv") - 1)) -eq 128 ]'
+    check "FakeTracks simple LAP: 128 links (TrackMate 3.4.2)" '[ $(rows "$T/ft_links.csv") -eq 128 ]'
     $S track "$FT/frames" --radius 2.5 --threshold 4 --gap-closing --splitting 15 --merging 15 -o "$T/ft" 2> "$T/err"
     check "FakeTracks r2.5 t4 pipeline: 243 spots, 230 links" '[ "$(val "$T/ft/summary.txt" spots)" = 243 ] && [ "$(val "$T/ft/summary.txt" links)" = 230 ]'
     check "pipeline outputs" 'for f in spots.csv links.csv tracks.csv grid.csv summary.txt tracks.xml projection.png tracks.svg field.svg; do [ -s "$T/ft/$f" ] || exit 1; done'
     check "TrackMate XML has 243 spots" '[ $(grep -c "<Spot " "$T/ft/tracks.xml") -eq 243 ]'
     $S track link "$T/ft/tracks.xml" --gap-closing --splitting 15 --merging 15 -o "$T/ft_relink.csv" 2> "$T/err"
-    check "our XML reads back and relinks to the same 230 links" '[ $(($(wc -l < "$T/ft_relink.csv") - 1)) -eq 230 ]'
+    check "our XML reads back and relinks to the same 230 links" '[ $(rows "$T/ft_relink.csv") -eq 230 ]'
+    first=$(ls "$FT/frames" | grep -i '\.tif' | sort | head -n 1); absft=$(cd "$FT/frames" && pwd -P)
+    check "tracks.xml of a folder input names its images ($first in $absft/)" "grep -q 'ImageData filename=\"$first\" folder=\"$absft/\"' '$T/ft/tracks.xml'"
+    # TrackMate XML with three invisible spots: the reader drops them
+    awk 'BEGIN{n=0} /<Spot /{ if (n < 3) { sub(/VISIBILITY="1"/, "VISIBILITY=\"0\""); n++ } } {print}' "$T/ft/tracks.xml" > "$T/ft_inv.xml"
+    $S track link "$T/ft_inv.xml" --max-link 15 -o "$T/ft_inv_links.csv" 2> "$T/err"
+    check "TrackMate XML: 3 invisible spots dropped (240 of 243 linked)" 'grep -q "3 invisible spots" "$T/err" && grep -q "link: 240 spots" "$T/err"'
+    check "tracks.xml timeinterval read back as the frame interval" 'grep -q "frame interval 1 s, .*timeinterval" "$T/err"'
 else
     echo "skip FakeTracks: $FT not found (CI needs shared/ beside the repository)"
 fi
@@ -71,6 +79,29 @@ $S track link "$T/c_spots.csv" --max-link 2 --frame-interval 4 -o "$T/c_links.cs
 $S track flow "$T/c_links.csv" --boundary "$T/out0.csv" --posterior "$P" -o "$T/c_flow" 2> "$T/err" || cat "$T/err"
 check "chain theta = pipeline theta" '[ "$(val "$T/c_flow/summary.txt" theta_deg)" = "$(val "$T/s0/summary.txt" theta_deg)" ]'
 check "chain bins = pipeline bins" 'cmp -s "$T/c_flow/bins.csv" "$T/s0/bins.csv"'
+
+# ---- the frame interval through every stage: a 2 s movie, stage by stage = all in one -----
+$S synth -o "$T/dt2.tif" --boundary "$T/dt2.csv" --dt 2 --tracers 300 --frames 30 --seed 21 2> /dev/null
+P=$(sed -n 's/.*at \([0-9.]*,[0-9.]*\)$/\1/p' "$T/dt2.csv" | head -n 1)
+$S track "$T/dt2.tif" --radius 1.0 --threshold 20 --max-link 2 --boundary "$T/dt2.csv" --posterior "$P" -o "$T/dt2all" 2> /dev/null
+$S track detect "$T/dt2.tif" --radius 1.0 --threshold 20 -o "$T/dt2_spots.csv" 2> /dev/null
+$S track link "$T/dt2_spots.csv" --max-link 2 -o "$T/dt2_links.csv" 2> "$T/err"
+$S track flow "$T/dt2_links.csv" --boundary "$T/dt2.csv" --posterior "$P" -o "$T/dt2chain" 2> /dev/null
+sa=$(val "$T/dt2all/summary.txt" speed_mean); sc=$(val "$T/dt2chain/summary.txt" speed_mean)
+echo "     2 s movie: speed all-in-one $sa, detect -> link -> flow $sc um/s"
+check "2 s frames: chain speed = all-in-one speed (and not 1 s)" '[ -n "$sa" ] && [ "$sa" = "$sc" ] && grep -q "^frame_interval = 2 s" "$T/dt2chain/summary.txt"'
+check "spots.csv states the frame interval and POSITION_T = frame x 2 s" 'grep -q "^# frame_interval = 2 s" "$T/dt2_spots.csv" && awk -F, "/^ID/ && \$9 > 0 { if (\$8 != 2 * \$9) bad = 1 } END { exit bad }" "$T/dt2_spots.csv"'
+check "grid.csv keeps no box with fewer than 30 vectors" 'awk -F, "NR > 1 && \$5 < 30 { bad = 1 } END { exit bad || NR < 2 }" "$T/dt2all/grid.csv"'
+check "summary.txt says how many boxes it dropped" 'grep -q "^boxes_dropped = [0-9][0-9]* (fewer than 30 vectors)" "$T/dt2all/summary.txt"'
+$S track flow "$T/dt2_links.csv" --boundary "$T/dt2.csv" --posterior "$P" --min-vectors 100000 -o "$T/dt2none" 2> "$T/err"
+check "no box with enough vectors: theta nan, warned" '[ "$(val "$T/dt2none/summary.txt" theta_deg)" = nan ] && grep -q "no 5 box" "$T/err" && [ $(rows "$T/dt2none/grid.csv") -eq 0 ]'
+$S track flow "$T/dt2_links.csv" --boundary "$T/dt2.csv" --posterior "$P" --grid-rule grow -o "$T/dt2grow" 2> "$T/err"
+check "--grid-rule grow: radius growth reported" 'grep -q "^nodes_grown = " "$T/dt2grow/summary.txt" && grep -q "^grid_rule = grow" "$T/dt2grow/summary.txt"'
+$S track link "$T/dt2_spots.csv" -o "$T/x.csv" 2> "$T/err"
+check "no --max-link: warned" 'grep -q "no --max-link given" "$T/err"'
+$S track link "$T/dt2_spots.csv" --max-link 40 -o "$T/x.csv" 2> "$T/err"
+check "max link far above the spot spacing: warned" 'grep -q "exceeds the median nearest-neighbour spacing" "$T/err"'
+check "field.svg: scale bar, arrow key, axes with units, theta title" 'grep -q "um/s</text>" "$T/dt2all/field.svg" && grep -q "x (um)" "$T/dt2all/field.svg" && grep -q "theta = " "$T/dt2all/field.svg" && grep -q "tracks, " "$T/dt2all/tracks.svg"'
 
 # ---- 3D: z stack, 3D detection, nn linker, ellipsoid from slice outlines ----------------
 $S synth -o "$T/s3.tif" --boundary "$T/o3.csv" --z-slices 6 --tracers 100 --seed 7 2> /dev/null
@@ -118,6 +149,24 @@ out += struct.pack('<I', 0)
 open(sys.argv[1], 'wb').write(out)
 EOF
     expect_usage "unsupported sample format (RGB)" "unsupported sample format" $S track detect "$T/rgb.tif" --radius 1 --threshold 1 -o "$T/x.csv"
+    python3 - "$T" <<'EOF'
+import struct, sys
+def tiff(path, w, h, bps, fmt, data):
+    ents = [(256, 4, 1, w), (257, 4, 1, h), (258, 3, 1, bps), (259, 3, 1, 1), (262, 3, 1, 1),
+            (273, 4, 1, 8), (277, 3, 1, 1), (278, 4, 1, h), (279, 4, 1, len(data)), (339, 3, 1, fmt)]
+    ifd = 8 + len(data) + (len(data) & 1)
+    out = b'II' + struct.pack('<HI', 42, ifd) + data + b'\0' * (len(data) & 1) + struct.pack('<H', len(ents))
+    for tag, typ, cnt, val in ents:
+        out += struct.pack('<HHI', tag, typ, cnt) + (struct.pack('<HH', val, 0) if typ == 3 else struct.pack('<I', val))
+    open(path, 'wb').write(out + struct.pack('<I', 0))
+d = sys.argv[1]
+tiff(d + '/one.tif', 1, 1, 8, 1, b'\x07')
+tiff(d + '/nan.tif', 4, 4, 32, 3, struct.pack('<16f', *([1.0] * 5 + [float('nan')] + [1.0] * 10)))
+tiff(d + '/huge.tif', 100000, 100000, 8, 1, b'\0' * 64)
+EOF
+    expect_usage "1x1 image: file and the 3x3 minimum named" "one.tif: page 0: image of 1x1 px is smaller than the 3x3" $S track detect "$T/one.tif" --radius 1 --threshold 1 -o "$T/x.csv"
+    expect_usage "NaN pixel: file and position named" "nan.tif: page 0: non-finite pixel value (NaN) at x = 1, y = 1" $S track detect "$T/nan.tif" --radius 1 --threshold 1 -o "$T/x.csv"
+    expect_usage "huge declared size: the limit named" "huge.tif: page 0: image of 100000x100000 px exceeds this build's limits (SKEIN_TRACK_MAX_LINE" $S track detect "$T/huge.tif" --radius 1 --threshold 1 -o "$T/x.csv"
 fi
 expect_usage "missing stack" "nonexistent.tif" $S track detect "$T/nonexistent.tif" --radius 1 --threshold 1 -o "$T/x.csv"
 : > "$T/empty.csv"
@@ -126,7 +175,7 @@ echo "id,frame,x,y" > "$T/header.csv"
 expect_usage "spots file with no rows" "header.csv: no spots" $S track link "$T/header.csv" -o "$T/x.csv"
 printf 'LABEL,ID,TRACK_ID,QUALITY,POSITION_X,POSITION_Y,POSITION_Z,POSITION_T,FRAME\nLabel,Spot ID,Track ID,Quality,X,Y,Z,T,Frame\nLabel,Spot ID,Track ID,Quality,X,Y,Z,T,Frame\n,,,(quality),(micron),(micron),(micron),(sec),\nID0,0,0,1,1.0,1.0,0,0,0\nID1,1,0,1,2.0,1.5,0,1,1\nID2,2,0,1,3.0,2.0,0,2,2\n' > "$T/tm7.csv"
 $S track link "$T/tm7.csv" --max-link 3 -o "$T/tm7_links.csv" 2> "$T/err"
-check "TrackMate 7 CSV export (4 header lines) reads: 2 links" '[ $(($(wc -l < "$T/tm7_links.csv") - 1)) -eq 2 ]'
+check "TrackMate 7 CSV export (4 header lines) reads: 2 links" '[ $(rows "$T/tm7_links.csv") -eq 2 ]'
 printf 'id,x,y\n1,2,3\n' > "$T/nofr.csv"
 expect_usage "missing frame column" "nofr.csv: missing column 'frame" $S track link "$T/nofr.csv" -o "$T/x.csv"
 printf 'ID,FRAME,POSITION_X\n1,0,3\n' > "$T/noy.csv"

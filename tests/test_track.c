@@ -12,6 +12,7 @@
 #include "skein_track.h"
 #include "skein_test.h"
 #include "track_io.h"
+#include "trackmate_xml.h"
 
 static skein_track_link_ws ws;
 static skein_track_link links[4096];
@@ -54,7 +55,7 @@ static long load_spots(const char *path)
     long n;
     char err[512];
     skein_test_allow_heap(1);
-    assert_int_equal(skein_tool_read_spots(path, &s, &n, NULL, err, sizeof err), 0);
+    assert_int_equal(skein_tool_read_spots(path, &s, &n, NULL, NULL, err, sizeof err), 0);
     assert_true(n <= 4096);
     memcpy(spots, s, (size_t)n * sizeof *s);
     free(s);
@@ -128,7 +129,7 @@ static void faketracks_case(const char *xml, int gap, int split, int merge)
     char err[512];
     skein_track_link_params p;
     skein_test_allow_heap(1);
-    assert_int_equal(skein_tool_read_trackmate_xml(xml, &tm, &ntm, &es, &ed, &ne, err, sizeof err), 0);
+    assert_int_equal(skein_tool_read_trackmate_xml(xml, &tm, &ntm, &es, &ed, &ne, NULL, err, sizeof err), 0);
     skein_test_allow_heap(0);
     assert_true(ntm <= 4096);
     memcpy(spots, tm, (size_t)ntm * sizeof *tm);

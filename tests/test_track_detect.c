@@ -18,6 +18,7 @@
 #include "skein_port.h"
 #include "tiff.h"
 #include "track_io.h"
+#include "trackmate_xml.h"
 
 static skein_track_detect_ws dws;
 static skein_track_spot found[8192];
@@ -57,7 +58,7 @@ static void compare_faketracks(double radius, double threshold, const char *xml,
     static unsigned char used[8192];
     skein_test_allow_heap(1);
     assert_int_equal(skein_tool_stack_read(FT "frames", 0, &st, err, sizeof err), 0);
-    assert_int_equal(skein_tool_read_trackmate_xml(xml, &tm, &ntm, NULL, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(skein_tool_read_trackmate_xml(xml, &tm, &ntm, NULL, NULL, NULL, NULL, err, sizeof err), 0);
     skein_test_allow_heap(0);
     assert_int_equal(st.nt, 50);
     assert_int_equal(st.nx, 128);

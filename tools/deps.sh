@@ -1,7 +1,7 @@
 #!/bin/sh
 # Installs the Debian packages skein needs, only those missing. Used by make test/demo/bench
 # and .ci/run. As root it runs apt-get directly; otherwise through sudo if available.
-need="gcc make pkg-config binutils clang libclang-rt-14-dev libcmocka-dev libopenblas-dev libtiff-dev python3 python3-vtk9"
+need="gcc make pkg-config binutils clang libclang-rt-14-dev libcmocka-dev libopenblas-dev libtiff-dev libexpat1-dev python3 python3-vtk9"
 missing=""
 for p in $need; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

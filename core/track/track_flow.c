@@ -109,6 +109,39 @@ skein_status skein_track_grid_interp(const skein_track_vec *vec, long n_vec, con
     return SKEIN_OK;
 }
 
+skein_status skein_track_grid_boxes(const skein_track_vec *vec, long n_vec, double x0, double y0,
+                                    double h, int nx, int ny, long min_count, double *gvx,
+                                    double *gvy, long *cnt)
+{
+    long g, k, n_nodes;
+    if (!vec || !gvx || !gvy || !cnt || n_vec < 0 || nx < 1 || ny < 1 || !(h > 0) ||
+        !isfinite(x0) || !isfinite(y0) || min_count < 1)
+        return SKEIN_ERR_ARG;
+    n_nodes = (long)nx * ny;
+    for (g = 0; g < n_nodes; g++) {
+        gvx[g] = gvy[g] = 0.0;
+        cnt[g] = 0;
+    }
+    /* sums in vector order: the result does not depend on anything but the input order */
+    for (k = 0; k < n_vec; k++) {
+        double fx = floor((vec[k].x - x0) / h), fy = floor((vec[k].y - y0) / h);
+        if (!(fx >= 0 && fx < nx && fy >= 0 && fy < ny))
+            continue;
+        g = (long)fy * nx + (long)fx;
+        gvx[g] += vec[k].vx;
+        gvy[g] += vec[k].vy;
+        cnt[g]++;
+    }
+    for (g = 0; g < n_nodes; g++) {
+        if (cnt[g] >= min_count) {
+            gvx[g] /= (double)cnt[g];
+            gvy[g] /= (double)cnt[g];
+        } else
+            gvx[g] = gvy[g] = NAN;
+    }
+    return SKEIN_OK;
+}
+
 /* ---- ellipse fit ---------------------------------------------------------------------- */
 
 /* Real roots of x^3 + a x^2 + b x + c; returns their number (1 or 3). */

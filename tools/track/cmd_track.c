@@ -1,4 +1,5 @@
 /* `skein track detect|link|flow|STACK`: the experimental pipeline (tracking.md). */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -12,302 +13,38 @@
 #include "tiff.h"
 #include "track_io.h"
 #include "track_plot.h"
+#include "track_cmd.h"
+#include "trackmate_xml.h"
 
-typedef struct track_opts {
-    double radius, threshold;
-    int have_radius, have_threshold, median, channel, is3d;
-    double pixel_size, z_step, frame_interval;
-    skein_track_link_params lp;
-    int have_max_link, linker_nn;
-    const char *boundary;
-    double post[2];
-    int have_post;
-    double grid, interp_radius, window, max_curl;
-    long min_vectors;
-    int bins, slab_side, threads;
-    const char *out;
-    const char *input;
-} track_opts;
+typedef skein_tool_track_opts track_opts;
 
-static void opts_default(track_opts *o)
+#define usage_err skein_tool_track_usage
+
+/* Spots with the host-side columns of spots.csv. */
+typedef struct spot_table {
+    skein_track_spot *s;
+    double *inten; /* mean intensity within the radius (NULL when read from a file) */
+    long *track;   /* track of each spot, -1 none (NULL before linking) */
+    long n;
+} spot_table;
+
+static void spots_free(spot_table *t)
 {
-    memset(o, 0, sizeof *o);
-    skein_track_link_params_default(&o->lp);
-    o->grid = 0;          /* 0: automatic (the interpolation radius) */
-    o->interp_radius = 5; /* um */
-    o->min_vectors = 30;
-    o->window = 0.75;
-    o->bins = 10;
-    o->slab_side = 1;
-    o->max_curl = 0;
-    o->frame_interval = 0;
+    free(t->s);
+    free(t->inten);
+    free(t->track);
+    memset(t, 0, sizeof *t);
 }
 
-static int usage_err(const char *fmt, const char *a, const char *b)
-{
-    fputs("skein track: ", stderr);
-    fprintf(stderr, fmt, a, b);
-    fputs(" (skein track --help)\n", stderr);
-    return SKEIN_EXIT_USAGE;
-}
+/* The frame interval and its source, fixed once per run. */
+typedef struct timing {
+    double dt;
+    char src[200];
+} timing;
 
-static int num(const char *opt, const char *v, double *out, int positive)
-{
-    char *end;
-    double x;
-    if (!v)
-        return usage_err("%s needs a value%s", opt, "");
-    errno = 0;
-    x = strtod(v, &end);
-    if (*end || end == v || !isfinite(x) || (positive && !(x > 0)) || (!positive && x < 0))
-        return usage_err(positive ? "%s: expected a positive number, got '%s'"
-                                  : "%s: expected a non-negative number, got '%s'", opt, v);
-    *out = x;
-    return 0;
-}
+/* ---- output helpers ---------------------------------------------------------------------- */
 
-/* Parses every option (the subcommand decides which matter). Returns 0 or the exit code. */
-static int parse(int argc, char **argv, int first, track_opts *o)
-{
-    int i;
-    for (i = first; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        double x;
-        int rc = 0;
-#define VAL(field, pos) do { rc = num(a, v, &x, pos); if (rc) return rc; o->field = x; i++; } while (0)
-#define NUM(pos) do { rc = num(a, v, &x, pos); if (rc) return rc; i++; } while (0)
-        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
-            if (!v)
-                return usage_err("%s needs a value%s", a, "");
-            o->out = v;
-            i++;
-        } else if (!strcmp(a, "--radius")) {
-            VAL(radius, 1);
-            o->have_radius = 1;
-        } else if (!strcmp(a, "--threshold")) {
-            VAL(threshold, 0);
-            o->have_threshold = 1;
-        } else if (!strcmp(a, "--median"))
-            o->median = 1;
-        else if (!strcmp(a, "--3d"))
-            o->is3d = 1;
-        else if (!strcmp(a, "--channel")) {
-            NUM(1);
-            o->channel = (int)x - 1;
-        } else if (!strcmp(a, "--pixel-size"))
-            VAL(pixel_size, 1);
-        else if (!strcmp(a, "--z-step"))
-            VAL(z_step, 1);
-        else if (!strcmp(a, "--frame-interval"))
-            VAL(frame_interval, 1);
-        else if (!strcmp(a, "--max-link")) {
-            VAL(lp.max_link, 1);
-            o->have_max_link = 1;
-        } else if (!strcmp(a, "--gap-closing"))
-            o->lp.gap_closing = 1;
-        else if (!strcmp(a, "--max-gap-frames")) {
-            NUM(1);
-            o->lp.max_gap_frames = (int)x;
-        } else if (!strcmp(a, "--max-gap-distance"))
-            VAL(lp.max_gap_distance, 1);
-        else if (!strcmp(a, "--splitting")) {
-            VAL(lp.splitting_distance, 1);
-            o->lp.splitting = 1;
-        } else if (!strcmp(a, "--merging")) {
-            VAL(lp.merging_distance, 1);
-            o->lp.merging = 1;
-        } else if (!strcmp(a, "--alt-factor"))
-            VAL(lp.alt_factor, 1);
-        else if (!strcmp(a, "--percentile")) {
-            VAL(lp.percentile, 1);
-            if (x > 1)
-                return usage_err("%s: must be in (0, 1], got '%s'", a, v);
-        } else if (!strcmp(a, "--min-spots")) {
-            NUM(0);
-            o->lp.min_spots = (int)x;
-        } else if (!strcmp(a, "--min-frames")) {
-            NUM(0);
-            o->lp.min_frames = (int)x;
-        } else if (!strcmp(a, "--linker")) {
-            if (!v || (strcmp(v, "lap") && strcmp(v, "nn")))
-                return usage_err("--linker: expected lap or nn, got '%s'%s", v ? v : "", "");
-            o->linker_nn = !strcmp(v, "nn");
-            i++;
-        } else if (!strcmp(a, "--boundary")) {
-            if (!v)
-                return usage_err("%s needs a value%s", a, "");
-            o->boundary = v;
-            i++;
-        } else if (!strcmp(a, "--posterior")) {
-            char *end;
-            if (!v)
-                return usage_err("%s needs X,Y%s", a, "");
-            o->post[0] = strtod(v, &end);
-            if (*end != ',')
-                return usage_err("--posterior: expected X,Y, got '%s'%s", v, "");
-            o->post[1] = strtod(end + 1, &end);
-            if (*end || !isfinite(o->post[0]) || !isfinite(o->post[1]))
-                return usage_err("--posterior: expected X,Y, got '%s'%s", v, "");
-            o->have_post = 1;
-            i++;
-        } else if (!strcmp(a, "--grid"))
-            VAL(grid, 1);
-        else if (!strcmp(a, "--interp-radius"))
-            VAL(interp_radius, 1);
-        else if (!strcmp(a, "--min-vectors")) {
-            NUM(1);
-            o->min_vectors = (long)x;
-        } else if (!strcmp(a, "--window")) {
-            VAL(window, 1);
-        } else if (!strcmp(a, "--bins")) {
-            NUM(1);
-            o->bins = (int)x;
-            if (o->bins < 1 || o->bins > SKEIN_TRACK_MAX_BINS)
-                return usage_err("--bins: must be 1..SKEIN_TRACK_MAX_BINS, got '%s'%s", v, "");
-        } else if (!strcmp(a, "--slab-side")) {
-            if (!v || (strcmp(v, "1") && strcmp(v, "+1") && strcmp(v, "-1")))
-                return usage_err("--slab-side: expected +1 or -1, got '%s'%s", v ? v : "", "");
-            o->slab_side = !strcmp(v, "-1") ? -1 : 1;
-            i++;
-        } else if (!strcmp(a, "--max-curl"))
-            VAL(max_curl, 0);
-        else if (!strcmp(a, "-t") || !strcmp(a, "--threads")) {
-            NUM(0);
-            o->threads = (int)x;
-            if (x > SKEIN_MAX_THREADS)
-                return usage_err("%s: at most SKEIN_MAX_THREADS, got '%s'", a, v);
-        }
-        else if (a[0] == '-' && a[1])
-            return usage_err("unknown option '%s'%s", a, "");
-        else if (!o->input)
-            o->input = a;
-        else
-            return usage_err("unexpected argument '%s'%s", a, "");
-#undef VAL
-#undef NUM
-    }
-    return 0;
-}
-
-/* ---- stages ------------------------------------------------------------------------- */
-
-static int load_stack(const track_opts *o, skein_tool_stack *st)
-{
-    char err[1400];
-    int rc = skein_tool_stack_read(o->input, o->channel, st, err, sizeof err);
-    if (rc) {
-        fprintf(stderr, "skein track: %s\n", err);
-        return SKEIN_EXIT_USAGE;
-    }
-    if (o->pixel_size > 0) {
-        st->cal[0] = st->cal[1] = o->pixel_size;
-        st->has_cal = 1;
-    }
-    if (o->z_step > 0)
-        st->cal[2] = o->z_step;
-    if (o->frame_interval > 0) {
-        st->dt = o->frame_interval;
-        st->has_dt = 1;
-    }
-    if (!st->has_dt)
-        st->dt = 1.0;
-    return 0;
-}
-
-static int detect_stack(const track_opts *o, const skein_tool_stack *st, skein_track_spot **out,
-                        long *n_out)
-{
-    skein_track_detect_params p;
-    skein_track_detect_ws *ws;
-    long cap = 4096, n = 0;
-    skein_track_spot *sp;
-    float *plane = NULL;
-    int t;
-    skein_track_detect_params_default(&p);
-    p.radius = o->radius;
-    p.threshold = o->threshold;
-    p.median = o->median;
-    p.cal[0] = st->cal[0];
-    p.cal[1] = st->cal[1];
-    p.cal[2] = st->cal[2];
-    ws = malloc(sizeof *ws);
-    sp = malloc((size_t)cap * sizeof *sp);
-    if (!o->is3d)
-        plane = malloc((size_t)st->nx * st->ny * sizeof(float));
-    if (!ws || !sp || (!o->is3d && !plane)) {
-        fprintf(stderr, "skein track: out of memory for the detector workspace (%lu bytes)\n",
-                (unsigned long)sizeof *ws);
-        free(ws); free(sp); free(plane);
-        return SKEIN_EXIT_RUNTIME;
-    }
-    for (t = 0; t < st->nt; t++) {
-        long got;
-        skein_status s;
-        const float *img = o->is3d ? skein_tool_stack_plane(st, t, 0) : plane;
-        if (!o->is3d)
-            skein_tool_stack_maxproj(st, t, plane);
-        for (;;) {
-            s = skein_track_detect(&p, img, st->nx, st->ny, o->is3d ? st->nz : 1, t, n, ws, sp + n,
-                                   cap - n, &got);
-            if (s == SKEIN_ERR_LIMIT && got == cap - n) {
-                cap *= 2;
-                sp = realloc(sp, (size_t)cap * sizeof *sp);
-                if (!sp) {
-                    fprintf(stderr, "skein track: out of memory for spots\n");
-                    free(ws); free(plane);
-                    return SKEIN_EXIT_RUNTIME;
-                }
-                continue;
-            }
-            break;
-        }
-        if (s != SKEIN_OK) {
-            fprintf(stderr, "skein track: detection failed at frame %d: %s (%s)\n", t,
-                    skein_status_str(s), s == SKEIN_ERR_LIMIT ? "image or kernel larger than "
-                    "SKEIN_TRACK_MAX_VOXELS / _LINE / _KERNEL, see skein info" : "check the input");
-            free(ws); free(sp); free(plane);
-            return s == SKEIN_ERR_LIMIT || s == SKEIN_ERR_NAN ? SKEIN_EXIT_USAGE : SKEIN_EXIT_RUNTIME;
-        }
-        n += got;
-    }
-    free(ws);
-    free(plane);
-    *out = sp;
-    *n_out = n;
-    return 0;
-}
-
-static int link_spots(const track_opts *o, const char *src, const skein_track_spot *s, long n,
-                      skein_track_link **out, long *nl)
-{
-    skein_track_link_ws *ws = malloc(sizeof *ws);
-    long cap = n > 0 ? 2 * n : 1;
-    skein_track_link *l = malloc((size_t)cap * sizeof *l);
-    skein_status st;
-    if (!ws || !l) {
-        fprintf(stderr, "skein track: out of memory for the linker workspace (%lu bytes)\n",
-                (unsigned long)sizeof *ws);
-        free(ws); free(l);
-        return SKEIN_EXIT_RUNTIME;
-    }
-    if (o->linker_nn)
-        st = skein_track_nn_link(&o->lp, s, n, ws, l, cap, nl);
-    else
-        st = skein_track_lap_link(&o->lp, s, n, ws, l, cap, nl);
-    free(ws);
-    if (st != SKEIN_OK) {
-        fprintf(stderr, "skein track: %s: linking failed: %s%s\n", src, skein_status_str(st),
-                st == SKEIN_ERR_LIMIT ? " (more spots, frames, candidates or a larger assignment "
-                "component than this build allows: see skein info, SKEIN_TRACK_*)" :
-                st == SKEIN_ERR_ARG ? " (duplicate spot ids or bad parameters)" : "");
-        free(l);
-        return st == SKEIN_ERR_ARG ? SKEIN_EXIT_USAGE : SKEIN_EXIT_RUNTIME;
-    }
-    *out = l;
-    return 0;
-}
-
-static FILE *open_out(skein_tool_afile *af, const char *dir, const char *name)
+FILE *skein_tool_track_open(skein_tool_afile *af, const char *dir, const char *name)
 {
     char path[1200];
     FILE *f;
@@ -324,13 +61,365 @@ static FILE *open_out(skein_tool_afile *af, const char *dir, const char *name)
     return f;
 }
 
-static int commit(skein_tool_afile *af)
+int skein_tool_track_commit(skein_tool_afile *af)
 {
     if (skein_tool_afile_commit(af) != 0) {
         fprintf(stderr, "skein track: cannot write %s: %s\n", af->path, strerror(errno));
         return SKEIN_EXIT_RUNTIME;
     }
     return 0;
+}
+
+#define open_out skein_tool_track_open
+#define commit skein_tool_track_commit
+
+/* ---- input ---------------------------------------------------------------------------- */
+
+static int load_stack(const track_opts *o, skein_tool_stack *st, timing *tm)
+{
+    char err[1400];
+    int rc = skein_tool_stack_read(o->input, o->channel, st, err, sizeof err);
+    if (rc) {
+        fprintf(stderr, "skein track: %s\n", err);
+        return SKEIN_EXIT_USAGE;
+    }
+    if (o->is3d && st->nz > 1 && (double)st->nx * st->ny * st->nz > SKEIN_TRACK_MAX_VOXELS) {
+        fprintf(stderr, "skein track: %s: a %dx%dx%d frame exceeds SKEIN_TRACK_MAX_VOXELS = %ld of "
+                "this build (3D detection; see skein info)\n", o->input, st->nx, st->ny, st->nz,
+                (long)SKEIN_TRACK_MAX_VOXELS);
+        skein_tool_stack_free(st);
+        return SKEIN_EXIT_USAGE;
+    }
+    if (o->pixel_size > 0) {
+        st->cal[0] = st->cal[1] = o->pixel_size;
+        st->has_cal = 1;
+    }
+    if (o->z_step > 0)
+        st->cal[2] = o->z_step;
+    if (o->frame_interval > 0)
+        snprintf(tm->src, sizeof tm->src, "command line");
+    else if (st->has_dt)
+        snprintf(tm->src, sizeof tm->src, "%.180s", o->input);
+    else {
+        snprintf(tm->src, sizeof tm->src, "default 1 s: none in the file or command line");
+        fprintf(stderr, "skein track: warning: %s states no frame interval: speeds assume 1 s "
+                "(give --frame-interval)\n", o->input);
+    }
+    tm->dt = o->frame_interval > 0 ? o->frame_interval : st->has_dt ? st->dt : 1.0;
+    st->dt = tm->dt;
+    return 0;
+}
+
+/* The frame interval of a stage reading a file: the command line, else what the file
+ * states, else 1 s with a warning; a command line differing from the file is reported. */
+static void resolve_timing(const track_opts *o, const skein_tool_timing *ft, const char *file,
+                           timing *tm)
+{
+    if (o->frame_interval > 0) {
+        tm->dt = o->frame_interval;
+        snprintf(tm->src, sizeof tm->src, "command line");
+        if (ft->dt > 0 && fabs(ft->dt - tm->dt) > 1e-9 * tm->dt)
+            fprintf(stderr, "skein track: note: --frame-interval %g s overrides the %g s of %s\n",
+                    tm->dt, ft->dt, ft->source);
+    } else if (ft->dt > 0) {
+        tm->dt = ft->dt;
+        snprintf(tm->src, sizeof tm->src, "%s", ft->source);
+    } else {
+        tm->dt = 1.0;
+        snprintf(tm->src, sizeof tm->src, "default 1 s: none in %.120s or the command line", file);
+        fprintf(stderr, "skein track: warning: %s states no frame interval (no frame_interval "
+                "header, POSITION_T column or timeinterval): speeds assume 1 s (give "
+                "--frame-interval)\n", file);
+    }
+}
+
+/* ---- detection -------------------------------------------------------------------------- */
+
+/* Mean of the voxels whose centres lie within the radius of the spot (TrackMate's
+ * MEAN_INTENSITY over the spot's sphere or disk). */
+static double mean_intensity(const float *img, int nx, int ny, int nz, const double cal[3],
+                             const skein_track_spot *s, double radius)
+{
+    double c[3], r[3], sum = 0;
+    long cnt = 0;
+    int x, y, z, lo[3], hi[3], d, n[3];
+    n[0] = nx;
+    n[1] = ny;
+    n[2] = nz;
+    c[0] = s->x / cal[0];
+    c[1] = s->y / cal[1];
+    c[2] = nz > 1 ? s->z / cal[2] : 0;
+    for (d = 0; d < 3; d++) {
+        r[d] = d < 2 || nz > 1 ? radius / cal[d] : 0.5;
+        lo[d] = (int)fmax(0, ceil(c[d] - r[d]));
+        hi[d] = (int)fmin(n[d] - 1, floor(c[d] + r[d]));
+    }
+    for (z = lo[2]; z <= hi[2]; z++)
+        for (y = lo[1]; y <= hi[1]; y++)
+            for (x = lo[0]; x <= hi[0]; x++) {
+                double dx = (x - c[0]) / r[0], dy = (y - c[1]) / r[1];
+                double dz = nz > 1 ? (z - c[2]) / r[2] : 0;
+                if (dx * dx + dy * dy + dz * dz <= 1.0) {
+                    sum += img[((size_t)z * ny + y) * nx + x];
+                    cnt++;
+                }
+            }
+    return cnt ? sum / cnt : NAN;
+}
+
+/* Grows the table to cap spots; 0 or -1. */
+static int spots_reserve(spot_table *t, long cap)
+{
+    skein_track_spot *s = realloc(t->s, (size_t)cap * sizeof *s);
+    double *in;
+    if (!s)
+        return -1;
+    t->s = s;
+    in = realloc(t->inten, (size_t)cap * sizeof *in);
+    if (!in)
+        return -1;
+    t->inten = in;
+    return 0;
+}
+
+/* One frame: detection (growing the table when a frame has more spots than it holds).
+ * 0 or the exit code, with a message. */
+static int detect_frame(const skein_track_detect_params *p, const float *img, const char *input,
+                        const skein_tool_stack *st, int nz, int t, skein_track_detect_ws *ws,
+                        spot_table *tab, long *cap)
+{
+    long got, k;
+    skein_status s;
+    for (;;) {
+        s = skein_track_detect(p, img, st->nx, st->ny, nz, t, tab->n, ws, tab->s + tab->n,
+                               *cap - tab->n, &got);
+        if (s != SKEIN_ERR_LIMIT || got != *cap - tab->n)
+            break;
+        if (spots_reserve(tab, 2 * *cap)) {
+            fprintf(stderr, "skein track: out of memory for %ld spots\n", 2 * *cap);
+            return SKEIN_EXIT_RUNTIME;
+        }
+        *cap *= 2;
+    }
+    if (s != SKEIN_OK) {
+        fprintf(stderr, "skein track: %s: detection failed at frame %d: %s (%s)\n", input, t,
+                skein_status_str(s), s == SKEIN_ERR_LIMIT ? "the Gaussian kernel of this radius "
+                "exceeds SKEIN_TRACK_MAX_KERNEL, see skein info" : "check the input");
+        return s == SKEIN_ERR_LIMIT || s == SKEIN_ERR_NAN || s == SKEIN_ERR_ARG ? SKEIN_EXIT_USAGE
+                                                                               : SKEIN_EXIT_RUNTIME;
+    }
+    for (k = tab->n; k < tab->n + got; k++)
+        tab->inten[k] = mean_intensity(img, st->nx, st->ny, nz, st->cal, &tab->s[k], p->radius);
+    tab->n += got;
+    return 0;
+}
+
+static int detect_stack(const track_opts *o, const skein_tool_stack *st, spot_table *tab)
+{
+    skein_track_detect_params p;
+    skein_track_detect_ws *ws = malloc(sizeof *ws);
+    long cap = 4096;
+    float *plane = NULL;
+    int t, nz = o->is3d ? st->nz : 1, rc = 0;
+    skein_track_detect_params_default(&p);
+    p.radius = o->radius;
+    p.threshold = o->threshold;
+    p.median = o->median;
+    memcpy(p.cal, st->cal, sizeof p.cal);
+    memset(tab, 0, sizeof *tab);
+    if (!o->is3d)
+        plane = malloc((size_t)st->nx * st->ny * sizeof(float));
+    if (!ws || spots_reserve(tab, cap) || (!o->is3d && !plane)) {
+        fprintf(stderr, "skein track: out of memory for the detector workspace (%lu bytes)\n",
+                (unsigned long)sizeof *ws);
+        free(ws); free(plane); spots_free(tab);
+        return SKEIN_EXIT_RUNTIME;
+    }
+    for (t = 0; t < st->nt && !rc; t++) {
+        const float *img = o->is3d ? skein_tool_stack_plane(st, t, 0) : plane;
+        if (!o->is3d)
+            skein_tool_stack_maxproj(st, t, plane);
+        rc = detect_frame(&p, img, o->input, st, nz, t, ws, tab, &cap);
+    }
+    free(ws);
+    free(plane);
+    if (rc)
+        spots_free(tab);
+    return rc;
+}
+
+/* ---- provenance lines ("key = value"), carried from spots.csv to links.csv to summary -- */
+
+static void meta_detect(char *m, size_t n, const track_opts *o, const skein_tool_stack *st,
+                        const timing *tm)
+{
+    snprintf(m, n, "software = skein %d.%d.%d (preset %s)\ninput = %s\n"
+                   "detector = DoG radius %.9g threshold %.9g median %d subpixel 1 mode %s channel %d\n"
+                   "pixel_size = %.9g,%.9g,%.9g %s (%s)\nframe_interval = %.9g s (%s)\n",
+             SKEIN_VERSION_MAJOR, SKEIN_VERSION_MINOR, SKEIN_VERSION_PATCH, SKEIN_PRESET_NAME,
+             o->input, o->radius, o->threshold, o->median, o->is3d && st->nz > 1 ? "3d" : "2d-max-projection",
+             o->channel + 1, st->cal[0], st->cal[1], st->cal[2], st->unit,
+             o->pixel_size > 0 ? "command line" : st->has_cal ? "file" : "default: uncalibrated",
+             tm->dt, tm->src);
+}
+
+/* The link settings actually used, as one line. */
+static void link_line(char *m, size_t n, const track_opts *o)
+{
+    const skein_track_link_params *p = &o->lp;
+    snprintf(m, n, "linker = %s max_link %.9g (%s) gap_closing %d max_gap_frames %d "
+                   "max_gap_distance %.9g splitting %d %.9g merging %d %.9g alt_factor %.9g "
+                   "percentile %.9g min_spots %d min_frames %d\n",
+             o->linker_nn ? "nn" : "lap", p->max_link, o->have_max_link ? "given" : "default",
+             p->gap_closing, p->max_gap_frames, p->max_gap_distance, p->splitting,
+             p->splitting_distance, p->merging, p->merging_distance, p->alt_factor, p->percentile,
+             p->min_spots, p->min_frames);
+}
+
+/* in's lines but frame_interval and linker, then the ones of this stage. */
+static void meta_link(char *m, size_t n, const char *in, const track_opts *o, const timing *tm)
+{
+    const char *p = in;
+    size_t len = 0;
+    m[0] = 0;
+    while (p && *p) {
+        const char *e = strchr(p, '\n');
+        size_t k = e ? (size_t)(e - p) + 1 : strlen(p);
+        if (strncmp(p, "frame_interval = ", 17) && strncmp(p, "linker = ", 9) && len + k < n) {
+            memcpy(m + len, p, k);
+            len += k;
+            m[len] = 0;
+        }
+        p += k;
+    }
+    snprintf(m + len, n - len, "frame_interval = %.9g s (%s)\n", tm->dt, tm->src);
+    len = strlen(m);
+    link_line(m + len, n - len, o);
+}
+
+/* ---- linking ------------------------------------------------------------------------------ */
+
+static int cmp_spot_frame_x(const void *a, const void *b)
+{
+    const skein_track_spot *p = a, *q = b;
+    if (p->frame != q->frame)
+        return p->frame < q->frame ? -1 : 1;
+    return p->x < q->x ? -1 : p->x > q->x;
+}
+
+static int cmpd(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Median distance from a spot to its nearest neighbour in the same frame (a sweep along x
+ * of the spots sorted by frame and x); 0 if no frame has two spots. */
+static double median_spacing(const skein_track_spot *s, long n)
+{
+    skein_track_spot *c = malloc((size_t)n * sizeof *c);
+    double *d = malloc((size_t)n * sizeof *d), med = 0;
+    long i, j, m = 0;
+    if (!c || !d) {
+        free(c);
+        free(d);
+        return 0;
+    }
+    memcpy(c, s, (size_t)n * sizeof *c);
+    qsort(c, (size_t)n, sizeof *c, cmp_spot_frame_x);
+    for (i = 0; i < n; i++) {
+        double best = INFINITY;
+        for (j = i - 1; j >= 0 && c[j].frame == c[i].frame && c[i].x - c[j].x < best; j--)
+            best = fmin(best, hypot(hypot(c[i].x - c[j].x, c[i].y - c[j].y), c[i].z - c[j].z));
+        for (j = i + 1; j < n && c[j].frame == c[i].frame && c[j].x - c[i].x < best; j++)
+            best = fmin(best, hypot(hypot(c[i].x - c[j].x, c[i].y - c[j].y), c[i].z - c[j].z));
+        if (isfinite(best))
+            d[m++] = best;
+    }
+    if (m) {
+        qsort(d, (size_t)m, sizeof *d, cmpd);
+        med = d[m / 2];
+    }
+    free(c);
+    free(d);
+    return med;
+}
+
+/* No --max-link, or one reaching past the typical neighbour: candidates become ambiguous. */
+static void link_warnings(const track_opts *o, const skein_track_spot *s, long n)
+{
+    double sp = median_spacing(s, n);
+    if (!o->have_max_link)
+        fprintf(stderr, "skein track: warning: no --max-link given: using %g (TrackMate's default, "
+                "in the spots' physical units; the median spot spacing is %.3g)\n",
+                o->lp.max_link, sp);
+    if (sp > 0 && o->lp.max_link > sp)
+        fprintf(stderr, "skein track: warning: max link %g exceeds the median nearest-neighbour "
+                "spacing %.3g of the spots in a frame: expect false links (give a --max-link "
+                "a little above the largest frame-to-frame displacement)\n", o->lp.max_link, sp);
+}
+
+static int link_spots(const track_opts *o, const char *src, spot_table *t, skein_track_link **out,
+                      long *nl)
+{
+    skein_track_link_ws *ws = malloc(sizeof *ws);
+    long cap = t->n > 0 ? 2 * t->n : 1, k;
+    skein_track_link *l = malloc((size_t)cap * sizeof *l);
+    skein_status st;
+    t->track = malloc((size_t)(t->n > 0 ? t->n : 1) * sizeof(long));
+    if (!ws || !l || !t->track) {
+        fprintf(stderr, "skein track: out of memory for the linker workspace (%lu bytes)\n",
+                (unsigned long)sizeof *ws);
+        free(ws); free(l);
+        return SKEIN_EXIT_RUNTIME;
+    }
+    link_warnings(o, t->s, t->n);
+    if (o->linker_nn)
+        st = skein_track_nn_link(&o->lp, t->s, t->n, ws, l, cap, nl);
+    else
+        st = skein_track_lap_link(&o->lp, t->s, t->n, ws, l, cap, nl);
+    free(ws);
+    if (st != SKEIN_OK) {
+        fprintf(stderr, "skein track: %s: linking failed: %s%s\n", src, skein_status_str(st),
+                st == SKEIN_ERR_LIMIT ? " (more spots, frames, candidates or a larger assignment "
+                "component than this build allows: see skein info, SKEIN_TRACK_*)" :
+                st == SKEIN_ERR_ARG ? " (duplicate spot ids or bad parameters)" : "");
+        free(l);
+        return st == SKEIN_ERR_ARG || st == SKEIN_ERR_LIMIT ? SKEIN_EXIT_USAGE : SKEIN_EXIT_RUNTIME;
+    }
+    for (k = 0; k < t->n; k++)
+        t->track[k] = -1;
+    for (k = 0; k < *nl; k++)
+        t->track[l[k].source] = t->track[l[k].target] = l[k].track;
+    *out = l;
+    return 0;
+}
+
+static int write_spots_file(const char *dir, const char *name, const spot_table *t, double dt,
+                            double radius, const char *meta)
+{
+    skein_tool_afile af;
+    skein_tool_spot_cols c;
+    FILE *f = open_out(&af, dir, name);
+    if (!f)
+        return SKEIN_EXIT_RUNTIME;
+    c.dt = dt;
+    c.radius = radius;
+    c.intensity = t->inten;
+    c.track = t->track;
+    skein_tool_write_spots(f, t->s, t->n, &c, meta);
+    return commit(&af);
+}
+
+static int write_links_file(const char *dir, const char *name, const spot_table *t,
+                            const skein_track_link *l, long nl, double dt, const char *meta)
+{
+    skein_tool_afile af;
+    FILE *f = open_out(&af, dir, name);
+    if (!f)
+        return SKEIN_EXIT_RUNTIME;
+    skein_tool_write_links(f, t->s, l, nl, dt, meta);
+    return commit(&af);
 }
 
 static void write_tracks_csv(FILE *f, const skein_track_spot *s, const skein_track_link *l,
@@ -367,299 +456,30 @@ static void write_tracks_csv(FILE *f, const skein_track_spot *s, const skein_tra
     }
 }
 
-/* The flow statistics: grid, bins, summary lines, field picture. */
-static int flow_stage(const track_opts *o, const skein_track_vec *v, long nv, int has_z,
-                      const float *proj, int nx, int ny, const double cal[3], FILE *summary,
-                      const char *dir)
-{
-    double *bx = NULL, *by = NULL, *bz = NULL;
-    long nb = 0, nn, k, i, j;
-    double xmin, xmax, ymin, ymax, h, *gx, *gy, *gvx, *gvy, *rad, *scratch;
-    long *cnt;
-    int gnx, gny, rc = 0, have_frame = 0;
-    skein_track_frame fr;
-    skein_track_bins *bins = NULL;
-    skein_tool_afile af;
-    FILE *f;
-    char err[1400];
-    if (nv < 1) {
-        fprintf(summary, "flow = none (no links)\n");
-        return 0;
-    }
-    if (o->boundary) {
-        rc = skein_tool_read_points(o->boundary, &bx, &by, &bz, &nb, err, sizeof err);
-        if (rc) {
-            fprintf(stderr, "skein track: %s\n", err);
-            return SKEIN_EXIT_USAGE;
-        }
-        if (!o->have_post) {
-            fprintf(stderr, "skein track: --boundary needs --posterior X,Y (which end is posterior)\n");
-            rc = SKEIN_EXIT_USAGE;
-            goto out;
-        }
-        {
-            skein_track_ellipse e;
-            skein_status s = skein_track_ellipse_fit(bx, by, nb, &e);
-            if (s != SKEIN_OK) {
-                fprintf(stderr, "skein track: %s: ellipse fit of the boundary failed: %s\n",
-                        o->boundary, s == SKEIN_ERR_GEOMETRY ? "degenerate points (identical, "
-                        "collinear or not an ellipse)" : s == SKEIN_ERR_ARG ? "fewer than 5 points"
-                        : skein_status_str(s));
-                rc = SKEIN_EXIT_USAGE;
-                goto out;
-            }
-            if (skein_track_cell_frame(&e, o->post[0], o->post[1], &fr) != SKEIN_OK) {
-                fprintf(stderr, "skein track: --posterior is at the ellipse centre\n");
-                rc = SKEIN_EXIT_USAGE;
-                goto out;
-            }
-            have_frame = 1;
-        }
-    }
-    /* grid extent: the boundary's bounding box, else the vectors' */
-    if (nb > 0) {
-        xmin = xmax = bx[0];
-        ymin = ymax = by[0];
-        for (k = 1; k < nb; k++) {
-            if (bx[k] < xmin) xmin = bx[k];
-            if (bx[k] > xmax) xmax = bx[k];
-            if (by[k] < ymin) ymin = by[k];
-            if (by[k] > ymax) ymax = by[k];
-        }
-    } else {
-        xmin = xmax = v[0].x;
-        ymin = ymax = v[0].y;
-        for (k = 1; k < nv; k++) {
-            if (v[k].x < xmin) xmin = v[k].x;
-            if (v[k].x > xmax) xmax = v[k].x;
-            if (v[k].y < ymin) ymin = v[k].y;
-            if (v[k].y > ymax) ymax = v[k].y;
-        }
-    }
-    h = o->grid > 0 ? o->grid : o->interp_radius;
-    gnx = (int)floor((xmax - xmin) / h) + 1;
-    gny = (int)floor((ymax - ymin) / h) + 1;
-    if ((double)gnx * gny > 4.0e6) {
-        fprintf(stderr, "skein track: grid of %dx%d nodes is too large (use a larger --grid)\n", gnx, gny);
-        rc = SKEIN_EXIT_USAGE;
-        goto out;
-    }
-    nn = (long)gnx * gny;
-    gx = malloc((size_t)nn * sizeof(double));
-    gy = malloc((size_t)nn * sizeof(double));
-    gvx = malloc((size_t)nn * sizeof(double));
-    gvy = malloc((size_t)nn * sizeof(double));
-    rad = malloc((size_t)nn * sizeof(double));
-    cnt = malloc((size_t)nn * sizeof(long));
-    scratch = malloc((size_t)nv * sizeof(double));
-    bins = malloc(sizeof *bins);
-    for (j = 0; j < gny; j++)
-        for (i = 0; i < gnx; i++) {
-            gx[j * gnx + i] = xmin + i * h;
-            gy[j * gnx + i] = ymin + j * h;
-        }
-    {
-        skein_status s = skein_track_grid_interp(v, nv, gx, gy, nn, o->interp_radius, o->min_vectors,
-                                                 scratch, gvx, gvy, cnt, rad);
-        if (s != SKEIN_OK) {
-            fprintf(stderr, "skein track: grid interpolation failed: %s\n", skein_status_str(s));
-            rc = SKEIN_EXIT_RUNTIME;
-            goto out2;
-        }
-    }
-    /* nodes outside the window carry no statistics; outside the cell, no field */
-    if (have_frame)
-        for (k = 0; k < nn; k++)
-            if (!skein_track_frame_coords(&fr, gx[k], gy[k], 1.0, NULL, NULL))
-                cnt[k] = 0;
-    f = open_out(&af, dir, "grid.csv");
-    if (!f) {
-        rc = SKEIN_EXIT_RUNTIME;
-        goto out2;
-    }
-    fputs("x,y,vx,vy,n_vectors,radius,in_window,s,t\n", f);
-    for (k = 0; k < nn; k++) {
-        double s = NAN, t = NAN;
-        int in = have_frame ? skein_track_frame_coords(&fr, gx[k], gy[k], o->window, &s, &t) : 1;
-        fprintf(f, "%.8g,%.8g,%.8g,%.8g,%ld,%.6g,%d,%.6g,%.6g\n", gx[k], gy[k], gvx[k], gvy[k],
-                cnt[k], rad[k], in && cnt[k] > 0, s, t);
-    }
-    if ((rc = commit(&af)) != 0)
-        goto out2;
-    fprintf(summary, "grid_spacing = %.9g\ngrid_nodes = %dx%d\ninterp_radius = %.9g\nmin_vectors = %ld\n",
-            h, gnx, gny, o->interp_radius, o->min_vectors);
-    fprintf(summary, "n_vectors = %ld\n", nv);
-    if (have_frame) {
-        skein_status s = skein_track_flow_bins(&fr, gvx, gvy, cnt, gnx, gny, xmin, ymin, h, o->window,
-                                               o->bins, o->slab_side, o->max_curl, bins);
-        if (s != SKEIN_OK) {
-            fprintf(stderr, "skein track: flow bins failed: %s\n", skein_status_str(s));
-            rc = SKEIN_EXIT_RUNTIME;
-            goto out2;
-        }
-        f = open_out(&af, dir, "bins.csv");
-        if (!f) {
-            rc = SKEIN_EXIT_RUNTIME;
-            goto out2;
-        }
-        fputs("bin,s_lo,s_hi,n_nodes,v_long,v_trans,theta_deg\n", f);
-        for (k = 0; k < bins->nbins; k++)
-            fprintf(f, "%ld,%.6g,%.6g,%ld,%.8g,%.8g,%.6g\n", k, bins->s_lo[k], bins->s_hi[k],
-                    bins->count[k], bins->v1[k], bins->v2[k], bins->theta[k]);
-        if ((rc = commit(&af)) != 0)
-            goto out2;
-        fprintf(summary, "ellipse_centre = %.9g,%.9g\nellipse_semi_axes = %.9g,%.9g\n"
-                         "ellipse_angle_deg = %.9g\nposterior = %.9g,%.9g\nlong_axis_to_posterior = %.9g,%.9g\n"
-                         "window = %.9g\nbins = %d\nslab_side = %+d\n",
-                fr.ell.cx, fr.ell.cy, fr.ell.a, fr.ell.b, fr.ell.angle * 180.0 / 3.14159265358979323846,
-                o->post[0], o->post[1], fr.e1[0], fr.e1[1], o->window, o->bins, o->slab_side);
-        fprintf(summary, "theta_deg = %.6g\nv_long_mean = %.9g\nv_trans_mean = %.9g\nspeed_mean = %.9g\n"
-                         "handedness = %+d\nmax_curl = %.9g\nmax_curl_threshold = %.9g\nvortex = %d\n",
-                bins->theta_all, bins->v1_all, bins->v2_all, bins->speed_all, bins->handedness,
-                bins->max_curl, o->max_curl, bins->vortex);
-        if (bins->vortex)
-            fprintf(summary, "excluded = 1 (maximum curl above the threshold: a visible vortex)\n");
-        if (has_z && bz) {
-            /* 3D: one ellipse per z slice of the boundary; the largest is the equator; the
-             * ellipsoid is constrained to axes along (e1, e2, z): its z semi-axis from a
-             * parabola fit of slice area against z, else b (spheroid) when that is not concave. */
-            double zs[256], area[256], sa = 0, sb = 0, sc = 0, ax = 0, ay = 0, az = 0;
-            int nzs = 0, q, best = -1;
-            for (k = 0; k < nb && nzs < 256; k++) {
-                for (q = 0; q < nzs; q++)
-                    if (zs[q] == bz[k])
-                        break;
-                if (q == nzs)
-                    zs[nzs++] = bz[k];
-            }
-            for (q = 0; q < nzs; q++) {
-                long m = 0;
-                double *xs = malloc((size_t)nb * sizeof(double)), *ys = malloc((size_t)nb * sizeof(double));
-                skein_track_ellipse e;
-                for (k = 0; k < nb; k++)
-                    if (bz[k] == zs[q]) {
-                        xs[m] = bx[k];
-                        ys[m] = by[k];
-                        m++;
-                    }
-                area[q] = (m >= 5 && skein_track_ellipse_fit(xs, ys, m, &e) == SKEIN_OK) ? e.a * e.b : -1;
-                if (area[q] > 0 && (best < 0 || area[q] > area[best]))
-                    best = q;
-                free(xs);
-                free(ys);
-            }
-            if (nzs >= 3) {
-                /* least squares area = c0 + c1 z + c2 z^2 */
-                double S[5] = {0, 0, 0, 0, 0}, R[3] = {0, 0, 0}, M[9], det;
-                int used = 0;
-                for (q = 0; q < nzs; q++)
-                    if (area[q] > 0) {
-                        double z = zs[q], zp = 1;
-                        int d;
-                        for (d = 0; d < 5; d++) {
-                            S[d] += zp;
-                            if (d < 3)
-                                R[d] += area[q] * zp;
-                            zp *= z;
-                        }
-                        used++;
-                    }
-                M[0] = S[0]; M[1] = S[1]; M[2] = S[2]; M[3] = S[1]; M[4] = S[2]; M[5] = S[3];
-                M[6] = S[2]; M[7] = S[3]; M[8] = S[4];
-                det = M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
-                      M[2] * (M[3] * M[7] - M[4] * M[6]);
-                if (used >= 3 && fabs(det) > 0) {
-                    double c2 = (M[0] * (M[4] * R[2] - R[1] * M[7]) - M[1] * (M[3] * R[2] - R[1] * M[6]) +
-                                 R[0] * (M[3] * M[7] - M[4] * M[6])) / det;
-                    double c1 = (M[0] * (R[1] * M[8] - M[5] * R[2]) - R[0] * (M[3] * M[8] - M[5] * M[6]) +
-                                 M[2] * (M[3] * R[2] - R[1] * M[6])) / det;
-                    double c0 = (R[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (R[1] * M[8] - M[5] * R[2]) +
-                                 M[2] * (R[1] * M[7] - M[4] * R[2])) / det;
-                    if (c2 < 0) {
-                        double z0 = -c1 / (2 * c2), amax = c0 - c1 * c1 / (4 * c2);
-                        fprintf(summary, "ellipsoid_centre_z = %.9g\nellipsoid_c = %.9g\n", z0,
-                                sqrt(amax / -c2));
-                    } else
-                        fprintf(summary, "ellipsoid_c = %.9g (unconstrained fit not concave: c = b)\n", fr.ell.b);
-                }
-            }
-            for (k = 0; k < nv; k++) {
-                double v1 = v[k].vx * fr.e1[0] + v[k].vy * fr.e1[1];
-                double v2 = v[k].vx * fr.e2[0] + v[k].vy * fr.e2[1];
-                ax += fabs(v1);
-                ay += fabs(v2);
-                az += fabs(v[k].vz);
-            }
-            sa = ax + ay + az;
-            if (sa > 0) {
-                sb = ay / sa;
-                sc = az / sa;
-                fprintf(summary, "v3d_rel_x = %.6g\nv3d_rel_y = %.6g\nv3d_rel_z = %.6g\n", ax / sa, sb, sc);
-            }
-            fprintf(summary, "boundary_slices = %d\n", nzs);
-        }
-    } else
-        fprintf(summary, "theta_deg = nan (no --boundary: no cell frame)\n");
-    f = open_out(&af, dir, "field.svg");
-    if (!f) {
-        rc = SKEIN_EXIT_RUNTIME;
-        goto out2;
-    }
-    skein_tool_svg_field(f, proj, nx, ny, cal, xmax + h, ymax + h, gx, gy, gvx, gvy, cnt, nn, h,
-                         have_frame ? &fr : NULL, o->window);
-    rc = commit(&af);
-out2:
-    free(gx); free(gy); free(gvx); free(gvy); free(rad); free(cnt); free(scratch);
-out:
-    free(bins);
-    free(bx); free(by); free(bz);
-    return rc;
-}
-
-static void summary_params(FILE *f, const track_opts *o, const char *what)
-{
-    fprintf(f, "# skein track %s summary\nsoftware = skein %d.%d.%d (preset %s)\n", what,
-            SKEIN_VERSION_MAJOR, SKEIN_VERSION_MINOR, SKEIN_VERSION_PATCH, SKEIN_PRESET_NAME);
-    fprintf(f, "input = %s\n", o->input);
-    fprintf(f, "radius = %.9g\nthreshold = %.9g\nmedian = %d\nmode = %s\nchannel = %d\n", o->radius,
-            o->threshold, o->median, o->is3d ? "3d" : "2d max projection", o->channel + 1);
-    fprintf(f, "linker = %s\nmax_link = %.9g\ngap_closing = %d\nmax_gap_frames = %d\n"
-               "max_gap_distance = %.9g\nsplitting = %d\nsplitting_distance = %.9g\nmerging = %d\n"
-               "merging_distance = %.9g\nalt_factor = %.9g\npercentile = %.9g\nmin_spots = %d\n"
-               "min_frames = %d\n",
-            o->linker_nn ? "nn" : "lap", o->lp.max_link, o->lp.gap_closing, o->lp.max_gap_frames,
-            o->lp.max_gap_distance, o->lp.splitting, o->lp.splitting_distance, o->lp.merging,
-            o->lp.merging_distance, o->lp.alt_factor, o->lp.percentile, o->lp.min_spots,
-            o->lp.min_frames);
-}
+/* ---- subcommands -------------------------------------------------------------------------- */
 
 static int run_detect(const track_opts *o)
 {
     skein_tool_stack st;
-    skein_track_spot *sp = NULL;
-    long n = 0;
-    skein_tool_afile af;
-    FILE *f;
+    spot_table tab;
+    timing tm;
+    char meta[4096];
     int rc;
     if (!o->input || !o->have_radius || !o->have_threshold || !o->out)
         return usage_err("detect needs STACK --radius R --threshold Q -o spots.csv%s%s", "", "");
-    if ((rc = load_stack(o, &st)) != 0)
+    if ((rc = load_stack(o, &st, &tm)) != 0)
         return rc;
     if (o->is3d && st.nz < 2)
         fprintf(stderr, "skein track: note: %s has one plane per frame; --3d runs 2D\n", o->input);
-    rc = detect_stack(o, &st, &sp, &n);
+    rc = detect_stack(o, &st, &tab);
     if (!rc) {
-        f = open_out(&af, NULL, o->out);
-        if (!f)
-            rc = SKEIN_EXIT_RUNTIME;
-        else {
-            skein_tool_write_spots(f, sp, n);
-            rc = commit(&af);
-        }
+        meta_detect(meta, sizeof meta, o, &st, &tm);
+        rc = write_spots_file(NULL, o->out, &tab, tm.dt, o->radius, meta);
     }
     if (!rc)
-        fprintf(stderr, "skein track detect: %ld spots in %d frames -> %s\n", n, st.nt, o->out);
-    free(sp);
+        fprintf(stderr, "skein track detect: %ld spots in %d frames (frame interval %g s) -> %s\n",
+                tab.n, st.nt, tm.dt, o->out);
+    spots_free(&tab);
     skein_tool_stack_free(&st);
     return rc;
 }
@@ -670,43 +490,61 @@ static int has_suffix(const char *s, const char *suf)
     return a >= b && !strcmp(s + a - b, suf);
 }
 
-static int run_link(const track_opts *o)
+/* Spots of a CSV or a TrackMate XML, with the time they state. */
+static int read_spot_file(const char *path, spot_table *t, skein_tool_timing *ft)
 {
-    skein_track_spot *sp = NULL;
-    skein_track_link *l = NULL;
-    long n = 0, nl = 0;
     char err[1400];
     int rc;
-    skein_tool_afile af;
-    FILE *f;
-    if (!o->input || !o->out)
-        return usage_err("link needs spots.csv -o links.csv%s%s", "", "");
-    if (has_suffix(o->input, ".xml"))
-        rc = skein_tool_read_trackmate_xml(o->input, &sp, &n, NULL, NULL, NULL, err, sizeof err);
-    else
-        rc = skein_tool_read_spots(o->input, &sp, &n, NULL, err, sizeof err);
+    memset(t, 0, sizeof *t);
+    memset(ft, 0, sizeof *ft);
+    if (has_suffix(path, ".xml")) {
+        skein_tool_tm_info info;
+        rc = skein_tool_read_trackmate_xml(path, &t->s, &t->n, NULL, NULL, NULL, &info, err, sizeof err);
+        if (!rc) {
+            ft->dt = info.dt;
+            snprintf(ft->source, sizeof ft->source, "%.130s timeinterval", path);
+            snprintf(ft->meta, sizeof ft->meta, "input = %s\n", path);
+            if (info.n_invisible)
+                fprintf(stderr, "skein track: note: %s: %ld invisible spots (VISIBILITY=\"0\") "
+                        "dropped\n", path, info.n_invisible);
+        }
+    } else
+        rc = skein_tool_read_spots(path, &t->s, &t->n, NULL, ft, err, sizeof err);
     if (rc) {
         fprintf(stderr, "skein track: %s\n", err);
         return SKEIN_EXIT_USAGE;
     }
-    if (n == 0) {
-        fprintf(stderr, "skein track: %s: no spots\n", o->input);
-        free(sp);
+    if (t->n == 0) {
+        fprintf(stderr, "skein track: %s: no spots\n", path);
+        spots_free(t);
         return SKEIN_EXIT_USAGE;
     }
-    rc = link_spots(o, o->input, sp, n, &l, &nl);
+    return 0;
+}
+
+static int run_link(const track_opts *o)
+{
+    spot_table tab;
+    skein_track_link *l = NULL;
+    skein_tool_timing ft;
+    timing tm;
+    long nl = 0;
+    int rc;
+    char meta[4096];
+    if (!o->input || !o->out)
+        return usage_err("link needs spots.csv -o links.csv%s%s", "", "");
+    if ((rc = read_spot_file(o->input, &tab, &ft)) != 0)
+        return rc;
+    resolve_timing(o, &ft, o->input, &tm);
+    rc = link_spots(o, o->input, &tab, &l, &nl);
     if (!rc) {
-        f = open_out(&af, NULL, o->out);
-        if (!f)
-            rc = SKEIN_EXIT_RUNTIME;
-        else {
-            skein_tool_write_links(f, sp, l, nl, o->frame_interval > 0 ? o->frame_interval : 1.0);
-            rc = commit(&af);
-        }
+        meta_link(meta, sizeof meta, ft.meta, o, &tm);
+        rc = write_links_file(NULL, o->out, &tab, l, nl, tm.dt, meta);
     }
     if (!rc)
-        fprintf(stderr, "skein track link: %ld spots, %ld links -> %s\n", n, nl, o->out);
-    free(sp);
+        fprintf(stderr, "skein track link: %ld spots, %ld links (frame interval %g s, %s) -> %s\n",
+                tab.n, nl, tm.dt, tm.src, o->out);
+    spots_free(&tab);
     free(l);
     return rc;
 }
@@ -714,31 +552,58 @@ static int run_link(const track_opts *o)
 static int run_flow(const track_opts *o)
 {
     skein_track_vec *v = NULL;
-    long nv = 0;
+    skein_tool_timing ft;
+    skein_tool_track_picture pic;
+    long nv = 0, k;
     int has_z = 0, rc;
     char err[1400];
     skein_tool_afile af;
     FILE *f;
-    double cal[3] = {1, 1, 1};
     if (!o->input || !o->out)
         return usage_err("flow needs links.csv -o DIR%s%s", "", "");
-    rc = skein_tool_read_vectors(o->input, &v, &nv, &has_z, err, sizeof err);
-    if (rc) {
+    if (skein_tool_read_vectors(o->input, &v, &nv, &has_z, &ft, err, sizeof err)) {
         fprintf(stderr, "skein track: %s\n", err);
         return SKEIN_EXIT_USAGE;
     }
+    if (o->frame_interval > 0 && ft.dt > 0 && fabs(o->frame_interval - ft.dt) > 1e-9 * ft.dt) {
+        /* the links were made with another interval: rescale their velocities */
+        fprintf(stderr, "skein track: note: velocities of %s rescaled from its %g s to "
+                "--frame-interval %g s\n", o->input, ft.dt, o->frame_interval);
+        for (k = 0; k < nv; k++) {
+            v[k].vx *= ft.dt / o->frame_interval;
+            v[k].vy *= ft.dt / o->frame_interval;
+            v[k].vz *= ft.dt / o->frame_interval;
+        }
+    } else if (ft.dt <= 0 && o->frame_interval <= 0)
+        fprintf(stderr, "skein track: note: %s states no frame interval: its velocities are used "
+                "as they are\n", o->input);
     if (skein_tool_mkdirs(o->out) != 0) {
         fprintf(stderr, "skein track: cannot create %s: %s\n", o->out, strerror(errno));
         free(v);
         return SKEIN_EXIT_RUNTIME;
     }
-    f = open_out(&af, o->out, "summary.txt");
-    if (!f) {
+    if (!(f = open_out(&af, o->out, "summary.txt"))) {
         free(v);
         return SKEIN_EXIT_RUNTIME;
     }
-    summary_params(f, o, "flow");
-    rc = flow_stage(o, v, nv, has_z, NULL, 0, 0, cal, f, o->out);
+    fprintf(f, "# skein track flow summary\nsoftware = skein %d.%d.%d (preset %s)\nlinks_input = %s\n",
+            SKEIN_VERSION_MAJOR, SKEIN_VERSION_MINOR, SKEIN_VERSION_PATCH, SKEIN_PRESET_NAME, o->input);
+    if (o->frame_interval > 0)
+        fprintf(f, "frame_interval = %.9g s (command line)\n", o->frame_interval);
+    {
+        /* the detector and linker settings that made the links, as their header records them */
+        char line[1200];
+        static const char *keys[] = {"input", "detector", "pixel_size", "frame_interval", "linker"};
+        size_t q;
+        for (q = 0; q < sizeof keys / sizeof keys[0]; q++)
+            if ((q != 3 || o->frame_interval <= 0) &&
+                skein_tool_meta_get(ft.meta, keys[q], line, sizeof line))
+                fprintf(f, "%s%s = %s\n", q == 0 ? "spots_" : "", keys[q], line);
+    }
+    memset(&pic, 0, sizeof pic);
+    pic.cal[0] = pic.cal[1] = pic.cal[2] = 1;
+    pic.unit = "um";
+    rc = skein_tool_track_flow(o, v, nv, has_z, &pic, f, o->out);
     if (rc)
         skein_tool_afile_abort(&af);
     else
@@ -747,113 +612,213 @@ static int run_flow(const track_opts *o)
     return rc;
 }
 
+/* ---- the whole pipeline --------------------------------------------------------------- */
+
+static void summary_params(FILE *f, const track_opts *o, const char *meta)
+{
+    fprintf(f, "# skein track pipeline summary\n");
+    fprintf(f, "%s", meta);
+    fprintf(f, "radius = %.9g\nthreshold = %.9g\nmedian = %d\nmode = %s\nchannel = %d\n", o->radius,
+            o->threshold, o->median, o->is3d ? "3d" : "2d max projection", o->channel + 1);
+    fprintf(f, "max_link = %.9g (%s)\ngap_closing = %d\nmax_gap_frames = %d\nmax_gap_distance = %.9g\n"
+               "splitting = %d\nsplitting_distance = %.9g\nmerging = %d\nmerging_distance = %.9g\n"
+               "alt_factor = %.9g\npercentile = %.9g\nmin_spots = %d\nmin_frames = %d\n",
+            o->lp.max_link, o->have_max_link ? "given" : "default", o->lp.gap_closing,
+            o->lp.max_gap_frames, o->lp.max_gap_distance, o->lp.splitting, o->lp.splitting_distance,
+            o->lp.merging, o->lp.merging_distance, o->lp.alt_factor, o->lp.percentile,
+            o->lp.min_spots, o->lp.min_frames);
+}
+
+/* Maximum over z and time, for the pictures. NULL when out of memory. */
+static float *projection(const skein_tool_stack *st)
+{
+    size_t n = (size_t)st->nx * st->ny, i;
+    float *proj = malloc(n * sizeof(float)), *tmp = malloc(n * sizeof(float));
+    int t;
+    if (!proj || !tmp) {
+        free(proj);
+        free(tmp);
+        return NULL;
+    }
+    skein_tool_stack_maxproj(st, 0, proj);
+    for (t = 1; t < st->nt; t++) {
+        skein_tool_stack_maxproj(st, t, tmp);
+        for (i = 0; i < n; i++)
+            if (tmp[i] > proj[i])
+                proj[i] = tmp[i];
+    }
+    free(tmp);
+    return proj;
+}
+
+/* The movie's file and absolute folder for tracks.xml: a folder input names its first TIFF. */
+static void image_location(const char *input, const skein_tool_stack *st, char *file, size_t fl,
+                           char *folder, size_t dl)
+{
+    char abs[4096], *slash;
+    if (!realpath(input, abs))
+        snprintf(abs, sizeof abs, "%s", input);
+    if (st->first_file[0]) {
+        snprintf(folder, dl, "%s/", abs);
+        snprintf(file, fl, "%s", st->first_file);
+        return;
+    }
+    slash = strrchr(abs, '/');
+    snprintf(file, fl, "%s", slash ? slash + 1 : abs);
+    if (slash)
+        slash[1] = 0;
+    snprintf(folder, dl, "%s", slash ? abs : "");
+}
+
+static int write_tracks_xml(const track_opts *o, const skein_tool_stack *st, const spot_table *t,
+                            const skein_track_link *l, long nl)
+{
+    skein_tool_afile af;
+    skein_tool_tm_image im;
+    skein_tool_tm_detector det;
+    char file[4200], folder[4200];
+    FILE *f = open_out(&af, o->out, "tracks.xml");
+    if (!f)
+        return SKEIN_EXIT_RUNTIME;
+    image_location(o->input, st, file, sizeof file, folder, sizeof folder);
+    im.filename = file;
+    im.folder = folder;
+    im.units = st->unit;
+    im.width = st->nx;
+    im.height = st->ny;
+    im.nslices = st->nz;
+    im.nframes = st->nt;
+    memcpy(im.cal, st->cal, sizeof im.cal);
+    im.dt = st->dt;
+    det.radius = o->radius;
+    det.threshold = o->threshold;
+    det.median = o->median;
+    skein_tool_write_trackmate_xml(f, t->s, t->n, l, nl, &im, &det, o->linker_nn ? NULL : &o->lp);
+    return commit(&af);
+}
+
+/* Everything but the flow: spots, links, tracks, XML, projection and tracks pictures. */
+static int write_pipeline_files(const track_opts *o, const skein_tool_stack *st, const spot_table *t,
+                                const skein_track_link *l, long nl, const float *proj,
+                                const char *meta)
+{
+    skein_tool_afile af;
+    FILE *f;
+    int rc;
+    if ((rc = write_spots_file(o->out, "spots.csv", t, st->dt, o->radius, meta)) != 0 ||
+        (rc = write_links_file(o->out, "links.csv", t, l, nl, st->dt, meta)) != 0)
+        return rc;
+    if (!(f = open_out(&af, o->out, "tracks.csv")))
+        return SKEIN_EXIT_RUNTIME;
+    write_tracks_csv(f, t->s, l, nl, st->dt);
+    if ((rc = commit(&af)) != 0 || (rc = write_tracks_xml(o, st, t, l, nl)) != 0)
+        return rc;
+    if (!(f = open_out(&af, o->out, "projection.png")))
+        return SKEIN_EXIT_RUNTIME;
+    skein_tool_png_write(f, proj, st->nx, st->ny);
+    if ((rc = commit(&af)) != 0)
+        return rc;
+    if (!(f = open_out(&af, o->out, "tracks.svg")))
+        return SKEIN_EXIT_RUNTIME;
+    skein_tool_svg_tracks(f, proj, st->nx, st->ny, st->cal, st->unit, t->s, l, nl);
+    return commit(&af);
+}
+
+static void summary_counts(FILE *summary, const skein_tool_stack *st, const spot_table *t, long nl)
+{
+    long hx[10], hy[10];
+    int b;
+    fprintf(summary, "image = %dx%dx%d, %d frames, %d-bit%s, %s endian\n", st->nx, st->ny, st->nz,
+            st->nt, st->bits, st->sample_float ? " float" : "", st->big_endian ? "big" : "little");
+    fprintf(summary, "spots = %ld\nlinks = %ld\n", t->n, nl);
+    if (skein_track_subpixel_histogram(t->s, t->n, st->cal, 10, hx, hy) == SKEIN_OK) {
+        fputs("subpixel_histogram_x =", summary);
+        for (b = 0; b < 10; b++)
+            fprintf(summary, " %ld", hx[b]);
+        fputs("\nsubpixel_histogram_y =", summary);
+        for (b = 0; b < 10; b++)
+            fprintf(summary, " %ld", hy[b]);
+        fputc('\n', summary);
+    }
+}
+
+/* summary.txt and the flow stage. */
+static int pipeline_flow(const track_opts *o, const skein_tool_stack *st, const spot_table *t,
+                         const skein_track_link *l, long nl, const float *proj, const char *meta)
+{
+    skein_tool_afile sf;
+    skein_tool_track_picture pic;
+    skein_track_vec *v = malloc((size_t)(nl > 0 ? nl : 1) * sizeof *v);
+    FILE *summary;
+    int rc;
+    if (!v || !(summary = open_out(&sf, o->out, "summary.txt"))) {
+        free(v);
+        return SKEIN_EXIT_RUNTIME;
+    }
+    summary_params(summary, o, meta);
+    summary_counts(summary, st, t, nl);
+    if (skein_track_velocities(t->s, t->n, l, nl, st->dt, v) != SKEIN_OK) {
+        fprintf(stderr, "skein track: velocities failed\n");
+        rc = SKEIN_EXIT_RUNTIME;
+    } else {
+        pic.img = proj;
+        pic.nx = st->nx;
+        pic.ny = st->ny;
+        memcpy(pic.cal, st->cal, sizeof pic.cal);
+        pic.unit = st->unit;
+        rc = skein_tool_track_flow(o, v, nl, o->is3d && st->nz > 1, &pic, summary, o->out);
+    }
+    if (rc)
+        skein_tool_afile_abort(&sf);
+    else
+        rc = commit(&sf);
+    free(v);
+    return rc;
+}
+
 static int run_all(const track_opts *o)
 {
     skein_tool_stack st;
-    skein_track_spot *sp = NULL;
+    spot_table tab;
     skein_track_link *l = NULL;
-    skein_track_vec *v = NULL;
-    long n = 0, nl = 0;
-    int rc, t;
-    skein_tool_afile af, sf;
-    FILE *f, *summary = NULL;
+    long nl = 0;
+    int rc;
     float *proj = NULL;
-    track_opts oo = *o;
+    timing tm;
+    char meta[4096], lmeta[4096];
+    memset(&tab, 0, sizeof tab);
     if (!o->input || !o->have_radius || !o->have_threshold || !o->out)
         return usage_err("needs STACK --radius R --threshold Q -o DIR%s%s", "", "");
-    if ((rc = load_stack(o, &st)) != 0)
+    if ((rc = load_stack(o, &st, &tm)) != 0)
         return rc;
     if (skein_tool_mkdirs(o->out) != 0) {
         fprintf(stderr, "skein track: cannot create %s: %s\n", o->out, strerror(errno));
         skein_tool_stack_free(&st);
         return SKEIN_EXIT_RUNTIME;
     }
-    rc = detect_stack(&oo, &st, &sp, &n);
-    if (rc)
+    if ((rc = detect_stack(o, &st, &tab)) != 0)
         goto done;
-    if (n == 0) {
+    if (tab.n == 0) {
         fprintf(stderr, "skein track: no spots detected in %s (lower --threshold?)\n", o->input);
         rc = SKEIN_EXIT_RUNTIME;
         goto done;
     }
-    if ((rc = link_spots(&oo, o->input, sp, n, &l, &nl)) != 0)
+    if ((rc = link_spots(o, o->input, &tab, &l, &nl)) != 0)
         goto done;
-    /* projection (max over z and over time) for pictures */
-    proj = malloc((size_t)st.nx * st.ny * sizeof(float));
-    {
-        float *tmp = malloc((size_t)st.nx * st.ny * sizeof(float));
-        size_t i;
-        skein_tool_stack_maxproj(&st, 0, proj);
-        for (t = 1; t < st.nt; t++) {
-            skein_tool_stack_maxproj(&st, t, tmp);
-            for (i = 0; i < (size_t)st.nx * st.ny; i++)
-                if (tmp[i] > proj[i])
-                    proj[i] = tmp[i];
-        }
-        free(tmp);
-    }
-    if (!(f = open_out(&af, o->out, "spots.csv"))) { rc = SKEIN_EXIT_RUNTIME; goto done; }
-    skein_tool_write_spots(f, sp, n);
-    if ((rc = commit(&af))) goto done;
-    if (!(f = open_out(&af, o->out, "links.csv"))) { rc = SKEIN_EXIT_RUNTIME; goto done; }
-    skein_tool_write_links(f, sp, l, nl, st.dt);
-    if ((rc = commit(&af))) goto done;
-    if (!(f = open_out(&af, o->out, "tracks.csv"))) { rc = SKEIN_EXIT_RUNTIME; goto done; }
-    write_tracks_csv(f, sp, l, nl, st.dt);
-    if ((rc = commit(&af))) goto done;
-    if (!(f = open_out(&af, o->out, "tracks.xml"))) { rc = SKEIN_EXIT_RUNTIME; goto done; }
-    {
-        const char *base = strrchr(o->input, '/');
-        skein_tool_write_trackmate_xml(f, sp, n, l, nl, st.dt, st.unit, base ? base + 1 : o->input,
-                                       st.nx, st.ny, st.nz, st.nt, st.cal, o->radius, o->threshold,
-                                       o->median, oo.linker_nn ? NULL : &oo.lp);
-    }
-    if ((rc = commit(&af))) goto done;
-    if (!(f = open_out(&af, o->out, "projection.png"))) { rc = SKEIN_EXIT_RUNTIME; goto done; }
-    skein_tool_png_write(f, proj, st.nx, st.ny);
-    if ((rc = commit(&af))) goto done;
-    if (!(f = open_out(&af, o->out, "tracks.svg"))) { rc = SKEIN_EXIT_RUNTIME; goto done; }
-    skein_tool_svg_tracks(f, proj, st.nx, st.ny, st.cal, sp, l, nl);
-    if ((rc = commit(&af))) goto done;
-    if (!(summary = open_out(&sf, o->out, "summary.txt"))) { rc = SKEIN_EXIT_RUNTIME; goto done; }
-    summary_params(summary, &oo, "pipeline");
-    fprintf(summary, "image = %dx%dx%d, %d frames, %d-bit%s, %s endian\n", st.nx, st.ny, st.nz, st.nt,
-            st.bits, st.sample_float ? " float" : "", st.big_endian ? "big" : "little");
-    fprintf(summary, "pixel_size = %.9g,%.9g,%.9g %s (%s)\nframe_interval = %.9g s (%s)\n", st.cal[0],
-            st.cal[1], st.cal[2], st.unit, o->pixel_size > 0 ? "command line" : st.has_cal ? "file" : "default",
-            st.dt, o->frame_interval > 0 ? "command line" : st.has_dt ? "file" : "default 1");
-    fprintf(summary, "spots = %ld\nlinks = %ld\n", n, nl);
-    {
-        long hx[10], hy[10];
-        int b;
-        if (skein_track_subpixel_histogram(sp, n, st.cal, 10, hx, hy) == SKEIN_OK) {
-            fputs("subpixel_histogram_x =", summary);
-            for (b = 0; b < 10; b++)
-                fprintf(summary, " %ld", hx[b]);
-            fputs("\nsubpixel_histogram_y =", summary);
-            for (b = 0; b < 10; b++)
-                fprintf(summary, " %ld", hy[b]);
-            fputc('\n', summary);
-        }
-    }
-    v = malloc((size_t)(nl > 0 ? nl : 1) * sizeof *v);
-    if (skein_track_velocities(sp, n, l, nl, st.dt, v) != SKEIN_OK) {
-        fprintf(stderr, "skein track: velocities failed\n");
+    if (!(proj = projection(&st))) {
+        fprintf(stderr, "skein track: out of memory for the projection\n");
         rc = SKEIN_EXIT_RUNTIME;
-        skein_tool_afile_abort(&sf);
         goto done;
     }
-    rc = flow_stage(&oo, v, nl, o->is3d && st.nz > 1, proj, st.nx, st.ny, st.cal, summary, o->out);
-    if (rc)
-        skein_tool_afile_abort(&sf);
-    else
-        rc = commit(&sf);
-    if (!rc)
-        fprintf(stderr, "skein track: %ld spots, %ld links, %d frames -> %s/\n", n, nl, st.nt, o->out);
+    meta_detect(meta, sizeof meta, o, &st, &tm);
+    meta_link(lmeta, sizeof lmeta, meta, o, &tm);
+    if ((rc = write_pipeline_files(o, &st, &tab, l, nl, proj, lmeta)) != 0 ||
+        (rc = pipeline_flow(o, &st, &tab, l, nl, proj, lmeta)) != 0)
+        goto done;
+    fprintf(stderr, "skein track: %ld spots, %ld links, %d frames -> %s/\n", tab.n, nl, st.nt, o->out);
 done:
-    free(v);
     free(proj);
-    free(sp);
+    spots_free(&tab);
     free(l);
     skein_tool_stack_free(&st);
     return rc;
@@ -863,7 +828,7 @@ int skein_cmd_track(int argc, char **argv)
 {
     track_opts o;
     int rc, first = 1, mode = 0; /* 0 all, 1 detect, 2 link, 3 flow */
-    opts_default(&o);
+    skein_tool_track_opts_default(&o);
     if (argc < 2)
         return usage_err("needs a subcommand (detect, link, flow) or a STACK%s%s", "", "");
     if (!strcmp(argv[1], "detect"))
@@ -874,7 +839,7 @@ int skein_cmd_track(int argc, char **argv)
         mode = 3;
     if (mode)
         first = 2;
-    rc = parse(argc, argv, first, &o);
+    rc = skein_tool_track_parse(argc, argv, first, &o);
     if (rc)
         return rc;
     /* results never depend on the thread count (the detector splits over image lines) */

@@ -11,6 +11,7 @@
 #include <unistd.h>
 #include <tiffio.h>
 #include "tiff.h"
+#include "skein_track_config.h"
 
 /* libtiff reports through handlers; keep its last error text for our one-line message. */
 static char tiff_msg[512];
@@ -162,8 +163,19 @@ static int read_file(const char *path, skein_tool_stack *st, float **buf, size_t
             TIFFClose(tif);
             return 2;
         }
-        if (w < 1 || h < 1) {
-            snprintf(err, errlen, "%s: page %d: empty image", path, page);
+        if (w < 3 || h < 3) {
+            snprintf(err, errlen, "%s: page %d: image of %ux%u px is smaller than the 3x3 px the "
+                     "DoG detector needs", path, page, (unsigned)w, (unsigned)h);
+            TIFFClose(tif);
+            return 2;
+        }
+        if (w > SKEIN_TRACK_MAX_LINE || h > SKEIN_TRACK_MAX_LINE ||
+            (double)w * h > SKEIN_TRACK_MAX_VOXELS) {
+            /* refuse before allocating: a huge declared size is a limit, not "out of memory" */
+            snprintf(err, errlen, "%s: page %d: image of %ux%u px exceeds this build's limits "
+                     "(SKEIN_TRACK_MAX_LINE = %ld px a side, SKEIN_TRACK_MAX_VOXELS = %ld per "
+                     "frame; see skein info)", path, page, (unsigned)w, (unsigned)h,
+                     (long)SKEIN_TRACK_MAX_LINE, (long)SKEIN_TRACK_MAX_VOXELS);
             TIFFClose(tif);
             return 2;
         }
@@ -223,8 +235,17 @@ static int read_file(const char *path, skein_tool_stack *st, float **buf, size_t
                     v = ((const int16_t *)line)[x];
                 else if (bps == 16)
                     v = ((const uint16_t *)line)[x];
-                else if (fmt == SAMPLEFORMAT_IEEEFP)
+                else if (fmt == SAMPLEFORMAT_IEEEFP) {
                     v = ((const float *)line)[x];
+                    if (!isfinite(v)) {
+                        snprintf(err, errlen, "%s: page %d: non-finite pixel value (%s) at x = %u, "
+                                 "y = %u (the detector needs finite values)", path, page,
+                                 isnan(v) ? "NaN" : "Inf", (unsigned)x, (unsigned)r);
+                        _TIFFfree(line);
+                        TIFFClose(tif);
+                        return 2;
+                    }
+                }
                 else
                     v = (float)((const uint32_t *)line)[x];
                 plane[(size_t)r * w + x] = v;
@@ -298,6 +319,7 @@ int skein_tool_stack_read(const char *path, int channel, skein_tool_stack *st, c
             return 2;
         }
         qsort(names, nn, sizeof(char *), cmpstr);
+        snprintf(st->first_file, sizeof st->first_file, "%s", names[0] + strlen(path) + 1);
         rc = 0;
         for (i = 0; i < nn && !rc; i++) {
             size_t before = np;

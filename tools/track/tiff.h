@@ -3,7 +3,9 @@
  * "images= channels= slices= frames= spacing= finterval= unit=", pixel size from
  * XResolution) and folders of single-plane (or one z-stack per file) TIFFs sorted by name,
  * one file per frame. 8/16-bit unsigned, 16-bit signed, 32-bit unsigned or float grey, either
- * byte order (libtiff swaps). Errors: 2 with "FILE: problem" in err. */
+ * byte order (libtiff swaps). Errors: 2 with "FILE: problem" in err, among them planes
+ * under 3x3 px, over SKEIN_TRACK_MAX_LINE a side or SKEIN_TRACK_MAX_VOXELS pixels (checked
+ * before allocating) and non-finite float pixels. */
 #ifndef SKEIN_TOOLS_TIFF_H
 #define SKEIN_TOOLS_TIFF_H
 
@@ -17,6 +19,7 @@ typedef struct skein_tool_stack {
     double dt;            /* frame interval (s); 0 if unknown */
     int has_cal, has_dt;
     char unit[32];
+    char first_file[256]; /* a folder input: the name of its first TIFF ("" for a file) */
     float *data;          /* nt x nz x ny x nx */
 } skein_tool_stack;
 

@@ -99,6 +99,12 @@ int skein_tool_tcsv_read(const char *path, skein_tool_tcsv *t, char *err, size_t
             line[len] = 0;
             if (line[0] != '#' && len > 0)
                 break;
+            if (line[0] == '#') {
+                /* provenance: "# key = value" lines, kept without the "# " */
+                size_t m = strlen(t->meta);
+                const char *txt = line + 1 + (line[1] == ' ');
+                snprintf(t->meta + m, sizeof t->meta - m, "%s\n", txt);
+            }
         }
     }
     t->ncol = split(line, fields, 512);
@@ -195,8 +201,72 @@ static int need(const skein_tool_tcsv *t, const char *path, const char *names, i
     return 0;
 }
 
+int skein_tool_meta_get(const char *meta, const char *key, char *out, size_t outlen)
+{
+    size_t k = strlen(key);
+    const char *p = meta;
+    while (p && *p) {
+        const char *e = strchr(p, '\n');
+        size_t len = e ? (size_t)(e - p) : strlen(p);
+        if (len > k + 2 && !strncmp(p, key, k) && !strncmp(p + k, " = ", 3)) {
+            size_t m = len - k - 3 < outlen - 1 ? len - k - 3 : outlen - 1;
+            memcpy(out, p + k + 3, m);
+            out[m] = 0;
+            return 1;
+        }
+        p = e ? e + 1 : NULL;
+    }
+    return 0;
+}
+
+/* The frame interval of a table: its header line, else time / frame of a time column. */
+static int table_timing(const skein_tool_tcsv *t, const char *path, int cf, skein_tool_timing *tm,
+                        char *err, size_t errlen)
+{
+    char v[200];
+    int ct;
+    long i;
+    tm->dt = 0;
+    tm->source[0] = 0;
+    memcpy(tm->meta, t->meta, sizeof tm->meta);
+    if (skein_tool_meta_get(t->meta, "frame_interval", v, sizeof v)) {
+        tm->dt = strtod(v, NULL);
+        if (!(tm->dt > 0) || !isfinite(tm->dt)) {
+            snprintf(err, errlen, "%s: header line 'frame_interval = %s' is not a positive time",
+                     path, v);
+            return 2;
+        }
+        snprintf(tm->source, sizeof tm->source, "%.140s header", path);
+        return 0;
+    }
+    ct = cf < 0 ? -1 : skein_tool_tcsv_col(t, "POSITION_T|t_s|time");
+    if (ct < 0)
+        return 0;
+    for (i = 0; i < t->nrow; i++) {
+        double fr = t->v[i * t->ncol + cf], tt = t->v[i * t->ncol + ct], d;
+        if (!(fr > 0) || !isfinite(tt))
+            continue;
+        d = tt / fr;
+        if (tm->dt == 0)
+            tm->dt = d;
+        else if (fabs(d - tm->dt) > 1e-6 * fabs(tm->dt)) {
+            snprintf(err, errlen, "%s: data row %ld: %s / frame = %.9g s differs from %.9g s of the "
+                     "earlier rows (a constant frame interval is needed)", path, i + 1,
+                     t->names[ct], d, tm->dt);
+            return 2;
+        }
+    }
+    if (tm->dt < 0) {
+        snprintf(err, errlen, "%s: negative times in column %s", path, t->names[ct]);
+        return 2;
+    }
+    if (tm->dt > 0)
+        snprintf(tm->source, sizeof tm->source, "%.120s %s column", path, t->names[ct]);
+    return 0;
+}
+
 int skein_tool_read_spots(const char *path, skein_track_spot **spots, long *n, int *has_z,
-                          char *err, size_t errlen)
+                          skein_tool_timing *tm, char *err, size_t errlen)
 {
     skein_tool_tcsv t;
     int cid, cf, cx, cy, cz, cq, rc;
@@ -215,6 +285,10 @@ int skein_tool_read_spots(const char *path, skein_track_spot **spots, long *n, i
     }
     cz = skein_tool_tcsv_col(&t, "z|position_z|POSITION_Z");
     cq = skein_tool_tcsv_col(&t, "quality|QUALITY");
+    if (tm && (rc = table_timing(&t, path, cf, tm, err, errlen)) != 0) {
+        skein_tool_tcsv_free(&t);
+        return rc;
+    }
     if (t.nrow == 0) {
         snprintf(err, errlen, "%s: no spots (header only)", path);
         skein_tool_tcsv_free(&t);
@@ -258,7 +332,7 @@ int skein_tool_read_spots(const char *path, skein_track_spot **spots, long *n, i
 }
 
 int skein_tool_read_vectors(const char *path, skein_track_vec **vec, long *n, int *has_z,
-                            char *err, size_t errlen)
+                            skein_tool_timing *tm, char *err, size_t errlen)
 {
     skein_tool_tcsv t;
     int cx, cy, cz, cvx, cvy, cvz, ct, rc;
@@ -272,6 +346,10 @@ int skein_tool_read_vectors(const char *path, skein_track_vec **vec, long *n, in
         (rc = need(&t, path, "mid_y", &cy, err, errlen)) ||
         (rc = need(&t, path, "vx", &cvx, err, errlen)) ||
         (rc = need(&t, path, "vy", &cvy, err, errlen))) {
+        skein_tool_tcsv_free(&t);
+        return rc;
+    }
+    if (tm && (rc = table_timing(&t, path, -1, tm, err, errlen)) != 0) {
         skein_tool_tcsv_free(&t);
         return rc;
     }
@@ -358,19 +436,41 @@ int skein_tool_read_points(const char *path, double **x, double **y, double **z,
     return 0;
 }
 
-void skein_tool_write_spots(FILE *f, const skein_track_spot *s, long n)
+void skein_tool_write_meta(FILE *f, const char *meta)
+{
+    const char *p = meta;
+    while (p && *p) {
+        const char *e = strchr(p, '\n');
+        int len = e ? (int)(e - p) : (int)strlen(p);
+        fprintf(f, "# %.*s\n", len, p);
+        p = e ? e + 1 : NULL;
+    }
+}
+
+void skein_tool_write_spots(FILE *f, const skein_track_spot *s, long n,
+                            const skein_tool_spot_cols *c, const char *meta)
 {
     long i;
-    fputs("id,frame,x,y,z,quality\n", f);
-    for (i = 0; i < n; i++)
-        fprintf(f, "%ld,%d,%.17g,%.17g,%.17g,%.9g\n", s[i].id, s[i].frame, s[i].x, s[i].y, s[i].z,
-                s[i].quality);
+    skein_tool_write_meta(f, meta);
+    fputs("LABEL,ID,TRACK_ID,QUALITY,POSITION_X,POSITION_Y,POSITION_Z,POSITION_T,FRAME,RADIUS,"
+          "VISIBILITY,MEAN_INTENSITY_CH1\n", f);
+    for (i = 0; i < n; i++) {
+        fprintf(f, "ID%ld,%ld,", s[i].id, s[i].id);
+        if (c->track && c->track[i] >= 0)
+            fprintf(f, "%ld", c->track[i]);
+        fprintf(f, ",%.9g,%.17g,%.17g,%.17g,%.9g,%d,%.9g,1,", s[i].quality, s[i].x, s[i].y, s[i].z,
+                s[i].frame * c->dt, s[i].frame, c->radius);
+        if (c->intensity)
+            fprintf(f, "%.9g", c->intensity[i]);
+        fputc('\n', f);
+    }
 }
 
 void skein_tool_write_links(FILE *f, const skein_track_spot *s, const skein_track_link *l,
-                            long nl, double dt)
+                            long nl, double dt, const char *meta)
 {
     long k;
+    skein_tool_write_meta(f, meta);
     fputs("source_id,target_id,cost,track_id,source_frame,target_frame,mid_x,mid_y,mid_z,vx,vy,vz\n", f);
     for (k = 0; k < nl; k++) {
         const skein_track_spot *a = &s[l[k].source], *b = &s[l[k].target];
@@ -379,184 +479,4 @@ void skein_tool_write_links(FILE *f, const skein_track_spot *s, const skein_trac
                 l[k].cost, l[k].track, a->frame, b->frame, 0.5 * (a->x + b->x), 0.5 * (a->y + b->y),
                 0.5 * (a->z + b->z), (b->x - a->x) / t, (b->y - a->y) / t, (b->z - a->z) / t);
     }
-}
-
-void skein_tool_write_trackmate_xml(FILE *f, const skein_track_spot *s, long n,
-                                    const skein_track_link *l, long nl, double dt,
-                                    const char *units, const char *image_name, int width,
-                                    int height, int nslices, int nframes, const double cal[3],
-                                    double radius, double threshold, int median,
-                                    const skein_track_link_params *lp)
-{
-    long i, k, ntr = 0;
-    int fr, maxf = 0;
-    for (i = 0; i < n; i++)
-        if (s[i].frame > maxf)
-            maxf = s[i].frame;
-    for (k = 0; k < nl; k++)
-        if (l[k].track + 1 > ntr)
-            ntr = l[k].track + 1;
-    fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<TrackMate version=\"3.4.2\">\n", f);
-    fprintf(f, "  <Model spatialunits=\"%s\" timeunits=\"sec\">\n", units);
-    fputs("    <FeatureDeclarations>\n      <SpotFeatures>\n"
-          "        <Feature feature=\"QUALITY\" name=\"Quality\" shortname=\"Quality\" dimension=\"QUALITY\" isint=\"false\" />\n"
-          "        <Feature feature=\"POSITION_X\" name=\"X\" shortname=\"X\" dimension=\"POSITION\" isint=\"false\" />\n"
-          "        <Feature feature=\"POSITION_Y\" name=\"Y\" shortname=\"Y\" dimension=\"POSITION\" isint=\"false\" />\n"
-          "        <Feature feature=\"POSITION_Z\" name=\"Z\" shortname=\"Z\" dimension=\"POSITION\" isint=\"false\" />\n"
-          "        <Feature feature=\"POSITION_T\" name=\"T\" shortname=\"T\" dimension=\"TIME\" isint=\"false\" />\n"
-          "        <Feature feature=\"FRAME\" name=\"Frame\" shortname=\"Frame\" dimension=\"NONE\" isint=\"true\" />\n"
-          "        <Feature feature=\"RADIUS\" name=\"Radius\" shortname=\"R\" dimension=\"LENGTH\" isint=\"false\" />\n"
-          "        <Feature feature=\"VISIBILITY\" name=\"Visibility\" shortname=\"Visibility\" dimension=\"NONE\" isint=\"true\" />\n"
-          "      </SpotFeatures>\n      <EdgeFeatures>\n"
-          "        <Feature feature=\"SPOT_SOURCE_ID\" name=\"Source spot ID\" shortname=\"Source ID\" dimension=\"NONE\" isint=\"true\" />\n"
-          "        <Feature feature=\"SPOT_TARGET_ID\" name=\"Target spot ID\" shortname=\"Target ID\" dimension=\"NONE\" isint=\"true\" />\n"
-          "        <Feature feature=\"LINK_COST\" name=\"Link cost\" shortname=\"Cost\" dimension=\"NONE\" isint=\"false\" />\n"
-          "      </EdgeFeatures>\n      <TrackFeatures>\n"
-          "        <Feature feature=\"TRACK_INDEX\" name=\"Track index\" shortname=\"Index\" dimension=\"NONE\" isint=\"true\" />\n"
-          "        <Feature feature=\"TRACK_ID\" name=\"Track ID\" shortname=\"ID\" dimension=\"NONE\" isint=\"true\" />\n"
-          "      </TrackFeatures>\n    </FeatureDeclarations>\n", f);
-    fprintf(f, "    <AllSpots nspots=\"%ld\">\n", n);
-    for (fr = 0; fr <= maxf; fr++) {
-        fprintf(f, "      <SpotsInFrame frame=\"%d\">\n", fr);
-        for (i = 0; i < n; i++)
-            if (s[i].frame == fr)
-                fprintf(f, "        <Spot ID=\"%ld\" name=\"ID%ld\" QUALITY=\"%.9g\" POSITION_T=\"%.9g\" "
-                           "POSITION_X=\"%.17g\" POSITION_Y=\"%.17g\" POSITION_Z=\"%.17g\" FRAME=\"%d\" "
-                           "RADIUS=\"%.9g\" VISIBILITY=\"1\" />\n",
-                        s[i].id, s[i].id, s[i].quality, fr * dt, s[i].x, s[i].y, s[i].z, fr, radius);
-        fputs("      </SpotsInFrame>\n", f);
-    }
-    fputs("    </AllSpots>\n    <AllTracks>\n", f);
-    for (k = 0; k < ntr; k++) {
-        long j;
-        fprintf(f, "      <Track name=\"Track_%ld\" TRACK_ID=\"%ld\" TRACK_INDEX=\"%ld\">\n", k, k, k);
-        for (j = 0; j < nl; j++)
-            if (l[j].track == k)
-                fprintf(f, "        <Edge SPOT_SOURCE_ID=\"%ld\" SPOT_TARGET_ID=\"%ld\" LINK_COST=\"%.17g\" />\n",
-                        s[l[j].source].id, s[l[j].target].id, l[j].cost);
-        fputs("      </Track>\n", f);
-    }
-    fputs("    </AllTracks>\n    <FilteredTracks>\n", f);
-    for (k = 0; k < ntr; k++)
-        fprintf(f, "      <TrackID TRACK_ID=\"%ld\" />\n", k);
-    fputs("    </FilteredTracks>\n  </Model>\n  <Settings>\n", f);
-    fprintf(f, "    <ImageData filename=\"%s\" folder=\"\" width=\"%d\" height=\"%d\" nslices=\"%d\" "
-               "nframes=\"%d\" pixelwidth=\"%.9g\" pixelheight=\"%.9g\" voxeldepth=\"%.9g\" "
-               "timeinterval=\"%.9g\" />\n",
-            image_name, width, height, nslices, nframes, cal[0], cal[1], cal[2], dt);
-    fprintf(f, "    <BasicSettings xstart=\"0\" xend=\"%d\" ystart=\"0\" yend=\"%d\" zstart=\"0\" "
-               "zend=\"%d\" tstart=\"0\" tend=\"%d\" />\n",
-            width - 1, height - 1, nslices - 1, nframes - 1);
-    fprintf(f, "    <DetectorSettings DETECTOR_NAME=\"DOG_DETECTOR\" TARGET_CHANNEL=\"1\" RADIUS=\"%.9g\" "
-               "THRESHOLD=\"%.9g\" DO_MEDIAN_FILTERING=\"%s\" DO_SUBPIXEL_LOCALIZATION=\"true\" />\n",
-            radius, threshold, median ? "true" : "false");
-    fputs("    <InitialSpotFilter feature=\"QUALITY\" value=\"0.0\" isabove=\"true\" />\n"
-          "    <SpotFilterCollection />\n", f);
-    if (lp)
-        fprintf(f, "    <TrackerSettings TRACKER_NAME=\"SPARSE_LAP_TRACKER\" CUTOFF_PERCENTILE=\"%.9g\" "
-                   "ALTERNATIVE_LINKING_COST_FACTOR=\"%.9g\" BLOCKING_VALUE=\"Infinity\">\n"
-                   "      <Linking LINKING_MAX_DISTANCE=\"%.9g\">\n        <FeaturePenalties />\n      </Linking>\n"
-                   "      <GapClosing ALLOW_GAP_CLOSING=\"%s\" GAP_CLOSING_MAX_DISTANCE=\"%.9g\" MAX_FRAME_GAP=\"%d\">\n"
-                   "        <FeaturePenalties />\n      </GapClosing>\n"
-                   "      <TrackSplitting ALLOW_TRACK_SPLITTING=\"%s\" SPLITTING_MAX_DISTANCE=\"%.9g\">\n"
-                   "        <FeaturePenalties />\n      </TrackSplitting>\n"
-                   "      <TrackMerging ALLOW_TRACK_MERGING=\"%s\" MERGING_MAX_DISTANCE=\"%.9g\">\n"
-                   "        <FeaturePenalties />\n      </TrackMerging>\n    </TrackerSettings>\n",
-                lp->percentile, lp->alt_factor, lp->max_link, lp->gap_closing ? "true" : "false",
-                lp->max_gap_distance, lp->max_gap_frames, lp->splitting ? "true" : "false",
-                lp->splitting_distance, lp->merging ? "true" : "false", lp->merging_distance);
-    fputs("    <TrackFilterCollection />\n  </Settings>\n</TrackMate>\n", f);
-}
-
-static int xml_attr(const char *tag, const char *end, const char *name, double *v)
-{
-    size_t k = strlen(name);
-    const char *p = tag;
-    while ((p = strstr(p, name)) != NULL && p < end) {
-        if ((p == tag || p[-1] == ' ') && p[k] == '=' && p[k + 1] == '"') {
-            *v = strtod(p + k + 2, NULL);
-            return 1;
-        }
-        p += k;
-    }
-    return 0;
-}
-
-int skein_tool_read_trackmate_xml(const char *path, skein_track_spot **spots, long *n,
-                                  long **esrc, long **edst, long *ne, char *err, size_t errlen)
-{
-    FILE *f = fopen(path, "rb");
-    char *buf;
-    long len, ns = 0, nedge = 0, cs = 0, ce = 0;
-    const char *p;
-    *spots = NULL;
-    *n = 0;
-    if (esrc) {
-        *esrc = *edst = NULL;
-        *ne = 0;
-    }
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return 2;
-    }
-    fseek(f, 0, SEEK_END);
-    len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    buf = malloc((size_t)len + 1);
-    if (!buf || fread(buf, 1, (size_t)len, f) != (size_t)len) {
-        fclose(f);
-        free(buf);
-        snprintf(err, errlen, "%s: read error", path);
-        return 2;
-    }
-    fclose(f);
-    buf[len] = 0;
-    if (!strstr(buf, "<TrackMate")) {
-        free(buf);
-        snprintf(err, errlen, "%s: not a TrackMate XML file", path);
-        return 2;
-    }
-    for (p = buf; (p = strstr(p, "<Spot ")) != NULL; p++)
-        cs++;
-    for (p = buf; (p = strstr(p, "<Edge ")) != NULL; p++)
-        ce++;
-    *spots = calloc((size_t)(cs ? cs : 1), sizeof(skein_track_spot));
-    if (esrc) {
-        *esrc = calloc((size_t)(ce ? ce : 1), sizeof(long));
-        *edst = calloc((size_t)(ce ? ce : 1), sizeof(long));
-    }
-    for (p = buf; (p = strstr(p, "<Spot ")) != NULL; p++) {
-        const char *e = strchr(p, '>');
-        double id, fr, x, y, z = 0, q = 0;
-        if (!e || !xml_attr(p, e, "ID", &id) || !xml_attr(p, e, "FRAME", &fr) ||
-            !xml_attr(p, e, "POSITION_X", &x) || !xml_attr(p, e, "POSITION_Y", &y)) {
-            free(buf);
-            snprintf(err, errlen, "%s: a <Spot> lacks ID, FRAME or POSITION_X/Y", path);
-            return 2;
-        }
-        xml_attr(p, e, "POSITION_Z", &z);
-        xml_attr(p, e, "QUALITY", &q);
-        (*spots)[ns].id = (long)id;
-        (*spots)[ns].frame = (int)fr;
-        (*spots)[ns].x = x;
-        (*spots)[ns].y = y;
-        (*spots)[ns].z = z;
-        (*spots)[ns].quality = q;
-        ns++;
-    }
-    if (esrc)
-        for (p = buf; (p = strstr(p, "<Edge ")) != NULL; p++) {
-            const char *e = strchr(p, '>');
-            double a, b;
-            if (!e || !xml_attr(p, e, "SPOT_SOURCE_ID", &a) || !xml_attr(p, e, "SPOT_TARGET_ID", &b))
-                continue;
-            (*esrc)[nedge] = (long)a;
-            (*edst)[nedge] = (long)b;
-            nedge++;
-        }
-    free(buf);
-    *n = ns;
-    if (esrc)
-        *ne = nedge;
-    return 0;
 }

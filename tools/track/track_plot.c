@@ -146,15 +146,39 @@ static void base64(FILE *f, const unsigned char *b, size_t n)
     }
 }
 
-static void svg_open(FILE *f, const float *img, int nx, int ny, const double cal[2], double w,
-                     double h)
+/* The largest 1, 2 or 5 x 10^k not above x (x > 0). */
+static double nice_floor(double x)
 {
-    double W = img ? nx * cal[0] : w, H = img ? ny * cal[1] : h;
-    double scale = 800.0 / (W > H ? W : H);
+    double p = pow(10.0, floor(log10(x))), m = x / p;
+    return (m >= 5 ? 5 : m >= 2 ? 2 : 1) * p;
+}
+
+/* Figure frame: the W x H physical-unit picture inside margins for the axes and the title;
+ * fs is the font size. Drawing is in picture coordinates (viewBox from -ml,-mt). */
+typedef struct svg_frame {
+    double W, H, ml, mt, mr, mb, fs, lw;
+} svg_frame;
+
+static void svg_open(FILE *f, svg_frame *fr, const float *img, int nx, int ny, const double cal[2],
+                     double w, double h)
+{
+    double W = img ? nx * cal[0] : w, H = img ? ny * cal[1] : h, L = W > H ? W : H, scale;
+    fr->W = W;
+    fr->H = H;
+    fr->fs = 0.03 * L;
+    fr->lw = L / 500.0;
+    fr->ml = 4.5 * fr->fs;
+    fr->mb = 3.2 * fr->fs;
+    fr->mt = 2.0 * fr->fs;
+    fr->mr = 1.0 * fr->fs;
+    scale = 900.0 / (W + fr->ml + fr->mr);
     fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" "
-               "width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.6g %.6g\">\n",
-            W * scale, H * scale, W, H);
+               "width=\"%.0f\" height=\"%.0f\" viewBox=\"%.6g %.6g %.6g %.6g\" font-family=\"sans-serif\">\n",
+            (W + fr->ml + fr->mr) * scale, (H + fr->mt + fr->mb) * scale, -fr->ml, -fr->mt,
+            W + fr->ml + fr->mr, H + fr->mt + fr->mb);
+    fprintf(f, "<rect x=\"%.6g\" y=\"%.6g\" width=\"%.6g\" height=\"%.6g\" fill=\"white\"/>\n", -fr->ml,
+            -fr->mt, W + fr->ml + fr->mr, H + fr->mt + fr->mb);
     fprintf(f, "<rect x=\"0\" y=\"0\" width=\"%.6g\" height=\"%.6g\" fill=\"black\"/>\n", W, H);
     if (img) {
         unsigned char *b;
@@ -170,22 +194,86 @@ static void svg_open(FILE *f, const float *img, int nx, int ny, const double cal
     }
 }
 
-void skein_tool_svg_tracks(FILE *f, const float *img, int nx, int ny, const double cal[2],
-                           const skein_track_spot *s, const skein_track_link *l, long nl)
+/* Axes along the bottom and left edges, ticks every nice step, labelled "x (unit)"; off is
+ * the offset of coordinate 0 in the picture (pixel centres sit half a pixel in); the title
+ * above. */
+static void svg_axes(FILE *f, const svg_frame *fr, const double off[2], const char *unit,
+                     const char *title)
 {
-    long k;
-    double lw = (nx * cal[0]) / 400.0;
-    svg_open(f, img, nx, ny, cal, 0, 0);
+    double step[2], t;
+    int ax;
+    step[0] = nice_floor(fr->W / 5);
+    step[1] = nice_floor(fr->H / 4);
+    fprintf(f, "<g stroke=\"black\" stroke-width=\"%.4g\" fill=\"none\">\n"
+               "<rect x=\"0\" y=\"0\" width=\"%.6g\" height=\"%.6g\"/>\n", fr->lw, fr->W, fr->H);
+    for (ax = 0; ax < 2; ax++)
+        for (t = ceil(-off[ax] / step[ax]) * step[ax]; t + off[ax] <= (ax ? fr->H : fr->W) + 1e-9;
+             t += step[ax]) {
+            double p = t + off[ax], tl = 0.4 * fr->fs;
+            if (ax == 0)
+                fprintf(f, "<line x1=\"%.6g\" y1=\"%.6g\" x2=\"%.6g\" y2=\"%.6g\"/>\n", p, fr->H, p,
+                        fr->H + tl);
+            else
+                fprintf(f, "<line x1=\"%.6g\" y1=\"%.6g\" x2=\"%.6g\" y2=\"%.6g\"/>\n", -tl, p, 0.0, p);
+        }
+    fputs("</g>\n", f);
+    fprintf(f, "<g font-size=\"%.4g\" fill=\"black\">\n", fr->fs);
+    for (ax = 0; ax < 2; ax++)
+        for (t = ceil(-off[ax] / step[ax]) * step[ax]; t + off[ax] <= (ax ? fr->H : fr->W) + 1e-9;
+             t += step[ax]) {
+            double p = t + off[ax];
+            if (ax == 0)
+                fprintf(f, "<text x=\"%.6g\" y=\"%.6g\" text-anchor=\"middle\">%g</text>\n", p,
+                        fr->H + 1.4 * fr->fs, t);
+            else
+                fprintf(f, "<text x=\"%.6g\" y=\"%.6g\" text-anchor=\"end\">%g</text>\n", -0.6 * fr->fs,
+                        p + 0.35 * fr->fs, t);
+        }
+    fprintf(f, "<text x=\"%.6g\" y=\"%.6g\" text-anchor=\"middle\">x (%s)</text>\n", 0.5 * fr->W,
+            fr->H + 2.7 * fr->fs, unit);
+    fprintf(f, "<text transform=\"translate(%.6g %.6g) rotate(-90)\" text-anchor=\"middle\">y (%s)</text>\n",
+            -3.6 * fr->fs, 0.5 * fr->H, unit);
+    fprintf(f, "<text x=\"%.6g\" y=\"%.6g\" text-anchor=\"middle\" font-size=\"%.4g\">%s</text>\n</g>\n",
+            0.5 * fr->W, -0.6 * fr->fs, 1.1 * fr->fs, title);
+}
+
+/* A white scale bar of a round length in the lower right corner of the picture. */
+static void svg_scale_bar(FILE *f, const svg_frame *fr, const char *unit)
+{
+    double L = nice_floor(fr->W / 5), x1 = fr->W - fr->fs, y = fr->H - fr->fs;
+    fprintf(f, "<g fill=\"white\" stroke=\"none\"><rect x=\"%.6g\" y=\"%.6g\" width=\"%.6g\" "
+               "height=\"%.6g\"/><text x=\"%.6g\" y=\"%.6g\" text-anchor=\"middle\" font-size=\"%.4g\">"
+               "%g %s</text></g>\n",
+            x1 - L, y, L, 0.3 * fr->fs, x1 - 0.5 * L, y - 0.4 * fr->fs, fr->fs, L, unit);
+}
+
+void skein_tool_svg_tracks(FILE *f, const float *img, int nx, int ny, const double cal[2],
+                           const char *unit, const skein_track_spot *s, const skein_track_link *l,
+                           long nl)
+{
+    long k, ntr = 0;
+    svg_frame fr;
+    double off[2];
+    char title[160];
+    svg_open(f, &fr, img, nx, ny, cal, 0, 0);
     /* pixel centres sit at (i + 0.5) cal in the picture; spot positions are i * cal */
+    off[0] = 0.5 * cal[0];
+    off[1] = 0.5 * cal[1];
     fprintf(f, "<g transform=\"translate(%.6g %.6g)\" fill=\"none\" stroke-width=\"%.4g\">\n",
-            0.5 * cal[0], 0.5 * cal[1], lw);
+            off[0], off[1], 1.5 * fr.lw);
     for (k = 0; k < nl; k++) {
         const skein_track_spot *a = &s[l[k].source], *b = &s[l[k].target];
         int hue = (int)((l[k].track * 137) % 360);
+        if (l[k].track + 1 > ntr)
+            ntr = l[k].track + 1;
         fprintf(f, "<line x1=\"%.5g\" y1=\"%.5g\" x2=\"%.5g\" y2=\"%.5g\" stroke=\"hsl(%d,90%%,60%%)\"/>\n",
                 a->x, a->y, b->x, b->y, hue);
     }
-    fputs("</g>\n</svg>\n", f);
+    fputs("</g>\n", f);
+    svg_scale_bar(f, &fr, unit);
+    snprintf(title, sizeof title, "%ld tracks, %ld links (projection over z and time)", ntr, nl);
+    svg_axes(f, &fr, off, unit, title);
+    fputs("</svg>\n", f);
 }
 
 static int cmpd(const void *a, const void *b)
@@ -194,54 +282,85 @@ static int cmpd(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-void skein_tool_svg_field(FILE *f, const float *img, int nx, int ny, const double cal[2],
-                          double w, double h, const double *gx, const double *gy,
-                          const double *gvx, const double *gvy, const long *cnt, long nn,
-                          double spacing, const skein_track_frame *fr, double window)
+/* One arrow from (x1, y1) by (dx, dy). */
+static void svg_arrow(FILE *f, double x1, double y1, double dx, double dy, const char *colour,
+                      double lw)
+{
+    double x2 = x1 + dx, y2 = y1 + dy, L = hypot(dx, dy), ux, uy;
+    if (!(L > 0))
+        return;
+    ux = dx / L;
+    uy = dy / L;
+    fprintf(f, "<path d=\"M%.5g %.5gL%.5g %.5gM%.5g %.5gL%.5g %.5gL%.5g %.5g\" stroke=\"%s\" "
+               "fill=\"none\" stroke-width=\"%.4g\"/>\n",
+            x1, y1, x2, y2, x2 - 0.3 * L * (ux - 0.5 * uy), y2 - 0.3 * L * (uy + 0.5 * ux), x2, y2,
+            x2 - 0.3 * L * (ux + 0.5 * uy), y2 - 0.3 * L * (uy - 0.5 * ux), colour, lw);
+}
+
+/* Median speed of the nodes with tracers (0 if none). */
+static double median_speed(const skein_tool_field_plot *p)
 {
     long k, m = 0;
-    double *sp = malloc((size_t)(nn > 0 ? nn : 1) * sizeof(double)), med = 0, scale, lw;
-    for (k = 0; k < nn; k++)
-        if (cnt[k] > 0)
-            sp[m++] = hypot(gvx[k], gvy[k]);
+    double *sp = malloc((size_t)(p->nn > 0 ? p->nn : 1) * sizeof(double)), med = 0;
+    if (!sp)
+        return 0;
+    for (k = 0; k < p->nn; k++)
+        if (p->cnt[k] > 0 && isfinite(p->gvx[k]) && isfinite(p->gvy[k]))
+            sp[m++] = hypot(p->gvx[k], p->gvy[k]);
     if (m) {
         qsort(sp, (size_t)m, sizeof(double), cmpd);
         med = sp[m / 2];
     }
     free(sp);
-    scale = med > 0 ? 0.8 * spacing / med : 1.0;
-    svg_open(f, img, nx, ny, cal, w, h);
-    lw = spacing / 12.0;
-    fprintf(f, "<g transform=\"translate(%.6g %.6g)\">\n", img ? 0.5 * cal[0] : 0.0, img ? 0.5 * cal[1] : 0.0);
-    if (fr) {
-        int q;
-        double ang = fr->ell.angle * 180.0 / 3.14159265358979323846;
-        for (q = 0; q < 2; q++)
-            fprintf(f, "<ellipse cx=\"%.6g\" cy=\"%.6g\" rx=\"%.6g\" ry=\"%.6g\" transform=\"rotate(%.6g %.6g %.6g)\" "
-                       "fill=\"none\" stroke=\"%s\" stroke-width=\"%.4g\" %s/>\n",
-                    fr->ell.cx, fr->ell.cy, fr->ell.a * (q ? window : 1.0), fr->ell.b * (q ? window : 1.0),
-                    ang, fr->ell.cx, fr->ell.cy, q ? "orange" : "cyan", lw,
-                    q ? "stroke-dasharray=\"4 3\"" : "");
-        fprintf(f, "<circle cx=\"%.6g\" cy=\"%.6g\" r=\"%.4g\" fill=\"red\"/>\n",
-                fr->ell.cx + fr->e1[0] * fr->ell.a, fr->ell.cy + fr->e1[1] * fr->ell.a, 3 * lw);
+    return med;
+}
+
+static void svg_cell(FILE *f, const skein_track_frame *fr, double window, double lw)
+{
+    int q;
+    double ang = fr->ell.angle * 180.0 / 3.14159265358979323846;
+    for (q = 0; q < 2; q++)
+        fprintf(f, "<ellipse cx=\"%.6g\" cy=\"%.6g\" rx=\"%.6g\" ry=\"%.6g\" transform=\"rotate(%.6g %.6g %.6g)\" "
+                   "fill=\"none\" stroke=\"%s\" stroke-width=\"%.4g\" %s/>\n",
+                fr->ell.cx, fr->ell.cy, fr->ell.a * (q ? window : 1.0), fr->ell.b * (q ? window : 1.0),
+                ang, fr->ell.cx, fr->ell.cy, q ? "orange" : "cyan", lw, q ? "stroke-dasharray=\"4 3\"" : "");
+    fprintf(f, "<circle cx=\"%.6g\" cy=\"%.6g\" r=\"%.4g\" fill=\"red\"/>\n",
+            fr->ell.cx + fr->e1[0] * fr->ell.a, fr->ell.cy + fr->e1[1] * fr->ell.a, 3 * lw);
+}
+
+void skein_tool_svg_field(FILE *f, const skein_tool_field_plot *p)
+{
+    long k;
+    svg_frame fr;
+    double med = median_speed(p), scale, lw, off[2], key;
+    char title[200];
+    svg_open(f, &fr, p->img, p->nx, p->ny, p->cal, p->w, p->h);
+    scale = med > 0 ? 0.8 * p->spacing / med : 1.0;
+    lw = p->spacing / 12.0;
+    off[0] = p->img ? 0.5 * p->cal[0] : 0.0;
+    off[1] = p->img ? 0.5 * p->cal[1] : 0.0;
+    fprintf(f, "<g transform=\"translate(%.6g %.6g)\">\n", off[0], off[1]);
+    if (p->fr)
+        svg_cell(f, p->fr, p->window, lw);
+    for (k = 0; k < p->nn; k++)
+        if (p->cnt[k] > 0 && isfinite(p->gvx[k]) && isfinite(p->gvy[k]))
+            svg_arrow(f, p->gx[k], p->gy[k], scale * p->gvx[k], scale * p->gvy[k], "yellow", lw);
+    fputs("</g>\n", f);
+    svg_scale_bar(f, &fr, p->unit);
+    if (med > 0) {
+        /* arrow-length key: a round speed near the median, drawn to the same scale */
+        double x0 = fr.fs, y0 = fr.H - 1.2 * fr.fs;
+        key = nice_floor(med);
+        svg_arrow(f, x0, y0, scale * key, 0, "yellow", lw);
+        fprintf(f, "<text x=\"%.6g\" y=\"%.6g\" fill=\"white\" font-size=\"%.4g\">%g %s/s</text>\n", x0,
+                y0 - 0.5 * fr.fs, fr.fs, key, p->unit);
     }
-    for (k = 0; k < nn; k++) {
-        double x1, y1, x2, y2, ux, uy, L;
-        if (cnt[k] <= 0)
-            continue;
-        x1 = gx[k];
-        y1 = gy[k];
-        x2 = x1 + scale * gvx[k];
-        y2 = y1 + scale * gvy[k];
-        L = hypot(x2 - x1, y2 - y1);
-        if (L <= 0)
-            continue;
-        ux = (x2 - x1) / L;
-        uy = (y2 - y1) / L;
-        fprintf(f, "<path d=\"M%.5g %.5gL%.5g %.5gM%.5g %.5gL%.5g %.5gL%.5g %.5g\" stroke=\"yellow\" "
-                   "fill=\"none\" stroke-width=\"%.4g\"/>\n",
-                x1, y1, x2, y2, x2 - 0.3 * L * (ux - 0.5 * uy), y2 - 0.3 * L * (uy + 0.5 * ux), x2, y2,
-                x2 - 0.3 * L * (ux + 0.5 * uy), y2 - 0.3 * L * (uy - 0.5 * ux), lw);
-    }
-    fputs("</g>\n</svg>\n", f);
+    if (isfinite(p->theta))
+        snprintf(title, sizeof title, "flow angle theta = %.1f deg to the long axis, handedness %+d",
+                 p->theta, p->handedness);
+    else
+        snprintf(title, sizeof title, "velocity field (theta undefined: %s)",
+                 p->fr ? "no grid node with tracers" : "no cell boundary");
+    svg_axes(f, &fr, off, p->unit, title);
+    fputs("</svg>\n", f);
 }
