@@ -53,7 +53,7 @@ for phi in 0 90; do
     if [ $phi = 0 ]; then
         check "phi 0: theta within 5 deg of 90, handedness +1" "awk -v t=$th 'BEGIN{exit !(t > 85 && t <= 90)}' && [ '$hd' = '+1' ]"
     else
-        check "phi 90: theta within 5 deg of 0" "awk -v t=$th 'BEGIN{exit !(t >= 0 && t < 5)}'"
+        check "phi 90: theta within 5 deg of 0, handedness 0 (undefined, as synth says)" "awk -v t=$th 'BEGIN{exit !(t >= 0 && t < 5)}' && [ '$hd' = '0' ]"
     fi
 done
 $S synth -o "$T/synm.tif" --boundary "$T/outm.csv" --omega -0.005 --seed 11 2> /dev/null

@@ -247,6 +247,8 @@ static void theta_handedness_curl(void **state)
         }
         if (k < 2)
             assert_int_equal(b.handedness, +1); /* w along +e1 (posterior): right-handed +1 */
+        else
+            assert_int_equal(b.handedness, 0); /* phi = 90: no rotation about the long axis */
         SKEIN_ASSERT_NEAR(b.max_curl, 0.0, 1e-15);
     }
     rotation_field(-0.01, 0.0, 80, 1, nx, ny, x0, y0, h, gvx, gvy, cnt);

@@ -395,7 +395,7 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
                                    double curl_threshold, skein_track_bins *out)
 {
     int i, j, b;
-    double s1 = 0, s2 = 0, sp = 0, maxc = 0;
+    double s1 = 0, s2 = 0, s22 = 0, sp = 0, maxc = 0;
     long nall = 0;
     if (!f || !gvx || !gvy || !cnt || !out || nx < 1 || ny < 1 || !(h > 0) || !(window > 0) ||
         nbins < 1 || nbins > SKEIN_TRACK_MAX_BINS || (slab_side != 1 && slab_side != -1))
@@ -426,6 +426,7 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
             out->count[b]++;
             s1 += v1;
             s2 += v2;
+            s22 += v2 * v2;
             sp += sqrt(v1 * v1 + v2 * v2);
             nall++;
             {
@@ -473,7 +474,16 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
         out->theta_all = atan2(fabs(out->v2_all), fabs(out->v1_all)) * 180.0 / SKEIN_TRACK_PI_;
     } else
         out->theta_all = NAN;
-    out->handedness = out->v2_all > 0 ? -slab_side : out->v2_all < 0 ? slab_side : 0;
+    if (nall > 1) {
+        double var = (s22 - s2 * s2 / nall) / (nall - 1);
+        out->v2_se = sqrt(var > 0 ? var / nall : 0.0);
+    }
+    /* a transverse mean within two standard errors of zero (or at rounding level) has no
+     * sign: no rotation about the long axis is resolved */
+    if (nall > 0 && fabs(out->v2_all) > 2.0 * out->v2_se && fabs(out->v2_all) > 1e-9 * out->speed_all)
+        out->handedness = out->v2_all > 0 ? -slab_side : slab_side;
+    else
+        out->handedness = 0;
     out->max_curl = maxc;
     out->vortex = curl_threshold > 0 && maxc > curl_threshold;
     return SKEIN_OK;

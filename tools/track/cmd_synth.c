@@ -8,6 +8,7 @@
  * 16-bit ImageJ hyperstack with calibration. */
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -120,271 +121,329 @@ static int getnum(const char *opt, const char *v, double *x, int positive)
     return 0;
 }
 
-int skein_cmd_synth(int argc, char **argv)
-{
+/* Everything the command line sets. */
+typedef struct synth_opts {
     synth s;
-    double dt = 4.0, px = 0.5, psf = 0.7, noise = 8.0, bg = 100.0, amp = 400.0, margin = 5.0;
+    double dt, px, psf, noise, bg, amp, margin;
+    long ntr;
+    int frames, nz;
+    const char *out, *bout, *csv;
+} synth_opts;
+
+/* ---- parse ------------------------------------------------------------------------------ */
+
+static void synth_defaults(synth_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->dt = 4.0;
+    o->px = 0.5;
+    o->psf = 0.7;
+    o->noise = 8.0;
+    o->bg = 100.0;
+    o->amp = 400.0;
+    o->margin = 5.0;
+    o->ntr = 150;
+    o->frames = 20;
+    o->nz = 1;
+    o->s.a = 60;
+    o->s.b = 30;
+    o->s.c = 30;
+    o->s.slab = 12;
+    o->s.side = 1;
+    o->s.w = 0.005;
+    o->s.rng = 1;
+}
+
+/* Options taking one number: *used = 1 if a matched. */
+static int synth_number(synth_opts *o, const char *a, const char *v, int *used)
+{
+    static const struct {
+        const char *name;
+        size_t off;
+        int positive;
+    } T[] = {
+        {"--omega", offsetof(synth_opts, s.w), 0},
+        {"--slab", offsetof(synth_opts, s.slab), 1},
+        {"--dt", offsetof(synth_opts, dt), 1},
+        {"--pixel-size", offsetof(synth_opts, px), 1},
+        {"--psf-sigma", offsetof(synth_opts, psf), 1},
+        {"--noise", offsetof(synth_opts, noise), 0},
+        {"--background", offsetof(synth_opts, bg), 0},
+        {"--amplitude", offsetof(synth_opts, amp), 1},
+    };
+    size_t k;
     double x;
-    long ntr = 150, k;
-    int frames = 20, nz = 1, i, t, rc = 0;
-    const char *out = NULL, *bout = NULL, *csv = NULL;
-    float *img;
-    int nx, ny;
-    double *pos, cxp, cyp, sig, sigz;
-    char err[1400];
-    memset(&s, 0, sizeof s);
-    s.a = 60;
-    s.b = 30;
-    s.c = 30;
-    s.slab = 12;
-    s.side = 1;
-    s.w = 0.005;
-    s.phi = 0;
-    s.rng = 1;
+    int rc;
+    *used = 1;
+    for (k = 0; k < sizeof T / sizeof T[0]; k++)
+        if (!strcmp(a, T[k].name))
+            return getnum(a, v, (double *)(void *)((char *)o + T[k].off), T[k].positive);
+    if (!strcmp(a, "--phi") || !strcmp(a, "--tracers") || !strcmp(a, "--frames") ||
+        !strcmp(a, "--z-slices") || !strcmp(a, "--seed")) {
+        int positive = a[2] == 't' || a[2] == 'f' || a[2] == 'z';
+        if ((rc = getnum(a, v, &x, positive)) != 0)
+            return rc;
+        if (a[2] == 'p')
+            o->s.phi = x * 3.14159265358979323846 / 180.0;
+        else if (a[2] == 't')
+            o->ntr = (long)x;
+        else if (a[2] == 'f')
+            o->frames = (int)x;
+        else if (a[2] == 'z')
+            o->nz = (int)x;
+        else
+            o->s.rng = (unsigned long long)x * 2654435761ULL + 1;
+        return 0;
+    }
+    *used = 0;
+    return 0;
+}
+
+static int synth_parse(int argc, char **argv, synth_opts *o)
+{
+    int i, rc, used;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "-o")) {
-            if (!v) return uerr("missing value for", a);
-            out = v; i++;
-        } else if (!strcmp(a, "--boundary")) {
-            if (!v) return uerr("missing value for", a);
-            bout = v; i++;
+        if ((rc = synth_number(o, a, v, &used)) != 0)
+            return rc;
+        if (used) {
+            i++;
+            continue;
+        }
+        if (!strcmp(a, "-o") || !strcmp(a, "--boundary")) {
+            if (!v)
+                return uerr("missing value for", a);
+            if (a[1] == 'o')
+                o->out = v;
+            else
+                o->bout = v;
         } else if (!strcmp(a, "--flow")) {
             if (!v || (strcmp(v, "rotation") && strncmp(v, "csv:", 4)))
                 return uerr("--flow: expected rotation or csv:FILE, got", v ? v : "nothing");
             if (!strncmp(v, "csv:", 4))
-                csv = v + 4;
-            i++;
-        } else if (!strcmp(a, "--phi")) {
-            if ((rc = getnum(a, v, &x, 0))) return rc;
-            s.phi = x * 3.14159265358979323846 / 180.0; i++;
-        } else if (!strcmp(a, "--omega")) {
-            if ((rc = getnum(a, v, &x, 0))) return rc;
-            s.w = x; i++;
+                o->csv = v + 4;
         } else if (!strcmp(a, "--cell")) {
-            if (!v || sscanf(v, "%lf,%lf,%lf", &s.a, &s.b, &s.c) != 3 || !(s.a > 0) || !(s.b > 0) || !(s.c > 0))
+            if (!v || sscanf(v, "%lf,%lf,%lf", &o->s.a, &o->s.b, &o->s.c) != 3 || !(o->s.a > 0) ||
+                !(o->s.b > 0) || !(o->s.c > 0))
                 return uerr("--cell: expected A,B,C (positive semi-axes, um), got", v ? v : "nothing");
-            i++;
-        } else if (!strcmp(a, "--slab")) {
-            if ((rc = getnum(a, v, &s.slab, 1))) return rc;
-            i++;
         } else if (!strcmp(a, "--slab-side")) {
             if (!v || (strcmp(v, "1") && strcmp(v, "+1") && strcmp(v, "-1")))
                 return uerr("--slab-side: expected +1 or -1, got", v ? v : "nothing");
-            s.side = !strcmp(v, "-1") ? -1 : 1; i++;
-        } else if (!strcmp(a, "--tracers")) {
-            if ((rc = getnum(a, v, &x, 1))) return rc;
-            ntr = (long)x; i++;
-        } else if (!strcmp(a, "--frames")) {
-            if ((rc = getnum(a, v, &x, 1))) return rc;
-            frames = (int)x; i++;
-        } else if (!strcmp(a, "--dt")) {
-            if ((rc = getnum(a, v, &dt, 1))) return rc;
-            i++;
-        } else if (!strcmp(a, "--pixel-size")) {
-            if ((rc = getnum(a, v, &px, 1))) return rc;
-            i++;
-        } else if (!strcmp(a, "--psf-sigma")) {
-            if ((rc = getnum(a, v, &psf, 1))) return rc;
-            i++;
-        } else if (!strcmp(a, "--noise")) {
-            if ((rc = getnum(a, v, &noise, 0))) return rc;
-            i++;
-        } else if (!strcmp(a, "--background")) {
-            if ((rc = getnum(a, v, &bg, 0))) return rc;
-            i++;
-        } else if (!strcmp(a, "--amplitude")) {
-            if ((rc = getnum(a, v, &amp, 1))) return rc;
-            i++;
-        } else if (!strcmp(a, "--z-slices")) {
-            if ((rc = getnum(a, v, &x, 1))) return rc;
-            nz = (int)x; i++;
-        } else if (!strcmp(a, "--seed")) {
-            if ((rc = getnum(a, v, &x, 0))) return rc;
-            s.rng = (unsigned long long)x * 2654435761ULL + 1; i++;
+            o->s.side = !strcmp(v, "-1") ? -1 : 1;
         } else
             return uerr("unknown option", a);
+        i++;
     }
-    if (!out)
+    if (!o->out)
         return uerr("needs -o movie.tif", NULL);
-    if (s.slab >= 2 * s.c)
+    if (o->s.slab >= 2 * o->s.c)
         return uerr("--slab must be thinner than the cell (2 c)", NULL);
-    if (s.side > 0) {
-        s.zhi = s.c;
-        s.zlo = s.c - s.slab;
-    } else {
-        s.zlo = -s.c;
-        s.zhi = -s.c + s.slab;
+    o->s.zhi = o->s.side > 0 ? o->s.c : -o->s.c + o->s.slab;
+    o->s.zlo = o->s.side > 0 ? o->s.c - o->s.slab : -o->s.c;
+    return 0;
+}
+
+/* The sampled flow of --flow csv:FILE (x,y,z,ux,uy,uz). */
+static int synth_read_flow(synth *s, const char *csv)
+{
+    char err[1400];
+    skein_tool_tcsv tb;
+    int cu, cv, cw;
+    long k;
+    if (skein_tool_read_points(csv, &s->fx, &s->fy, &s->fz, &s->nflow, err, sizeof err) != 0 ||
+        skein_tool_tcsv_read(csv, &tb, err, sizeof err) != 0) {
+        fprintf(stderr, "skein synth: %s\n", err);
+        return SKEIN_EXIT_USAGE;
     }
-    if (csv) {
-        rc = skein_tool_read_points(csv, &s.fx, &s.fy, &s.fz, &s.nflow, err, sizeof err);
-        if (rc) {
-            fprintf(stderr, "skein synth: %s\n", err);
-            return SKEIN_EXIT_USAGE;
-        }
-        if (!s.fz) {
-            fprintf(stderr, "skein synth: %s: missing column 'z'\n", csv);
-            free_flow(&s);
-            return SKEIN_EXIT_USAGE;
-        }
-        {
-            skein_tool_tcsv tb;
-            int cu, cv, cw;
-            if (skein_tool_tcsv_read(csv, &tb, err, sizeof err) != 0) {
-                fprintf(stderr, "skein synth: %s\n", err);
-                free_flow(&s);
-                return SKEIN_EXIT_USAGE;
-            }
-            cu = skein_tool_tcsv_col(&tb, "ux");
-            cv = skein_tool_tcsv_col(&tb, "uy");
-            cw = skein_tool_tcsv_col(&tb, "uz");
-            if (cu < 0 || cv < 0 || cw < 0) {
-                fprintf(stderr, "skein synth: %s: missing column 'ux', 'uy' or 'uz'\n", csv);
-                skein_tool_tcsv_free(&tb);
-                free_flow(&s);
-                return SKEIN_EXIT_USAGE;
-            }
-            s.fu = malloc((size_t)s.nflow * sizeof(double));
-            s.fv = malloc((size_t)s.nflow * sizeof(double));
-            s.fw = malloc((size_t)s.nflow * sizeof(double));
-            for (k = 0; k < s.nflow; k++) {
-                s.fu[k] = tb.v[k * tb.ncol + cu];
-                s.fv[k] = tb.v[k * tb.ncol + cv];
-                s.fw[k] = tb.v[k * tb.ncol + cw];
-                if (!isfinite(s.fu[k]) || !isfinite(s.fv[k]) || !isfinite(s.fw[k])) {
-                    fprintf(stderr, "skein synth: %s: data row %ld: bad velocity\n", csv, k + 1);
-                    skein_tool_tcsv_free(&tb);
-                    free_flow(&s);
-                    return SKEIN_EXIT_USAGE;
-                }
-            }
+    cu = skein_tool_tcsv_col(&tb, "ux");
+    cv = skein_tool_tcsv_col(&tb, "uy");
+    cw = skein_tool_tcsv_col(&tb, "uz");
+    if (!s->fz || cu < 0 || cv < 0 || cw < 0) {
+        fprintf(stderr, "skein synth: %s: missing column %s\n", csv, !s->fz ? "'z'" : "'ux', 'uy' or 'uz'");
+        skein_tool_tcsv_free(&tb);
+        return SKEIN_EXIT_USAGE;
+    }
+    s->fu = malloc((size_t)s->nflow * sizeof(double));
+    s->fv = malloc((size_t)s->nflow * sizeof(double));
+    s->fw = malloc((size_t)s->nflow * sizeof(double));
+    for (k = 0; k < s->nflow && s->fu && s->fv && s->fw; k++) {
+        s->fu[k] = tb.v[k * tb.ncol + cu];
+        s->fv[k] = tb.v[k * tb.ncol + cv];
+        s->fw[k] = tb.v[k * tb.ncol + cw];
+        if (!isfinite(s->fu[k]) || !isfinite(s->fv[k]) || !isfinite(s->fw[k])) {
+            fprintf(stderr, "skein synth: %s: data row %ld: bad velocity\n", csv, k + 1);
             skein_tool_tcsv_free(&tb);
+            return SKEIN_EXIT_USAGE;
         }
     }
-    nx = (int)ceil((2 * s.a + 2 * margin) / px);
-    ny = (int)ceil((2 * s.b + 2 * margin) / px);
-    if ((double)nx * ny * nz * frames > 4.0e8) {
-        free_flow(&s);
+    skein_tool_tcsv_free(&tb);
+    if (!s->fu || !s->fv || !s->fw) {
+        fprintf(stderr, "skein synth: out of memory for %ld flow samples\n", s->nflow);
+        return SKEIN_EXIT_RUNTIME;
+    }
+    return 0;
+}
+
+/* ---- compute ---------------------------------------------------------------------------- */
+
+/* One frame: background, the tracers' PSFs, noise. */
+static void render_frame(synth_opts *o, const double *pos, int nx, int ny, double cxp, double cyp,
+                         float *fr)
+{
+    double sig = o->psf / o->px, sigz = 2.5 * o->psf;
+    long k;
+    int z;
+    for (k = 0; k < (long)nx * ny * o->nz; k++)
+        fr[k] = (float)o->bg;
+    for (k = 0; k < o->ntr; k++) {
+        const double *r = pos + 3 * k;
+        double ix = (r[0] + cxp) / o->px, iy = (r[1] + cyp) / o->px;
+        int x0 = (int)floor(ix - 4 * sig), x1 = (int)ceil(ix + 4 * sig);
+        int y0 = (int)floor(iy - 4 * sig), y1 = (int)ceil(iy + 4 * sig), xx, yy;
+        for (z = 0; z < o->nz; z++) {
+            double zz = o->s.zlo + (z + 0.5) * (o->s.zhi - o->s.zlo) / o->nz;
+            double az = o->nz > 1 ? exp(-(r[2] - zz) * (r[2] - zz) / (2 * sigz * sigz)) : 1.0;
+            for (yy = y0 < 0 ? 0 : y0; yy <= y1 && yy < ny; yy++)
+                for (xx = x0 < 0 ? 0 : x0; xx <= x1 && xx < nx; xx++) {
+                    double dx = xx - ix, dy = yy - iy;
+                    fr[((size_t)z * ny + yy) * nx + xx] +=
+                        (float)(o->amp * az * exp(-(dx * dx + dy * dy) / (2 * sig * sig)));
+                }
+        }
+    }
+    for (k = 0; k < (long)nx * ny * o->nz; k++)
+        fr[k] += (float)(o->noise * nrand(&o->s));
+}
+
+/* RK4 over one frame interval (4 substeps); tracers leaving slab or cell are re-seeded. */
+static void advect(synth_opts *o, double *pos)
+{
+    long k;
+    for (k = 0; k < o->ntr; k++) {
+        double *r = pos + 3 * k, h = o->dt / 4;
+        int sub, d;
+        for (sub = 0; sub < 4; sub++) {
+            double k1[3], k2[3], k3[3], k4[3], q[3];
+            velocity(&o->s, r, k1);
+            for (d = 0; d < 3; d++) q[d] = r[d] + 0.5 * h * k1[d];
+            velocity(&o->s, q, k2);
+            for (d = 0; d < 3; d++) q[d] = r[d] + 0.5 * h * k2[d];
+            velocity(&o->s, q, k3);
+            for (d = 0; d < 3; d++) q[d] = r[d] + h * k3[d];
+            velocity(&o->s, q, k4);
+            for (d = 0; d < 3; d++) r[d] += h / 6 * (k1[d] + 2 * k2[d] + 2 * k3[d] + k4[d]);
+        }
+        if (!inside(&o->s, r))
+            seed(&o->s, r);
+    }
+}
+
+/* ---- write ------------------------------------------------------------------------------ */
+
+/* The cell outline of the projection (the slab's largest cross-section; one per slice). */
+static void write_outline(FILE *f, const synth_opts *o, double cxp, double cyp)
+{
+    const synth *s = &o->s;
+    double zin = s->side > 0 ? s->zlo : s->zhi, fac = sqrt(1.0 - zin * zin / (s->c * s->c));
+    double dz = (s->zhi - s->zlo) / o->nz;
+    long k;
+    int z;
+    fprintf(f, "# cell outline of %s; posterior pole (+x end) at %.6f,%.6f\n%s\n", o->out,
+            cxp + s->a * fac, cyp, o->nz > 1 ? "x,y,z" : "x,y");
+    if (o->nz == 1)
+        for (k = 0; k < 120; k++) {
+            double th = 6.283185307179586 * k / 120;
+            fprintf(f, "%.6f,%.6f\n", cxp + s->a * fac * cos(th), cyp + s->b * fac * sin(th));
+        }
+    else
+        for (z = 0; z < o->nz; z++) {
+            /* z in image coordinates (slice index x z step) */
+            double zz = s->zlo + (z + 0.5) * dz, fz = 1.0 - zz * zz / (s->c * s->c);
+            if (fz <= 0)
+                continue;
+            fz = sqrt(fz);
+            for (k = 0; k < 60; k++) {
+                double th = 6.283185307179586 * k / 60;
+                fprintf(f, "%.6f,%.6f,%.6f\n", cxp + s->a * fz * cos(th), cyp + s->b * fz * sin(th), z * dz);
+            }
+        }
+}
+
+static int write_boundary(const synth_opts *o, double cxp, double cyp)
+{
+    skein_tool_afile af;
+    FILE *f = skein_tool_afile_open(&af, o->bout);
+    if (!f || (write_outline(f, o, cxp, cyp), skein_tool_afile_commit(&af) != 0)) {
+        fprintf(stderr, "skein synth: cannot write %s: %s\n", o->bout, strerror(errno));
+        return SKEIN_EXIT_RUNTIME;
+    }
+    return 0;
+}
+
+static void report(const synth_opts *o, int nx, int ny, double cxp, double cyp)
+{
+    double phi = o->s.phi * 180 / 3.14159265358979323846;
+    fprintf(stderr, "skein synth: %dx%dx%d x %d frames, pixel %.3g um, dt %.3g s -> %s\n", nx, ny,
+            o->nz, o->frames, o->px, o->dt, o->out);
+    if (!o->csv)
+        fprintf(stderr, "skein synth: rigid rotation w = %.4g rad/s about an axis at phi = %.4g deg "
+                        "to the long axis; expected theta = %.4g deg, handedness %s "
+                        "(posterior = +x end at %.4f,%.4f)\n",
+                o->s.w, phi, 90 - fabs(phi),
+                fabs(o->s.w * cos(o->s.phi)) <= 1e-9 * fabs(o->s.w) ? "0 (undefined: no rotation about the long axis)"
+                : o->s.w * cos(o->s.phi) > 0 ? "+1" : "-1", cxp + o->s.a, cyp);
+}
+
+int skein_cmd_synth(int argc, char **argv)
+{
+    synth_opts o;
+    int nx, ny, t, rc;
+    long k;
+    float *img;
+    double *pos, cxp, cyp, cal[3];
+    char err[1400];
+    synth_defaults(&o);
+    if ((rc = synth_parse(argc, argv, &o)) != 0)
+        return rc;
+    if (o.csv && (rc = synth_read_flow(&o.s, o.csv)) != 0) {
+        free_flow(&o.s);
+        return rc;
+    }
+    nx = (int)ceil((2 * o.s.a + 2 * o.margin) / o.px);
+    ny = (int)ceil((2 * o.s.b + 2 * o.margin) / o.px);
+    if ((double)nx * ny * o.nz * o.frames > 4.0e8) {
+        free_flow(&o.s);
         return uerr("movie too large (pixels x slices x frames > 4e8)", NULL);
     }
-    cxp = 0.5 * nx * px;
-    cyp = 0.5 * ny * px;
-    sig = psf / px;
-    sigz = 2.5 * psf;
-    img = malloc((size_t)nx * ny * nz * frames * sizeof(float));
-    pos = malloc((size_t)ntr * 3 * sizeof(double));
+    cxp = 0.5 * nx * o.px;
+    cyp = 0.5 * ny * o.px;
+    img = malloc((size_t)nx * ny * o.nz * o.frames * sizeof(float));
+    pos = malloc((size_t)o.ntr * 3 * sizeof(double));
     if (!img || !pos) {
         fprintf(stderr, "skein synth: out of memory\n");
         free(img);
         free(pos);
-        free_flow(&s);
+        free_flow(&o.s);
         return SKEIN_EXIT_RUNTIME;
     }
-    for (k = 0; k < ntr; k++)
-        seed(&s, pos + 3 * k);
-    for (t = 0; t < frames; t++) {
-        float *fr = img + (size_t)t * nz * nx * ny;
-        int z;
-        for (k = 0; k < (long)nx * ny * nz; k++)
-            fr[k] = (float)bg;
-        for (k = 0; k < ntr; k++) {
-            const double *r = pos + 3 * k;
-            double ix = (r[0] + cxp) / px, iy = (r[1] + cyp) / px;
-            int x0 = (int)floor(ix - 4 * sig), x1 = (int)ceil(ix + 4 * sig);
-            int y0 = (int)floor(iy - 4 * sig), y1 = (int)ceil(iy + 4 * sig), xx, yy;
-            for (z = 0; z < nz; z++) {
-                double zz = s.zlo + (z + 0.5) * (s.zhi - s.zlo) / nz;
-                double az = nz > 1 ? exp(-(r[2] - zz) * (r[2] - zz) / (2 * sigz * sigz)) : 1.0;
-                for (yy = y0 < 0 ? 0 : y0; yy <= y1 && yy < ny; yy++)
-                    for (xx = x0 < 0 ? 0 : x0; xx <= x1 && xx < nx; xx++) {
-                        double dx = xx - ix, dy = yy - iy;
-                        fr[((size_t)z * ny + yy) * nx + xx] +=
-                            (float)(amp * az * exp(-(dx * dx + dy * dy) / (2 * sig * sig)));
-                    }
-            }
-        }
-        for (k = 0; k < (long)nx * ny * nz; k++)
-            fr[k] += (float)(noise * nrand(&s));
-        /* advect to the next frame */
-        for (k = 0; k < ntr; k++) {
-            double *r = pos + 3 * k, h = dt / 4;
-            int sub, d;
-            for (sub = 0; sub < 4; sub++) {
-                double k1[3], k2[3], k3[3], k4[3], q[3];
-                velocity(&s, r, k1);
-                for (d = 0; d < 3; d++) q[d] = r[d] + 0.5 * h * k1[d];
-                velocity(&s, q, k2);
-                for (d = 0; d < 3; d++) q[d] = r[d] + 0.5 * h * k2[d];
-                velocity(&s, q, k3);
-                for (d = 0; d < 3; d++) q[d] = r[d] + h * k3[d];
-                velocity(&s, q, k4);
-                for (d = 0; d < 3; d++) r[d] += h / 6 * (k1[d] + 2 * k2[d] + 2 * k3[d] + k4[d]);
-            }
-            if (!inside(&s, r))
-                seed(&s, r);
-        }
+    for (k = 0; k < o.ntr; k++)
+        seed(&o.s, pos + 3 * k);
+    for (t = 0; t < o.frames; t++) {
+        render_frame(&o, pos, nx, ny, cxp, cyp, img + (size_t)t * o.nz * nx * ny);
+        advect(&o, pos);
     }
-    {
-        double cal[3];
-        cal[0] = cal[1] = px;
-        cal[2] = nz > 1 ? (s.zhi - s.zlo) / nz : 1.0;
-        rc = skein_tool_tiff_write(out, img, nx, ny, nz, frames, 16, cal, dt, "um", err, sizeof err);
-        if (rc) {
-            fprintf(stderr, "skein synth: %s\n", err);
-            rc = SKEIN_EXIT_RUNTIME;
-        }
+    cal[0] = cal[1] = o.px;
+    cal[2] = o.nz > 1 ? (o.s.zhi - o.s.zlo) / o.nz : 1.0;
+    if (skein_tool_tiff_write(o.out, img, nx, ny, o.nz, o.frames, 16, cal, o.dt, "um", err, sizeof err)) {
+        fprintf(stderr, "skein synth: %s\n", err);
+        rc = SKEIN_EXIT_RUNTIME;
     }
-    if (!rc && bout) {
-        /* the cell outline in the projection: the slab's largest cross-section */
-        skein_tool_afile af;
-        FILE *f = skein_tool_afile_open(&af, bout);
-        double zin = s.side > 0 ? s.zlo : s.zhi, fac = sqrt(1.0 - zin * zin / (s.c * s.c));
-        if (!f) {
-            fprintf(stderr, "skein synth: cannot write %s: %s\n", bout, strerror(errno));
-            rc = SKEIN_EXIT_RUNTIME;
-        } else {
-            fprintf(f, "# cell outline of %s; posterior pole (+x end) at %.6f,%.6f\n%s\n", out,
-                    cxp + s.a * fac, cyp, nz > 1 ? "x,y,z" : "x,y");
-            if (nz == 1)
-                for (k = 0; k < 120; k++) {
-                    double th = 6.283185307179586 * k / 120;
-                    fprintf(f, "%.6f,%.6f\n", cxp + s.a * fac * cos(th), cyp + s.b * fac * sin(th));
-                }
-            else {
-                /* one outline per slice, z in image coordinates (slice index x z step) */
-                int z;
-                double dz = (s.zhi - s.zlo) / nz;
-                for (z = 0; z < nz; z++) {
-                    double zz = s.zlo + (z + 0.5) * dz, fz = 1.0 - zz * zz / (s.c * s.c);
-                    if (fz <= 0)
-                        continue;
-                    fz = sqrt(fz);
-                    for (k = 0; k < 60; k++) {
-                        double th = 6.283185307179586 * k / 60;
-                        fprintf(f, "%.6f,%.6f,%.6f\n", cxp + s.a * fz * cos(th), cyp + s.b * fz * sin(th),
-                                z * dz);
-                    }
-                }
-            }
-            if (skein_tool_afile_commit(&af) != 0) {
-                fprintf(stderr, "skein synth: cannot write %s: %s\n", bout, strerror(errno));
-                rc = SKEIN_EXIT_RUNTIME;
-            }
-        }
-    }
-    if (!rc) {
-        fprintf(stderr, "skein synth: %dx%dx%d x %d frames, pixel %.3g um, dt %.3g s -> %s\n", nx, ny,
-                nz, frames, px, dt, out);
-        if (!csv)
-            fprintf(stderr, "skein synth: rigid rotation w = %.4g rad/s about an axis at phi = %.4g deg "
-                            "to the long axis; expected theta = %.4g deg, handedness %s "
-                            "(posterior = +x end at %.4f,%.4f)\n",
-                    s.w, s.phi * 180 / 3.14159265358979323846, 90 - fabs(s.phi * 180 / 3.14159265358979323846),
-                    fabs(s.w * cos(s.phi)) <= 1e-9 * fabs(s.w) ? "undefined (no rotation about the long axis)"
-                    : s.w * cos(s.phi) > 0 ? "+1" : "-1", cxp + s.a, cyp);
-    }
+    if (!rc && o.bout)
+        rc = write_boundary(&o, cxp, cyp);
+    if (!rc)
+        report(&o, nx, ny, cxp, cyp);
     free(img);
     free(pos);
-    free_flow(&s);
+    free_flow(&o.s);
     return rc;
 }

@@ -261,9 +261,13 @@ static int write_bins(const skein_tool_track_opts *o, const skein_track_bins *b,
                      "window = %.9g\nbins = %d\nslab_side = %+d\n",
             c->fr.ell.cx, c->fr.ell.cy, c->fr.ell.a, c->fr.ell.b, c->fr.ell.angle * 180.0 / PI_,
             o->post[0], o->post[1], c->fr.e1[0], c->fr.e1[1], o->window, o->bins, o->slab_side);
-    fprintf(summary, "theta_deg = %.6g\nv_long_mean = %.9g\nv_trans_mean = %.9g\nspeed_mean = %.9g\n"
-                     "handedness = %+d\nmax_curl = %.9g\nmax_curl_threshold = %.9g\nvortex = %d\n",
-            b->theta_all, b->v1_all, b->v2_all, b->speed_all, b->handedness, b->max_curl,
+    fprintf(summary, "theta_deg = %.6g\nv_long_mean = %.9g\nv_trans_mean = %.9g\nv_trans_se = %.9g\n"
+                     "speed_mean = %.9g\n", b->theta_all, b->v1_all, b->v2_all, b->v2_se, b->speed_all);
+    if (b->handedness)
+        fprintf(summary, "handedness = %+d\n", b->handedness);
+    else
+        fprintf(summary, "handedness = 0 (undefined: v_trans_mean within 2 standard errors of 0)\n");
+    fprintf(summary, "max_curl = %.9g\nmax_curl_threshold = %.9g\nvortex = %d\n", b->max_curl,
             o->max_curl, b->vortex);
     if (b->vortex)
         fprintf(summary, "excluded = 1 (maximum curl above the threshold: a visible vortex)\n");
