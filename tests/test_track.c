@@ -417,6 +417,71 @@ static void lap_optimal_against_swaps(void **state)
     }
     print_message("random scene: %ld spots, %ld links, pairwise-exchange optimal\n", n, nl);
 }
+/* The expat reader: invisible spots dropped, edges only of the tracks FilteredTracks lists
+ * (and only between kept spots), timeinterval read; malformed XML names its line. */
+static void trackmate_xml_visibility_filtered(void **state)
+{
+    static const char xml[] =
+        "<?xml version=\"1.0\"?>\n<TrackMate version=\"7.0\">\n"
+        "  <Model spatialunits=\"micron\" timeunits=\"sec\">\n    <AllSpots nspots=\"5\">\n"
+        "      <SpotsInFrame frame=\"0\">\n"
+        "        <Spot ID=\"10\" name=\"a\" FRAME=\"0\" POSITION_X=\"1\" POSITION_Y=\"2\" QUALITY=\"5\" VISIBILITY=\"1\" />\n"
+        "        <Spot ID=\"11\" FRAME=\"0\" POSITION_X=\"9\" POSITION_Y=\"9\" VISIBILITY=\"0\">roi text</Spot>\n"
+        "        <Spot ID=\"20\" FRAME=\"0\" POSITION_X=\"30\" POSITION_Y=\"30\" />\n"
+        "      </SpotsInFrame>\n      <SpotsInFrame frame=\"1\">\n"
+        "        <Spot ID=\"12\" FRAME=\"1\" POSITION_X=\"1.5\" POSITION_Y=\"2.5\" POSITION_Z=\"0.5\" VISIBILITY=\"1\" />\n"
+        "        <Spot ID=\"21\" FRAME=\"1\" POSITION_X=\"31\" POSITION_Y=\"30\" VISIBILITY=\"1\" />\n"
+        "      </SpotsInFrame>\n    </AllSpots>\n    <AllTracks>\n"
+        "      <Track name=\"A\" TRACK_ID=\"0\">\n"
+        "        <Edge SPOT_SOURCE_ID=\"10\" SPOT_TARGET_ID=\"12\" />\n"
+        "        <Edge SPOT_SOURCE_ID=\"11\" SPOT_TARGET_ID=\"12\" />\n      </Track>\n"
+        "      <Track name=\"B\" TRACK_ID=\"1\">\n"
+        "        <Edge SPOT_SOURCE_ID=\"20\" SPOT_TARGET_ID=\"21\" />\n      </Track>\n"
+        "    </AllTracks>\n    <FilteredTracks>\n      <TrackID TRACK_ID=\"0\" />\n    </FilteredTracks>\n"
+        "  </Model>\n  <Settings>\n    <ImageData filename=\"m.tif\" folder=\"/data/\" pixelwidth=\"0.25\" "
+        "pixelheight=\"0.25\" voxeldepth=\"1\" timeinterval=\"2.5\" />\n  </Settings>\n</TrackMate>\n";
+    const char *path = "test_track_tm.xml.tmp";
+    skein_track_spot *s;
+    long n, *es, *ed, ne;
+    skein_tool_tm_info info;
+    char err[512];
+    FILE *f;
+    (void)state;
+    skein_test_allow_heap(1);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(xml, f);
+    fclose(f);
+    assert_int_equal(skein_tool_read_trackmate_xml(path, &s, &n, &es, &ed, &ne, &info, err, sizeof err), 0);
+    assert_int_equal(n, 4); /* spot 11 is invisible */
+    assert_int_equal(info.n_invisible, 1);
+    assert_int_equal(s[0].id, 10);
+    SKEIN_ASSERT_NEAR(s[0].quality, 5.0, 0.0);
+    SKEIN_ASSERT_NEAR(s[2].z, 0.5, 0.0);
+    /* track 1 is not in FilteredTracks; the edge from the invisible spot is dropped */
+    assert_int_equal(ne, 1);
+    assert_int_equal(es[0], 10);
+    assert_int_equal(ed[0], 12);
+    assert_int_equal(info.n_tracks, 2);
+    assert_int_equal(info.n_tracks_filtered, 1);
+    SKEIN_ASSERT_NEAR(info.dt, 2.5, 0.0);
+    SKEIN_ASSERT_NEAR(info.cal[0], 0.25, 0.0);
+    assert_string_equal(info.unit, "micron");
+    assert_string_equal(info.image, "/data/m.tif");
+    free(s);
+    free(es);
+    free(ed);
+    /* truncated: expat reports the error with its line */
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fwrite(xml, 1, 300, f);
+    fclose(f);
+    assert_int_equal(skein_tool_read_trackmate_xml(path, &s, &n, NULL, NULL, NULL, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "malformed XML"));
+    remove(path);
+    skein_test_allow_heap(0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -427,6 +492,7 @@ int main(void)
         cmocka_unit_test(segment_rules),
         cmocka_unit_test(track_filter_and_errors),
         cmocka_unit_test(lap_optimal_against_swaps),
+        cmocka_unit_test(trackmate_xml_visibility_filtered),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

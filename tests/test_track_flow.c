@@ -279,6 +279,52 @@ static void theta_handedness_curl(void **state)
                      SKEIN_ERR_ARG);
 }
 
+/* The paper's grid rule: per-box counts and means, NaN below the minimum, vectors outside
+ * every box ignored, argument checks. */
+static void grid_boxes_rule(void **state)
+{
+    static skein_track_vec v[64];
+    double gvx[6], gvy[6];
+    long cnt[6], n = 0, k;
+    (void)state;
+    memset(v, 0, sizeof v);
+    /* 2 x 3 boxes of 5 from (0, 0): box 0 gets 3 vectors, box 4 (i = 1, j = 1) gets 2 */
+    for (k = 0; k < 3; k++, n++) {
+        v[n].x = 1 + k;
+        v[n].y = 2;
+        v[n].vx = k;
+        v[n].vy = -1;
+    }
+    for (k = 0; k < 2; k++, n++) {
+        v[n].x = 7.5;
+        v[n].y = 5.0 + k; /* y = 5 starts box row 1: [5, 10) */
+        v[n].vx = 4;
+        v[n].vy = 2 * k;
+    }
+    v[n].x = -0.1; /* outside every box */
+    v[n++].y = 1;
+    v[n].x = 10.0; /* right edge of box column 1 is open: outside */
+    v[n++].y = 1;
+    SKEIN_ASSERT_OK(skein_track_grid_boxes(v, n, 0, 0, 5, 2, 3, 2, gvx, gvy, cnt));
+    assert_int_equal(cnt[0], 3);
+    SKEIN_ASSERT_NEAR(gvx[0], 1.0, 1e-15);
+    SKEIN_ASSERT_NEAR(gvy[0], -1.0, 1e-15);
+    assert_int_equal(cnt[3], 2);
+    SKEIN_ASSERT_NEAR(gvx[3], 4.0, 1e-15);
+    SKEIN_ASSERT_NEAR(gvy[3], 1.0, 1e-15);
+    assert_int_equal(cnt[1] + cnt[2] + cnt[4] + cnt[5], 0);
+    assert_true(isnan(gvx[1]) && isnan(gvy[5]));
+    /* with a minimum of 3 the two-vector box is dropped */
+    SKEIN_ASSERT_OK(skein_track_grid_boxes(v, n, 0, 0, 5, 2, 3, 3, gvx, gvy, cnt));
+    assert_int_equal(cnt[3], 2);
+    assert_true(isnan(gvx[3]));
+    assert_false(isnan(gvx[0]));
+    assert_int_equal(skein_track_grid_boxes(v, n, 0, 0, 0, 2, 3, 3, gvx, gvy, cnt), SKEIN_ERR_ARG);
+    assert_int_equal(skein_track_grid_boxes(v, n, 0, 0, 5, 0, 3, 3, gvx, gvy, cnt), SKEIN_ERR_ARG);
+    assert_int_equal(skein_track_grid_boxes(v, n, 0, 0, 5, 2, 3, 0, gvx, gvy, cnt), SKEIN_ERR_ARG);
+    assert_int_equal(skein_track_grid_boxes(NULL, n, 0, 0, 5, 2, 3, 3, gvx, gvy, cnt), SKEIN_ERR_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -286,6 +332,7 @@ int main(void)
         cmocka_unit_test(ellipse_fit_degenerate),
         cmocka_unit_test(cell_frame_orientation),
         cmocka_unit_test(grid_interp_radius_growth),
+        cmocka_unit_test(grid_boxes_rule),
         cmocka_unit_test(velocities_from_links),
         cmocka_unit_test(theta_handedness_curl),
     };

@@ -724,6 +724,28 @@ static int write_pipeline_files(const track_opts *o, const skein_tool_stack *st,
     return commit(&af);
 }
 
+/* Spots of one frame at bit-identical positions: TrackMate's sub-pixel refinement can move
+ * two neighbouring DoG maxima onto one centre (tracking.md, "Duplicate spots"). */
+static long count_duplicates(const skein_track_spot *s, long n)
+{
+    skein_track_spot *c = malloc((size_t)(n > 0 ? n : 1) * sizeof *c);
+    long i, d = 0;
+    if (!c)
+        return -1;
+    memcpy(c, s, (size_t)n * sizeof *c);
+    qsort(c, (size_t)n, sizeof *c, cmp_spot_frame_x);
+    for (i = 1; i < n; i++) {
+        long j;
+        for (j = i - 1; j >= 0 && c[j].frame == c[i].frame && c[j].x == c[i].x; j--)
+            if (c[j].y == c[i].y && c[j].z == c[i].z) {
+                d++;
+                break;
+            }
+    }
+    free(c);
+    return d;
+}
+
 static void summary_counts(FILE *summary, const skein_tool_stack *st, const spot_table *t, long nl)
 {
     long hx[10], hy[10];
@@ -731,6 +753,8 @@ static void summary_counts(FILE *summary, const skein_tool_stack *st, const spot
     fprintf(summary, "image = %dx%dx%d, %d frames, %d-bit%s, %s endian\n", st->nx, st->ny, st->nz,
             st->nt, st->bits, st->sample_float ? " float" : "", st->big_endian ? "big" : "little");
     fprintf(summary, "spots = %ld\nlinks = %ld\n", t->n, nl);
+    fprintf(summary, "duplicate_spots = %ld (same frame and position: TrackMate's refinement "
+                     "makes them too; kept for exactness)\n", count_duplicates(t->s, t->n));
     if (skein_track_subpixel_histogram(t->s, t->n, st->cal, 10, hx, hy) == SKEIN_OK) {
         fputs("subpixel_histogram_x =", summary);
         for (b = 0; b < 10; b++)

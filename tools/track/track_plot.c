@@ -221,13 +221,13 @@ static void svg_axes(FILE *f, const svg_frame *fr, const double off[2], const ch
     for (ax = 0; ax < 2; ax++)
         for (t = ceil(-off[ax] / step[ax]) * step[ax]; t + off[ax] <= (ax ? fr->H : fr->W) + 1e-9;
              t += step[ax]) {
-            double p = t + off[ax];
+            double p = t + off[ax], lab = fabs(t) < 1e-9 * step[ax] ? 0.0 : t; /* no "-0" */
             if (ax == 0)
                 fprintf(f, "<text x=\"%.6g\" y=\"%.6g\" text-anchor=\"middle\">%g</text>\n", p,
-                        fr->H + 1.4 * fr->fs, t);
+                        fr->H + 1.4 * fr->fs, lab);
             else
                 fprintf(f, "<text x=\"%.6g\" y=\"%.6g\" text-anchor=\"end\">%g</text>\n", -0.6 * fr->fs,
-                        p + 0.35 * fr->fs, t);
+                        p + 0.35 * fr->fs, lab);
         }
     fprintf(f, "<text x=\"%.6g\" y=\"%.6g\" text-anchor=\"middle\">x (%s)</text>\n", 0.5 * fr->W,
             fr->H + 2.7 * fr->fs, unit);
