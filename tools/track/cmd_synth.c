@@ -18,6 +18,7 @@
 #include "fileio.h"
 #include "tiff.h"
 #include "track_io.h"
+#include "track_cmd.h"
 
 typedef struct synth {
     double a, b, c;           /* cell semi-axes (um), x = long axis */
@@ -157,11 +158,7 @@ static void synth_defaults(synth_opts *o)
 /* Options taking one number: *used = 1 if a matched. */
 static int synth_number(synth_opts *o, const char *a, const char *v, int *used)
 {
-    static const struct {
-        const char *name;
-        size_t off;
-        int positive;
-    } T[] = {
+    static const skein_tool_num_opt T[] = {
         {"--omega", offsetof(synth_opts, s.w), 0},
         {"--slab", offsetof(synth_opts, s.slab), 1},
         {"--dt", offsetof(synth_opts, dt), 1},
@@ -171,13 +168,12 @@ static int synth_number(synth_opts *o, const char *a, const char *v, int *used)
         {"--background", offsetof(synth_opts, bg), 0},
         {"--amplitude", offsetof(synth_opts, amp), 1},
     };
-    size_t k;
+    const skein_tool_num_opt *e = skein_tool_num_opt_find(T, sizeof T / sizeof T[0], a);
     double x;
     int rc;
     *used = 1;
-    for (k = 0; k < sizeof T / sizeof T[0]; k++)
-        if (!strcmp(a, T[k].name))
-            return getnum(a, v, (double *)(void *)((char *)o + T[k].off), T[k].positive);
+    if (e)
+        return getnum(a, v, skein_tool_num_opt_field(o, e), e->positive);
     if (!strcmp(a, "--phi") || !strcmp(a, "--tracers") || !strcmp(a, "--frames") ||
         !strcmp(a, "--z-slices") || !strcmp(a, "--seed")) {
         int positive = a[2] == 't' || a[2] == 'f' || a[2] == 'z';

@@ -549,11 +549,25 @@ static int run_link(const track_opts *o)
     return rc;
 }
 
+/* The flow stage into an open summary.txt, committed on success, dropped on failure. */
+static int flow_into_summary(const track_opts *o, const skein_track_vec *v, long nv, int has_z,
+                             const skein_tool_track_picture *pic, FILE *summary,
+                             skein_tool_afile *af)
+{
+    int rc = skein_tool_track_flow(o, v, nv, has_z, pic, summary, o->out);
+    if (rc)
+        skein_tool_afile_abort(af);
+    else
+        rc = commit(af);
+    return rc;
+}
+
 static int run_flow(const track_opts *o)
 {
     skein_track_vec *v = NULL;
     skein_tool_timing ft;
     skein_tool_track_picture pic;
+    char unit_line[200], pic_unit[32];
     long nv = 0, k;
     int has_z = 0, rc;
     char err[1400];
@@ -602,12 +616,12 @@ static int run_flow(const track_opts *o)
     }
     memset(&pic, 0, sizeof pic);
     pic.cal[0] = pic.cal[1] = pic.cal[2] = 1;
-    pic.unit = "um";
-    rc = skein_tool_track_flow(o, v, nv, has_z, &pic, f, o->out);
-    if (rc)
-        skein_tool_afile_abort(&af);
-    else
-        rc = commit(&af);
+    /* the length unit the detector recorded ("pixel_size = X,Y,Z UNIT (source)") */
+    if (!skein_tool_meta_get(ft.meta, "pixel_size", unit_line, sizeof unit_line) ||
+        sscanf(unit_line, "%*s %31s", pic_unit) != 1)
+        snprintf(pic_unit, sizeof pic_unit, "um");
+    pic.unit = pic_unit;
+    rc = flow_into_summary(o, v, nv, has_z, &pic, f, &af);
     free(v);
     return rc;
 }
@@ -790,12 +804,11 @@ static int pipeline_flow(const track_opts *o, const skein_tool_stack *st, const 
         pic.ny = st->ny;
         memcpy(pic.cal, st->cal, sizeof pic.cal);
         pic.unit = st->unit;
-        rc = skein_tool_track_flow(o, v, nl, o->is3d && st->nz > 1, &pic, summary, o->out);
+        rc = flow_into_summary(o, v, nl, o->is3d && st->nz > 1, &pic, summary, &sf);
+        free(v);
+        return rc;
     }
-    if (rc)
-        skein_tool_afile_abort(&sf);
-    else
-        rc = commit(&sf);
+    skein_tool_afile_abort(&sf);
     free(v);
     return rc;
 }

@@ -3,6 +3,7 @@
 #ifndef SKEIN_TOOLS_TRACK_CMD_H
 #define SKEIN_TOOLS_TRACK_CMD_H
 
+#include <stddef.h>
 #include <stdio.h>
 #include "skein_track.h"
 #include "fileio.h"
@@ -39,6 +40,19 @@ typedef struct skein_tool_track_picture {
 void skein_tool_track_opts_default(skein_tool_track_opts *o);
 int skein_tool_track_parse(int argc, char **argv, int first, skein_tool_track_opts *o);
 int skein_tool_track_usage(const char *fmt, const char *a, const char *b);
+
+/* A table of options taking one double at a byte offset of the options struct. */
+typedef struct skein_tool_num_opt {
+    const char *name;
+    size_t off;
+    int positive; /* 1: > 0 required, 0: >= 0 (track) or any (synth) */
+} skein_tool_num_opt;
+
+/* The entry of T[0..n) named a, or NULL. */
+const skein_tool_num_opt *skein_tool_num_opt_find(const skein_tool_num_opt *T, size_t n,
+                                                  const char *a);
+/* The double the entry designates in opts. */
+double *skein_tool_num_opt_field(void *opts, const skein_tool_num_opt *e);
 
 /* Opens DIR/name (or name when dir is NULL) atomically; NULL with a message. */
 FILE *skein_tool_track_open(skein_tool_afile *af, const char *dir, const char *name);

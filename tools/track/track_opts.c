@@ -47,14 +47,25 @@ static int num(const char *opt, const char *v, double *out, int positive)
     return 0;
 }
 
+const skein_tool_num_opt *skein_tool_num_opt_find(const skein_tool_num_opt *T, size_t n,
+                                                  const char *a)
+{
+    size_t k;
+    for (k = 0; k < n; k++)
+        if (!strcmp(a, T[k].name))
+            return &T[k];
+    return NULL;
+}
+
+double *skein_tool_num_opt_field(void *opts, const skein_tool_num_opt *e)
+{
+    return (double *)(void *)((char *)opts + e->off);
+}
+
 /* One option taking a number: *used = 2 if a matched. Returns 0 or the exit code. */
 static int number_opt(const char *a, const char *v, skein_tool_track_opts *o, int *used)
 {
-    static const struct {
-        const char *name;
-        size_t off;
-        int positive;
-    } T[] = {
+    static const skein_tool_num_opt T[] = {
         {"--radius", offsetof(skein_tool_track_opts, radius), 1},
         {"--threshold", offsetof(skein_tool_track_opts, threshold), 0},
         {"--pixel-size", offsetof(skein_tool_track_opts, pixel_size), 1},
@@ -71,27 +82,25 @@ static int number_opt(const char *a, const char *v, skein_tool_track_opts *o, in
         {"--window", offsetof(skein_tool_track_opts, window), 1},
         {"--max-curl", offsetof(skein_tool_track_opts, max_curl), 0},
     };
-    size_t k;
+    const skein_tool_num_opt *e = skein_tool_num_opt_find(T, sizeof T / sizeof T[0], a);
     int rc;
-    for (k = 0; k < sizeof T / sizeof T[0]; k++)
-        if (!strcmp(a, T[k].name)) {
-            if ((rc = num(a, v, (double *)(void *)((char *)o + T[k].off), T[k].positive)) != 0)
-                return rc;
-            *used = 2;
-            if (!strcmp(a, "--radius"))
-                o->have_radius = 1;
-            else if (!strcmp(a, "--threshold"))
-                o->have_threshold = 1;
-            else if (!strcmp(a, "--max-link"))
-                o->have_max_link = 1;
-            else if (!strcmp(a, "--splitting"))
-                o->lp.splitting = 1;
-            else if (!strcmp(a, "--merging"))
-                o->lp.merging = 1;
-            else if (!strcmp(a, "--percentile") && o->lp.percentile > 1)
-                return usage_err("%s: must be in (0, 1], got '%s'", a, v);
-            return 0;
-        }
+    if (!e)
+        return 0;
+    if ((rc = num(a, v, skein_tool_num_opt_field(o, e), e->positive)) != 0)
+        return rc;
+    *used = 2;
+    if (!strcmp(a, "--radius"))
+        o->have_radius = 1;
+    else if (!strcmp(a, "--threshold"))
+        o->have_threshold = 1;
+    else if (!strcmp(a, "--max-link"))
+        o->have_max_link = 1;
+    else if (!strcmp(a, "--splitting"))
+        o->lp.splitting = 1;
+    else if (!strcmp(a, "--merging"))
+        o->lp.merging = 1;
+    else if (!strcmp(a, "--percentile") && o->lp.percentile > 1)
+        return usage_err("%s: must be in (0, 1], got '%s'", a, v);
     return 0;
 }
 
