@@ -109,6 +109,119 @@ static void desc_str(const char *d, const char *key, char *out, size_t n)
     }
 }
 
+/* The page's layout, checked against what the reader and the detector support. 0 or 2. */
+static int check_page(TIFF *tif, const char *path, int page, uint32_t *w, uint32_t *h,
+                      uint16_t *bps, uint16_t *fmt, char *err, size_t errlen)
+{
+    uint16_t spp = 1;
+    *w = *h = 0;
+    *bps = 0;
+    *fmt = SAMPLEFORMAT_UINT;
+    TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, w);
+    TIFFGetField(tif, TIFFTAG_IMAGELENGTH, h);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_BITSPERSAMPLE, bps);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLEFORMAT, fmt);
+    if (spp != 1) {
+        snprintf(err, errlen, "%s: page %d: unsupported sample format (%u samples per pixel; "
+                 "grey images only)", path, page, (unsigned)spp);
+        return 2;
+    }
+    if (!((*bps == 8 && *fmt == SAMPLEFORMAT_UINT) || (*bps == 16 && *fmt == SAMPLEFORMAT_UINT) ||
+          (*bps == 16 && *fmt == SAMPLEFORMAT_INT) || (*bps == 32 && *fmt == SAMPLEFORMAT_UINT) ||
+          (*bps == 32 && *fmt == SAMPLEFORMAT_IEEEFP))) {
+        snprintf(err, errlen, "%s: page %d: unsupported sample format (%u bits, format %u; "
+                 "supported: 8/16/32-bit unsigned, 16-bit signed, 32-bit float)",
+                 path, page, (unsigned)*bps, (unsigned)*fmt);
+        return 2;
+    }
+    if (TIFFIsTiled(tif)) {
+        snprintf(err, errlen, "%s: page %d: unsupported layout (tiled TIFF)", path, page);
+        return 2;
+    }
+    if (*w < 3 || *h < 3) {
+        snprintf(err, errlen, "%s: page %d: image of %ux%u px is smaller than the 3x3 px the "
+                 "DoG detector needs", path, page, (unsigned)*w, (unsigned)*h);
+        return 2;
+    }
+    if (*w > SKEIN_TRACK_MAX_LINE || *h > SKEIN_TRACK_MAX_LINE ||
+        (double)*w * *h > SKEIN_TRACK_MAX_VOXELS) {
+        /* refuse before allocating: a huge declared size is a limit, not "out of memory" */
+        snprintf(err, errlen, "%s: page %d: image of %ux%u px exceeds this build's limits "
+                 "(SKEIN_TRACK_MAX_LINE = %ld px a side, SKEIN_TRACK_MAX_VOXELS = %ld per "
+                 "frame; see skein info)", path, page, (unsigned)*w, (unsigned)*h,
+                 (long)SKEIN_TRACK_MAX_LINE, (long)SKEIN_TRACK_MAX_VOXELS);
+        return 2;
+    }
+    return 0;
+}
+
+/* The first page sets the stack's size, format and calibration. */
+static void first_page(TIFF *tif, skein_tool_stack *st, uint32_t w, uint32_t h, uint16_t bps,
+                       uint16_t fmt, char *desc_out, size_t desc_len)
+{
+    char *d = NULL;
+    float xr = 0, yr = 0;
+    st->nx = (int)w;
+    st->ny = (int)h;
+    st->bits = bps;
+    st->sample_float = fmt == SAMPLEFORMAT_IEEEFP;
+    st->big_endian = TIFFIsBigEndian(tif) ? 1 : 0;
+    if (desc_out && TIFFGetField(tif, TIFFTAG_IMAGEDESCRIPTION, &d) && d) {
+        strncpy(desc_out, d, desc_len - 1);
+        desc_out[desc_len - 1] = 0;
+    }
+    if (TIFFGetField(tif, TIFFTAG_XRESOLUTION, &xr) && xr > 0 &&
+        TIFFGetField(tif, TIFFTAG_YRESOLUTION, &yr) && yr > 0) {
+        st->cal[0] = 1.0 / xr;
+        st->cal[1] = 1.0 / yr;
+        st->has_cal = 1;
+    }
+}
+
+/* The page's rows into plane (w x h floats); non-finite float pixels are refused. 0 or 2. */
+static int read_rows(TIFF *tif, const char *path, int page, uint32_t w, uint32_t h, uint16_t bps,
+                     uint16_t fmt, float *plane, char *err, size_t errlen)
+{
+    tdata_t line = _TIFFmalloc(TIFFScanlineSize(tif));
+    uint32_t r, x;
+    if (!line) {
+        snprintf(err, errlen, "%s: page %d: out of memory for a row", path, page);
+        return 2;
+    }
+    for (r = 0; r < h; r++) {
+        if (TIFFReadScanline(tif, line, r, 0) < 0) {
+            snprintf(err, errlen, "%s: page %d: truncated or corrupt image data (row %u)%s%s",
+                     path, page, (unsigned)r, tiff_msg[0] ? ": " : "", tiff_msg);
+            _TIFFfree(line);
+            return 2;
+        }
+        for (x = 0; x < w; x++) {
+            float v;
+            if (bps == 8)
+                v = ((const uint8_t *)line)[x];
+            else if (bps == 16 && fmt == SAMPLEFORMAT_INT)
+                v = ((const int16_t *)line)[x];
+            else if (bps == 16)
+                v = ((const uint16_t *)line)[x];
+            else if (fmt == SAMPLEFORMAT_IEEEFP)
+                v = ((const float *)line)[x];
+            else
+                v = (float)((const uint32_t *)line)[x];
+            if (!isfinite(v)) {
+                snprintf(err, errlen, "%s: page %d: non-finite pixel value (%s) at x = %u, y = %u "
+                         "(the detector needs finite values)", path, page, isnan(v) ? "NaN" : "Inf",
+                         (unsigned)x, (unsigned)r);
+                _TIFFfree(line);
+                return 2;
+            }
+            plane[(size_t)r * w + x] = v;
+        }
+    }
+    _TIFFfree(line);
+    return 0;
+}
+
 /* Reads every page of one TIFF file. pages_out planes of nx*ny are appended to *buf
  * (grown). First file sets nx, ny and the format; later files must match. */
 static int read_file(const char *path, skein_tool_stack *st, float **buf, size_t *nplanes,
@@ -116,16 +229,14 @@ static int read_file(const char *path, skein_tool_stack *st, float **buf, size_t
                      size_t errlen)
 {
     TIFF *tif;
-    int page = 0;
+    int page = 0, rc = 0;
+    FILE *f;
     tiff_handlers();
-    {
-        FILE *f = fopen(path, "rb");
-        if (!f) {
-            snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-            return 2;
-        }
-        fclose(f);
+    if (!(f = fopen(path, "rb"))) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return 2;
     }
+    fclose(f);
     tif = TIFFOpen(path, "r");
     if (!tif) {
         snprintf(err, errlen, "%s: not a readable TIFF file%s%s", path, tiff_msg[0] ? ": " : "",
@@ -133,135 +244,42 @@ static int read_file(const char *path, skein_tool_stack *st, float **buf, size_t
         return 2;
     }
     do {
-        uint32_t w = 0, h = 0, r;
-        uint16_t bps = 0, spp = 1, fmt = SAMPLEFORMAT_UINT, planar = PLANARCONFIG_CONTIG;
-        tdata_t line;
-        float *plane;
-        TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &w);
-        TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &h);
-        TIFFGetFieldDefaulted(tif, TIFFTAG_BITSPERSAMPLE, &bps);
-        TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
-        TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLEFORMAT, &fmt);
-        TIFFGetFieldDefaulted(tif, TIFFTAG_PLANARCONFIG, &planar);
-        if (spp != 1) {
-            snprintf(err, errlen, "%s: page %d: unsupported sample format (%u samples per pixel; "
-                     "grey images only)", path, page, (unsigned)spp);
-            TIFFClose(tif);
-            return 2;
-        }
-        if (!((bps == 8 && fmt == SAMPLEFORMAT_UINT) || (bps == 16 && fmt == SAMPLEFORMAT_UINT) ||
-              (bps == 16 && fmt == SAMPLEFORMAT_INT) || (bps == 32 && fmt == SAMPLEFORMAT_UINT) ||
-              (bps == 32 && fmt == SAMPLEFORMAT_IEEEFP))) {
-            snprintf(err, errlen, "%s: page %d: unsupported sample format (%u bits, format %u; "
-                     "supported: 8/16/32-bit unsigned, 16-bit signed, 32-bit float)",
-                     path, page, (unsigned)bps, (unsigned)fmt);
-            TIFFClose(tif);
-            return 2;
-        }
-        if (TIFFIsTiled(tif)) {
-            snprintf(err, errlen, "%s: page %d: unsupported layout (tiled TIFF)", path, page);
-            TIFFClose(tif);
-            return 2;
-        }
-        if (w < 3 || h < 3) {
-            snprintf(err, errlen, "%s: page %d: image of %ux%u px is smaller than the 3x3 px the "
-                     "DoG detector needs", path, page, (unsigned)w, (unsigned)h);
-            TIFFClose(tif);
-            return 2;
-        }
-        if (w > SKEIN_TRACK_MAX_LINE || h > SKEIN_TRACK_MAX_LINE ||
-            (double)w * h > SKEIN_TRACK_MAX_VOXELS) {
-            /* refuse before allocating: a huge declared size is a limit, not "out of memory" */
-            snprintf(err, errlen, "%s: page %d: image of %ux%u px exceeds this build's limits "
-                     "(SKEIN_TRACK_MAX_LINE = %ld px a side, SKEIN_TRACK_MAX_VOXELS = %ld per "
-                     "frame; see skein info)", path, page, (unsigned)w, (unsigned)h,
-                     (long)SKEIN_TRACK_MAX_LINE, (long)SKEIN_TRACK_MAX_VOXELS);
-            TIFFClose(tif);
-            return 2;
-        }
-        if (first && page == 0) {
-            char *d = NULL;
-            st->nx = (int)w;
-            st->ny = (int)h;
-            st->bits = bps;
-            st->sample_float = fmt == SAMPLEFORMAT_IEEEFP;
-            st->big_endian = TIFFIsBigEndian(tif) ? 1 : 0;
-            if (desc_out && TIFFGetField(tif, TIFFTAG_IMAGEDESCRIPTION, &d) && d) {
-                strncpy(desc_out, d, desc_len - 1);
-                desc_out[desc_len - 1] = 0;
-            }
-            {
-                float xr = 0, yr = 0;
-                if (TIFFGetField(tif, TIFFTAG_XRESOLUTION, &xr) && xr > 0 &&
-                    TIFFGetField(tif, TIFFTAG_YRESOLUTION, &yr) && yr > 0) {
-                    st->cal[0] = 1.0 / xr;
-                    st->cal[1] = 1.0 / yr;
-                    st->has_cal = 1;
-                }
-            }
-        } else if ((int)w != st->nx || (int)h != st->ny) {
+        uint32_t w, h;
+        uint16_t bps, fmt;
+        if ((rc = check_page(tif, path, page, &w, &h, &bps, &fmt, err, errlen)) != 0)
+            break;
+        if (first && page == 0)
+            first_page(tif, st, w, h, bps, fmt, desc_out, desc_len);
+        else if ((int)w != st->nx || (int)h != st->ny) {
             snprintf(err, errlen, "%s: page %d: size %ux%u differs from the first plane %dx%d",
                      path, page, (unsigned)w, (unsigned)h, st->nx, st->ny);
-            TIFFClose(tif);
-            return 2;
+            rc = 2;
+            break;
         }
         if (*nplanes + 1 > *cap) {
             size_t nc = *cap ? 2 * *cap : 64;
             float *nb = realloc(*buf, nc * (size_t)w * h * sizeof(float));
             if (!nb) {
-                snprintf(err, errlen, "%s: out of memory", path);
-                TIFFClose(tif);
-                return 2;
+                snprintf(err, errlen, "%s: out of memory for %lu planes of %ux%u px", path,
+                         (unsigned long)nc, (unsigned)w, (unsigned)h);
+                rc = 2;
+                break;
             }
             *buf = nb;
             *cap = nc;
         }
-        plane = *buf + *nplanes * (size_t)w * h;
-        line = _TIFFmalloc(TIFFScanlineSize(tif));
-        for (r = 0; r < h; r++) {
-            uint32_t x;
-            if (TIFFReadScanline(tif, line, r, 0) < 0) {
-                snprintf(err, errlen, "%s: page %d: truncated or corrupt image data (row %u)%s%s",
-                         path, page, (unsigned)r, tiff_msg[0] ? ": " : "", tiff_msg);
-                _TIFFfree(line);
-                TIFFClose(tif);
-                return 2;
-            }
-            for (x = 0; x < w; x++) {
-                float v;
-                if (bps == 8)
-                    v = ((const uint8_t *)line)[x];
-                else if (bps == 16 && fmt == SAMPLEFORMAT_INT)
-                    v = ((const int16_t *)line)[x];
-                else if (bps == 16)
-                    v = ((const uint16_t *)line)[x];
-                else if (fmt == SAMPLEFORMAT_IEEEFP) {
-                    v = ((const float *)line)[x];
-                    if (!isfinite(v)) {
-                        snprintf(err, errlen, "%s: page %d: non-finite pixel value (%s) at x = %u, "
-                                 "y = %u (the detector needs finite values)", path, page,
-                                 isnan(v) ? "NaN" : "Inf", (unsigned)x, (unsigned)r);
-                        _TIFFfree(line);
-                        TIFFClose(tif);
-                        return 2;
-                    }
-                }
-                else
-                    v = (float)((const uint32_t *)line)[x];
-                plane[(size_t)r * w + x] = v;
-            }
-        }
-        _TIFFfree(line);
+        if ((rc = read_rows(tif, path, page, w, h, bps, fmt, *buf + *nplanes * (size_t)w * h, err,
+                            errlen)) != 0)
+            break;
         (*nplanes)++;
         page++;
     } while (TIFFReadDirectory(tif));
-    if (tiff_msg[0] && page == 0) {
+    if (!rc && tiff_msg[0] && page == 0) {
         snprintf(err, errlen, "%s: %s", path, tiff_msg);
-        TIFFClose(tif);
-        return 2;
+        rc = 2;
     }
     TIFFClose(tif);
-    return 0;
+    return rc;
 }
 
 static int cmpstr(const void *a, const void *b)
@@ -275,12 +293,144 @@ static int has_tif_ext(const char *n)
     return (l > 4 && (!strcasecmp(n + l - 4, ".tif"))) || (l > 5 && !strcasecmp(n + l - 5, ".tiff"));
 }
 
+/* The .tif/.tiff names of a folder, sorted, as "path/name" (malloc'd). 0 or 2. */
+static int list_folder(const char *path, char ***names_out, size_t *nn_out, char *err, size_t errlen)
+{
+    DIR *d = opendir(path);
+    struct dirent *e;
+    char **names = NULL;
+    size_t nn = 0, ncap = 0, i;
+    int oom = 0;
+    if (!d) {
+        snprintf(err, errlen, "%s: cannot open directory: %s", path, strerror(errno));
+        return 2;
+    }
+    while (!oom && (e = readdir(d)) != NULL) {
+        char **nb;
+        if (e->d_name[0] == '.' || !has_tif_ext(e->d_name))
+            continue;
+        if (nn + 1 > ncap) {
+            ncap = ncap ? 2 * ncap : 64;
+            if (!(nb = realloc(names, ncap * sizeof(char *)))) {
+                oom = 1;
+                break;
+            }
+            names = nb;
+        }
+        if (!(names[nn] = malloc(strlen(path) + strlen(e->d_name) + 2)))
+            oom = 1;
+        else
+            sprintf(names[nn++], "%s/%s", path, e->d_name);
+    }
+    closedir(d);
+    if (nn == 0 || oom) {
+        snprintf(err, errlen, oom ? "%s: out of memory listing the directory"
+                                  : "%s: directory holds no .tif/.tiff files", path);
+        for (i = 0; i < nn; i++)
+            free(names[i]);
+        free(names);
+        return 2;
+    }
+    qsort(names, nn, sizeof(char *), cmpstr);
+    *names_out = names;
+    *nn_out = nn;
+    return 0;
+}
+
+/* A folder of TIFFs: one file per frame, each with the same number of planes (z). */
+static int read_folder(const char *path, skein_tool_stack *st, float **buf, char *desc,
+                       size_t desc_len, char *err, size_t errlen)
+{
+    char **names;
+    size_t nn, i, np = 0, cap = 0;
+    int nz = -1, rc;
+    if ((rc = list_folder(path, &names, &nn, err, errlen)) != 0)
+        return rc;
+    snprintf(st->first_file, sizeof st->first_file, "%s", names[0] + strlen(path) + 1);
+    for (i = 0; i < nn && !rc; i++) {
+        size_t before = np;
+        rc = read_file(names[i], st, buf, &np, &cap, i == 0, i == 0 ? desc : NULL, desc_len, err,
+                       errlen);
+        if (!rc && nz < 0)
+            nz = (int)(np - before);
+        else if (!rc && (int)(np - before) != nz) {
+            snprintf(err, errlen, "%s: %d planes, the first file has %d", names[i],
+                     (int)(np - before), nz);
+            rc = 2;
+        }
+    }
+    for (i = 0; i < nn; i++)
+        free(names[i]);
+    free(names);
+    st->nt = (int)nn;
+    st->nz = nz;
+    st->channels = 1;
+    return rc;
+}
+
+/* One file: an ImageJ hyperstack (XYCZT; one channel kept) or plain pages, one per frame. */
+static int read_hyperstack(const char *path, int channel, skein_tool_stack *st, float **buf,
+                           char *desc, size_t desc_len, char *err, size_t errlen)
+{
+    size_t np = 0, cap = 0;
+    int images, ch, sl, fr, rc = read_file(path, st, buf, &np, &cap, 1, desc, desc_len, err, errlen);
+    if (rc)
+        return rc;
+    images = desc_int(desc, "images", (int)np);
+    ch = desc_int(desc, "channels", 1);
+    sl = desc_int(desc, "slices", 1);
+    fr = desc_int(desc, "frames", 0);
+    if (!strstr(desc, "ImageJ=")) {
+        ch = 1;
+        sl = 1;
+        fr = (int)np; /* a plain multi-page TIFF: one page per frame */
+    } else if (fr == 0)
+        fr = (int)np / (ch * sl > 0 ? ch * sl : 1);
+    if (ch < 1 || sl < 1 || fr < 1 || (size_t)ch * sl * fr != np || images != (int)np) {
+        snprintf(err, errlen, "%s: ImageJ metadata (images=%d channels=%d slices=%d frames=%d) "
+                 "does not match the %lu pages (truncated file?)", path, images, ch, sl, fr,
+                 (unsigned long)np);
+        return 2;
+    }
+    if (channel < 0 || channel >= ch) {
+        snprintf(err, errlen, "%s: channel %d requested, the file has %d", path, channel + 1, ch);
+        return 2;
+    }
+    st->channels = ch;
+    st->nz = sl;
+    st->nt = fr;
+    if (ch > 1) {
+        /* keep one channel: page index = (t * slices + z) * channels + c */
+        size_t plane = (size_t)st->nx * st->ny, k, t, z;
+        for (t = 0; t < (size_t)fr; t++)
+            for (z = 0; z < (size_t)sl; z++) {
+                k = (t * sl + z) * ch + (size_t)channel;
+                memmove(*buf + (t * sl + z) * plane, *buf + k * plane, plane * sizeof(float));
+            }
+    }
+    return 0;
+}
+
+/* z step, frame interval and unit of the ImageJ description. */
+static void apply_description(const char *desc, skein_tool_stack *st)
+{
+    double sp = desc_dbl(desc, "spacing", 0), fi = desc_dbl(desc, "finterval", 0);
+    if (sp > 0)
+        st->cal[2] = sp;
+    if (fi > 0) {
+        st->dt = fi;
+        st->has_dt = 1;
+    }
+    desc_str(desc, "unit", st->unit, sizeof st->unit);
+    if (!strcmp(st->unit, "\\u00B5m") || !strcmp(st->unit, "micron"))
+        strcpy(st->unit, "um");
+}
+
 int skein_tool_stack_read(const char *path, int channel, skein_tool_stack *st, char *err,
                           size_t errlen)
 {
     struct stat sb;
     float *buf = NULL;
-    size_t np = 0, cap = 0;
     char desc[4096];
     int rc;
     memset(st, 0, sizeof *st);
@@ -291,115 +441,14 @@ int skein_tool_stack_read(const char *path, int channel, skein_tool_stack *st, c
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return 2;
     }
-    if (S_ISDIR(sb.st_mode)) {
-        DIR *d = opendir(path);
-        struct dirent *e;
-        char **names = NULL;
-        size_t nn = 0, ncap = 0, i;
-        int nz = -1;
-        if (!d) {
-            snprintf(err, errlen, "%s: cannot open directory: %s", path, strerror(errno));
-            return 2;
-        }
-        while ((e = readdir(d)) != NULL) {
-            if (e->d_name[0] == '.' || !has_tif_ext(e->d_name))
-                continue;
-            if (nn + 1 > ncap) {
-                ncap = ncap ? 2 * ncap : 64;
-                names = realloc(names, ncap * sizeof(char *));
-            }
-            names[nn] = malloc(strlen(path) + strlen(e->d_name) + 2);
-            sprintf(names[nn], "%s/%s", path, e->d_name);
-            nn++;
-        }
-        closedir(d);
-        if (nn == 0) {
-            snprintf(err, errlen, "%s: directory holds no .tif/.tiff files", path);
-            free(names);
-            return 2;
-        }
-        qsort(names, nn, sizeof(char *), cmpstr);
-        snprintf(st->first_file, sizeof st->first_file, "%s", names[0] + strlen(path) + 1);
-        rc = 0;
-        for (i = 0; i < nn && !rc; i++) {
-            size_t before = np;
-            rc = read_file(names[i], st, &buf, &np, &cap, i == 0, i == 0 ? desc : NULL, sizeof desc,
-                           err, errlen);
-            if (!rc) {
-                if (nz < 0)
-                    nz = (int)(np - before);
-                else if ((int)(np - before) != nz) {
-                    snprintf(err, errlen, "%s: %d planes, the first file has %d", names[i],
-                             (int)(np - before), nz);
-                    rc = 2;
-                }
-            }
-        }
-        for (i = 0; i < nn; i++)
-            free(names[i]);
-        free(names);
-        if (rc) {
-            free(buf);
-            return rc;
-        }
-        st->nt = (int)nn;
-        st->nz = nz;
-        st->channels = 1;
-    } else {
-        int images, ch, sl, fr;
-        rc = read_file(path, st, &buf, &np, &cap, 1, desc, sizeof desc, err, errlen);
-        if (rc) {
-            free(buf);
-            return rc;
-        }
-        images = desc_int(desc, "images", (int)np);
-        ch = desc_int(desc, "channels", 1);
-        sl = desc_int(desc, "slices", 1);
-        fr = desc_int(desc, "frames", 0);
-        if (!strstr(desc, "ImageJ=")) {
-            ch = 1;
-            sl = 1;
-            fr = (int)np; /* a plain multi-page TIFF: one page per frame */
-        } else if (fr == 0) {
-            fr = (int)np / (ch * sl > 0 ? ch * sl : 1);
-        }
-        if (ch < 1 || sl < 1 || fr < 1 || (size_t)ch * sl * fr != np || images != (int)np) {
-            snprintf(err, errlen, "%s: ImageJ metadata (images=%d channels=%d slices=%d frames=%d) "
-                     "does not match the %lu pages (truncated file?)", path, images, ch, sl, fr,
-                     (unsigned long)np);
-            free(buf);
-            return 2;
-        }
-        if (channel < 0 || channel >= ch) {
-            snprintf(err, errlen, "%s: channel %d requested, the file has %d", path, channel + 1, ch);
-            free(buf);
-            return 2;
-        }
-        st->channels = ch;
-        st->nz = sl;
-        st->nt = fr;
-        if (ch > 1) {
-            /* keep one channel: page index = (t * slices + z) * channels + c */
-            size_t plane = (size_t)st->nx * st->ny, k, t, z;
-            for (t = 0; t < (size_t)fr; t++)
-                for (z = 0; z < (size_t)sl; z++) {
-                    k = (t * sl + z) * ch + (size_t)channel;
-                    memmove(buf + (t * sl + z) * plane, buf + k * plane, plane * sizeof(float));
-                }
-        }
+    rc = S_ISDIR(sb.st_mode) ? read_folder(path, st, &buf, desc, sizeof desc, err, errlen)
+                             : read_hyperstack(path, channel, st, &buf, desc, sizeof desc, err, errlen);
+    if (rc) {
+        free(buf);
+        return rc;
     }
-    if (desc[0]) {
-        double sp = desc_dbl(desc, "spacing", 0), fi = desc_dbl(desc, "finterval", 0);
-        if (sp > 0)
-            st->cal[2] = sp;
-        if (fi > 0) {
-            st->dt = fi;
-            st->has_dt = 1;
-        }
-        desc_str(desc, "unit", st->unit, sizeof st->unit);
-        if (!strcmp(st->unit, "\\u00B5m") || !strcmp(st->unit, "micron"))
-            strcpy(st->unit, "um");
-    }
+    if (desc[0])
+        apply_description(desc, st);
     st->data = buf;
     return 0;
 }
