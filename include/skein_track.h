@@ -244,7 +244,7 @@ typedef struct skein_track_bins {
     double theta_all;                           /* same over the whole window */
     double v1_all, v2_all, speed_all;           /* vector mean and mean speed */
     double v2_se;                               /* standard error of v2_all over nodes */
-    int handedness;                             /* +1, -1; 0 when |v2_all| <= 2 v2_se or
+    int handedness;                             /* +1, -1; 0 when |v2_all| <= 3 v2_se or
                                                    1e-9 speed_all (no resolved rotation) */
     double max_curl;                            /* max |dvy/dx - dvx/dy| over window nodes */
     int vortex;                                 /* 1 if max_curl > the threshold given */

@@ -478,9 +478,10 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
         double var = (s22 - s2 * s2 / nall) / (nall - 1);
         out->v2_se = sqrt(var > 0 ? var / nall : 0.0);
     }
-    /* a transverse mean within two standard errors of zero (or at rounding level) has no
-     * sign: no rotation about the long axis is resolved */
-    if (nall > 0 && fabs(out->v2_all) > 2.0 * out->v2_se && fabs(out->v2_all) > 1e-9 * out->speed_all)
+    /* a transverse mean within three standard errors of zero (or at rounding level) has no
+     * sign: no rotation about the long axis is resolved. Three, not two: neighbouring nodes
+     * share tracers, so the node means are not independent and v2_se is a lower bound. */
+    if (nall > 0 && fabs(out->v2_all) > 3.0 * out->v2_se && fabs(out->v2_all) > 1e-9 * out->speed_all)
         out->handedness = out->v2_all > 0 ? -slab_side : slab_side;
     else
         out->handedness = 0;

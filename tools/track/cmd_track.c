@@ -359,6 +359,29 @@ static void link_warnings(const track_opts *o, const skein_track_spot *s, long n
                 "a little above the largest frame-to-frame displacement)\n", o->lp.max_link, sp);
 }
 
+/* The counts the linker's workspace is sized for, checked first so the message names the
+ * limit that is exceeded. 0 or exit 2. */
+static int link_limits(const char *src, const spot_table *t)
+{
+    long k, maxf = 0;
+    for (k = 0; k < t->n; k++)
+        if (t->s[k].frame > maxf)
+            maxf = t->s[k].frame;
+    if (t->n > SKEIN_TRACK_MAX_SPOTS) {
+        fprintf(stderr, "skein track: %s: %ld spots exceed SKEIN_TRACK_MAX_SPOTS = %ld of this "
+                "build (see skein info; link fewer frames at a time or rebuild)\n", src, t->n,
+                (long)SKEIN_TRACK_MAX_SPOTS);
+        return SKEIN_EXIT_USAGE;
+    }
+    if (maxf >= SKEIN_TRACK_MAX_FRAMES) {
+        fprintf(stderr, "skein track: %s: frame %ld exceeds SKEIN_TRACK_MAX_FRAMES = %ld of this "
+                "build (frames 0..%ld; see skein info)\n", src, maxf, (long)SKEIN_TRACK_MAX_FRAMES,
+                (long)SKEIN_TRACK_MAX_FRAMES - 1);
+        return SKEIN_EXIT_USAGE;
+    }
+    return 0;
+}
+
 static int link_spots(const track_opts *o, const char *src, spot_table *t, skein_track_link **out,
                       long *nl)
 {
@@ -373,6 +396,11 @@ static int link_spots(const track_opts *o, const char *src, spot_table *t, skein
         free(ws); free(l);
         return SKEIN_EXIT_RUNTIME;
     }
+    if (link_limits(src, t)) {
+        free(ws);
+        free(l);
+        return SKEIN_EXIT_USAGE;
+    }
     link_warnings(o, t->s, t->n);
     if (o->linker_nn)
         st = skein_track_nn_link(&o->lp, t->s, t->n, ws, l, cap, nl);
@@ -381,8 +409,9 @@ static int link_spots(const track_opts *o, const char *src, spot_table *t, skein
     free(ws);
     if (st != SKEIN_OK) {
         fprintf(stderr, "skein track: %s: linking failed: %s%s\n", src, skein_status_str(st),
-                st == SKEIN_ERR_LIMIT ? " (more spots, frames, candidates or a larger assignment "
-                "component than this build allows: see skein info, SKEIN_TRACK_*)" :
+                st == SKEIN_ERR_LIMIT ? " (more candidate pairs than SKEIN_TRACK_MAX_CANDIDATES, "
+                "or an assignment component above SKEIN_TRACK_LAP_MAX_ROWS / _COLS / _CELLS of this "
+                "build: a smaller --max-link or gap distance shrinks both; see skein info)" :
                 st == SKEIN_ERR_ARG ? " (duplicate spot ids or bad parameters)" : "");
         free(l);
         return st == SKEIN_ERR_ARG || st == SKEIN_ERR_LIMIT ? SKEIN_EXIT_USAGE : SKEIN_EXIT_RUNTIME;

@@ -266,7 +266,7 @@ static int write_bins(const skein_tool_track_opts *o, const skein_track_bins *b,
     if (b->handedness)
         fprintf(summary, "handedness = %+d\n", b->handedness);
     else
-        fprintf(summary, "handedness = 0 (undefined: v_trans_mean within 2 standard errors of 0)\n");
+        fprintf(summary, "handedness = 0 (undefined: v_trans_mean within 3 standard errors of 0)\n");
     fprintf(summary, "max_curl = %.9g\nmax_curl_threshold = %.9g\nvortex = %d\n", b->max_curl,
             o->max_curl, b->vortex);
     if (b->vortex)

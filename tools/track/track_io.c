@@ -303,7 +303,7 @@ int skein_tool_read_spots(const char *path, skein_track_spot **spots, long *n, i
         if (i < 3 && *n == 0 && isnan(r[cid]) && isnan(r[cf]))
             continue;
         if (!isfinite(r[cid]) || !isfinite(r[cf]) || !isfinite(r[cx]) || !isfinite(r[cy]) ||
-            (cz >= 0 && !isfinite(r[cz])) || r[cf] < 0 || r[cf] != floor(r[cf])) {
+            (cz >= 0 && !isfinite(r[cz])) || r[cf] < 0 || r[cf] != floor(r[cf]) || r[cf] > 2147483647.0) {
             snprintf(err, errlen, "%s: data row %ld: bad id, frame or position", path, i + 1);
             free(*spots);
             *spots = NULL;
