@@ -63,6 +63,9 @@ check "reversed rotation: handedness -1" '[ "$(val "$T/sm/summary.txt" handednes
 $S track "$T/synm.tif" --radius 1.0 --threshold 20 --max-link 2 --boundary "$T/outm.csv" --posterior "$P" --slab-side -1 -o "$T/sm2" 2> /dev/null
 check "slab on the -z side flips the reading: handedness +1" '[ "$(val "$T/sm2/summary.txt" handedness)" = +1 ]'
 
+absT=$(cd "$T" && pwd -P)
+check "tracks.xml of a file input names it and its absolute folder" "grep -q 'ImageData filename=\"syn0.tif\" folder=\"$absT/\"' '$T/s0/tracks.xml'"
+
 # ---- a sampled flow (the CSV `skein sample` writes): the same rotation on a grid ---------
 awk 'BEGIN{print "x,y,z,ux,uy,uz"; w=0.005; for(x=-60;x<=60;x+=6) for(y=-30;y<=30;y+=6) for(z=16;z<=30;z+=2) printf "%g,%g,%g,%g,%g,%g\n",x,y,z,0,-w*z,w*y}' > "$T/samp.csv"
 $S synth -o "$T/sc.tif" --boundary "$T/sc.csv" --flow "csv:$T/samp.csv" --seed 5 2> "$T/err" || { cat "$T/err"; fail=1; }
