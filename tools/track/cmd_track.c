@@ -532,7 +532,9 @@ static int read_spot_file(const char *path, spot_table *t, skein_tool_timing *ft
         if (!rc) {
             ft->dt = info.dt;
             snprintf(ft->source, sizeof ft->source, "%.130s timeinterval", path);
-            snprintf(ft->meta, sizeof ft->meta, "input = %s\n", path);
+            snprintf(ft->meta, sizeof ft->meta, "input = %s\npixel_size = %.9g,%.9g,%.9g %s (%s "
+                     "ImageData)\n", path, info.cal[0], info.cal[1], info.cal[2],
+                     info.unit[0] ? info.unit : "pixel", path);
             if (info.n_invisible)
                 fprintf(stderr, "skein track: note: %s: %ld invisible spots (VISIBILITY=\"0\") "
                         "dropped\n", path, info.n_invisible);
@@ -632,7 +634,9 @@ static int run_flow(const track_opts *o)
     fprintf(f, "# skein track flow summary\nsoftware = skein %d.%d.%d (preset %s)\nlinks_input = %s\n",
             SKEIN_VERSION_MAJOR, SKEIN_VERSION_MINOR, SKEIN_VERSION_PATCH, SKEIN_PRESET_NAME, o->input);
     if (o->frame_interval > 0)
-        fprintf(f, "frame_interval = %.9g s (command line)\n", o->frame_interval);
+        fprintf(f, "frame_interval = %.9g s (command line%s)\n", o->frame_interval,
+                ft.dt > 0 ? "; velocities rescaled from the links' interval"
+                          : "; the links state none: their velocities are used as given");
     {
         /* the detector and linker settings that made the links, as their header records them */
         char line[1200];
