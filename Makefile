@@ -1,6 +1,9 @@
 # skein build. Targets: all (default: build/libskein.a, build/skein), test, bench, demo,
-# install, clean. Knobs: PRESET=small|fine|oocyte|large  PORT=posix|null  LA=openblas|ref
+# install, clean. Knobs: PRESET=tiny|small|fine|oocyte|large  PORT=posix|null  LA=openblas|ref
 # B=<build dir> (default build; helpers may use their own)  CC, CFLAGS, LDFLAGS, PREFIX.
+# Cross builds: CC=<triplet>-gcc (e.g. arm-none-eabi-gcc, aarch64-linux-gnu-gcc) makes ar, nm
+# and pkg-config the triplet's too (override with AR=, NM=, PKG_CONFIG=); tools/deps_cross.sh
+# installs the toolchains.
 PRESET ?= oocyte
 PORT   ?= posix
 LA     ?= openblas
@@ -15,8 +18,8 @@ WARN := -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-
 # part of the determinism contract, the same in every build of a preset.
 FPFLAGS := -ffp-contract=fast -fopenmp-simd
 
-ifeq ($(filter $(PRESET),small fine oocyte large),)
-$(error PRESET must be small, fine, oocyte or large (got '$(PRESET)'))
+ifeq ($(filter $(PRESET),tiny small fine oocyte large),)
+$(error PRESET must be tiny, small, fine, oocyte or large (got '$(PRESET)'))
 endif
 ifeq ($(filter $(PORT),posix null),)
 $(error PORT must be posix or null (got '$(PORT)'))
@@ -24,6 +27,20 @@ endif
 ifeq ($(filter $(LA),openblas ref),)
 $(error LA must be openblas or ref (got '$(LA)'))
 endif
+
+# Cross tools from CC's triplet prefix ("" for a native cc/gcc/clang). The symbol checks must
+# read the target's objects with the target's nm; the multi-arch .pc files live per triplet.
+CROSS := $(patsubst %gcc,%,$(filter %-gcc,$(notdir $(CC))))
+ifneq ($(CROSS),)
+ifeq ($(origin AR),default)
+AR := $(CROSS)ar
+endif
+NM ?= $(CROSS)nm
+PKG_CONFIG ?= PKG_CONFIG_LIBDIR=/usr/lib/$(CROSS:%-=%)/pkgconfig:/usr/share/pkgconfig pkg-config
+endif
+NM         ?= nm
+PKG_CONFIG ?= pkg-config
+export NM
 
 PRESET_DEF := -DSKEIN_PRESET_$(shell echo $(PRESET) | tr a-z A-Z)
 LA_NAME    := $(if $(filter ref,$(LA)),reference,openblas)
@@ -38,7 +55,7 @@ HOST_CFLAGS := $(WARN) $(OPT) $(FPFLAGS) -g $(DEFS) $(HOST_INC) $(CFLAGS) -D_POS
 
 LIBS_LA  := $(if $(filter openblas,$(LA)),-lopenblas,)
 LIBS_SYS := $(LIBS_LA) -lm $(if $(filter posix,$(PORT)),-lpthread,)
-HOST_LIBS := $(LIBS_SYS) $(shell pkg-config --libs libtiff-4 2>/dev/null || echo -ltiff) -lexpat
+HOST_LIBS := $(LIBS_SYS) $(shell $(PKG_CONFIG) --libs libtiff-4 2>/dev/null || echo -ltiff) -lexpat
 
 O := $(B)/obj/$(PRESET)-$(PORT)-$(LA)
 
@@ -86,25 +103,25 @@ $(O)/port/%.o: port/%.c
 	$(CC) $(ALL_CFLAGS) $(if $(filter posix,$(PORT)),-D_POSIX_C_SOURCE=200809L -pthread,) -MMD -MP -c $< -o $@
 $(O)/tools/%.o: tools/%.c
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) $(shell pkg-config --cflags libtiff-4 2>/dev/null) -MMD -MP -c $< -o $@
+	$(CC) $(HOST_CFLAGS) $(shell $(PKG_CONFIG) --cflags libtiff-4 2>/dev/null) -MMD -MP -c $< -o $@
 $(O)/tests/%.o: tests/%.c
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) -Itests -MMD -MP -c $< -o $@
 
 $(LIB): $(CORE_OBJ) $(PORT_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	$(AR) rcs $@ $^
 	sh tests/check_symbols.sh $@ $(O)/core
-	@if nm -g --defined-only $@ | grep -q ' skein_track_'; then echo "libskein.a must not define skein_track_ symbols" >&2; exit 1; fi
+	@if $(NM) -g --defined-only $@ | grep -q ' skein_track_'; then echo "libskein.a must not define skein_track_ symbols" >&2; exit 1; fi
 
 $(TRACKLIB): $(TRACK_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	$(AR) rcs $@ $^
 	sh tests/check_symbols.sh $@ $(O)/core/track
 
 $(TOOLSLIB): $(TOOLS_OBJ)
 	@rm -f $@
-	ar rcs $@ $^
+	$(AR) rcs $@ $^
 
 $(DRIVER): $(O)/tools/main.o $(TOOLSLIB) $(TRACKLIB) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(HOST_LIBS) $(LDFLAGS)

@@ -3,7 +3,7 @@
  * How to override (first match wins):
  *   1. -DSKEIN_MAX_FIBERS=... on the compiler command line;
  *   2. a user header named by -DSKEIN_USER_CONFIG='"my_skein_config.h"', included first;
- *   3. a preset: make PRESET=small|oocyte|large defines SKEIN_PRESET_SMALL/_OOCYTE/_LARGE;
+ *   3. a preset: make PRESET=tiny|small|fine|oocyte|large defines SKEIN_PRESET_TINY/_SMALL/..;
  *   4. the defaults below (preset "oocyte").
  * Every size here changes the layout of the public structs: objects and libraries built with
  * different sizes must not be mixed (skein_build_info() and checkpoints record them).
@@ -17,12 +17,79 @@
 #endif
 
 #if defined(SKEIN_PRESET_SMALL) + defined(SKEIN_PRESET_OOCYTE) + defined(SKEIN_PRESET_LARGE) + \
-    defined(SKEIN_PRESET_FINE) > 1
-#error "skein: define at most one of SKEIN_PRESET_SMALL, _OOCYTE, _LARGE, _FINE"
+    defined(SKEIN_PRESET_FINE) + defined(SKEIN_PRESET_TINY) > 1
+#error "skein: define at most one of SKEIN_PRESET_TINY, _SMALL, _OOCYTE, _LARGE, _FINE"
 #endif
 
 /* ---- presets: only supply defaults, each still overridable one by one ---------------- */
-#if defined(SKEIN_PRESET_SMALL)
+#if defined(SKEIN_PRESET_TINY)
+/* A microcontroller-class target (e.g. a Cortex-M7 with 1 to 4 MB of RAM, serial null port):
+ * 16 fibers x 24 nodes (the single-fiber flutter case needs 24), a 320-node wall (a sphere's
+ * ring grid up to 12 x 24), 2 threads, the carpet, anchor table, analysis and tracking cut to
+ * their smallest useful sizes. `skein info` totals every caller-owned struct: <= 4 MB. Every size
+ * is given here (decimal literals: the ABI guard pastes them into a symbol name). */
+#define SKEIN_PRESET_NAME "tiny"
+#ifndef SKEIN_MAX_FIBERS
+#define SKEIN_MAX_FIBERS 16
+#endif
+#ifndef SKEIN_FIBER_NODES
+#define SKEIN_FIBER_NODES 24
+#endif
+#ifndef SKEIN_MAX_WALL_NODES
+#define SKEIN_MAX_WALL_NODES 320
+#endif
+#ifndef SKEIN_MAX_POINT_FORCES
+#define SKEIN_MAX_POINT_FORCES 4
+#endif
+#ifndef SKEIN_GMRES_RESTART
+#define SKEIN_GMRES_RESTART 20
+#endif
+#ifndef SKEIN_WALL_MAX_RINGS
+#define SKEIN_WALL_MAX_RINGS 12
+#endif
+#ifndef SKEIN_WALL_MAX_AZIMUTH
+#define SKEIN_WALL_MAX_AZIMUTH 24
+#endif
+#ifndef SKEIN_MAX_DENSE_WALL_NODES
+#define SKEIN_MAX_DENSE_WALL_NODES 32
+#endif
+#ifndef SKEIN_WALL_MAX_PROFILE
+#define SKEIN_WALL_MAX_PROFILE 128
+#endif
+#ifndef SKEIN_ANCHOR_TABLE_U
+#define SKEIN_ANCHOR_TABLE_U 256
+#endif
+#ifndef SKEIN_ANCHOR_TABLE_V
+#define SKEIN_ANCHOR_TABLE_V 16
+#endif
+#ifndef SKEIN_MAX_THREADS
+#define SKEIN_MAX_THREADS 2
+#endif
+#ifndef SKEIN_MAX_CARPET_NODES
+#define SKEIN_MAX_CARPET_NODES 32
+#endif
+#ifndef SKEIN_MAX_NUCLEUS_NODES
+#define SKEIN_MAX_NUCLEUS_NODES 32
+#endif
+#ifndef SKEIN_CARPET_MAX_UPSAMPLE
+#define SKEIN_CARPET_MAX_UPSAMPLE 1
+#endif
+#ifndef SKEIN_CARPET_MAX_INTERIOR
+#define SKEIN_CARPET_MAX_INTERIOR 64
+#endif
+#ifndef SKEIN_ANALYSIS_MAX_THETA
+#define SKEIN_ANALYSIS_MAX_THETA 16
+#endif
+#ifndef SKEIN_ANALYSIS_MAX_PHI
+#define SKEIN_ANALYSIS_MAX_PHI 32
+#endif
+#ifndef SKEIN_ANALYSIS_MAX_DEFECTS
+#define SKEIN_ANALYSIS_MAX_DEFECTS 8
+#endif
+#ifndef SKEIN_ANALYSIS_MAX_CURVE
+#define SKEIN_ANALYSIS_MAX_CURVE 65
+#endif
+#elif defined(SKEIN_PRESET_SMALL)
 #define SKEIN_PRESET_NAME "small"
 #ifndef SKEIN_MAX_FIBERS
 #define SKEIN_MAX_FIBERS 1024

@@ -15,6 +15,41 @@
 
 /* Maximum spots handed to one linker call (all frames of a movie). Range 16..16777216.
  * Preset small: 8192, otherwise 262144. Changes the size of skein_track_link_ws. */
+/* Preset tiny (a microcontroller-class target): tracking cut to a toy problem (256 spots,
+ * 64 frames, 4096 voxels), so the library's structs stay within the preset's 4 MB. */
+#if defined(SKEIN_PRESET_TINY)
+#ifndef SKEIN_TRACK_MAX_SPOTS
+#define SKEIN_TRACK_MAX_SPOTS 256
+#endif
+#ifndef SKEIN_TRACK_MAX_FRAMES
+#define SKEIN_TRACK_MAX_FRAMES 64
+#endif
+#ifndef SKEIN_TRACK_MAX_VOXELS
+#define SKEIN_TRACK_MAX_VOXELS 4096
+#endif
+#ifndef SKEIN_TRACK_MAX_KERNEL
+#define SKEIN_TRACK_MAX_KERNEL 64
+#endif
+#ifndef SKEIN_TRACK_MAX_LINE
+#define SKEIN_TRACK_MAX_LINE 256
+#endif
+#ifndef SKEIN_TRACK_MAX_CANDIDATES
+#define SKEIN_TRACK_MAX_CANDIDATES 1024
+#endif
+#ifndef SKEIN_TRACK_LAP_MAX_ROWS
+#define SKEIN_TRACK_LAP_MAX_ROWS 64
+#endif
+#ifndef SKEIN_TRACK_LAP_MAX_COLS
+#define SKEIN_TRACK_LAP_MAX_COLS 128
+#endif
+#ifndef SKEIN_TRACK_LAP_MAX_CELLS
+#define SKEIN_TRACK_LAP_MAX_CELLS 2048
+#endif
+#ifndef SKEIN_TRACK_MAX_BINS
+#define SKEIN_TRACK_MAX_BINS 16
+#endif
+#endif
+
 #ifndef SKEIN_TRACK_MAX_SPOTS
 #if defined(SKEIN_PRESET_SMALL)
 #define SKEIN_TRACK_MAX_SPOTS 8192

@@ -34,10 +34,28 @@ void skein_port_shutdown(void);
  * Never feed it into a result. */
 uint64_t skein_port_clock_ns(void);
 
+/* Free-running cycle counter where the CPU has one, for profiling only (0 otherwise); its
+ * rate is the counter's, not necessarily the core clock's:
+ *   x86-64 (both ports): RDTSC, the invariant time-stamp counter (constant rate, about the
+ *     nominal clock; unaffected by frequency scaling);
+ *   aarch64 (both ports): CNTVCT_EL0, the generic timer's virtual count (fixed frequency,
+ *     CNTFRQ_EL0, typically 1 to 100 MHz; readable from user space on Linux);
+ *   Cortex-M3/M4/M7 (null port, bare metal): DWT_CYCCNT, true core cycles; the first call
+ *     enables the counter (DEMCR.TRCENA, DWT_CTRL.CYCCNTENA) and later calls extend its 32
+ *     bits to 64, so call it at least once per 2^32 cycles (8.9 s at 480 MHz).
+ * Never feed it into a result. */
+uint64_t skein_port_cycles(void);
+
 /* Optional trace hook: called with phase 1 at the start and 0 at the end of a named region
- * (the core marks its expensive kernels). NULL disables it (the default). */
-typedef void (*skein_port_trace_fn)(void *user, const char *region, int phase);
+ * (the core marks its expensive kernels), and with phase 2 inside a region to report work
+ * done (`work`: Stokeslet/stresslet interactions, i.e. target x source pairs; 0 for phases 1
+ * and 0). The hook is called only from the thread that installed it and never from inside
+ * skein_port_parallel_for (regions a kernel marks while it runs nested in a parallel pass are
+ * not reported; the caller marks the pass), so it sees a properly nested, single-threaded
+ * sequence. NULL disables it (the default). `region` points to a string literal. */
+typedef void (*skein_port_trace_fn)(void *user, const char *region, int phase, double work);
 void skein_port_set_trace(skein_port_trace_fn fn, void *user);
 void skein_port_trace(const char *region, int phase);
+void skein_port_trace_work(const char *region, double work);
 
 #endif

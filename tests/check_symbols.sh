@@ -1,9 +1,9 @@
 #!/bin/sh
 # Fails the build when libskein.a exports a symbol without the skein_ prefix, or when a
 # core/ object references an allocator, stdio output, exit, a clock, an RNG or the environment.
-# usage: check_symbols.sh LIB CORE_OBJ_DIR
-lib=$1; core=$2; rc=0
-bad=$(nm -g --defined-only "$lib" 2>/dev/null | awk 'NF==3 && $2 ~ /[TDBRCGSV]/ {print $3}' | grep -v '^skein_' | sort -u)
+# usage: check_symbols.sh LIB CORE_OBJ_DIR   (NM: the target's nm, default nm)
+lib=$1; core=$2; rc=0; NM=${NM:-nm}
+bad=$("$NM" -g --defined-only "$lib" 2>/dev/null | awk 'NF==3 && $2 ~ /[TDBRCGSV]/ {print $3}' | grep -v '^skein_' | sort -u)
 if [ -n "$bad" ]; then
     echo "check_symbols: $lib exports symbols without the skein_ prefix:" >&2
     echo "$bad" | sed 's/^/  /' >&2
@@ -12,7 +12,7 @@ fi
 forbidden='^(malloc|calloc|realloc|free|printf|fprintf|vprintf|vfprintf|puts|fputs|putchar|perror|exit|_exit|abort|rand|srand|random|drand48|time|clock|clock_gettime|gettimeofday|getenv|fopen|fwrite|fread)$'
 for o in $(find "$core" -name "*.o"); do
     [ -f "$o" ] || continue
-    hits=$(nm -u "$o" | awk '{print $NF}' | grep -E "$forbidden")
+    hits=$("$NM" -u "$o" | awk '{print $NF}' | grep -E "$forbidden")
     if [ -n "$hits" ]; then
         echo "check_symbols: core object $o references forbidden functions: $(echo $hits)" >&2
         rc=1

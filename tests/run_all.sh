@@ -3,7 +3,10 @@
 # (given SKEIN=<driver of the test preset> and SKEIN_MAIN=<build/skein>).
 # Prints a summary whose last line is "N passed, N failed".
 # usage: run_all.sh OBJDIR BUILDDIR [filter]
-objdir=$1; bdir=$2; filter=${3:-}
+# RUNNER (environment) prefixes each unit-test binary, e.g. RUNNER="qemu-aarch64 -L
+# /usr/aarch64-linux-gnu" for a cross build; the CLI scripts are then skipped (they run the
+# driver directly and need the host's python/VTK tools), and the summary says so.
+objdir=$1; bdir=$2; filter=${3:-}; runner=${RUNNER:-}
 passed=0; failed=0; failed_names=""
 log_dir="$objdir/test-logs"; mkdir -p "$log_dir"
 export SKEIN="$objdir/skein" SKEIN_MAIN="$bdir/skein" SKEIN_OBJDIR="$objdir" SKEIN_BUILD="$bdir"
@@ -12,7 +15,7 @@ for t in "$objdir"/tests/test_*; do
     case "$t" in *.o|*.d) continue;; esac
     name=$(basename "$t")
     [ -n "$filter" ] && case "$name" in *$filter*) ;; *) continue;; esac
-    "$t" > "$log_dir/$name.log" 2>&1; rc=$?
+    $runner "$t" > "$log_dir/$name.log" 2>&1; rc=$?
     cat "$log_dir/$name.log"
     p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log_dir/$name.log" | tail -n 1)
     f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log_dir/$name.log" | tail -n 1)
@@ -22,6 +25,7 @@ for t in "$objdir"/tests/test_*; do
 done
 for s in tests/cli_*.sh; do
     [ -f "$s" ] || continue
+    [ -n "$runner" ] && { echo "[ CLI SKIP ] $(basename "$s" .sh) (RUNNER=$runner)"; continue; }
     name=$(basename "$s" .sh)
     [ -n "$filter" ] && case "$name" in *$filter*) ;; *) continue;; esac
     sh "$s" > "$log_dir/$name.log" 2>&1; rc=$?

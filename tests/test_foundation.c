@@ -91,23 +91,77 @@ static void clock_is_monotonic(void **state)
 }
 
 static int trace_calls;
-static void trace_cb(void *user, const char *region, int phase)
+static double trace_work;
+static void trace_cb(void *user, const char *region, int phase, double work)
 {
     (void)user;
     (void)region;
-    (void)phase;
+    if (phase == 2)
+        trace_work += work;
     trace_calls++;
 }
 
 static void trace_hook_fires_and_can_be_removed(void **state)
 {
     (void)state;
+    trace_calls = 0;
+    trace_work = 0;
     skein_port_set_trace(trace_cb, 0);
     skein_port_trace("x", 1);
+    skein_port_trace_work("x", 12.0);
     skein_port_trace("x", 0);
     skein_port_set_trace(0, 0);
     skein_port_trace("x", 1);
-    assert_int_equal(trace_calls, 2);
+    assert_int_equal(trace_calls, 3);
+    assert_true(trace_work == 12.0);
+}
+
+/* A region marked inside a parallel pass (on any worker, the caller's chunk included) is
+ * not reported: the hook must see one single-threaded, nested sequence. */
+static void trace_range(void *ctx, size_t b, size_t e, int worker)
+{
+    (void)ctx;
+    (void)b;
+    (void)e;
+    (void)worker;
+    skein_port_trace("inner", 1);
+    skein_port_trace_work("inner", 1.0);
+    skein_port_trace("inner", 0);
+}
+
+static void trace_is_silent_inside_parallel_for(void **state)
+{
+    int threads;
+    (void)state;
+    for (threads = 1; threads <= 2; threads++) {
+        if (skein_port_set_threads(threads) != SKEIN_OK)
+            continue;
+        trace_calls = 0;
+        skein_port_set_trace(trace_cb, 0);
+        skein_port_trace("outer", 1);
+        assert_int_equal(skein_port_parallel_for(64, trace_range, 0), SKEIN_OK);
+        skein_port_trace("outer", 0);
+        skein_port_set_trace(0, 0);
+        assert_int_equal(trace_calls, 2);
+    }
+    skein_port_set_threads(1);
+}
+
+/* The cycle counter, where the CPU has one, moves forward (0 on other CPUs). */
+static void cycles_are_monotonic(void **state)
+{
+    uint64_t a = skein_port_cycles(), b;
+    volatile double x = 1.0;
+    int i;
+    (void)state;
+    for (i = 0; i < 100000; i++)
+        x = x * 1.0000001;
+    b = skein_port_cycles();
+#if defined(__x86_64__) || defined(__aarch64__)
+    assert_true(b > a);
+#else
+    assert_true(b >= a);
+#endif
 }
 
 int main(void)
@@ -118,6 +172,8 @@ int main(void)
         cmocka_unit_test(parallel_for_covers_every_index_once),
         cmocka_unit_test(clock_is_monotonic),
         cmocka_unit_test(trace_hook_fires_and_can_be_removed),
+        cmocka_unit_test(trace_is_silent_inside_parallel_for),
+        cmocka_unit_test(cycles_are_monotonic),
     };
     return cmocka_run_group_tests_name("foundation", tests, 0, 0);
 }

@@ -21,6 +21,7 @@
 #include "config.h"
 #include "fileio.h"
 #include "model.h"
+#include "run_profile.h"
 
 static volatile sig_atomic_t interrupted;
 
@@ -43,7 +44,7 @@ typedef struct run_ctx {
     FILE *log;
     uint64_t config_hash;
     long output_index, checkpoint_index;
-    int quiet, tty;
+    int quiet, tty, profile;
     uint64_t t0_ns;
     double t_start;
     char err[SKEIN_CFG_ERR_MAX];
@@ -122,14 +123,16 @@ static int series_row(run_ctx *r)
 
 static int write_output(run_ctx *r)
 {
+    int rc = 0;
+    skein_port_trace("io", 1); /* --profile's I/O row */
     if (series_row(r) != 0) {
         snprintf(r->err, sizeof r->err, "%s: cannot append a row: %s", r->series_path, strerror(errno));
-        return -1;
-    }
-    if (r->cfg->output.frames &&
-        r->ops->write_frame(r->model, r->frames, r->output_index, r->err, sizeof r->err) != 0)
-        return -1;
-    return 0;
+        rc = -1;
+    } else if (r->cfg->output.frames &&
+               r->ops->write_frame(r->model, r->frames, r->output_index, r->err, sizeof r->err) != 0)
+        rc = -1;
+    skein_port_trace("io", 0);
+    return rc;
 }
 
 static int write_checkpoint(run_ctx *r)
@@ -156,7 +159,9 @@ static int write_checkpoint(run_ctx *r)
         snprintf(r->err, sizeof r->err, "model %s could not serialise its state", r->ops->name);
         return -1;
     }
+    skein_port_trace("io", 1);
     rc = skein_tool_ckpt_write(r->ckpt_path, &info, buf, n, r->err, sizeof r->err);
+    skein_port_trace("io", 0);
     free(buf);
     return rc;
 }
@@ -298,6 +303,7 @@ int skein_cmd_run(int argc, char **argv)
             }
         } else if (!strcmp(argv[i], "--resume")) resume = 1;
         else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) r.quiet = 1;
+        else if (!strcmp(argv[i], "--profile")) r.profile = 1;
         else if (argv[i][0] == '-') {
             char m[256];
             snprintf(m, sizeof m, "unknown option '%s'", argv[i]);
@@ -307,6 +313,8 @@ int skein_cmd_run(int argc, char **argv)
     }
     if (!config)
         return usage_error("missing CONFIG");
+    if (r.profile)
+        skein_tool_profile_start();
     if ((rc = skein_cfg_load(config, &cfg, r.err, sizeof r.err)) != 0) {
         fprintf(stderr, "skein run: %s\n", r.err);
         return rc;
@@ -427,6 +435,8 @@ int skein_cmd_run(int argc, char **argv)
         progress(&r, 1);
     fprintf(stderr, "skein run: done, t = %.6g after %ld steps; results in %s/ (series.csv, frames/, run.ini, checkpoint.skc)\n",
             r.ops->time(r.model), r.ops->steps(r.model), r.dir);
+    if (r.profile && skein_tool_profile_finish(r.dir, r.quiet ? 0 : stderr, r.err, sizeof r.err) != 0)
+        fprintf(stderr, "skein run: %s\n", r.err);
     if (r.log)
         fclose(r.log);
     close(r.series_fd);

@@ -14,12 +14,15 @@ static const char help_usage[] =
     "  key with its type, default and allowed range.\n";
 
 static const char run_usage[] =
-    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume] [--quiet]\n"
+    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume] [--quiet] [--profile]\n"
     "  Runs the simulation CONFIG describes (fibers, point forces or the active carpet) and\n"
     "  writes DIR (default CONFIG without .ini plus .out): run.ini (resolved config),\n"
     "  series.csv (one row per output interval, step 0 first), frames/*.vtp, wall.vtp,\n"
     "  checkpoint.skc and log.txt. Ctrl-C writes a checkpoint; --resume continues from it.\n"
     "  -t THREADS overrides [run] threads (0 = all cores); results do not depend on it.\n"
+    "  --profile writes DIR/profile.csv (region,calls,seconds,share,cycles,work,work_unit:\n"
+    "  exclusive wall time of the Stokeslet sums, stresslet, wall solve, block build + LU,\n"
+    "  GMRES, I/O and the rest) and prints it as a table at the end.\n"
     "  Exit: 0 done, 1 numerical or I/O failure, 2 bad input, 128+signal when interrupted.\n";
 
 static const char sample_usage[] =

@@ -319,9 +319,20 @@ static int apply_section_defaults(parser *p, int s)
 {
     size_t i;
     void *base = section_base(p->cfg, s);
-    for (i = 0; i < NKEYS; i++)
-        if (keys[i].section == s && set_value(p, &keys[i], base, keys[i].def))
+    for (i = 0; i < NKEYS; i++) {
+        char clamped[32];
+        const char *v = keys[i].def;
+        if (keys[i].section != s)
+            continue;
+        /* a size default above this build's compile-time maximum (preset tiny: 320 wall
+         * nodes, 24 fiber nodes) becomes that maximum */
+        if (keys[i].limit && strtod(v, 0) > keys[i].hi) {
+            snprintf(clamped, sizeof clamped, "%.0f", keys[i].hi);
+            v = clamped;
+        }
+        if (set_value(p, &keys[i], base, v))
             return 2; /* a default outside its own range: a bug, caught by the tests */
+    }
     return 0;
 }
 

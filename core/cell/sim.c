@@ -144,8 +144,13 @@ static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibe
  * fibers + the wall's response (q left in w->wq*). */
 static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
 {
-    size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
-    skein_status st = run_pass(s, w, fiber_fiber_range, 0, 0);
+    size_t n = (size_t)nodes_of(s), N = (size_t)s->set.count * n;
+    skein_status st;
+    /* the pass's own sums run nested (unreported): mark the pass, N (N - n) pairs */
+    skein_port_trace("stokeslet", 1);
+    st = run_pass(s, w, fiber_fiber_range, 0, 0);
+    skein_port_trace_work("stokeslet", (double)N * (double)(N - n));
+    skein_port_trace("stokeslet", 0);
     if (st != SKEIN_OK || !s->wall)
         return st;
     st = wall_response(s, w, 1, 0, 0.0);
@@ -320,13 +325,26 @@ void skein_sim_deinit(skein_sim *s)
     s->nsrc = 0;
 }
 
+/* Per-fiber implicit blocks and their LU at the frozen geometry; reports the LU's flops
+ * ((2/3) (4n)^3 per fiber). */
+static skein_status build_blocks(skein_sim *s, skein_sim_work *w)
+{
+    double n4 = 4.0 * nodes_of(s);
+    skein_status st;
+    skein_port_trace("block_build_lu", 1);
+    st = run_pass(s, w, build_range, 0, 0);
+    skein_port_trace_work("block_build_lu", (double)s->set.count * n4 * n4 * n4 * (2.0 / 3.0));
+    skein_port_trace("block_build_lu", 0);
+    return st;
+}
+
 skein_status skein_sim_refresh_flow(skein_sim *s, skein_sim_work *w)
 {
     skein_status st;
     if (!s || !w)
         return SKEIN_ERR_ARG;
     w->dt = s->set.dt;
-    st = run_pass(s, w, build_range, 0, 0);
+    st = build_blocks(s, w);
     if (st != SKEIN_OK)
         return st;
     state_to_z(s, w->zz);
@@ -417,6 +435,25 @@ static void solve_range(void *c, size_t b, size_t e, int worker)
     }
 }
 
+/* Right-hand sides (r: with or without the lagged flow) and the per-fiber block solves. */
+static skein_status solve_blocks(skein_sim *s, skein_sim_work *w, rhs_ctx *r)
+{
+    solve_ctx sc;
+    int t;
+    skein_port_trace("block_solve", 1);
+    skein_port_parallel_for((size_t)s->set.count, rhs_range, r);
+    sc.s = s;
+    sc.w = w;
+    for (t = 0; t < SKEIN_MAX_THREADS; t++)
+        sc.st[t] = SKEIN_OK;
+    skein_port_parallel_for((size_t)s->set.count, solve_range, &sc);
+    skein_port_trace("block_solve", 0);
+    for (t = 0; t < SKEIN_MAX_THREADS; t++)
+        if (sc.st[t] != SKEIN_OK)
+            return sc.st[t];
+    return SKEIN_OK;
+}
+
 /* Solve one trial step of size dt into w->trial; returns the solver status. */
 static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
 {
@@ -428,7 +465,7 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
     update_ctx u;
     w->dt = dt;
     w->t_new = s->set.t + dt;
-    st = run_pass(s, w, build_range, 0, 0);
+    st = build_blocks(s, w);
     if (st == SKEIN_OK)
         st = point_force_flow(s, w, w->t_new);
     if (st != SKEIN_OK)
@@ -441,31 +478,25 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
     s->gmres_residual = 0;
     if (s->p.hydro == SKEIN_HYDRO_LAGGED) {
         /* flow of the current (W, Q) at the frozen geometry, then per-fiber solves */
-        solve_ctx sc;
-        int t;
         st = run_pass(s, w, force_range, w->zz, 0);
         if (st == SKEIN_OK)
             st = linear_flow(s, w);
         if (st != SKEIN_OK)
             return st;
         r.with_linear = 1;
-        skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
-        sc.s = s;
-        sc.w = w;
-        for (t = 0; t < SKEIN_MAX_THREADS; t++)
-            sc.st[t] = SKEIN_OK;
-        skein_port_parallel_for((size_t)s->set.count, solve_range, &sc);
-        for (t = 0; t < SKEIN_MAX_THREADS; t++)
-            if (sc.st[t] != SKEIN_OK)
-                return sc.st[t];
+        st = solve_blocks(s, w, &r);
+        if (st != SKEIN_OK)
+            return st;
         if (s->p.lagged_corrections > 0) {
             r.with_linear = 0;
             skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
             a.s = s;
             a.w = w;
+            skein_port_trace("gmres", 1);
             st = skein_gmres_solve(nz, op_coupled, &a, op_precond, &a, w->rhs, w->zz, s->p.gmres_tol,
                                    s->p.lagged_corrections, w->gmres, sizeof w->gmres / sizeof w->gmres[0],
                                    &info);
+            skein_port_trace("gmres", 0);
             s->gmres_iters = info.iterations;
             s->gmres_residual = info.residual;
             if (st == SKEIN_ERR_NO_CONVERGENCE)
@@ -474,24 +505,18 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
                 return st;
         }
     } else if (s->p.hydro == SKEIN_HYDRO_NONE) {
-        solve_ctx sc;
-        int t;
-        skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
-        sc.s = s;
-        sc.w = w;
-        for (t = 0; t < SKEIN_MAX_THREADS; t++)
-            sc.st[t] = SKEIN_OK;
-        skein_port_parallel_for((size_t)s->set.count, solve_range, &sc);
-        for (t = 0; t < SKEIN_MAX_THREADS; t++)
-            if (sc.st[t] != SKEIN_OK)
-                return sc.st[t];
+        st = solve_blocks(s, w, &r);
+        if (st != SKEIN_OK)
+            return st;
     } else {
         skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
         a.s = s;
         a.w = w;
+        skein_port_trace("gmres", 1);
         st = skein_gmres_solve_flags(nz, op_coupled, &a, op_precond, &a, w->rhs, w->zz, s->p.gmres_tol,
                                      s->p.gmres_max_iter, w->gmres, sizeof w->gmres / sizeof w->gmres[0],
                                      SKEIN_GMRES_TRUST_ESTIMATE, &info);
+        skein_port_trace("gmres", 0);
         s->gmres_iters = info.iterations;
         s->gmres_residual = info.residual;
         if (st != SKEIN_OK)

@@ -128,6 +128,7 @@ static skein_status run(kernel_ctx *c, size_t nt)
     skein_status st;
     skein_port_trace(name, 1);
     st = skein_port_parallel_for(nt, kernel_range, c);
+    skein_port_trace_work(name, (double)nt * (double)c->ns); /* target x source pairs */
     skein_port_trace(name, 0);
     return st;
 }

@@ -153,8 +153,10 @@ skein_status skein_wall_velocity(const skein_wall_geom *g, const double *qx, con
     c.qx = qx; c.qy = qy; c.qz = qz;
     c.tx = tx; c.ty = ty; c.tz = tz;
     c.ux = ux; c.uy = uy; c.uz = uz;
+    /* the double-layer (stresslet) sums run nested in the pass: report its pairs here */
     skein_port_trace("wall_velocity", 1);
     st = skein_port_parallel_for(nt, velocity_range, &c);
+    skein_port_trace_work("wall_velocity", (double)nt * (double)g->n);
     skein_port_trace("wall_velocity", 0);
     if (st != SKEIN_OK)
         return st;

@@ -2,16 +2,21 @@
  * for proving the core needs nothing else from the platform. */
 #include "skein_config.h"
 #include "skein_port.h"
+#include "port_cycles.h"
 
 static skein_port_trace_fn trace_fn;
 static void *trace_user;
+static int depth; /* > 0 inside parallel_for: trace events there are not forwarded */
 
 skein_status skein_port_parallel_for(size_t n, skein_port_range_fn fn, void *ctx)
 {
     if (!fn)
         return SKEIN_ERR_ARG;
-    if (n > 0)
+    if (n > 0) {
+        depth++;
         fn(ctx, 0, n, 0);
+        depth--;
+    }
     return SKEIN_OK;
 }
 
@@ -26,6 +31,8 @@ void skein_port_shutdown(void) {}
 
 uint64_t skein_port_clock_ns(void) { return 0; }
 
+uint64_t skein_port_cycles(void) { return port_cycles(); }
+
 void skein_port_set_trace(skein_port_trace_fn fn, void *user)
 {
     trace_fn = fn;
@@ -34,6 +41,12 @@ void skein_port_set_trace(skein_port_trace_fn fn, void *user)
 
 void skein_port_trace(const char *region, int phase)
 {
-    if (trace_fn)
-        trace_fn(trace_user, region, phase);
+    if (trace_fn && depth == 0)
+        trace_fn(trace_user, region, phase, 0.0);
+}
+
+void skein_port_trace_work(const char *region, double work)
+{
+    if (trace_fn && depth == 0)
+        trace_fn(trace_user, region, 2, work);
 }

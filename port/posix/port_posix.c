@@ -7,7 +7,7 @@
 #include <unistd.h>
 #include "skein_config.h"
 #include "skein_port.h"
-
+#include "port_cycles.h"
 
 
 static struct {
@@ -26,6 +26,18 @@ static struct {
     void *trace_user;
 } pool = { PTHREAD_MUTEX_INITIALIZER, PTHREAD_COND_INITIALIZER, PTHREAD_COND_INITIALIZER,
            {0}, 1, 0, 0, 0UL, 0, 0, 0, 0, 0, 0 };
+
+/* The trace hook hears only the thread that installed it, outside parallel_for:
+ * owner_depth is that thread's parallel_for nesting (only it reads or writes it). */
+static pthread_t trace_owner;
+static int owner_depth;
+
+static void run_fn(skein_port_range_fn fn, void *ctx, size_t b, size_t e, int owner)
+{
+    owner_depth += owner;
+    fn(ctx, b, e, 0);
+    owner_depth -= owner;
+}
 
 static void chunk_bounds(size_t n, int parts, int k, size_t *b, size_t *e)
 {
@@ -68,15 +80,16 @@ static void *worker_main(void *arg)
 skein_status skein_port_parallel_for(size_t n, skein_port_range_fn fn, void *ctx)
 {
     size_t b, e;
-    int parts;
+    int parts, owner;
     if (!fn)
         return SKEIN_ERR_ARG;
     if (n == 0)
         return SKEIN_OK;
+    owner = pthread_equal(pthread_self(), trace_owner) ? 1 : 0;
     pthread_mutex_lock(&pool.mu);
     if (pool.busy || pool.nthreads == 1 || n == 1) {
         pthread_mutex_unlock(&pool.mu);
-        fn(ctx, 0, n, 0);
+        run_fn(fn, ctx, 0, n, owner);
         return SKEIN_OK;
     }
     pool.busy = 1;
@@ -91,7 +104,7 @@ skein_status skein_port_parallel_for(size_t n, skein_port_range_fn fn, void *ctx
 
     chunk_bounds(n, parts, 0, &b, &e);
     if (e > b)
-        fn(ctx, b, e, 0);
+        run_fn(fn, ctx, b, e, owner);
 
     pthread_mutex_lock(&pool.mu);
     while (pool.remaining > 0)
@@ -161,14 +174,30 @@ uint64_t skein_port_clock_ns(void)
     return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
+uint64_t skein_port_cycles(void) { return port_cycles(); }
+
 void skein_port_set_trace(skein_port_trace_fn fn, void *user)
 {
+    trace_owner = pthread_self();
+    owner_depth = 0;
     pool.trace = fn;
     pool.trace_user = user;
 }
 
+static int trace_heard(void)
+{
+    /* workers fail the first test and never read the hook */
+    return pthread_equal(pthread_self(), trace_owner) && owner_depth == 0 && pool.trace;
+}
+
 void skein_port_trace(const char *region, int phase)
 {
-    if (pool.trace)
-        pool.trace(pool.trace_user, region, phase);
+    if (trace_heard())
+        pool.trace(pool.trace_user, region, phase, 0.0);
+}
+
+void skein_port_trace_work(const char *region, double work)
+{
+    if (trace_heard())
+        pool.trace(pool.trace_user, region, 2, work);
 }
