@@ -6,7 +6,9 @@
 # RUNNER (environment) prefixes each unit-test binary, e.g. RUNNER="qemu-aarch64 -L
 # /usr/aarch64-linux-gnu" for a cross build; the CLI scripts are then skipped (they run the
 # driver directly and need the host's python/VTK tools), and the summary says so.
-objdir=$1; bdir=$2; filter=${3:-}; runner=${RUNNER:-}
+# SKIP (environment): space-separated test names not to run (listed as skipped), e.g. the
+# slowest unit tests under emulation.
+objdir=$1; bdir=$2; filter=${3:-}; runner=${RUNNER:-}; skip=" ${SKIP:-} "
 passed=0; failed=0; failed_names=""
 log_dir="$objdir/test-logs"; mkdir -p "$log_dir"
 export SKEIN="$objdir/skein" SKEIN_MAIN="$bdir/skein" SKEIN_OBJDIR="$objdir" SKEIN_BUILD="$bdir"
@@ -15,6 +17,7 @@ for t in "$objdir"/tests/test_*; do
     case "$t" in *.o|*.d) continue;; esac
     name=$(basename "$t")
     [ -n "$filter" ] && case "$name" in *$filter*) ;; *) continue;; esac
+    case "$skip" in *" $name "*) echo "[ SKIPPED  ] $name (SKIP)"; continue;; esac
     $runner "$t" > "$log_dir/$name.log" 2>&1; rc=$?
     cat "$log_dir/$name.log"
     p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log_dir/$name.log" | tail -n 1)
