@@ -21,6 +21,8 @@
 #include "config.h"
 #include "fileio.h"
 #include "model.h"
+#include "run_series.h"
+#include "vtk.h"
 
 static volatile sig_atomic_t interrupted;
 
@@ -40,6 +42,7 @@ typedef struct run_ctx {
     char series_path[SKEIN_CFG_PATH_MAX + 16];
     char ckpt_path[SKEIN_CFG_PATH_MAX + 16];
     int series_fd;
+    skein_vtk_pvd pvd; /* DIR/run.pvd and DIR/STEM.pvd: the frames with their times */
     FILE *log;
     uint64_t config_hash;
     long output_index, checkpoint_index;
@@ -126,10 +129,35 @@ static int write_output(run_ctx *r)
         snprintf(r->err, sizeof r->err, "%s: cannot append a row: %s", r->series_path, strerror(errno));
         return -1;
     }
-    if (r->cfg->output.frames &&
-        r->ops->write_frame(r->model, r->frames, r->output_index, r->err, sizeof r->err) != 0)
-        return -1;
+    if (r->cfg->output.frames) {
+        double t = r->ops->time(r->model);
+        int rc;
+        skein_vtk_set_frame_time(t);
+        rc = r->ops->write_frame(r->model, r->frames, r->output_index, r->err, sizeof r->err);
+        skein_vtk_set_frame_time(NAN);
+        if (rc != 0 || skein_vtk_pvd_add(&r->pvd, r->output_index, t, r->err, sizeof r->err) != 0 ||
+            skein_vtk_pvd_write(&r->pvd, r->err, sizeof r->err) != 0)
+            return -1;
+    }
     return 0;
+}
+
+/* On --resume: the frames 0..output_index already on disk, with the times of series.csv
+ * (one row per frame), so the collections continue where they stopped. */
+static int pvd_reload(run_ctx *r)
+{
+    skein_tool_series ser;
+    long k;
+    int tc, rc = 0;
+    if (!r->cfg->output.frames)
+        return 0;
+    if (skein_tool_series_read(r->series_path, &ser, r->err, sizeof r->err) != 0)
+        return -1;
+    tc = skein_tool_series_col(&ser, "t");
+    for (k = 0; k <= r->output_index && k < ser.nrow && tc >= 0 && rc == 0; k++)
+        rc = skein_vtk_pvd_add(&r->pvd, k, ser.v[k * ser.ncol + tc], r->err, sizeof r->err);
+    skein_tool_series_free(&ser);
+    return rc;
 }
 
 static int write_checkpoint(run_ctx *r)
@@ -177,7 +205,9 @@ static void progress(run_ctx *r, int final)
     char e[48], w[48];
     fmt_hms(eta, e, sizeof e);
     fmt_hms(wall, w, sizeof w);
-    if (r->tty && !r->quiet) {
+    if (r->quiet)
+        return; /* --quiet: nothing on stderr but errors, on a terminal or in a batch log */
+    if (r->tty) {
         char bar[31];
         int i, fill = (int)(frac * 30 + 0.5);
         for (i = 0; i < 30; i++)
@@ -243,7 +273,10 @@ static int resume_from_checkpoint(run_ctx *r)
         snprintf(r->err, sizeof r->err, "%s: cannot reopen series for resume: %s", r->series_path, strerror(errno));
         return SKEIN_EXIT_RUNTIME;
     }
-    fprintf(stderr, "skein run: resuming %s at step %llu, t = %.17g\n", r->dir, (unsigned long long)info.step, info.t);
+    if (pvd_reload(r) != 0)
+        return SKEIN_EXIT_RUNTIME;
+    if (!r->quiet)
+        fprintf(stderr, "skein run: resuming %s at step %llu, t = %.17g\n", r->dir, (unsigned long long)info.step, info.t);
     return 0;
 }
 
@@ -336,6 +369,7 @@ int skein_cmd_run(int argc, char **argv)
     }
     r.config_hash = physics_hash(&cfg);
     skein_tool_path_join(r.frames, sizeof r.frames, r.dir, "frames");
+    skein_vtk_pvd_init(&r.pvd, r.dir);
     skein_tool_path_join(r.series_path, sizeof r.series_path, r.dir, "series.csv");
     skein_tool_path_join(r.ckpt_path, sizeof r.ckpt_path, r.dir, "checkpoint.skc");
     skein_tool_path_join(logpath, sizeof logpath, r.dir, "log.txt");
@@ -423,10 +457,12 @@ int skein_cmd_run(int argc, char **argv)
         r.ops->destroy(r.model);
         return 128 + (int)interrupted;
     }
-    if (r.tty && !r.quiet)
+    if (r.tty)
         progress(&r, 1);
-    fprintf(stderr, "skein run: done, t = %.6g after %ld steps; results in %s/ (series.csv, frames/, run.ini, checkpoint.skc)\n",
-            r.ops->time(r.model), r.ops->steps(r.model), r.dir);
+    if (!r.quiet)
+        fprintf(stderr, "skein run: done, t = %.6g after %ld steps; results in %s/ (series.csv, run.pvd for ParaView, "
+                "frames/, run.ini, checkpoint.skc)\n", r.ops->time(r.model), r.ops->steps(r.model), r.dir);
+    skein_vtk_pvd_free(&r.pvd);
     if (r.log)
         fclose(r.log);
     close(r.series_fd);

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "skein_tools.h"
 #include "config.h"
+#include "skein.h"
 
 static const char info_usage[] =
     "usage: skein info\n"
@@ -170,8 +171,10 @@ int skein_tool_main(int argc, char **argv)
         return SKEIN_EXIT_OK;
     }
     if (!strcmp(argv[1], "--version")) {
-        char *v[] = {"info", 0};
-        return skein_cmd_info(1, v);
+        /* one line, as scripts expect; `skein info` has the sizes and footprint */
+        const skein_build_info_t *b = skein_build_info();
+        printf("skein %s (preset %s, port %s, algebra %s)\n", b->version, b->preset, b->port, b->linalg);
+        return SKEIN_EXIT_OK;
     }
     for (c = skein_tool_commands; c->name; c++)
         if (!strcmp(c->name, argv[1])) {

@@ -11,9 +11,12 @@
 #include "skein.h"
 #include "config.h"
 
-/* Columns every model's series begins with (after step,t,dt written by run.c); a model
- * writes nan for those that do not apply, then may append its own columns. */
-#define SKEIN_SERIES_COMMON "energy,omega_x,omega_y,omega_z,phi_deg,max_speed,length_error,gmres_iters"
+/* Columns every model's series begins with (after step,t,dt written by run.c): the model's
+ * energy, named for what it is (fibers: `energy`, the elastic bending energy; carpet:
+ * `kinetic_energy`), then SKEIN_SERIES_FLOW; a model writes nan for those that do not apply,
+ * then may append its own columns (docs/outputs.md lists them all with units). */
+#define SKEIN_SERIES_FLOW "omega_x,omega_y,omega_z,phi_deg,max_speed,length_error,gmres_iters"
+#define SKEIN_SERIES_COMMON "energy," SKEIN_SERIES_FLOW
 
 typedef struct skein_model_ops {
     const char *name;

@@ -1,6 +1,6 @@
 /* The active-carpet model for `skein run` ([carpet] section, include/skein_carpet.h): the
  * polarity field on a sphere/spheroid/ellipsoid wall, an optional no-slip nucleus, fixed dt
- * Heun steps. series.csv: energy = kinetic energy (1/2) int |u|^2 dV of the interior point set,
+ * Heun steps. series.csv: kinetic_energy = (1/2) int |u|^2 dV of the interior point set,
  * Omega, phi, max speed, max ||P|-1|, gmres_iters = 0 (direct LU), then rigid_fraction,
  * mean_tilt, fixed_point_iters, the two polarity defects and the nucleus force and torque.
  * Frames: carpet_NNNNNN.vtp (wall surface with P, tilt, wall shear, fbar), defects_NNNNNN.vtp,
@@ -184,9 +184,9 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
     m->vtk_binary = cfg->output.vtk_binary;
     m->flow_slices = cfg->output.flow_slices > 3 ? 3 : cfg->output.flow_slices;
     m->flow_res = cfg->output.flow_resolution > 1 ? cfg->output.flow_resolution : 32;
-    snprintf(m->header, sizeof m->header, "%s,rigid_fraction,mean_tilt,fixed_point_iters,defect1_x,defect1_y,"
+    snprintf(m->header, sizeof m->header, "kinetic_energy,%s,rigid_fraction,mean_tilt,fixed_point_iters,defect1_x,defect1_y,"
              "defect1_z,defect2_x,defect2_y,defect2_z,nucleus_fx,nucleus_fy,nucleus_fz,nucleus_tx,nucleus_ty,"
-             "nucleus_tz", SKEIN_SERIES_COMMON);
+             "nucleus_tz", SKEIN_SERIES_FLOW);
     if (cm_observe(m, err, errlen) != 0) {
         cm_destroy(m);
         return 1;

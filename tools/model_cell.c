@@ -616,24 +616,26 @@ done:
     return rc;
 }
 
+static int wall_write(cell_model *m, const char *dir, long index, char *err, size_t errlen);
+
 static int cm_frame(void *self, const char *frames_dir, long index, char *err, size_t errlen)
 {
     cell_model *m = self;
-    if (fibers_frame(m, frames_dir, index, err, errlen) != 0)
+    if (fibers_frame(m, frames_dir, index, err, errlen) != 0 || wall_write(m, frames_dir, index, err, errlen) != 0)
         return -1;
     return m->flow_frames && m->nf ? flow_frame(m, frames_dir, index, err, errlen) : 0;
 }
 
-/* wall.vtp: the wall quadrature surface as quads of its ring grid (plus a polygon cap at
- * each pole), with outward normals and quadrature weights. */
-static int cm_static(void *self, const char *dir, char *err, size_t errlen)
+/* wall.vtp (index < 0) and frames/wall_NNNNNN.vtp: the wall quadrature surface as quads of
+ * its ring grid (plus a polygon cap at each pole), with outward normals and quadrature
+ * weights; a frame adds the wall's double-layer density q of the frame's flow (um/s). */
+static int wall_write(cell_model *m, const char *dir, long index, char *err, size_t errlen)
 {
-    cell_model *m = self;
     const skein_wall_geom *g = m->wall.geom;
     size_t n;
     long nq, r, a, c = 0, o = 0, *conn, *off;
     int nr, na, rc;
-    double *pts, *nrm;
+    double *pts, *nrm, *q;
     skein_vtk_poly poly;
     if (!m->wall.present)
         return 0;
@@ -643,15 +645,17 @@ static int cm_static(void *self, const char *dir, char *err, size_t errlen)
     nq = (long)(nr - 1) * na + 2;
     pts = malloc(3 * n * sizeof(double));
     nrm = malloc(3 * n * sizeof(double));
+    q = malloc(3 * n * sizeof(double));
     conn = malloc((size_t)(4 * nq + 2 * na) * sizeof(long));
     off = malloc((size_t)nq * sizeof(long));
-    if (!pts || !nrm || !conn || !off) {
-        free(pts); free(nrm); free(conn); free(off);
+    if (!pts || !nrm || !q || !conn || !off) {
+        free(pts); free(nrm); free(q); free(conn); free(off);
         snprintf(err, errlen, "out of memory for wall.vtp");
         return -1;
     }
     skein_vtk_interleave(n, g->x, g->y, g->z, pts);
     skein_vtk_interleave(n, g->nx, g->ny, g->nz, nrm);
+    skein_vtk_interleave(n, m->sim->qx, m->sim->qy, m->sim->qz, q);
     for (r = 0; r + 1 < nr; r++)
         for (a = 0; a < na; a++) {
             long a1 = (a + 1) % na;
@@ -675,9 +679,16 @@ static int cm_static(void *self, const char *dir, char *err, size_t errlen)
     poly.poly_offsets = off;
     skein_vtk_add_point_data(&poly, "normal", 3, nrm);
     skein_vtk_add_point_data(&poly, "weight", 1, g->w);
-    rc = write_poly(dir, "wall", -1, &poly, m->vtk_binary, err, errlen);
-    free(pts); free(nrm); free(conn); free(off);
+    if (index >= 0)
+        skein_vtk_add_point_data(&poly, "density", 3, q);
+    rc = write_poly(dir, "wall", index, &poly, m->vtk_binary, err, errlen);
+    free(pts); free(nrm); free(q); free(conn); free(off);
     return rc;
+}
+
+static int cm_static(void *self, const char *dir, char *err, size_t errlen)
+{
+    return wall_write(self, dir, -1, err, errlen);
 }
 
 /* ---- state -------------------------------------------------------------------------------- */

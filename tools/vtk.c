@@ -1,6 +1,7 @@
 /* VTK XML PolyData writer (see vtk.h). Binary arrays are one base64 stream of the UInt64
  * byte count followed by the raw values, the layout VTK's inline "binary" reader expects. */
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -15,6 +16,13 @@ void skein_vtk_interleave(size_t n, const double *x, const double *y, const doub
         out[3 * k + 1] = y[k];
         out[3 * k + 2] = z[k];
     }
+}
+
+static double frame_time = NAN; /* see skein_vtk_set_frame_time */
+
+void skein_vtk_set_frame_time(double t)
+{
+    frame_time = t;
 }
 
 void skein_vtk_poly_init(skein_vtk_poly *p)
@@ -104,7 +112,8 @@ static void write_doubles(FILE *f, const double *v, long count, int binary)
         fputc('\n', f);
 }
 
-static void write_longs(FILE *f, const long *v, long count, int binary)
+/* v[i], or first + i when v is NULL (the implicit vertex cells) */
+static void write_longs(FILE *f, const long *v, long first, long count, int binary)
 {
     long i;
     if (binary) {
@@ -115,7 +124,7 @@ static void write_longs(FILE *f, const long *v, long count, int binary)
         memset(s.in, 0, sizeof s.in);
         b64_put(&s, &nbytes, sizeof nbytes);
         for (i = 0; i < count; i++) {
-            int64_t x = (int64_t)v[i];
+            int64_t x = (int64_t)(v ? v[i] : first + i);
             b64_put(&s, &x, sizeof x);
         }
         b64_end(&s);
@@ -123,7 +132,7 @@ static void write_longs(FILE *f, const long *v, long count, int binary)
         return;
     }
     for (i = 0; i < count; i++)
-        fprintf(f, "%ld%c", v[i], (i % 12 == 11 || i == count - 1) ? '\n' : ' ');
+        fprintf(f, "%ld%c", v ? v[i] : first + i, (i % 12 == 11 || i == count - 1) ? '\n' : ' ');
     if (count == 0)
         fputc('\n', f);
 }
@@ -145,10 +154,20 @@ static void write_cells(FILE *f, const char *tag, long n, const long *conn, cons
 {
     long total = n > 0 ? off[n - 1] : 0;
     fprintf(f, "<%s>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"%s\">\n", tag, fmt_name(binary));
-    write_longs(f, conn, total, binary);
+    write_longs(f, conn, 0, total, binary);
     fprintf(f, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"%s\">\n", fmt_name(binary));
-    write_longs(f, off, n, binary);
+    write_longs(f, off, 0, n, binary);
     fprintf(f, "</DataArray>\n</%s>\n", tag);
+}
+
+/* Vertex cell k is point k: connectivity 0..n-1, offsets 1..n. */
+static void write_verts(FILE *f, long n, int binary)
+{
+    fprintf(f, "<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"%s\">\n", fmt_name(binary));
+    write_longs(f, 0, 0, n, binary);
+    fprintf(f, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"%s\">\n", fmt_name(binary));
+    write_longs(f, 0, 1, n, binary);
+    fputs("</DataArray>\n</Verts>\n", f);
 }
 
 static int check_cells(long n, const long *conn, const long *off, long n_points)
@@ -184,7 +203,7 @@ int skein_vtk_write(const char *path, const skein_vtk_poly *p, int binary, char 
     skein_tool_afile af;
     FILE *f;
     int i;
-    long n_cells;
+    long n_cells, n_verts;
     if (!path || !p || p->n_points < 0 || (p->n_points > 0 && !p->points)) {
         if (err)
             snprintf(err, errlen, "%s: bad VTK description", path ? path : "(null)");
@@ -202,7 +221,14 @@ int skein_vtk_write(const char *path, const skein_vtk_poly *p, int binary, char 
                 snprintf(err, errlen, "%s: point array %s has no data", path, p->point_data[i].name);
             return -1;
         }
+    /* a bare point set gets one vertex cell per point: ParaView draws it as it is */
+    n_verts = p->n_lines == 0 && p->n_polys == 0 ? p->n_points : 0;
     n_cells = p->n_lines + p->n_polys;
+    if (n_verts > 0 && p->n_cell_data > 0) {
+        if (err)
+            snprintf(err, errlen, "%s: cell data on a point set without cells", path);
+        return -1;
+    }
     for (i = 0; i < p->n_cell_data; i++)
         if (!p->cell_data[i].data && n_cells > 0) {
             if (err)
@@ -218,9 +244,13 @@ int skein_vtk_write(const char *path, const skein_vtk_poly *p, int binary, char 
     fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"%s\" "
                "header_type=\"UInt64\">\n<PolyData>\n",
             host_little_endian() ? "LittleEndian" : "BigEndian");
-    fprintf(f, "<Piece NumberOfPoints=\"%ld\" NumberOfVerts=\"0\" NumberOfLines=\"%ld\" NumberOfStrips=\"0\" "
+    if (!isnan(frame_time))
+        fprintf(f, "<FieldData>\n<DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+                   "format=\"ascii\">\n%.17g\n</DataArray>\n</FieldData>\n",
+                frame_time);
+    fprintf(f, "<Piece NumberOfPoints=\"%ld\" NumberOfVerts=\"%ld\" NumberOfLines=\"%ld\" NumberOfStrips=\"0\" "
                "NumberOfPolys=\"%ld\">\n",
-            p->n_points, p->n_lines, p->n_polys);
+            p->n_points, n_verts, p->n_lines, p->n_polys);
     fputs("<PointData>\n", f);
     for (i = 0; i < p->n_point_data; i++)
         write_data_array(f, &p->point_data[i], p->n_points, binary);
@@ -232,6 +262,8 @@ int skein_vtk_write(const char *path, const skein_vtk_poly *p, int binary, char 
             fmt_name(binary));
     write_doubles(f, p->points, 3 * p->n_points, binary);
     fputs("</DataArray>\n</Points>\n", f);
+    if (n_verts > 0)
+        write_verts(f, n_verts, binary);
     if (p->n_lines > 0)
         write_cells(f, "Lines", p->n_lines, p->line_conn, p->line_offsets, binary);
     if (p->n_polys > 0)

@@ -9,10 +9,15 @@
  *   binary = 1: format="binary", base64 of (UInt64 byte count header + raw little-endian
  *               data), header_type="UInt64", one block per array (no compression).
  *
- * Topology is optional: points only (vertices are not emitted; pass lines or polys to get
- * cells), polylines (n_lines cells, line_offsets[i] = end index into line_conn of cell i,
+ * Topology is optional: points only (then one vertex cell per point is emitted, so ParaView
+ * renders the set without a Glyph filter; no cell data then), polylines (n_lines cells, line_offsets[i] = end index into line_conn of cell i,
  * VTK's convention), polygons (same layout in poly_conn/poly_offsets). Cell data arrays
- * have one value (or 3-vector) per cell, lines first then polygons, as VTK orders cells. */
+ * have one value (or 3-vector) per cell, lines first then polygons, as VTK orders cells.
+ *
+ * Time: a frame written while skein_vtk_set_frame_time(t) is in effect carries t (simulated
+ * seconds) as the field-data array TimeValue, the name VTK's readers expose as the data
+ * set's time. Series of frames are collected with their times in ParaView .pvd files by
+ * skein_vtk_pvd_* below. */
 #ifndef SKEIN_TOOLS_VTK_H
 #define SKEIN_TOOLS_VTK_H
 
@@ -56,9 +61,47 @@ void skein_vtk_poly_init(skein_vtk_poly *p);
 int skein_vtk_add_point_data(skein_vtk_poly *p, const char *name, int components, const double *data);
 int skein_vtk_add_cell_data(skein_vtk_poly *p, const char *name, int components, const double *data);
 
+/* The simulated time written as TimeValue into every following frame; NAN stops it (static
+ * files such as wall.vtp carry none). Process-wide so the models need not pass t down. */
+void skein_vtk_set_frame_time(double t);
+
 /* Write the .vtp file at path (atomic). binary = 1 for base64 binary, 0 for ASCII.
  * Returns 0, or -1 with a one-line message in err ("PATH: reason"). Checks that every
  * connectivity index is in [0, n_points) and offsets are non-decreasing. */
 int skein_vtk_write(const char *path, const skein_vtk_poly *p, int binary, char *err, size_t errlen);
+
+/* ParaView collections (.pvd) of a run directory: for every frame series STEM
+ * (frames/STEM_NNNNNN.vtp) the file DIR/STEM.pvd lists each frame with its simulated time, and
+ * DIR/run.pvd lists every series as one part per timestep (plus the static files such as
+ * wall.vtp, repeated at each time), so ParaView opens the whole run as one animation with
+ * the simulated time. Rewritten atomically after every frame. Host memory: malloc'ed arrays
+ * grow with the frame count (16 bytes per frame and series). */
+#define SKEIN_VTK_PVD_MAX_SERIES 8
+#define SKEIN_VTK_PVD_STEM_MAX 32
+
+typedef struct skein_vtk_pvd {
+    char dir[1024];                 /* the run directory; frames live in dir/frames */
+    long n_frames, cap;             /* frames 0..n_frames-1 */
+    double *t;                      /* simulated time of each frame */
+    int n_series;
+    char stem[SKEIN_VTK_PVD_MAX_SERIES][SKEIN_VTK_PVD_STEM_MAX];
+    long first[SKEIN_VTK_PVD_MAX_SERIES]; /* first frame index holding that series */
+    int n_static;
+    char static_name[SKEIN_VTK_PVD_MAX_SERIES][SKEIN_VTK_PVD_STEM_MAX]; /* e.g. wall.vtp */
+} skein_vtk_pvd;
+
+/* Start an empty collection for run directory dir (nothing is written yet). */
+void skein_vtk_pvd_init(skein_vtk_pvd *c, const char *dir);
+
+/* Record that frame `index` (0, 1, 2, ... in order; an index <= the last one recorded
+ * discards the later ones, as --resume does) is at simulated time t, and which series files
+ * exist for it. Returns 0, or -1 (out of memory, index beyond the next) with a message. */
+int skein_vtk_pvd_add(skein_vtk_pvd *c, long index, double t, char *err, size_t errlen);
+
+/* Rewrite DIR/STEM.pvd for every series and DIR/run.pvd (atomic). Returns 0, or -1 with
+ * "PATH: reason" in err. */
+int skein_vtk_pvd_write(skein_vtk_pvd *c, char *err, size_t errlen);
+
+void skein_vtk_pvd_free(skein_vtk_pvd *c);
 
 #endif
