@@ -1,5 +1,5 @@
 # skein build. Targets: all (default: build/libskein.a, build/skein), test, bench, demo,
-# install, clean. Knobs: PRESET=small|oocyte|large  PORT=posix|null  LA=openblas|ref
+# figures (docs/img from docs/data), install, clean. Knobs: PRESET=small|oocyte|large  PORT=posix|null  LA=openblas|ref
 # B=<build dir> (default build; helpers may use their own)  CC, CFLAGS, LDFLAGS, PREFIX.
 PRESET ?= oocyte
 PORT   ?= posix
@@ -62,7 +62,7 @@ TRACKLIB := $(O)/libskein_track.a
 TOOLSLIB := $(O)/libskeintools.a
 DRIVER   := $(O)/skein
 
-.PHONY: all lib driver test tests bench demo install clean deps sanitize fuzz
+.PHONY: all lib driver test tests bench demo figures install clean deps sanitize fuzz
 .SUFFIXES:
 .DELETE_ON_ERROR:
 
@@ -138,6 +138,11 @@ demo: deps
 	$(MAKE) --no-print-directory -j$(JOBS) all
 	sh tools/demo.sh $(B)/skein
 
+# make figures: the SVGs of docs/results.md from the CSVs in docs/data (Python 3 alone; no
+# build, no simulation; docs/data/README.md says where each CSV comes from).
+figures:
+	python3 tools/figures.py --data docs/data -o docs/img
+
 # Bad-input and CLI tests under AddressSanitizer + UndefinedBehaviorSanitizer (part of CI).
 SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 sanitize: deps
@@ -150,10 +155,21 @@ FUZZ_SECONDS ?= 300
 fuzz: deps
 	sh tests/fuzz/run.sh $(FUZZ_SECONDS) $(B)/fuzz
 
+# Python tools installed as commands (skein-render-fibers, ...) next to bin/skein; the
+# shared modules (svgplot.py, skein_load.py) go to PREFIX/share/skein/python, which the
+# installed scripts find through their own directory or PYTHONPATH.
+PY_TOOLS := render_fibers sweep figures skein_load
 install: all
-	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/skein $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/skein $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	    $(DESTDIR)$(PREFIX)/share/skein/python $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/bash-completion/completions
+	install -m 755 $(B)/skein $(DESTDIR)$(PREFIX)/bin/skein
 	install -m 644 $(B)/libskein.a $(B)/libskein_track.a $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 include/*.h $(DESTDIR)$(PREFIX)/include/skein/
+	install -m 755 tools/*.py docs/examples/carpet_plot.py $(DESTDIR)$(PREFIX)/share/skein/python/
+	for t in $(PY_TOOLS) carpet_plot; do n=`echo $$t | sed 's/^skein_//' | tr _ -`; \
+	    ln -sf ../share/skein/python/$$t.py $(DESTDIR)$(PREFIX)/bin/skein-$$n; done
+	install -m 644 tools/skein.1 $(DESTDIR)$(PREFIX)/share/man/man1/skein.1
+	install -m 644 tools/skein.bash $(DESTDIR)$(PREFIX)/share/bash-completion/completions/skein
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|'`sed -n 's/^#define SKEIN_VERSION_STRING "\(.*\)"/\1/p' include/skein_build.h`'|' \
 	    -e 's|@LIBS@|$(LIBS_SYS)|' -e 's|@CFLAGS@|$(PRESET_DEF)|' tools/skein.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/skein.pc
 

@@ -5,18 +5,22 @@
                            [--title TEXT]
 
 Orthographic projection along the view direction; each fiber is a polyline coloured by the
-azimuth of its polarity (tip minus base, projected on the view plane), so a swirl shows as a
+azimuth of its polarity (tip minus base, projected on the view plane; the colour wheel in the
+corner is the key, 0 deg = the view's first axis), with a scale bar in um, so a swirl shows as a
 colour wheel and defects as points where all colours meet. Fibers on the far half of the cell
 are drawn faint (or omitted with --half front). Reads the ASCII and the base64-binary form
 that tools/vtk.c writes.
 """
 import argparse
 import base64
-import colorsys
 import math
+import os
 import re
 import struct
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+import svgplot  # noqa: E402 (colour wheel, scale bar shared with the other tools)
 
 
 def parse_array(xml, name, kind):
@@ -96,11 +100,14 @@ def main():
             continue
         d = [f[-1][i] - f[0][i] for i in range(3)]
         ang = math.atan2(dot(d, e2), dot(d, e1))
-        r, g, b = colorsys.hsv_to_rgb((ang / (2 * math.pi)) % 1.0, 0.85, 0.85)
+        r, g, b = svgplot.azimuth_rgb(ang)
         op = 0.9 if front else 0.18
         pts = ' '.join('%.1f,%.1f' % (S / 2 + sc * dot(p, e1), 30 + S / 2 - sc * dot(p, e2)) for p in f)
         out.append('<polyline points="%s" fill="none" stroke="rgb(%d,%d,%d)" stroke-opacity="%.2f" stroke-width="1.6"/>'
-                   % (pts, 255 * r, 255 * g, 255 * b, op))
+                   % (pts, r, g, b, op))
+    # key: which colour is which polarity direction in the view plane, and the length scale
+    out += svgplot.azimuth_key(S - 50, S - 40, 24, 'polarity azimuth (deg)')
+    out += svgplot.scale_bar(20, S + 18, sc, 'um')
     out.append('</svg>')
     open(a.out, 'w').write('\n'.join(out) + '\n')
 

@@ -20,9 +20,12 @@
 Every step is a plain skein command, printed before it runs, so any single run can be
 redone by hand. --skein PATH selects the driver (default: build/skein next to this script).
 """
-import argparse, csv, math, os, re, subprocess, sys
+import argparse, csv, math, os, re, shutil, subprocess, sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+from svgplot import line_plot as svg_plot  # noqa: E402 (shared with figures.py)
+
+HERE = os.path.dirname(os.path.realpath(__file__))
 
 
 def run(cmd, log=None):
@@ -195,72 +198,28 @@ def cmd_aspect(args, skein):
     print(open(os.path.join(args.out, "aspect_summary.csv")).read())
 
 
-def svg_plot(path, title, xlabel, ylabel, curves, markers=False):
-    """Minimal SVG line plot: curves = [(name, xs, ys, err or None)]."""
-    W, H, ML, MR, MT, MB = 720, 440, 80, 170, 40, 55
-    pts = [(x, y) for _, xs, ys, _ in curves for x, y in zip(xs, ys) if math.isfinite(x) and math.isfinite(y)]
-    x0, x1 = min(p[0] for p in pts), max(p[0] for p in pts)
-    y0, y1 = min(p[1] for p in pts), max(p[1] for p in pts)
-    for _, xs, ys, es in curves:
-        if es:
-            y0 = min([y0] + [y - e for y, e in zip(ys, es) if math.isfinite(y - e)])
-            y1 = max([y1] + [y + e for y, e in zip(ys, es) if math.isfinite(y + e)])
-    if x1 == x0: x0, x1 = x0 - 0.5, x1 + 0.5
-    if y1 == y0: y0, y1 = y0 - 0.5, y1 + 0.5
-    pad = 0.05 * (y1 - y0); y0 -= pad; y1 += pad
-    px = lambda x: ML + (x - x0) / (x1 - x0) * (W - ML - MR)
-    py = lambda y: H - MB - (y - y0) / (y1 - y0) * (H - MT - MB)
-    cols = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"]
-    def nice(r, n):
-        raw = r / n; mag = 10 ** math.floor(math.log10(raw)); f = raw / mag
-        return (1 if f < 1.5 else 2 if f < 3 else 5 if f < 7 else 10) * mag
-    o = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="12">' % (W, H),
-         '<rect width="100%" height="100%" fill="white"/>',
-         '<text x="%g" y="22" font-size="15" text-anchor="middle">%s</text>' % ((ML + W - MR) / 2, title),
-         '<rect x="%d" y="%d" width="%d" height="%d" fill="none" stroke="black"/>' % (ML, MT, W - ML - MR, H - MT - MB)]
-    st = nice(x1 - x0, 6); v = math.ceil(x0 / st) * st
-    while v <= x1 + 1e-9 * st:
-        o.append('<line x1="%.1f" y1="%d" x2="%.1f" y2="%d" stroke="#ddd"/><text x="%.1f" y="%d" text-anchor="middle">%g</text>'
-                 % (px(v), MT, px(v), H - MB, px(v), H - MB + 16, round(v, 10))); v += st
-    st = nice(y1 - y0, 5); v = math.ceil(y0 / st) * st
-    while v <= y1 + 1e-9 * st:
-        o.append('<line x1="%d" y1="%.1f" x2="%d" y2="%.1f" stroke="#ddd"/><text x="%d" y="%.1f" text-anchor="end">%.4g</text>'
-                 % (ML, py(v), W - MR, py(v), ML - 6, py(v) + 4, round(v, 10))); v += st
-    o.append('<text x="%g" y="%d" text-anchor="middle">%s</text>' % ((ML + W - MR) / 2, H - 14, xlabel))
-    o.append('<text transform="translate(18,%g) rotate(-90)" text-anchor="middle">%s</text>' % ((MT + H - MB) / 2, ylabel))
-    for i, (name, xs, ys, es) in enumerate(curves):
-        c = cols[i % len(cols)]
-        good = [(x, y) for x, y in zip(xs, ys) if math.isfinite(x) and math.isfinite(y)]
-        if markers or es:
-            for j, (x, y) in enumerate(zip(xs, ys)):
-                if not (math.isfinite(x) and math.isfinite(y)): continue
-                o.append('<circle cx="%.1f" cy="%.1f" r="3.5" fill="%s"/>' % (px(x), py(y), c))
-                if es and math.isfinite(es[j]):
-                    o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="%s"/>' % (px(x), py(y - es[j]), px(x), py(y + es[j]), c))
-        if not markers and len(good) > 1:
-            o.append('<polyline fill="none" stroke="%s" stroke-width="1.6" points="%s"/>' % (c, " ".join("%.1f,%.1f" % (px(x), py(y)) for x, y in good)))
-        o.append('<rect x="%d" y="%d" width="14" height="3" fill="%s"/><text x="%d" y="%d">%s</text>' % (W - MR + 12, MT + 10 + 18 * i, c, W - MR + 30, MT + 14 + 18 * i, name))
-    o.append("</svg>")
-    open(path, "w").write("\n".join(o) + "\n")
-
-
 def cmd_plot(args, skein):
-    rows = list(csv.DictReader(open(os.path.join(args.dir, "aspect_sweep.csv"))))
+    outdir = args.output or args.dir
+    path = os.path.join(args.dir, "aspect_sweep.csv")
+    if not os.path.isfile(path):
+        raise SystemExit("sweep.py plot: %s: missing (run `sweep.py aspect` first)" % path)
+    os.makedirs(outdir, exist_ok=True)
+    rows = list(csv.DictReader(open(path)))
     curves, ecurves = [], []
     for r in rows:
         ser = series(os.path.join(args.dir, "%s_ar%.2f" % (r["base"], float(r["aspect"]))))
         curves.append(("AR %.1f" % float(r["aspect"]), [float(x["t"]) for x in ser], [float(x["phi_deg"]) for x in ser], None))
         ecurves.append(("AR %.1f" % float(r["aspect"]), [float(x["t"]) for x in ser], [float(x["energy"]) for x in ser], None))
-    svg_plot(os.path.join(args.dir, "phi_vs_t.svg"), "phi(t) after the perturbation (sphere -> equal-area spheroid)",
+    svg_plot(os.path.join(outdir, "phi_vs_t.svg"), "phi(t) after the perturbation (sphere -> equal-area spheroid)",
              "t (s)", "phi (degrees)", curves)
-    svg_plot(os.path.join(args.dir, "energy_vs_t.svg"), "Elastic energy after the perturbation", "t (s)", "E (pN um)", ecurves)
+    svg_plot(os.path.join(outdir, "energy_vs_t.svg"), "Elastic energy after the perturbation", "t (s)", "E (pN um)", ecurves)
     ars = [float(r["aspect"]) for r in rows]
-    svg_plot(os.path.join(args.dir, "lambda_vs_aspect.svg"), "Relaxation time against aspect ratio", "aspect ratio a/b", "time (s)",
+    svg_plot(os.path.join(outdir, "lambda_vs_aspect.svg"), "Relaxation time against aspect ratio", "aspect ratio a/b", "lambda, t(phi = 45 deg) (s)",
              [("lambda (fit below %s deg)" % args.fit_label, ars, [float(r["lambda"]) for r in rows], [float(r["se_lambda"]) for r in rows]),
               ("t(phi = 45 deg)", ars, [float(r["t_phi45"]) for r in rows], None)], markers=True)
-    svg_plot(os.path.join(args.dir, "energy_vs_aspect.svg"), "Final elastic energy against aspect ratio", "aspect ratio a/b",
+    svg_plot(os.path.join(outdir, "energy_vs_aspect.svg"), "Final elastic energy against aspect ratio", "aspect ratio a/b",
              "E at t_end (pN um)", [("E(t_end)", ars, [float(r["energy_end"]) for r in rows], None)], markers=True)
-    print("wrote phi_vs_t.svg, energy_vs_t.svg, lambda_vs_aspect.svg, energy_vs_aspect.svg in " + args.dir)
+    print("wrote phi_vs_t.svg, energy_vs_t.svg, lambda_vs_aspect.svg, energy_vs_aspect.svg in " + outdir)
 
 
 def main():
@@ -271,7 +230,7 @@ def main():
         q = sub.add_parser(name)
         q.add_argument("--config", required=True)
         q.add_argument("--seeds", required=True)
-        q.add_argument("--out", required=True)
+        q.add_argument("-o", "--out", required=True)
         q.add_argument("--t-final", default=None)
         q.add_argument("--force", action="store_true")
         if name == "handedness":
@@ -283,14 +242,17 @@ def main():
     q.add_argument("--output-interval", default=None)
     q.add_argument("--fit-offset", action="store_true")
     q.add_argument("--fit-below", type=float, default=None, help="fit phi from where it first drops below this angle")
-    q.add_argument("--out", required=True)
+    q.add_argument("-o", "--out", required=True)
     q.add_argument("--force", action="store_true")
     q = sub.add_parser("plot")
     q.add_argument("--dir", required=True, help="an aspect sweep output directory (aspect_sweep.csv)")
+    q.add_argument("-o", "--output", default=None, help="directory for the SVGs (default: --dir)")
     q.add_argument("--fit-label", default="60")
     args = p.parse_args()
     skein = os.path.abspath(args.skein)
-    if not os.access(skein, os.X_OK):
+    if not os.access(skein, os.X_OK) and shutil.which("skein"):
+        skein = shutil.which("skein")  # installed: sweep.py and skein both in PREFIX/bin
+    if args.cmd != "plot" and not os.access(skein, os.X_OK):
         raise SystemExit("no skein driver at %s (make, or --skein PATH)" % skein)
     {"spinup": cmd_spinup, "handedness": cmd_handedness, "aspect": cmd_aspect, "plot": cmd_plot}[args.cmd](args, skein)
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """SVG pictures of an active-carpet run (python3 standard library only).
 
-usage: carpet_plot.py RUN_DIR OUT.svg [TITLE]
+usage: carpet_plot.py RUN_DIR -o OUT.svg [--title TITLE]
 
 Reads the last frames/flow_*.vtp and frames/carpet_*.vtp (ASCII VTK, the default
 [output] vtk_binary = false) and run.ini, and draws three panels:
@@ -10,8 +10,10 @@ Reads the last frames/flow_*.vtp and frames/carpet_*.vtp (ASCII VTK, the default
   2. the plane x = 0 (cross-section): arrows = in-plane flow (u_y, u_z), colour = speed;
   3. the wall polarity as a map over (azimuth about x, polar angle from +x): arrows = the
      tangential polarity, colour = tilt |P - (n.P) n| (defects are the pale spots).
-Wall, forcing surface S and nucleus are outlined; speeds are in the run's units.
+Wall, forcing surface S and nucleus are outlined; lengths in um, speeds in um/s (the run's
+units); each panel has its colour bar and a scale bar. Exit 2 with a message on bad input.
 """
+import argparse
 import glob
 import math
 import os
@@ -46,19 +48,6 @@ def read_ini(path):
     return out
 
 
-def colour(v, vmax, diverging):
-    t = 0.0 if vmax <= 0 else max(-1.0, min(1.0, v / vmax))
-    if diverging:
-        if t >= 0:
-            r, g, b = 255, int(255 * (1 - t)), int(255 * (1 - t))
-        else:
-            r, g, b = int(255 * (1 + t)), int(255 * (1 + t)), 255
-    else:
-        t = abs(t)
-        r, g, b = int(255 * t), int(80 + 100 * (1 - t)), int(255 * (1 - t))
-    return "#%02x%02x%02x" % (r, g, b)
-
-
 def arrow(x0, y0, dx, dy, col, w=1.2):
     L = math.hypot(dx, dy)
     if L < 1e-9:
@@ -74,11 +63,23 @@ def arrow(x0, y0, dx, dy, col, w=1.2):
 
 
 def main():
-    if len(sys.argv) < 3:
-        print(__doc__)
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('run_dir')
+    ap.add_argument('-o', '--output', required=True, help='the SVG to write')
+    ap.add_argument('--title', default=None)
+    a = ap.parse_args()
+    try:
+        return draw(a.run_dir, a.output, a.title or os.path.basename(a.run_dir.rstrip('/')))
+    except (OSError, KeyError, ValueError, IndexError, AttributeError) as e:
+        sys.stderr.write('carpet_plot.py: %s: not a finished carpet run with ASCII frames (%s: %s)\n'
+                         % (a.run_dir, type(e).__name__, e))
         return 2
-    run, out = sys.argv[1], sys.argv[2]
-    title = sys.argv[3] if len(sys.argv) > 3 else os.path.basename(run.rstrip('/'))
+
+
+def draw(run, out, title):
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), '..', '..', 'tools'))
+    sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))  # installed: svgplot.py alongside
+    import svgplot
     ini = read_ini(os.path.join(run, 'run.ini'))
     axes = [float(v) for v in ini[('periphery', 'axes')].split()] if ini.get(('periphery', 'shape')) != 'sphere' \
         else [float(ini[('periphery', 'radius')])] * 3
@@ -101,10 +102,10 @@ def main():
     vel, plane = fl['velocity'], [p[0] for p in fl['plane']]
     umax = max(math.sqrt(sum(c * c for c in v)) for v in vel) or 1.0
 
-    W, H, S = 1280, 420, 110.0  # canvas, panel height, pixels per length unit
+    W, H, S = 1280, 480, 110.0  # canvas, panel height, pixels per length unit (um)
     svg = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" '
            'font-size="13">' % (W, H), '<rect width="100%" height="100%" fill="white"/>',
-           '<text x="10" y="18">%s: frame %s, max speed in the planes %.3g (run units)</text>'
+           '<text x="10" y="18">%s: frame %s, max speed in the planes %.3g um/s</text>'
            % (title, re.search(r'_(\d+)\.vtp', flows[-1]).group(1), umax)]
 
     def outline(cx, cy, ra, rb):
@@ -120,7 +121,7 @@ def main():
     for q, v, p in zip(pts, vel, plane):
         if p != 1:
             continue
-        svg.append('<circle cx="%.1f" cy="%.1f" r="3.2" fill="%s"/>' % (cx + q[0] * S, cy - q[2] * S, colour(v[1], vmax, True)))
+        svg.append('<circle cx="%.1f" cy="%.1f" r="3.2" fill="%s"/>' % (cx + q[0] * S, cy - q[2] * S, svgplot.colour_of(v[1], vmax, True)))
     for k, (q, v, p) in enumerate(zip(pts, vel, plane)):
         if p != 1 or k % 2:
             continue
@@ -136,14 +137,14 @@ def main():
         if p != 2:
             continue
         s = math.sqrt(sum(c * c for c in v))
-        svg.append(arrow(cx2 + q[1] * S, cy2 - q[2] * S, v[1] / umax * 40, -v[2] / umax * 40, colour(s, umax, False), 1.4))
+        svg.append(arrow(cx2 + q[1] * S, cy2 - q[2] * S, v[1] / umax * 40, -v[2] / umax * 40, svgplot.colour_of(s, umax, False), 1.4))
     if nuc and abs(nuc[0][0]) < nuc[1]:
         rr = math.sqrt(nuc[1] ** 2 - nuc[0][0] ** 2)
         svg.append('<circle cx="%.1f" cy="%.1f" r="%.1f" fill="#ccc" stroke="black"/>' % (cx2 + nuc[0][1] * S, cy2 - nuc[0][2] * S, rr * S))
     # panel 3: polarity map over (azimuth about x, polar angle from +x)
     x0, y0, pw, ph = cx2 + axes[1] * S + 50, 40, 1280 - (cx2 + axes[1] * S + 50) - 20, 320
     svg.append('<rect x="%.0f" y="%.0f" width="%.0f" height="%.0f" fill="none" stroke="black"/>' % (x0, y0, pw, ph))
-    svg.append('<text x="%.0f" y="%.0f">wall polarity: azimuth about x (0..360) vs polar angle from +x (top 0, bottom 180); colour tilt</text>'
+    svg.append('<text x="%.0f" y="%.0f">wall polarity: azimuth about x (0..360 deg) vs polar angle from +x (top 0, bottom 180 deg)</text>'
                % (x0 - 40 if x0 > 60 else x0, y0 + ph + 30))
     P, tilt = cp['polarity'], [t[0] for t in cp['tilt']]
     for q, pv, tl in zip(wpts, P, tilt):
@@ -156,10 +157,16 @@ def main():
         a = sum(pv[k] * ep[k] for k in range(3))
         b = sum(pv[k] * et[k] for k in range(3))
         px_, py_ = x0 + ph_ / (2 * math.pi) * pw, y0 + th / math.pi * ph
-        svg.append('<circle cx="%.1f" cy="%.1f" r="2.6" fill="%s"/>' % (px_, py_, colour(tl, 1.0, False)))
+        svg.append('<circle cx="%.1f" cy="%.1f" r="2.6" fill="%s"/>' % (px_, py_, svgplot.colour_of(tl, 1.0, False)))
         svg.append(arrow(px_, py_, a * 11, b * 11, 'black', 0.9))
+    yb = 420
+    svg += svgplot.colorbar(cx - 100, yb, 200, 10, vmax, True, 'u_y (um/s), plane y = 0')
+    svg += svgplot.colorbar(cx2 - 100, yb, 200, 10, umax, False, '|u| (um/s), plane x = 0')
+    svg += svgplot.colorbar(x0 + 20, yb, 200, 10, 1.0, False, 'polarity tilt (1)')
+    svg += svgplot.scale_bar(30, yb + 40, S, 'um')
     svg.append('</svg>')
-    open(out, 'w').write('\n'.join(svg))
+    with open(out, 'w') as f:
+        f.write('\n'.join(svg))
     return 0
 
 

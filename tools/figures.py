@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Rebuild the figures of docs/results.md from the small CSVs in docs/data (standard library only).
+
+    tools/figures.py [--data docs/data] [-o docs/img]
+
+`make figures` runs this. Each figure below reads only its CSV (docs/data/README.md says
+where every CSV comes from and the command that made it); figures whose data is not in the
+repository are listed at the end and left as they are.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+from svgplot import line_plot  # noqa: E402
+
+# docs/img files the repository holds but cannot rebuild: their runs' outputs were not kept
+NO_DATA = ["analysis_aspect_phi_vs_t.svg", "analysis_aspect_energy_vs_t.svg", "analysis_small_aspect_phi_vs_t.svg",
+           "analysis_sphere_energy.svg", "analysis_sphere_phi.svg", "carpet_emergent.svg", "carpet_no_nucleus.svg",
+           "carpet_nucleus_center.svg", "carpet_nucleus_offaxis.svg", "carpet_nucleus_posterior.svg",
+           "demo_twister_axis_view.svg", "demo_twister_z_view.svg", "spheroid_ar1.5_end_x_view.svg",
+           "spheroid_ar1.5_end_z_view.svg"]
+
+
+def table(data, name):
+    path = os.path.join(data, name)
+    if not os.path.isfile(path):
+        raise SystemExit("figures.py: %s: missing (docs/data/README.md lists the files)" % path)
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise SystemExit("figures.py: %s: no rows" % path)
+
+    def col(c):
+        try:
+            return [float(r[c]) for r in rows]
+        except (KeyError, ValueError) as e:
+            raise SystemExit("figures.py: %s: column %s: %s" % (path, c, e))
+    return rows, col
+
+
+def main():
+    here = os.path.dirname(os.path.realpath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--data", default=os.path.join(here, "..", "docs", "data"))
+    ap.add_argument("-o", "--output", default=os.path.join(here, "..", "docs", "img"))
+    a = ap.parse_args()
+    os.makedirs(a.output, exist_ok=True)
+    out = lambda n: os.path.join(a.output, n)
+    made = []
+
+    # section 1: the demo (t <= 30, rerun by make demo) and the long run's table
+    _, c = table(a.data, "demo_series.csv")
+    om = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c("omega_x"), c("omega_y"), c("omega_z"))]
+    line_plot(out("demo_series.svg"), "make demo (t <= 30 s): the bed buckles, the flow starts", "t (s)",
+              "value (log scale)", [("elastic energy E (pN um)", c("t"), c("energy"), None),
+                                    ("abs(Omega) (rad/s)", c("t"), om, None),
+                                    ("max flow speed (um/s)", c("t"), c("flow_max_speed"), None)], logy=True)
+    made.append("demo_series.svg")
+    _, c = table(a.data, "twister_emergence.csv")
+    _, d = table(a.data, "twister_1500.csv")
+    line_plot(out("twister_emergence.svg"), "The twister emerges in a sphere", "t (s)", "abs(Omega) (rad/s)",
+              [("400 fibers, R = 3 (demo.ini)", c("t"), c("omega_abs"), None),
+               ("1500 fibers, R = 5.5", d("t"), d("omega_abs"), None)], markers=True)
+    line_plot(out("twister_energy.svg"), "Elastic energy of the bed", "t (s)", "E (pN um, log scale)",
+              [("400 fibers, R = 3 (demo.ini)", c("t"), c("energy"), None),
+               ("1500 fibers, R = 5.5", d("t"), d("energy"), None)], markers=True, logy=True)
+    made += ["twister_emergence.svg", "twister_energy.svg"]
+    _, c = table(a.data, "motor_threshold.csv")
+    line_plot(out("motor_threshold.svg"), "Motor-strength threshold (400 fibers, R = 3)", "motor strength sigma L^3 / E (1)",
+              "abs(Omega) at the end (rad/s)", [("abs(Omega)", c("motor_strength"), c("omega_abs"), None)], markers=True,
+              note="no twister at 4, twister from 6: the threshold lies in (4, 6)")
+    made.append("motor_threshold.svg")
+    # section 3: AR 1.5 from a straight bed
+    _, c = table(a.data, "spheroid_ar1.5.csv")
+    line_plot(out("spheroid_ar1.5_phi.svg"), "Prolate spheroid AR 1.5: axis relaxes to the long axis", "t (s)",
+              "phi, rotation axis to long axis (deg)", [("phi", c("t"), c("phi_deg"), None)], markers=True)
+    made.append("spheroid_ar1.5_phi.svg")
+    # section 4: aspect sweep, lambda with its standard error
+    rows, c = table(a.data, "aspect_sweep.csv")
+    dec = [r["lambda_in_decay"] == "1" for r in rows]
+    ars = [x for x, k in zip(c("aspect"), dec) if k]
+    lam = [x for x, k in zip(c("lambda"), dec) if k]
+    se = [x for x, k in zip(c("se_lambda"), dec) if k]
+    line_plot(out("analysis_aspect_lambda_vs_aspect.svg"), "Relaxation time against aspect ratio (sphere -> spheroid)",
+              "aspect ratio a/b (1)", "time (s)",
+              [("lambda (fit of phi < 60 deg), +- s.e.", ars, lam, se), ("t(phi = 45 deg)", c("aspect"), c("t_phi45"), None)],
+              markers=True, note="AR 1.2 omitted from lambda: phi only reached 67 deg (no decay to fit)")
+    line_plot(out("analysis_aspect_energy_vs_aspect.svg"), "Elastic energy at t = 1500 s against aspect ratio",
+              "aspect ratio a/b (1)", "E(t = 1500 s) (pN um)", [("E(t = 1500 s)", c("aspect"), c("energy_end"), None)],
+              markers=True, note="sphere (a/b = 1): E = 1.353 pN um")
+    made += ["analysis_aspect_lambda_vs_aspect.svg", "analysis_aspect_energy_vs_aspect.svg"]
+    # seed scatter: per-seed lambda and the mean +- s.e.m.
+    rows, c = table(a.data, "small_aspect.csv")
+    _, m = table(a.data, "small_aspect_summary.csv")
+    curves = []
+    for s in ("1", "2", "3"):
+        pts = [(float(r["aspect"]), float(r["lambda"]), float(r["se_lambda"])) for r in rows if r["seed"] == s and r["in_decay"] == "1"]
+        curves.append(("seed %s: lambda +- s.e." % s, [p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts]))
+    curves.append(("mean lambda +- s.e.m.", m("aspect"), m("lambda_mean"), m("lambda_sem")))
+    curves.append(("mean t(phi = 45 deg)", m("aspect"), m("t_phi45_mean"), None))
+    line_plot(out("analysis_small_aspect_lambda.svg"), "Small sphere, three seeds: relaxation time", "aspect ratio a/b (1)",
+              "time (s)", curves, markers=True)
+    made.append("analysis_small_aspect_lambda.svg")
+    # section 6: handedness fractions with their 95% Wilson intervals
+    rows, c = table(a.data, "handedness.csv")
+    lo, hi, fr = c("wilson95_lo"), c("wilson95_hi"), c("fraction")
+    line_plot(out("handedness.svg"), "Fraction of clockwise twisters (sign of omega_x)", "anchor placement (1 = Fibonacci, 2 = random)",
+              "fraction clockwise (1)", [("%s, %s seeds, 95%% Wilson interval" % (r["placement"], r["seeds"]), [i + 1.0], [fr[i]],
+                                         [0.5 * (hi[i] - lo[i])]) for i, r in enumerate(rows)] +
+              [("50/50", [0.8, 2.2], [0.5, 0.5], None)], note="error bars: half the Wilson interval, centred (the interval is asymmetric)")
+    made.append("handedness.svg")
+    print("figures: wrote %d SVGs in %s: %s" % (len(made), a.output, ", ".join(made)))
+    print("figures: no data in the repository (kept as committed): %s" % ", ".join(NO_DATA))
+
+
+if __name__ == "__main__":
+    main()
