@@ -52,6 +52,31 @@ typedef struct run_ctx {
     char err[SKEIN_CFG_ERR_MAX];
 } run_ctx;
 
+/* The files a config names (initial_state, profile) as absolute paths, so run.ini works
+ * from the run directory (`skein sample DIR` of a run started by `skein perturb`) and the
+ * hash does not depend on where the config was read from. */
+static void absolute_paths(skein_cfg *c)
+{
+    char *field[2];
+    char rel[SKEIN_CFG_PATH_MAX], cwd[SKEIN_CFG_PATH_MAX], abs[3 * SKEIN_CFG_PATH_MAX];
+    int i;
+    field[0] = c->fibers.initial_state;
+    field[1] = c->periphery.profile;
+    for (i = 0; i < 2; i++) {
+        if (!field[i][0])
+            continue;
+        skein_cfg_resolve_path(c, field[i], rel, sizeof rel);
+        if (rel[0] == '/')
+            snprintf(abs, sizeof abs, "%s", rel);
+        else if (getcwd(cwd, sizeof cwd))
+            snprintf(abs, sizeof abs, "%s/%s", cwd, rel);
+        else
+            continue;
+        if (strlen(abs) < SKEIN_CFG_PATH_MAX)
+            strcpy(field[i], abs);
+    }
+}
+
 /* The hash covers what changes the trajectory: everything but t_final (a run may be
  * extended), the thread count (results do not depend on it) and [output]. */
 static uint64_t physics_hash(const skein_cfg *cfg)
@@ -62,6 +87,7 @@ static uint64_t physics_hash(const skein_cfg *cfg)
     uint64_t h;
     FILE *m;
     c = *cfg;
+    absolute_paths(&c);
     c.run.t_final = 0;
     c.run.threads = 0;
     memset(&c.output, 0, sizeof c.output);
@@ -78,6 +104,7 @@ static uint64_t physics_hash(const skein_cfg *cfg)
 
 static int write_run_ini(run_ctx *r)
 {
+    static skein_cfg c;
     char path[SKEIN_CFG_PATH_MAX + 16];
     skein_tool_afile af;
     const skein_build_info_t *b = skein_build_info();
@@ -90,7 +117,9 @@ static int write_run_ini(run_ctx *r)
                "; physics hash %016llx\n\n",
             r->cfg->path, b->version, b->preset, b->port, b->linalg, r->ops->name, r->cfg->run.seed,
             (unsigned long long)r->config_hash);
-    skein_cfg_write(r->cfg, f);
+    c = *r->cfg;
+    absolute_paths(&c);
+    skein_cfg_write(&c, f);
     return skein_tool_afile_commit(&af);
 }
 

@@ -1,3 +1,4 @@
+#!/usr/bin/env python3
 """Small SVG plotting helpers shared by skein's Python tools (standard library only).
 
 line_plot: curves with markers, error bars and a legend sized to its longest entry (the
@@ -5,9 +6,12 @@ legend sits right of the axes and the canvas widens to hold it, so nothing is cu
 colorbar, scale_bar, azimuth_key: pieces that the picture scripts (render_fibers.py,
 carpet_plot.py) place next to a drawing. Every axis label should carry its unit; the
 functions take the label text as given.
+As a script: svgplot.py FILE.csv XCOL YCOL[,YCOL...] -o OUT.svg plots columns of any CSV
+(series.csv, docs/data/*.csv) against one another.
 """
 import colorsys
 import math
+import os
 
 COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"]
 MARKS = ["circle", "square", "triangle", "diamond"]
@@ -166,3 +170,29 @@ def azimuth_key(cx, cy, r, label):
         o.append('<text x="%.1f" y="%.1f" font-size="10" text-anchor="middle">%s</text>' % (cx + 1.3 * r * math.cos(q), cy - 1.3 * r * math.sin(q) + 4, t))
     o.append('<text x="%.1f" y="%.1f" font-size="11" text-anchor="middle">%s</text>' % (cx, cy + 1.3 * r + 16, esc(label)))
     return o
+
+
+def main():
+    import argparse
+    import csv
+    import sys
+    ap = argparse.ArgumentParser(description="Plot CSV columns (e.g. a run's series.csv) to SVG.")
+    ap.add_argument("csv")
+    ap.add_argument("x")
+    ap.add_argument("y", help="comma-separated column names")
+    ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--xlabel", default=None, help="with its unit, e.g. 't (s)'")
+    ap.add_argument("--ylabel", default="")
+    ap.add_argument("--logy", action="store_true")
+    a = ap.parse_args()
+    try:
+        rows = list(csv.DictReader(open(a.csv)))
+        xs = [float(r[a.x]) for r in rows]
+        curves = [(c, xs, [float(r[c]) for r in rows], None) for c in a.y.split(",")]
+        line_plot(a.output, os.path.basename(a.csv), a.xlabel or a.x, a.ylabel, curves, logy=a.logy)
+    except (OSError, KeyError, ValueError) as e:
+        sys.exit("svgplot.py: %s: %s" % (a.csv, e))
+
+
+if __name__ == "__main__":
+    main()
