@@ -104,6 +104,22 @@ printf 'x,y,z\n0,0,0\n0.3,0.2,0.1\n' > "$d/pts.csv"
 "$SKEIN" sample "$d/prun" --points "$d/pts.csv" -o "$d/u.csv" 2> "$d/stderr4" || fail "sample of the perturbed run: $(cat "$d/stderr4")"
 [ "$(wc -l < "$d/u.csv")" -eq 3 ] || fail "sample wrote $(wc -l < "$d/u.csv") lines"
 
+# analyze -o OUTDIR leaves the run directory alone; a frame re-saved by VTK's default writer
+# (zlib compression, appended data) is named as such, not as "not a fiber frame"
+"$SKEIN" analyze "$d/run" -o "$d/an" --quiet || fail "analyze -o exited $?"
+[ -s "$d/an/analysis.csv" ] && [ -s "$d/an/frames/polarity_000000.vtp" ] || fail "analyze -o: outputs missing in $d/an"
+[ -e "$d/run/analysis.csv" ] && fail "analyze -o wrote into the run directory"
+if "$py" -c 'import vtk' 2>/dev/null; then
+    cp -r "$d/run" "$d/resaved"
+    "$py" -c '
+import sys, vtk
+r = vtk.vtkXMLPolyDataReader(); r.SetFileName(sys.argv[1]); r.Update()
+w = vtk.vtkXMLPolyDataWriter(); w.SetFileName(sys.argv[1]); w.SetInputData(r.GetOutput()); w.Write()' "$d/resaved/frames/fibers_000000.vtp"
+    out=$("$SKEIN" analyze "$d/resaved" --quiet 2>&1); rc=$?
+    [ $rc -eq 2 ] || fail "analyze of a compressed frame: exit $rc ($out)"
+    case "$out" in *compression*|*appended*) ;; *) fail "analyze of a compressed frame: $out";; esac
+fi
+
 # figures from docs/data only, into a scratch directory
 "$py" "$top/tools/figures.py" --data "$top/docs/data" -o "$d/img" > "$d/fig.log" 2>&1 || fail "figures.py: $(cat "$d/fig.log")"
 [ "$(ls "$d/img"/*.svg | wc -l)" -ge 5 ] || fail "figures.py wrote too few SVGs"

@@ -21,6 +21,7 @@
 
 typedef struct an_opts {
     const char *dir, *flow_csv;
+    const char *out;      /* -o OUTDIR: where analysis.csv, the summary, SVGs and polarity frames go (default DIR) */
     int n_theta, n_phi, fd_points, fit_offset, quiet, with_vtp;
     double width, threshold, fit_from, fit_below, plateau_window, plateau_rtol;
     skein_analysis_slab_params slab;
@@ -90,6 +91,7 @@ static int parse_args(int argc, char **argv, an_opts *o)
         else if (!strcmp(a, "--no-vtp")) o->with_vtp = 0;
         else if (!strcmp(a, "--flow-csv")) { if (!more) return usage_error("missing value after", a); o->flow_csv = argv[++i]; }
         else if (!strcmp(a, "--quiet")) o->quiet = 1;
+        else if (!strcmp(a, "-o")) { if (!more) return usage_error("missing value after", a); o->out = argv[++i]; }
         else if (a[0] == '-') return usage_error("unknown option", a);
         else if (!o->dir) o->dir = a;
         else return usage_error("more than one run directory", a);
@@ -97,6 +99,8 @@ static int parse_args(int argc, char **argv, an_opts *o)
     }
     if (!o->dir)
         return usage_error("missing run directory (usage: skein analyze DIR)", NULL);
+    if (!o->out)
+        o->out = o->dir;
     if (o->n_theta < 4 || o->n_theta > SKEIN_ANALYSIS_MAX_THETA || o->n_phi < 8 || o->n_phi > SKEIN_ANALYSIS_MAX_PHI || o->n_phi % 2)
         return usage_error("--grid NT NP out of range (4..SKEIN_ANALYSIS_MAX_THETA, even 8..SKEIN_ANALYSIS_MAX_PHI; see skein info)", NULL);
     if (o->fd_points < 4 || o->fd_points > SKEIN_ANALYSIS_MAX_CURVE)
@@ -333,7 +337,7 @@ static int do_frame(const an_opts *o, const skein_cfg *cfg, long k, skein_analys
     }
     if (o->with_vtp) {
         snprintf(name, sizeof name, "frames/polarity_%06ld.vtp", k);
-        skein_tool_path_join(path, sizeof path, o->dir, name);
+        skein_tool_path_join(path, sizeof path, o->out, name);
         if (write_polarity_vtp(path, g, &def, cfg->output.vtk_binary, err, errlen) != 0) {
             rc = 1;
             goto done;
@@ -522,6 +526,13 @@ int skein_cmd_analyze(int argc, char **argv)
     memset(&ser, 0, sizeof ser);
     if ((rc = parse_args(argc, argv, &o)) != 0)
         return rc;
+    if (strcmp(o.out, o.dir) != 0 && !o.flow_csv) {
+        skein_tool_path_join(path, sizeof path, o.out, "frames");
+        if (skein_tool_mkdirs(o.with_vtp ? path : o.out) != 0) {
+            fprintf(stderr, "skein analyze: cannot create %s: %s\n", o.with_vtp ? path : o.out, strerror(errno));
+            return SKEIN_EXIT_RUNTIME;
+        }
+    }
     cfg = malloc(sizeof *cfg);
     g = malloc(sizeof *g);
     hws = malloc(sizeof *hws);
@@ -597,7 +608,7 @@ int skein_cmd_analyze(int argc, char **argv)
         ret = SKEIN_EXIT_USAGE;
         goto out;
     }
-    skein_tool_path_join(path, sizeof path, o.dir, "analysis.csv");
+    skein_tool_path_join(path, sizeof path, o.out, "analysis.csv");
     if (!(f = skein_tool_afile_open(&af, path))) {
         fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
         goto out;
@@ -707,7 +718,7 @@ int skein_cmd_analyze(int argc, char **argv)
                 fcx[i] = t0 + (m > 0 ? ft[m - 1] : 0) * i / 199.0;
                 fc[i] = fit_ok ? fit.phi0 * exp(-(fcx[i] - t0) / fit.lambda) + fit.offset : NAN;
             }
-            skein_tool_path_join(path, sizeof path, o.dir, "analysis_summary.txt");
+            skein_tool_path_join(path, sizeof path, o.out, "analysis_summary.txt");
             if (!(sf = skein_tool_afile_open(&saf, path))) {
                 fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
                 goto series_done;
@@ -741,42 +752,42 @@ int skein_cmd_analyze(int argc, char **argv)
         }
         memset(&pl, 0, sizeof pl);
         pl.title = "Elastic energy";
-        pl.xlabel = "t";
-        pl.ylabel = "E";
+        pl.xlabel = "t (s)";
+        pl.ylabel = "E, elastic energy (pN um)";
         pl.n_series = 0;
         if (have_series)
             pl.s[pl.n_series++] = (skein_tool_plot_series){"series (spectral)", (size_t)n, t, e, 0};
         pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, spectral", (size_t)nfr, ct, c1, 1};
         pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, 2nd-order FD", (size_t)nfr, ct, c2, 1};
-        skein_tool_path_join(path, sizeof path, o.dir, "energy.svg");
+        skein_tool_path_join(path, sizeof path, o.out, "energy.svg");
         if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
             fprintf(stderr, "skein analyze: %s\n", err);
             goto series_done;
         }
         memset(&pl, 0, sizeof pl);
         pl.title = "Angle phi of the rotation axis to the long (x) axis";
-        pl.xlabel = "t";
-        pl.ylabel = "phi (degrees)";
+        pl.xlabel = "t (s)";
+        pl.ylabel = "phi (deg)";
         if (have_series)
             pl.s[pl.n_series++] = (skein_tool_plot_series){"flow fit (series)", (size_t)n, t, ph, 0};
         pl.s[pl.n_series++] = (skein_tool_plot_series){"defect pair", (size_t)nfr, ct, c3, 1};
         if (fit_ok)
             pl.s[pl.n_series++] = (skein_tool_plot_series){"exponential fit", 200, fcx, fc, 0};
-        skein_tool_path_join(path, sizeof path, o.dir, "phi.svg");
+        skein_tool_path_join(path, sizeof path, o.out, "phi.svg");
         if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
             fprintf(stderr, "skein analyze: %s\n", err);
             goto series_done;
         }
         memset(&pl, 0, sizeof pl);
         pl.title = "|Omega| of the best-fit rigid rotation";
-        pl.xlabel = "t";
-        pl.ylabel = "|Omega|";
+        pl.xlabel = "t (s)";
+        pl.ylabel = "abs(Omega) (rad/s)";
         for (i = 0; i < nfr; i++)
             c1[i] = sqrt(rows[i].om[0] * rows[i].om[0] + rows[i].om[1] * rows[i].om[1] + rows[i].om[2] * rows[i].om[2]);
         if (have_series)
             pl.s[pl.n_series++] = (skein_tool_plot_series){"series", (size_t)n, t, om, 0};
         pl.s[pl.n_series++] = (skein_tool_plot_series){"frames", (size_t)nfr, ct, c1, 1};
-        skein_tool_path_join(path, sizeof path, o.dir, "omega.svg");
+        skein_tool_path_join(path, sizeof path, o.out, "omega.svg");
         if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
             fprintf(stderr, "skein analyze: %s\n", err);
             goto series_done;

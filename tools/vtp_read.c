@@ -123,6 +123,21 @@ int skein_tool_vtp_read(const char *path, skein_tool_vtp *v, char *err, size_t e
         free(txt);
         return 2;
     }
+    {
+        /* the layouts ParaView's "Save Data" defaults to; say so rather than "not a frame" */
+        const char *head = strstr(txt, "<VTKFile"), *hend = head ? strchr(head, '>') : NULL;
+        int compressed = hend && attr(head, hend, "compressor", val, sizeof val) == 0;
+        int appended = strstr(txt, "<AppendedData") || strstr(txt, "format=\"appended\"");
+        int uint32 = hend && attr(head, hend, "header_type", val, sizeof val) == 0 && strcmp(val, "UInt64") != 0;
+        if (compressed || appended || uint32) {
+            snprintf(err, errlen, "%s: VTK file saved with %s; skein reads the uncompressed ascii or inline "
+                     "binary (UInt64 header) frames `skein run` writes: re-save with Data Mode Ascii or Binary, "
+                     "no compression, or use the original frame", path,
+                     compressed ? "compression" : appended ? "appended data" : "a 32-bit block header");
+            free(txt);
+            return 2;
+        }
+    }
     if (attr(piece, piece + 400, "NumberOfPoints", val, sizeof val) == 0)
         v->n_points = strtol(val, NULL, 10);
     if (attr(piece, piece + 400, "NumberOfLines", val, sizeof val) == 0)
