@@ -87,7 +87,8 @@ def main():
     line_plot(out("analysis_aspect_lambda_vs_aspect.svg"), "Relaxation time against aspect ratio (sphere -> spheroid)",
               "aspect ratio a/b (1)", "time (s)",
               [("lambda (fit of phi < 60 deg), +- s.e.", ars, lam, se), ("t(phi = 45 deg)", c("aspect"), c("t_phi45"), None)],
-              markers=True, note="AR 1.2 omitted from lambda: phi only reached 67 deg (no decay to fit)")
+              markers=True, note="AR 1.2 omitted from lambda: phi only reached 67 deg (no decay to fit); "
+              "standard errors 3-7 s, inside the markers")
     line_plot(out("analysis_aspect_energy_vs_aspect.svg"), "Elastic energy at t = 1500 s against aspect ratio",
               "aspect ratio a/b (1)", "E(t = 1500 s) (pN um)", [("E(t = 1500 s)", c("aspect"), c("energy_end"), None)],
               markers=True, note="sphere (a/b = 1): E = 1.353 pN um")
@@ -98,19 +99,21 @@ def main():
     curves = []
     for s in ("1", "2", "3"):
         pts = [(float(r["aspect"]), float(r["lambda"]), float(r["se_lambda"])) for r in rows if r["seed"] == s and r["in_decay"] == "1"]
-        curves.append(("seed %s: lambda +- s.e." % s, [p[0] for p in pts], [p[1] for p in pts], [p[2] for p in pts]))
-    curves.append(("mean lambda +- s.e.m.", m("aspect"), m("lambda_mean"), m("lambda_sem")))
+        dx = 0.025 * (int(s) - 2) - 0.04  # side by side, so no marker hides another
+        curves.append(("seed %s: lambda +- s.e." % s, [p[0] + dx for p in pts], [p[1] for p in pts], [p[2] for p in pts]))
+    curves.append(("mean lambda +- s.e.m.", [x + 0.04 for x in m("aspect")], m("lambda_mean"), m("lambda_sem")))
     curves.append(("mean t(phi = 45 deg)", m("aspect"), m("t_phi45_mean"), None))
     line_plot(out("analysis_small_aspect_lambda.svg"), "Small sphere, three seeds: relaxation time", "aspect ratio a/b (1)",
-              "time (s)", curves, markers=True)
+              "time (s)", curves, markers=True,
+              note="points of one aspect ratio drawn side by side; seed 1 did not decay at 1.4 and 1.8")
     made.append("analysis_small_aspect_lambda.svg")
     # section 6: handedness fractions with their 95% Wilson intervals
     rows, c = table(a.data, "handedness.csv")
     lo, hi, fr = c("wilson95_lo"), c("wilson95_hi"), c("fraction")
     line_plot(out("handedness.svg"), "Fraction of clockwise twisters (sign of omega_x)", "anchor placement (1 = Fibonacci, 2 = random)",
               "fraction clockwise (1)", [("%s, %s seeds, 95%% Wilson interval" % (r["placement"], r["seeds"]), [i + 1.0], [fr[i]],
-                                         [0.5 * (hi[i] - lo[i])]) for i, r in enumerate(rows)] +
-              [("50/50", [0.8, 2.2], [0.5, 0.5], None)], note="error bars: half the Wilson interval, centred (the interval is asymmetric)")
+                                         [(fr[i] - lo[i], hi[i] - fr[i])]) for i, r in enumerate(rows)] +
+              [("50/50", [0.8, 2.2], [0.5, 0.5], None)], note="bars: the 95% Wilson score interval of each fraction")
     made.append("handedness.svg")
     print("figures: wrote %d SVGs in %s: %s" % (len(made), a.output, ", ".join(made)))
     print("figures: no data in the repository (kept as committed): %s" % ", ".join(NO_DATA))

@@ -106,7 +106,7 @@ def main():
         out.append('<polyline points="%s" fill="none" stroke="rgb(%d,%d,%d)" stroke-opacity="%.2f" stroke-width="1.6"/>'
                    % (pts, r, g, b, op))
     # key: which colour is which polarity direction in the view plane, and the length scale
-    out += svgplot.azimuth_key(S - 50, S - 40, 24, 'polarity azimuth (deg)')
+    out += svgplot.azimuth_key(S - 80, S - 40, 24, 'polarity azimuth (deg)')
     out += svgplot.scale_bar(20, S + 18, sc, 'um')
     out.append('</svg>')
     open(a.out, 'w').write('\n'.join(out) + '\n')

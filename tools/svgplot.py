@@ -35,12 +35,20 @@ def _marker(kind, x, y, c, r=4.0):
     return '<circle cx="%.1f" cy="%.1f" r="%.1f" fill="%s" %s/>' % (x, y, r, c, edge)
 
 
+def _err(e):
+    """(below, above) of an error given as a half-width or a pair."""
+    if isinstance(e, (tuple, list)):
+        return float(e[0]), float(e[1])
+    return float(e), float(e)
+
+
 def esc(s):
     return str(s).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def line_plot(path, title, xlabel, ylabel, curves, markers=False, logy=False, note=None):
-    """curves = [(name, xs, ys, errs or None)]; errs are +- half-widths (standard errors).
+    """curves = [(name, xs, ys, errs or None)]; errs are +- half-widths (standard errors) or
+    (below, above) pairs for asymmetric intervals.
     markers: points only (no joining line); curves with errors always get markers."""
     W0, H, ML, MT, MB = 620, 440, 84, 44, 58
     longest = max([len(str(c[0])) for c in curves] + [4])
@@ -55,8 +63,9 @@ def line_plot(path, title, xlabel, ylabel, curves, markers=False, logy=False, no
     y0, y1 = min(p[1] for p in pts), max(p[1] for p in pts)
     for _, xs, ys, es in curves:
         for y, e in zip(ys, es or []):
-            if es and math.isfinite(y) and math.isfinite(e) and not logy:
-                y0, y1 = min(y0, y - e), max(y1, y + e)
+            lo, hi = _err(e)
+            if math.isfinite(y) and math.isfinite(lo) and math.isfinite(hi) and not logy:
+                y0, y1 = min(y0, y - lo), max(y1, y + hi)
     if x1 == x0:
         x0, x1 = x0 - 0.5, x1 + 0.5
     if y1 == y0:
@@ -94,8 +103,9 @@ def line_plot(path, title, xlabel, ylabel, curves, markers=False, logy=False, no
             for j, (x, y) in enumerate(zip(xs, ys)):
                 if not ok(x, y):
                     continue
-                if es and j < len(es) and math.isfinite(es[j]) and es[j] > 0 and not logy:
-                    a, b, X = py(y - es[j]), py(y + es[j]), px(x)
+                lo, hi = _err(es[j]) if es and j < len(es) else (math.nan, math.nan)
+                if math.isfinite(lo) and math.isfinite(hi) and lo + hi > 0 and not logy:
+                    a, b, X = py(y - lo), py(y + hi), px(x)
                     o.append('<path d="M%.1f %.1fV%.1fM%.1f %.1fh8M%.1f %.1fh8" stroke="%s" stroke-width="1.3" fill="none"/>'
                              % (X, a, b, X - 4, a, X - 4, b, c))
                 top.append(_marker(mk, px(x), py(tf(y)), c))
