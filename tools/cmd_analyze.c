@@ -723,6 +723,8 @@ int skein_cmd_analyze(int argc, char **argv)
                 fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
                 goto series_done;
             }
+            summary_line(sf, o.quiet ? NULL : stdout, "# units: times (steady_state_t, t_phi45, fit_t0, fit_lambda) s, "
+                         "energy pN um, angles (phi) deg, omega rad/s, axes um\n");
             summary_line(sf, o.quiet ? NULL : stdout, "frames = %ld\n", nfr);
             summary_line(sf, o.quiet ? NULL : stdout, "attachment_axes = %.10g %.10g %.10g\n", axes[0], axes[1], axes[2]);
             summary_line(sf, o.quiet ? NULL : stdout, "steady_state_t = %.10g\n", first < (size_t)n ? t[first] : NAN);

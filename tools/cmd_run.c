@@ -21,7 +21,6 @@
 #include "config.h"
 #include "fileio.h"
 #include "model.h"
-#include "run_series.h"
 #include "vtk.h"
 
 static volatile sig_atomic_t interrupted;
@@ -171,24 +170,6 @@ static int write_output(run_ctx *r)
     return 0;
 }
 
-/* On --resume: the frames 0..output_index already on disk, with the times of series.csv
- * (one row per frame), so the collections continue where they stopped. */
-static int pvd_reload(run_ctx *r)
-{
-    skein_tool_series ser;
-    long k;
-    int tc, rc = 0;
-    if (!r->cfg->output.frames)
-        return 0;
-    if (skein_tool_series_read(r->series_path, &ser, r->err, sizeof r->err) != 0)
-        return -1;
-    tc = skein_tool_series_col(&ser, "t");
-    for (k = 0; k <= r->output_index && k < ser.nrow && tc >= 0 && rc == 0; k++)
-        rc = skein_vtk_pvd_add(&r->pvd, k, ser.v[k * ser.ncol + tc], r->err, sizeof r->err);
-    skein_tool_series_free(&ser);
-    return rc;
-}
-
 static int write_checkpoint(run_ctx *r)
 {
     skein_tool_ckpt_info info;
@@ -302,7 +283,8 @@ static int resume_from_checkpoint(run_ctx *r)
         snprintf(r->err, sizeof r->err, "%s: cannot reopen series for resume: %s", r->series_path, strerror(errno));
         return SKEIN_EXIT_RUNTIME;
     }
-    if (pvd_reload(r) != 0)
+    if (r->cfg->output.frames &&
+        skein_vtk_pvd_resume(&r->pvd, r->series_path, r->output_index, r->err, sizeof r->err) != 0)
         return SKEIN_EXIT_RUNTIME;
     if (!r->quiet)
         fprintf(stderr, "skein run: resuming %s at step %llu, t = %.17g\n", r->dir, (unsigned long long)info.step, info.t);

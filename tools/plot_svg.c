@@ -6,10 +6,9 @@
 #include "plot_svg.h"
 #include "fileio.h"
 
-#define W 720.0
 #define H 440.0
 #define ML 80.0
-#define MR 170.0
+#define PLOT_W 550.0 /* axes box plus left margin; the legend's margin is added to it */
 #define MT 40.0
 #define MB 55.0
 
@@ -32,12 +31,24 @@ static void xml_text(FILE *f, const char *s)
     }
 }
 
+/* right margin wide enough for the longest legend entry (about 6.8 px per character) */
+static double legend_margin(const skein_tool_plot *p)
+{
+    size_t longest = 4;
+    int i;
+    for (i = 0; i < p->n_series; i++)
+        if (p->s[i].name && strlen(p->s[i].name) > longest)
+            longest = strlen(p->s[i].name);
+    return 40.0 + 6.8 * (double)longest;
+}
+
 int skein_tool_plot_svg(const char *path, const skein_tool_plot *p, char *err, size_t errlen)
 {
     skein_tool_afile af;
     FILE *f;
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY, step, v;
-    int i;
+    const double MR = legend_margin(p), W = PLOT_W + MR;
+    int i, pass;
     size_t k;
     if (!(f = skein_tool_afile_open(&af, path))) {
         snprintf(err, errlen, "%s: %s", path, strerror(errno));
@@ -91,17 +102,22 @@ int skein_tool_plot_svg(const char *path, const skein_tool_plot *p, char *err, s
     fprintf(f, "</text>\n<text transform=\"translate(18,%.1f) rotate(-90)\" text-anchor=\"middle\">", (MT + H - MB) / 2);
     xml_text(f, p->ylabel);
     fputs("</text>\n", f);
+    /* pass 0: lines and legend; pass 1: markers, on top so no line hides them */
+    for (pass = 0; pass < 2; pass++)
     for (i = 0; i < p->n_series; i++) {
         const skein_tool_plot_series *s = &p->s[i];
         int open = 0;
+        if (pass == 1 && !s->markers)
+            continue;
         for (k = 0; k < s->n; k++) {
             double xv = s->x[k], yv = s->y[k];
             int ok = isfinite(xv) && isfinite(yv) && (!p->log_y || yv > 0);
             if (ok && p->log_y)
                 yv = log10(yv);
             if (s->markers) {
-                if (ok)
-                    fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"2.5\" fill=\"%s\"/>\n", PX(xv), PY(yv), colors[i]);
+                if (ok && pass == 1)
+                    fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"%s\" stroke=\"white\" stroke-width=\"0.8\"/>\n",
+                            PX(xv), PY(yv), colors[i]);
                 continue;
             }
             if (ok && !open) {
@@ -117,6 +133,8 @@ int skein_tool_plot_svg(const char *path, const skein_tool_plot *p, char *err, s
         }
         if (open)
             fputs("\"/>\n", f);
+        if (pass == 1)
+            continue;
         fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"14\" height=\"3\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">",
                 W - MR + 12, MT + 10 + 18 * i, colors[i], W - MR + 30, MT + 14 + 18 * i);
         xml_text(f, s->name);

@@ -102,6 +102,10 @@ int skein_vtk_pvd_add(skein_vtk_pvd *c, long index, double t, char *err, size_t 
  * "PATH: reason" in err. */
 int skein_vtk_pvd_write(skein_vtk_pvd *c, char *err, size_t errlen);
 
+/* On --resume: frames 0..last are on disk; their times are series.csv's t (one row per
+ * frame). Returns 0, or -1 with a message (missing file, too few rows). */
+int skein_vtk_pvd_resume(skein_vtk_pvd *c, const char *series_path, long last, char *err, size_t errlen);
+
 void skein_vtk_pvd_free(skein_vtk_pvd *c);
 
 #endif

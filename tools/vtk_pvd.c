@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "fileio.h"
+#include "run_series.h"
 #include "vtk.h"
 
 void skein_vtk_pvd_init(skein_vtk_pvd *c, const char *dir)
@@ -172,4 +173,22 @@ int skein_vtk_pvd_write(skein_vtk_pvd *c, char *err, size_t errlen)
             return -1;
     }
     return write_collection(c, "run.pvd", -1, err, errlen);
+}
+
+int skein_vtk_pvd_resume(skein_vtk_pvd *c, const char *series_path, long last, char *err, size_t errlen)
+{
+    skein_tool_series ser;
+    long k;
+    int tc, rc = 0;
+    if (skein_tool_series_read(series_path, &ser, err, errlen) != 0)
+        return -1;
+    tc = skein_tool_series_col(&ser, "t");
+    if (tc < 0 || ser.nrow <= last) {
+        snprintf(err, errlen, "%s: %ld rows with a t column expected for the frames on disk", series_path, last + 1);
+        rc = -1;
+    }
+    for (k = 0; k <= last && rc == 0; k++)
+        rc = skein_vtk_pvd_add(c, k, ser.v[k * ser.ncol + tc], err, errlen);
+    skein_tool_series_free(&ser);
+    return rc;
 }
