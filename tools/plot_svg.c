@@ -69,6 +69,11 @@ int skein_tool_plot_svg(const char *path, const skein_tool_plot *p, char *err, s
     if (!(x1 >= x0)) { x0 = 0; x1 = 1; }
     if (!(y1 >= y0)) { y0 = 0; y1 = 1; }
     if (x1 == x0) { x0 -= 0.5; x1 += 0.5; }
+    {
+        double xpad = 0.03 * (x1 - x0); /* markers at the ends stay inside the box */
+        x0 -= xpad;
+        x1 += xpad;
+    }
     if (y1 == y0) { double d = fabs(y0) > 0 ? 0.05 * fabs(y0) : 0.5; y0 -= d; y1 += d; }
     {
         double pad = 0.04 * (y1 - y0);
@@ -135,8 +140,12 @@ int skein_tool_plot_svg(const char *path, const skein_tool_plot *p, char *err, s
             fputs("\"/>\n", f);
         if (pass == 1)
             continue;
-        fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"14\" height=\"3\" fill=\"%s\"/><text x=\"%.1f\" y=\"%.1f\">",
-                W - MR + 12, MT + 10 + 18 * i, colors[i], W - MR + 30, MT + 14 + 18 * i);
+        if (s->markers)
+            fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>", W - MR + 19, MT + 11.5 + 18 * i, colors[i]);
+        else
+            fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"14\" height=\"3\" fill=\"%s\"/>", W - MR + 12, MT + 10 + 18 * i,
+                    colors[i]);
+        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\">", W - MR + 30, MT + 14 + 18 * i);
         xml_text(f, s->name);
         fputs("</text>\n", f);
     }
