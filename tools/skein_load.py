@@ -11,8 +11,8 @@
     fib = skein_load.read_frame(run["frames"][-1][1])   # needs `import vtk`
     print(fib["points"].shape, fib["point_data"]["tension"][:3])
 
-load_run(dir, series="fibers") returns {"series": {column: numpy array}, "frames": [(t, path),
-...] of frames/<series>_NNNNNN.vtp in order, "config": {section: {key: str}}, "dir": dir}.
+load_run(dir, series=None) returns {"series": {column: numpy array}, "frames": [(t, path),
+...] of frames/<series>_NNNNNN.vtp in order (fibers, or carpet for a carpet run), "config": {section: {key: str}}, "dir": dir}.
 Frame times are those of series.csv (one row per frame); run.pvd holds the same. Units
 and the meaning of every column and array: docs/outputs.md. As a script:
     skein_load.py RUN_DIR [-o SUMMARY.txt]  prints the columns and frames of a run.
@@ -61,12 +61,16 @@ def read_config(path):
     return out
 
 
-def load_run(run_dir, series="fibers"):
-    """The run in run_dir: series, frames with their times, resolved config."""
+def load_run(run_dir, series=None):
+    """The run in run_dir: series, frames with their times, resolved config. series: the frame
+    series to list (fibers, flow, wall, carpet, defects); default fibers, or carpet for a
+    carpet run."""
     spath = os.path.join(run_dir, "series.csv")
     if not os.path.isfile(spath):
         raise FileNotFoundError("%s: no series.csv (is this a `skein run` output directory?)" % run_dir)
     ser = read_series(spath)
+    if series is None:
+        series = "fibers" if glob.glob(os.path.join(run_dir, "frames", "fibers_*.vtp")) else "carpet"
     files = sorted(glob.glob(os.path.join(run_dir, "frames", "%s_[0-9]*.vtp" % series)))
     frames = []
     for path in files:
@@ -119,7 +123,8 @@ def main():
         sys.exit("skein_load.py: %s" % e)
     s = run["series"]
     lines = ["run %s: %d rows, t = %g .. %g s" % (a.run_dir, len(s["t"]), s["t"][0], s["t"][-1]),
-             "columns: " + ", ".join(s), "%d fiber frames" % len(run["frames"])]
+             "columns: " + ", ".join(s), "%d frames (%s)" % (len(run["frames"]),
+             os.path.basename(run["frames"][0][1]).split("_")[0] if run["frames"] else "none")]
     for sec in sorted(run["config"]):
         lines.append("[%s] %d keys" % (sec, len(run["config"][sec]) if isinstance(run["config"][sec], dict) else 0))
     text = "\n".join(lines) + "\n"
