@@ -109,6 +109,39 @@ skein_status skein_track_grid_interp(const skein_track_vec *vec, long n_vec, con
     return SKEIN_OK;
 }
 
+skein_status skein_track_grid_boxes(const skein_track_vec *vec, long n_vec, double x0, double y0,
+                                    double h, int nx, int ny, long min_count, double *gvx,
+                                    double *gvy, long *cnt)
+{
+    long g, k, n_nodes;
+    if (!vec || !gvx || !gvy || !cnt || n_vec < 0 || nx < 1 || ny < 1 || !(h > 0) ||
+        !isfinite(x0) || !isfinite(y0) || min_count < 1)
+        return SKEIN_ERR_ARG;
+    n_nodes = (long)nx * ny;
+    for (g = 0; g < n_nodes; g++) {
+        gvx[g] = gvy[g] = 0.0;
+        cnt[g] = 0;
+    }
+    /* sums in vector order: the result does not depend on anything but the input order */
+    for (k = 0; k < n_vec; k++) {
+        double fx = floor((vec[k].x - x0) / h), fy = floor((vec[k].y - y0) / h);
+        if (!(fx >= 0 && fx < nx && fy >= 0 && fy < ny))
+            continue;
+        g = (long)fy * nx + (long)fx;
+        gvx[g] += vec[k].vx;
+        gvy[g] += vec[k].vy;
+        cnt[g]++;
+    }
+    for (g = 0; g < n_nodes; g++) {
+        if (cnt[g] >= min_count) {
+            gvx[g] /= (double)cnt[g];
+            gvy[g] /= (double)cnt[g];
+        } else
+            gvx[g] = gvy[g] = NAN;
+    }
+    return SKEIN_OK;
+}
+
 /* ---- ellipse fit ---------------------------------------------------------------------- */
 
 /* Real roots of x^3 + a x^2 + b x + c; returns their number (1 or 3). */
@@ -362,7 +395,7 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
                                    double curl_threshold, skein_track_bins *out)
 {
     int i, j, b;
-    double s1 = 0, s2 = 0, sp = 0, maxc = 0;
+    double s1 = 0, s2 = 0, s22 = 0, sp = 0, maxc = 0;
     long nall = 0;
     if (!f || !gvx || !gvy || !cnt || !out || nx < 1 || ny < 1 || !(h > 0) || !(window > 0) ||
         nbins < 1 || nbins > SKEIN_TRACK_MAX_BINS || (slab_side != 1 && slab_side != -1))
@@ -393,6 +426,7 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
             out->count[b]++;
             s1 += v1;
             s2 += v2;
+            s22 += v2 * v2;
             sp += sqrt(v1 * v1 + v2 * v2);
             nall++;
             {
@@ -440,7 +474,17 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
         out->theta_all = atan2(fabs(out->v2_all), fabs(out->v1_all)) * 180.0 / SKEIN_TRACK_PI_;
     } else
         out->theta_all = NAN;
-    out->handedness = out->v2_all > 0 ? -slab_side : out->v2_all < 0 ? slab_side : 0;
+    if (nall > 1) {
+        double var = (s22 - s2 * s2 / nall) / (nall - 1);
+        out->v2_se = sqrt(var > 0 ? var / nall : 0.0);
+    }
+    /* a transverse mean within three standard errors of zero (or at rounding level) has no
+     * sign: no rotation about the long axis is resolved. Three, not two: neighbouring nodes
+     * share tracers, so the node means are not independent and v2_se is a lower bound. */
+    if (nall > 0 && fabs(out->v2_all) > 3.0 * out->v2_se && fabs(out->v2_all) > 1e-9 * out->speed_all)
+        out->handedness = out->v2_all > 0 ? -slab_side : slab_side;
+    else
+        out->handedness = 0;
     out->max_curl = maxc;
     out->vortex = curl_threshold > 0 && maxc > curl_threshold;
     return SKEIN_OK;
