@@ -4,7 +4,7 @@ skein=${1:-build/skein}
 cfg=docs/examples/demo.ini
 out=build/demo
 if [ ! -f "$cfg" ]; then echo "demo: $cfg is missing" >&2; exit 1; fi
-echo "demo: $skein run $cfg -o $out   (400 fibers in a sphere, t = 0..30 s)"
+echo "demo: $skein run $cfg -o $out   (400 fibers in a sphere, t = 0..150 s)"
 start=$(date +%s)
 "$skein" run "$cfg" -o "$out" || exit $?
 wall=$(( $(date +%s) - start ))
@@ -23,7 +23,7 @@ print("  elastic energy %.3g -> %.3g pN um (x %.0f): the straight bed is bucklin
 print("  flow rotation abs(Omega) %.2g -> %.2g rad/s, rigid-rotation share %.0f%% (a twister is %s)" %
       (om(a), om(b), 100 * f(b, "rigid_fraction"),
        "forming" if f(b, "rigid_fraction") > 0.3 else "not formed yet: run longer, e.g. t_final = 150"))
-print("  files: %s/series.csv (one row per 2 s), %s/frames/*.vtp, %s/run.ini" % (out, out, out))
+print("  files: %s/series.csv (one row per 5 s), %s/frames/*.vtp, %s/run.ini" % (out, out, out))
 print("  look:  paraview %s/run.pvd   (fibers, flow, wall; time = simulated s)" % out)
 print("         tools/skein_load.py %s   or, in Python, skein_load.load_run('%s')" % (out, out))
 print("  units and columns: docs/outputs.md")
