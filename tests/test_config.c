@@ -11,6 +11,9 @@
 #include "config.h"
 #include "skein_test.h"
 
+#define SKEIN_STR2(x) #x
+#define SKEIN_STR(x) SKEIN_STR2(x)
+
 static skein_cfg a, b;
 
 static void write_then_load_is_identity(void **state)
@@ -45,6 +48,8 @@ static void write_then_load_is_identity(void **state)
     a.fiber[0].line = b.fiber[0].line = 0;
     a.fiber[1].line = b.fiber[1].line = 0;
     a.point_force[0].line = b.point_force[0].line = 0;
+    memset(&a.lines, 0, sizeof a.lines);
+    memset(&b.lines, 0, sizeof b.lines);
     assert_memory_equal(&a, &b, sizeof a);
 }
 
@@ -53,9 +58,11 @@ static void defaults_parse_and_match_help(void **state)
     char err[SKEIN_CFG_ERR_MAX];
     (void)state;
     skein_cfg_defaults(&a);
-    assert_int_equal(skein_cfg_load_string("empty.ini", "; nothing\n", &b, err, sizeof err), 0);
+    assert_int_equal(skein_cfg_load_string("empty.ini", "[run]\n; nothing else\n", &b, err, sizeof err), 0);
     assert_string_equal(b.path, "empty.ini");
+    assert_int_equal(b.lines.section[SKEIN_CFG_SEC_RUN], 1);
     memset(b.path, 0, sizeof b.path);
+    memset(&b.lines, 0, sizeof b.lines);
     assert_memory_equal(&a, &b, sizeof a);
     assert_true(a.fluid.viscosity == 1.0);
     assert_true(a.periphery.offset == 1.04);
@@ -70,12 +77,35 @@ static void error_names_line_and_range(void **state)
     assert_string_equal(err, "x.ini:4: [run] gmres_tol = 2: out of range (allowed (0, 1))");
 }
 
+/* issue 20's small items: each refused with one line that names what is wrong */
+static void refuses_what_is_not_a_config(void **state)
+{
+    char err[SKEIN_CFG_ERR_MAX];
+    (void)state;
+    /* only comments: refused like an empty file, not run on defaults */
+    assert_int_equal(skein_cfg_load_string("c.ini", "; a\n# b\n\n", &a, err, sizeof err), 2);
+    assert_non_null(strstr(err, "c.ini: no [section] in the file"));
+    /* hex floats are not decimal numbers */
+    assert_int_equal(skein_cfg_load_string("h.ini", "[run]\ndt = 0x1p-7\n", &a, err, sizeof err), 2);
+    assert_string_equal(err, "h.ini:2: [run] dt = 0x1p-7: not a number (allowed (0, 1000000])");
+    /* raw control bytes are refused and never echoed */
+    assert_int_equal(skein_cfg_load_string("e.ini", "[run]\nseed = 1\033[2J\n", &a, err, sizeof err), 2);
+    assert_string_equal(err, "e.ini:2: control byte 0x1b in column 9: not a text configuration line");
+    /* a semantic error about a key left at its default names no line 0 */
+    assert_int_equal(skein_cfg_load_string("d.ini", "[fluid]\n[run]\ndt_max = 0.001\n", &a, err, sizeof err), 2);
+    assert_string_equal(err, "d.ini:2: [run] dt = 0.01: outside [dt_min, dt_max] = [1e-06, 0.001]");
+    /* [periphery] nodes below the ring-grid minimum: the range says so */
+    assert_int_equal(skein_cfg_load_string("n.ini", "[periphery]\nnodes = 0\n", &a, err, sizeof err), 2);
+    assert_string_equal(err, "n.ini:2: [periphery] nodes = 0: out of range (allowed [32, " SKEIN_STR(SKEIN_MAX_WALL_NODES) "] (integer))");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(write_then_load_is_identity),
         cmocka_unit_test(defaults_parse_and_match_help),
         cmocka_unit_test(error_names_line_and_range),
+        cmocka_unit_test(refuses_what_is_not_a_config),
     };
     return cmocka_run_group_tests_name("config", tests, 0, 0);
 }

@@ -20,8 +20,10 @@
 typedef enum { K_REAL, K_INT, K_BOOL, K_ENUM, K_VEC3, K_PATH } ktype;
 
 /* Sections: index into section_names; repeatable ones keep one struct per instance. */
-enum { S_RUN, S_FLUID, S_PERIPHERY, S_FIBERS, S_FIBER, S_POINT_FORCE, S_NUCLEUS, S_CARPET,
-       S_OUTPUT, S_COUNT };
+enum { S_RUN = SKEIN_CFG_SEC_RUN, S_FLUID = SKEIN_CFG_SEC_FLUID, S_PERIPHERY = SKEIN_CFG_SEC_PERIPHERY,
+       S_FIBERS = SKEIN_CFG_SEC_FIBERS, S_FIBER = SKEIN_CFG_SEC_FIBER, S_POINT_FORCE = SKEIN_CFG_SEC_POINT_FORCE,
+       S_NUCLEUS = SKEIN_CFG_SEC_NUCLEUS, S_CARPET = SKEIN_CFG_SEC_CARPET, S_OUTPUT = SKEIN_CFG_SEC_OUTPUT,
+       S_COUNT = SKEIN_CFG_SEC_COUNT };
 static const char *const section_names[S_COUNT] = {
     "run", "fluid", "periphery", "fibers", "fiber", "point_force", "nucleus", "carpet", "output"
 };
@@ -64,7 +66,7 @@ static const key keys[] = {
     {S_PERIPHERY, "radius", K_REAL, OFF(skein_cfg_periphery, radius), "5", 0, 1e9, 1, 0, 0, 0, "sphere: radius of the fiber attachment surface"},
     {S_PERIPHERY, "axes", K_VEC3, OFF(skein_cfg_periphery, axes), "6 4 4", 0, 1e9, 1, 0, 0, 0, "spheroid/ellipsoid semi-axes a b c (x = long axis; spheroid: b = c)"},
     {S_PERIPHERY, "profile", K_PATH, OFF(skein_cfg_periphery, profile), "", 0, 0, 0, 0, 0, 0, "revolution: CSV file of x,r samples (relative to this file)"},
-    {S_PERIPHERY, "nodes", K_INT, OFF(skein_cfg_periphery, nodes), "2000", 0, SKEIN_MAX_WALL_NODES, 0, 0, 0, "SKEIN_MAX_WALL_NODES", "wall quadrature nodes (approximate for ring grids)"},
+    {S_PERIPHERY, "nodes", K_INT, OFF(skein_cfg_periphery, nodes), "2000", 32, SKEIN_MAX_WALL_NODES, 0, 0, 0, "SKEIN_MAX_WALL_NODES", "wall quadrature nodes (approximate for ring grids)"},
     {S_PERIPHERY, "offset", K_REAL, OFF(skein_cfg_periphery, offset), "1.04", 1, 10, 0, 0, 0, 0, "wall = offset x attachment surface (1 = wall on the given surface)"},
     /* [fibers] */
     {S_FIBERS, "count", K_INT, OFF(skein_cfg_fibers, count), "0", 0, SKEIN_MAX_FIBERS, 0, 0, 0, "SKEIN_MAX_FIBERS", "fibers placed on the attachment surface"},
@@ -91,14 +93,14 @@ static const key keys[] = {
     /* [nucleus] */
     {S_NUCLEUS, "center", K_VEC3, OFF(skein_cfg_nucleus, center), "0 0 0", -1e9, 1e9, 0, 0, 0, 0, "centre of the no-slip nucleus sphere"},
     {S_NUCLEUS, "radius", K_REAL, OFF(skein_cfg_nucleus, radius), "1", 0, 1e9, 1, 0, 0, 0, "nucleus radius"},
-    {S_NUCLEUS, "nodes", K_INT, OFF(skein_cfg_nucleus, nodes), "400", 1, 1e9, 0, 0, 0, 0, "nucleus quadrature nodes"},
+    {S_NUCLEUS, "nodes", K_INT, OFF(skein_cfg_nucleus, nodes), "400", 1, 1e9, 0, 0, 0, 0, "nucleus quadrature nodes (a ring grid of 2 n^2 <= nodes, at most SKEIN_MAX_NUCLEUS_NODES)"},
     /* [carpet] */
     {S_CARPET, "density", K_REAL, OFF(skein_cfg_carpet, density), "1", 0, 1e12, 1, 0, 0, 0, "areal MT density rho"},
     {S_CARPET, "activity", K_REAL, OFF(skein_cfg_carpet, activity), "1", -1e12, 1e12, 0, 0, 0, 0, "motor forcing sigma0"},
     {S_CARPET, "restoring", K_REAL, OFF(skein_cfg_carpet, restoring), "1", 0, 1e12, 0, 0, 0, 0, "restoring torque rate k (T0 = k P x n)"},
     {S_CARPET, "chi", K_REAL, OFF(skein_cfg_carpet, chi), "0", -1e12, 1e12, 0, 0, 0, 0, "rod-response coefficient chi"},
     {S_CARPET, "offset", K_REAL, OFF(skein_cfg_carpet, offset), "0.1", 0, 1e9, 1, 0, 0, 0, "MT length: forcing surface S this far inside the wall"},
-    {S_CARPET, "nodes", K_INT, OFF(skein_cfg_carpet, nodes), "1200", 1, 1e9, 0, 0, 0, 0, "wall quadrature nodes of the carpet"},
+    {S_CARPET, "nodes", K_INT, OFF(skein_cfg_carpet, nodes), "1200", 1, 1e9, 0, 0, 0, 0, "wall quadrature nodes of the carpet (a ring grid of 2 n^2 <= nodes, at most SKEIN_MAX_CARPET_NODES)"},
     {S_CARPET, "initial", K_ENUM, OFF(skein_cfg_carpet, initial), "normal", 0, 0, 0, 0, "normal|random|swirl_x|swirl_y|swirl_z", 0, "initial polarity field"},
     {S_CARPET, "perturbation", K_REAL, OFF(skein_cfg_carpet, perturbation), "0.01", 0, 1, 0, 0, 0, 0, "amplitude of the initial perturbation of P"},
     /* [output] */
@@ -108,6 +110,8 @@ static const key keys[] = {
     {S_OUTPUT, "vtk_binary", K_BOOL, OFF(skein_cfg_output, vtk_binary), "false", 0, 0, 0, 0, 0, 0, "base64 binary VTK arrays instead of ASCII"},
 };
 #define NKEYS (sizeof keys / sizeof keys[0])
+/* the key lines kept in skein_cfg_lines must cover the table (compile-time check) */
+typedef char skein_cfg_keys_fit[NKEYS <= SKEIN_CFG_MAX_KEYS ? 1 : -1];
 
 /* Compile-time maxima of the shipped presets (skein_config.h), to say which preset fits a
  * count that is too large. tests/cli_config.sh checks the running preset's row. */
@@ -117,6 +121,8 @@ static const struct { const char *macro; long small, oocyte, large; } preset_lim
     {"SKEIN_MAX_WALL_NODES", 6400, 8192, 12288},
     {"SKEIN_MAX_POINT_FORCES", 16, 16, 16},
     {"SKEIN_MAX_THREADS", 64, 64, 64},
+    {"SKEIN_MAX_CARPET_NODES", 1152, 2048, 3200},
+    {"SKEIN_MAX_NUCLEUS_NODES", 288, 512, 800},
 };
 
 /* ---------------------------------------------------------------------------------------- */
@@ -128,32 +134,52 @@ typedef struct parser {
     size_t errlen;
     int line;
     int section;        /* -1 before the first header */
-    int seen[S_COUNT];  /* line of the first header of each section (0 = not seen) */
     /* lines at which each key of the current section instance was set (0 = not yet) */
     int set_line[NKEYS];
-    int key_line[NKEYS]; /* line of each key of the single sections, for semantic errors */
 } parser;
 
-/* Line at which section s key name was set (0 if it was left at its default). */
-static int line_of(const parser *p, int s, const char *name)
+int skein_cfg_line(const skein_cfg *cfg, int section, const char *name)
 {
     size_t i;
-    for (i = 0; i < NKEYS; i++)
-        if (keys[i].section == s && !strcmp(keys[i].name, name))
-            return p->key_line[i];
-    return 0;
+    if (section < 0 || section >= S_COUNT)
+        return 0;
+    if (name)
+        for (i = 0; i < NKEYS; i++)
+            if (keys[i].section == section && !strcmp(keys[i].name, name) && cfg->lines.key[i])
+                return cfg->lines.key[i];
+    return cfg->lines.section[section];
+}
+
+const char *skein_cfg_section_name(int section)
+{
+    return section >= 0 && section < S_COUNT ? section_names[section] : "?";
+}
+
+/* Line of a key for a semantic message: where it was set, else its section header. */
+static int line_of(const parser *p, int s, const char *name)
+{
+    return skein_cfg_line(p->cfg, s, name);
 }
 
 static int fail(parser *p, const char *fmt, ...)
 {
     int k;
     va_list ap;
-    k = snprintf(p->err, p->errlen, "%s:%d: ", p->file, p->line);
+    char *c;
+    /* line 0: the value is a default, not written anywhere in the file */
+    if (p->line > 0)
+        k = snprintf(p->err, p->errlen, "%s:%d: ", p->file, p->line);
+    else
+        k = snprintf(p->err, p->errlen, "%s: ", p->file);
     if (k < 0 || (size_t)k >= p->errlen)
         return 2;
     va_start(ap, fmt);
     vsnprintf(p->err + k, p->errlen - (size_t)k, fmt, ap);
     va_end(ap);
+    /* never echo raw control bytes (a file name or value could carry terminal escapes) */
+    for (c = p->err; *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f)
+            *c = '?';
     return 2;
 }
 
@@ -195,10 +221,15 @@ static void format_range(const key *k, char *out, size_t n)
 static int parse_real(const char *s, double *v, const char **end)
 {
     char *e;
+    const char *c;
     errno = 0;
     *v = strtod(s, &e);
     if (e == s || errno == ERANGE || !isfinite(*v))
         return -1;
+    /* decimal only: strtod also reads hex floats (0x1p3), which no INI reader expects */
+    for (c = s; c < e; c++)
+        if (*c == 'x' || *c == 'X')
+            return -1;
     *end = e;
     return 0;
 }
@@ -212,21 +243,28 @@ static int out_of_range(const key *k, double v)
     return 0;
 }
 
-static int limit_message(parser *p, const key *k, const char *value)
+int skein_cfg_preset_fit(const char *macro, double v, const char **fit)
 {
     size_t i;
+    *fit = 0;
     for (i = 0; i < sizeof preset_limits / sizeof preset_limits[0]; i++)
-        if (!strcmp(preset_limits[i].macro, k->limit)) {
-            const char *fit = 0;
-            double v = strtod(value, 0);
-            if (v <= preset_limits[i].small) fit = "small";
-            else if (v <= preset_limits[i].oocyte) fit = "oocyte";
-            else if (v <= preset_limits[i].large) fit = "large";
-            return fail(p, "[%s] %s = %s: above the compile-time maximum %s = %.0f of this build (preset %s)"
-                        "; %s%s%s", section_names[k->section], k->name, value, k->limit, k->hi,
-                        SKEIN_PRESET_NAME, fit ? "rebuild with make PRESET=" : "no shipped preset fits: rebuild with -D",
-                        fit ? fit : k->limit, fit ? "" : "=<larger value>");
+        if (!strcmp(preset_limits[i].macro, macro)) {
+            if (v <= preset_limits[i].small) *fit = "small";
+            else if (v <= preset_limits[i].oocyte) *fit = "oocyte";
+            else if (v <= preset_limits[i].large) *fit = "large";
+            return 1;
         }
+    return 0;
+}
+
+static int limit_message(parser *p, const key *k, const char *value)
+{
+    const char *fit;
+    if (skein_cfg_preset_fit(k->limit, strtod(value, 0), &fit))
+        return fail(p, "[%s] %s = %s: above the compile-time maximum %s = %.0f of this build (preset %s)"
+                    "; %s%s%s", section_names[k->section], k->name, value, k->limit, k->hi,
+                    SKEIN_PRESET_NAME, fit ? "rebuild with make PRESET=" : "no shipped preset fits: rebuild with -D",
+                    fit ? fit : k->limit, fit ? "" : "=<larger value>");
     return fail(p, "[%s] %s = %s: above the compile-time maximum %s = %.0f", section_names[k->section],
                 k->name, value, k->limit, k->hi);
 }
@@ -390,12 +428,12 @@ static int open_section(parser *p, const char *name)
                         SKEIN_MAX_POINT_FORCES, SKEIN_PRESET_NAME);
         p->cfg->n_point_force++;
         p->cfg->point_force[p->cfg->n_point_force - 1].line = p->line;
-    } else if (p->seen[s]) {
+    } else if (p->cfg->lines.section[s]) {
         return fail(p, "section [%s] given again (first at line %d); only [fiber] and [point_force] repeat",
-                    name, p->seen[s]);
+                    name, p->cfg->lines.section[s]);
     }
-    if (!p->seen[s])
-        p->seen[s] = p->line;
+    if (!p->cfg->lines.section[s])
+        p->cfg->lines.section[s] = p->line;
     if (s == S_NUCLEUS)
         p->cfg->has_nucleus = 1;
     if (s == S_CARPET)
@@ -432,7 +470,7 @@ static int set_key(parser *p, const char *name, const char *value)
     if (!*value && keys[i].type != K_PATH)
         return fail(p, "[%s] %s: empty value", section_names[p->section], name);
     if (p->section != S_FIBER && p->section != S_POINT_FORCE)
-        p->key_line[i] = p->line;
+        p->cfg->lines.key[i] = p->line;
     return set_value(p, &keys[i], section_base(p->cfg, p->section), value);
 }
 
@@ -501,6 +539,10 @@ int skein_cfg_load_string(const char *name, const char *text, skein_cfg *cfg, ch
         s += n + (nl ? 1 : 0);
         if (n && line[n - 1] == '\r')
             line[n - 1] = 0;
+        for (l = line; *l; l++)
+            if (((unsigned char)*l < 0x20 && *l != '\t') || *l == 0x7f)
+                return fail(&p, "control byte 0x%02x in column %d: not a text configuration line",
+                            (unsigned)(unsigned char)*l, (int)(l - line) + 1);
         strip_comment(line);
         l = trim(line);
         if (!*l)
@@ -522,6 +564,13 @@ int skein_cfg_load_string(const char *name, const char *text, skein_cfg *cfg, ch
             return fail(&p, "missing key before '='");
         if ((rc = set_key(&p, trim(l), trim(eq + 1))) != 0)
             return rc;
+    }
+    for (rc = 0; rc < S_COUNT && !cfg->lines.section[rc]; rc++)
+        ;
+    if (rc == S_COUNT) {
+        p.line = 0;
+        return fail(&p, "no [section] in the file (only comments or blank lines); expected [section] and "
+                        "key = value lines (see skein help config)");
     }
     return semantic_checks(&p);
 }
@@ -613,7 +662,10 @@ int skein_cfg_write(const skein_cfg *cfg, FILE *to)
     write_section(to, S_RUN, &cfg->run);
     write_section(to, S_FLUID, &cfg->fluid);
     write_section(to, S_PERIPHERY, &cfg->periphery);
-    write_section(to, S_FIBERS, &cfg->fibers);
+    /* the carpet has no discrete fibers: its run.ini leaves [fibers] out unless the file gave it
+     * (then `skein run` refuses the file, naming the section) */
+    if (!cfg->has_carpet || cfg->lines.section[S_FIBERS])
+        write_section(to, S_FIBERS, &cfg->fibers);
     for (i = 0; i < cfg->n_fiber; i++)
         write_section(to, S_FIBER, &cfg->fiber[i]);
     for (i = 0; i < cfg->n_point_force; i++)

@@ -86,8 +86,24 @@ typedef struct skein_cfg_output {
     int vtk_binary;
 } skein_cfg_output;
 
+/* Sections, in the order skein_cfg_write writes them. */
+enum skein_cfg_section {
+    SKEIN_CFG_SEC_RUN = 0, SKEIN_CFG_SEC_FLUID, SKEIN_CFG_SEC_PERIPHERY, SKEIN_CFG_SEC_FIBERS,
+    SKEIN_CFG_SEC_FIBER, SKEIN_CFG_SEC_POINT_FORCE, SKEIN_CFG_SEC_NUCLEUS, SKEIN_CFG_SEC_CARPET,
+    SKEIN_CFG_SEC_OUTPUT, SKEIN_CFG_SEC_COUNT
+};
+#define SKEIN_CFG_MAX_KEYS 96
+
+/* Where things were written in the file, for messages about them after parsing (0 = not
+ * given: the default). Not part of the configuration: run.ini and the physics hash ignore it. */
+typedef struct skein_cfg_lines {
+    int section[SKEIN_CFG_SEC_COUNT]; /* line of the first header of each section */
+    int key[SKEIN_CFG_MAX_KEYS];      /* line of each key of the single sections */
+} skein_cfg_lines;
+
 typedef struct skein_cfg {
     char path[SKEIN_CFG_PATH_MAX];  /* the file it was loaded from */
+    skein_cfg_lines lines;
     skein_cfg_run run;
     struct skein_cfg_fluid { double viscosity; } fluid;
     skein_cfg_periphery periphery;
@@ -118,6 +134,17 @@ int skein_cfg_write(const skein_cfg *cfg, FILE *to);
 
 /* Print the key table (section, key, type, default, range, help) for `skein help config`. */
 void skein_cfg_print_keys(FILE *to);
+
+/* Line at which [section] key was set; the section header's line if the key was left at
+ * its default (key NULL: the header); 0 if neither was in the file. */
+int skein_cfg_line(const skein_cfg *cfg, int section, const char *key);
+
+/* Which shipped preset holds v under the compile-time maximum `macro` ("SKEIN_MAX_FIBERS",
+ * ...): *fit = "small", "oocyte", "large" or NULL (none). Returns 0 if macro is unknown. */
+int skein_cfg_preset_fit(const char *macro, double v, const char **fit);
+
+/* Name of a section (enum skein_cfg_section), for messages. */
+const char *skein_cfg_section_name(int section);
 
 /* Resolve a path given in the config relative to the config file's directory. */
 void skein_cfg_resolve_path(const skein_cfg *cfg, const char *rel, char *out, size_t outlen);
