@@ -1,4 +1,5 @@
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -76,15 +77,18 @@ static void make_header(unsigned char *h, const skein_tool_ckpt_info *info,
         put64(h + 16 + 8 * i, s[i]);
     strncpy((char *)h + 80, skein_build_info()->preset, 15);
     memcpy(h + 96, info->model, 15);
-    put64(h + 112, info->config_hash);
-    put64(h + 120, info->step);
-    memcpy(h + 128, &info->t, 8);
-    put64(h + 136, info->output_index);
-    put64(h + 144, info->checkpoint_index);
-    put64(h + 152, info->series_bytes);
-    put64(h + 160, (uint64_t)len);
-    put32(h + 168, skein_tool_crc32(0, payload, len));
-    put32(h + 172, skein_tool_crc32(0, h, 172));
+    strncpy((char *)h + 112, skein_build_info()->port, 15);
+    strncpy((char *)h + 128, skein_build_info()->linalg, 15);
+    put64(h + 144, info->config_hash);
+    put64(h + 152, info->step);
+    memcpy(h + 160, &info->t, 8);
+    put64(h + 168, info->output_index);
+    put64(h + 176, info->checkpoint_index);
+    put64(h + 184, info->series_bytes);
+    put32(h + 192, info->series_crc);
+    put64(h + 200, (uint64_t)len);
+    put32(h + 208, skein_tool_crc32(0, payload, len));
+    put32(h + 212, skein_tool_crc32(0, h, 212));
 }
 
 int skein_tool_ckpt_write(const char *path, const skein_tool_ckpt_info *info,
@@ -135,7 +139,7 @@ int skein_tool_ckpt_parse(const char *name, const unsigned char *buf, size_t n,
                  (unsigned)get32(buf + 8), SKEIN_CKPT_VERSION);
         return 2;
     }
-    if (get32(buf + 172) != skein_tool_crc32(0, buf, 172)) {
+    if (get32(buf + 212) != skein_tool_crc32(0, buf, 212)) {
         snprintf(err, errlen, "%s: checkpoint header is corrupt (CRC mismatch)", name);
         return 2;
     }
@@ -152,24 +156,41 @@ int skein_tool_ckpt_parse(const char *name, const unsigned char *buf, size_t n,
                      preset, skein_build_info()->preset);
             return 2;
         }
-    plen = get64(buf + 160);
+    plen = get64(buf + 200);
     if (plen != n - SKEIN_CKPT_HEADER_BYTES) {
         snprintf(err, errlen, "%s: checkpoint payload is %llu bytes, header says %llu (truncated or padded file)",
                  name, (unsigned long long)(n - SKEIN_CKPT_HEADER_BYTES), (unsigned long long)plen);
         return 2;
     }
-    if (get32(buf + 168) != skein_tool_crc32(0, buf + SKEIN_CKPT_HEADER_BYTES, (size_t)plen)) {
+    if (get32(buf + 208) != skein_tool_crc32(0, buf + SKEIN_CKPT_HEADER_BYTES, (size_t)plen)) {
         snprintf(err, errlen, "%s: checkpoint payload is corrupt (CRC mismatch)", name);
         return 2;
     }
     memset(info, 0, sizeof *info);
     memcpy(info->model, buf + 96, 15);
-    info->config_hash = get64(buf + 112);
-    info->step = get64(buf + 120);
-    memcpy(&info->t, buf + 128, 8);
-    info->output_index = get64(buf + 136);
-    info->checkpoint_index = get64(buf + 144);
-    info->series_bytes = get64(buf + 152);
+    memcpy(info->port, buf + 112, 15);
+    memcpy(info->linalg, buf + 128, 15);
+    info->config_hash = get64(buf + 144);
+    info->step = get64(buf + 152);
+    memcpy(&info->t, buf + 160, 8);
+    info->output_index = get64(buf + 168);
+    info->checkpoint_index = get64(buf + 176);
+    info->series_bytes = get64(buf + 184);
+    info->series_crc = get32(buf + 192);
+    /* a valid CRC only says the header is as written; a writer bug or a crafted file could
+     * still hold an impossible time or count (NaN, -1 as 2^64 - 1) */
+    if (!isfinite(info->t) || info->t < 0) {
+        snprintf(err, errlen, "%s: checkpoint time t = %g is not a finite time >= 0", name, info->t);
+        return 2;
+    }
+    if (info->step > SKEIN_CKPT_MAX_COUNT || info->output_index > SKEIN_CKPT_MAX_COUNT ||
+        info->checkpoint_index > SKEIN_CKPT_MAX_COUNT || info->series_bytes > SKEIN_CKPT_MAX_COUNT) {
+        snprintf(err, errlen, "%s: checkpoint counts out of range (step %llu, output %llu, checkpoint %llu, "
+                 "series %llu bytes; each must be below 2^53)", name, (unsigned long long)info->step,
+                 (unsigned long long)info->output_index, (unsigned long long)info->checkpoint_index,
+                 (unsigned long long)info->series_bytes);
+        return 2;
+    }
     *payload = buf + SKEIN_CKPT_HEADER_BYTES;
     *len = (size_t)plen;
     return 0;

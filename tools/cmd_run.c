@@ -3,12 +3,27 @@
  * signals and progress. Stop times are exact multiples of output_interval and
  * checkpoint_interval (the model never steps past them), so an interrupted-and-resumed run
  * takes the same steps as an uninterrupted one. series.csv rows are appended with a single
- * write(2) each, so a killed process leaves whole rows; --resume truncates the file to the
- * length recorded in the checkpoint before it appends. */
+ * write(2) each, so a killed process leaves whole rows.
+ *
+ * What a run directory may be trusted for (issue 20): a new run refuses a directory that
+ * holds anything unless --force (which removes what skein writes there first); the first
+ * checkpoint is written at step 0, so any run that got as far as its first row resumes, and
+ * --resume of a run killed before it starts that run afresh. --resume believes nothing it
+ * cannot check: the checkpoint's build (preset, sizes, port, linear algebra), model and
+ * physics hash; its t, step and counts against each other and against the loaded state;
+ * series.csv against the length and CRC32 recorded in the checkpoint. It then repairs to
+ * exactly the checkpoint's state (drops rows and frames written after it) or refuses with
+ * exit 2; it never extends a file (no NUL padding).
+ *
+ * Steps: parse_args (the command line), prepare (config, checks, model), open_run_dir (fresh,
+ * forced or resumed directory, step-0 output), run_loop (stepping, output, checkpoints) and
+ * finish (messages, exit code). */
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,6 +36,7 @@
 #include "config.h"
 #include "fileio.h"
 #include "model.h"
+#include "run_checks.h"
 
 static volatile sig_atomic_t interrupted;
 
@@ -40,6 +56,7 @@ typedef struct run_ctx {
     char series_path[SKEIN_CFG_PATH_MAX + 16];
     char ckpt_path[SKEIN_CFG_PATH_MAX + 16];
     int series_fd;
+    uint32_t series_crc;  /* CRC32 of every byte of series.csv so far (recorded in checkpoints) */
     FILE *log;
     uint64_t config_hash;
     long output_index, checkpoint_index;
@@ -117,6 +134,7 @@ static int series_row(run_ctx *r)
     strcat(row, "\n");
     if (append_all(r->series_fd, row, strlen(row)) != 0)
         return -1;
+    r->series_crc = skein_tool_crc32(r->series_crc, row, strlen(row));
     return fsync(r->series_fd);
 }
 
@@ -151,6 +169,7 @@ static int write_checkpoint(run_ctx *r)
     info.output_index = (uint64_t)r->output_index;
     info.checkpoint_index = (uint64_t)r->checkpoint_index;
     info.series_bytes = fstat(r->series_fd, &st) == 0 ? (uint64_t)st.st_size : 0;
+    info.series_crc = r->series_crc;
     if (r->ops->save_state(r->model, buf, n) != 0) {
         free(buf);
         snprintf(r->err, sizeof r->err, "model %s could not serialise its state", r->ops->name);
@@ -208,229 +227,406 @@ static int usage_error(const char *msg)
     return SKEIN_EXIT_USAGE;
 }
 
+/* ---- step 1: the command line ------------------------------------------------------------- */
+
+typedef struct run_opts {
+    const char *config, *outdir;
+    long threads;   /* -1: from the config */
+    int resume, force, quiet;
+} run_opts;
+
+static int parse_args(int argc, char **argv, run_opts *o)
+{
+    char m[256];
+    int i;
+    memset(o, 0, sizeof *o);
+    o->threads = -1;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if ((!strcmp(a, "-o") || !strcmp(a, "-t")) && i + 1 >= argc) {
+            snprintf(m, sizeof m, "%s needs a value", a);
+            return usage_error(m);
+        }
+        if (!strcmp(a, "-o")) {
+            if (o->outdir)
+                return usage_error("-o given twice");
+            o->outdir = argv[++i];
+        } else if (!strcmp(a, "-t")) {
+            char *e;
+            if (o->threads >= 0)
+                return usage_error("-t given twice");
+            o->threads = strtol(argv[++i], &e, 10);
+            if (e == argv[i] || *e || o->threads < 0 || o->threads > SKEIN_MAX_THREADS) {
+                snprintf(m, sizeof m, "-t %.40s: threads must be an integer in [0, %d]", argv[i], SKEIN_MAX_THREADS);
+                return usage_error(m);
+            }
+        } else if (!strcmp(a, "--resume")) o->resume = 1;
+        else if (!strcmp(a, "--force")) o->force = 1;
+        else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) o->quiet = 1;
+        else if (a[0] == '-') {
+            snprintf(m, sizeof m, "unknown option '%.60s'", a);
+            return usage_error(m);
+        } else if (!o->config) o->config = a;
+        else return usage_error("more than one CONFIG given");
+    }
+    if (!o->config)
+        return usage_error("missing CONFIG");
+    if (o->resume && o->force)
+        return usage_error("--resume continues a run, --force starts it over: give one of them");
+    return 0;
+}
+
+/* ---- step 2: configuration, checks, model ---------------------------------------------------- */
+
+static int prepare(run_ctx *r, skein_cfg *cfg, const run_opts *o)
+{
+    int rc;
+    long threads = o->threads;
+    if ((rc = skein_cfg_load(o->config, cfg, r->err, sizeof r->err)) != 0)
+        return rc;
+    r->cfg = cfg;
+    r->quiet = o->quiet;
+    if (o->outdir) snprintf(r->dir, sizeof r->dir, "%s", o->outdir);
+    else {
+        const char *dot = strrchr(o->config, '.');
+        size_t n = dot && dot > strrchr(o->config, '/') ? (size_t)(dot - o->config) : strlen(o->config);
+        snprintf(r->dir, sizeof r->dir, "%.*s.out", (int)n, o->config);
+    }
+    r->ops = skein_tool_model_for(cfg);
+    if (!r->ops) {
+        snprintf(r->err, sizeof r->err, "%s: no model in this build runs this configuration", o->config);
+        return SKEIN_EXIT_USAGE;
+    }
+    if ((rc = skein_tool_run_checks(cfg, r->ops->name, r->err, sizeof r->err)) != 0)
+        return rc;
+    if (threads < 0)
+        threads = cfg->run.threads;
+    if (skein_port_set_threads((int)threads) != SKEIN_OK && threads > 1) {
+        fprintf(stderr, "skein run: cannot run %ld threads with this port (%s); using 1\n", threads,
+                skein_build_info()->port);
+        skein_port_set_threads(1);
+    }
+    if ((rc = r->ops->create(cfg, &r->model, r->err, sizeof r->err)) != 0)
+        return rc;
+    r->config_hash = physics_hash(cfg);
+    skein_tool_path_join(r->frames, sizeof r->frames, r->dir, "frames");
+    skein_tool_path_join(r->series_path, sizeof r->series_path, r->dir, "series.csv");
+    skein_tool_path_join(r->ckpt_path, sizeof r->ckpt_path, r->dir, "checkpoint.skc");
+    return 0;
+}
+
+/* ---- step 3: the run directory --------------------------------------------------------------- */
+
+/* "%s: ..." into r->err; returns code */
+static int say(run_ctx *r, int code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->err, sizeof r->err, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+/* The checkpoint header against this build, config and model (before its state is loaded). */
+static int check_identity(run_ctx *r, const skein_tool_ckpt_info *info)
+{
+    const skein_build_info_t *b = skein_build_info();
+    if (strcmp(info->model, r->ops->name) != 0)
+        return say(r, SKEIN_EXIT_USAGE, "%s: checkpoint of model '%s', this config runs '%s'", r->ckpt_path,
+                   info->model, r->ops->name);
+    if (strcmp(info->port, b->port) != 0 || strcmp(info->linalg, b->linalg) != 0)
+        return say(r, SKEIN_EXIT_USAGE,
+                   "%s: checkpoint of a build with port '%s' and linear algebra '%s', this build has '%s' and '%s'; "
+                   "their rounding differs, so a resumed run would follow neither build's trajectory: resume with "
+                   "the build that wrote it", r->ckpt_path, info->port, info->linalg, b->port, b->linalg);
+    if (info->config_hash != r->config_hash)
+        return say(r, SKEIN_EXIT_USAGE,
+                   "%s: the configuration changed in a way that affects the physics since this checkpoint "
+                   "(physics hash %016llx there, %016llx now); only t_final, threads and [output] may change on --resume",
+                   r->ckpt_path, (unsigned long long)info->config_hash, (unsigned long long)r->config_hash);
+    return 0;
+}
+
+/* The checkpoint's counts against each other and the config (the header CRC only says the
+ * header is as written, not that its writer was right). */
+static int check_counts(run_ctx *r, const skein_tool_ckpt_info *info)
+{
+    const double oi = r->cfg->run.output_interval, t = info->t;
+    const double next = (double)(info->output_index + 1) * oi, last = (double)info->output_index * oi;
+    if (t >= next - 1e-12 * fabs(next) || t < last - 1e-12 * fabs(last))
+        return say(r, SKEIN_EXIT_USAGE,
+                   "%s: checkpoint at t = %.17g records %llu output rows after step 0, but output_interval = %g puts "
+                   "that t after row %.0f: the checkpoint does not belong to this run", r->ckpt_path, t,
+                   (unsigned long long)info->output_index, oi, floor(t / oi + 1e-9));
+    if (info->checkpoint_index > info->step || (info->step > 0 && !(t > 0)))
+        return say(r, SKEIN_EXIT_USAGE, "%s: checkpoint records %llu checkpoints and %llu steps at t = %.17g: impossible",
+                   r->ckpt_path, (unsigned long long)info->checkpoint_index, (unsigned long long)info->step, t);
+    if (r->cfg->run.t_final < t)
+        return say(r, SKEIN_EXIT_USAGE,
+                   "%s: the checkpoint is at t = %.17g, beyond t_final = %g of %s: a run cannot be shortened on "
+                   "--resume (its series already holds rows after t_final); raise t_final, or start over with --force",
+                   r->ckpt_path, t, r->cfg->run.t_final, r->cfg->path);
+    return 0;
+}
+
+/* series.csv against the checkpoint: at least series_bytes bytes whose CRC and row count are
+ * the recorded ones; then cut to exactly that length (rows written after the checkpoint go). */
+static int check_series(run_ctx *r, const skein_tool_ckpt_info *info)
+{
+    struct stat st;
+    unsigned char *buf;
+    size_t n = (size_t)info->series_bytes, i, rows = 0, got = 0;
+    uint32_t crc;
+    int fd = open(r->series_path, O_RDWR);
+    if (fd < 0 || fstat(fd, &st) != 0) {
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        return say(r, SKEIN_EXIT_USAGE, "%s: cannot open the series this checkpoint continues: %s", r->series_path,
+                   strerror(e));
+    }
+    if ((uint64_t)st.st_size < info->series_bytes) {
+        close(fd);
+        return say(r, SKEIN_EXIT_USAGE,
+                   "%s holds %lld bytes, the checkpoint recorded %llu: rows the checkpoint vouches for are gone "
+                   "(truncated file), so this run cannot be continued exactly; start over with --force",
+                   r->series_path, (long long)st.st_size, (unsigned long long)info->series_bytes);
+    }
+    if (!(buf = malloc(n ? n : 1))) {
+        close(fd);
+        return say(r, SKEIN_EXIT_RUNTIME, "out of memory for %lu bytes of %s", (unsigned long)n, r->series_path);
+    }
+    while (got < n) {
+        ssize_t k = read(fd, buf + got, n - got);
+        if (k <= 0) {
+            if (k < 0 && errno == EINTR)
+                continue;
+            break;
+        }
+        got += (size_t)k;
+    }
+    crc = skein_tool_crc32(0, buf, got);
+    for (i = 0; i < got; i++)
+        rows += buf[i] == '\n';
+    free(buf);
+    if (got != n || crc != info->series_crc || rows != info->output_index + 2) {
+        close(fd);
+        return say(r, SKEIN_EXIT_USAGE,
+                   "%s: its first %llu bytes are not what the checkpoint recorded (%s); the series was edited or "
+                   "damaged, so this run cannot be continued exactly; start over with --force", r->series_path,
+                   (unsigned long long)info->series_bytes,
+                   got != n ? "short read" : crc != info->series_crc ? "CRC32 mismatch" : "wrong number of rows");
+    }
+    if ((uint64_t)st.st_size > info->series_bytes && ftruncate(fd, (off_t)info->series_bytes) != 0) {
+        int e = errno;
+        close(fd);
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot cut to the checkpoint's %llu bytes: %s", r->series_path,
+                   (unsigned long long)info->series_bytes, strerror(e));
+    }
+    close(fd);
+    r->series_crc = crc;
+    r->series_fd = open(r->series_path, O_WRONLY | O_APPEND);
+    if (r->series_fd < 0)
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot reopen series for resume: %s", r->series_path, strerror(errno));
+    return 0;
+}
+
 static int resume_from_checkpoint(run_ctx *r)
 {
     skein_tool_ckpt_info info;
     unsigned char *payload = 0;
     size_t len = 0;
+    int rc;
+    long pruned;
     if (skein_tool_ckpt_read(r->ckpt_path, &info, &payload, &len, r->err, sizeof r->err) != 0)
         return SKEIN_EXIT_USAGE;
-    if (strcmp(info.model, r->ops->name) != 0) {
-        snprintf(r->err, sizeof r->err, "%s: checkpoint of model '%s', this config runs '%s'", r->ckpt_path,
-                 info.model, r->ops->name);
+    if ((rc = check_identity(r, &info)) != 0 || (rc = check_counts(r, &info)) != 0) {
         free(payload);
-        return SKEIN_EXIT_USAGE;
-    }
-    if (info.config_hash != r->config_hash) {
-        snprintf(r->err, sizeof r->err,
-                 "%s: the configuration changed in a way that affects the physics since this checkpoint "
-                 "(physics hash %016llx there, %016llx now); only t_final, threads and [output] may change on --resume",
-                 r->ckpt_path, (unsigned long long)info.config_hash, (unsigned long long)r->config_hash);
-        free(payload);
-        return SKEIN_EXIT_USAGE;
+        return rc;
     }
     if (len != r->ops->state_bytes(r->model) || r->ops->load_state(r->model, payload, len) != 0) {
-        snprintf(r->err, sizeof r->err, "%s: checkpoint state does not fit this model (%lu bytes)", r->ckpt_path,
-                 (unsigned long)len);
         free(payload);
-        return SKEIN_EXIT_USAGE;
+        return say(r, SKEIN_EXIT_USAGE, "%s: checkpoint state does not fit this model (%lu bytes)", r->ckpt_path,
+                   (unsigned long)len);
     }
     free(payload);
+    if (r->ops->steps(r->model) != (long)info.step || memcmp(&info.t, &(double){r->ops->time(r->model)}, sizeof info.t))
+        return say(r, SKEIN_EXIT_USAGE,
+                   "%s: the header says step %llu at t = %.17g, the state inside is at step %ld, t = %.17g",
+                   r->ckpt_path, (unsigned long long)info.step, info.t, r->ops->steps(r->model), r->ops->time(r->model));
+    if ((rc = check_series(r, &info)) != 0)
+        return rc;
     r->output_index = (long)info.output_index;
     r->checkpoint_index = (long)info.checkpoint_index;
-    r->series_fd = open(r->series_path, O_WRONLY | O_APPEND);
-    if (r->series_fd < 0 || ftruncate(r->series_fd, (off_t)info.series_bytes) != 0) {
-        snprintf(r->err, sizeof r->err, "%s: cannot reopen series for resume: %s", r->series_path, strerror(errno));
-        return SKEIN_EXIT_RUNTIME;
-    }
-    fprintf(stderr, "skein run: resuming %s at step %llu, t = %.17g\n", r->dir, (unsigned long long)info.step, info.t);
+    /* frames after the checkpoint are rewritten by this run: stale ones must not outlive it */
+    pruned = skein_tool_frames_prune(r->frames, r->output_index);
+    if (pruned < 0 || skein_tool_frames_prune(r->dir, LONG_MAX) < 0)
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot remove the frames written after the checkpoint: %s", r->frames,
+                   strerror(errno));
+    fprintf(stderr, "skein run: resuming %s at step %llu, t = %.17g", r->dir, (unsigned long long)info.step, info.t);
+    if (pruned > 0)
+        fprintf(stderr, " (removed %ld frame files written after that checkpoint)", pruned);
+    fputc('\n', stderr);
     return 0;
 }
 
 static int start_fresh(run_ctx *r)
 {
-    char path[SKEIN_CFG_PATH_MAX + 16];
     skein_tool_afile af;
     FILE *f;
-    const char *hdr = r->ops->series_header(r->model);
+    char hdr[600];
+    int n = snprintf(hdr, sizeof hdr, "step,t,dt,%s\n", r->ops->series_header(r->model));
+    if (n < 0 || (size_t)n >= sizeof hdr)
+        return say(r, SKEIN_EXIT_RUNTIME, "series header of model %s too long", r->ops->name);
     remove(r->ckpt_path);
     /* the header goes in atomically; rows are appended after it */
-    if (!(f = skein_tool_afile_open(&af, r->series_path)) || fprintf(f, "step,t,dt,%s\n", hdr) < 0 ||
-        skein_tool_afile_commit(&af) != 0) {
-        snprintf(r->err, sizeof r->err, "%s: cannot write: %s", r->series_path, strerror(errno));
-        return SKEIN_EXIT_RUNTIME;
-    }
+    if (!(f = skein_tool_afile_open(&af, r->series_path)) || fputs(hdr, f) < 0 || skein_tool_afile_commit(&af) != 0)
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot write: %s", r->series_path, strerror(errno));
+    r->series_crc = skein_tool_crc32(0, hdr, (size_t)n);
     r->series_fd = open(r->series_path, O_WRONLY | O_APPEND);
-    if (r->series_fd < 0) {
-        snprintf(r->err, sizeof r->err, "%s: cannot open: %s", r->series_path, strerror(errno));
-        return SKEIN_EXIT_RUNTIME;
-    }
+    if (r->series_fd < 0)
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot open: %s", r->series_path, strerror(errno));
     if (r->ops->write_static && r->ops->write_static(r->model, r->dir, r->err, sizeof r->err) != 0)
         return SKEIN_EXIT_RUNTIME;
     if (write_output(r) != 0)
         return SKEIN_EXIT_RUNTIME;
-    (void)path;
     return 0;
+}
+
+/* Fresh, forced or resumed: decide, clear what must go, open log and series, write the
+ * step-0 output and checkpoint of a fresh run. */
+static int open_run_dir(run_ctx *r, const run_opts *o)
+{
+    char logpath[SKEIN_CFG_PATH_MAX + 16];
+    int resume = o->resume, clear = o->force, used = skein_tool_dir_in_use(r->dir), rc;
+    struct stat st;
+    if (used < 0)
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot read the output directory: %s", r->dir, strerror(errno));
+    if (resume && stat(r->ckpt_path, &st) != 0 && errno == ENOENT) {
+        /* killed before the step-0 checkpoint: nothing was computed that a fresh start loses */
+        fprintf(stderr, "skein run: no checkpoint in %s (the run stopped before its first one): starting it from t = 0\n",
+                r->dir);
+        resume = 0;
+        clear = 1;
+    } else if (!resume && used && !clear) {
+        return say(r, SKEIN_EXIT_USAGE,
+                   "%s already exists and is not empty: continue that run with --resume, or start it over with "
+                   "--force (removes its series, frames, checkpoint, run.ini and log), or pick another -o DIR", r->dir);
+    }
+    if (clear && used && skein_tool_run_dir_clear(r->dir) != 0)
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot clear the old run: %s", r->dir, strerror(errno));
+    if (skein_tool_mkdirs(r->frames) != 0)
+        return say(r, SKEIN_EXIT_RUNTIME, "cannot create %s: %s", r->frames, strerror(errno));
+    skein_tool_path_join(logpath, sizeof logpath, r->dir, "log.txt");
+    r->log = fopen(logpath, resume ? "a" : "w");
+    rc = resume ? resume_from_checkpoint(r) : start_fresh(r);
+    if (rc == 0 && write_run_ini(r) != 0)
+        rc = say(r, SKEIN_EXIT_RUNTIME, "%s/run.ini: cannot write: %s", r->dir, strerror(errno));
+    if (rc == 0 && !resume && write_checkpoint(r) != 0)
+        rc = SKEIN_EXIT_RUNTIME;
+    if (rc == 0 && r->log)
+        fprintf(r->log, "skein %s %s model, %d threads, preset %s, output %s\n", skein_build_info()->version,
+                r->ops->name, skein_port_threads(), skein_build_info()->preset, r->dir);
+    return rc;
+}
+
+/* ---- step 4: stepping ------------------------------------------------------------------------ */
+
+static int run_loop(run_ctx *r)
+{
+    const skein_cfg *cfg = r->cfg;
+    double t_next_out = (double)(r->output_index + 1) * cfg->run.output_interval;
+    double t_next_ck = next_multiple(r->ops->time(r->model), cfg->run.checkpoint_interval);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, 0);
+    sigaction(SIGTERM, &sa, 0);
+    r->tty = isatty(2);
+    r->t0_ns = skein_port_clock_ns();
+    r->t_start = r->ops->time(r->model);
+    while (r->ops->time(r->model) < cfg->run.t_final && !interrupted) {
+        double t_stop = fmin(cfg->run.t_final, fmin(t_next_out, t_next_ck)), t;
+        skein_status s = r->ops->step(r->model, t_stop, r->err, sizeof r->err);
+        if (s != SKEIN_OK) {
+            char m[SKEIN_CFG_ERR_MAX];
+            if (r->tty && !r->quiet)
+                fputc('\n', stderr);
+            if (r->log)
+                fprintf(r->log, "failure %s: %s\n", skein_status_name(s), r->err);
+            snprintf(m, sizeof m, "%s", r->err);
+            return say(r, SKEIN_EXIT_RUNTIME, "numerical failure (%s): %s\nskein run: the last good checkpoint is %s "
+                       "(t = %.6g or earlier)", skein_status_name(s), m, r->ckpt_path, r->ops->time(r->model));
+        }
+        t = r->ops->time(r->model);
+        if (t >= t_next_out - 1e-12 * fabs(t_next_out)) {
+            r->output_index++;
+            if (write_output(r) != 0)
+                return SKEIN_EXIT_RUNTIME;
+            t_next_out = (double)(r->output_index + 1) * cfg->run.output_interval;
+            progress(r, 0);
+            if (r->log)
+                fprintf(r->log, "t %.9g step %ld wall %.3f s\n", t, r->ops->steps(r->model),
+                        (double)(skein_port_clock_ns() - r->t0_ns) * 1e-9);
+        } else if (r->tty && !r->quiet) {
+            progress(r, 0);
+        }
+        if (t >= t_next_ck - 1e-12 * fabs(t_next_ck) || t >= cfg->run.t_final) {
+            r->checkpoint_index++;
+            if (write_checkpoint(r) != 0)
+                return SKEIN_EXIT_RUNTIME;
+            t_next_ck = next_multiple(t, cfg->run.checkpoint_interval);
+        }
+    }
+    return 0;
+}
+
+/* ---- step 5: messages and exit code ---------------------------------------------------------- */
+
+static int finish(run_ctx *r, const run_opts *o, int rc)
+{
+    if (rc == 0 && interrupted) {
+        /* the step in flight has finished: the state is consistent, save it */
+        if (write_checkpoint(r) != 0)
+            fprintf(stderr, "\nskein run: %s\n", r->err);
+        fprintf(stderr, "\nskein run: interrupted at t = %.6g (step %ld); checkpoint written.\n"
+                        "resume with: skein run %s -o %s --resume\n",
+                r->ops->time(r->model), r->ops->steps(r->model), o->config, r->dir);
+        rc = 128 + (int)interrupted;
+    } else if (rc == 0) {
+        if (r->tty && !r->quiet)
+            progress(r, 1);
+        fprintf(stderr, "skein run: done, t = %.6g after %ld steps; results in %s/ (series.csv, frames/, run.ini, checkpoint.skc)\n",
+                r->ops->time(r->model), r->ops->steps(r->model), r->dir);
+    } else {
+        fprintf(stderr, "skein run: %s\n", r->err);
+    }
+    if (r->log)
+        fclose(r->log);
+    if (r->series_fd >= 0)
+        close(r->series_fd);
+    if (r->ops)
+        r->ops->destroy(r->model);
+    if (rc == 0)
+        skein_port_shutdown();
+    return rc;
 }
 
 int skein_cmd_run(int argc, char **argv)
 {
     static skein_cfg cfg;
     static run_ctx r;
-    const char *config = 0, *outdir = 0;
-    long threads = -1;
-    int resume = 0, i, rc;
-    double t_next_out, t_next_ck;
-    struct sigaction sa;
-    char logpath[SKEIN_CFG_PATH_MAX + 16];
-
+    run_opts o;
+    int rc = parse_args(argc, argv, &o);
+    if (rc)
+        return rc;
     memset(&r, 0, sizeof r);
     r.series_fd = -1;
-    for (i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "-o") && i + 1 < argc) outdir = argv[++i];
-        else if (!strcmp(argv[i], "-t") && i + 1 < argc) {
-            char *e;
-            threads = strtol(argv[++i], &e, 10);
-            if (*e || threads < 0 || threads > SKEIN_MAX_THREADS) {
-                char m[128];
-                snprintf(m, sizeof m, "-t %s: threads must be an integer in [0, %d]", argv[i], SKEIN_MAX_THREADS);
-                return usage_error(m);
-            }
-        } else if (!strcmp(argv[i], "--resume")) resume = 1;
-        else if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) r.quiet = 1;
-        else if (argv[i][0] == '-') {
-            char m[256];
-            snprintf(m, sizeof m, "unknown option '%s'", argv[i]);
-            return usage_error(m);
-        } else if (!config) config = argv[i];
-        else return usage_error("more than one CONFIG given");
-    }
-    if (!config)
-        return usage_error("missing CONFIG");
-    if ((rc = skein_cfg_load(config, &cfg, r.err, sizeof r.err)) != 0) {
-        fprintf(stderr, "skein run: %s\n", r.err);
-        return rc;
-    }
-    r.cfg = &cfg;
-    if (outdir) snprintf(r.dir, sizeof r.dir, "%s", outdir);
-    else {
-        const char *dot = strrchr(config, '.');
-        size_t n = dot && dot > strrchr(config, '/') ? (size_t)(dot - config) : strlen(config);
-        snprintf(r.dir, sizeof r.dir, "%.*s.out", (int)n, config);
-    }
-    if (threads < 0)
-        threads = cfg.run.threads;
-    if (skein_port_set_threads((int)threads) != SKEIN_OK && threads > 1) {
-        fprintf(stderr, "skein run: cannot run %ld threads with this port (%s); using 1\n", threads,
-                skein_build_info()->port);
-        skein_port_set_threads(1);
-    }
-    r.ops = skein_tool_model_for(&cfg);
-    if (!r.ops) {
-        fprintf(stderr, "skein run: %s: no model in this build runs this configuration\n", config);
-        return SKEIN_EXIT_USAGE;
-    }
-    if ((rc = r.ops->create(&cfg, &r.model, r.err, sizeof r.err)) != 0) {
-        fprintf(stderr, "skein run: %s\n", r.err);
-        return rc;
-    }
-    r.config_hash = physics_hash(&cfg);
-    skein_tool_path_join(r.frames, sizeof r.frames, r.dir, "frames");
-    skein_tool_path_join(r.series_path, sizeof r.series_path, r.dir, "series.csv");
-    skein_tool_path_join(r.ckpt_path, sizeof r.ckpt_path, r.dir, "checkpoint.skc");
-    skein_tool_path_join(logpath, sizeof logpath, r.dir, "log.txt");
-    if (skein_tool_mkdirs(r.frames) != 0) {
-        fprintf(stderr, "skein run: cannot create %s: %s\n", r.frames, strerror(errno));
-        r.ops->destroy(r.model);
-        return SKEIN_EXIT_RUNTIME;
-    }
-    r.log = fopen(logpath, resume ? "a" : "w");
-    rc = resume ? resume_from_checkpoint(&r) : start_fresh(&r);
-    if (rc == 0 && write_run_ini(&r) != 0) {
-        snprintf(r.err, sizeof r.err, "%s/run.ini: cannot write: %s", r.dir, strerror(errno));
-        rc = SKEIN_EXIT_RUNTIME;
-    }
-    if (rc == 0 && !resume && write_checkpoint(&r) != 0)
-        rc = SKEIN_EXIT_RUNTIME;
-    if (rc) {
-        fprintf(stderr, "skein run: %s\n", r.err);
-        r.ops->destroy(r.model);
-        return rc;
-    }
-    if (r.log)
-        fprintf(r.log, "skein %s %s model, %d threads, preset %s, output %s\n", skein_build_info()->version,
-                r.ops->name, skein_port_threads(), skein_build_info()->preset, r.dir);
-
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, 0);
-    sigaction(SIGTERM, &sa, 0);
-    r.tty = isatty(2);
-    r.t0_ns = skein_port_clock_ns();
-    r.t_start = r.ops->time(r.model);
-    t_next_out = (double)(r.output_index + 1) * cfg.run.output_interval;
-    t_next_ck = next_multiple(r.ops->time(r.model), cfg.run.checkpoint_interval);
-
-    while (r.ops->time(r.model) < cfg.run.t_final && !interrupted) {
-        double t_stop = fmin(cfg.run.t_final, fmin(t_next_out, t_next_ck));
-        skein_status s = r.ops->step(r.model, t_stop, r.err, sizeof r.err);
-        double t;
-        if (s != SKEIN_OK) {
-            if (r.tty && !r.quiet)
-                fputc('\n', stderr);
-            fprintf(stderr, "skein run: numerical failure (%s): %s\n", skein_status_name(s), r.err);
-            fprintf(stderr, "skein run: the last good checkpoint is %s (t = %.6g or earlier)\n", r.ckpt_path,
-                    r.ops->time(r.model));
-            if (r.log)
-                fprintf(r.log, "failure %s: %s\n", skein_status_name(s), r.err);
-            r.ops->destroy(r.model);
-            return SKEIN_EXIT_RUNTIME;
-        }
-        t = r.ops->time(r.model);
-        if (t >= t_next_out - 1e-12 * fabs(t_next_out)) {
-            r.output_index++;
-            if (write_output(&r) != 0) {
-                fprintf(stderr, "skein run: %s\n", r.err);
-                r.ops->destroy(r.model);
-                return SKEIN_EXIT_RUNTIME;
-            }
-            t_next_out = (double)(r.output_index + 1) * cfg.run.output_interval;
-            progress(&r, 0);
-            if (r.log)
-                fprintf(r.log, "t %.9g step %ld wall %.3f s\n", t, r.ops->steps(r.model),
-                        (double)(skein_port_clock_ns() - r.t0_ns) * 1e-9);
-        } else if (r.tty && !r.quiet) {
-            progress(&r, 0);
-        }
-        if (t >= t_next_ck - 1e-12 * fabs(t_next_ck) || t >= cfg.run.t_final) {
-            r.checkpoint_index++;
-            if (write_checkpoint(&r) != 0) {
-                fprintf(stderr, "skein run: %s\n", r.err);
-                r.ops->destroy(r.model);
-                return SKEIN_EXIT_RUNTIME;
-            }
-            t_next_ck = next_multiple(t, cfg.run.checkpoint_interval);
-        }
-    }
-    if (interrupted) {
-        /* the step in flight has finished: the state is consistent, save it */
-        if (write_checkpoint(&r) != 0)
-            fprintf(stderr, "\nskein run: %s\n", r.err);
-        fprintf(stderr, "\nskein run: interrupted at t = %.6g (step %ld); checkpoint written.\n"
-                        "resume with: skein run %s -o %s --resume\n",
-                r.ops->time(r.model), r.ops->steps(r.model), config, r.dir);
-        r.ops->destroy(r.model);
-        return 128 + (int)interrupted;
-    }
-    if (r.tty && !r.quiet)
-        progress(&r, 1);
-    fprintf(stderr, "skein run: done, t = %.6g after %ld steps; results in %s/ (series.csv, frames/, run.ini, checkpoint.skc)\n",
-            r.ops->time(r.model), r.ops->steps(r.model), r.dir);
-    if (r.log)
-        fclose(r.log);
-    close(r.series_fd);
-    r.ops->destroy(r.model);
-    skein_port_shutdown();
-    return SKEIN_EXIT_OK;
+    rc = prepare(&r, &cfg, &o);
+    if (rc == 0)
+        rc = open_run_dir(&r, &o);
+    if (rc == 0)
+        rc = run_loop(&r);
+    return finish(&r, &o, rc);
 }

@@ -14,11 +14,14 @@ static const char help_usage[] =
     "  key with its type, default and allowed range.\n";
 
 static const char run_usage[] =
-    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume] [--quiet]\n"
+    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume | --force] [--quiet]\n"
     "  Runs the simulation CONFIG describes (fibers, point forces or the active carpet) and\n"
     "  writes DIR (default CONFIG without .ini plus .out): run.ini (resolved config),\n"
     "  series.csv (one row per output interval, step 0 first), frames/*.vtp, wall.vtp,\n"
-    "  checkpoint.skc and log.txt. Ctrl-C writes a checkpoint; --resume continues from it.\n"
+    "  checkpoint.skc (from step 0 on) and log.txt. Ctrl-C writes a checkpoint; --resume\n"
+    "  continues from it after checking it and series.csv (a run killed before its first\n"
+    "  checkpoint starts over). DIR must be new or empty unless --resume or --force (which\n"
+    "  first removes the files skein writes there).\n"
     "  -t THREADS overrides [run] threads (0 = all cores); results do not depend on it.\n"
     "  Exit: 0 done, 1 numerical or I/O failure, 2 bad input, 128+signal when interrupted.\n";
 

@@ -1,6 +1,8 @@
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -91,6 +93,96 @@ int skein_tool_mkdirs(const char *dir)
         }
     }
     return 0;
+}
+
+int skein_tool_dir_in_use(const char *dir)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int used = 0;
+    if (!d)
+        return errno == ENOENT ? 0 : -1;
+    while (!used && (e = readdir(d)) != 0)
+        used = strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+    closedir(d);
+    return used;
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), k = strlen(suffix);
+    return n >= k && !strcmp(s + n - k, suffix);
+}
+
+/* Remove the regular files of dir that `pick` selects (by name); returns the count or -1. */
+static long remove_files(const char *dir, int (*pick)(const char *name, long arg), long arg)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    long n = 0;
+    if (!d)
+        return errno == ENOENT ? 0 : -1;
+    while ((e = readdir(d)) != 0) {
+        char path[1200];
+        struct stat st;
+        if (!pick(e->d_name, arg) || skein_tool_path_join(path, sizeof path, dir, e->d_name) != 0)
+            continue;
+        if (lstat(path, &st) != 0 || !S_ISREG(st.st_mode))
+            continue;
+        if (remove(path) != 0) {
+            int err = errno;
+            closedir(d);
+            errno = err;
+            return -1;
+        }
+        n++;
+    }
+    closedir(d);
+    return n;
+}
+
+static int is_run_file(const char *name, long arg)
+{
+    (void)arg;
+    return !strcmp(name, "run.ini") || !strcmp(name, "series.csv") || !strcmp(name, "checkpoint.skc") ||
+           !strcmp(name, "log.txt") || ends_with(name, ".vtp") || strstr(name, ".tmp.") != 0;
+}
+
+static int any_name(const char *name, long arg)
+{
+    (void)arg;
+    return strcmp(name, ".") != 0 && strcmp(name, "..") != 0;
+}
+
+int skein_tool_run_dir_clear(const char *dir)
+{
+    char frames[1200];
+    if (skein_tool_path_join(frames, sizeof frames, dir, "frames") != 0) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    if (remove_files(frames, any_name, 0) < 0 || remove_files(dir, is_run_file, 0) < 0)
+        return -1;
+    return 0;
+}
+
+/* NAME_NNNNNN.vtp with NNNNNN > last, or a temporary */
+static int is_later_frame(const char *name, long last)
+{
+    const char *us = strrchr(name, '_');
+    char *end;
+    long k;
+    if (strstr(name, ".tmp."))
+        return 1;
+    if (!us || !ends_with(name, ".vtp"))
+        return 0;
+    k = strtol(us + 1, &end, 10);
+    return end != us + 1 && !strcmp(end, ".vtp") && k > last;
+}
+
+long skein_tool_frames_prune(const char *frames, long last)
+{
+    return remove_files(frames, is_later_frame, last);
 }
 
 int skein_tool_path_join(char *out, size_t outlen, const char *dir, const char *name)

@@ -25,6 +25,19 @@ void skein_tool_afile_abort(skein_tool_afile *af);
 /* mkdir -p; returns 0 or -1. */
 int skein_tool_mkdirs(const char *dir);
 
+/* 1 if dir exists and holds any entry, 0 if it is missing or empty, -1 on error (errno). */
+int skein_tool_dir_in_use(const char *dir);
+
+/* Remove what `skein run` writes into a run directory, nothing else: the regular files
+ * run.ini, series.csv, checkpoint.skc, log.txt, *.vtp and *.tmp.* temporaries in dir, and the
+ * regular files of dir/frames. Returns 0, or -1 (errno set). */
+int skein_tool_run_dir_clear(const char *dir);
+
+/* In a frames directory, remove the frames NAME_NNNNNN.vtp numbered above `last` and any
+ * *.tmp.* temporary (a resume then rewrites exactly the frames after its checkpoint).
+ * Returns the number removed, or -1 (errno set). */
+long skein_tool_frames_prune(const char *frames, long last);
+
 /* Join dir and name into out ("dir/name"); returns 0, or -1 if it does not fit. */
 int skein_tool_path_join(char *out, size_t outlen, const char *dir, const char *name);
 

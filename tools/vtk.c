@@ -238,9 +238,10 @@ int skein_vtk_write(const char *path, const skein_vtk_poly *p, int binary, char 
         write_cells(f, "Polys", p->n_polys, p->poly_conn, p->poly_offsets, binary);
     fputs("</Piece>\n</PolyData>\n</VTKFile>\n", f);
     if (ferror(f)) {
+        int e = errno; /* set by the write(2) that failed, e.g. ENOSPC: say which */
         skein_tool_afile_abort(&af);
         if (err)
-            snprintf(err, errlen, "%s: write error", path);
+            snprintf(err, errlen, "%s: cannot write: %s", path, e ? strerror(e) : "write error");
         return -1;
     }
     if (skein_tool_afile_commit(&af) != 0) {

@@ -1,0 +1,36 @@
+/* Checks of a parsed configuration against the model that will run it, made by `skein run`
+ * before the model is built and before any step (issue 20): a config that parses but
+ * cannot describe the physics it names is refused with exit 2 instead of running to exit 0.
+ *   - sections the model does not read ([nucleus] for the fiber model; [fibers], [fiber],
+ *     [point_force] for the active carpet);
+ *   - output that would run away: more than SKEIN_RUN_MAX_OUTPUTS series rows (each with its
+ *     frames) or SKEIN_RUN_MAX_CHECKPOINTS checkpoints up to t_final;
+ *   - the carpet's and the nucleus's ring grids above their compile-time maxima (with the
+ *     line and the shipped preset that holds them);
+ *   - a nucleus that reaches outside the wall;
+ *   - revolution profiles whose x is not strictly monotone from pole to pole;
+ *   - fibers that leave the wall along their initial (straight, clamped) direction, for
+ *     [fiber] sections and for [fibers] count placed on the attachment surface exactly as the
+ *     fiber model places them (same kernel placement, same seed).
+ * Messages are one line, "FILE:LINE: [section] key = value: problem; what fits". */
+#ifndef SKEIN_TOOLS_RUN_CHECKS_H
+#define SKEIN_TOOLS_RUN_CHECKS_H
+
+#include <stddef.h>
+#include "config.h"
+
+/* Most series rows (and frames with each) one run may write: 1e5 rows of a few hundred
+ * bytes plus their frames is already tens of GB for a large cell. */
+#ifndef SKEIN_RUN_MAX_OUTPUTS
+#define SKEIN_RUN_MAX_OUTPUTS 100000L
+#endif
+/* Most checkpoints one run may write (each rewrites the whole state and fsyncs it). */
+#ifndef SKEIN_RUN_MAX_CHECKPOINTS
+#define SKEIN_RUN_MAX_CHECKPOINTS 100000L
+#endif
+
+/* model: the name of the model that runs cfg ("fibers", "carpet"). Returns 0, 2 with a
+ * one-line message in err (bad input), or 1 (out of memory, message in err). */
+int skein_tool_run_checks(const skein_cfg *cfg, const char *model, char *err, size_t errlen);
+
+#endif
