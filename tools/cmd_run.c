@@ -222,7 +222,12 @@ static double next_multiple(double t, double interval)
 
 static int usage_error(const char *msg)
 {
-    fprintf(stderr, "skein run: %s\n", msg);
+    const char *c;
+    /* an argument may carry terminal escapes: print control bytes as '?' */
+    fputs("skein run: ", stderr);
+    for (c = msg; *c; c++)
+        fputc((unsigned char)*c < 0x20 || *c == 0x7f ? '?' : *c, stderr);
+    fputc('\n', stderr);
     skein_tool_print_usage("run", stderr);
     return SKEIN_EXIT_USAGE;
 }
@@ -504,8 +509,11 @@ static int open_run_dir(run_ctx *r, const run_opts *o)
         return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot read the output directory: %s", r->dir, strerror(errno));
     if (resume && stat(r->ckpt_path, &st) != 0 && errno == ENOENT) {
         /* killed before the step-0 checkpoint: nothing was computed that a fresh start loses */
-        fprintf(stderr, "skein run: no checkpoint in %s (the run stopped before its first one): starting it from t = 0\n",
-                r->dir);
+        if (used)
+            fprintf(stderr, "skein run: no checkpoint in %s (the run stopped before its first one): starting it "
+                            "from t = 0\n", r->dir);
+        else
+            fprintf(stderr, "skein run: nothing to resume in %s (no run there yet): starting from t = 0\n", r->dir);
         resume = 0;
         clear = 1;
     } else if (!resume && used && !clear) {

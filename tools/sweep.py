@@ -104,7 +104,7 @@ def sphere_runs(args, skein):
             extra["t_final"] = args.t_final
         open(ini, "w").write(set_keys(cfg, "run", extra))
         if not os.path.exists(os.path.join(out, "series.csv")) or args.force:
-            run([skein, "run", ini, "-o", out, "--quiet"], out + ".log")
+            run([skein, "run", ini, "-o", out, "--quiet", "--force"], out + ".log")
         run([skein, "analyze", out, "--quiet", "--no-vtp"])
         dirs.append((s, out))
     return dirs
@@ -159,7 +159,7 @@ def cmd_aspect(args, skein):
             with open(ini, "w") as f:
                 f.write(set_keys(text, "run", keys))
             if not os.path.exists(os.path.join(out, "series.csv")) or args.force:
-                run([skein, "run", ini, "-o", out, "--quiet"], out + ".log")
+                run([skein, "run", ini, "-o", out, "--quiet", "--force"], out + ".log")
             fit = [skein, "analyze", out, "--quiet", "--no-vtp"] + (["--fit-offset"] if args.fit_offset else []) + \
                 (["--fit-below", repr(args.fit_below)] if args.fit_below else [])
             run(fit)
