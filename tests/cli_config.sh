@@ -33,6 +33,11 @@ expect_bad nan_value "[run] dt = nan: not a number" '[run]\ndt = nan\n'
 expect_bad integer_fraction "[fibers] count = 2.5: not an integer" '[fibers]\ncount = 2.5\n'
 expect_bad offset_below_one "[periphery] offset = 0.9: out of range (allowed [1, " '[periphery]\noffset = 0.9\n'
 expect_bad spheroid_axes ":3: [periphery] axes = 3 2 1: a spheroid needs b = c" '[periphery]\nshape = spheroid\naxes = 3 2 1\n'
+expect_bad comment_only "no [section] in the file (only comments or blank lines)" '; only a comment\n# and another\n\n'
+expect_bad hex_float ":2: [run] dt = 0x1p-7: not a number" '[run]\ndt = 0x1p-7\n'
+expect_bad control_byte ":2: control byte 0x1b in column 8" '[run]\nseed = \033[2J1\n'
+expect_bad periphery_nodes_zero ":2: [periphery] nodes = 0: out of range (allowed [32, " '[periphery]\nnodes = 0\n'
+expect_bad default_key_no_line_0 ":1: [run] dt = 0.01: outside [dt_min, dt_max]" '[run]\ndt_max = 0.001\n'
 expect_bad empty_file "empty config file" ''
 expect_bad binary_garbage "contains NUL bytes" '\001\002\000\377garbage\n'
 
@@ -43,6 +48,10 @@ expect_bad point_force_outside ":4: [point_force] position = 0 0 7 is not inside
 expect_bad fiber_outside "[fiber] anchor = 9 0 0 is not inside the cell wall" '[periphery]\nradius = 5\nnodes = 200\n[fiber]\nanchor = 9 0 0\n'
 expect_bad placement_without_wall "needs a wall to place them on" '[periphery]\nshape = none\n[fibers]\ncount = 10\n'
 
+case "$("$SKEIN" run "$d/control_byte.ini" 2>&1)" in *"$(printf '\033')"*) fail "a control byte was echoed";; esac
+out=$("$SKEIN" run "$d/hex_float.ini" -t 1 -t 2 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "repeated -t: exit $rc"
+case "$out" in *"-t given twice"*) echo "ok  repeated -t refused";; *) fail "repeated -t: $out";; esac
 out=$("$SKEIN" run "$d/missing.ini" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "missing file: exit $rc"
 case "$out" in *"missing.ini: cannot open config"*) echo "ok  missing file: $out";; *) fail "missing file: $out";; esac
