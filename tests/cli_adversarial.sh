@@ -78,17 +78,32 @@ echo "ok  a run stopped before its first checkpoint resumes to the uninterrupted
 # kill -9 at random moments (from the first milliseconds on), resume each time
 i=0; kills=""
 while [ $i -lt 8 ]; do
-    delay=$(python3 -c "import random; print('%.3f' % random.uniform(0.0, 0.5 if $i < 3 else 1.5))")
-    if [ $i -eq 0 ]; then run "$d/c.ini" -o "$d/kill" & else run "$d/c.ini" -o "$d/kill" --resume & fi
+    # the first kills land in the first milliseconds (model set-up, step-0 output), then anywhere
+    delay=$(python3 -c "import random; print('%.3f' % random.uniform(0.0, 0.02 if $i < 2 else 0.5 if $i < 4 else 1.5))")
+    # "$SKEIN" itself in the background (a shell function would run in a subshell, and the kill
+    # would hit the subshell, not skein)
+    if [ $i -eq 0 ]; then "$SKEIN" run "$d/c.ini" -o "$d/kill" --quiet 2>>"$d/kill.log" &
+    else "$SKEIN" run "$d/c.ini" -o "$d/kill" --resume --quiet 2>>"$d/kill.log" & fi
     pid=$!; sleep "$delay"; kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
     kills="$kills $delay"
+    [ -f "$d/kill/checkpoint.skc" ] || kills="$kills(before the first checkpoint)"
     [ -f "$d/kill/series.csv" ] && no_nul "$d/kill/series.csv" "kill at $delay s"
     i=$((i + 1))
 done
-grep -q "cannot be continued\|does not belong\|corrupt\|truncated\|CRC" "$d/stderr.log" && fail "a resume after a kill was refused: $(cat "$d/stderr.log")"
+grep -q "cannot be continued\|does not belong\|corrupt\|truncated\|CRC" "$d/kill.log" && fail "a resume after a kill was refused: $(grep -v '^t = ' "$d/kill.log")"
 run "$d/c.ini" -o "$d/kill" --resume || fail "final resume after kills failed: $(tail -n 3 "$d/stderr.log")"
 same_run "$d/kill" "kill -9 x8 + resume"
 echo "ok  eight kill -9 (after$kills s) + resume: identical series, checkpoint and frames"
+
+# a second process in a directory that a run is writing is refused, whatever its options
+"$SKEIN" run "$d/c.ini" -o "$d/busy" --quiet 2>/dev/null & pid=$!
+i=0; while [ ! -f "$d/busy/checkpoint.skc" ] && [ $i -lt 200 ]; do sleep 0.02; i=$((i + 1)); done
+if kill -0 $pid 2>/dev/null; then
+    expect2 "--resume while another run writes the directory" "another skein run (pid $pid) is writing" "$SKEIN" run "$d/c.ini" -o "$d/busy" --resume
+    expect2 "--force while another run writes the directory" "another skein run (pid $pid)" "$SKEIN" run "$d/c.ini" -o "$d/busy" --force
+else echo "note: the run in busy/ ended before the second process started"; fi
+wait $pid || fail "the run that held the lock failed"
+same_run "$d/busy" "the locked run"
 
 # stop half way (t_final 20 checkpoint), then damage the directory in several ways
 sed 's/t_final = 40/t_final = 20/' "$d/c.ini" > "$d/half.ini"
@@ -151,6 +166,8 @@ count = 20
 length = 10
 EOC
 expect2 "fibers longer than the cell" "leave the cell wall along their initial direction" "$SKEIN" run "$d/long.ini" -o "$d/x1"
+printf '[periphery]\nradius = 2\nnodes = 200\n[fiber]\nanchor = 0 0 -1.9\ndirection = 0 0 -1\n' > "$d/out_fiber.ini"
+expect2 "a [fiber] pointing out of the cell" "leaves the cell wall at distance 0.185" "$SKEIN" run "$d/out_fiber.ini" -o "$d/x6"
 printf '[periphery]\nradius = 2\nnodes = 200\n[nucleus]\ncenter = 5 0 0\n' > "$d/nuc.ini"
 expect2 "a nucleus in a fiber run" "the fiber model has no nucleus" "$SKEIN" run "$d/nuc.ini" -o "$d/x2"
 printf '[carpet]\nnodes = 200\n[periphery]\nradius = 2\n[nucleus]\ncenter = 5 0 0\nnodes = 100\n' > "$d/cnuc.ini"
@@ -160,7 +177,7 @@ expect2 "output_interval = 1e-9" "would write 100000000 series rows" "$SKEIN" ru
 printf 'x,r\n-1,0\n0,1\n-0.5,1\n1,0\n' > "$d/prof.csv"
 printf '[periphery]\nshape = revolution\nprofile = prof.csv\n' > "$d/prof.ini"
 expect2 "a profile with x going backwards" "strictly increasing" "$SKEIN" run "$d/prof.ini" -o "$d/x5"
-for x in x1 x2 x3 x4 x5; do [ -e "$d/$x" ] && fail "$x: a refused config created its directory"; done
+for x in x1 x2 x3 x4 x5 x6; do [ -e "$d/$x" ] && fail "$x: a refused config created its directory"; done
 
 # a full disk: as root where a small tmpfs mounts; otherwise say why it is skipped
 if [ "$(id -u)" -eq 0 ] && mkdir -p "$d/full" && mount -t tmpfs -o size=160k tmpfs "$d/full" 2>/dev/null; then

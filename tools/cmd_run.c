@@ -13,7 +13,8 @@
  * physics hash; its t, step and counts against each other and against the loaded state;
  * series.csv against the length and CRC32 recorded in the checkpoint. It then repairs to
  * exactly the checkpoint's state (drops rows and frames written after it) or refuses with
- * exit 2; it never extends a file (no NUL padding).
+ * exit 2; it never extends a file (no NUL padding). One process at a time writes a directory
+ * (an fcntl lock on DIR/.skein-lock).
  *
  * Steps: parse_args (the command line), prepare (config, checks, model), open_run_dir (fresh,
  * forced or resumed directory, step-0 output), run_loop (stepping, output, checkpoints) and
@@ -55,7 +56,7 @@ typedef struct run_ctx {
     char frames[SKEIN_CFG_PATH_MAX + 16];
     char series_path[SKEIN_CFG_PATH_MAX + 16];
     char ckpt_path[SKEIN_CFG_PATH_MAX + 16];
-    int series_fd;
+    int series_fd, lock_fd;
     uint32_t series_crc;  /* CRC32 of every byte of series.csv so far (recorded in checkpoints) */
     FILE *log;
     uint64_t config_hash;
@@ -504,6 +505,7 @@ static int open_run_dir(run_ctx *r, const run_opts *o)
 {
     char logpath[SKEIN_CFG_PATH_MAX + 16];
     int resume = o->resume, clear = o->force, used = skein_tool_dir_in_use(r->dir), rc;
+    long holder;
     struct stat st;
     if (used < 0)
         return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot read the output directory: %s", r->dir, strerror(errno));
@@ -521,10 +523,17 @@ static int open_run_dir(run_ctx *r, const run_opts *o)
                    "%s already exists and is not empty: continue that run with --resume, or start it over with "
                    "--force (removes its series, frames, checkpoint, run.ini and log), or pick another -o DIR", r->dir);
     }
-    if (clear && used && skein_tool_run_dir_clear(r->dir) != 0)
-        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot clear the old run: %s", r->dir, strerror(errno));
     if (skein_tool_mkdirs(r->frames) != 0)
         return say(r, SKEIN_EXIT_RUNTIME, "cannot create %s: %s", r->frames, strerror(errno));
+    /* two processes in one directory would interleave rows and frames: one at a time */
+    if ((r->lock_fd = skein_tool_dir_lock(r->dir, &holder)) < 0) {
+        if (errno == EAGAIN)
+            return say(r, SKEIN_EXIT_USAGE, "%s: another skein run (pid %ld) is writing this directory now; wait for "
+                       "it or stop it first", r->dir, holder);
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot take the run lock: %s", r->dir, strerror(errno));
+    }
+    if (clear && used && skein_tool_run_dir_clear(r->dir) != 0)
+        return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot clear the old run: %s", r->dir, strerror(errno));
     skein_tool_path_join(logpath, sizeof logpath, r->dir, "log.txt");
     r->log = fopen(logpath, resume ? "a" : "w");
     rc = resume ? resume_from_checkpoint(r) : start_fresh(r);
@@ -614,6 +623,8 @@ static int finish(run_ctx *r, const run_opts *o, int rc)
         fclose(r->log);
     if (r->series_fd >= 0)
         close(r->series_fd);
+    if (r->lock_fd >= 0)
+        close(r->lock_fd);
     if (r->ops)
         r->ops->destroy(r->model);
     if (rc == 0)
@@ -630,7 +641,7 @@ int skein_cmd_run(int argc, char **argv)
     if (rc)
         return rc;
     memset(&r, 0, sizeof r);
-    r.series_fd = -1;
+    r.series_fd = r.lock_fd = -1;
     rc = prepare(&r, &cfg, &o);
     if (rc == 0)
         rc = open_run_dir(&r, &o);

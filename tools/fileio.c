@@ -185,6 +185,39 @@ long skein_tool_frames_prune(const char *frames, long last)
     return remove_files(frames, is_later_frame, last);
 }
 
+int skein_tool_dir_lock(const char *dir, long *holder)
+{
+    char path[1200];
+    struct flock fl;
+    int fd;
+    *holder = 0;
+    if (skein_tool_path_join(path, sizeof path, dir, ".skein-lock") != 0) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    if ((fd = open(path, O_RDWR | O_CREAT, 0666)) < 0)
+        return -1;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl) == 0)
+        return fd;
+    if (errno == EACCES || errno == EAGAIN) {
+        memset(&fl, 0, sizeof fl);
+        fl.l_type = F_WRLCK;
+        fl.l_whence = SEEK_SET;
+        if (fcntl(fd, F_GETLK, &fl) == 0 && fl.l_type != F_UNLCK)
+            *holder = (long)fl.l_pid;
+        errno = EAGAIN;
+    }
+    {
+        int e = errno;
+        close(fd);
+        errno = e;
+    }
+    return -1;
+}
+
 int skein_tool_path_join(char *out, size_t outlen, const char *dir, const char *name)
 {
     int k = snprintf(out, outlen, "%s/%s", dir, name);

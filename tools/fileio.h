@@ -38,6 +38,11 @@ int skein_tool_run_dir_clear(const char *dir);
  * Returns the number removed, or -1 (errno set). */
 long skein_tool_frames_prune(const char *frames, long last);
 
+/* Take the run lock of dir (an fcntl write lock on dir/.skein-lock, released by the kernel
+ * when the process ends, even by kill -9). Returns the open descriptor (keep it open), or -1:
+ * errno EAGAIN when another process holds it (*holder = its pid), else the open error. */
+int skein_tool_dir_lock(const char *dir, long *holder);
+
 /* Join dir and name into out ("dir/name"); returns 0, or -1 if it does not fit. */
 int skein_tool_path_join(char *out, size_t outlen, const char *dir, const char *name);
 

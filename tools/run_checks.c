@@ -263,7 +263,7 @@ static int report_fit(const skein_cfg *cfg, const fit_scan *f, long total, int l
 {
     return refuse(cfg, line, err, errlen,
                   "%s length = %g: %ld of %ld fibers leave the cell wall along their initial direction (the first, "
-                  "from anchor %.4g %.4g %.4g, at %.3g of its length); the longest length that keeps every fiber "
+                  "from anchor %.4g %.4g %.4g, at distance %.3g from it); the longest length that keeps every fiber "
                   "inside is about %.3g", what, cfg->fibers.length, f->bad, total, a[0], a[1], a[2], f->first_s,
                   f->longest > 0 ? f->longest : 0.0);
 }
@@ -301,7 +301,7 @@ static int check_fibers(const skein_cfg *cfg, char *err, size_t errlen)
         if (f.bad) {
             rc = refuse(cfg, c->line, err, errlen,
                         "[fiber] anchor = %g %g %g, direction = %g %g %g: with [fibers] length = %g the fiber leaves "
-                        "the cell wall at %.3g of its length; shorten it or point it inward", c->anchor[0],
+                        "the cell wall at distance %.3g from its anchor; shorten it or point it inward", c->anchor[0],
                         c->anchor[1], c->anchor[2], c->direction[0], c->direction[1], c->direction[2], L, f.first_s);
             goto done;
         }
