@@ -42,6 +42,8 @@ typedef struct key {
 } key;
 
 #define INF HUGE_VAL
+#define CFG_STR2(x) #x
+#define CFG_STR(x) CFG_STR2(x)
 #define OFF(type, field) offsetof(type, field)
 
 static const key keys[] = {
@@ -49,8 +51,8 @@ static const key keys[] = {
     {S_RUN, "dt", K_REAL, OFF(skein_cfg_run, dt), "0.01", 0, 1e6, 1, 0, 0, 0, "initial time step"},
     {S_RUN, "t_final", K_REAL, OFF(skein_cfg_run, t_final), "1", 0, 1e12, 0, 0, 0, 0, "simulated end time"},
     {S_RUN, "seed", K_INT, OFF(skein_cfg_run, seed), "1", 0, 2147483647.0, 0, 0, 0, 0, "seed of every random choice (placement, perturbation)"},
-    {S_RUN, "output_interval", K_REAL, OFF(skein_cfg_run, output_interval), "0.1", 0, 1e12, 1, 0, 0, 0, "simulated time between series rows and frames"},
-    {S_RUN, "checkpoint_interval", K_REAL, OFF(skein_cfg_run, checkpoint_interval), "1", 0, 1e12, 1, 0, 0, 0, "simulated time between checkpoints"},
+    {S_RUN, "output_interval", K_REAL, OFF(skein_cfg_run, output_interval), "0.1", 0, 1e12, 1, 0, 0, 0, "simulated time between series rows and frames (at most " CFG_STR(SKEIN_RUN_MAX_OUTPUTS) " of them up to t_final)"},
+    {S_RUN, "checkpoint_interval", K_REAL, OFF(skein_cfg_run, checkpoint_interval), "1", 0, 1e12, 1, 0, 0, 0, "simulated time between checkpoints (at most " CFG_STR(SKEIN_RUN_MAX_CHECKPOINTS) " up to t_final)"},
     {S_RUN, "threads", K_INT, OFF(skein_cfg_run, threads), "0", 0, SKEIN_MAX_THREADS, 0, 0, 0, "SKEIN_MAX_THREADS", "worker threads (0 = all cores; results do not depend on it)"},
     {S_RUN, "adaptive", K_BOOL, OFF(skein_cfg_run, adaptive), "true", 0, 0, 0, 0, 0, 0, "adapt dt to the length error and solver success"},
     {S_RUN, "dt_min", K_REAL, OFF(skein_cfg_run, dt_min), "1e-6", 0, 1e6, 1, 0, 0, 0, "smallest dt before the run stops (SKEIN_ERR_DT_MIN)"},

@@ -10,6 +10,16 @@
 #include "skein.h"
 
 #define SKEIN_CFG_PATH_MAX 1024
+
+/* Most series rows (each with its frames) one run may write up to t_final: 1e5 rows plus
+ * their frames is already tens of GB for a large cell (`skein run` refuses more, exit 2). */
+#ifndef SKEIN_RUN_MAX_OUTPUTS
+#define SKEIN_RUN_MAX_OUTPUTS 100000
+#endif
+/* Most checkpoints one run may write (each rewrites the whole state and fsyncs it). */
+#ifndef SKEIN_RUN_MAX_CHECKPOINTS
+#define SKEIN_RUN_MAX_CHECKPOINTS 100000
+#endif
 #define SKEIN_CFG_ERR_MAX 1400
 
 enum skein_cfg_shape {

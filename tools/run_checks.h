@@ -19,15 +19,8 @@
 #include <stddef.h>
 #include "config.h"
 
-/* Most series rows (and frames with each) one run may write: 1e5 rows of a few hundred
- * bytes plus their frames is already tens of GB for a large cell. */
-#ifndef SKEIN_RUN_MAX_OUTPUTS
-#define SKEIN_RUN_MAX_OUTPUTS 100000L
-#endif
-/* Most checkpoints one run may write (each rewrites the whole state and fsyncs it). */
-#ifndef SKEIN_RUN_MAX_CHECKPOINTS
-#define SKEIN_RUN_MAX_CHECKPOINTS 100000L
-#endif
+/* The limits SKEIN_RUN_MAX_OUTPUTS and SKEIN_RUN_MAX_CHECKPOINTS are in config.h (the key
+ * help text quotes them). */
 
 /* model: the name of the model that runs cfg ("fibers", "carpet"). Returns 0, 2 with a
  * one-line message in err (bad input), or 1 (out of memory, message in err). */
