@@ -8,29 +8,7 @@
 d=$(mktemp -d); mnt=""
 cleanup() { [ -n "$mnt" ] && umount "$mnt" 2>/dev/null; rm -rf "$d"; }
 trap cleanup EXIT
-cat > "$d/c.ini" <<EOC
-[run]
-dt = 0.01
-dt_max = 0.03
-t_final = 40
-output_interval = 2
-checkpoint_interval = 10
-threads = 1
-[periphery]
-shape = none
-[fibers]
-length = 1
-nodes = 16
-bending_rigidity = 2.5e-3
-motor_force = 0.225
-perturbation = 1e-2
-[fiber]
-anchor = 0 0 0
-direction = 0 0 1
-[fiber]
-anchor = 0.3 0 0
-direction = 0 0.2 1
-EOC
+two_fibers_ini 40 2 10 1 > "$d/c.ini"
 run() { "$SKEIN" run "$@" --quiet 2>>"$d/stderr.log"; }
 no_nul() { python3 -c "import sys; sys.exit(b'\0' in open(sys.argv[1],'rb').read())" "$1" || fail "$2: NUL byte in $1"; }
 # the run directory equals the reference: series, checkpoint and every frame

@@ -5,29 +5,8 @@
 . "$(dirname "$0")/lib_cli.sh"
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
 mk() { # t_final threads
-cat > "$d/c$1_$2.ini" <<EOC
-[run]
-dt = 0.01
-dt_max = 0.03
-t_final = $1
-output_interval = 5
-checkpoint_interval = 25
-threads = $2
-length_tol = 1e-3
-[periphery]
-shape = none
-[fibers]
-length = 1
-nodes = 16
-bending_rigidity = 2.5e-3
-motor_force = 0.225
-perturbation = 1e-2
-[fiber]
-anchor = 0 0 0
-direction = 0 0 1
-[fiber]
-anchor = 0.3 0 0
-direction = 0 0.2 1
+two_fibers_ini "$1" 5 25 "$2" > "$d/c$1_$2.ini"
+cat >> "$d/c$1_$2.ini" <<EOC
 [point_force]
 position = 0 1 0.5
 force = 0.001 0 0
