@@ -164,8 +164,13 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$d/full" && mount -t tmpfs -o size=160k tmp
     [ $rc -eq 1 ] || fail "full disk: exit $rc, expected 1: $out"
     case "$out" in *"No space left on device"*) ;; *) fail "full disk: message does not say so: $out";; esac
     no_nul "$d/full/run/series.csv" "full disk"
-    echo "ok  full disk: exit 1, '$(printf '%s' "$out" | grep -o '[^:]*: No space left on device' | head -n 1)'"
+    echo "ok  full disk: exit 1: $(printf '%s' "$out" | grep 'No space left on device' | head -n 1 | sed "s|$d/||g")"
+    # the full disk left a resumable run: moved to a disk with room, it completes exactly
+    cp -r "$d/full/run" "$d/afterfull"
     umount "$d/full" && mnt=""
+    run "$d/c.ini" -o "$d/afterfull" --resume || fail "resume after the full disk failed: $(tail -n 2 "$d/stderr.log")"
+    same_run "$d/afterfull" "full disk, then resume elsewhere"
+    echo "ok  the run stopped by the full disk resumes elsewhere to the uninterrupted result"
 else
     echo "skip full-disk case: needs root and a working 'mount -t tmpfs' (uid $(id -u))"
 fi
