@@ -164,7 +164,7 @@ install: all
 	    $(DESTDIR)$(PREFIX)/share/skein/python $(DESTDIR)$(PREFIX)/share/man/man1 $(DESTDIR)$(PREFIX)/share/bash-completion/completions
 	install -m 755 $(B)/skein $(DESTDIR)$(PREFIX)/bin/skein
 	install -m 644 $(B)/libskein.a $(B)/libskein_track.a $(DESTDIR)$(PREFIX)/lib/
-	install -m 644 include/*.h $(DESTDIR)$(PREFIX)/include/skein/
+	install -m 644 include/*.h port/skein_port.h $(DESTDIR)$(PREFIX)/include/skein/
 	install -m 755 tools/*.py docs/examples/carpet_plot.py $(DESTDIR)$(PREFIX)/share/skein/python/
 	for t in $(PY_TOOLS) carpet_plot; do n=`echo $$t | sed 's/^skein_//' | tr _ -`; \
 	    ln -sf ../share/skein/python/$$t.py $(DESTDIR)$(PREFIX)/bin/skein-$$n; done
