@@ -123,6 +123,20 @@
 #endif
 #endif
 
+/* Refinement factor of the near-wall evaluation grid (skein_wall_fine): rings and azimuths
+ * of the wall grid are each multiplied by it. Range 1..8. Default 4: a target half a wall
+ * spacing from the wall is two fine spacings away. Changes struct layout. */
+#ifndef SKEIN_WALL_UPSAMPLE
+#define SKEIN_WALL_UPSAMPLE 4
+#endif
+
+/* A target closer to the wall than this many wall spacings is evaluated on the fine grid
+ * (skein_wall_velocity_near); farther, the wall grid itself is accurate to ~1e-4. Range
+ * 0..64. Default 4. */
+#ifndef SKEIN_WALL_NEAR_SPACINGS
+#define SKEIN_WALL_NEAR_SPACINGS 4
+#endif
+
 /* Maximum samples of a surface-of-revolution profile ([periphery] profile). Range 4..65536.
  * Default 1024. Changes struct layout. */
 #ifndef SKEIN_WALL_MAX_PROFILE
@@ -248,6 +262,12 @@
 #endif
 #if SKEIN_WALL_MAX_PROFILE < 4 || SKEIN_WALL_MAX_PROFILE > 65536
 #error "skein: SKEIN_WALL_MAX_PROFILE must be in 4..65536"
+#endif
+#if SKEIN_WALL_UPSAMPLE < 1 || SKEIN_WALL_UPSAMPLE > 8
+#error "skein: SKEIN_WALL_UPSAMPLE must be in 1..8"
+#endif
+#if SKEIN_WALL_NEAR_SPACINGS < 0 || SKEIN_WALL_NEAR_SPACINGS > 64
+#error "skein: SKEIN_WALL_NEAR_SPACINGS must be in 0..64"
 #endif
 #if SKEIN_MAX_THREADS < 1 || SKEIN_MAX_THREADS > 1024
 #error "skein: SKEIN_MAX_THREADS must be in 1..1024"

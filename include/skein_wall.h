@@ -217,4 +217,122 @@ skein_status skein_wall_flux(const skein_wall_geom *g, const double *vx, const d
 /* Bytes of the factor storage a setup of g with `method` actually uses (for reports). */
 size_t skein_wall_factor_bytes(const skein_wall_geom *g, int method);
 
+/* ---- near-wall accuracy (core/wall/wall_near.c, core/wall/wall_image.c) ------------------
+ *
+ * Two errors of the wall grid, both O(1) within one spacing h of the wall:
+ *  1. targets near the wall: the smooth quadrature of D[q] fails closer than ~2h. Cure: the
+ *     fine grid below (SKEIN_WALL_UPSAMPLE times more rings and azimuths) carries q
+ *     interpolated spectrally (DFT in azimuth, barycentric Lagrange in the Gauss-Legendre
+ *     meridian parameter, with the pole parity of odd azimuthal modes divided out on
+ *     sphere/spheroid/ellipsoid grids), and D[q] is summed on it for targets closer than
+ *     SKEIN_WALL_NEAR_SPACINGS h (skein_wall_velocity_near).
+ *  2. sources near the wall: the no-slip data a point force at height d < h puts on the wall
+ *     is peaked on the scale d and under-resolved, so even the density is wrong and the error
+ *     reaches every target. Cure: image subtraction. Each near source carries the Blake (1971)
+ *     image of the plane tangent to the wall at its foot point (skein_wall_image); the wall
+ *     solve then only carries the smooth remainder -(u_S + u_Blake) on the wall, and the
+ *     wall's field is u_Blake + D[q_remainder]. The split is exact; only the remainder is
+ *     discretised. The Blake images sit outside the cell (at the mirror point, height d
+ *     beyond the wall) as long as d is below the wall's smallest radius of curvature. */
+
+/* Fine evaluation grid: nodes, weighted normals, and the interpolated density. */
+#define SKEIN_WALL_FINE_MAX_RINGS (SKEIN_WALL_UPSAMPLE * SKEIN_WALL_MAX_RINGS)
+#define SKEIN_WALL_FINE_MAX_AZIMUTH (SKEIN_WALL_UPSAMPLE * SKEIN_WALL_MAX_AZIMUTH)
+#define SKEIN_WALL_FINE_MAX_NODES \
+    ((size_t)SKEIN_WALL_UPSAMPLE * SKEIN_WALL_UPSAMPLE * SKEIN_MAX_WALL_NODES)
+typedef struct skein_wall_fine {
+    int n_rings, n_az;  /* SKEIN_WALL_UPSAMPLE x the wall grid's */
+    size_t n;
+    int parity;         /* 1: odd azimuthal modes vanish like sqrt(1 - t^2) at the poles */
+    double spacing;     /* the wall grid's spacing h (decides which targets are near) */
+    double ring_x[SKEIN_WALL_FINE_MAX_RINGS], ring_rho[SKEIN_WALL_FINE_MAX_RINGS];
+    double ring_t[SKEIN_WALL_FINE_MAX_RINGS];  /* Gauss-Legendre parameter of each ring */
+    double x[SKEIN_WALL_FINE_MAX_NODES], y[SKEIN_WALL_FINE_MAX_NODES], z[SKEIN_WALL_FINE_MAX_NODES];
+    double nwx[SKEIN_WALL_FINE_MAX_NODES], nwy[SKEIN_WALL_FINE_MAX_NODES];
+    double nwz[SKEIN_WALL_FINE_MAX_NODES];
+    double qx[SKEIN_WALL_FINE_MAX_NODES], qy[SKEIN_WALL_FINE_MAX_NODES], qz[SKEIN_WALL_FINE_MAX_NODES];
+    /* coarse -> fine meridian interpolation (fine ring j, coarse ring i: interp[j * nr + i]),
+       the coarse rings' pole factors, and DFT scratch */
+    double interp[SKEIN_WALL_FINE_MAX_RINGS * SKEIN_WALL_MAX_RINGS];
+    double pole[SKEIN_WALL_MAX_RINGS], fine_pole[SKEIN_WALL_FINE_MAX_RINGS];
+    double modes[2 * SKEIN_WALL_MAX_RINGS * (SKEIN_WALL_MAX_AZIMUTH / 2 + 1)];
+    double fmodes[2 * (SKEIN_WALL_MAX_AZIMUTH / 2 + 1)];
+} skein_wall_fine;
+
+/* Build the fine grid of g (any shape; for the triaxial ellipsoid the meridian parameter is
+ * the same t = x / a as its wall grid). SKEIN_ERR_ARG for NULL or an empty geometry. */
+skein_status skein_wall_fine_setup(const skein_wall_geom *g, skein_wall_fine *f);
+
+/* Interpolate the density q (length g->n) onto the fine grid (f->qx..). SKEIN_ERR_ARG for
+ * NULL; SKEIN_ERR_STATE if f was not built from a grid of g's size. */
+skein_status skein_wall_fine_density(const skein_wall_geom *g, skein_wall_fine *f,
+                                     const double *qx, const double *qy, const double *qz);
+
+/* As skein_wall_velocity (u += D[q] at nt targets, accumulating), but targets closer to the
+ * wall than SKEIN_WALL_NEAR_SPACINGS wall spacings are summed on the fine grid, whose
+ * density skein_wall_fine_density must have set from the same q (a caller may then add a
+ * known part of the density at the fine nodes, f->qx.., having removed it at the wall nodes
+ * before the interpolation: q = interp(q - k) + k keeps a sharply peaked known k exact).
+ * Targets closer than two fine spacings h / SKEIN_WALL_UPSAMPLE are interpolated along the
+ * wall normal through the wall's interior limit at the foot point (density at the foot by
+ * local 4 x 4 Lagrange interpolation on the fine grid, weakly singular surface sum) and
+ * fine-grid sums at 2, 3, 4, 5 fine spacings. Cost: one wall-grid sum per far target,
+ * SKEIN_WALL_UPSAMPLE^2 of them per near target, 5x that per very near target.
+ * SKEIN_ERR_ARG for NULL. */
+skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall_fine *f,
+                                      const double *qx, const double *qy, const double *qz,
+                                      size_t nt, const double *tx, const double *ty,
+                                      const double *tz, double *ux, double *uy, double *uz);
+
+/* Closest point of the wall surface to p: foot, unit outward normal there, and the distance
+ * (>= 0; p inside or on the wall). Sphere/spheroid/ellipsoid: Newton on the Lagrange
+ * multiplier of the closest-point problem; revolution: Gauss-Newton along the meridian
+ * spline from the nearest ring. SKEIN_ERR_ARG for NULL or non-finite p. */
+skein_status skein_wall_foot(const skein_wall_geom *g, const double p[3], double foot[3],
+                             double normal[3], double *dist);
+
+/* Same, plus the foot's grid parameters: meridian parameter t in [-1, 1] (the variable of
+ * the Gauss-Legendre rings) and azimuth parameter phi in [0, 2 pi) (of the azimuths). */
+skein_status skein_wall_foot_param(const skein_wall_geom *g, const double p[3],
+                                   double foot[3], double normal[3], double *dist, double *t,
+                                   double *phi);
+
+/* A point force with its plane-wall image: position, force, foot point on the wall, unit
+ * normal into the cell at the foot, height above the tangent plane. */
+typedef struct skein_wall_image {
+    double x[3], f[3], foot[3], e[3], h;
+} skein_wall_image;
+
+/* Blake image for force f at x against g: foot and height from skein_wall_foot.
+ * SKEIN_ERR_ARG for NULL; SKEIN_ERR_GEOMETRY if x is on or outside the wall (h <= 0). */
+skein_status skein_wall_image_make(const skein_wall_geom *g, const double x[3],
+                                   const double f[3], skein_wall_image *img);
+
+/* u += the Blake image field (Stokeslet, Stokes doublet and source doublet at the mirror
+ * point; the source's own Stokeslet NOT included) of ni images at nt targets, viscosity mu
+ * (> 0). With the Stokeslet added, the sum vanishes on each image's tangent plane.
+ * SKEIN_ERR_ARG for NULL or mu <= 0. */
+skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, double mu,
+                                       size_t nt, const double *tx, const double *ty,
+                                       const double *tz, double *ux, double *uy, double *uz);
+
+/* The wall's response to ns Stokeslets (positions sx.., forces fx.., viscosity mu > 0) plus
+ * optional extra wall data u_other (uox.., length n, may be NULL), accurate near the wall:
+ * each Stokeslet within SKEIN_WALL_NEAR_SPACINGS wall spacings of the wall gets its Blake
+ * image (img[0..*nimg-1], capacity ns); the wall is solved for the remainder q (qx.., length
+ * n); the fine grid f (built by skein_wall_fine_setup for s's geometry) gets
+ * interp(q - k) + k with k = -2 (u_S + u_Blake) of the imaged Stokeslets, the peak a
+ * locally flat wall carries. The wall's field at targets is then
+ *   skein_wall_velocity_near(g, f, q, ..) + skein_wall_image_velocity(*nimg, img, mu, ..).
+ * Uses ws->b and ws->v as scratch. SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE
+ * before setup; SKEIN_ERR_GEOMETRY for a Stokeslet on or outside the wall; solver errors. */
+skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
+                                           skein_wall_work *ws, size_t ns, const double *sx,
+                                           const double *sy, const double *sz,
+                                           const double *fx, const double *fy,
+                                           const double *fz, double mu, const double *uox,
+                                           const double *uoy, const double *uoz, double *qx,
+                                           double *qy, double *qz, skein_wall_image *img,
+                                           size_t *nimg);
+
 #endif

@@ -1,0 +1,212 @@
+/* Near-wall point forces: the closest wall point (foot) of a point, and the Blake (1971)
+ * image of a point force against the plane tangent to the wall at its foot. Subtracting
+ * that image from the wall data leaves the wall solve a remainder that is smooth on the
+ * scale of the wall grid (include/skein_wall.h, near-wall accuracy). */
+#include <math.h>
+#include "skein_wall.h"
+#include "skein_quad.h"
+
+#define SK_PI 3.14159265358979323846
+#define FOOT_ITER 60
+
+/* Ellipsoid (a, b, c) and its special cases: closest point y_i = p_i a_i^2 / (a_i^2 + lam)
+ * with lam the root in (-min a_i^2, 0] of F(lam) = sum p_i^2 a_i^2 / (a_i^2 + lam)^2 - 1,
+ * which is convex and decreasing there: Newton safeguarded by bisection. */
+static void foot_ellipsoid(const double ax[3], const double p[3], double y[3], double nrm[3])
+{
+    double lo, hi = 0.0, lam = 0.0, amin = ax[0], nn;
+    int it, i;
+    for (i = 1; i < 3; i++)
+        if (ax[i] < amin)
+            amin = ax[i];
+    lo = -amin * amin;
+    for (it = 0; it < FOOT_ITER; it++) {
+        double F = -1.0, dF = 0.0, step;
+        for (i = 0; i < 3; i++) {
+            double a2 = ax[i] * ax[i], d = a2 + lam, v = p[i] * ax[i] / d;
+            F += v * v;
+            dF -= 2.0 * v * v / d;
+        }
+        if (F > 0.0)
+            lo = lam;
+        else
+            hi = lam;
+        step = dF < 0.0 ? lam - F / dF : 0.5 * (lo + hi);
+        if (!(step > lo && step < hi))
+            step = 0.5 * (lo + hi);
+        if (fabs(step - lam) <= 1e-15 * amin * amin)
+            break;
+        lam = step;
+    }
+    for (i = 0; i < 3; i++) {
+        double a2 = ax[i] * ax[i];
+        y[i] = p[i] * a2 / (a2 + lam);
+        nrm[i] = y[i] / a2;
+    }
+    nn = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    for (i = 0; i < 3; i++)
+        nrm[i] /= nn;
+}
+
+/* Surface of revolution: Gauss-Newton along the meridian spline in the (x, rho) half plane,
+ * started at the nearest ring. */
+static double foot_revolution(const skein_wall_geom *g, const double p[3], double y[3],
+                              double nrm[3])
+{
+    double t[SKEIN_WALL_MAX_RINGS], wt[SKEIN_WALL_MAX_RINGS];
+    double rho = sqrt(p[1] * p[1] + p[2] * p[2]), ph = atan2(p[2], p[1]);
+    double bd = HUGE_VAL, f, x = 0.0, r = 0.0, dx = 1.0, dr = 0.0, orient = 0.0, tn, mx, mr;
+    int i, it;
+    size_t k;
+    skein_quad_gauss_legendre(g->n_rings, t, wt);
+    f = 0.5;
+    for (i = 0; i < g->n_rings; i++) {
+        double ex = p[0] - g->ring_x[i], er = rho - g->ring_rho[i], d2 = ex * ex + er * er;
+        if (d2 < bd) {
+            bd = d2;
+            f = 0.5 * (1.0 + t[i]);
+        }
+    }
+    for (it = 0; it < FOOT_ITER; it++) {
+        double step;
+        skein_wall_meridian(g, f, &x, &r, &dx, &dr);
+        step = ((x - p[0]) * dx + (r - rho) * dr) / (dx * dx + dr * dr);
+        f -= step;
+        if (f < 0.0)
+            f = 0.0;
+        if (f > 1.0)
+            f = 1.0;
+        if (fabs(step) < 1e-14)
+            break;
+    }
+    skein_wall_meridian(g, f, &x, &r, &dx, &dr);
+    for (k = 1; k < g->n_profile; k++)
+        orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
+    tn = hypot(dx, dr);
+    /* outward normal in the meridian plane, as skein_wall_geom_revolution orients it */
+    mx = (orient > 0 ? -dr : dr) / tn;
+    mr = (orient > 0 ? dx : -dx) / tn;
+    y[0] = x;
+    y[1] = r * cos(ph);
+    y[2] = r * sin(ph);
+    nrm[0] = mx;
+    nrm[1] = mr * cos(ph);
+    nrm[2] = mr * sin(ph);
+    return 2.0 * f - 1.0;
+}
+
+skein_status skein_wall_foot_param(const skein_wall_geom *g, const double p[3],
+                                   double foot[3], double normal[3], double *dist, double *t,
+                                   double *phi)
+{
+    double d[3];
+    if (!g || !p || !foot || !normal || !dist || !t || !phi || g->n == 0)
+        return SKEIN_ERR_ARG;
+    if (!isfinite(p[0]) || !isfinite(p[1]) || !isfinite(p[2]))
+        return SKEIN_ERR_ARG;
+    if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION) {
+        *t = foot_revolution(g, p, foot, normal);
+        *phi = atan2(p[2], p[1]);
+    } else if (g->shape == SKEIN_WALL_SHAPE_SPHERE) {
+        double r = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]), a = g->axes[0];
+        int i;
+        for (i = 0; i < 3; i++)
+            normal[i] = r > 0.0 ? p[i] / r : (i == 0);
+        for (i = 0; i < 3; i++)
+            foot[i] = a * normal[i];
+    } else {
+        foot_ellipsoid(g->axes, p, foot, normal);
+    }
+    if (g->shape != SKEIN_WALL_SHAPE_REVOLUTION) {
+        *t = foot[0] / g->axes[0];
+        *t = *t > 1.0 ? 1.0 : *t < -1.0 ? -1.0 : *t;
+        *phi = atan2(foot[2] / g->axes[2], foot[1] / g->axes[1]);
+    }
+    if (*phi < 0.0)
+        *phi += 2.0 * SK_PI;
+    d[0] = p[0] - foot[0];
+    d[1] = p[1] - foot[1];
+    d[2] = p[2] - foot[2];
+    *dist = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    return SKEIN_OK;
+}
+
+skein_status skein_wall_foot(const skein_wall_geom *g, const double p[3], double foot[3],
+                             double normal[3], double *dist)
+{
+    double t, phi;
+    return skein_wall_foot_param(g, p, foot, normal, dist, &t, &phi);
+}
+
+skein_status skein_wall_image_make(const skein_wall_geom *g, const double x[3],
+                                   const double f[3], skein_wall_image *img)
+{
+    double nrm[3], dist;
+    skein_status st;
+    int i;
+    if (!img || !f)
+        return SKEIN_ERR_ARG;
+    st = skein_wall_foot(g, x, img->foot, nrm, &dist);
+    if (st != SKEIN_OK)
+        return st;
+    img->h = 0.0;
+    for (i = 0; i < 3; i++) {
+        img->x[i] = x[i];
+        img->f[i] = f[i];
+        img->e[i] = -nrm[i];
+        img->h += (x[i] - img->foot[i]) * img->e[i];
+    }
+    if (!(img->h > 0.0) || !skein_wall_contains(g, x[0], x[1], x[2]))
+        return SKEIN_ERR_GEOMETRY;
+    return SKEIN_OK;
+}
+
+/* Blake (1971), Proc. Camb. Phil. Soc. 70, 303: with R = x - x_m (x_m the mirror point at
+ * height -h), M = I - 2 e e and g = M F,
+ *   8 pi mu u_B = -G(R) F + 2h g_k d/dR_k [ h R / |R|^3 - (e / |R| + R (R.e) / |R|^3) ],
+ * G(R) = I / |R| + R R / |R|^3; the derivative is expanded below. */
+static void blake_one(const skein_wall_image *im, double mu, const double t[3], double u[3])
+{
+    const double *e = im->e, *F = im->f, h = im->h;
+    double R[3], g[3], fe = F[0] * e[0] + F[1] * e[1] + F[2] * e[2];
+    double R2, Rn, R3i, R5i, R3, fR, gR, ge, c = 1.0 / (8.0 * SK_PI * mu);
+    int i;
+    for (i = 0; i < 3; i++) {
+        R[i] = t[i] - (im->x[i] - 2.0 * h * e[i]);
+        g[i] = F[i] - 2.0 * fe * e[i];
+    }
+    R2 = R[0] * R[0] + R[1] * R[1] + R[2] * R[2];
+    Rn = sqrt(R2);
+    R3i = 1.0 / (R2 * Rn);
+    R5i = R3i / R2;
+    R3 = R[0] * e[0] + R[1] * e[1] + R[2] * e[2];
+    fR = F[0] * R[0] + F[1] * R[1] + F[2] * R[2];
+    gR = g[0] * R[0] + g[1] * R[1] + g[2] * R[2];
+    ge = g[0] * e[0] + g[1] * e[1] + g[2] * e[2];
+    for (i = 0; i < 3; i++) {
+        double stokes = F[i] / Rn + R[i] * fR * R3i;
+        double dpot = h * (g[i] * R3i - 3.0 * R[i] * gR * R5i);
+        double dsrc = -e[i] * gR * R3i + (g[i] * R3 + R[i] * ge) * R3i - 3.0 * R[i] * R3 * gR * R5i;
+        u[i] += c * (-stokes + 2.0 * h * (dpot - dsrc));
+    }
+}
+
+skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, double mu,
+                                       size_t nt, const double *tx, const double *ty,
+                                       const double *tz, double *ux, double *uy, double *uz)
+{
+    size_t j, s;
+    if (ni == 0 || nt == 0)
+        return SKEIN_OK;
+    if (!img || !tx || !ty || !tz || !ux || !uy || !uz || !(mu > 0.0))
+        return SKEIN_ERR_ARG;
+    for (j = 0; j < nt; j++) {
+        double t[3] = {tx[j], ty[j], tz[j]}, u[3] = {0.0, 0.0, 0.0};
+        for (s = 0; s < ni; s++)
+            blake_one(&img[s], mu, t, u);
+        ux[j] += u[0];
+        uy[j] += u[1];
+        uz[j] += u[2];
+    }
+    return SKEIN_OK;
+}

@@ -1,0 +1,425 @@
+/* Near-wall targets: the fine evaluation grid (SKEIN_WALL_UPSAMPLE x the rings and azimuths
+ * of the wall grid), spectral interpolation of the density onto it, and the wall's field
+ * summed on it for targets within SKEIN_WALL_NEAR_SPACINGS wall spacings of the wall. */
+#include <math.h>
+#include <string.h>
+#include "skein_wall.h"
+#include "skein_stokes.h"
+#include "skein_port.h"
+#include "skein_quad.h"
+
+#define SK_PI 3.14159265358979323846
+#define NEAR_BLOCK 64
+
+/* Fine nodes of ring j (meridian parameter t, GL weight wt) of the grid of g. */
+static void fine_ring(const skein_wall_geom *g, skein_wall_fine *f, int j, double t, double wt,
+                      double orient)
+{
+    const double a = g->axes[0], b = g->axes[1], c = g->axes[2];
+    const double s = sqrt((1.0 - t) * (1.0 + t)), dph = 2.0 * SK_PI / f->n_az;
+    double x = a * t, rho = b * s, nx = 0.0, nr = 0.0, w = 0.0;
+    int m;
+    if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION) {
+        double dx, dr, tn, half = 1.0;
+        skein_wall_meridian(g, 0.5 * (1.0 + t), &x, &rho, &dx, &dr);
+        tn = hypot(dx, dr);
+        nx = (orient > 0 ? -dr : dr) / tn;
+        nr = (orient > 0 ? dx : -dx) / tn;
+        /* df = dt / 2 */
+        w = wt * 0.5 * half * rho * tn * dph;
+    } else if (g->axisymmetric) {
+        double nxr = t / a, nrr = s / b, nn = sqrt(nxr * nxr + nrr * nrr);
+        nx = nxr / nn;
+        nr = nrr / nn;
+        w = wt * b * sqrt(a * a * s * s + b * b * t * t) * dph;
+    }
+    f->ring_x[j] = x;
+    f->ring_rho[j] = rho;
+    f->ring_t[j] = t;
+    for (m = 0; m < f->n_az; m++) {
+        size_t k = (size_t)j * f->n_az + m;
+        double ph = dph * m, cp = cos(ph), sp = sin(ph);
+        if (g->axisymmetric) {
+            f->x[k] = x;
+            f->y[k] = rho * cp;
+            f->z[k] = rho * sp;
+            f->nwx[k] = w * nx;
+            f->nwy[k] = w * nr * cp;
+            f->nwz[k] = w * nr * sp;
+        } else {
+            /* triaxial: |X_t x X_phi| = |(bc t, ac s cos, ab s sin)| along the normal */
+            double vx = b * c * t, vy = a * c * s * cp, vz = a * b * s * sp;
+            double ww = wt * dph;
+            f->x[k] = a * t;
+            f->y[k] = b * s * cp;
+            f->z[k] = c * s * sp;
+            f->nwx[k] = ww * vx;
+            f->nwy[k] = ww * vy;
+            f->nwz[k] = ww * vz;
+        }
+    }
+}
+
+skein_status skein_wall_fine_setup(const skein_wall_geom *g, skein_wall_fine *f)
+{
+    double t[SKEIN_WALL_MAX_RINGS], wt[SKEIN_WALL_MAX_RINGS], lam[SKEIN_WALL_MAX_RINGS];
+    double T[SKEIN_WALL_FINE_MAX_RINGS], W[SKEIN_WALL_FINE_MAX_RINGS], orient = 0.0;
+    int nr, i, j, l;
+    size_t k;
+    if (!g || !f || g->n == 0 || g->n_rings < 2)
+        return SKEIN_ERR_ARG;
+    nr = g->n_rings;
+    f->n_rings = SKEIN_WALL_UPSAMPLE * nr;
+    f->n_az = SKEIN_WALL_UPSAMPLE * g->n_az;
+    f->n = (size_t)f->n_rings * f->n_az;
+    f->spacing = g->spacing;
+    f->parity = g->shape != SKEIN_WALL_SHAPE_REVOLUTION;
+    for (k = 1; k < g->n_profile; k++)
+        orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
+    skein_quad_gauss_legendre(nr, t, wt);
+    skein_quad_gauss_legendre(f->n_rings, T, W);
+    for (j = 0; j < f->n_rings; j++)
+        fine_ring(g, f, j, T[j], W[j], orient);
+    /* barycentric weights of the coarse nodes, scaled by 2 per factor against overflow */
+    for (i = 0; i < nr; i++) {
+        double p = 1.0;
+        for (l = 0; l < nr; l++)
+            if (l != i)
+                p *= 0.5 * (t[i] - t[l]);
+        lam[i] = 1.0 / p;
+        f->pole[i] = f->parity ? sqrt((1.0 - t[i]) * (1.0 + t[i])) : 1.0;
+    }
+    for (j = 0; j < f->n_rings; j++) {
+        double sum = 0.0;
+        double *row = f->interp + (size_t)j * nr;
+        f->fine_pole[j] = f->parity ? sqrt((1.0 - T[j]) * (1.0 + T[j])) : 1.0;
+        for (i = 0; i < nr; i++) {
+            row[i] = lam[i] / (T[j] - t[i]);  /* fine and coarse GL nodes never coincide */
+            sum += row[i];
+        }
+        for (i = 0; i < nr; i++)
+            row[i] /= sum;
+    }
+    return SKEIN_OK;
+}
+
+/* One Cartesian component: DFT per coarse ring (odd modes divided by the pole factor),
+ * Lagrange interpolation to each fine ring, and the zero-padded inverse DFT. */
+static void fine_component(const skein_wall_geom *g, skein_wall_fine *f, const double *q,
+                           double *out)
+{
+    const int nr = g->n_rings, na = g->n_az, nk = na / 2 + 1, fa = f->n_az;
+    int i, j, m, p;
+    for (i = 0; i < nr; i++) {
+        const double *row = q + (size_t)i * na;
+        for (m = 0; m < nk; m++) {
+            double re = 0.0, im = 0.0, sc;
+            for (p = 0; p < na; p++) {
+                double ph = 2.0 * SK_PI * (double)(((long)m * p) % na) / na;
+                re += row[p] * cos(ph);
+                im -= row[p] * sin(ph);
+            }
+            sc = (m % 2) ? 1.0 / f->pole[i] : 1.0;
+            f->modes[2 * ((size_t)i * nk + m)] = re * sc;
+            f->modes[2 * ((size_t)i * nk + m) + 1] = im * sc;
+        }
+    }
+    for (j = 0; j < f->n_rings; j++) {
+        const double *w = f->interp + (size_t)j * nr;
+        for (m = 0; m < nk; m++) {
+            double re = 0.0, im = 0.0, sc = (m % 2) ? f->fine_pole[j] : 1.0;
+            for (i = 0; i < nr; i++) {
+                re += w[i] * f->modes[2 * ((size_t)i * nk + m)];
+                im += w[i] * f->modes[2 * ((size_t)i * nk + m) + 1];
+            }
+            /* the Nyquist mode counts once, as cos(na phi / 2); the others twice */
+            sc *= (m == 0 || 2 * m == na) ? 1.0 / na : 2.0 / na;
+            f->fmodes[2 * m] = re * sc;
+            f->fmodes[2 * m + 1] = (2 * m == na) ? 0.0 : im * sc;
+        }
+        for (p = 0; p < fa; p++) {
+            double v = 0.0;
+            for (m = 0; m < nk; m++) {
+                double ph = 2.0 * SK_PI * (double)(((long)m * p) % fa) / fa;
+                v += f->fmodes[2 * m] * cos(ph) - f->fmodes[2 * m + 1] * sin(ph);
+            }
+            out[(size_t)j * fa + p] = v;
+        }
+    }
+}
+
+skein_status skein_wall_fine_density(const skein_wall_geom *g, skein_wall_fine *f,
+                                     const double *qx, const double *qy, const double *qz)
+{
+    if (!g || !f || !qx || !qy || !qz)
+        return SKEIN_ERR_ARG;
+    if (f->n_rings != SKEIN_WALL_UPSAMPLE * g->n_rings ||
+        f->n_az != SKEIN_WALL_UPSAMPLE * g->n_az)
+        return SKEIN_ERR_STATE;
+    skein_port_trace("wall_fine_density", 1);
+    fine_component(g, f, qx, f->qx);
+    fine_component(g, f, qy, f->qy);
+    fine_component(g, f, qz, f->qz);
+    skein_port_trace("wall_fine_density", 0);
+    return SKEIN_OK;
+}
+
+/* ---- evaluation --------------------------------------------------------------------- */
+
+typedef struct near_ctx {
+    const skein_wall_geom *g;
+    const skein_wall_fine *f;
+    const double *qx, *qy, *qz, *tx, *ty, *tz;
+    double *ux, *uy, *uz;
+    skein_status st[SKEIN_MAX_THREADS];
+} near_ctx;
+
+/* Nearest node of a ring grid given its ring positions (axisymmetric) or all nodes. */
+static size_t grid_nearest(int axi, int nrings, int naz, size_t n, const double *rx,
+                           const double *rr, const double *x, const double *y, const double *z,
+                           const double p[3])
+{
+    double bd = HUGE_VAL;
+    size_t j, best = 0;
+    if (axi) {
+        double rho = sqrt(p[1] * p[1] + p[2] * p[2]), ph = atan2(p[2], p[1]);
+        int i, bi = 0;
+        long m;
+        for (i = 0; i < nrings; i++) {
+            double dx = p[0] - rx[i], dr = rho - rr[i], d2 = dx * dx + dr * dr;
+            if (d2 < bd) {
+                bd = d2;
+                bi = i;
+            }
+        }
+        if (ph < 0.0)
+            ph += 2.0 * SK_PI;
+        m = (long)floor(ph * naz / (2.0 * SK_PI) + 0.5) % naz;
+        return (size_t)bi * naz + (size_t)m;
+    }
+    for (j = 0; j < n; j++) {
+        double dx = p[0] - x[j], dy = p[1] - y[j], dz = p[2] - z[j];
+        double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < bd) {
+            bd = d2;
+            best = j;
+        }
+    }
+    return best;
+}
+
+/* Sum D[q - q_k] + q_k over a block of m gathered targets on one grid. */
+static skein_status block_sum(size_t m, const double *bx, const double *by, const double *bz,
+                              size_t n, const double *x, const double *y, const double *z,
+                              const double *nwx, const double *nwy, const double *nwz,
+                              const double *qx, const double *qy, const double *qz,
+                              double *cx, double *cy, double *cz, double *vx, double *vy,
+                              double *vz)
+{
+    size_t i;
+    skein_status st;
+    for (i = 0; i < m; i++)
+        vx[i] = vy[i] = vz[i] = 0.0;
+    st = skein_stresslet_sum(m, bx, by, bz, n, x, y, z, qx, qy, qz, nwx, nwy, nwz, cx, cy, cz,
+                             vx, vy, vz);
+    for (i = 0; i < m; i++) {
+        vx[i] += cx[i];
+        vy[i] += cy[i];
+        vz[i] += cz[i];
+    }
+    return st;
+}
+
+/* Cubic Lagrange weights at v of the 4 abscissae a[0..3]. */
+static void lagrange4(const double *a, double v, double *l)
+{
+    int i, k;
+    for (i = 0; i < 4; i++) {
+        l[i] = 1.0;
+        for (k = 0; k < 4; k++)
+            if (k != i)
+                l[i] *= (v - a[k]) / (a[i] - a[k]);
+    }
+}
+
+/* Density on the fine grid at grid parameters (t, phi): 4 x 4 Lagrange stencil. */
+static void fine_point_density(const skein_wall_fine *f, double t, double phi, double q[3])
+{
+    const double dph = 2.0 * SK_PI / f->n_az;
+    double lt[4], lp[4], ap[4];
+    int j0 = 0, m0, a, b;
+    while (j0 + 1 < f->n_rings && f->ring_t[j0 + 1] <= t)
+        j0++;
+    j0 -= 1;
+    if (j0 < 0)
+        j0 = 0;
+    if (j0 > f->n_rings - 4)
+        j0 = f->n_rings - 4;
+    m0 = (int)floor(phi / dph) - 1;
+    for (b = 0; b < 4; b++)
+        ap[b] = (m0 + b) * dph;
+    lagrange4(f->ring_t + j0, t, lt);
+    lagrange4(ap, phi, lp);
+    q[0] = q[1] = q[2] = 0.0;
+    for (a = 0; a < 4; a++)
+        for (b = 0; b < 4; b++) {
+            int m = ((m0 + b) % f->n_az + f->n_az) % f->n_az;
+            size_t k = (size_t)(j0 + a) * f->n_az + (size_t)m;
+            double w = lt[a] * lp[b];
+            q[0] += w * f->qx[k];
+            q[1] += w * f->qy[k];
+            q[2] += w * f->qz[k];
+        }
+}
+
+/* A target at distance d below two fine spacings: the interior limit at the foot
+ * (q(foot) + the weakly singular surface sum of D[q - q(foot)]) and fine sums at 2..5 fine
+ * spacings along the inward normal, interpolated at d by the degree-4 polynomial. */
+static skein_status very_near_one(const skein_wall_geom *g, const skein_wall_fine *f,
+                                  const double foot[3], const double nrm[3], double d,
+                                  double t, double phi, double u[3])
+{
+    const double hf = f->spacing / SKEIN_WALL_UPSAMPLE;
+    double px[5], py[5], pz[5], cx[5], cy[5], cz[5], vx[5], vy[5], vz[5], dk[5], q0[3];
+    int k, i;
+    skein_status st;
+    fine_point_density(f, t, phi, q0);
+    for (k = 0; k < 5; k++) {
+        double p[3];
+        dk[k] = k == 0 ? 0.0 : (k + 1.0) * hf;
+        px[k] = p[0] = foot[0] - dk[k] * nrm[0];
+        py[k] = p[1] = foot[1] - dk[k] * nrm[1];
+        pz[k] = p[2] = foot[2] - dk[k] * nrm[2];
+        if (k == 0) {
+            cx[k] = q0[0];
+            cy[k] = q0[1];
+            cz[k] = q0[2];
+        } else {
+            size_t j = grid_nearest(g->axisymmetric, f->n_rings, f->n_az, f->n, f->ring_x,
+                                    f->ring_rho, f->x, f->y, f->z, p);
+            cx[k] = f->qx[j];
+            cy[k] = f->qy[j];
+            cz[k] = f->qz[j];
+        }
+    }
+    st = block_sum(5, px, py, pz, f->n, f->x, f->y, f->z, f->nwx, f->nwy, f->nwz, f->qx,
+                   f->qy, f->qz, cx, cy, cz, vx, vy, vz);
+    for (k = 0; k < 5; k++) {
+        double l = 1.0;
+        for (i = 0; i < 5; i++)
+            if (i != k)
+                l *= (d - dk[i]) / (dk[k] - dk[i]);
+        u[0] += l * vx[k];
+        u[1] += l * vy[k];
+        u[2] += l * vz[k];
+    }
+    return st;
+}
+
+static void near_range(void *ctx, size_t b, size_t e, int worker)
+{
+    near_ctx *c = (near_ctx *)ctx;
+    const skein_wall_geom *g = c->g;
+    const skein_wall_fine *f = c->f;
+    const double lim = SKEIN_WALL_NEAR_SPACINGS * g->spacing;
+    double bx[2][NEAR_BLOCK], by[2][NEAR_BLOCK], bz[2][NEAR_BLOCK];
+    double cx[2][NEAR_BLOCK], cy[2][NEAR_BLOCK], cz[2][NEAR_BLOCK];
+    double vx[NEAR_BLOCK], vy[NEAR_BLOCK], vz[NEAR_BLOCK];
+    size_t idx[2][NEAR_BLOCK], i0, i;
+    for (i0 = b; i0 < e; i0 += NEAR_BLOCK) {
+        size_t m = e - i0 < NEAR_BLOCK ? e - i0 : NEAR_BLOCK, cnt[2] = {0, 0};
+        int s;
+        for (i = 0; i < m; i++) {
+            double p[3] = {c->tx[i0 + i], c->ty[i0 + i], c->tz[i0 + i]}, foot[3], nrm[3], d;
+            double tp, php, u[3] = {0.0, 0.0, 0.0};
+            int fine;
+            size_t k, slot;
+            skein_status st = skein_wall_foot_param(g, p, foot, nrm, &d, &tp, &php);
+            if (st == SKEIN_OK && d < 2.0 * g->spacing / SKEIN_WALL_UPSAMPLE)
+                st = very_near_one(g, f, foot, nrm, d, tp, php, u);
+            if (st != SKEIN_OK) {
+                c->st[worker] = st;
+                return;
+            }
+            if (d < 2.0 * g->spacing / SKEIN_WALL_UPSAMPLE) {
+                c->ux[i0 + i] += u[0];
+                c->uy[i0 + i] += u[1];
+                c->uz[i0 + i] += u[2];
+                continue;
+            }
+            fine = d < lim;
+            slot = cnt[fine]++;
+            idx[fine][slot] = i0 + i;
+            bx[fine][slot] = p[0];
+            by[fine][slot] = p[1];
+            bz[fine][slot] = p[2];
+            if (fine) {
+                k = grid_nearest(g->axisymmetric, f->n_rings, f->n_az, f->n, f->ring_x,
+                                 f->ring_rho, f->x, f->y, f->z, p);
+                cx[1][slot] = f->qx[k];
+                cy[1][slot] = f->qy[k];
+                cz[1][slot] = f->qz[k];
+            } else {
+                k = grid_nearest(g->axisymmetric, g->n_rings, g->n_az, g->n, g->ring_x,
+                                 g->ring_rho, g->x, g->y, g->z, p);
+                cx[0][slot] = c->qx[k];
+                cy[0][slot] = c->qy[k];
+                cz[0][slot] = c->qz[k];
+            }
+        }
+        for (s = 0; s < 2; s++) {
+            skein_status st;
+            if (cnt[s] == 0)
+                continue;
+            /* nested inside parallel_for: the kernel runs serially on this worker */
+            if (s)
+                st = block_sum(cnt[s], bx[s], by[s], bz[s], f->n, f->x, f->y, f->z, f->nwx,
+                               f->nwy, f->nwz, f->qx, f->qy, f->qz, cx[s], cy[s], cz[s], vx,
+                               vy, vz);
+            else
+                st = block_sum(cnt[s], bx[s], by[s], bz[s], g->n, g->x, g->y, g->z, g->nwx,
+                               g->nwy, g->nwz, c->qx, c->qy, c->qz, cx[s], cy[s], cz[s], vx,
+                               vy, vz);
+            if (st != SKEIN_OK) {
+                c->st[worker] = st;
+                return;
+            }
+            for (i = 0; i < cnt[s]; i++) {
+                c->ux[idx[s][i]] += vx[i];
+                c->uy[idx[s][i]] += vy[i];
+                c->uz[idx[s][i]] += vz[i];
+            }
+        }
+    }
+}
+
+skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall_fine *f,
+                                      const double *qx, const double *qy, const double *qz,
+                                      size_t nt, const double *tx, const double *ty,
+                                      const double *tz, double *ux, double *uy, double *uz)
+{
+    static const near_ctx zero;
+    near_ctx c = zero;
+    skein_status st;
+    int w;
+    if (nt == 0)
+        return SKEIN_OK;
+    if (!g || !f || !qx || !qy || !qz || !tx || !ty || !tz || !ux || !uy || !uz)
+        return SKEIN_ERR_ARG;
+    if (f->n_rings != SKEIN_WALL_UPSAMPLE * g->n_rings)
+        return SKEIN_ERR_STATE;
+    c.g = g;
+    c.f = f;
+    c.qx = qx; c.qy = qy; c.qz = qz;
+    c.tx = tx; c.ty = ty; c.tz = tz;
+    c.ux = ux; c.uy = uy; c.uz = uz;
+    skein_port_trace("wall_velocity_near", 1);
+    st = skein_port_parallel_for(nt, near_range, &c);
+    skein_port_trace("wall_velocity_near", 0);
+    if (st != SKEIN_OK)
+        return st;
+    for (w = 0; w < SKEIN_MAX_THREADS; w++)
+        if (c.st[w] != SKEIN_OK)
+            return c.st[w];
+    return SKEIN_OK;
+}

@@ -1,0 +1,461 @@
+/* Near-wall accuracy of the wall (issue 13), against exact solutions:
+ *  - the reference itself: the exact image of a point force in a no-slip sphere by Lamb's
+ *    solution (tests/sphere_image.h) against Oseen's centre solution, its own no-slip
+ *    residual, and the wall solver far from the wall;
+ *  - the Blake image (no slip on its plane) and the wall foot point on every shape;
+ *  - point forces 0.04 R from a sphere wall (the fiber bases): image velocity at the source;
+ *  - no slip just inside the wall (0.995 R), centred and off-centre forces, with the order;
+ *  - near-wall targets on a spheroid, an egg (surface of revolution) and a triaxial
+ *    ellipsoid, from exterior-Stokeslet exact solutions.
+ * Measured numbers are printed and recorded in docs/validation.md (near-wall section). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <string.h>
+#include <math.h>
+#include <cmocka.h>
+#include "skein.h"
+#include "skein_port.h"
+#include "skein_test.h"
+#include "sphere_image.h"
+
+#define PI 3.14159265358979323846
+#define MAXN SKEIN_MAX_WALL_NODES
+#define NS 400
+
+static skein_wall_geom geom;
+static skein_wall_solver solver;
+static skein_wall_work work;
+static skein_wall_dense dense;
+static skein_wall_fine fine;
+static sphere_image img_ref;
+static double qx[MAXN], qy[MAXN], qz[MAXN], wx[MAXN], wy[MAXN], wz[MAXN];
+
+/* u += free-space Stokeslet of F at s (mu = 1). */
+static void stokeslet(const double s[3], const double F[3], const double x[3], double u[3])
+{
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(1, &x[0], &x[1], &x[2], 1, &s[0], &s[1], &s[2], &F[0],
+                                        &F[1], &F[2], 1.0, &u[0], &u[1], &u[2]));
+}
+
+static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+static void sphere_grid(double R, long nodes)
+{
+    int nr, na;
+    SKEIN_ASSERT_OK(skein_wall_ring_grid(nodes, &nr, &na));
+    SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, R, nr, na));
+    SKEIN_ASSERT_OK(skein_wall_setup(&solver, &geom, SKEIN_WALL_AUTO, NULL, &work));
+    SKEIN_ASSERT_OK(skein_wall_fine_setup(&geom, &fine));
+}
+
+/* Plain path: q from the Stokeslet data, D[q] on the wall grid. */
+static void plain_response(const double x0[3], const double F[3], size_t nt, const double *t,
+                           double *u)
+{
+    size_t i;
+    memset(wx, 0, geom.n * sizeof *wx);
+    memset(wy, 0, geom.n * sizeof *wy);
+    memset(wz, 0, geom.n * sizeof *wz);
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(geom.n, geom.x, geom.y, geom.z, 1, &x0[0], &x0[1],
+                                        &x0[2], &F[0], &F[1], &F[2], 1.0, wx, wy, wz));
+    SKEIN_ASSERT_OK(skein_wall_solve(&solver, wx, wy, wz, qx, qy, qz, &work));
+    for (i = 0; i < nt; i++) {
+        u[3 * i] = u[3 * i + 1] = u[3 * i + 2] = 0.0;
+        SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, 1, &t[3 * i], &t[3 * i + 1],
+                                            &t[3 * i + 2], &u[3 * i], &u[3 * i + 1],
+                                            &u[3 * i + 2]));
+    }
+}
+
+/* Near-wall path: skein_wall_stokeslet_response + fine-grid evaluation + Blake images. */
+static void near_response(const double x0[3], const double F[3], size_t nt, const double *t,
+                          double *u)
+{
+    skein_wall_image im[1];
+    size_t ni, i;
+    SKEIN_ASSERT_OK(skein_wall_stokeslet_response(&solver, &fine, &work, 1, &x0[0], &x0[1],
+                                                  &x0[2], &F[0], &F[1], &F[2], 1.0, NULL,
+                                                  NULL, NULL, qx, qy, qz, im, &ni));
+    for (i = 0; i < nt; i++) {
+        double *v = u + 3 * i;
+        v[0] = v[1] = v[2] = 0.0;
+        SKEIN_ASSERT_OK(skein_wall_velocity_near(&geom, &fine, qx, qy, qz, 1, &t[3 * i],
+                                                 &t[3 * i + 1], &t[3 * i + 2], &v[0], &v[1],
+                                                 &v[2]));
+        SKEIN_ASSERT_OK(skein_wall_image_velocity(ni, im, 1.0, 1, &t[3 * i], &t[3 * i + 1],
+                                                  &t[3 * i + 2], &v[0], &v[1], &v[2]));
+    }
+}
+
+/* ---- the reference ------------------------------------------------------------------- */
+
+static void sphere_image_reference(void **state)
+{
+    const double R = 5.0, F[3] = {0.3, -0.2, 1.0}, x0[3] = {1.5, 1.0, -1.75};
+    const double c0[3] = {0.0, 0.0, 0.0};
+    double e_oseen = 0.0, e_wall = 0.0, e_solver = 0.0, umax = 0.0;
+    int k;
+    (void)state;
+    /* centre: Oseen (1927) u = [F/r + (F.x)x/r^3 - 3F/a + (2 r^2 F - (F.x)x)/a^3]/(8 pi mu) */
+    sphere_image_init(&img_ref, R, 1.0, c0, F);
+    for (k = 0; k < 20; k++) {
+        double x[3] = {0.15 * k * cos(k), 0.15 * k * sin(k), 4.0 - 0.4 * k}, u[3] = {0, 0, 0}, o[3];
+        double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2], r = sqrt(r2);
+        double fx = F[0] * x[0] + F[1] * x[1] + F[2] * x[2];
+        int i;
+        stokeslet(c0, F, x, u);
+        sphere_image_eval(&img_ref, x, u);
+        for (i = 0; i < 3; i++)
+            o[i] = (F[i] / r + fx * x[i] / (r2 * r) - 3.0 * F[i] / R +
+                    (2.0 * r2 * F[i] - fx * x[i]) / (R * R * R)) / (8.0 * PI);
+        for (i = 0; i < 3; i++)
+            u[i] -= o[i];
+        e_oseen = fmax(e_oseen, norm3(u));
+        umax = fmax(umax, norm3(o));
+    }
+    e_oseen /= umax;
+    umax = 0.0;
+    /* off-centre: the image cancels the Stokeslet on the wall */
+    sphere_image_init(&img_ref, R, 1.0, x0, F);
+    for (k = 0; k < 50; k++) {
+        double th = 0.1 + 0.06 * k, ph = 0.9 * k, u[3] = {0, 0, 0}, s[3] = {0, 0, 0};
+        double x[3] = {R * sin(th) * cos(ph), R * sin(th) * sin(ph), R * cos(th)};
+        stokeslet(x0, F, x, s);
+        sphere_image_eval(&img_ref, x, u);
+        u[0] += s[0]; u[1] += s[1]; u[2] += s[2];
+        e_wall = fmax(e_wall, norm3(u) / norm3(s));
+    }
+    /* against the wall solver, far from the wall (r <= 0.6 R, 4608 nodes) */
+    sphere_grid(R, 4608);
+    {
+        double t[3 * 30], u[3 * 30];
+        for (k = 0; k < 30; k++) {
+            t[3 * k] = 0.1 * k * cos(2.0 * k);
+            t[3 * k + 1] = 0.1 * k * sin(2.0 * k);
+            t[3 * k + 2] = -1.5 + 0.1 * k;
+        }
+        plain_response(x0, F, 30, t, u);
+        for (k = 0; k < 30; k++) {
+            double v[3] = {0, 0, 0};
+            sphere_image_eval(&img_ref, &t[3 * k], v);
+            umax = fmax(umax, norm3(v));
+            v[0] -= u[3 * k]; v[1] -= u[3 * k + 1]; v[2] -= u[3 * k + 2];
+            e_solver = fmax(e_solver, norm3(v));
+        }
+        e_solver /= umax;
+    }
+    print_message("sphere image by Lamb's solution: vs Oseen centre %.1e, no-slip residual "
+                  "%.1e, vs wall solver (4608 nodes, r <= 0.6 R) %.1e\n", e_oseen, e_wall,
+                  e_solver);
+    assert_true(e_oseen < 1e-12);
+    assert_true(e_wall < 1e-12);
+    assert_true(e_solver < 1e-4);
+}
+
+/* ---- Blake image and foot points --------------------------------------------------- */
+
+#define EGG_NP 801
+static double egg_x[EGG_NP], egg_r[EGG_NP];
+
+static void blake_and_foot(void **state)
+{
+    const double F[3] = {0.4, -1.0, 0.7};
+    double eb = 0.0, ef = 0.0;
+    int shape, k;
+    (void)state;
+    for (k = 0; k < EGG_NP; k++) {
+        double th = PI * k / (EGG_NP - 1), x = -2.0 * cos(th);
+        egg_x[k] = x;
+        egg_r[k] = (k == 0 || k == EGG_NP - 1) ? 0.0 : sin(th) * (1.0 + 0.1 * x);
+    }
+    for (shape = 0; shape < 4; shape++) {
+        if (shape == 0)
+            SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 1.5, 16, 32));
+        else if (shape == 1)
+            SKEIN_ASSERT_OK(skein_wall_geom_spheroid(&geom, 2.0, 1.0, 16, 32));
+        else if (shape == 2)
+            SKEIN_ASSERT_OK(skein_wall_geom_ellipsoid(&geom, 2.0, 1.3, 1.0, 16, 32));
+        else
+            SKEIN_ASSERT_OK(skein_wall_geom_revolution(&geom, EGG_NP, egg_x, egg_r, 1.0, 16, 32));
+        for (k = 0; k < 20; k++) {
+            /* a point a little inside the wall node k * 23 */
+            size_t j = (size_t)(k * 23) % geom.n;
+            double p[3] = {0.93 * geom.x[j] + 0.01, 0.93 * geom.y[j], 0.93 * geom.z[j] - 0.01};
+            double foot[3], nrm[3], d, dmin = HUGE_VAL, cr[3], u[3] = {0, 0, 0}, us[3] = {0, 0, 0};
+            skein_wall_image im;
+            size_t i;
+            SKEIN_ASSERT_OK(skein_wall_foot(&geom, p, foot, nrm, &d));
+            /* closest: no wall node is closer; p - foot is along the normal */
+            for (i = 0; i < geom.n; i++) {
+                double e[3] = {p[0] - geom.x[i], p[1] - geom.y[i], p[2] - geom.z[i]};
+                dmin = fmin(dmin, norm3(e));
+            }
+            assert_true(d <= dmin + 1e-12);
+            cr[0] = (p[1] - foot[1]) * nrm[2] - (p[2] - foot[2]) * nrm[1];
+            cr[1] = (p[2] - foot[2]) * nrm[0] - (p[0] - foot[0]) * nrm[2];
+            cr[2] = (p[0] - foot[0]) * nrm[1] - (p[1] - foot[1]) * nrm[0];
+            ef = fmax(ef, norm3(cr) / d);
+            assert_true((p[0] - foot[0]) * nrm[0] + (p[1] - foot[1]) * nrm[1] +
+                        (p[2] - foot[2]) * nrm[2] < 0.0);
+            /* Blake: Stokeslet + image vanish on the tangent plane at the foot */
+            SKEIN_ASSERT_OK(skein_wall_image_make(&geom, p, F, &im));
+            for (i = 0; i < 5; i++) {
+                double y[3];
+                int a;
+                for (a = 0; a < 3; a++)
+                    y[a] = foot[a] + 0.3 * (double)i * (nrm[(a + 1) % 3] - nrm[(a + 2) % 3]);
+                /* project onto the plane */
+                {
+                    double dd = (y[0] - foot[0]) * nrm[0] + (y[1] - foot[1]) * nrm[1] +
+                                (y[2] - foot[2]) * nrm[2];
+                    for (a = 0; a < 3; a++)
+                        y[a] -= dd * nrm[a];
+                }
+                u[0] = u[1] = u[2] = us[0] = us[1] = us[2] = 0.0;
+                stokeslet(p, F, y, us);
+                SKEIN_ASSERT_OK(skein_wall_image_velocity(1, &im, 1.0, 1, &y[0], &y[1], &y[2],
+                                                          &u[0], &u[1], &u[2]));
+                u[0] += us[0]; u[1] += us[1]; u[2] += us[2];
+                eb = fmax(eb, norm3(u) / norm3(us));
+            }
+        }
+    }
+    print_message("foot points (4 shapes): max |(p - foot) x n| / d = %.1e; Blake no slip on "
+                  "the tangent plane: %.1e\n", ef, eb);
+    assert_true(ef < 1e-8);
+    assert_true(eb < 1e-13);
+}
+
+/* ---- point forces at the fiber bases' gap -------------------------------------------- */
+
+/* Source at (1 - gap) R along d; radial (k = 0) and tangential (k = 1) unit forces. */
+static void near_source(double R, double gap, double x0[3], double F[2][3], double e2[3])
+{
+    const double d0[3] = {0.48, 0.6, 0.64};
+    double dn = norm3(d0), fn;
+    int i;
+    for (i = 0; i < 3; i++) {
+        F[0][i] = d0[i] / dn;
+        x0[i] = (1.0 - gap) * R * F[0][i];
+    }
+    F[1][0] = -F[0][1];
+    F[1][1] = F[0][0];
+    F[1][2] = 0.0;
+    fn = norm3(F[1]);
+    for (i = 0; i < 3; i++)
+        F[1][i] /= fn;
+    e2[0] = F[0][1] * F[1][2] - F[0][2] * F[1][1];
+    e2[1] = F[0][2] * F[1][0] - F[0][0] * F[1][2];
+    e2[2] = F[0][0] * F[1][1] - F[0][1] * F[1][0];
+}
+
+static void point_force_at_fiber_gap(void **state)
+{
+    const double R = 5.0, gap = 0.04;
+    double x0[3], F[2][3], e2[3], t[3 * 21], u[3 * 21], v[3 * 21], ex[3 * 21];
+    double eplain[2], enear[2], eround[2] = {0, 0};
+    int k, j, nt = 0;
+    (void)state;
+    sphere_grid(R, 2000);
+    near_source(R, gap, x0, F, e2);
+    /* the source, then targets around it: depth 0..0.4 R, up to 0.6 rad from its foot */
+    for (j = 0; j < 3; j++)
+        t[j] = x0[j];
+    nt = 1;
+    for (k = 0; k < 20; k++) {
+        double depth = 0.1 * R * (k / 5), ang = 0.15 * (k % 5), rad = (1.0 - gap) * R - depth;
+        for (j = 0; j < 3; j++)
+            t[3 * nt + j] = rad * (cos(ang) * F[0][j] + sin(ang) * e2[j]);
+        nt++;
+    }
+    for (k = 0; k < 2; k++) {
+        double fu = 0.0, fv = 0.0, fe = 0.0;
+        sphere_image_init(&img_ref, R, 1.0, x0, F[k]);
+        for (j = 0; j < nt; j++) {
+            ex[3 * j] = ex[3 * j + 1] = ex[3 * j + 2] = 0.0;
+            sphere_image_eval(&img_ref, &t[3 * j], &ex[3 * j]);
+        }
+        plain_response(x0, F[k], (size_t)nt, t, u);
+        near_response(x0, F[k], (size_t)nt, t, v);
+        for (j = 0; j < 3; j++) {
+            fu += u[j] * F[k][j];
+            fv += v[j] * F[k][j];
+            fe += ex[j] * F[k][j];
+        }
+        eplain[k] = (fu - fe) / fe;
+        enear[k] = (fv - fe) / fe;
+        for (j = 1; j < nt; j++) {
+            double d[3] = {v[3 * j] - ex[3 * j], v[3 * j + 1] - ex[3 * j + 1],
+                           v[3 * j + 2] - ex[3 * j + 2]};
+            eround[k] = fmax(eround[k], norm3(d) / norm3(&ex[3 * j]));
+        }
+    }
+    print_message("point force 0.04 R inside a sphere wall (%zu nodes, gap = %.2f h): image "
+                  "velocity at the source, relative error: radial %.2e (plain %.2e), "
+                  "tangential %.2e (plain %.2e); 20 targets around it <= %.2e\n", geom.n,
+                  gap * R / geom.spacing, enear[0], eplain[0], enear[1], eplain[1],
+                  fmax(eround[0], eround[1]));
+    assert_true(fabs(eplain[0]) > 0.1);  /* the problem the method solves */
+    assert_true(fabs(enear[0]) < 1e-3);
+    assert_true(fabs(enear[1]) < 1e-3);
+    assert_true(eround[0] < 1e-3 && eround[1] < 1e-3);
+}
+
+/* ---- no slip just inside the wall --------------------------------------------------- */
+
+/* Max |u - u_exact| 8 pi mu R / |F| over NS points at radius frac R, plain and near paths. */
+static void shell_errors(double R, const double x0[3], const double F[3], double frac,
+                         double *eplain, double *enear)
+{
+    static double t[3 * NS], u[3 * NS], v[3 * NS];
+    int k;
+    *eplain = *enear = 0.0;
+    sphere_image_init(&img_ref, R, 1.0, x0, F);
+    for (k = 0; k < NS; k++) {
+        double z = -1.0 + (k + 0.5) * 2.0 / NS, s = sqrt(1.0 - z * z), ph = 2.39996323 * k;
+        t[3 * k] = frac * R * s * cos(ph);
+        t[3 * k + 1] = frac * R * s * sin(ph);
+        t[3 * k + 2] = frac * R * z;
+    }
+    plain_response(x0, F, NS, t, u);
+    near_response(x0, F, NS, t, v);
+    for (k = 0; k < NS; k++) {
+        double ex[3] = {0, 0, 0}, a[3], b[3];
+        int i;
+        sphere_image_eval(&img_ref, &t[3 * k], ex);
+        for (i = 0; i < 3; i++) {
+            a[i] = u[3 * k + i] - ex[i];
+            b[i] = v[3 * k + i] - ex[i];
+        }
+        *eplain = fmax(*eplain, norm3(a) * 8.0 * PI * R / norm3(F));
+        *enear = fmax(*enear, norm3(b) * 8.0 * PI * R / norm3(F));
+    }
+}
+
+static void no_slip_just_inside(void **state)
+{
+    static const long nodes[4] = {500, 1000, 2000, 4000};
+    const double R = 5.0, F[3] = {0.36, 0.48, 0.8};
+    const double xs[3][3] = {{0.0, 0.0, 0.0}, {1.5, -1.0, 1.25}, {0.0, 0.0, 0.0}};
+    const char *names[3] = {"centred", "off-centre (0.4 R)", "0.04 R from the wall"};
+    double ep[3][4], en[3][4], h[4], x2[3], Fn[2][3], e2[3];
+    int c, k;
+    (void)state;
+    near_source(R, 0.04, x2, Fn, e2);
+    for (k = 0; k < 4; k++) {
+        sphere_grid(R, nodes[k]);
+        h[k] = geom.spacing;
+        for (c = 0; c < 3; c++)
+            shell_errors(R, c == 2 ? x2 : xs[c], c == 2 ? Fn[1] : F, 0.995, &ep[c][k],
+                         &en[c][k]);
+    }
+    for (c = 0; c < 3; c++) {
+        print_message("0.995 R, %s force: max |u - u_exact| 8 pi mu R / F, nodes 500..4000: "
+                      "near %.2e %.2e %.2e %.2e (plain %.2e %.2e %.2e %.2e); order in h "
+                      "(near, 1000 -> 4000) %.2f\n", names[c], en[c][0], en[c][1], en[c][2],
+                      en[c][3], ep[c][0], ep[c][1], ep[c][2], ep[c][3],
+                      log(en[c][1] / en[c][3]) / log(h[1] / h[3]));
+        /* the acceptance: centred and off-centre forces at 2000 nodes; the near-wall force
+           (its velocity at 0.995 R is ~30 F / (8 pi mu R)) must beat the plain path 10x */
+        if (c < 2)
+            assert_true(en[c][2] < 1e-3);
+        assert_true(en[c][2] < 0.1 * ep[c][2]);
+    }
+}
+
+/* ---- other shapes: exterior-Stokeslet exact solutions near the wall ------------------ */
+
+static void near_wall_other_shapes(void **state)
+{
+    static const double dist[4] = {0.1, 0.25, 0.5, 1.0};
+    const double Fs[3] = {1.0, 0.5, -0.3};
+    const char *names[3] = {"spheroid 2:1", "egg", "triaxial ellipsoid 2:1.3:1"};
+    int shape, k;
+    (void)state;
+    for (shape = 0; shape < 3; shape++) {
+        double ys[3], ep[4] = {0, 0, 0, 0}, en[4] = {0, 0, 0, 0};
+        size_t i, n;
+        int nr, na;
+        if (shape == 0) {
+            SKEIN_ASSERT_OK(skein_wall_ring_grid_ratio(1200, skein_wall_meridian_ratio_spheroid(2.0, 1.0), &nr, &na));
+            SKEIN_ASSERT_OK(skein_wall_geom_spheroid(&geom, 2.0, 1.0, nr, na));
+        } else if (shape == 1) {
+            SKEIN_ASSERT_OK(skein_wall_ring_grid_ratio(1200, skein_wall_meridian_ratio_profile(EGG_NP, egg_x, egg_r), &nr, &na));
+            SKEIN_ASSERT_OK(skein_wall_geom_revolution(&geom, EGG_NP, egg_x, egg_r, 1.0, nr, na));
+        } else {
+            SKEIN_ASSERT_OK(skein_wall_geom_ellipsoid(&geom, 2.0, 1.3, 1.0, 18, 36));
+        }
+        SKEIN_ASSERT_OK(skein_wall_setup(&solver, &geom, SKEIN_WALL_AUTO, shape == 2 ? &dense : NULL, &work));
+        SKEIN_ASSERT_OK(skein_wall_fine_setup(&geom, &fine));
+        n = geom.n;
+        ys[0] = 1.3 * geom.axes[0];
+        ys[1] = 0.4 * geom.axes[1];
+        ys[2] = 0.5;
+        memset(wx, 0, n * sizeof *wx);
+        memset(wy, 0, n * sizeof *wy);
+        memset(wz, 0, n * sizeof *wz);
+        SKEIN_ASSERT_OK(skein_stokeslet_sum(n, geom.x, geom.y, geom.z, 1, &ys[0], &ys[1], &ys[2],
+                                            &Fs[0], &Fs[1], &Fs[2], 1.0, wx, wy, wz));
+        for (i = 0; i < n; i++) {
+            wx[i] = -wx[i]; wy[i] = -wy[i]; wz[i] = -wz[i];
+        }
+        SKEIN_ASSERT_OK(skein_wall_solve(&solver, wx, wy, wz, qx, qy, qz, &work));
+        SKEIN_ASSERT_OK(skein_wall_fine_density(&geom, &fine, qx, qy, qz));
+        for (k = 0; k < 4; k++) {
+            double umax = 0.0;
+            int j;
+            for (j = 0; j < 60; j++) {
+                /* below the surface point between wall nodes, dist[k] spacings in */
+                size_t a = (size_t)(j * 37 + 5) % (n - geom.n_az - 1);
+                double p[3] = {0.5 * (geom.x[a] + geom.x[a + geom.n_az + 1]),
+                               0.5 * (geom.y[a] + geom.y[a + geom.n_az + 1]),
+                               0.5 * (geom.z[a] + geom.z[a + geom.n_az + 1])};
+                double foot[3], nrm[3], d, t[3], u[3] = {0, 0, 0}, v[3] = {0, 0, 0}, ex[3] = {0, 0, 0};
+                int b;
+                SKEIN_ASSERT_OK(skein_wall_foot(&geom, p, foot, nrm, &d));
+                for (b = 0; b < 3; b++)
+                    t[b] = foot[b] - dist[k] * geom.spacing * nrm[b];
+                SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, 1, &t[0], &t[1], &t[2], &u[0], &u[1], &u[2]));
+                SKEIN_ASSERT_OK(skein_wall_velocity_near(&geom, &fine, qx, qy, qz, 1, &t[0], &t[1], &t[2], &v[0], &v[1], &v[2]));
+                stokeslet(ys, Fs, t, ex);
+                umax = fmax(umax, norm3(ex));
+                for (b = 0; b < 3; b++) {
+                    u[b] -= ex[b];
+                    v[b] -= ex[b];
+                }
+                ep[k] = fmax(ep[k], norm3(u));
+                en[k] = fmax(en[k], norm3(v));
+            }
+            ep[k] /= umax;
+            en[k] /= umax;
+        }
+        print_message("%s (%zu nodes), exterior-Stokeslet exact, targets 0.1 / 0.25 / 0.5 / 1 h "
+                      "from the wall: near %.1e %.1e %.1e %.1e (plain %.1e %.1e %.1e %.1e)\n",
+                      names[shape], n, en[0], en[1], en[2], en[3], ep[0], ep[1], ep[2], ep[3]);
+        /* the triaxial 648-node dense solve is itself accurate to ~1e-3 only
+           (triaxial_ellipsoid_exact in test_wall.c); near-wall targets must not add to it */
+        for (k = 0; k < 4; k++)
+            assert_true(en[k] < (shape == 2 ? 2e-3 : 1e-3));
+        assert_true(en[0] < 0.1 * ep[0]);
+    }
+}
+
+static int setup_threads(void **state)
+{
+    (void)state;
+    skein_port_set_threads(2); /* the null port stays serial: fine */
+    return 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sphere_image_reference),
+        cmocka_unit_test(blake_and_foot),
+        cmocka_unit_test(point_force_at_fiber_gap),
+        cmocka_unit_test(no_slip_just_inside),
+        cmocka_unit_test(near_wall_other_shapes),
+    };
+    return cmocka_run_group_tests_name("wall_near", tests, setup_threads, 0);
+}
