@@ -321,8 +321,9 @@ skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, d
  * each Stokeslet within SKEIN_WALL_NEAR_SPACINGS wall spacings of the wall gets its Blake
  * image (img[0..*nimg-1], capacity ns); the wall is solved for the remainder q (qx.., length
  * n); the fine grid f (built by skein_wall_fine_setup for s's geometry) gets
- * interp(q - k) + k with k = -2 (u_S + u_Blake) of the imaged Stokeslets, the peak a
- * locally flat wall carries. The wall's field at targets is then
+ * interp(q - k) + k with k = -2 (u_S + u_Blake) of all Stokeslets and the images, the
+ * density a locally flat wall carries (exact on both grids, so its sharp peaks at the feet
+ * of near-wall Stokeslets are never interpolated). The wall's field at targets is then
  *   skein_wall_velocity_near(g, f, q, ..) + skein_wall_image_velocity(*nimg, img, mu, ..).
  * Uses ws->b and ws->v as scratch. SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE
  * before setup; SKEIN_ERR_GEOMETRY for a Stokeslet on or outside the wall; solver errors. */

@@ -5,6 +5,7 @@
 #include <math.h>
 #include "skein_wall.h"
 #include "skein_quad.h"
+#include "skein_port.h"
 
 #define SK_PI 3.14159265358979323846
 #define FOOT_ITER 60
@@ -191,22 +192,43 @@ static void blake_one(const skein_wall_image *im, double mu, const double t[3], 
     }
 }
 
+typedef struct image_ctx {
+    size_t ni;
+    const skein_wall_image *img;
+    double mu;
+    const double *tx, *ty, *tz;
+    double *ux, *uy, *uz;
+} image_ctx;
+
+/* Targets [b, e): each sums every image in index order (bit-identical for any threads). */
+static void image_range(void *ctx, size_t b, size_t e, int worker)
+{
+    const image_ctx *c = (const image_ctx *)ctx;
+    size_t j, s;
+    (void)worker;
+    for (j = b; j < e; j++) {
+        double t[3] = {c->tx[j], c->ty[j], c->tz[j]}, u[3] = {0.0, 0.0, 0.0};
+        for (s = 0; s < c->ni; s++)
+            blake_one(&c->img[s], c->mu, t, u);
+        c->ux[j] += u[0];
+        c->uy[j] += u[1];
+        c->uz[j] += u[2];
+    }
+}
+
 skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, double mu,
                                        size_t nt, const double *tx, const double *ty,
                                        const double *tz, double *ux, double *uy, double *uz)
 {
-    size_t j, s;
+    image_ctx c;
     if (ni == 0 || nt == 0)
         return SKEIN_OK;
     if (!img || !tx || !ty || !tz || !ux || !uy || !uz || !(mu > 0.0))
         return SKEIN_ERR_ARG;
-    for (j = 0; j < nt; j++) {
-        double t[3] = {tx[j], ty[j], tz[j]}, u[3] = {0.0, 0.0, 0.0};
-        for (s = 0; s < ni; s++)
-            blake_one(&img[s], mu, t, u);
-        ux[j] += u[0];
-        uy[j] += u[1];
-        uz[j] += u[2];
-    }
-    return SKEIN_OK;
+    c.ni = ni;
+    c.img = img;
+    c.mu = mu;
+    c.tx = tx; c.ty = ty; c.tz = tz;
+    c.ux = ux; c.uy = uy; c.uz = uz;
+    return skein_port_parallel_for(nt, image_range, &c);
 }

@@ -1,6 +1,6 @@
-/* Near-wall targets: the fine evaluation grid (SKEIN_WALL_UPSAMPLE x the rings and azimuths
- * of the wall grid), spectral interpolation of the density onto it, and the wall's field
- * summed on it for targets within SKEIN_WALL_NEAR_SPACINGS wall spacings of the wall. */
+/* The wall's field at targets: on the wall grid (skein_wall_velocity), and for targets near
+ * the wall on the fine evaluation grid (SKEIN_WALL_UPSAMPLE x the rings and azimuths of the
+ * wall grid) that carries the density by spectral interpolation (skein_wall_velocity_near). */
 #include <math.h>
 #include <string.h>
 #include "skein_wall.h"
@@ -168,7 +168,7 @@ skein_status skein_wall_fine_density(const skein_wall_geom *g, skein_wall_fine *
 
 typedef struct near_ctx {
     const skein_wall_geom *g;
-    const skein_wall_fine *f;
+    const skein_wall_fine *f;  /* NULL: every target on the wall grid */
     const double *qx, *qy, *qz, *tx, *ty, *tz;
     double *ux, *uy, *uz;
     skein_status st[SKEIN_MAX_THREADS];
@@ -393,10 +393,46 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
     }
 }
 
-skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall_fine *f,
-                                      const double *qx, const double *qy, const double *qz,
-                                      size_t nt, const double *tx, const double *ty,
-                                      const double *tz, double *ux, double *uy, double *uz)
+/* Wall grid only: D[q - q_k] + q_k with q_k the density at the node next to each target
+ * (the singularity subtraction: D[1] = 1 inside), summed straight into u. */
+static void plain_range(void *ctx, size_t b, size_t e, int worker)
+{
+    near_ctx *c = (near_ctx *)ctx;
+    const skein_wall_geom *g = c->g;
+    double cx[NEAR_BLOCK], cy[NEAR_BLOCK], cz[NEAR_BLOCK];
+    size_t i0, i;
+    for (i0 = b; i0 < e; i0 += NEAR_BLOCK) {
+        size_t m = e - i0 < NEAR_BLOCK ? e - i0 : NEAR_BLOCK;
+        skein_status st;
+        for (i = 0; i < m; i++) {
+            double p[3] = {c->tx[i0 + i], c->ty[i0 + i], c->tz[i0 + i]};
+            size_t k = grid_nearest(g->axisymmetric, g->n_rings, g->n_az, g->n, g->ring_x,
+                                    g->ring_rho, g->x, g->y, g->z, p);
+            cx[i] = c->qx[k];
+            cy[i] = c->qy[k];
+            cz[i] = c->qz[k];
+        }
+        /* nested inside parallel_for: runs serially on this worker */
+        st = skein_stresslet_sum(m, c->tx + i0, c->ty + i0, c->tz + i0, g->n, g->x, g->y,
+                                 g->z, c->qx, c->qy, c->qz, g->nwx, g->nwy, g->nwz, cx, cy, cz,
+                                 c->ux + i0, c->uy + i0, c->uz + i0);
+        if (st != SKEIN_OK) {
+            c->st[worker] = st;
+            return;
+        }
+        for (i = 0; i < m; i++) {
+            c->ux[i0 + i] += cx[i];
+            c->uy[i0 + i] += cy[i];
+            c->uz[i0 + i] += cz[i];
+        }
+    }
+}
+
+/* Both public entries: check, fill the context, run over the targets in parallel. */
+static skein_status run_targets(const skein_wall_geom *g, const skein_wall_fine *f,
+                                const double *qx, const double *qy, const double *qz,
+                                size_t nt, const double *tx, const double *ty,
+                                const double *tz, double *ux, double *uy, double *uz)
 {
     static const near_ctx zero;
     near_ctx c = zero;
@@ -404,22 +440,42 @@ skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall
     int w;
     if (nt == 0)
         return SKEIN_OK;
-    if (!g || !f || !qx || !qy || !qz || !tx || !ty || !tz || !ux || !uy || !uz)
+    if (!g || !qx || !qy || !qz || !tx || !ty || !tz || !ux || !uy || !uz)
         return SKEIN_ERR_ARG;
-    if (f->n_rings != SKEIN_WALL_UPSAMPLE * g->n_rings)
-        return SKEIN_ERR_STATE;
+    if (g->n == 0)
+        return SKEIN_OK;
     c.g = g;
     c.f = f;
     c.qx = qx; c.qy = qy; c.qz = qz;
     c.tx = tx; c.ty = ty; c.tz = tz;
     c.ux = ux; c.uy = uy; c.uz = uz;
-    skein_port_trace("wall_velocity_near", 1);
-    st = skein_port_parallel_for(nt, near_range, &c);
-    skein_port_trace("wall_velocity_near", 0);
+    skein_port_trace(f ? "wall_velocity_near" : "wall_velocity", 1);
+    st = skein_port_parallel_for(nt, f ? near_range : plain_range, &c);
+    skein_port_trace(f ? "wall_velocity_near" : "wall_velocity", 0);
     if (st != SKEIN_OK)
         return st;
     for (w = 0; w < SKEIN_MAX_THREADS; w++)
         if (c.st[w] != SKEIN_OK)
             return c.st[w];
     return SKEIN_OK;
+}
+
+skein_status skein_wall_velocity(const skein_wall_geom *g, const double *qx, const double *qy,
+                                 const double *qz, size_t nt, const double *tx,
+                                 const double *ty, const double *tz, double *ux, double *uy,
+                                 double *uz)
+{
+    return run_targets(g, NULL, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+}
+
+skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall_fine *f,
+                                      const double *qx, const double *qy, const double *qz,
+                                      size_t nt, const double *tx, const double *ty,
+                                      const double *tz, double *ux, double *uy, double *uz)
+{
+    if (nt > 0 && (!g || !f))
+        return SKEIN_ERR_ARG;
+    if (nt > 0 && f->n_rings != SKEIN_WALL_UPSAMPLE * g->n_rings)
+        return SKEIN_ERR_STATE;
+    return run_targets(g, f, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
 }

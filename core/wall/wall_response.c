@@ -6,28 +6,32 @@
 #include "skein_wall.h"
 #include "skein_stokes.h"
 
-/* -2 x (Stokeslets of the imaged forces + their images) accumulated at n points: the
- * density a locally flat wall carries for them (the half-space double layer of density 2g
- * has boundary value g, here g = -(u_S + u_B)). */
-static skein_status known_part(size_t ni, const skein_wall_image *img, double mu, size_t n,
-                               const double *x, const double *y, const double *z, double *vx,
-                               double *vy, double *vz)
+/* v <- -2 (v / -2 + u_S + u_B) at n points: adds the known part k = -2 (u_S + u_B) of
+ * every Stokeslet and the imaged ones' Blake images, the density a locally flat wall carries
+ * for them (the half-space double layer of density 2 g has boundary value g, here
+ * g = -(u_S + u_B)). Halving and doubling are exact in binary floating point. */
+static skein_status add_known(size_t ns, const double *sx, const double *sy, const double *sz,
+                              const double *fx, const double *fy, const double *fz, size_t ni,
+                              const skein_wall_image *img, double mu, size_t n, const double *x,
+                              const double *y, const double *z, double *vx, double *vy,
+                              double *vz)
 {
-    size_t s;
-    for (s = 0; s < ni; s++) {
-        skein_wall_image m = img[s];
-        skein_status st;
-        int k;
-        for (k = 0; k < 3; k++)
-            m.f[k] = -2.0 * img[s].f[k];
-        st = skein_stokeslet_sum(n, x, y, z, 1, &m.x[0], &m.x[1], &m.x[2], &m.f[0], &m.f[1],
-                                 &m.f[2], mu, vx, vy, vz);
-        if (st == SKEIN_OK)
-            st = skein_wall_image_velocity(1, &m, mu, n, x, y, z, vx, vy, vz);
-        if (st != SKEIN_OK)
-            return st;
+    skein_status st;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        vx[i] *= -0.5;
+        vy[i] *= -0.5;
+        vz[i] *= -0.5;
     }
-    return SKEIN_OK;
+    st = skein_stokeslet_sum(n, x, y, z, ns, sx, sy, sz, fx, fy, fz, mu, vx, vy, vz);
+    if (st == SKEIN_OK)
+        st = skein_wall_image_velocity(ni, img, mu, n, x, y, z, vx, vy, vz);
+    for (i = 0; i < n; i++) {
+        vx[i] *= -2.0;
+        vy[i] *= -2.0;
+        vz[i] *= -2.0;
+    }
+    return st;
 }
 
 skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
@@ -75,12 +79,12 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
     st = skein_wall_solve(s, qx, qy, qz, qx, qy, qz, ws);
     if (st != SKEIN_OK)
         return st;
-    /* density on the fine grid: interp(q - k) + k, k the known peak of the near forces */
+    /* density on the fine grid: interp(q - k) + k with k known on both grids */
     kx = ws->b;
     ky = ws->b + n;
     kz = ws->b + 2 * n;
     memset(ws->b, 0, 3 * n * sizeof *ws->b);
-    st = known_part(ni, img, mu, n, g->x, g->y, g->z, kx, ky, kz);
+    st = add_known(ns, sx, sy, sz, fx, fy, fz, ni, img, mu, n, g->x, g->y, g->z, kx, ky, kz);
     if (st != SKEIN_OK)
         return st;
     rx = ws->v;
@@ -94,5 +98,6 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
     st = skein_wall_fine_density(g, f, rx, ry, rz);
     if (st != SKEIN_OK)
         return st;
-    return known_part(ni, img, mu, f->n, f->x, f->y, f->z, f->qx, f->qy, f->qz);
+    return add_known(ns, sx, sy, sz, fx, fy, fz, ni, img, mu, f->n, f->x, f->y, f->z, f->qx,
+                     f->qy, f->qz);
 }

@@ -1,5 +1,5 @@
 /* The completed double-layer wall solver: operator, axisymmetric mode solve, dense LU,
- * matrix-free GMRES, and the wall's field at arbitrary targets. */
+ * matrix-free GMRES (the wall's field at targets is in wall_near.c). */
 #include <math.h>
 #include <string.h>
 #include "skein_wall.h"
@@ -9,7 +9,6 @@
 
 #define SK_PI 3.14159265358979323846
 #define DL_SCALE (-3.0 / (4.0 * SK_PI))
-#define NEAR_BLOCK 64
 
 static int null3(const double *a, const double *b, const double *c)
 {
@@ -57,110 +56,6 @@ skein_status skein_wall_flux(const skein_wall_geom *g, const double *vx, const d
     for (i = 0; i < g->n; i++)
         s += g->nwx[i] * vx[i] + g->nwy[i] * vy[i] + g->nwz[i] * vz[i];
     *flux = s;
-    return SKEIN_OK;
-}
-
-/* ---- the wall's field at targets ------------------------------------------------------ */
-
-typedef struct vel_ctx {
-    const skein_wall_geom *g;
-    const double *qx, *qy, *qz, *tx, *ty, *tz;
-    double *ux, *uy, *uz;
-    skein_status st[SKEIN_MAX_THREADS];
-} vel_ctx;
-
-/* A node next to the target, for the singularity subtraction. Ring grids of surfaces of
- * revolution: the nearest ring in the meridian plane, then the azimuth rounded (O(n_rings)
- * instead of O(n); a target exactly on a node gets that node). Otherwise: the nearest node. */
-static size_t nearest_node(const skein_wall_geom *g, double x, double y, double z)
-{
-    size_t j, best = 0;
-    double bd = HUGE_VAL;
-    if (g->axisymmetric) {
-        double rho = sqrt(y * y + z * z), ph = atan2(z, y);
-        long m;
-        int i, bi = 0;
-        for (i = 0; i < g->n_rings; i++) {
-            double dx = x - g->ring_x[i], dr = rho - g->ring_rho[i], d2 = dx * dx + dr * dr;
-            if (d2 < bd) {
-                bd = d2;
-                bi = i;
-            }
-        }
-        if (ph < 0.0)
-            ph += 2.0 * SK_PI;
-        m = (long)floor(ph * g->n_az / (2.0 * SK_PI) + 0.5) % g->n_az;
-        return (size_t)bi * g->n_az + (size_t)m;
-    }
-    for (j = 0; j < g->n; j++) {
-        double dx = x - g->x[j], dy = y - g->y[j], dz = z - g->z[j];
-        double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 < bd) {
-            bd = d2;
-            best = j;
-        }
-    }
-    return best;
-}
-
-static void velocity_range(void *ctx, size_t b, size_t e, int worker)
-{
-    vel_ctx *c = (vel_ctx *)ctx;
-    const skein_wall_geom *g = c->g;
-    double cx[NEAR_BLOCK], cy[NEAR_BLOCK], cz[NEAR_BLOCK];
-    size_t i0, i;
-    for (i0 = b; i0 < e; i0 += NEAR_BLOCK) {
-        size_t m = e - i0 < NEAR_BLOCK ? e - i0 : NEAR_BLOCK;
-        skein_status st;
-        for (i = 0; i < m; i++) {
-            size_t k = nearest_node(g, c->tx[i0 + i], c->ty[i0 + i], c->tz[i0 + i]);
-            cx[i] = c->qx[k];
-            cy[i] = c->qy[k];
-            cz[i] = c->qz[k];
-        }
-        /* nested inside parallel_for: runs serially on this worker */
-        st = skein_stresslet_sum(m, c->tx + i0, c->ty + i0, c->tz + i0, g->n, g->x, g->y,
-                                 g->z, c->qx, c->qy, c->qz, g->nwx, g->nwy, g->nwz, cx, cy, cz,
-                                 c->ux + i0, c->uy + i0, c->uz + i0);
-        if (st != SKEIN_OK) {
-            c->st[worker] = st;
-            return;
-        }
-        for (i = 0; i < m; i++) {
-            c->ux[i0 + i] += cx[i];
-            c->uy[i0 + i] += cy[i];
-            c->uz[i0 + i] += cz[i];
-        }
-    }
-}
-
-skein_status skein_wall_velocity(const skein_wall_geom *g, const double *qx, const double *qy,
-                                 const double *qz, size_t nt, const double *tx,
-                                 const double *ty, const double *tz, double *ux, double *uy,
-                                 double *uz)
-{
-    static const vel_ctx zero;
-    vel_ctx c = zero;
-    skein_status st;
-    int w;
-    if (nt == 0)
-        return SKEIN_OK;
-    if (!g || null3(qx, qy, qz) || null3(tx, ty, tz) || null3(ux, uy, uz))
-        return SKEIN_ERR_ARG;
-    if (g->n == 0)
-        return SKEIN_OK;
-    c.g = g;
-    c.qx = qx; c.qy = qy; c.qz = qz;
-    c.tx = tx; c.ty = ty; c.tz = tz;
-    c.ux = ux; c.uy = uy; c.uz = uz;
-    skein_port_trace("wall_velocity", 1);
-    st = skein_port_parallel_for(nt, velocity_range, &c);
-    skein_port_trace("wall_velocity", 0);
-    if (st != SKEIN_OK)
-        return st;
-    for (w = 0; w < SKEIN_MAX_THREADS; w++)
-        if (c.st[w] != SKEIN_OK)
-            return c.st[w];
     return SKEIN_OK;
 }
 

@@ -1,0 +1,178 @@
+/* Near-wall accuracy and cost of the wall's response to a bed of fibers (issue 13).
+ * Demo geometry (docs/examples/demo.ini): sphere R = 3, wall at 1.04 R with 1200 nodes,
+ * 400 straight fibers x 16 nodes of length 1 clamped at R along the inward normal
+ * (Fibonacci anchors), a fixed pseudo-random weighted force at every node. The wall's
+ * velocity at every fiber node is computed by the plain path (wall data, solve, wall-grid
+ * sum) and by the near-wall path (skein_wall_stokeslet_response, fine-grid sum, Blake
+ * images), and compared with the near-wall path on a 6272-node wall (reference; the sphere
+ * image tests of test_wall_near put that path within 2e-4 of the exact image).
+ * Then the cost of both paths for 800 fibers x 32 nodes in R = 5 (2000 wall nodes, the
+ * coupled-solver benchmark's geometry) next to one fiber-fiber Stokeslet sum, the part of a
+ * GMRES iteration that does not change.
+ * usage: bench_wall_near [threads] */
+#include <stdio.h>
+#include <stdlib.h>
+#include <math.h>
+#include "skein.h"
+#include "skein_anchor.h"
+#include "skein_port.h"
+
+#define NMAX (800 * 32)
+
+static skein_wall_geom geom;
+static skein_wall_solver solver;
+static skein_wall_work work;
+static skein_wall_fine fine;
+static skein_anchor_work awork;
+static skein_anchors anchors;
+static skein_wall_image img[NMAX];
+static double sx[NMAX], sy[NMAX], sz[NMAX], fx[NMAX], fy[NMAX], fz[NMAX];
+static double ux[NMAX], uy[NMAX], uz[NMAX], rx[NMAX], ry[NMAX], rz[NMAX];
+static double vx[NMAX], vy[NMAX], vz[NMAX];
+static double qx[SKEIN_MAX_WALL_NODES], qy[SKEIN_MAX_WALL_NODES], qz[SKEIN_MAX_WALL_NODES];
+
+static double now(void) { return (double)skein_port_clock_ns() * 1e-9; }
+
+/* Fibers: nodes at Chebyshev-Lobatto arclengths (clustered at both ends, like the fiber
+ * discretisation), forces = weight x (pseudo-random unit vector). */
+static int bed(double R, int nf, int nn)
+{
+    skein_surface surf;
+    unsigned long s = 12345;
+    int i, j, k = 0;
+    if (skein_surface_ellipsoid(&surf, R, R, R) != SKEIN_OK ||
+        skein_anchor_fibonacci(&surf, (size_t)nf, 0.0, &anchors, &awork) != SKEIN_OK)
+        return -1;
+    for (i = 0; i < nf; i++)
+        for (j = 0; j < nn; j++, k++) {
+            double arc = 0.5 * (1.0 - cos(3.14159265358979 * j / (nn - 1))), d[3], dn;
+            int a;
+            sx[k] = anchors.x[i] + arc * anchors.nx[i];
+            sy[k] = anchors.y[i] + arc * anchors.ny[i];
+            sz[k] = anchors.z[i] + arc * anchors.nz[i];
+            for (a = 0; a < 3; a++) {
+                s = s * 6364136223846793005UL + 1442695040888963407UL;
+                d[a] = (double)(s >> 11) / 9007199254740992.0 - 0.5;
+            }
+            dn = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            fx[k] = d[0] / dn / nn;
+            fy[k] = d[1] / dn / nn;
+            fz[k] = d[2] / dn / nn;
+        }
+    return 0;
+}
+
+static int wall(double Rw, long nodes)
+{
+    int nr, na;
+    return skein_wall_ring_grid(nodes, &nr, &na) != SKEIN_OK ||
+           skein_wall_geom_sphere(&geom, Rw, nr, na) != SKEIN_OK ||
+           skein_wall_setup(&solver, &geom, SKEIN_WALL_AUTO, NULL, &work) != SKEIN_OK ||
+           skein_wall_fine_setup(&geom, &fine) != SKEIN_OK;
+}
+
+static void zero(size_t n, double *a, double *b, double *c)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        a[i] = b[i] = c[i] = 0.0;
+}
+
+/* Plain: wall data of the Stokeslets, solve, wall-grid sum at the fiber nodes. */
+static skein_status plain(size_t N, double *ox, double *oy, double *oz)
+{
+    skein_status st;
+    zero(geom.n, qx, qy, qz);
+    zero(N, ox, oy, oz);
+    st = skein_stokeslet_sum(geom.n, geom.x, geom.y, geom.z, N, sx, sy, sz, fx, fy, fz, 1.0,
+                             qx, qy, qz);
+    if (st == SKEIN_OK)
+        st = skein_wall_solve(&solver, qx, qy, qz, qx, qy, qz, &work);
+    if (st == SKEIN_OK)
+        st = skein_wall_velocity(&geom, qx, qy, qz, N, sx, sy, sz, ox, oy, oz);
+    return st;
+}
+
+static skein_status near(size_t N, double *ox, double *oy, double *oz)
+{
+    size_t ni;
+    skein_status st = skein_wall_stokeslet_response(&solver, &fine, &work, N, sx, sy, sz, fx,
+                                                    fy, fz, 1.0, NULL, NULL, NULL, qx, qy,
+                                                    qz, img, &ni);
+    zero(N, ox, oy, oz);
+    if (st == SKEIN_OK)
+        st = skein_wall_velocity_near(&geom, &fine, qx, qy, qz, N, sx, sy, sz, ox, oy, oz);
+    if (st == SKEIN_OK)
+        st = skein_wall_image_velocity(ni, img, 1.0, N, sx, sy, sz, ox, oy, oz);
+    return st;
+}
+
+/* max over nodes of |a - ref| / max |ref|, and the same at the fiber bases only */
+static void errors(size_t N, int nn, const double *ax, const double *ay, const double *az,
+                   double *all, double *base)
+{
+    double m = 0.0, e = 0.0, eb = 0.0;
+    size_t k;
+    for (k = 0; k < N; k++)
+        m = fmax(m, sqrt(rx[k] * rx[k] + ry[k] * ry[k] + rz[k] * rz[k]));
+    for (k = 0; k < N; k++) {
+        double d = sqrt((ax[k] - rx[k]) * (ax[k] - rx[k]) + (ay[k] - ry[k]) * (ay[k] - ry[k]) +
+                        (az[k] - rz[k]) * (az[k] - rz[k]));
+        e = fmax(e, d);
+        if (k % (size_t)nn == 0)
+            eb = fmax(eb, d);
+    }
+    *all = e / m;
+    *base = eb / m;
+}
+
+int main(int argc, char **argv)
+{
+    const double R = 3.0;
+    const int nf = 400, nn = 16;
+    const size_t N = (size_t)nf * nn;
+    double e_plain, b_plain, e_near, b_near, t0, tp, tn, tff;
+    skein_port_set_threads(argc > 1 ? atoi(argv[1]) : 0);
+    if (bed(R, nf, nn) != 0 || wall(1.04 * R, 6272) != 0 || near(N, rx, ry, rz) != SKEIN_OK) {
+        fprintf(stderr, "bench_wall_near: reference failed\n");
+        return 1;
+    }
+    printf("wall response at the fiber nodes of the demo (R = 3, 400 x 16 nodes, wall 1.04 R), "
+           "against the near-wall path on a 6272-node wall (%d threads)\n",
+           skein_port_threads());
+    printf("%8s %8s %10s %14s %14s %14s %14s\n", "nodes", "h", "gap / h", "plain all", "plain base",
+           "near all", "near base");
+    {
+        static const long grids[3] = {600, 1200, 2400};
+        int g;
+        for (g = 0; g < 3; g++) {
+            if (wall(1.04 * R, grids[g]) != 0 || plain(N, ux, uy, uz) != SKEIN_OK ||
+                near(N, vx, vy, vz) != SKEIN_OK) {
+                fprintf(stderr, "bench_wall_near: %ld-node wall failed\n", grids[g]);
+                return 1;
+            }
+            errors(N, nn, ux, uy, uz, &e_plain, &b_plain);
+            errors(N, nn, vx, vy, vz, &e_near, &b_near);
+            printf("%8zu %8.3f %10.2f %14.2e %14.2e %14.2e %14.2e\n", geom.n, geom.spacing,
+                   0.04 * R / geom.spacing, e_plain, b_plain, e_near, b_near);
+        }
+    }
+    /* cost at 800 x 32 in R = 5 */
+    if (bed(5.0, 800, 32) != 0 || wall(5.2, 2000) != 0)
+        return 1;
+    t0 = now();
+    plain(NMAX, ux, uy, uz);
+    tp = now() - t0;
+    t0 = now();
+    near(NMAX, vx, vy, vz);
+    tn = now() - t0;
+    zero(NMAX, rx, ry, rz);
+    t0 = now();
+    skein_stokeslet_sum(NMAX, sx, sy, sz, NMAX, sx, sy, sz, fx, fy, fz, 1.0, rx, ry, rz);
+    tff = now() - t0;
+    printf("800 x 32 nodes, 2000-node wall: wall response plain %.3f s, near-wall %.3f s "
+           "(%.1fx); fiber-fiber Stokeslet sum %.3f s; per GMRES iteration (ff + wall) "
+           "near / plain = %.2f\n", tp, tn, tn / tp, tff, (tff + tn) / (tff + tp));
+    skein_port_shutdown();
+    return 0;
+}
