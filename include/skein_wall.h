@@ -26,6 +26,9 @@
  * Accuracy: smooth quadrature of D is spectrally accurate for targets farther than ~2
  * node spacings from the wall; closer, the nearest-node subtraction used by
  * skein_wall_velocity keeps errors O(spacing) (docs/validation.md (stokes section) gives numbers).
+ * Point forces and targets within a spacing of the wall need the near-wall path at the end
+ * of this header (skein_wall_stokeslet_response, skein_wall_velocity_near): 1e-4-level
+ * errors down to gaps of 0.04 R at 2000 nodes (docs/validation.md, near-wall section).
  *
  * Memory: everything is caller-owned; sizes come from skein_config.h. The solver holds the
  * axisymmetric factor (SKEIN_WALL_AXI_DOUBLES doubles); a dense factor is a separate
