@@ -6,7 +6,8 @@
  *  - point forces 0.04 R from a sphere wall (the fiber bases): image velocity at the source;
  *  - no slip just inside the wall (0.995 R), centred and off-centre forces, with the order;
  *  - near-wall targets on a spheroid, an egg (surface of revolution) and a triaxial
- *    ellipsoid, from exterior-Stokeslet exact solutions.
+ *    ellipsoid, from exterior-Stokeslet exact solutions, and point forces near their walls
+ *    against the same method on a much finer wall.
  * Measured numbers are printed and recorded in docs/validation.md (near-wall section). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -441,6 +442,94 @@ static void near_wall_other_shapes(void **state)
     }
 }
 
+/* ---- point forces near the wall of other shapes: against a much finer wall ----------- */
+
+/* Wall of shape 0 (2:1 spheroid), 1 (egg), 2 (triaxial 2:1.3:1, GMRES) with about `nodes`
+ * nodes, solver and fine grid. */
+static void shape_grid(int shape, long nodes)
+{
+    int nr, na;
+    if (shape == 0) {
+        SKEIN_ASSERT_OK(skein_wall_ring_grid_ratio(nodes, skein_wall_meridian_ratio_spheroid(2.0, 1.0), &nr, &na));
+        SKEIN_ASSERT_OK(skein_wall_geom_spheroid(&geom, 2.0, 1.0, nr, na));
+    } else if (shape == 1) {
+        SKEIN_ASSERT_OK(skein_wall_ring_grid_ratio(nodes, skein_wall_meridian_ratio_profile(EGG_NP, egg_x, egg_r), &nr, &na));
+        SKEIN_ASSERT_OK(skein_wall_geom_revolution(&geom, EGG_NP, egg_x, egg_r, 1.0, nr, na));
+    } else {
+        SKEIN_ASSERT_OK(skein_wall_ring_grid(nodes, &nr, &na));
+        SKEIN_ASSERT_OK(skein_wall_geom_ellipsoid(&geom, 2.0, 1.3, 1.0, nr, na));
+    }
+    SKEIN_ASSERT_OK(skein_wall_setup(&solver, &geom, shape == 2 ? SKEIN_WALL_GMRES : SKEIN_WALL_AUTO, NULL, &work));
+    SKEIN_ASSERT_OK(skein_wall_fine_setup(&geom, &fine));
+}
+
+static void point_force_near_other_shapes(void **state)
+{
+    /* surface points (parameter t = x / a along the long axis, azimuth), forces */
+    static const double spots[2][2] = {{0.85, 0.7}, {0.1, 2.0}};
+    const double F[3] = {0.3, -0.8, 0.5};
+    const char *names[3] = {"spheroid 2:1", "egg", "triaxial ellipsoid 2:1.3:1 (GMRES)"};
+    static double ref[2][3 * 7];
+    double e_near[3], e_plain[3];
+    int shape, c, k;
+    (void)state;
+    for (shape = 0; shape < 3; shape++) {
+        double t[2][3 * 7], u[3 * 7], v[3 * 7], ep = 0.0, en = 0.0, gap = 0.0;
+        int pass;
+        for (pass = 0; pass < 2; pass++) {
+            shape_grid(shape, pass == 0 ? 6000 : 2000);
+            for (c = 0; c < 2; c++) {
+                double p[3], foot[3], nrm[3], d, x0[3], umax = 0.0;
+                double tt = spots[c][0], s = sqrt(1.0 - tt * tt), ph = spots[c][1];
+                p[0] = 0.9 * geom.axes[0] * tt;
+                p[1] = 0.9 * geom.axes[1] * s * cos(ph);
+                p[2] = 0.9 * geom.axes[2] * s * sin(ph);
+                SKEIN_ASSERT_OK(skein_wall_foot(&geom, p, foot, nrm, &d));
+                /* the source 0.04 x the short semi-axis inside the wall, targets around it */
+                for (k = 0; k < 3; k++)
+                    x0[k] = foot[k] - 0.04 * nrm[k];
+                for (k = 0; k < 7; k++) {
+                    int a;
+                    double off[3] = {0.0, 0.0, 0.0};
+                    if (k > 0)
+                        off[(k - 1) % 3] = (k > 3 ? -0.1 : 0.1);
+                    for (a = 0; a < 3; a++)
+                        t[c][3 * k + a] = x0[a] + off[a] - (k > 0 ? 0.05 * nrm[a] : 0.0);
+                }
+                if (pass == 0) {
+                    near_response(x0, F, 7, t[c], ref[c]);
+                    continue;
+                }
+                gap = 0.04 / geom.spacing;
+                plain_response(x0, F, 7, t[c], u);
+                near_response(x0, F, 7, t[c], v);
+                for (k = 0; k < 7; k++)
+                    umax = fmax(umax, norm3(&ref[c][3 * k]));
+                for (k = 0; k < 21; k++) {
+                    u[k] -= ref[c][k];
+                    v[k] -= ref[c][k];
+                }
+                for (k = 0; k < 7; k++) {
+                    ep = fmax(ep, norm3(&u[3 * k]) / umax);
+                    en = fmax(en, norm3(&v[3 * k]) / umax);
+                }
+            }
+        }
+        print_message("%s: forces 0.04 from the wall (%zu nodes, gap %.2f h), source + 6 targets, "
+                      "vs the near-wall path on ~6000 nodes: near %.2e, plain %.2e\n",
+                      names[shape], geom.n, gap, en, ep);
+        e_near[shape] = en;
+        e_plain[shape] = ep;
+    }
+    /* 1e-3 holds on the sphere (point_force_at_fiber_gap); on these curved shapes the
+       Blake remainder is larger (gap / radius of curvature up to ~0.08) and 2000 nodes give
+       a few 1e-3: asserted at what is measured, with the gain over the plain path */
+    for (shape = 0; shape < 3; shape++) {
+        assert_true(e_near[shape] < 5e-3);
+        assert_true(e_near[shape] < 0.05 * e_plain[shape]);
+    }
+}
+
 static int setup_threads(void **state)
 {
     (void)state;
@@ -456,6 +545,7 @@ int main(void)
         cmocka_unit_test(point_force_at_fiber_gap),
         cmocka_unit_test(no_slip_just_inside),
         cmocka_unit_test(near_wall_other_shapes),
+        cmocka_unit_test(point_force_near_other_shapes),
     };
     return cmocka_run_group_tests_name("wall_near", tests, setup_threads, 0);
 }
