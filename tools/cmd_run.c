@@ -21,6 +21,7 @@
 #include "config.h"
 #include "fileio.h"
 #include "model.h"
+#include "vtk.h"
 
 static volatile sig_atomic_t interrupted;
 
@@ -40,6 +41,7 @@ typedef struct run_ctx {
     char series_path[SKEIN_CFG_PATH_MAX + 16];
     char ckpt_path[SKEIN_CFG_PATH_MAX + 16];
     int series_fd;
+    skein_vtk_pvd pvd; /* DIR/run.pvd and DIR/STEM.pvd: the frames with their times */
     FILE *log;
     uint64_t config_hash;
     long output_index, checkpoint_index;
@@ -48,6 +50,31 @@ typedef struct run_ctx {
     double t_start;
     char err[SKEIN_CFG_ERR_MAX];
 } run_ctx;
+
+/* The files a config names (initial_state, profile) as absolute paths, so run.ini works
+ * from the run directory (`skein sample DIR` of a run started by `skein perturb`) and the
+ * hash does not depend on where the config was read from. */
+static void absolute_paths(skein_cfg *c)
+{
+    char *field[2];
+    char rel[SKEIN_CFG_PATH_MAX], cwd[SKEIN_CFG_PATH_MAX], abs[3 * SKEIN_CFG_PATH_MAX];
+    int i;
+    field[0] = c->fibers.initial_state;
+    field[1] = c->periphery.profile;
+    for (i = 0; i < 2; i++) {
+        if (!field[i][0])
+            continue;
+        skein_cfg_resolve_path(c, field[i], rel, sizeof rel);
+        if (rel[0] == '/')
+            snprintf(abs, sizeof abs, "%s", rel);
+        else if (getcwd(cwd, sizeof cwd))
+            snprintf(abs, sizeof abs, "%s/%s", cwd, rel);
+        else
+            continue;
+        if (strlen(abs) < SKEIN_CFG_PATH_MAX)
+            strcpy(field[i], abs);
+    }
+}
 
 /* The hash covers what changes the trajectory: everything but t_final (a run may be
  * extended), the thread count (results do not depend on it) and [output]. */
@@ -59,6 +86,7 @@ static uint64_t physics_hash(const skein_cfg *cfg)
     uint64_t h;
     FILE *m;
     c = *cfg;
+    absolute_paths(&c);
     c.run.t_final = 0;
     c.run.threads = 0;
     memset(&c.output, 0, sizeof c.output);
@@ -75,6 +103,7 @@ static uint64_t physics_hash(const skein_cfg *cfg)
 
 static int write_run_ini(run_ctx *r)
 {
+    static skein_cfg c;
     char path[SKEIN_CFG_PATH_MAX + 16];
     skein_tool_afile af;
     const skein_build_info_t *b = skein_build_info();
@@ -87,7 +116,9 @@ static int write_run_ini(run_ctx *r)
                "; physics hash %016llx\n\n",
             r->cfg->path, b->version, b->preset, b->port, b->linalg, r->ops->name, r->cfg->run.seed,
             (unsigned long long)r->config_hash);
-    skein_cfg_write(r->cfg, f);
+    c = *r->cfg;
+    absolute_paths(&c);
+    skein_cfg_write(&c, f);
     return skein_tool_afile_commit(&af);
 }
 
@@ -126,9 +157,16 @@ static int write_output(run_ctx *r)
         snprintf(r->err, sizeof r->err, "%s: cannot append a row: %s", r->series_path, strerror(errno));
         return -1;
     }
-    if (r->cfg->output.frames &&
-        r->ops->write_frame(r->model, r->frames, r->output_index, r->err, sizeof r->err) != 0)
-        return -1;
+    if (r->cfg->output.frames) {
+        double t = r->ops->time(r->model);
+        int rc;
+        skein_vtk_set_frame_time(t);
+        rc = r->ops->write_frame(r->model, r->frames, r->output_index, r->err, sizeof r->err);
+        skein_vtk_set_frame_time(NAN);
+        if (rc != 0 || skein_vtk_pvd_add(&r->pvd, r->output_index, t, r->err, sizeof r->err) != 0 ||
+            skein_vtk_pvd_write(&r->pvd, r->err, sizeof r->err) != 0)
+            return -1;
+    }
     return 0;
 }
 
@@ -177,7 +215,9 @@ static void progress(run_ctx *r, int final)
     char e[48], w[48];
     fmt_hms(eta, e, sizeof e);
     fmt_hms(wall, w, sizeof w);
-    if (r->tty && !r->quiet) {
+    if (r->quiet)
+        return; /* --quiet: nothing on stderr but errors, on a terminal or in a batch log */
+    if (r->tty) {
         char bar[31];
         int i, fill = (int)(frac * 30 + 0.5);
         for (i = 0; i < 30; i++)
@@ -243,7 +283,11 @@ static int resume_from_checkpoint(run_ctx *r)
         snprintf(r->err, sizeof r->err, "%s: cannot reopen series for resume: %s", r->series_path, strerror(errno));
         return SKEIN_EXIT_RUNTIME;
     }
-    fprintf(stderr, "skein run: resuming %s at step %llu, t = %.17g\n", r->dir, (unsigned long long)info.step, info.t);
+    if (r->cfg->output.frames &&
+        skein_vtk_pvd_resume(&r->pvd, r->series_path, r->output_index, r->err, sizeof r->err) != 0)
+        return SKEIN_EXIT_RUNTIME;
+    if (!r->quiet)
+        fprintf(stderr, "skein run: resuming %s at step %llu, t = %.17g\n", r->dir, (unsigned long long)info.step, info.t);
     return 0;
 }
 
@@ -336,6 +380,7 @@ int skein_cmd_run(int argc, char **argv)
     }
     r.config_hash = physics_hash(&cfg);
     skein_tool_path_join(r.frames, sizeof r.frames, r.dir, "frames");
+    skein_vtk_pvd_init(&r.pvd, r.dir);
     skein_tool_path_join(r.series_path, sizeof r.series_path, r.dir, "series.csv");
     skein_tool_path_join(r.ckpt_path, sizeof r.ckpt_path, r.dir, "checkpoint.skc");
     skein_tool_path_join(logpath, sizeof logpath, r.dir, "log.txt");
@@ -423,10 +468,12 @@ int skein_cmd_run(int argc, char **argv)
         r.ops->destroy(r.model);
         return 128 + (int)interrupted;
     }
-    if (r.tty && !r.quiet)
+    if (r.tty)
         progress(&r, 1);
-    fprintf(stderr, "skein run: done, t = %.6g after %ld steps; results in %s/ (series.csv, frames/, run.ini, checkpoint.skc)\n",
-            r.ops->time(r.model), r.ops->steps(r.model), r.dir);
+    if (!r.quiet)
+        fprintf(stderr, "skein run: done, t = %.6g after %ld steps; results in %s/ (series.csv, run.pvd for ParaView, "
+                "frames/, run.ini, checkpoint.skc)\n", r.ops->time(r.model), r.ops->steps(r.model), r.dir);
+    skein_vtk_pvd_free(&r.pvd);
     if (r.log)
         fclose(r.log);
     close(r.series_fd);
