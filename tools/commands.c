@@ -3,6 +3,7 @@
 #include <string.h>
 #include "skein_tools.h"
 #include "config.h"
+#include "skein.h"
 
 static const char info_usage[] =
     "usage: skein info\n"
@@ -14,11 +15,14 @@ static const char help_usage[] =
     "  key with its type, default and allowed range.\n";
 
 static const char run_usage[] =
-    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume] [--quiet] [--profile]\n"
+    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume | --force] [--quiet] [--profile]\n"
     "  Runs the simulation CONFIG describes (fibers, point forces or the active carpet) and\n"
     "  writes DIR (default CONFIG without .ini plus .out): run.ini (resolved config),\n"
     "  series.csv (one row per output interval, step 0 first), frames/*.vtp, wall.vtp,\n"
-    "  checkpoint.skc and log.txt. Ctrl-C writes a checkpoint; --resume continues from it.\n"
+    "  checkpoint.skc (from step 0 on) and log.txt. Ctrl-C writes a checkpoint; --resume\n"
+    "  continues from it after checking it and series.csv (a run killed before its first\n"
+    "  checkpoint starts over). DIR must be new or empty unless --resume or --force (which\n"
+    "  first removes the files skein writes there).\n"
     "  -t THREADS overrides [run] threads (0 = all cores); results do not depend on it.\n"
     "  --profile writes DIR/profile.csv (region,calls,seconds,share,cycles,work,work_unit:\n"
     "  exclusive wall time of the Stokeslet sums, stresslet, wall solve, block build + LU,\n"
@@ -82,14 +86,15 @@ static const char analyze_usage[] =
     "                     [--fit-from T | --fit-below DEG] [--fit-offset] [--fit-defects]\n"
     "                     [--plateau-window W]\n"
     "                     [--plateau-rtol R] [--slab-normal X Y Z] [--slab-thickness T]\n"
-    "                     [--slab-depth D] [--slab-window F] [--no-vtp] [--quiet]\n"
+    "                     [--slab-depth D] [--slab-window F] [--no-vtp] [--quiet] [-o OUTDIR]\n"
     "       skein analyze DIR --flow-csv FLOW.csv [slab options]\n"
     "  Reads a fiber run directory (run.ini, series.csv, frames/fibers_*.vtp, frames/flow_*.vtp)\n"
     "  and writes DIR/analysis.csv (per frame: energy spectral and 2nd-order FD, phi from the\n"
     "  defect pair and from the flow, defects and their indices, |p| statistics, Hodge split,\n"
     "  cortical-slab mean |v_x| |v_y| |v_z|), DIR/analysis_summary.txt (steady state, fit of\n"
     "  phi(t) = phi0 exp(-(t - T)/lambda) [+ offset] with standard errors, handedness),\n"
-    "  DIR/frames/polarity_*.vtp and energy.svg, phi.svg, omega.svg. Defaults: grid 32 x 64,\n"
+    "  DIR/frames/polarity_*.vtp and energy.svg (pN um), phi.svg (deg), omega.svg (rad/s); -o\n"
+    "  OUTDIR writes all of these there instead of into DIR. Defaults: grid 32 x 64,\n"
     "  width 1.5 x the mean anchor spacing, threshold 0.5 (x max |p|), 33 FD points, plateau\n"
     "  window 1/4 of the run with rtol 0.01, slab normal z, thickness 0.2 c, window 0.75.\n"
     "  --flow-csv: only the rigid fit and the slab statistics of the samples in FLOW.csv\n"
@@ -176,8 +181,10 @@ int skein_tool_main(int argc, char **argv)
         return SKEIN_EXIT_OK;
     }
     if (!strcmp(argv[1], "--version")) {
-        char *v[] = {"info", 0};
-        return skein_cmd_info(1, v);
+        /* one line, as scripts expect; `skein info` has the sizes and footprint */
+        const skein_build_info_t *b = skein_build_info();
+        printf("skein %s (preset %s, port %s, algebra %s)\n", b->version, b->preset, b->port, b->linalg);
+        return SKEIN_EXIT_OK;
     }
     for (c = skein_tool_commands; c->name; c++)
         if (!strcmp(c->name, argv[1])) {
