@@ -25,9 +25,17 @@
  *    fluid), with strengths F_j = -f(y_j) w_j fixed by u = 0 at every wall and nucleus node.
  *    The dense 3(Nw+Nn) system is LU-factorised once at init (geometry only).
  *
+ * Lifecycle: skein_carpet_params_default -> (edit) -> skein_carpet_init (geometry, LU, the
+ * initial polarity of the params) -> skein_carpet_advance / skein_carpet_step ->
+ * skein_carpet_observe / skein_carpet_defects / skein_carpet_velocity; the evolving state
+ * (t, steps, P, the fixed-point warm start) is saved and loaded by skein_carpet_save /
+ * skein_carpet_load into caller buffers of skein_carpet_state_bytes (format versioned).
+ *
  * Units: any consistent set (docs use um, s, pN: viscosity pN s/um^2, activity pN, density
- * 1/um^2, restoring 1/s). Memory: skein_carpet holds the dense LU of (3 (Nw + Nn))^2
- * doubles (SKEIN_CARPET_SYS_MAX^2 * 8 bytes of storage; only the used n^2 is touched). */
+ * 1/um^2, restoring 1/s). Memory: skein_carpet holds the grids (sized by
+ * SKEIN_MAX_CARPET_NODES / SKEIN_MAX_NUCLEUS_NODES); the dense LU of (3 (Nw + Nn))^2 doubles
+ * is a caller buffer sized for the run (skein_carpet_system_doubles), so a build's maximum
+ * costs nothing to a smaller run. */
 #ifndef SKEIN_CARPET_H
 #define SKEIN_CARPET_H
 
@@ -35,11 +43,18 @@
 #include "skein_config.h"
 #include "skein_status.h"
 #include "skein_quad.h"
+#include "skein_analysis.h"
 
 /* Derived sizes. */
 #define SKEIN_CARPET_FINE_MAX (SKEIN_CARPET_MAX_UPSAMPLE * SKEIN_CARPET_MAX_UPSAMPLE * SKEIN_MAX_CARPET_NODES)
 #define SKEIN_CARPET_SRC_MAX (SKEIN_MAX_CARPET_NODES + SKEIN_MAX_NUCLEUS_NODES)
 #define SKEIN_CARPET_SYS_MAX (3 * SKEIN_CARPET_SRC_MAX)
+/* Doubles of the dense system for nw wall and nn nucleus nodes, and at the build's maximum
+ * (for a static buffer that fits every run). */
+#define SKEIN_CARPET_SYSTEM_DOUBLES(nw, nn) ((size_t)(3 * ((nw) + (nn))) * (size_t)(3 * ((nw) + (nn))))
+#define SKEIN_CARPET_SYSTEM_MAX SKEIN_CARPET_SYSTEM_DOUBLES(SKEIN_MAX_CARPET_NODES, SKEIN_MAX_NUCLEUS_NODES)
+/* Format version of skein_carpet_save (1: header, P, the fixed-point warm start). */
+#define SKEIN_CARPET_STATE_VERSION 1
 #define SKEIN_CARPET_RINGS_CAP 256 /* rings per grid; 2*256^2 nodes is above every maximum */
 #define SKEIN_CARPET_TRIG_MAX (2 * SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_MAX_UPSAMPLE)
 #define SKEIN_CARPET_COEF_MAX ((SKEIN_CARPET_MAX_UPSAMPLE + 1) * (SKEIN_MAX_CARPET_NODES / 2 + SKEIN_CARPET_RINGS_CAP + 1))
@@ -75,6 +90,10 @@ typedef struct skein_carpet_params {
                              * node-scale modes the wall grid cannot resolve) */
     double fixed_point_tol; /* relative tolerance of the chi-term fixed point (default 1e-10) */
     int fixed_point_max;    /* its iteration limit (default 50) */
+    double dt;              /* time step of skein_carpet_advance (> 0, restoring x dt < 2; default 0.01) */
+    int initial;            /* enum skein_carpet_initial: the polarity init sets (default normal) */
+    double perturbation;    /* its amplitude (>= 0; default 0.01; skein_carpet_set_polarity) */
+    unsigned long seed;     /* its seed (default 1) */
 } skein_carpet_params;
 
 /* Observables of the current solution (skein_carpet_observe). */
@@ -124,9 +143,9 @@ typedef struct skein_carpet {
     double ix[SKEIN_CARPET_MAX_INTERIOR], iy[SKEIN_CARPET_MAX_INTERIOR], iz[SKEIN_CARPET_MAX_INTERIOR];
     double iw[SKEIN_CARPET_MAX_INTERIOR];
     double inertia[9], inertia_inv[9];
-    /* the dense system (column-major n x n, lda = n = 3 nsrc) */
+    /* the dense system (column-major n x n, lda = n = 3 nsrc) in the caller's buffer */
     int nsys;
-    double lu[(size_t)SKEIN_CARPET_SYS_MAX * SKEIN_CARPET_SYS_MAX];
+    double *lu;
     int ipiv[SKEIN_CARPET_SYS_MAX];
     /* state */
     double t;
@@ -137,7 +156,8 @@ typedef struct skein_carpet {
     int fp_iters;
     double fbx[SKEIN_MAX_CARPET_NODES], fby[SKEIN_MAX_CARPET_NODES], fbz[SKEIN_MAX_CARPET_NODES]; /* fbar */
     double dux[SKEIN_MAX_CARPET_NODES], duy[SKEIN_MAX_CARPET_NODES], duz[SKEIN_MAX_CARPET_NODES]; /* d_n u on D */
-    double epp[SKEIN_MAX_CARPET_NODES];   /* P.grad u.P (warm start of the fixed point) */
+    double epp[SKEIN_MAX_CARPET_NODES];   /* P.grad u.P (warm start of the next fixed point) */
+    double epp_in[SKEIN_MAX_CARPET_NODES]; /* the warm start the last solve began from (saved state) */
 } skein_carpet;
 
 /* Scratch of every carpet call; never read as results. */
@@ -151,26 +171,43 @@ typedef struct skein_carpet_work {
     double eold[SKEIN_MAX_CARPET_NODES];
     double fsub[3][SKEIN_MAX_CARPET_NODES]; /* fbar minus its mean normal part */
     double fscr[SKEIN_MAX_CARPET_NODES + 2 * SKEIN_CARPET_RINGS_CAP + 2]; /* filter scratch */
+    double dpos[3 * SKEIN_MAX_CARPET_NODES], dpv[3 * SKEIN_MAX_CARPET_NODES]; /* defects: nodes, tangential P */
+    skein_analysis_grid grid;             /* defects: the analysis grid on the wall */
 } skein_carpet_work;
 
-/* Defaults: unit sphere, 16 rings (512 nodes), mu = rho = k = 1, sigma0 = 1, chi = 0,
- * offset 0.1, no nucleus, upsample 3, source_distance 4, filter 2/3, interior 8 x 10 rings. */
+/* Defaults: unit sphere, 24 rings (1152 nodes), mu = rho = k = 1, sigma0 = 1, chi = 0,
+ * offset 0.1, no nucleus (radius 0.3, 8 rings when enabled), upsample 3, source_distance 4,
+ * filter 2/3, interior 8 x 10 rings, dt 0.01, initial normal with perturbation 0.01, seed 1.
+ * The host's INI defaults of the [carpet] keys are these values (tests/test_config.c). */
 void skein_carpet_params_default(skein_carpet_params *p);
+
+/* Largest stable dt of the explicit Heun step: the restoring term alone relaxes with rate k,
+ * and Heun's amplification 1 - k dt + (k dt)^2 / 2 stays below 1 only for k dt < 2. Returns
+ * 2 / restoring (HUGE_VAL for restoring = 0); init and step refuse dt >= this. */
+double skein_carpet_max_dt(const skein_carpet_params *p);
+
+/* Doubles of the dense system a run of these params needs, (3 (Nw + Nn))^2 with Nw = 2
+ * wall_rings^2 and Nn = 2 nucleus_rings^2 (0 without nucleus); 0 for NULL. */
+size_t skein_carpet_system_doubles(const skein_carpet_params *p);
 
 /* Bytes of the struct types (for hosts that allocate them). */
 size_t skein_carpet_bytes(void);
 size_t skein_carpet_work_bytes(void);
 
 /* Build the grids, the displaced sources, the interior point set and factorise the dense
- * system; sets t = 0 and P = the inward normal. Returns SKEIN_ERR_ARG (NULL, mu <= 0,
- * offset <= 0, rings < 4, non-positive axes, upsample out of range, negative rho/k),
+ * system into `system` (system_len >= skein_carpet_system_doubles(p) doubles, caller-owned,
+ * kept by c until deinit); sets t = 0, steps = 0 and the initial polarity of the params
+ * (initial, perturbation, seed). Returns SKEIN_ERR_ARG (NULL, mu <= 0, offset <= 0, rings < 4,
+ * non-positive axes, upsample out of range, negative rho/k, dt <= 0 or restoring x dt >= 2,
+ * unknown initial, perturbation < 0, system_len too small),
  * SKEIN_ERR_LIMIT (2 rings^2 above SKEIN_MAX_CARPET_NODES / SKEIN_MAX_NUCLEUS_NODES, too
  * many interior points, rings > SKEIN_CARPET_RINGS_CAP), SKEIN_ERR_GEOMETRY (offset not
  * smaller than the smallest radius of curvature / 2, nucleus not inside S with a gap of
  * at least half an offset: every nucleus node inside the ellipsoid of semi-axes a_k - 1.5 offset),
  * SKEIN_ERR_SINGULAR (the collocation matrix). c must not be
  * moved while in use. Threads: via skein_port_parallel_for. */
-skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, skein_carpet_work *ws);
+skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, double *system, size_t system_len,
+                               skein_carpet_work *ws);
 
 /* Accepts NULL; marks c unusable. */
 void skein_carpet_deinit(skein_carpet *c);
@@ -211,9 +248,42 @@ skein_status skein_carpet_wall_shear(const skein_carpet *c, size_t n, const doub
                                      const double *z, const double *nx, const double *ny,
                                      const double *nz, double *gx, double *gy, double *gz);
 
-/* One Heun step of length dt > 0 (two solves); renormalises P; t += dt. Leaves the
- * solution of the new P. SKEIN_ERR_ARG (dt <= 0), SKEIN_ERR_NAN, plus solve's codes. */
+/* One Heun step of length dt > 0 (two solves); renormalises P; t += dt, steps += 1. Leaves
+ * the solution of the new P. SKEIN_ERR_ARG (dt <= 0 or restoring x dt >= 2), SKEIN_ERR_NAN,
+ * plus solve's codes. */
 skein_status skein_carpet_step(skein_carpet *c, skein_carpet_work *ws, double dt);
+
+/* One step of the params' dt, shortened so as never to pass t_stop; when the step ends within
+ * 1e-12 (1 + |t_stop|) of t_stop, t is set to t_stop exactly (output times land exactly, and
+ * a resumed run replays the same steps). SKEIN_ERR_ARG unless t_stop > t; step's codes. */
+skein_status skein_carpet_advance(skein_carpet *c, skein_carpet_work *ws, double t_stop);
+
+/* Bytes of the saved state of c (depends on the grid: header + 4 Nw doubles); 0 before init. */
+size_t skein_carpet_state_bytes(const skein_carpet *c);
+
+/* Write the evolving state (t, dt, steps, P, the warm start the last solve began from, so a
+ * load recomputes the same solution bits; format version
+ * SKEIN_CARPET_STATE_VERSION, native byte order: the host's file framing records it) into
+ * buf of exactly skein_carpet_state_bytes(c) bytes. SKEIN_ERR_ARG (NULL, wrong len),
+ * SKEIN_ERR_STATE (before init). */
+skein_status skein_carpet_save(const skein_carpet *c, void *buf, size_t len);
+
+/* Load a state written by skein_carpet_save for the same grid into an initialised c; the
+ * solution is recomputed on next use. SKEIN_ERR_ARG (NULL, wrong len), SKEIN_ERR_STATE
+ * (before init), SKEIN_ERR_FORMAT (bad magic or version, another grid, non-finite values;
+ * c is unchanged then). */
+skein_status skein_carpet_load(skein_carpet *c, const void *buf, size_t len);
+
+/* 1 if (x, y, z) is in the fluid: inside the wall and outside the nucleus; else 0. */
+int skein_carpet_in_fluid(const skein_carpet *c, double x, double y, double z);
+
+/* Polarity defects of the tangential polarity P - (n.P) n over the wall, by the analysis
+ * module's finder (skein_analysis_find_defects: minima of |p| below half its maximum,
+ * refined off the grid, classified by winding number) on an analysis grid of the wall with
+ * the wall grid's resolution (capped by SKEIN_ANALYSIS_MAX_THETA/PHI) and a Gaussian kernel
+ * of 1.5 node spacings. A bed that is normal to the wall (mean tilt below 1e-3) has no
+ * defects (count 0). SKEIN_ERR_ARG, SKEIN_ERR_STATE, or the finder's codes. */
+skein_status skein_carpet_defects(const skein_carpet *c, skein_carpet_work *ws, skein_analysis_defects *out);
 
 /* Observables of the last solution (solves first if needed). */
 skein_status skein_carpet_observe(skein_carpet *c, skein_carpet_work *ws, skein_carpet_obs *o);

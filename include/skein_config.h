@@ -159,28 +159,30 @@
 /* ---- active carpet (include/skein_carpet.h) ------------------------------------------- */
 
 /* Maximum wall nodes of the active carpet (ring grids hold 2 rings^2 nodes). Range 32..131072.
- * Preset small: 1152 (24 rings), oocyte: 2048 (32 rings), large: 3200 (40 rings).
- * Changes struct layout. The carpet's dense LU is (3 (this + SKEIN_MAX_NUCLEUS_NODES))^2
- * doubles: small 149 MB, oocyte 472 MB, large 1.15 GB of (lazily touched) storage. */
+ * Preset small: 1152 (24 rings), oocyte: 2738 (37 rings: the paper's ~2700), large: 10952
+ * (74 rings: 4x the paper). Changes struct layout (a few KB per 100 nodes). The dense LU of
+ * the substitute solver is NOT sized by this: it is a caller buffer of the run's own
+ * (3 (Nw + Nn))^2 doubles (skein_carpet_system_doubles), e.g. 943 MB at 2738 + 882 nodes. */
 #ifndef SKEIN_MAX_CARPET_NODES
 #if defined(SKEIN_PRESET_SMALL)
 #define SKEIN_MAX_CARPET_NODES 1152
 #elif defined(SKEIN_PRESET_LARGE)
-#define SKEIN_MAX_CARPET_NODES 3200
+#define SKEIN_MAX_CARPET_NODES 10952
 #else
-#define SKEIN_MAX_CARPET_NODES 2048
+#define SKEIN_MAX_CARPET_NODES 2738
 #endif
 #endif
 
 /* Maximum nucleus nodes of the active carpet. Range 32..131072. Preset small: 288
- * (12 rings), oocyte: 512 (16 rings), large: 800 (20 rings). Changes struct layout. */
+ * (12 rings), oocyte: 968 (22 rings: the paper's ~900), large: 3698 (43 rings: 4x the
+ * paper). Changes struct layout. */
 #ifndef SKEIN_MAX_NUCLEUS_NODES
 #if defined(SKEIN_PRESET_SMALL)
 #define SKEIN_MAX_NUCLEUS_NODES 288
 #elif defined(SKEIN_PRESET_LARGE)
-#define SKEIN_MAX_NUCLEUS_NODES 800
+#define SKEIN_MAX_NUCLEUS_NODES 3698
 #else
-#define SKEIN_MAX_NUCLEUS_NODES 512
+#define SKEIN_MAX_NUCLEUS_NODES 968
 #endif
 #endif
 

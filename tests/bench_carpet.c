@@ -4,18 +4,20 @@
  * so speed and accuracy are read off the same table. Timing only: not a test. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include "skein.h"
 #include "skein_port.h"
 
 static skein_carpet C;
 static skein_carpet_work W;
+static double *SYS; /* the dense LU, sized for each row's grid */
 static double fx[SKEIN_MAX_CARPET_NODES], fy[SKEIN_MAX_CARPET_NODES], fz[SKEIN_MAX_CARPET_NODES];
 
 static double secs(uint64_t a, uint64_t b) { return (double)(b - a) * 1e-9; }
 
 int main(void)
 {
-    int rings[8] = {12, 16, 20, 24, 28, 32, 36, 40}, k, i, nn;
+    int rings[8] = {12, 16, 20, 24, 28, 32, 37, 40}, k, i, nn;
     skein_port_set_threads(0);
     printf("threads %d, preset max wall nodes %d, nucleus %d\n", skein_port_threads(), SKEIN_MAX_CARPET_NODES,
            SKEIN_MAX_NUCLEUS_NODES);
@@ -37,8 +39,14 @@ int main(void)
         p.nucleus_rings = nn;
         p.chi = 0.2;
         p.activity = 3.0;
+        free(SYS);
+        SYS = malloc(sizeof(double) * skein_carpet_system_doubles(&p));
+        if (!SYS) {
+            printf("out of memory at rings %d\n", rings[k]);
+            return 1;
+        }
         t0 = skein_port_clock_ns();
-        if (skein_carpet_init(&C, &p, &W) != SKEIN_OK) {
+        if (skein_carpet_init(&C, &p, SYS, skein_carpet_system_doubles(&p), &W) != SKEIN_OK) {
             printf("init failed at rings %d\n", rings[k]);
             return 1;
         }
@@ -63,7 +71,7 @@ int main(void)
             uint64_t t4 = skein_port_clock_ns();
             double step = secs(t3, t4);
             p.has_nucleus = 0;
-            if (skein_carpet_init(&C, &p, &W) != SKEIN_OK || skein_carpet_solve_forcing(&C, &W, fx, fy, fz, NULL) != SKEIN_OK)
+            if (skein_carpet_init(&C, &p, SYS, skein_carpet_system_doubles(&p), &W) != SKEIN_OK || skein_carpet_solve_forcing(&C, &W, fx, fy, fz, NULL) != SKEIN_OK)
                 return 1;
             for (i = 0; i < C.nw; i++) {
                 double fac = pow(s, 3), ex = -fac * C.wy[i], ey = fac * C.wx[i];

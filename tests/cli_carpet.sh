@@ -1,7 +1,7 @@
 #!/bin/sh
 # skein run with [carpet]: a tiny sphere with a nucleus runs, series.csv has the carpet
 # columns and a step-0 row, the swirl_z start turns the fluid about +z, frames are written,
-# a resume continues, and bad carpet input exits 2 with a message naming the file.
+# a resume continues (bit-exact with the chi fixed point), and bad carpet input exits 2 with a message naming the file.
 set -u
 S=${SKEIN:?SKEIN must name the skein driver}
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
@@ -19,6 +19,7 @@ radius = 1
 offset = 1
 [carpet]
 activity = 3
+chi = 0.2
 offset = 0.15
 nodes = 288
 initial = swirl_z

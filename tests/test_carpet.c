@@ -16,6 +16,9 @@
 
 static skein_carpet C;
 static skein_carpet_work W;
+/* the dense LU of the largest grid here (20 + 12 rings), whatever the preset */
+#define SYS_LEN SKEIN_CARPET_SYSTEM_DOUBLES(800, 288)
+static double SYS[SYS_LEN];
 static double fx[SKEIN_MAX_CARPET_NODES], fy[SKEIN_MAX_CARPET_NODES], fz[SKEIN_MAX_CARPET_NODES];
 
 static void sphere_params(skein_carpet_params *p, int rings)
@@ -125,7 +128,7 @@ static void toroidal_errors(int l, int rings, int upsample, double *shear_err, d
     int i, n = 0;
     sphere_params(&p, rings);
     p.upsample = upsample;
-    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     s = R - p.offset;
     for (i = 0; i < C.nw; i++) {
         phi_l(l, C.sx[i] / s, C.sy[i] / s, C.sz[i] / s, &fx[i], &fy[i], &fz[i]);
@@ -216,7 +219,7 @@ static void nucleus_concentric_torque_and_drag(void **state)
     p.has_nucleus = 1;
     p.nucleus_radius = a;
     p.nucleus_rings = 12;
-    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     for (i = 0; i < C.nw; i++)
         fx[i] = fy[i] = fz[i] = 0.0;
     SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, rot));
@@ -254,7 +257,7 @@ static void no_slip_and_zero_flux(void **state)
     p.nucleus_center[0] = 0.6;
     p.nucleus_center[1] = 0.1;
     p.nucleus_rings = 10;
-    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_SWIRL_Y, 0.0, 3));
     SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
     assert_true(o.max_speed > 1e-3);
@@ -292,7 +295,7 @@ static double growth_rate(double chi)
     sphere_params(&p, 12);
     p.activity = 2.0;
     p.chi = chi;
-    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_NORMAL, 1e-5, 7));
     for (s = 0; s <= 60; s++) {
         if (s == 20 || s == 60) {
@@ -342,7 +345,7 @@ static void below_threshold_decays(void **state)
     (void)state;
     sphere_params(&p, 12);
     p.activity = 0.8 * skein_carpet_threshold_activity(&p);
-    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_NORMAL, 1e-3, 2));
     SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o0));
     for (s = 0; s < 60; s++)
@@ -357,7 +360,7 @@ static void swirl_z_turns_fluid_about_plus_z(void **state)
     skein_carpet_obs o;
     (void)state;
     sphere_params(&p, 12);
-    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_SWIRL_Z, 0.0, 0));
     SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
     assert_true(o.omega[2] > 0.0);
@@ -383,7 +386,7 @@ static void same_bits_for_any_thread_count(void **state)
             skip();
             return;
         }
-        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
         SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_RANDOM, 0.0, 11));
         for (s = 0; s < 3; s++)
             SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.05));
@@ -406,25 +409,25 @@ static void errors_are_reported(void **state)
     double u;
     (void)state;
     sphere_params(&p, 12);
-    assert_int_equal(skein_carpet_init(NULL, &p, &W), SKEIN_ERR_ARG);
+    assert_int_equal(skein_carpet_init(NULL, &p, SYS, SYS_LEN, &W), SKEIN_ERR_ARG);
     p.wall_rings = 1000;
-    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_LIMIT);
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_LIMIT);
     sphere_params(&p, 12);
     p.offset = 0.6;
-    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_GEOMETRY);
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_GEOMETRY);
     sphere_params(&p, 12);
     p.has_nucleus = 1;
     p.nucleus_radius = 0.3;
     p.nucleus_center[2] = 0.65; /* reaches into the carpet */
-    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_GEOMETRY);
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_GEOMETRY);
     sphere_params(&p, 12);
     p.viscosity = 0;
-    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_ARG);
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_ARG);
     sphere_params(&p, 12);
     p.upsample = SKEIN_CARPET_MAX_UPSAMPLE + 1;
-    assert_int_equal(skein_carpet_init(&C, &p, &W), SKEIN_ERR_ARG);
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_ARG);
     sphere_params(&p, 12);
-    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, &W));
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     assert_int_equal(skein_carpet_velocity(&C, 1, &u, &u, &u, &u, &u, &u), SKEIN_ERR_STATE);
     assert_int_equal(skein_carpet_step(&C, &W, 0.0), SKEIN_ERR_ARG);
     assert_int_equal(skein_carpet_set_polarity(&C, 99, 0.0, 0), SKEIN_ERR_ARG);
@@ -433,6 +436,139 @@ static void errors_are_reported(void **state)
     assert_int_equal(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_NORMAL, 0.0, 0), SKEIN_ERR_STATE);
     assert_true(skein_carpet_bytes() == sizeof(skein_carpet));
     assert_true(skein_carpet_work_bytes() == sizeof(skein_carpet_work));
+}
+
+/* ---- lifecycle: stability rule, time advance, state bytes, defects ------------------------ */
+
+static void stability_rule_is_the_kernels(void **state)
+{
+    skein_carpet_params p;
+    (void)state;
+    sphere_params(&p, 12);
+    p.restoring = 10.0;
+    SKEIN_ASSERT_NEAR(skein_carpet_max_dt(&p), 0.2, 1e-15);
+    p.dt = 0.2; /* k dt = 2: Heun's amplification of the restoring mode reaches 1 */
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_ARG);
+    p.dt = 0.19;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    assert_int_equal(skein_carpet_step(&C, &W, 0.2), SKEIN_ERR_ARG);
+    SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.19));
+    p.restoring = 0.0;
+    assert_true(skein_carpet_max_dt(&p) == HUGE_VAL);
+    /* a buffer below the run's system is refused */
+    sphere_params(&p, 12);
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, skein_carpet_system_doubles(&p) - 1, &W), SKEIN_ERR_ARG);
+    assert_true(skein_carpet_system_doubles(&p) == (size_t)(3 * 288) * (3 * 288));
+}
+
+/* advance: dt steps, the last one shortened, landing exactly on t_stop */
+static void advance_lands_on_t_stop(void **state)
+{
+    skein_carpet_params p;
+    (void)state;
+    sphere_params(&p, 8);
+    p.dt = 0.03;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    while (C.t < 0.1)
+        SKEIN_ASSERT_OK(skein_carpet_advance(&C, &W, 0.1));
+    assert_true(C.t == 0.1);
+    assert_int_equal(C.steps, 4);
+    assert_int_equal(skein_carpet_advance(&C, &W, 0.1), SKEIN_ERR_ARG);
+    /* 0.1 + 3 x 0.1 is not 0.4 in binary; the landing snaps it */
+    p.dt = 0.1;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    while (C.t < 0.3)
+        SKEIN_ASSERT_OK(skein_carpet_advance(&C, &W, 0.3));
+    assert_true(C.t == 0.3);
+    assert_int_equal(C.steps, 3);
+}
+
+/* save after 2 steps, 2 more steps; load into a fresh carpet, 2 more steps: same bits */
+static void state_save_load_resumes_exactly(void **state)
+{
+    static unsigned char buf[64 + 4 * 8 * 288];
+    static double pa[3][288];
+    skein_carpet_params p;
+    size_t len;
+    int s, i;
+    (void)state;
+    sphere_params(&p, 12);
+    p.activity = 3.0;
+    p.chi = 0.3;
+    p.initial = SKEIN_CARPET_INIT_RANDOM;
+    p.seed = 5;
+    p.dt = 0.05;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    len = skein_carpet_state_bytes(&C);
+    assert_true(len > 4 * 8 * 288 && len <= sizeof buf);
+    for (s = 0; s < 2; s++)
+        SKEIN_ASSERT_OK(skein_carpet_advance(&C, &W, 1.0));
+    SKEIN_ASSERT_OK(skein_carpet_save(&C, buf, len));
+    for (s = 0; s < 2; s++)
+        SKEIN_ASSERT_OK(skein_carpet_advance(&C, &W, 1.0));
+    for (i = 0; i < C.nw; i++) {
+        pa[0][i] = C.px[i];
+        pa[1][i] = C.py[i];
+        pa[2][i] = C.pz[i];
+    }
+    p.initial = SKEIN_CARPET_INIT_NORMAL; /* the loaded state replaces whatever init set */
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_load(&C, buf, len));
+    assert_int_equal(C.steps, 2);
+    for (s = 0; s < 2; s++)
+        SKEIN_ASSERT_OK(skein_carpet_advance(&C, &W, 1.0));
+    assert_int_equal(C.steps, 4);
+    for (i = 0; i < C.nw; i++)
+        assert_true(pa[0][i] == C.px[i] && pa[1][i] == C.py[i] && pa[2][i] == C.pz[i]);
+    /* errors: length, magic, version, grid, non-finite P; the state is left as it was */
+    assert_int_equal(skein_carpet_save(&C, buf, len - 1), SKEIN_ERR_ARG);
+    assert_int_equal(skein_carpet_load(&C, buf, len + 1), SKEIN_ERR_ARG);
+    SKEIN_ASSERT_OK(skein_carpet_save(&C, buf, len));
+    buf[0] ^= 1;
+    assert_int_equal(skein_carpet_load(&C, buf, len), SKEIN_ERR_FORMAT);
+    buf[0] ^= 1;
+    buf[4] ^= 2; /* version */
+    assert_int_equal(skein_carpet_load(&C, buf, len), SKEIN_ERR_FORMAT);
+    buf[4] ^= 2;
+    buf[8] ^= 1; /* nw */
+    assert_int_equal(skein_carpet_load(&C, buf, len), SKEIN_ERR_FORMAT);
+    buf[8] ^= 1;
+    {
+        double bad = NAN;
+        memcpy(buf + len - sizeof bad, &bad, sizeof bad);
+    }
+    assert_int_equal(skein_carpet_load(&C, buf, len), SKEIN_ERR_FORMAT);
+    assert_int_equal(C.steps, 4);
+    skein_carpet_deinit(&C);
+    assert_int_equal(skein_carpet_save(&C, buf, len), SKEIN_ERR_STATE);
+    assert_true(skein_carpet_state_bytes(&C) == 0);
+}
+
+/* swirl about z: P = n only at the two z poles, where it winds once (+1 vortices) */
+static void defects_of_a_swirl_are_its_poles(void **state)
+{
+    skein_carpet_params p;
+    skein_analysis_defects d;
+    int q;
+    (void)state;
+    sphere_params(&p, 16);
+    p.initial = SKEIN_CARPET_INIT_SWIRL_Z;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_defects(&C, &W, &d));
+    print_message("swirl_z defects: %d, (%.3f %.3f %.3f) (%.3f %.3f %.3f)\n", d.count, d.x[0][0], d.x[0][1],
+                  d.x[0][2], d.x[1][0], d.x[1][1], d.x[1][2]);
+    assert_int_equal(d.count, 2);
+    for (q = 0; q < 2; q++) {
+        assert_int_equal(d.index[q], 1);
+        assert_true(fabs(fabs(d.x[q][2]) - 1.0) < 1e-3 && hypot(d.x[q][0], d.x[q][1]) < 0.05);
+    }
+    assert_true(d.x[0][2] * d.x[1][2] < 0);
+    /* the normal bed has none */
+    p.initial = SKEIN_CARPET_INIT_NORMAL;
+    p.perturbation = 0.0;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_defects(&C, &W, &d));
+    assert_int_equal(d.count, 0);
 }
 
 int main(void)
@@ -451,6 +587,10 @@ int main(void)
         cmocka_unit_test(swirl_z_turns_fluid_about_plus_z),
         cmocka_unit_test(same_bits_for_any_thread_count),
         cmocka_unit_test(errors_are_reported),
+        cmocka_unit_test(stability_rule_is_the_kernels),
+        cmocka_unit_test(advance_lands_on_t_stop),
+        cmocka_unit_test(state_save_load_resumes_exactly),
+        cmocka_unit_test(defects_of_a_swirl_are_its_poles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

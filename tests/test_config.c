@@ -9,6 +9,7 @@
 #include <cmocka.h>
 #include "skein.h"
 #include "config.h"
+#include "model.h"
 #include "skein_test.h"
 
 static skein_cfg a, b;
@@ -70,11 +71,38 @@ static void error_names_line_and_range(void **state)
     assert_string_equal(err, "x.ini:4: [run] gmres_tol = 2: out of range (allowed (0, 1))");
 }
 
+/* One source of defaults: a [carpet] config that sets nothing gives the kernel's
+ * skein_carpet_params_default for every [carpet] key (and for [run] dt and seed, which the
+ * carpet takes). A new [carpet] key changes sizeof(skein_cfg_carpet) and must be added here. */
+static void carpet_ini_defaults_are_the_kernels(void **state)
+{
+    char err[SKEIN_CFG_ERR_MAX];
+    skein_carpet_params k, h;
+    (void)state;
+    assert_int_equal(sizeof(skein_cfg_carpet), 8 * sizeof(double)); /* 5 reals, nodes, initial, perturbation */
+    assert_int_equal(skein_cfg_load_string("c.ini", "[periphery]\nshape = sphere\n[carpet]\n", &a, err, sizeof err), 0);
+    skein_carpet_params_default(&k);
+    assert_int_equal(skein_tool_carpet_params(&a, &h, err, sizeof err), 0);
+    assert_true(h.density == k.density);
+    assert_true(h.activity == k.activity);
+    assert_true(h.restoring == k.restoring);
+    assert_true(h.chi == k.chi);
+    assert_true(h.offset == k.offset);
+    assert_int_equal(h.wall_rings, k.wall_rings);           /* nodes */
+    assert_int_equal(a.carpet.nodes, 2L * k.wall_rings * k.wall_rings);
+    assert_int_equal(h.initial, k.initial);
+    assert_true(h.perturbation == k.perturbation);
+    assert_true(h.dt == k.dt);
+    assert_true(h.seed == k.seed);
+    assert_true(h.viscosity == k.viscosity);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(write_then_load_is_identity),
         cmocka_unit_test(defaults_parse_and_match_help),
+        cmocka_unit_test(carpet_ini_defaults_are_the_kernels),
         cmocka_unit_test(error_names_line_and_range),
     };
     return cmocka_run_group_tests_name("config", tests, 0, 0);

@@ -92,13 +92,13 @@ static const key keys[] = {
     {S_NUCLEUS, "center", K_VEC3, OFF(skein_cfg_nucleus, center), "0 0 0", -1e9, 1e9, 0, 0, 0, 0, "centre of the no-slip nucleus sphere"},
     {S_NUCLEUS, "radius", K_REAL, OFF(skein_cfg_nucleus, radius), "1", 0, 1e9, 1, 0, 0, 0, "nucleus radius"},
     {S_NUCLEUS, "nodes", K_INT, OFF(skein_cfg_nucleus, nodes), "400", 1, 1e9, 0, 0, 0, 0, "nucleus quadrature nodes"},
-    /* [carpet] */
+    /* [carpet]: defaults are skein_carpet_params_default's (tests/test_config.c checks each) */
     {S_CARPET, "density", K_REAL, OFF(skein_cfg_carpet, density), "1", 0, 1e12, 1, 0, 0, 0, "areal MT density rho"},
     {S_CARPET, "activity", K_REAL, OFF(skein_cfg_carpet, activity), "1", -1e12, 1e12, 0, 0, 0, 0, "motor forcing sigma0"},
     {S_CARPET, "restoring", K_REAL, OFF(skein_cfg_carpet, restoring), "1", 0, 1e12, 0, 0, 0, 0, "restoring torque rate k (T0 = k P x n)"},
     {S_CARPET, "chi", K_REAL, OFF(skein_cfg_carpet, chi), "0", -1e12, 1e12, 0, 0, 0, 0, "rod-response coefficient chi"},
     {S_CARPET, "offset", K_REAL, OFF(skein_cfg_carpet, offset), "0.1", 0, 1e9, 1, 0, 0, 0, "MT length: forcing surface S this far inside the wall"},
-    {S_CARPET, "nodes", K_INT, OFF(skein_cfg_carpet, nodes), "1200", 1, 1e9, 0, 0, 0, 0, "wall quadrature nodes of the carpet"},
+    {S_CARPET, "nodes", K_INT, OFF(skein_cfg_carpet, nodes), "1152", 1, 1e9, 0, 0, 0, 0, "wall quadrature nodes of the carpet (the nearest ring grid of 2 r^2 nodes is used)"},
     {S_CARPET, "initial", K_ENUM, OFF(skein_cfg_carpet, initial), "normal", 0, 0, 0, 0, "normal|random|swirl_x|swirl_y|swirl_z", 0, "initial polarity field"},
     {S_CARPET, "perturbation", K_REAL, OFF(skein_cfg_carpet, perturbation), "0.01", 0, 1, 0, 0, 0, 0, "amplitude of the initial perturbation of P"},
     /* [output] */

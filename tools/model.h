@@ -43,4 +43,10 @@ const skein_model_ops *skein_tool_model_for(const skein_cfg *cfg);
 extern const skein_model_ops skein_model_cell;   /* fibers + point forces + wall (model_cell.c) */
 extern const skein_model_ops skein_model_carpet;
 
+/* The kernel parameters of a [carpet] config (tools/model_carpet.c): [periphery] shape and
+ * axes, [fluid] viscosity, the [carpet] and [nucleus] keys, [run] dt and seed. Node counts
+ * go to the nearest ring grid (2 r^2 nodes). 0, or 2 with a message (no closed wall, a count
+ * above the build's maximum, restoring x dt >= 2). */
+int skein_tool_carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char *err, size_t errlen);
+
 #endif

@@ -7,7 +7,6 @@
  * flow_NNNNNN.vtp (velocity on up to three planes through the centre: z = 0, y = 0, x = 0).
  * The wall is the [periphery] surface times [periphery] offset, as in the fiber model. */
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,6 +19,7 @@
 typedef struct carpet_model {
     skein_carpet *c;
     skein_carpet_work *ws;
+    double *system; /* the dense LU, sized for this run */
     skein_carpet_obs obs;
     double dt;
     int vtk_binary;
@@ -36,17 +36,29 @@ static void cm_destroy(void *self)
     skein_carpet_deinit(m->c);
     free(m->c);
     free(m->ws);
+    free(m->system);
     free(m);
 }
 
+/* The ring grid (2 r^2 nodes) nearest to the requested node count. */
 static int rings_for(long nodes)
 {
-    int r = (int)floor(sqrt((double)nodes / 2.0) + 1e-9);
+    int r = (int)floor(sqrt((double)nodes / 2.0) + 0.5);
     return r < 4 ? 4 : r;
 }
 
-/* Carpet parameters from the config: 0, or 2 with a message. */
-static int carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char *err, size_t errlen)
+static int carpet_init_kind(int cfg_kind)
+{
+    switch (cfg_kind) {
+    case SKEIN_CFG_CARPET_RANDOM: return SKEIN_CARPET_INIT_RANDOM;
+    case SKEIN_CFG_CARPET_SWIRL_X: return SKEIN_CARPET_INIT_SWIRL_X;
+    case SKEIN_CFG_CARPET_SWIRL_Y: return SKEIN_CARPET_INIT_SWIRL_Y;
+    case SKEIN_CFG_CARPET_SWIRL_Z: return SKEIN_CARPET_INIT_SWIRL_Z;
+    default: return SKEIN_CARPET_INIT_NORMAL;
+    }
+}
+
+int skein_tool_carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char *err, size_t errlen)
 {
     const skein_cfg_periphery *w = &cfg->periphery;
     int k;
@@ -78,6 +90,15 @@ static int carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char *err
     p->restoring = cfg->carpet.restoring;
     p->chi = cfg->carpet.chi;
     p->offset = cfg->carpet.offset;
+    p->initial = carpet_init_kind(cfg->carpet.initial);
+    p->perturbation = cfg->carpet.perturbation;
+    p->seed = (unsigned long)cfg->run.seed;
+    p->dt = cfg->run.dt;
+    if (!(p->dt < skein_carpet_max_dt(p))) {
+        snprintf(err, errlen, "%s: [run] dt = %g with [carpet] restoring = %g: the explicit Heun step needs "
+                 "restoring x dt < 2 (use dt < %g)", cfg->path, p->dt, p->restoring, skein_carpet_max_dt(p));
+        return 2;
+    }
     if (cfg->has_nucleus) {
         p->has_nucleus = 1;
         for (k = 0; k < 3; k++)
@@ -93,35 +114,25 @@ static int carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char *err
     return 0;
 }
 
-static int carpet_init_kind(int cfg_kind)
-{
-    switch (cfg_kind) {
-    case SKEIN_CFG_CARPET_RANDOM: return SKEIN_CARPET_INIT_RANDOM;
-    case SKEIN_CFG_CARPET_SWIRL_X: return SKEIN_CARPET_INIT_SWIRL_X;
-    case SKEIN_CFG_CARPET_SWIRL_Y: return SKEIN_CARPET_INIT_SWIRL_Y;
-    case SKEIN_CFG_CARPET_SWIRL_Z: return SKEIN_CARPET_INIT_SWIRL_Z;
-    default: return SKEIN_CARPET_INIT_NORMAL;
-    }
-}
-
 /* Build the carpet of a config at t = 0 (shared by run and sample). */
-static int carpet_build(const skein_cfg *cfg, skein_carpet **pc, skein_carpet_work **pw, char *err, size_t errlen)
+static int carpet_build(const skein_cfg *cfg, carpet_model *m, char *err, size_t errlen)
 {
     skein_carpet_params p;
     skein_status st;
-    int rc = carpet_params(cfg, &p, err, errlen);
-    *pc = NULL;
-    *pw = NULL;
+    size_t nsys;
+    int rc = skein_tool_carpet_params(cfg, &p, err, errlen);
     if (rc)
         return rc;
-    *pc = calloc(1, sizeof **pc); /* lazily zeroed pages: only the used part of the LU is touched */
-    *pw = calloc(1, sizeof **pw);
-    if (!*pc || !*pw) {
+    nsys = skein_carpet_system_doubles(&p);
+    m->c = calloc(1, sizeof *m->c);
+    m->ws = calloc(1, sizeof *m->ws);
+    m->system = malloc(sizeof(double) * nsys);
+    if (!m->c || !m->ws || !m->system) {
         snprintf(err, errlen, "%s: out of memory for the carpet (%.0f MB)", cfg->path,
-                 (double)(sizeof **pc + sizeof **pw) / 1e6);
+                 (double)(sizeof *m->c + sizeof *m->ws + sizeof(double) * nsys) / 1e6);
         return 1;
     }
-    st = skein_carpet_init(*pc, &p, *pw);
+    st = skein_carpet_init(m->c, &p, m->system, nsys, m->ws);
     if (st == SKEIN_ERR_GEOMETRY) {
         snprintf(err, errlen, "%s: [carpet] offset = %g / [nucleus]: bad geometry (offset must be below half the "
                  "smallest radius of curvature of the wall; the nucleus must lie inside the forcing surface with a "
@@ -135,12 +146,6 @@ static int carpet_build(const skein_cfg *cfg, skein_carpet **pc, skein_carpet_wo
     if (st != SKEIN_OK) {
         snprintf(err, errlen, "%s: carpet setup failed: %s", cfg->path, skein_status_str(st));
         return 1;
-    }
-    st = skein_carpet_set_polarity(*pc, carpet_init_kind(cfg->carpet.initial), cfg->carpet.perturbation,
-                                   (unsigned long)cfg->run.seed);
-    if (st != SKEIN_OK) {
-        snprintf(err, errlen, "%s: [carpet] initial: %s", cfg->path, skein_status_str(st));
-        return 2;
     }
     return 0;
 }
@@ -165,14 +170,7 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
         snprintf(err, errlen, "%s: out of memory", cfg->path);
         return 1;
     }
-    if (cfg->carpet.restoring * cfg->run.dt >= 2.0) {
-        snprintf(err, errlen, "%s: [run] dt = %g with [carpet] restoring = %g: the explicit Heun step needs "
-                 "restoring x dt < 2 (use dt < %g)", cfg->path, cfg->run.dt, cfg->carpet.restoring,
-                 2.0 / cfg->carpet.restoring);
-        free(m);
-        return 2;
-    }
-    rc = carpet_build(cfg, &m->c, &m->ws, err, errlen);
+    rc = carpet_build(cfg, m, err, errlen);
     if (rc) {
         cm_destroy(m);
         return rc;
@@ -198,21 +196,13 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
 static skein_status cm_step(void *self, double t_stop, char *err, size_t errlen)
 {
     carpet_model *m = (carpet_model *)self;
-    double dt = m->dt;
-    skein_status st;
-    if (m->c->t + dt > t_stop)
-        dt = t_stop - m->c->t;
-    if (!(dt > 0))
-        dt = m->dt;
-    st = skein_carpet_step(m->c, m->ws, dt);
+    skein_status st = skein_carpet_advance(m->c, m->ws, t_stop);
     if (st != SKEIN_OK) {
-        snprintf(err, errlen, "step %ld, t = %.9g, dt = %.3g: carpet step: %s%s", m->c->steps, m->c->t, dt,
-                 skein_status_str(st),
+        snprintf(err, errlen, "step %ld, t = %.9g, dt = %.3g, t_stop = %.9g: carpet step: %s%s", m->c->steps,
+                 m->c->t, m->dt, t_stop, skein_status_str(st),
                  st == SKEIN_ERR_NO_CONVERGENCE ? " (chi fixed point; lower [carpet] chi or dt)" : "");
         return st;
     }
-    if (fabs(m->c->t - t_stop) < 1e-12 * (1.0 + fabs(t_stop)))
-        m->c->t = t_stop; /* land exactly on output times */
     return SKEIN_OK;
 }
 
@@ -228,86 +218,37 @@ static double tilt_at(const skein_carpet *c, int i)
     return sqrt(tx * tx + ty * ty + tz * tz);
 }
 
-/* Polarity defects: local minima of the tangential polarity |P - (n.P) n| over the ring grid
- * (neighbours: +-1 azimuth on the ring, the nearest azimuths on the adjacent rings, across
- * the pole for the first and last ring), the two deepest kept. Writes up to max_out node
- * indices sorted by depth; returns the count. */
-static int find_defects(const skein_carpet *c, int *out, int max_out)
+/* The kernel's defects (skein_carpet_defects), at most two, as points; 0 or a message. */
+static int carpet_defects(carpet_model *m, double pts[6], double pmag[2], int *count, char *err, size_t errlen)
 {
-    int i, j, n = 0, k;
-    double dv[64];
-    int di[64];
-    for (i = 0; i < c->nt; i++)
-        for (j = 0; j < c->np; j++) {
-            int me = i * c->np + j, ok = 1, di_, dj;
-            double t = tilt_at(c, me);
-            for (di_ = -1; di_ <= 1 && ok; di_++)
-                for (dj = -1; dj <= 1 && ok; dj++) {
-                    int ii = i + di_, jj = j + dj;
-                    if (di_ == 0 && dj == 0)
-                        continue;
-                    if (ii < 0 || ii >= c->nt) { /* across the pole */
-                        ii = ii < 0 ? 0 : c->nt - 1;
-                        jj = jj + c->np / 2;
-                    }
-                    jj = ((jj % c->np) + c->np) % c->np;
-                    if (tilt_at(c, ii * c->np + jj) < t)
-                        ok = 0;
-                }
-            if (ok && n < 64) {
-                dv[n] = t;
-                di[n] = me;
-                n++;
-            }
-        }
-    /* sort by depth (insertion; n is small) */
-    for (i = 1; i < n; i++)
-        for (k = i; k > 0 && dv[k] < dv[k - 1]; k--) {
-            double tv = dv[k];
-            int ti = di[k];
-            dv[k] = dv[k - 1];
-            di[k] = di[k - 1];
-            dv[k - 1] = tv;
-            di[k - 1] = ti;
-        }
-    /* the deepest, then the deepest of those at least half the smallest semi-axis from the
-     * ones kept (on an axisymmetric state a whole polar ring ties: keep one per pole) */
-    {
-        const double *a = c->par.axes;
-        double sep = 0.5 * (a[0] < a[1] ? (a[0] < a[2] ? a[0] : a[2]) : (a[1] < a[2] ? a[1] : a[2]));
-        int kept = 0;
-        for (i = 0; i < n && kept < max_out; i++) {
-            int q, far = 1;
-            for (q = 0; q < kept; q++) {
-                double dx = c->wx[di[i]] - c->wx[out[q]], dy = c->wy[di[i]] - c->wy[out[q]],
-                       dz = c->wz[di[i]] - c->wz[out[q]];
-                if (dx * dx + dy * dy + dz * dz < sep * sep)
-                    far = 0;
-            }
-            if (far)
-                out[kept++] = di[i];
-        }
-        return kept;
+    skein_analysis_defects d;
+    skein_status st = skein_carpet_defects(m->c, m->ws, &d);
+    int q;
+    *count = 0;
+    if (st != SKEIN_OK && st != SKEIN_ERR_LIMIT) {
+        snprintf(err, errlen, "step %ld, t = %.9g: carpet defects: %s", m->c->steps, m->c->t, skein_status_str(st));
+        return 1;
     }
+    for (q = 0; q < d.count && q < 2; q++) {
+        memcpy(pts + 3 * q, d.x[q], sizeof d.x[q]);
+        pmag[q] = d.pmag[q];
+    }
+    *count = q;
+    return 0;
 }
 
 static int cm_row(void *self, char *buf, size_t len)
 {
     carpet_model *m = (carpet_model *)self;
     const skein_carpet_obs *o = &m->obs;
-    char tmp[64];
-    int d[2], nd, k, q;
-    if (cm_observe(m, tmp, sizeof tmp) != 0)
+    char tmp[160];
+    double pts[6], pmag[2];
+    int nd, k, q;
+    if (cm_observe(m, tmp, sizeof tmp) != 0 || carpet_defects(m, pts, pmag, &nd, tmp, sizeof tmp) != 0)
         return -1;
-    nd = m->c->ready ? find_defects(m->c, d, 2) : 0;
-    for (q = 0; q < 2; q++) {
-        if (q < nd && o->mean_tilt > 1e-3) {
-            m->defect[q][0] = m->c->wx[d[q]];
-            m->defect[q][1] = m->c->wy[d[q]];
-            m->defect[q][2] = m->c->wz[d[q]];
-        } else
-            m->defect[q][0] = m->defect[q][1] = m->defect[q][2] = NAN;
-    }
+    for (q = 0; q < 2; q++)
+        for (k = 0; k < 3; k++)
+            m->defect[q][k] = q < nd ? pts[3 * q + k] : NAN;
     k = snprintf(buf, len,
                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,0,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
@@ -385,20 +326,6 @@ static int frame_path(char *path, size_t len, const char *dir, const char *stem,
     return 0;
 }
 
-static int inside_cell(const skein_carpet *c, double x, double y, double z)
-{
-    const double *a = c->par.axes;
-    double e = (x / a[0]) * (x / a[0]) + (y / a[1]) * (y / a[1]) + (z / a[2]) * (z / a[2]);
-    if (!(e < 1.0))
-        return 0;
-    if (c->par.has_nucleus) {
-        double dx = x - c->par.nucleus_center[0], dy = y - c->par.nucleus_center[1], dz = z - c->par.nucleus_center[2];
-        if (dx * dx + dy * dy + dz * dz <= c->par.nucleus_radius * c->par.nucleus_radius)
-            return 0;
-    }
-    return 1;
-}
-
 static int write_flow(carpet_model *m, const char *path, char *err, size_t errlen)
 {
     const skein_carpet *c = m->c;
@@ -433,7 +360,7 @@ static int write_flow(carpet_model *m, const char *path, char *err, size_t errle
                     q[1] = a * c->par.axes[1];
                     q[2] = b * c->par.axes[2];
                 }
-                if (!inside_cell(c, q[0], q[1], q[2]))
+                if (!skein_carpet_in_fluid(c, q[0], q[1], q[2]))
                     continue;
                 x[n] = q[0];
                 y[n] = q[1];
@@ -488,7 +415,7 @@ static int cm_frame(void *self, const char *frames_dir, long index, char *err, s
            *G = malloc(sizeof(double) * 3 * (size_t)n), *Fb = malloc(sizeof(double) * 3 * (size_t)n),
            *S = malloc(sizeof(double) * 3 * (size_t)n);
     double *data[5];
-    int rc = -1, d[2], nd, q;
+    int rc = -1, nd;
     if (!P || !T || !G || !Fb || !S) {
         snprintf(err, errlen, "%s: out of memory for frame %ld", frames_dir, index);
         goto done;
@@ -522,13 +449,8 @@ static int cm_frame(void *self, const char *frames_dir, long index, char *err, s
     {
         double pts[6], depth[2];
         skein_vtk_poly poly;
-        nd = find_defects(c, d, 2);
-        for (q = 0; q < nd; q++) {
-            pts[3 * q] = c->wx[d[q]];
-            pts[3 * q + 1] = c->wy[d[q]];
-            pts[3 * q + 2] = c->wz[d[q]];
-            depth[q] = tilt_at(c, d[q]);
-        }
+        if (carpet_defects(m, pts, depth, &nd, err, errlen) != 0)
+            goto done;
         skein_vtk_poly_init(&poly);
         poly.n_points = nd;
         poly.points = pts;
@@ -599,67 +521,20 @@ done:
     return rc;
 }
 
-/* Checkpoint payload: header, then P (3 nw doubles) and the fixed-point warm start. */
-#define CM_MAGIC 0x534b4350u /* "SKCP" */
-typedef struct cm_state_header {
-    uint32_t magic, version;
-    int32_t nw, pad;
-    double t, dt;
-    int64_t steps;
-} cm_state_header;
-
+/* Checkpoint payload: the kernel's saved state (skein_carpet_save); framing is run.c's. */
 static size_t cm_state_bytes(const void *self)
 {
-    const carpet_model *m = (const carpet_model *)self;
-    return sizeof(cm_state_header) + sizeof(double) * 4 * (size_t)m->c->nw;
+    return skein_carpet_state_bytes(((const carpet_model *)self)->c);
 }
 
 static int cm_save(const void *self, unsigned char *buf, size_t len)
 {
-    const carpet_model *m = (const carpet_model *)self;
-    const skein_carpet *c = m->c;
-    size_t nb = sizeof(double) * (size_t)c->nw;
-    cm_state_header h;
-    if (len != cm_state_bytes(self))
-        return -1;
-    memset(&h, 0, sizeof h);
-    h.magic = CM_MAGIC;
-    h.version = 1;
-    h.nw = c->nw;
-    h.t = c->t;
-    h.dt = m->dt;
-    h.steps = c->steps;
-    memcpy(buf, &h, sizeof h);
-    memcpy(buf + sizeof h, c->px, nb);
-    memcpy(buf + sizeof h + nb, c->py, nb);
-    memcpy(buf + sizeof h + 2 * nb, c->pz, nb);
-    memcpy(buf + sizeof h + 3 * nb, c->epp, nb);
-    return 0;
+    return skein_carpet_save(((const carpet_model *)self)->c, buf, len) == SKEIN_OK ? 0 : -1;
 }
 
 static int cm_load(void *self, const unsigned char *buf, size_t len)
 {
-    carpet_model *m = (carpet_model *)self;
-    skein_carpet *c = m->c;
-    size_t nb = sizeof(double) * (size_t)c->nw;
-    cm_state_header h;
-    int i;
-    if (len != cm_state_bytes(self) || len < sizeof h)
-        return -1;
-    memcpy(&h, buf, sizeof h);
-    if (h.magic != CM_MAGIC || h.version != 1 || h.nw != c->nw || !isfinite(h.t))
-        return -1;
-    memcpy(c->px, buf + sizeof h, nb);
-    memcpy(c->py, buf + sizeof h + nb, nb);
-    memcpy(c->pz, buf + sizeof h + 2 * nb, nb);
-    memcpy(c->epp, buf + sizeof h + 3 * nb, nb);
-    for (i = 0; i < c->nw; i++)
-        if (!isfinite(c->px[i]) || !isfinite(c->py[i]) || !isfinite(c->pz[i]) || !isfinite(c->epp[i]))
-            return -1;
-    c->t = h.t;
-    c->steps = (long)h.steps;
-    c->solved = 0;
-    return 0;
+    return skein_carpet_load(((carpet_model *)self)->c, buf, len) == SKEIN_OK ? 0 : -1;
 }
 
 static int cm_sample(void *self, size_t n, const double *x, const double *y, const double *z, double *ux,
@@ -670,7 +545,7 @@ static int cm_sample(void *self, size_t n, const double *x, const double *y, con
     size_t k;
     *bad = -1;
     for (k = 0; k < n; k++)
-        if (!inside_cell(m->c, x[k], y[k], z[k])) {
+        if (!skein_carpet_in_fluid(m->c, x[k], y[k], z[k])) {
             *bad = (long)k;
             snprintf(err, errlen, "point (%.17g, %.17g, %.17g) is not in the fluid (outside the wall or inside the "
                      "nucleus)", x[k], y[k], z[k]);

@@ -39,6 +39,9 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
         return SKEIN_ERR_ARG;
     if (!c->ready)
         return SKEIN_ERR_STATE;
+    /* the solution is a function of (P, warm start): keeping the warm start lets a loaded
+     * state recompute the same bits (skein_carpet_save) */
+    memcpy(c->epp_in, c->epp, sizeof(double) * c->nw);
     if (c->par.chi == 0.0 || c->par.density == 0.0) {
         for (i = 0; i < c->nw; i++)
             c->epp[i] = 0.0;
@@ -121,7 +124,7 @@ skein_status skein_carpet_step(skein_carpet *c, skein_carpet_work *ws, double dt
 {
     skein_status st;
     double *k2x = ws ? ws->ux : NULL, *k2y = ws ? ws->uy : NULL, *k2z = ws ? ws->uz : NULL;
-    if (!c || !ws || !(dt > 0) || !isfinite(dt))
+    if (!c || !ws || !(dt > 0) || !isfinite(dt) || !(dt < skein_carpet_max_dt(&c->par)))
         return SKEIN_ERR_ARG;
     if (!c->ready)
         return SKEIN_ERR_STATE;
@@ -151,6 +154,25 @@ skein_status skein_carpet_step(skein_carpet *c, skein_carpet_work *ws, double dt
     c->t += dt;
     c->steps++;
     return SKEIN_OK;
+}
+
+skein_status skein_carpet_advance(skein_carpet *c, skein_carpet_work *ws, double t_stop)
+{
+    skein_status st;
+    double dt;
+    if (!c || !ws || !isfinite(t_stop))
+        return SKEIN_ERR_ARG;
+    if (!c->ready)
+        return SKEIN_ERR_STATE;
+    if (!(t_stop > c->t))
+        return SKEIN_ERR_ARG;
+    dt = c->par.dt;
+    if (c->t + dt > t_stop)
+        dt = t_stop - c->t;
+    st = skein_carpet_step(c, ws, dt);
+    if (st == SKEIN_OK && fabs(c->t - t_stop) < 1e-12 * (1.0 + fabs(t_stop)))
+        c->t = t_stop; /* land exactly on output times */
+    return st;
 }
 
 skein_status skein_carpet_observe(skein_carpet *c, skein_carpet_work *ws, skein_carpet_obs *o)

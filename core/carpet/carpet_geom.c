@@ -15,7 +15,7 @@ void skein_carpet_params_default(skein_carpet_params *p)
     memset(p, 0, sizeof *p);
     p->shape = SKEIN_CARPET_SPHERE;
     p->axes[0] = p->axes[1] = p->axes[2] = 1.0;
-    p->wall_rings = 16;
+    p->wall_rings = 24;
     p->viscosity = 1.0;
     p->density = 1.0;
     p->activity = 1.0;
@@ -33,6 +33,27 @@ void skein_carpet_params_default(skein_carpet_params *p)
     p->filter = 2.0 / 3.0;
     p->fixed_point_tol = 1e-10;
     p->fixed_point_max = 50;
+    p->dt = 0.01;
+    p->initial = SKEIN_CARPET_INIT_NORMAL;
+    p->perturbation = 0.01;
+    p->seed = 1;
+}
+
+double skein_carpet_max_dt(const skein_carpet_params *p)
+{
+    if (!p || !(p->restoring > 0))
+        return HUGE_VAL;
+    return 2.0 / p->restoring;
+}
+
+size_t skein_carpet_system_doubles(const skein_carpet_params *p)
+{
+    size_t nw, nn;
+    if (!p || p->wall_rings < 0 || p->nucleus_rings < 0)
+        return 0;
+    nw = 2 * (size_t)p->wall_rings * (size_t)p->wall_rings;
+    nn = p->has_nucleus ? 2 * (size_t)p->nucleus_rings * (size_t)p->nucleus_rings : 0;
+    return SKEIN_CARPET_SYSTEM_DOUBLES(nw, nn);
 }
 
 size_t skein_carpet_bytes(void) { return sizeof(skein_carpet); }
@@ -246,7 +267,8 @@ static skein_status build_fine(skein_carpet *c)
     return SKEIN_OK;
 }
 
-skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, skein_carpet_work *ws)
+skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, double *system, size_t system_len,
+                               skein_carpet_work *ws)
 {
     static const double zero3[3] = {0, 0, 0};
     double H[SKEIN_MAX_CARPET_NODES], K[SKEIN_MAX_CARPET_NODES];
@@ -254,9 +276,12 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, sk
     assemble_ctx actx;
     skein_status st;
     int i, nt, ntn;
-    if (!c || !p || !ws)
+    if (!c || !p || !ws || !system)
         return SKEIN_ERR_ARG;
     c->ready = 0;
+    if (!(p->dt > 0) || !(p->dt < skein_carpet_max_dt(p)) || !(p->perturbation >= 0) ||
+        p->initial < SKEIN_CARPET_INIT_NORMAL || p->initial > SKEIN_CARPET_INIT_SWIRL_Z)
+        return SKEIN_ERR_ARG;
     if (!(p->viscosity > 0) || !(p->offset > 0) || !(p->density >= 0) || !(p->restoring >= 0) ||
         !(p->axes[0] > 0 && p->axes[1] > 0 && p->axes[2] > 0) || p->wall_rings < 4 ||
         p->upsample < 1 || p->upsample > SKEIN_CARPET_MAX_UPSAMPLE || !(p->source_distance > 0) ||
@@ -270,8 +295,10 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, sk
     if (nt > SKEIN_CARPET_RINGS_CAP || ntn > SKEIN_CARPET_RINGS_CAP || 2L * nt * nt > SKEIN_MAX_CARPET_NODES ||
         2L * ntn * ntn > SKEIN_MAX_NUCLEUS_NODES)
         return SKEIN_ERR_LIMIT;
-    /* no memset of c: the dense block is large, and only its used n^2 part is written */
+    if (system_len < skein_carpet_system_doubles(p))
+        return SKEIN_ERR_ARG;
     c->par = *p;
+    c->lu = system;
     c->nnt = c->nnp = c->nn = 0;
     c->solved = c->fp_iters = 0;
     c->t = 0.0;
@@ -363,13 +390,15 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, sk
     if (st != SKEIN_OK)
         return st;
     c->ready = 1;
-    return skein_carpet_set_polarity(c, SKEIN_CARPET_INIT_NORMAL, 0.0, 0);
+    return skein_carpet_set_polarity(c, p->initial, p->perturbation, p->seed);
 }
 
 void skein_carpet_deinit(skein_carpet *c)
 {
-    if (c)
+    if (c) {
         c->ready = 0;
+        c->lu = NULL;
+    }
 }
 
 static double lcg01(unsigned long long *s)
@@ -456,7 +485,7 @@ skein_status skein_carpet_set_polarity(skein_carpet *c, int kind, double perturb
         c->px[i] = vx / m;
         c->py[i] = vy / m;
         c->pz[i] = vz / m;
-        c->epp[i] = 0.0;
+        c->epp[i] = c->epp_in[i] = 0.0;
     }
     c->t = 0.0;
     c->steps = 0;
