@@ -34,6 +34,14 @@ int skein_cmd_info(int argc, char **argv)
         total += (double)f->bytes;
     }
     printf("  %-28s %14.0f  %10.1f\n", "total", total, total / 1048576.0);
+    {
+        /* buffers sized by the run, not the build: the carpet's dense LU */
+        const double paper = 8.0 * (double)SKEIN_CARPET_SYSTEM_DOUBLES(2738, 882);
+        const double full = 8.0 * (double)SKEIN_CARPET_SYSTEM_MAX;
+        printf("per-run buffers (allocated for the run's counts, not in the total):\n");
+        printf("  %-28s (3 (Nw + Nn))^2 doubles: %.1f MiB at 2738 + 882 nodes, %.1f MiB at this build's maximum\n",
+               "carpet dense system", paper / 1048576.0, full / 1048576.0);
+    }
     printf("(static sizes for the compile-time maxima; the pages a run touches scale with its\n"
            " actual counts: 800 fibers x 32 nodes in a 2048-node wall peak at ~137 MB)\n");
     return SKEIN_EXIT_OK;

@@ -23,17 +23,26 @@ size_t skein_carpet_state_bytes(const skein_carpet *c)
     return sizeof(state_header) + sizeof(double) * 4 * (size_t)c->nw;
 }
 
-skein_status skein_carpet_save(const skein_carpet *c, void *buf, size_t len)
+/* The statuses save and load share: arguments, lifecycle, exact length. */
+static skein_status check_buffer(const skein_carpet *c, const void *buf, size_t len)
 {
-    unsigned char *b = (unsigned char *)buf;
-    size_t nb;
-    state_header h;
     if (!c || !buf)
         return SKEIN_ERR_ARG;
     if (!c->ready)
         return SKEIN_ERR_STATE;
     if (len != skein_carpet_state_bytes(c))
         return SKEIN_ERR_ARG;
+    return SKEIN_OK;
+}
+
+skein_status skein_carpet_save(const skein_carpet *c, void *buf, size_t len)
+{
+    unsigned char *b = (unsigned char *)buf;
+    size_t nb;
+    state_header h;
+    skein_status st = check_buffer(c, buf, len);
+    if (st != SKEIN_OK)
+        return st;
     nb = sizeof(double) * (size_t)c->nw;
     memset(&h, 0, sizeof h);
     h.magic = STATE_MAGIC;
@@ -67,12 +76,9 @@ skein_status skein_carpet_load(skein_carpet *c, const void *buf, size_t len)
     const unsigned char *b = (const unsigned char *)buf;
     size_t nb;
     state_header h;
-    if (!c || !buf)
-        return SKEIN_ERR_ARG;
-    if (!c->ready)
-        return SKEIN_ERR_STATE;
-    if (len != skein_carpet_state_bytes(c))
-        return SKEIN_ERR_ARG;
+    skein_status st = check_buffer(c, buf, len);
+    if (st != SKEIN_OK)
+        return st;
     memcpy(&h, b, sizeof h);
     if (h.magic != STATE_MAGIC || h.version != SKEIN_CARPET_STATE_VERSION || h.nw != c->nw || !isfinite(h.t) ||
         h.steps < 0 || !all_finite(b + sizeof h, 4 * (size_t)c->nw))
