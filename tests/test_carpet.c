@@ -11,6 +11,7 @@
 #include "skein.h"
 #include "skein_port.h"
 #include "skein_test.h"
+#include "carpet_swirl.h"
 
 #define PI_ 3.14159265358979323846
 
@@ -571,6 +572,41 @@ static void defects_of_a_swirl_are_its_poles(void **state)
     assert_int_equal(d.count, 0);
 }
 
+/* Issue 15's closed form (tests/carpet_swirl.h) at rings 20 + 11: the l = 1 amplitude at
+ * 2% of c off the nucleus, in the carpet and 1% of R off the wall, and the nucleus torque.
+ * Inside the carpet the error is the ring grid's quadrature of the swirl's own l = 1 content
+ * (its defects sit at the z poles, off the grid poles): the solver adds less than 10% to it.
+ * Paper-size numbers: docs/validation.md (bench_carpet_swirl). */
+static void swirl_with_held_nucleus_matches_closed_form(void **state)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    const cs_exact e = cs_closed_form(1.0, 0.1, 0.3, 1.0, 1.0);
+    const double rs[4] = {1.02 * 0.3, 0.6, 0.95, 0.99};
+    double q = 0.0, eq, err[4], et;
+    int i, k;
+    (void)state;
+    cs_params(&p, 20, 11, 0.1, 0.3, 3);
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    for (k = 0; k < 4; k++) {
+        double num = 0.0, ex = cs_amplitude_exact(&e, rs[k]);
+        SKEIN_ASSERT_OK(cs_amplitude(&C, rs[k], &num));
+        err[k] = fabs(num / ex - 1.0);
+    }
+    et = fabs(o.nucleus_torque[2] / e.torque - 1.0);
+    /* the grid's own l = 1 content of the swirl: int sin(theta_z) dA over S / (pi^2 a^2) */
+    for (i = 0; i < C.nw; i++) {
+        const double r = sqrt(C.sx[i] * C.sx[i] + C.sy[i] * C.sy[i] + C.sz[i] * C.sz[i]);
+        q += C.sw[i] * sqrt(C.sx[i] * C.sx[i] + C.sy[i] * C.sy[i]) / r;
+    }
+    eq = fabs(q / (CS_PI * CS_PI * e.a * e.a) - 1.0);
+    print_message("swirl rings 20+11: A err r=1.02c %.2e, 0.6 %.2e, 0.95 %.2e, 0.99R %.2e, torque %.2e; "
+                  "grid quadrature of the forcing %.2e\n", err[0], err[1], err[2], err[3], et, eq);
+    assert_true(err[0] < 2e-5 && err[1] < 2e-5 && err[2] < 4e-5 && err[3] < 3e-5 && et < 2e-5);
+    assert_true(fabs(et - eq) < 0.1 * eq && fabs(err[1] - eq) < 0.1 * eq);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -591,6 +627,7 @@ int main(void)
         cmocka_unit_test(advance_lands_on_t_stop),
         cmocka_unit_test(state_save_load_resumes_exactly),
         cmocka_unit_test(defects_of_a_swirl_are_its_poles),
+        cmocka_unit_test(swirl_with_held_nucleus_matches_closed_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,68 @@
+/* Closed-form check of issue 15 for the carpet solver (make bench; not a test: the paper-size
+ * rows need the oocyte preset and minutes of LU). The frozen swirl of tests/carpet_swirl.h
+ * (R = 1, offset 0.1, nucleus c = 0.3, mu = tau = 1) on wall grids up to the paper's 37 rings:
+ * the relative error of the l = 1 amplitude A(r) at r = 1.02 c (2% of c off the nucleus),
+ * inside the carpet, between S and the wall and at 0.99 R (1% of R off the wall), and of the
+ * nucleus torque; init and solve wall times. Argument: upsample (default 3). Data and the
+ * command: docs/data/carpet_swirl_closed_form.txt. */
+#include <stdio.h>
+#include <stdlib.h>
+#include "skein.h"
+#include "skein_port.h"
+#include "carpet_swirl.h"
+
+#define NSHELL 6
+
+static skein_carpet C;
+static skein_carpet_work W;
+
+int main(int argc, char **argv)
+{
+    const cs_exact e = cs_closed_form(1.0, 0.1, 0.3, 1.0, 1.0);
+    const double rs[NSHELL] = {1.02 * 0.3, 0.45, 0.6, 0.75, 0.95, 0.99};
+    int rings[] = {12, 16, 20, 24, 28, 32, 37}, nr = (int)(sizeof rings / sizeof rings[0]), q, k;
+    int upsample = argc > 1 ? atoi(argv[1]) : 3;
+    skein_port_set_threads(0);
+    printf("# swirl_z closed form: R %g, a %g, c %g, A1 %.15g, A2 %.15g, torque %.15g, upsample %d, threads %d\n",
+           e.R, e.a, e.c, e.A1, e.A2, e.torque, upsample, skein_port_threads());
+    printf("# %5s %6s %6s %10s", "rings", "wall", "nucl", "maxrelA");
+    for (q = 0; q < NSHELL; q++)
+        printf("  r=%-7.4f", rs[q]);
+    printf(" %10s %8s %8s\n", "torque", "init_s", "solve_s");
+    for (k = 0; k < nr; k++) {
+        skein_carpet_params p;
+        skein_carpet_obs o;
+        double *sys, err[NSHELL], emax = 0.0;
+        uint64_t t0, t1, t2;
+        int nn = (4 * rings[k] + 3) / 7; /* about the paper's 900 : 2700 */
+        if (2 * rings[k] * rings[k] > SKEIN_MAX_CARPET_NODES || 2 * nn * nn > SKEIN_MAX_NUCLEUS_NODES)
+            break;
+        cs_params(&p, rings[k], nn, 0.1, 0.3, upsample);
+        sys = malloc(sizeof(double) * skein_carpet_system_doubles(&p));
+        if (!sys)
+            return 1;
+        t0 = skein_port_clock_ns();
+        if (skein_carpet_init(&C, &p, sys, skein_carpet_system_doubles(&p), &W) != SKEIN_OK)
+            return 1;
+        t1 = skein_port_clock_ns();
+        if (skein_carpet_solve(&C, &W) != SKEIN_OK || skein_carpet_observe(&C, &W, &o) != SKEIN_OK)
+            return 1;
+        t2 = skein_port_clock_ns();
+        for (q = 0; q < NSHELL; q++) {
+            double num = 0.0, ex = cs_amplitude_exact(&e, rs[q]);
+            if (cs_amplitude(&C, rs[q], &num) != SKEIN_OK)
+                return 1;
+            err[q] = fabs(num - ex) / fabs(ex);
+            emax = fmax(emax, err[q]);
+        }
+        printf("  %5d %6d %6d %10.3e", rings[k], C.nw, C.nn, emax);
+        for (q = 0; q < NSHELL; q++)
+            printf("  %9.3e", err[q]);
+        printf(" %10.3e %8.1f %8.2f\n", fabs(o.nucleus_torque[2] / e.torque - 1.0), (t1 - t0) * 1e-9,
+               (t2 - t1) * 1e-9);
+        fflush(stdout);
+        skein_carpet_deinit(&C);
+        free(sys);
+    }
+    return 0;
+}
