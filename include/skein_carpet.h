@@ -90,6 +90,10 @@ typedef struct skein_carpet_params {
                              * node-scale modes the wall grid cannot resolve) */
     double fixed_point_tol; /* relative tolerance of the chi-term fixed point (default 1e-10) */
     int fixed_point_max;    /* its iteration limit (default 50) */
+    double fixed_point_floor; /* accept a fixed point that stopped contracting (change > half the
+                             * previous one) once its relative change is below this: the round-off
+                             * floor of the dense solve, ~3e-9 at 2738 + 882 nodes, lies above
+                             * fixed_point_tol there (default 1e-7; 0 = tol only) */
     double dt;              /* time step of skein_carpet_advance (> 0, restoring x dt < 2; default 0.01) */
     int initial;            /* enum skein_carpet_initial: the polarity init sets (default normal) */
     double perturbation;    /* its amplitude (>= 0; default 0.01; skein_carpet_set_polarity) */
@@ -108,6 +112,7 @@ typedef struct skein_carpet_obs {
     double nucleus_force[3];  /* force of the flow on the nucleus (0 without nucleus) */
     double nucleus_torque[3]; /* its torque about the nucleus centre */
     int fixed_point_iters;  /* iterations of the last solve's chi fixed point */
+    double fixed_point_change; /* its last relative change (0 without the chi term) */
 } skein_carpet_obs;
 
 typedef struct skein_carpet {
@@ -154,6 +159,7 @@ typedef struct skein_carpet {
     /* last solution */
     int solved;
     int fp_iters;
+    double fp_change;      /* last relative change of the fixed point */
     double fbx[SKEIN_MAX_CARPET_NODES], fby[SKEIN_MAX_CARPET_NODES], fbz[SKEIN_MAX_CARPET_NODES]; /* fbar */
     double dux[SKEIN_MAX_CARPET_NODES], duy[SKEIN_MAX_CARPET_NODES], duz[SKEIN_MAX_CARPET_NODES]; /* d_n u on D */
     double epp[SKEIN_MAX_CARPET_NODES];   /* P.grad u.P (warm start of the next fixed point) */
@@ -230,9 +236,12 @@ skein_status skein_carpet_solve_forcing(skein_carpet *c, skein_carpet_work *ws, 
                                         const double *fby, const double *fbz, const double motion[6]);
 
 /* Solve the flow of the current polarity: fbar from P with the chi term made self-consistent
- * by fixed-point iteration on s_i = P.grad u.P (warm-started). SKEIN_ERR_NO_CONVERGENCE if
- * the fixed point does not reach fixed_point_tol in fixed_point_max iterations (chi too
- * large for this iteration; docs/carpet.md), SKEIN_ERR_NAN, SKEIN_ERR_STATE. */
+ * by fixed-point iteration on s_i = P.grad u.P (warm-started). It stops when the change
+ * max |s_new - s_old| is below fixed_point_tol, or below fixed_point_floor while no longer
+ * contracting (round-off floor), both relative to the larger of the wall shear and
+ * rho (|sigma0| + |chi| k) / mu. SKEIN_ERR_NO_CONVERGENCE if neither happens in
+ * fixed_point_max iterations (chi too large for this iteration; docs/carpet.md),
+ * SKEIN_ERR_NAN, SKEIN_ERR_STATE. */
 skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws);
 
 /* Velocity of the last solution at n points (SoA, u overwritten). Spectrally accurate on D and

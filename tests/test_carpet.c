@@ -607,6 +607,29 @@ static void swirl_with_held_nucleus_matches_closed_form(void **state)
     assert_true(fabs(et - eq) < 0.1 * eq && fabs(err[1] - eq) < 0.1 * eq);
 }
 
+/* The chi fixed point contracts ~100x per iteration down to the round-off floor of the dense
+ * solve; with a tolerance below that floor it stops there (fixed_point_floor) instead of
+ * failing, and without the floor exit it fails. */
+static void fixed_point_stops_at_its_round_off_floor(void **state)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    (void)state;
+    sphere_params(&p, 12);
+    p.activity = 3.0;
+    p.chi = 0.3;
+    p.initial = SKEIN_CARPET_INIT_RANDOM;
+    p.fixed_point_tol = 1e-300;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    print_message("floor exit: %d iterations, last relative change %.2e\n", o.fixed_point_iters, o.fixed_point_change);
+    assert_true(o.fixed_point_change > 0 && o.fixed_point_change <= p.fixed_point_floor);
+    assert_true(o.fixed_point_iters > 2 && o.fixed_point_iters < p.fixed_point_max);
+    p.fixed_point_floor = 0.0;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    assert_int_equal(skein_carpet_solve(&C, &W), SKEIN_ERR_NO_CONVERGENCE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -628,6 +651,7 @@ int main(void)
         cmocka_unit_test(state_save_load_resumes_exactly),
         cmocka_unit_test(defects_of_a_swirl_are_its_poles),
         cmocka_unit_test(swirl_with_held_nucleus_matches_closed_form),
+        cmocka_unit_test(fixed_point_stops_at_its_round_off_floor),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -48,6 +48,7 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
         stress_jump(c, c->epp);
         st = skein_carpet_solve_forcing(c, ws, c->fbx, c->fby, c->fbz, NULL);
         c->fp_iters = 1;
+        c->fp_change = 0.0;
         if (st == SKEIN_OK)
             for (i = 0; i < c->nw; i++)
                 c->epp[i] = strain_pp(c, i);
@@ -57,7 +58,7 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
      * (a contraction when rho chi times the wall-shear response is below 2; docs/carpet.md). */
     scale = c->par.density * (fabs(c->par.activity) + fabs(c->par.chi) * c->par.restoring) / c->par.viscosity;
     for (it = 1; it <= c->par.fixed_point_max; it++) {
-        double dmax = 0.0, gmax = 0.0;
+        double dmax = 0.0, gmax = 0.0, rel;
         memcpy(ws->eold, c->epp, sizeof(double) * c->nw);
         stress_jump(c, ws->eold);
         st = skein_carpet_solve_forcing(c, ws, c->fbx, c->fby, c->fbz, NULL);
@@ -76,8 +77,14 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
             return SKEIN_ERR_NAN;
         /* relative to the larger of the actual and the natural shear scale rho sigma / mu, so
          * that a nearly quiescent state (shear at round-off level) still converges */
-        if (dmax <= c->par.fixed_point_tol * fmax(gmax, scale))
+        rel = dmax / fmax(gmax, scale);
+        /* converged; or at the round-off floor of the solve: the change stopped shrinking
+         * (the contraction itself is ~1/100 per iteration) while already tiny */
+        if (rel <= c->par.fixed_point_tol || (it > 1 && rel <= c->par.fixed_point_floor && rel > 0.5 * c->fp_change)) {
+            c->fp_change = rel;
             return SKEIN_OK;
+        }
+        c->fp_change = rel;
     }
     return SKEIN_ERR_NO_CONVERGENCE;
 }
@@ -235,5 +242,6 @@ skein_status skein_carpet_observe(skein_carpet *c, skein_carpet_work *ws, skein_
         o->nucleus_torque[2] -= rx * c->fy[i] - ry * c->fx[i];
     }
     o->fixed_point_iters = c->fp_iters;
+    o->fixed_point_change = c->fp_change;
     return SKEIN_OK;
 }

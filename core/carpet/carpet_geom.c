@@ -33,6 +33,7 @@ void skein_carpet_params_default(skein_carpet_params *p)
     p->filter = 2.0 / 3.0;
     p->fixed_point_tol = 1e-10;
     p->fixed_point_max = 50;
+    p->fixed_point_floor = 1e-7;
     p->dt = 0.01;
     p->initial = SKEIN_CARPET_INIT_NORMAL;
     p->perturbation = 0.01;
@@ -285,7 +286,7 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, do
     if (!(p->viscosity > 0) || !(p->offset > 0) || !(p->density >= 0) || !(p->restoring >= 0) ||
         !(p->axes[0] > 0 && p->axes[1] > 0 && p->axes[2] > 0) || p->wall_rings < 4 ||
         p->upsample < 1 || p->upsample > SKEIN_CARPET_MAX_UPSAMPLE || !(p->source_distance > 0) ||
-        !isfinite(p->activity) || !isfinite(p->chi) || !(p->filter > 0 && p->filter <= 1) || !(p->fixed_point_tol > 0) || p->fixed_point_max < 1 ||
+        !isfinite(p->activity) || !isfinite(p->chi) || !(p->filter > 0 && p->filter <= 1) || !(p->fixed_point_tol > 0) || p->fixed_point_max < 1 || !(p->fixed_point_floor >= 0) ||
         p->shape < SKEIN_CARPET_SPHERE || p->shape > SKEIN_CARPET_ELLIPSOID)
         return SKEIN_ERR_ARG;
     if (p->has_nucleus && (!(p->nucleus_radius > 0) || p->nucleus_rings < 4))
@@ -301,6 +302,7 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, do
     c->lu = system;
     c->nnt = c->nnp = c->nn = 0;
     c->solved = c->fp_iters = 0;
+    c->fp_change = 0.0;
     c->t = 0.0;
     c->steps = 0;
     if (p->shape == SKEIN_CARPET_SPHERE)
