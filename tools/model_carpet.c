@@ -2,10 +2,13 @@
  * polarity field on a sphere/spheroid/ellipsoid wall, an optional no-slip nucleus, fixed dt
  * Heun steps. series.csv: kinetic_energy = (1/2) int |u|^2 dV of the interior point set,
  * Omega, phi, max speed, max ||P|-1|, gmres_iters = 0 (direct LU), then rigid_fraction,
- * mean_tilt, fixed_point_iters, the two polarity defects and the nucleus force and torque.
- * Frames: carpet_NNNNNN.vtp (wall surface with P, tilt, wall shear, fbar), defects_NNNNNN.vtp,
+ * mean_tilt, fixed_point_iters, the first two polarity defects (skein_carpet_defects) and the
+ * nucleus force and torque. Frames: carpet_NNNNNN.vtp (wall surface with P, tilt, wall shear,
+ * fbar), defects_NNNNNN.vtp (those defects; "tilt" = the kernel-averaged |P - (n.P) n| there),
  * flow_NNNNNN.vtp (velocity on up to three planes through the centre: z = 0, y = 0, x = 0).
- * The wall is the [periphery] surface times [periphery] offset, as in the fiber model. */
+ * The wall is the [periphery] surface times [periphery] offset, as in the fiber model. The
+ * physics and the state are the kernel's: this file maps the config to params, frames the
+ * checkpoint payload (skein_carpet_save/load) and writes the outputs. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
