@@ -192,6 +192,11 @@ void skein_carpet_params_default(skein_carpet_params *p);
  * 2 / restoring (HUGE_VAL for restoring = 0); init and step refuse dt >= this. */
 double skein_carpet_max_dt(const skein_carpet_params *p);
 
+/* Rings of the ring grid (2 r^2 nodes, r >= 4) nearest to `nodes`: the one rule by which a
+ * host maps a node count to wall_rings / nucleus_rings (2700 -> 37 rings = 2738 nodes,
+ * 900 -> 21 = 882). */
+int skein_carpet_rings_for_nodes(long nodes);
+
 /* Doubles of the dense system a run of these params needs, (3 (Nw + Nn))^2 with Nw = 2
  * wall_rings^2 and Nn = 2 nucleus_rings^2 (0 without nucleus); 0 for NULL. */
 size_t skein_carpet_system_doubles(const skein_carpet_params *p);

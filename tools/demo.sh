@@ -6,7 +6,7 @@ out=build/demo
 if [ ! -f "$cfg" ]; then echo "demo: $cfg is missing" >&2; exit 1; fi
 echo "demo: $skein run $cfg -o $out   (400 fibers in a sphere, t = 0..150 s)"
 start=$(date +%s)
-"$skein" run "$cfg" -o "$out" || exit $?
+"$skein" run "$cfg" -o "$out" --force || exit $?
 wall=$(( $(date +%s) - start ))
 python3 - "$out" "$wall" <<'PY' || exit 1
 import csv, math, sys

@@ -43,12 +43,6 @@ static void cm_destroy(void *self)
     free(m);
 }
 
-/* The ring grid (2 r^2 nodes) nearest to the requested node count. */
-static int rings_for(long nodes)
-{
-    int r = (int)floor(sqrt((double)nodes / 2.0) + 0.5);
-    return r < 4 ? 4 : r;
-}
 
 static int carpet_init_kind(int cfg_kind)
 {
@@ -81,7 +75,7 @@ int skein_tool_carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char 
         snprintf(err, errlen, "%s: [carpet] needs [periphery] shape = sphere, spheroid or ellipsoid", cfg->path);
         return 2;
     }
-    p->wall_rings = rings_for(cfg->carpet.nodes);
+    p->wall_rings = skein_carpet_rings_for_nodes(cfg->carpet.nodes);
     if (2L * p->wall_rings * p->wall_rings > SKEIN_MAX_CARPET_NODES) {
         snprintf(err, errlen, "%s: [carpet] nodes = %ld: above SKEIN_MAX_CARPET_NODES = %d of this build "
                  "(ring grids hold 2 n^2 nodes; see skein info)", cfg->path, cfg->carpet.nodes, SKEIN_MAX_CARPET_NODES);
@@ -107,7 +101,7 @@ int skein_tool_carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char 
         for (k = 0; k < 3; k++)
             p->nucleus_center[k] = cfg->nucleus.center[k];
         p->nucleus_radius = cfg->nucleus.radius;
-        p->nucleus_rings = rings_for(cfg->nucleus.nodes);
+        p->nucleus_rings = skein_carpet_rings_for_nodes(cfg->nucleus.nodes);
         if (2L * p->nucleus_rings * p->nucleus_rings > SKEIN_MAX_NUCLEUS_NODES) {
             snprintf(err, errlen, "%s: [nucleus] nodes = %ld: above SKEIN_MAX_NUCLEUS_NODES = %d of this build",
                      cfg->path, cfg->nucleus.nodes, SKEIN_MAX_NUCLEUS_NODES);

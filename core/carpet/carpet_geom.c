@@ -47,6 +47,14 @@ double skein_carpet_max_dt(const skein_carpet_params *p)
     return 2.0 / p->restoring;
 }
 
+int skein_carpet_rings_for_nodes(long nodes)
+{
+    double r = floor(sqrt((double)(nodes > 0 ? nodes : 0) / 2.0) + 0.5);
+    if (r > SKEIN_CARPET_RINGS_CAP + 1)
+        r = SKEIN_CARPET_RINGS_CAP + 1; /* above every maximum: init says SKEIN_ERR_LIMIT */
+    return r < 4 ? 4 : (int)r;
+}
+
 size_t skein_carpet_system_doubles(const skein_carpet_params *p)
 {
     size_t nw, nn;
