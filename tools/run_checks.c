@@ -78,12 +78,10 @@ static int check_output(const skein_cfg *cfg, char *err, size_t errlen)
 
 /* ---- carpet grids and the nucleus ---------------------------------------------------------- */
 
-/* The carpet model rounds a node count down to a ring grid of 2 n^2 nodes, n >= 4. */
+/* The carpet model's ring grid for a node count (the kernel's rule: the nearest 2 r^2). */
 static long ring_grid_nodes(long nodes)
 {
-    long n = (long)floor(sqrt((double)nodes / 2.0) + 1e-9);
-    if (n < 4)
-        n = 4;
+    long n = skein_carpet_rings_for_nodes(nodes);
     return 2 * n * n;
 }
 
