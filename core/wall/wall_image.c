@@ -6,6 +6,7 @@
 #include "skein_wall.h"
 #include "skein_quad.h"
 #include "skein_port.h"
+#include "wall_internal.h"
 
 #define SK_PI 3.14159265358979323846
 #define FOOT_ITER 60
@@ -166,7 +167,8 @@ skein_status skein_wall_image_make(const skein_wall_geom *g, const double x[3],
  * height -h), M = I - 2 e e and g = M F,
  *   8 pi mu u_B = -G(R) F + 2h g_k d/dR_k [ h R / |R|^3 - (e / |R| + R (R.e) / |R|^3) ],
  * G(R) = I / |R| + R R / |R|^3; the derivative is expanded below. */
-static void blake_one(const skein_wall_image *im, double mu, const double t[3], double u[3])
+void skein_wall_blake_add(const skein_wall_image *im, double mu, const double t[3],
+                          double u[3])
 {
     const double *e = im->e, *F = im->f, h = im->h;
     double R[3], g[3], fe = F[0] * e[0] + F[1] * e[1] + F[2] * e[2];
@@ -209,7 +211,7 @@ static void image_range(void *ctx, size_t b, size_t e, int worker)
     for (j = b; j < e; j++) {
         double t[3] = {c->tx[j], c->ty[j], c->tz[j]}, u[3] = {0.0, 0.0, 0.0};
         for (s = 0; s < c->ni; s++)
-            blake_one(&c->img[s], c->mu, t, u);
+            skein_wall_blake_add(&c->img[s], c->mu, t, u);
         c->ux[j] += u[0];
         c->uy[j] += u[1];
         c->uz[j] += u[2];

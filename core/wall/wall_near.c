@@ -7,6 +7,7 @@
 #include "skein_stokes.h"
 #include "skein_port.h"
 #include "skein_quad.h"
+#include "wall_internal.h"
 
 #define SK_PI 3.14159265358979323846
 #define NEAR_BLOCK 64
@@ -272,10 +273,79 @@ static void fine_point_density(const skein_wall_fine *f, double t, double phi, d
         }
 }
 
+/* u += sign * sum over the nodes of grid gr within r2 of p of
+ * window(|p - y|) T(p - y) : (q_y - c) (n w)_y  (the stresslet kernel of skein_stokes.h). */
+static void windowed_sum(const skein_wall_grid *gr, const double *qx, const double *qy,
+                         const double *qz, const double p[3], const double c[3], double r1,
+                         double r2, double sign, double u[3])
+{
+    int ring[SKEIN_WALL_FINE_MAX_RINGS], m0[SKEIN_WALL_FINE_MAX_RINGS];
+    int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k, j;
+    const double pre = -3.0 / (4.0 * SK_PI) * sign;
+    nrun = skein_wall_ball_runs(gr, p, r2, ring, m0, cnt);
+    for (k = 0; k < nrun; k++)
+        for (j = 0; j < cnt[k]; j++) {
+            size_t i = (size_t)ring[k] * gr->n_az + (size_t)((m0[k] + j) % gr->n_az);
+            double rx = p[0] - gr->x[i], ry = p[1] - gr->y[i], rz = p[2] - gr->z[i];
+            double d2 = rx * rx + ry * ry + rz * rz, d, w, rq, rn, a;
+            if (d2 >= r2 * r2 || d2 == 0.0)
+                continue;
+            d = sqrt(d2);
+            w = skein_wall_window(d, r1, r2);
+            rq = rx * (qx[i] - c[0]) + ry * (qy[i] - c[1]) + rz * (qz[i] - c[2]);
+            rn = rx * gr->nwx[i] + ry * gr->nwy[i] + rz * gr->nwz[i];
+            a = pre * w * rq * rn / (d2 * d2 * d);
+            u[0] += a * rx;
+            u[1] += a * ry;
+            u[2] += a * rz;
+        }
+}
+
+/* The local fine-grid correction at p (subtraction density c): the windowed part of the
+ * wall-grid sum is replaced by the same windowed sum on the fine grid. With the wall-grid sum
+ * D_h[q - c] + c this gives c + D_h[(1 - w)(q - c)] + D_fine[w (q_fine - c)]: the wall grid
+ * only sees an integrand that vanishes within PATCH_INNER h of p. */
+static void patch_add(const skein_wall_geom *g, const skein_wall_fine *f, const double *qx,
+                      const double *qy, const double *qz, const double p[3], const double c[3],
+                      double u[3])
+{
+    skein_wall_grid gc, gf;
+    const double r1 = SKEIN_WALL_PATCH_INNER * g->spacing;
+    const double r2 = SKEIN_WALL_PATCH_OUTER * g->spacing;
+    skein_wall_grid_coarse(g, &gc);
+    skein_wall_grid_fine(g, f, &gf);
+    windowed_sum(&gf, f->qx, f->qy, f->qz, p, c, r1, r2, 1.0, u);
+    windowed_sum(&gc, qx, qy, qz, p, c, r1, r2, -1.0, u);
+}
+
+/* Near targets in a block: the wall-grid sum with subtraction densities c, then each
+ * target's local fine correction. */
+static skein_status near_block(const skein_wall_geom *g, const skein_wall_fine *f,
+                               const double *qx, const double *qy, const double *qz, size_t m,
+                               const double *bx, const double *by, const double *bz,
+                               double *cx, double *cy, double *cz, double *vx, double *vy,
+                               double *vz)
+{
+    size_t i;
+    skein_status st = block_sum(m, bx, by, bz, g->n, g->x, g->y, g->z, g->nwx, g->nwy, g->nwz,
+                                qx, qy, qz, cx, cy, cz, vx, vy, vz);
+    for (i = 0; i < m && st == SKEIN_OK; i++) {
+        double p[3] = {bx[i], by[i], bz[i]}, c[3] = {cx[i], cy[i], cz[i]};
+        double u[3] = {vx[i], vy[i], vz[i]};
+        patch_add(g, f, qx, qy, qz, p, c, u);
+        vx[i] = u[0];
+        vy[i] = u[1];
+        vz[i] = u[2];
+    }
+    return st;
+}
+
 /* A target at distance d below two fine spacings: the interior limit at the foot
- * (q(foot) + the weakly singular surface sum of D[q - q(foot)]) and fine sums at 2..5 fine
- * spacings along the inward normal, interpolated at d by the degree-4 polynomial. */
+ * (q(foot) + the weakly singular surface sum of D[q - q(foot)]) and sums at 2..5 fine
+ * spacings along the inward normal (each with its local fine correction), interpolated at d
+ * by the degree-4 polynomial. */
 static skein_status very_near_one(const skein_wall_geom *g, const skein_wall_fine *f,
+                                  const double *qx, const double *qy, const double *qz,
                                   const double foot[3], const double nrm[3], double d,
                                   double t, double phi, double u[3])
 {
@@ -302,8 +372,7 @@ static skein_status very_near_one(const skein_wall_geom *g, const skein_wall_fin
             cz[k] = f->qz[j];
         }
     }
-    st = block_sum(5, px, py, pz, f->n, f->x, f->y, f->z, f->nwx, f->nwy, f->nwz, f->qx,
-                   f->qy, f->qz, cx, cy, cz, vx, vy, vz);
+    st = near_block(g, f, qx, qy, qz, 5, px, py, pz, cx, cy, cz, vx, vy, vz);
     for (k = 0; k < 5; k++) {
         double l = 1.0;
         for (i = 0; i < 5; i++)
@@ -316,12 +385,17 @@ static skein_status very_near_one(const skein_wall_geom *g, const skein_wall_fin
     return st;
 }
 
+/* Targets [b, e) in blocks: far ones (>= SKEIN_WALL_NEAR_SPACINGS h) on the wall grid alone,
+ * near ones on the wall grid plus their local fine correction, very near ones (< 2 fine
+ * spacings) by very_near_one. Each target's result depends only on its own position, so the
+ * output is the same for any thread count. */
 static void near_range(void *ctx, size_t b, size_t e, int worker)
 {
     near_ctx *c = (near_ctx *)ctx;
     const skein_wall_geom *g = c->g;
     const skein_wall_fine *f = c->f;
     const double lim = SKEIN_WALL_NEAR_SPACINGS * g->spacing;
+    const double vlim = 2.0 * g->spacing / SKEIN_WALL_UPSAMPLE;
     double bx[2][NEAR_BLOCK], by[2][NEAR_BLOCK], bz[2][NEAR_BLOCK];
     double cx[2][NEAR_BLOCK], cy[2][NEAR_BLOCK], cz[2][NEAR_BLOCK];
     double vx[NEAR_BLOCK], vy[NEAR_BLOCK], vz[NEAR_BLOCK];
@@ -335,13 +409,13 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
             int fine;
             size_t k, slot;
             skein_status st = skein_wall_foot_param(g, p, foot, nrm, &d, &tp, &php);
-            if (st == SKEIN_OK && d < 2.0 * g->spacing / SKEIN_WALL_UPSAMPLE)
-                st = very_near_one(g, f, foot, nrm, d, tp, php, u);
+            if (st == SKEIN_OK && d < vlim)
+                st = very_near_one(g, f, c->qx, c->qy, c->qz, foot, nrm, d, tp, php, u);
             if (st != SKEIN_OK) {
                 c->st[worker] = st;
                 return;
             }
-            if (d < 2.0 * g->spacing / SKEIN_WALL_UPSAMPLE) {
+            if (d < vlim) {
                 c->ux[i0 + i] += u[0];
                 c->uy[i0 + i] += u[1];
                 c->uz[i0 + i] += u[2];
@@ -373,9 +447,8 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
                 continue;
             /* nested inside parallel_for: the kernel runs serially on this worker */
             if (s)
-                st = block_sum(cnt[s], bx[s], by[s], bz[s], f->n, f->x, f->y, f->z, f->nwx,
-                               f->nwy, f->nwz, f->qx, f->qy, f->qz, cx[s], cy[s], cz[s], vx,
-                               vy, vz);
+                st = near_block(g, f, c->qx, c->qy, c->qz, cnt[s], bx[s], by[s], bz[s], cx[s],
+                                cy[s], cz[s], vx, vy, vz);
             else
                 st = block_sum(cnt[s], bx[s], by[s], bz[s], g->n, g->x, g->y, g->z, g->nwx,
                                g->nwy, g->nwz, c->qx, c->qy, c->qz, cx[s], cy[s], cz[s], vx,

@@ -5,33 +5,51 @@
 #include <string.h>
 #include "skein_wall.h"
 #include "skein_stokes.h"
+#include "wall_internal.h"
 
-/* v <- -2 (v / -2 + u_S + u_B) at n points: adds the known part k = -2 (u_S + u_B) of
- * every Stokeslet and the imaged ones' Blake images, the density a locally flat wall carries
- * for them (the half-space double layer of density 2 g has boundary value g, here
- * g = -(u_S + u_B)). Halving and doubling are exact in binary floating point. */
-static skein_status add_known(size_t ns, const double *sx, const double *sy, const double *sz,
-                              const double *fx, const double *fy, const double *fz, size_t ni,
-                              const skein_wall_image *img, double mu, size_t n, const double *x,
-                              const double *y, const double *z, double *vx, double *vy,
-                              double *vz)
+/* v += K = sum over the imaged Stokeslets of window(|y - foot|) k(y), k = -2 (u_S + u_B):
+ * the density a locally flat wall carries for each of them (the half-space double layer of
+ * density 2 g has boundary value g, here g = -(u_S + u_B)), kept only within
+ * SKEIN_WALL_PATCH_OUTER h of the foot. k is peaked on the scale of the height d < 4 h of
+ * the force; beyond PATCH_INNER h it is smooth on the wall grid, so q - K interpolates
+ * spectrally and only the nodes of a patch around each foot are touched. */
+static void add_known(const skein_wall_geom *g, const skein_wall_grid *gr, size_t ni,
+                      const skein_wall_image *img, double mu, double *vx, double *vy,
+                      double *vz)
 {
-    skein_status st;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        vx[i] *= -0.5;
-        vy[i] *= -0.5;
-        vz[i] *= -0.5;
+    int ring[SKEIN_WALL_FINE_MAX_RINGS], m0[SKEIN_WALL_FINE_MAX_RINGS];
+    int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k, j;
+    const double r1 = SKEIN_WALL_PATCH_INNER * g->spacing;
+    const double r2 = SKEIN_WALL_PATCH_OUTER * g->spacing, c = 1.0 / (8.0 * 3.14159265358979323846 * mu);
+    size_t s;
+    for (s = 0; s < ni; s++) {
+        const skein_wall_image *im = &img[s];
+        nrun = skein_wall_ball_runs(gr, im->foot, r2, ring, m0, cnt);
+        for (k = 0; k < nrun; k++)
+            for (j = 0; j < cnt[k]; j++) {
+                size_t i = (size_t)ring[k] * gr->n_az + (size_t)((m0[k] + j) % gr->n_az);
+                double y[3] = {gr->x[i], gr->y[i], gr->z[i]}, r[3], u[3] = {0.0, 0.0, 0.0};
+                double d2 = 0.0, w, rn, fr;
+                int a;
+                for (a = 0; a < 3; a++) {
+                    double e = y[a] - im->foot[a];
+                    d2 += e * e;
+                }
+                if (d2 >= r2 * r2)
+                    continue;
+                w = -2.0 * skein_wall_window(sqrt(d2), r1, r2);
+                for (a = 0; a < 3; a++)
+                    r[a] = y[a] - im->x[a];
+                rn = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+                fr = (im->f[0] * r[0] + im->f[1] * r[1] + im->f[2] * r[2]) / (rn * rn * rn);
+                for (a = 0; a < 3; a++)
+                    u[a] = c * (im->f[a] / rn + r[a] * fr);
+                skein_wall_blake_add(im, mu, y, u);
+                vx[i] += w * u[0];
+                vy[i] += w * u[1];
+                vz[i] += w * u[2];
+            }
     }
-    st = skein_stokeslet_sum(n, x, y, z, ns, sx, sy, sz, fx, fy, fz, mu, vx, vy, vz);
-    if (st == SKEIN_OK)
-        st = skein_wall_image_velocity(ni, img, mu, n, x, y, z, vx, vy, vz);
-    for (i = 0; i < n; i++) {
-        vx[i] *= -2.0;
-        vy[i] *= -2.0;
-        vz[i] *= -2.0;
-    }
-    return st;
 }
 
 skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
@@ -44,6 +62,7 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
                                            size_t *nimg)
 {
     const skein_wall_geom *g;
+    skein_wall_grid gc, gf;
     double lim, *kx, *ky, *kz, *rx, *ry, *rz;
     size_t n, i, ni = 0;
     skein_status st;
@@ -79,14 +98,14 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
     st = skein_wall_solve(s, qx, qy, qz, qx, qy, qz, ws);
     if (st != SKEIN_OK)
         return st;
-    /* density on the fine grid: interp(q - k) + k with k known on both grids */
+    /* density on the fine grid: interp(q - K) + K with K known on both grids */
+    skein_wall_grid_coarse(g, &gc);
+    skein_wall_grid_fine(g, f, &gf);
     kx = ws->b;
     ky = ws->b + n;
     kz = ws->b + 2 * n;
     memset(ws->b, 0, 3 * n * sizeof *ws->b);
-    st = add_known(ns, sx, sy, sz, fx, fy, fz, ni, img, mu, n, g->x, g->y, g->z, kx, ky, kz);
-    if (st != SKEIN_OK)
-        return st;
+    add_known(g, &gc, ni, img, mu, kx, ky, kz);
     rx = ws->v;
     ry = ws->v + n;
     rz = ws->v + 2 * n;
@@ -98,6 +117,6 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
     st = skein_wall_fine_density(g, f, rx, ry, rz);
     if (st != SKEIN_OK)
         return st;
-    return add_known(ns, sx, sy, sz, fx, fy, fz, ni, img, mu, f->n, f->x, f->y, f->z, f->qx,
-                     f->qy, f->qz);
+    add_known(g, &gf, ni, img, mu, f->qx, f->qy, f->qz);
+    return SKEIN_OK;
 }
