@@ -63,11 +63,23 @@ typedef struct skein_sim_params {
     int lagged_corrections;   /* LAGGED: GMRES iterations after the lagged solve (default 0) */
 } skein_sim_params;
 
+/* Near-wall evaluation of the coupled flow (skein_wall.h, near-wall accuracy): the wall's
+ * response to the fiber nodes within SKEIN_WALL_NEAR_SPACINGS wall spacings carries their
+ * Blake images, and targets that close are corrected on local patches of the fine grid.
+ * Caller-owned (large: two fine grids; hosts allocate it on the heap), attached by
+ * skein_sim_set_near_wall; `work` serves the solve in progress, `flow` the stored flow. */
+typedef struct skein_sim_near {
+    skein_wall_fine work, flow;
+    size_t nimg, flow_nimg;
+    skein_wall_image img[SKEIN_SIM_SOURCES], flow_img[SKEIN_SIM_SOURCES];
+} skein_sim_near;
+
 typedef struct skein_sim {
     skein_sim_params p;
     skein_fiber_set set;                 /* fibers, t, dt, steps, rejected */
     const skein_wall_geom *wall;         /* NULL: free space */
     skein_wall_solver *wsolver;          /* set up by the caller for `wall` */
+    skein_sim_near *near;                /* NULL (set by init): plain wall evaluation */
     size_t npf;
     skein_point_force pf[SKEIN_MAX_POINT_FORCES > 0 ? SKEIN_MAX_POINT_FORCES : 1];
     /* the flow of the last step */
@@ -126,6 +138,18 @@ void skein_sim_deinit(skein_sim *s);
 /* Recompute the stored flow from the fibers' current (W, Q) at the current geometry (used
  * after loading a state, and by tests). */
 skein_status skein_sim_refresh_flow(skein_sim *s, skein_sim_work *w);
+
+/* Switch the near-wall evaluation on (nw = the caller's storage, kept until deinit or the
+ * next call) or off (nw = NULL) and recompute the stored flow. Call after skein_sim_init.
+ * SKEIN_ERR_ARG for NULL s/w; SKEIN_ERR_STATE for nw without a wall; statuses of
+ * skein_wall_fine_setup and of the flow evaluation. */
+skein_status skein_sim_set_near_wall(skein_sim *s, skein_sim_work *w, skein_sim_near *nw);
+
+/* Rebuild the near-wall part of the stored flow (fine density, images) from the stored
+ * sources, forces and wall density, after a host wrote those directly (loading a saved
+ * state); bit-identical to what the step stored. No-op when near-wall is off. SKEIN_ERR_ARG
+ * for NULL; wall statuses. */
+skein_status skein_sim_sync_near(skein_sim *s, skein_sim_work *w);
 
 /* Velocity of the stored flow at nt targets (overwritten): Stokeslets of the stored fiber
  * forces + wall double layer + point forces active at flow_t. Targets at a source node

@@ -322,11 +322,9 @@ skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, d
 /* The wall's response to ns Stokeslets (positions sx.., forces fx.., viscosity mu > 0) plus
  * optional extra wall data u_other (uox.., length n, may be NULL), accurate near the wall:
  * each Stokeslet within SKEIN_WALL_NEAR_SPACINGS wall spacings of the wall gets its Blake
- * image (img[0..*nimg-1], capacity ns); the wall is solved for the remainder q (qx.., length
- * n); the fine grid f (built by skein_wall_fine_setup for s's geometry) gets
- * interp(q - k) + k with k = -2 (u_S + u_Blake) of all Stokeslets and the images, the
- * density a locally flat wall carries (exact on both grids, so its sharp peaks at the feet
- * of near-wall Stokeslets are never interpolated). The wall's field at targets is then
+ * image (img[0..*nimg-1], capacity ns; skein_wall_images); the wall is solved for the
+ * remainder q (qx.., length n); the fine grid f (built by skein_wall_fine_setup for s's
+ * geometry) gets the density of skein_wall_fine_response. The wall's field at targets is then
  *   skein_wall_velocity_near(g, f, q, ..) + skein_wall_image_velocity(*nimg, img, mu, ..).
  * Uses ws->b and ws->v as scratch. SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE
  * before setup; SKEIN_ERR_GEOMETRY for a Stokeslet on or outside the wall; solver errors. */
@@ -338,5 +336,25 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
                                            const double *uoy, const double *uoz, double *qx,
                                            double *qy, double *qz, skein_wall_image *img,
                                            size_t *nimg);
+
+/* The Blake images of the ns Stokeslets closer to the wall than SKEIN_WALL_NEAR_SPACINGS
+ * wall spacings, in source order (img capacity ns, count *nimg). SKEIN_ERR_ARG for NULL;
+ * SKEIN_ERR_GEOMETRY for a Stokeslet on or outside the wall. */
+skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double *sx,
+                               const double *sy, const double *sz, const double *fx,
+                               const double *fy, const double *fz, skein_wall_image *img,
+                               size_t *nimg);
+
+/* Fine-grid density of a near-wall response with wall-grid remainder q and images img:
+ * interp(q - K) + K, where K = sum over the images of w(|y - foot|) k(y),
+ * k = -2 (u_S + u_Blake) (the density a locally flat wall carries for that force, whose peak
+ * at the foot is never interpolated) and w the smooth window of core/wall/wall_internal.h
+ * (1 within SKEIN_WALL_NEAR_SPACINGS h of the foot, 0 beyond 3 h more): only the wall and
+ * fine nodes of a patch around each foot are touched. Uses ws->b, ws->v as scratch.
+ * SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE as skein_wall_fine_density. */
+skein_status skein_wall_fine_response(const skein_wall_geom *g, skein_wall_fine *f,
+                                      skein_wall_work *ws, size_t ni,
+                                      const skein_wall_image *img, double mu, const double *qx,
+                                      const double *qy, const double *qz);
 
 #endif

@@ -9,7 +9,7 @@
  * Then the cost of both paths for 800 fibers x 32 nodes in R = 5 (2000 wall nodes, the
  * coupled-solver benchmark's geometry) next to one fiber-fiber Stokeslet sum, the part of a
  * GMRES iteration that does not change.
- * usage: bench_wall_near [threads] */
+ * usage: bench_wall_near [threads [grid index 0..2: accuracy on that grid only]] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <math.h>
@@ -93,17 +93,26 @@ static skein_status plain(size_t N, double *ox, double *oy, double *oz)
     return st;
 }
 
+/* seconds of the last near(): response (images, solve, fine density), fine sums, images */
+static double t_resp, t_sum, t_img;
+
 static skein_status near(size_t N, double *ox, double *oy, double *oz)
 {
     size_t ni;
+    double t0 = now();
     skein_status st = skein_wall_stokeslet_response(&solver, &fine, &work, N, sx, sy, sz, fx,
                                                     fy, fz, 1.0, NULL, NULL, NULL, qx, qy,
                                                     qz, img, &ni);
+    t_resp = now() - t0;
     zero(N, ox, oy, oz);
+    t0 = now();
     if (st == SKEIN_OK)
         st = skein_wall_velocity_near(&geom, &fine, qx, qy, qz, N, sx, sy, sz, ox, oy, oz);
+    t_sum = now() - t0;
+    t0 = now();
     if (st == SKEIN_OK)
         st = skein_wall_image_velocity(ni, img, 1.0, N, sx, sy, sz, ox, oy, oz);
+    t_img = now() - t0;
     return st;
 }
 
@@ -144,8 +153,10 @@ int main(int argc, char **argv)
            "near all", "near base");
     {
         static const long grids[3] = {600, 1200, 2400};
-        int g;
+        int g, only = argc > 2 ? atoi(argv[2]) : -1; /* [grid index]: that grid, no timing */
         for (g = 0; g < 3; g++) {
+            if (only >= 0 && g != only)
+                continue;
             if (wall(1.04 * R, grids[g]) != 0 || plain(N, ux, uy, uz) != SKEIN_OK ||
                 near(N, vx, vy, vz) != SKEIN_OK) {
                 fprintf(stderr, "bench_wall_near: %ld-node wall failed\n", grids[g]);
@@ -157,6 +168,8 @@ int main(int argc, char **argv)
                    0.04 * R / geom.spacing, e_plain, b_plain, e_near, b_near);
         }
     }
+    if (argc > 2)
+        return 0;
     /* cost at 800 x 32 in R = 5 */
     if (bed(5.0, 800, 32) != 0 || wall(5.2, 2000) != 0)
         return 1;
@@ -173,6 +186,9 @@ int main(int argc, char **argv)
     printf("800 x 32 nodes, 2000-node wall: wall response plain %.3f s, near-wall %.3f s "
            "(%.1fx); fiber-fiber Stokeslet sum %.3f s; per GMRES iteration (ff + wall) "
            "near / plain = %.2f\n", tp, tn, tn / tp, tff, (tff + tn) / (tff + tp));
+    printf("near-wall parts: response (image data, solve, fine density in foot patches) "
+           "%.3f s, wall sums with target patches %.3f s, Blake images at the targets %.3f s\n",
+           t_resp, t_sum, t_img);
     skein_port_shutdown();
     return 0;
 }

@@ -25,6 +25,8 @@ static skein_wall_solver wsolver;
 static skein_wall_work wwork;
 static skein_anchor_work awork;
 static skein_anchors anchors;
+static skein_sim_near nearw;
+static int use_near;
 
 #define NSTEPS 6
 
@@ -54,6 +56,8 @@ static void setup(void)
     SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 2.08, nr, na));
     SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));
     SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, 30, an, dr, &geom, &wsolver, 0, 0, 0.5));
+    if (use_near)
+        SKEIN_ASSERT_OK(skein_sim_set_near_wall(&sim, &work, &nearw));
     for (i = 0; i < 30; i++) {
         double e[3] = {cos(2.1 * i), sin(2.1 * i), cos(0.9 * i)};
         SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[i], &sim.set.disc, 1, 0.02, e));
@@ -150,10 +154,58 @@ static void state_hash_is_reproducible(void **state)
                  skein_build_info()->linalg);
 }
 
+/* Near-wall evaluation on ([periphery] near_wall = on): the same thread- and split-run
+ * identity, a different trajectory than the plain path, and a stored flow that
+ * skein_sim_sync_near rebuilds bit for bit (what a resumed run does after loading). */
+static void near_wall_hash_is_reproducible(void **state)
+{
+    static double tx[4] = {0.0, 1.9, -1.0, 0.3}, ty[4] = {0.0, 0.2, 1.6, -1.95};
+    static double tz[4] = {0.5, 0.3, 0.2, 0.1}, u1[12], u2[12];
+    uint64_t h1, h2, hr, hp;
+    (void)state;
+    skein_port_set_threads(1);
+    setup();
+    steps(&sim, NSTEPS);
+    hp = hash_sim(&sim);
+    use_near = 1;
+    setup();
+    steps(&sim, NSTEPS);
+    h1 = hash_sim(&sim);
+    printf("near-wall state hash after %d steps (t = %.6g): %016llx (plain %016llx)\n", NSTEPS, sim.set.t,
+           (unsigned long long)h1, (unsigned long long)hp);
+    if (h1 == hp)
+        fail_msg("near-wall and plain runs give the same state");
+    SKEIN_ASSERT_OK(skein_sim_flow(&sim, 4, tx, ty, tz, u1, u1 + 4, u1 + 8));
+    SKEIN_ASSERT_OK(skein_sim_sync_near(&sim, &work));
+    SKEIN_ASSERT_OK(skein_sim_flow(&sim, 4, tx, ty, tz, u2, u2 + 4, u2 + 8));
+    if (memcmp(u1, u2, sizeof u1) != 0)
+        fail_msg("the rebuilt near-wall stored flow differs from the stored one");
+    if (skein_port_set_threads(2) == SKEIN_OK) {
+        setup();
+        steps(&sim, NSTEPS);
+        h2 = hash_sim(&sim);
+        skein_port_set_threads(1);
+        if (h2 != h1)
+            fail_msg("near-wall: 2 threads give %016llx, 1 thread %016llx", (unsigned long long)h2,
+                     (unsigned long long)h1);
+    }
+    setup();
+    steps(&sim, NSTEPS / 2);
+    memcpy(&copy, &sim, sizeof sim);
+    memset(&sim, 0xA5, sizeof sim);
+    steps(&copy, NSTEPS - NSTEPS / 2);
+    hr = hash_sim(&copy);
+    use_near = 0;
+    if (hr != h1)
+        fail_msg("near-wall split run %016llx differs from straight run %016llx", (unsigned long long)hr,
+                 (unsigned long long)h1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(state_hash_is_reproducible),
+        cmocka_unit_test(near_wall_hash_is_reproducible),
     };
     return cmocka_run_group_tests_name("determinism", tests, 0, 0);
 }

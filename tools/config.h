@@ -52,6 +52,7 @@ typedef struct skein_cfg_periphery {
     char profile[SKEIN_CFG_PATH_MAX]; /* revolution: CSV of x,r samples (relative to the config file) */
     long nodes;
     double offset;        /* wall = offset x attachment surface (>= 1) */
+    int near_wall;        /* 0 off, 1 on: near-wall evaluation in the coupled solver */
 } skein_cfg_periphery;
 
 typedef struct skein_cfg_fibers {

@@ -27,6 +27,7 @@
 typedef struct cell_model {
     skein_sim *sim;
     skein_sim_work *work;
+    skein_sim_near *near;         /* [periphery] near_wall = on */
     skein_tool_wall wall;
     skein_wall_geom *attach;      /* attachment surface (revolution: its meridian for anchors) */
     size_t ns;                    /* interior samples for Omega */
@@ -198,6 +199,7 @@ static void cm_destroy(void *self)
         return;
     free(m->sim);
     free(m->work);
+    free(m->near);
     skein_tool_wall_free(&m->wall);
     free(m->attach);
     free(m->px); free(m->py); free(m->pz); free(m->ux); free(m->uy); free(m->uz);
@@ -422,6 +424,19 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
         snprintf(err, errlen, "%s: setting up the fibers failed: %s", cfg->path, skein_status_str(st));
         rc = st == SKEIN_ERR_LIMIT || st == SKEIN_ERR_ARG ? 2 : 1;
         goto fail;
+    }
+    if (cfg->periphery.near_wall && m->wall.present) {
+        if (!(m->near = malloc(sizeof *m->near))) {
+            snprintf(err, errlen, "out of memory for the near-wall grids");
+            rc = 1;
+            goto fail;
+        }
+        st = skein_sim_set_near_wall(m->sim, m->work, m->near);
+        if (st != SKEIN_OK) {
+            snprintf(err, errlen, "%s: near-wall setup failed: %s", cfg->path, skein_status_str(st));
+            rc = 1;
+            goto fail;
+        }
     }
     if (cfg->fibers.initial_state[0]) {
         if ((rc = load_initial_state(m, cfg, err, errlen)) != 0)
@@ -801,7 +816,7 @@ static int cm_load(void *self, const unsigned char *buf, size_t len)
     p = get(p, s->qx, nw * sizeof(double));
     p = get(p, s->qy, nw * sizeof(double));
     get(p, s->qz, nw * sizeof(double));
-    return 0;
+    return skein_sim_sync_near(s, m->work) == SKEIN_OK ? 0 : -1;
 }
 
 /* ---- sample ---------------------------------------------------------------------------------- */

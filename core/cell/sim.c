@@ -121,7 +121,8 @@ static skein_status run_pass(skein_sim *s, skein_sim_work *w, skein_port_range_f
 }
 
 /* The wall density that cancels, at the wall nodes, the flow of the fibers' weighted forces
- * w->fx.. (with_fibers) plus the point forces at time t (with_pf); left in w->wq*. */
+ * w->fx.. (with_fibers) plus the point forces at time t (with_pf); left in w->wq*. Near-wall
+ * (s->near): the fiber nodes close to the wall carry Blake images (skein_wall.h). */
 static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibers, int with_pf, double t)
 {
     size_t N = (size_t)s->set.count * (size_t)nodes_of(s), nw = s->wall->n, k;
@@ -129,29 +130,56 @@ static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibe
     skein_status st = SKEIN_OK;
     for (k = 0; k < nw; k++)
         w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
-    if (with_fibers)
+    if (with_fibers && !s->near)
         st = skein_stokeslet_sum(nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z, w->fx,
                                  w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
     if (st == SKEIN_OK && with_pf && s->npf)
         st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y, s->wall->z,
                                         w->wux, w->wuy, w->wuz);
+    if (st == SKEIN_OK && s->near)
+        return skein_wall_stokeslet_response(s->wsolver, &s->near->work, &w->wallw, with_fibers ? N : 0,
+                                             w->x, w->y, w->z, w->fx, w->fy, w->fz, mu, w->wux, w->wuy,
+                                             w->wuz, w->wqx, w->wqy, w->wqz, s->near->img, &s->near->nimg);
     if (st == SKEIN_OK)
         st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
     return st;
+}
+
+/* u += the wall's field at nt targets: of the density q (and, near-wall, of the fine
+ * density and images in f, img) */
+static skein_status wall_field(const skein_sim *s, const skein_wall_fine *f, size_t nimg,
+                               const skein_wall_image *img, const double *qx, const double *qy,
+                               const double *qz, size_t nt, const double *tx, const double *ty,
+                               const double *tz, double *ux, double *uy, double *uz)
+{
+    skein_status st;
+    if (!s->near)
+        return skein_wall_velocity(s->wall, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+    st = skein_wall_velocity_near(s->wall, f, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+    if (st == SKEIN_OK)
+        st = skein_wall_image_velocity(nimg, img, s->set.params.viscosity, nt, tx, ty, tz, ux, uy, uz);
+    return st;
+}
+
+/* u += the field of the wall response in w at the frozen fiber nodes */
+static skein_status wall_at_nodes(const skein_sim *s, skein_sim_work *w, double *ux, double *uy,
+                                  double *uz)
+{
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
+    return wall_field(s, s->near ? &s->near->work : 0, s->near ? s->near->nimg : 0,
+                      s->near ? s->near->img : 0, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy, uz);
 }
 
 /* Velocity at the fiber nodes (w->ux..) linear in the weighted forces w->fx..: other
  * fibers + the wall's response (q left in w->wq*). */
 static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
 {
-    size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
     skein_status st = run_pass(s, w, fiber_fiber_range, 0, 0);
     if (st != SKEIN_OK || !s->wall)
         return st;
     st = wall_response(s, w, 1, 0, 0.0);
     if (st == SKEIN_OK)
-        st = skein_wall_velocity(s->wall, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, w->ux, w->uy,
-                                 w->uz);
+        st = wall_at_nodes(s, w, w->ux, w->uy, w->uz);
     return st;
 }
 
@@ -171,8 +199,7 @@ static skein_status point_force_flow(skein_sim *s, skein_sim_work *w, double t)
         return st;
     st = wall_response(s, w, 0, 1, t);
     if (st == SKEIN_OK)
-        st = skein_wall_velocity(s->wall, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, w->pfx, w->pfy,
-                                 w->pfz);
+        st = wall_at_nodes(s, w, w->pfx, w->pfy, w->pfz);
     return st;
 }
 
@@ -293,6 +320,14 @@ static void store_flow(skein_sim *s, const skein_sim_work *w, double t)
     memcpy(s->qx, w->wqx, nw * sizeof(double));
     memcpy(s->qy, w->wqy, nw * sizeof(double));
     memcpy(s->qz, w->wqz, nw * sizeof(double));
+    if (s->near) {
+        size_t nf = s->near->work.n;
+        memcpy(s->near->flow.qx, s->near->work.qx, nf * sizeof(double));
+        memcpy(s->near->flow.qy, s->near->work.qy, nf * sizeof(double));
+        memcpy(s->near->flow.qz, s->near->work.qz, nf * sizeof(double));
+        memcpy(s->near->flow_img, s->near->img, s->near->nimg * sizeof *s->near->img);
+        s->near->flow_nimg = s->near->nimg;
+    }
 }
 
 /* Forces of zz at the frozen geometry and the full wall density (fibers + point forces)
@@ -316,6 +351,7 @@ void skein_sim_deinit(skein_sim *s)
         return;
     s->wall = 0;
     s->wsolver = 0;
+    s->near = 0;
     s->set.count = 0;
     s->nsrc = 0;
 }
@@ -354,6 +390,7 @@ skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_par
         return st;
     s->wall = wall;
     s->wsolver = wsolver;
+    s->near = 0;
     s->npf = npf;
     if (npf)
         memcpy(s->pf, pf, npf * sizeof *pf);
@@ -555,8 +592,44 @@ skein_status skein_sim_flow(const skein_sim *s, size_t nt, const double *tx, con
     if (st == SKEIN_OK && s->npf)
         st = skein_point_force_velocity(s->npf, s->pf, s->flow_t, mu, nt, tx, ty, tz, ux, uy, uz);
     if (st == SKEIN_OK && s->wall)
-        st = skein_wall_velocity(s->wall, s->qx, s->qy, s->qz, nt, tx, ty, tz, ux, uy, uz);
+        st = wall_field(s, s->near ? &s->near->flow : 0, s->near ? s->near->flow_nimg : 0,
+                        s->near ? s->near->flow_img : 0, s->qx, s->qy, s->qz, nt, tx, ty, tz, ux, uy, uz);
     return st;
+}
+
+skein_status skein_sim_sync_near(skein_sim *s, skein_sim_work *w)
+{
+    skein_status st;
+    if (!s || !w)
+        return SKEIN_ERR_ARG;
+    if (!s->near)
+        return SKEIN_OK;
+    st = skein_wall_images(s->wall, s->nsrc, s->sx, s->sy, s->sz, s->fx, s->fy, s->fz, s->near->flow_img,
+                           &s->near->flow_nimg);
+    if (st != SKEIN_OK)
+        return st;
+    return skein_wall_fine_response(s->wall, &s->near->flow, &w->wallw, s->near->flow_nimg, s->near->flow_img,
+                                    s->set.params.viscosity, s->qx, s->qy, s->qz);
+}
+
+skein_status skein_sim_set_near_wall(skein_sim *s, skein_sim_work *w, skein_sim_near *nw)
+{
+    skein_status st;
+    if (!s || !w)
+        return SKEIN_ERR_ARG;
+    if (nw && !s->wall)
+        return SKEIN_ERR_STATE;
+    s->near = 0;
+    if (nw) {
+        st = skein_wall_fine_setup(s->wall, &nw->work);
+        if (st == SKEIN_OK)
+            st = skein_wall_fine_setup(s->wall, &nw->flow);
+        if (st != SKEIN_OK)
+            return st;
+        nw->nimg = nw->flow_nimg = 0;
+        s->near = nw;
+    }
+    return skein_sim_refresh_flow(s, w);
 }
 
 void skein_sim_net_force(const skein_sim *s, double f[3])

@@ -12,8 +12,15 @@
  * 0 at PATCH_OUTER h. The inner radius is the distance beyond which the plain wall-grid sum
  * is already accurate (SKEIN_WALL_NEAR_SPACINGS); the fall takes 3 h so that the windowed
  * remainder is smooth on the wall grid's own scale. */
+#ifndef SKEIN_WALL_PATCH_INNER
 #define SKEIN_WALL_PATCH_INNER ((double)SKEIN_WALL_NEAR_SPACINGS)
+#endif
+#ifndef SKEIN_WALL_PATCH_OUTER
 #define SKEIN_WALL_PATCH_OUTER (SKEIN_WALL_PATCH_INNER + 3.0)
+#endif
+#ifndef SKEIN_WALL_KNOWN_OUTER
+#define SKEIN_WALL_KNOWN_OUTER SKEIN_WALL_PATCH_OUTER
+#endif
 
 /* A ring grid as arrays (the wall grid or its fine grid); node index = ring * n_az + m. */
 typedef struct skein_wall_grid {

@@ -20,7 +20,7 @@ static void add_known(const skein_wall_geom *g, const skein_wall_grid *gr, size_
     int ring[SKEIN_WALL_FINE_MAX_RINGS], m0[SKEIN_WALL_FINE_MAX_RINGS];
     int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k, j;
     const double r1 = SKEIN_WALL_PATCH_INNER * g->spacing;
-    const double r2 = SKEIN_WALL_PATCH_OUTER * g->spacing, c = 1.0 / (8.0 * 3.14159265358979323846 * mu);
+    const double r2 = SKEIN_WALL_KNOWN_OUTER * g->spacing, c = 1.0 / (8.0 * 3.14159265358979323846 * mu);
     size_t s;
     for (s = 0; s < ni; s++) {
         const skein_wall_image *im = &img[s];
@@ -52,53 +52,39 @@ static void add_known(const skein_wall_geom *g, const skein_wall_grid *gr, size_
     }
 }
 
-skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
-                                           skein_wall_work *ws, size_t ns, const double *sx,
-                                           const double *sy, const double *sz,
-                                           const double *fx, const double *fy,
-                                           const double *fz, double mu, const double *uox,
-                                           const double *uoy, const double *uoz, double *qx,
-                                           double *qy, double *qz, skein_wall_image *img,
-                                           size_t *nimg)
+skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double *sx,
+                               const double *sy, const double *sz, const double *fx,
+                               const double *fy, const double *fz, skein_wall_image *img,
+                               size_t *nimg)
 {
-    const skein_wall_geom *g;
-    skein_wall_grid gc, gf;
-    double lim, *kx, *ky, *kz, *rx, *ry, *rz;
-    size_t n, i, ni = 0;
-    skein_status st;
-    if (!s || !f || !ws || !qx || !qy || !qz || !nimg || (ns > 0 && (!img || !sx || !sy ||
-        !sz || !fx || !fy || !fz)) || !(mu > 0.0))
+    const double lim = g ? SKEIN_WALL_NEAR_SPACINGS * g->spacing : 0.0;
+    size_t i, ni = 0;
+    if (!g || !nimg || (ns > 0 && (!img || !sx || !sy || !sz || !fx || !fy || !fz)))
         return SKEIN_ERR_ARG;
-    if (!s->ready || !s->geom)
-        return SKEIN_ERR_STATE;
-    g = s->geom;
-    n = g->n;
-    lim = SKEIN_WALL_NEAR_SPACINGS * g->spacing;
     for (i = 0; i < ns; i++) {
         double p[3] = {sx[i], sy[i], sz[i]}, F[3] = {fx[i], fy[i], fz[i]};
-        st = skein_wall_image_make(g, p, F, &img[ni]);
+        skein_status st = skein_wall_image_make(g, p, F, &img[ni]);
         if (st != SKEIN_OK)
             return st;
         if (img[ni].h < lim)
             ni++;
     }
     *nimg = ni;
-    /* wall data: every Stokeslet plus the images of the near ones (in qx.. as scratch) */
-    for (i = 0; i < n; i++) {
-        qx[i] = uox ? uox[i] : 0.0;
-        qy[i] = uoy ? uoy[i] : 0.0;
-        qz[i] = uoz ? uoz[i] : 0.0;
-    }
-    st = skein_stokeslet_sum(n, g->x, g->y, g->z, ns, sx, sy, sz, fx, fy, fz, mu, qx, qy, qz);
-    if (st == SKEIN_OK)
-        st = skein_wall_image_velocity(ni, img, mu, n, g->x, g->y, g->z, qx, qy, qz);
-    if (st != SKEIN_OK)
-        return st;
-    /* in place: every solver path copies its data into the work struct before writing q */
-    st = skein_wall_solve(s, qx, qy, qz, qx, qy, qz, ws);
-    if (st != SKEIN_OK)
-        return st;
-    /* density on the fine grid: interp(q - K) + K with K known on both grids */
+    return SKEIN_OK;
+}
+
+skein_status skein_wall_fine_response(const skein_wall_geom *g, skein_wall_fine *f,
+                                      skein_wall_work *ws, size_t ni,
+                                      const skein_wall_image *img, double mu, const double *qx,
+                                      const double *qy, const double *qz)
+{
+    skein_wall_grid gc, gf;
+    double *kx, *ky, *kz, *rx, *ry, *rz;
+    size_t n, i;
+    skein_status st;
+    if (!g || !f || !ws || !qx || !qy || !qz || (ni > 0 && !img) || !(mu > 0.0))
+        return SKEIN_ERR_ARG;
+    n = g->n;
     skein_wall_grid_coarse(g, &gc);
     skein_wall_grid_fine(g, f, &gf);
     kx = ws->b;
@@ -119,4 +105,44 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
         return st;
     add_known(g, &gf, ni, img, mu, f->qx, f->qy, f->qz);
     return SKEIN_OK;
+}
+
+skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
+                                           skein_wall_work *ws, size_t ns, const double *sx,
+                                           const double *sy, const double *sz,
+                                           const double *fx, const double *fy,
+                                           const double *fz, double mu, const double *uox,
+                                           const double *uoy, const double *uoz, double *qx,
+                                           double *qy, double *qz, skein_wall_image *img,
+                                           size_t *nimg)
+{
+    const skein_wall_geom *g;
+    size_t n, i;
+    skein_status st;
+    if (!s || !f || !ws || !qx || !qy || !qz || !nimg || !(mu > 0.0))
+        return SKEIN_ERR_ARG;
+    if (!s->ready || !s->geom)
+        return SKEIN_ERR_STATE;
+    g = s->geom;
+    n = g->n;
+    st = skein_wall_images(g, ns, sx, sy, sz, fx, fy, fz, img, nimg);
+    if (st != SKEIN_OK)
+        return st;
+    /* wall data: every Stokeslet plus the images of the near ones (in qx.. as scratch) */
+    for (i = 0; i < n; i++) {
+        qx[i] = uox ? uox[i] : 0.0;
+        qy[i] = uoy ? uoy[i] : 0.0;
+        qz[i] = uoz ? uoz[i] : 0.0;
+    }
+    st = skein_stokeslet_sum(n, g->x, g->y, g->z, ns, sx, sy, sz, fx, fy, fz, mu, qx, qy, qz);
+    if (st == SKEIN_OK)
+        st = skein_wall_image_velocity(*nimg, img, mu, n, g->x, g->y, g->z, qx, qy, qz);
+    if (st != SKEIN_OK)
+        return st;
+    /* in place: every solver path copies its data into the work struct before writing q */
+    st = skein_wall_solve(s, qx, qy, qz, qx, qy, qz, ws);
+    if (st != SKEIN_OK)
+        return st;
+    /* density on the fine grid: interp(q - K) + K with K known on both grids */
+    return skein_wall_fine_response(g, f, ws, *nimg, img, mu, qx, qy, qz);
 }
