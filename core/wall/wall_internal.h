@@ -18,6 +18,13 @@
 #ifndef SKEIN_WALL_PATCH_OUTER
 #define SKEIN_WALL_PATCH_OUTER (SKEIN_WALL_PATCH_INNER + 3.0)
 #endif
+/* Window of the known flat-wall density around a foot point: 1 within 1 h (the peak of a
+ * force at height d < h sits there), falling over 6 h so that the windowed remainder is
+ * smooth on the wall grid. Measured on the demo bed at 1152 nodes (bench_wall_near, fiber
+ * nodes vs a 6272-node wall): fall over 4..7 h 1.7e-3, 4..10 h 7.1e-4, 1..7 h 5.9e-4. */
+#ifndef SKEIN_WALL_KNOWN_INNER
+#define SKEIN_WALL_KNOWN_INNER 1.0
+#endif
 #ifndef SKEIN_WALL_KNOWN_OUTER
 #define SKEIN_WALL_KNOWN_OUTER SKEIN_WALL_PATCH_OUTER
 #endif

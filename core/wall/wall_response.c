@@ -6,6 +6,7 @@
 #include "skein_wall.h"
 #include "skein_stokes.h"
 #include "wall_internal.h"
+#include "skein_port.h"
 
 /* v += K = sum over the imaged Stokeslets of window(|y - foot|) k(y), k = -2 (u_S + u_B):
  * the density a locally flat wall carries for each of them (the half-space double layer of
@@ -13,27 +14,41 @@
  * SKEIN_WALL_PATCH_OUTER h of the foot. k is peaked on the scale of the height d < 4 h of
  * the force; beyond PATCH_INNER h it is smooth on the wall grid, so q - K interpolates
  * spectrally and only the nodes of a patch around each foot are touched. */
-static void add_known(const skein_wall_geom *g, const skein_wall_grid *gr, size_t ni,
-                      const skein_wall_image *img, double mu, double *vx, double *vy,
-                      double *vz)
+typedef struct known_ctx {
+    const skein_wall_geom *g;
+    const skein_wall_grid *gr;
+    size_t ni;
+    const skein_wall_image *img;
+    double mu, *vx, *vy, *vz;
+} known_ctx;
+
+/* Rings [b, e) of the grid: every image in index order adds to the nodes of these rings
+ * (so each node sums in the same order for any thread count). */
+static void known_range(void *ctx, size_t b, size_t e, int worker)
 {
+    const known_ctx *c = (const known_ctx *)ctx;
+    const skein_wall_grid *gr = c->gr;
     int ring[SKEIN_WALL_FINE_MAX_RINGS], m0[SKEIN_WALL_FINE_MAX_RINGS];
     int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k, j;
-    const double r1 = SKEIN_WALL_PATCH_INNER * g->spacing;
-    const double r2 = SKEIN_WALL_KNOWN_OUTER * g->spacing, c = 1.0 / (8.0 * 3.14159265358979323846 * mu);
+    const double r1 = SKEIN_WALL_KNOWN_INNER * c->g->spacing;
+    const double r2 = SKEIN_WALL_KNOWN_OUTER * c->g->spacing;
+    const double pre = 1.0 / (8.0 * 3.14159265358979323846 * c->mu);
     size_t s;
-    for (s = 0; s < ni; s++) {
-        const skein_wall_image *im = &img[s];
+    (void)worker;
+    for (s = 0; s < c->ni; s++) {
+        const skein_wall_image *im = &c->img[s];
         nrun = skein_wall_ball_runs(gr, im->foot, r2, ring, m0, cnt);
-        for (k = 0; k < nrun; k++)
+        for (k = 0; k < nrun; k++) {
+            if ((size_t)ring[k] < b || (size_t)ring[k] >= e)
+                continue;
             for (j = 0; j < cnt[k]; j++) {
                 size_t i = (size_t)ring[k] * gr->n_az + (size_t)((m0[k] + j) % gr->n_az);
-                double y[3] = {gr->x[i], gr->y[i], gr->z[i]}, r[3], u[3] = {0.0, 0.0, 0.0};
+                double y[3] = {gr->x[i], gr->y[i], gr->z[i]}, r[3], u[3];
                 double d2 = 0.0, w, rn, fr;
                 int a;
                 for (a = 0; a < 3; a++) {
-                    double e = y[a] - im->foot[a];
-                    d2 += e * e;
+                    double dd = y[a] - im->foot[a];
+                    d2 += dd * dd;
                 }
                 if (d2 >= r2 * r2)
                     continue;
@@ -43,13 +58,38 @@ static void add_known(const skein_wall_geom *g, const skein_wall_grid *gr, size_
                 rn = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
                 fr = (im->f[0] * r[0] + im->f[1] * r[1] + im->f[2] * r[2]) / (rn * rn * rn);
                 for (a = 0; a < 3; a++)
-                    u[a] = c * (im->f[a] / rn + r[a] * fr);
-                skein_wall_blake_add(im, mu, y, u);
-                vx[i] += w * u[0];
-                vy[i] += w * u[1];
-                vz[i] += w * u[2];
+                    u[a] = pre * (im->f[a] / rn + r[a] * fr);
+                skein_wall_blake_add(im, c->mu, y, u);
+                c->vx[i] += w * u[0];
+                c->vy[i] += w * u[1];
+                c->vz[i] += w * u[2];
             }
+        }
     }
+}
+
+/* v += K = sum over the imaged Stokeslets of window(|y - foot|) k(y), k = -2 (u_S + u_B):
+ * the density a locally flat wall carries for each of them (the half-space double layer of
+ * density 2 g has boundary value g, here g = -(u_S + u_B)), kept only within
+ * SKEIN_WALL_KNOWN_OUTER h of the foot. k is peaked on the scale of the height d < 4 h of
+ * the force; beyond KNOWN_INNER h it is smooth on the wall grid, so q - K interpolates
+ * spectrally and only the nodes of a patch around each foot are touched. */
+static skein_status add_known(const skein_wall_geom *g, const skein_wall_grid *gr, size_t ni,
+                              const skein_wall_image *img, double mu, double *vx, double *vy,
+                              double *vz)
+{
+    known_ctx c;
+    if (ni == 0)
+        return SKEIN_OK;
+    c.g = g;
+    c.gr = gr;
+    c.ni = ni;
+    c.img = img;
+    c.mu = mu;
+    c.vx = vx;
+    c.vy = vy;
+    c.vz = vz;
+    return skein_port_parallel_for((size_t)gr->n_rings, known_range, &c);
 }
 
 skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double *sx,
@@ -91,7 +131,9 @@ skein_status skein_wall_fine_response(const skein_wall_geom *g, skein_wall_fine 
     ky = ws->b + n;
     kz = ws->b + 2 * n;
     memset(ws->b, 0, 3 * n * sizeof *ws->b);
-    add_known(g, &gc, ni, img, mu, kx, ky, kz);
+    st = add_known(g, &gc, ni, img, mu, kx, ky, kz);
+    if (st != SKEIN_OK)
+        return st;
     rx = ws->v;
     ry = ws->v + n;
     rz = ws->v + 2 * n;
@@ -103,8 +145,7 @@ skein_status skein_wall_fine_response(const skein_wall_geom *g, skein_wall_fine 
     st = skein_wall_fine_density(g, f, rx, ry, rz);
     if (st != SKEIN_OK)
         return st;
-    add_known(g, &gf, ni, img, mu, f->qx, f->qy, f->qz);
-    return SKEIN_OK;
+    return add_known(g, &gf, ni, img, mu, f->qx, f->qy, f->qz);
 }
 
 skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
