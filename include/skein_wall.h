@@ -235,7 +235,8 @@ size_t skein_wall_factor_bytes(const skein_wall_geom *g, int method);
  *     image of the plane tangent to the wall at its foot point (skein_wall_image); the wall
  *     solve then only carries the smooth remainder -(u_S + u_Blake) on the wall, and the
  *     wall's field is u_Blake + D[q_remainder]. The split is exact; only the remainder is
- *     discretised. The Blake images sit outside the cell (at the mirror point, height d
+ *     discretised. The remainder's own peak, -2 (u_S + u_Blake) near each foot, is kept exact on
+ *     the fine grid within a window of the foot (skein_wall_fine_response). The Blake images sit outside the cell (at the mirror point, height d
  *     beyond the wall) as long as d is below the wall's smallest radius of curvature. */
 
 /* Fine evaluation grid: nodes, weighted normals, and the interpolated density. */
@@ -279,8 +280,11 @@ skein_status skein_wall_fine_density(const skein_wall_geom *g, skein_wall_fine *
  * Targets closer than two fine spacings h / SKEIN_WALL_UPSAMPLE are interpolated along the
  * wall normal through the wall's interior limit at the foot point (density at the foot by
  * local 4 x 4 Lagrange interpolation on the fine grid, weakly singular surface sum) and
- * fine-grid sums at 2, 3, 4, 5 fine spacings. Cost: one wall-grid sum per far target,
- * SKEIN_WALL_UPSAMPLE^2 of them per near target, 5x that per very near target.
+ * fine-grid sums at 2, 3, 4, 5 fine spacings. The fine grid enters only locally: a near
+ * target p gets c + D_h[(1 - w)(q - c)] + D_fine[w (q_fine - c)] with a smooth window
+ * w(|y - p|) (1 within SKEIN_WALL_NEAR_SPACINGS h, 0 beyond 3 h more; core/wall/
+ * wall_internal.h). Cost: one wall-grid sum per target plus the ~2500 fine and ~150 wall
+ * nodes of its patch per near target, 5x that per very near target.
  * SKEIN_ERR_ARG for NULL. */
 skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall_fine *f,
                                       const double *qx, const double *qy, const double *qz,
