@@ -202,19 +202,57 @@ typedef struct image_ctx {
     double *ux, *uy, *uz;
 } image_ctx;
 
-/* Targets [b, e): each sums every image in index order (bit-identical for any threads). */
+#define IMAGE_BLOCK 64
+
+/* Targets [b, e) in blocks: for each image (in index order) the Blake field of
+ * skein_wall_blake_add at every target of the block, written with the target as the inner,
+ * vectorised index. Each target sums the images in index order (bit-identical for any thread
+ * count). */
 static void image_range(void *ctx, size_t b, size_t e, int worker)
 {
     const image_ctx *c = (const image_ctx *)ctx;
-    size_t j, s;
+    const double pre = 1.0 / (8.0 * SK_PI * c->mu);
+    double ax[IMAGE_BLOCK], ay[IMAGE_BLOCK], az[IMAGE_BLOCK];
+    size_t j0, s;
     (void)worker;
-    for (j = b; j < e; j++) {
-        double t[3] = {c->tx[j], c->ty[j], c->tz[j]}, u[3] = {0.0, 0.0, 0.0};
-        for (s = 0; s < c->ni; s++)
-            skein_wall_blake_add(&c->img[s], c->mu, t, u);
-        c->ux[j] += u[0];
-        c->uy[j] += u[1];
-        c->uz[j] += u[2];
+    for (j0 = b; j0 < e; j0 += IMAGE_BLOCK) {
+        size_t m = e - j0 < IMAGE_BLOCK ? e - j0 : IMAGE_BLOCK, j;
+        const double *tx = c->tx + j0, *ty = c->ty + j0, *tz = c->tz + j0;
+        for (j = 0; j < m; j++)
+            ax[j] = ay[j] = az[j] = 0.0;
+        for (s = 0; s < c->ni; s++) {
+            const skein_wall_image *im = &c->img[s];
+            const double h = im->h, ex = im->e[0], ey = im->e[1], ez = im->e[2];
+            const double Fx = im->f[0], Fy = im->f[1], Fz = im->f[2];
+            const double fe = Fx * ex + Fy * ey + Fz * ez;
+            const double gx = Fx - 2.0 * fe * ex, gy = Fy - 2.0 * fe * ey, gz = Fz - 2.0 * fe * ez;
+            const double ge = gx * ex + gy * ey + gz * ez, h2 = 2.0 * h;
+            const double mx = im->x[0] - h2 * ex, my = im->x[1] - h2 * ey, mz = im->x[2] - h2 * ez;
+#pragma omp simd
+            for (j = 0; j < m; j++) {
+                double Rx = tx[j] - mx, Ry = ty[j] - my, Rz = tz[j] - mz;
+                double R2 = Rx * Rx + Ry * Ry + Rz * Rz, Rn = sqrt(R2);
+                double R3i = 1.0 / (R2 * Rn), R5i = R3i / R2;
+                double R3 = Rx * ex + Ry * ey + Rz * ez;
+                double fR = Fx * Rx + Fy * Ry + Fz * Rz, gR = gx * Rx + gy * Ry + gz * Rz;
+                double sx = Fx / Rn + Rx * fR * R3i, sy = Fy / Rn + Ry * fR * R3i;
+                double sz = Fz / Rn + Rz * fR * R3i;
+                double px = h * (gx * R3i - 3.0 * Rx * gR * R5i);
+                double py = h * (gy * R3i - 3.0 * Ry * gR * R5i);
+                double pz = h * (gz * R3i - 3.0 * Rz * gR * R5i);
+                double qx = -ex * gR * R3i + (gx * R3 + Rx * ge) * R3i - 3.0 * Rx * R3 * gR * R5i;
+                double qy = -ey * gR * R3i + (gy * R3 + Ry * ge) * R3i - 3.0 * Ry * R3 * gR * R5i;
+                double qz = -ez * gR * R3i + (gz * R3 + Rz * ge) * R3i - 3.0 * Rz * R3 * gR * R5i;
+                ax[j] += pre * (-sx + h2 * (px - qx));
+                ay[j] += pre * (-sy + h2 * (py - qy));
+                az[j] += pre * (-sz + h2 * (pz - qz));
+            }
+        }
+        for (j = 0; j < m; j++) {
+            c->ux[j0 + j] += ax[j];
+            c->uy[j0 + j] += ay[j];
+            c->uz[j0 + j] += az[j];
+        }
     }
 }
 
