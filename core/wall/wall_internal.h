@@ -8,7 +8,7 @@
 #include <stddef.h>
 #include "skein_wall.h"
 
-/* Window radii in wall spacings h: weight 1 inside PATCH_INNER h, smooth (C-infinity) fall to
+/* Window radii in wall spacings h: weight 1 inside PATCH_INNER h, smooth (C3 polynomial) fall to
  * 0 at PATCH_OUTER h. The inner radius is the distance beyond which the plain wall-grid sum
  * is already accurate (SKEIN_WALL_NEAR_SPACINGS); the fall takes 3 h so that the windowed
  * remainder is smooth on the wall grid's own scale. */
@@ -21,7 +21,8 @@
 /* Window of the known flat-wall density around a foot point: 1 within 1 h (the peak of a
  * force at height d < h sits there), falling over 6 h so that the windowed remainder is
  * smooth on the wall grid. Measured on the demo bed at 1152 nodes (bench_wall_near, fiber
- * nodes vs a 6272-node wall): fall over 4..7 h 1.7e-3, 4..10 h 7.1e-4, 1..7 h 5.9e-4. */
+ * nodes vs a 6272-node wall, exp(-1/s) window): fall over 4..7 h 1.7e-3, 4..10 h 7.1e-4,
+ * 1..7 h 5.9e-4; with the polynomial window of wall_patch.c, 1..7 h 5.3e-4. */
 #ifndef SKEIN_WALL_KNOWN_INNER
 #define SKEIN_WALL_KNOWN_INNER 1.0
 #endif
@@ -45,7 +46,7 @@ void skein_wall_grid_fine(const skein_wall_geom *g, const skein_wall_fine *f,
 int skein_wall_ball_runs(const skein_wall_grid *gr, const double c[3], double r, int *ring,
                          int *m0, int *cnt);
 
-/* Smooth window: 1 for d <= r1, 0 for d >= r2, C-infinity between. */
+/* Smooth window: 1 for d <= r1, 0 for d >= r2, C3 between (septic smoothstep). */
 double skein_wall_window(double d, double r1, double r2);
 
 /* u += the Blake image of one imaged point force at target t (wall_image.c). */
