@@ -39,12 +39,16 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
         return SKEIN_ERR_ARG;
     if (!c->ready)
         return SKEIN_ERR_STATE;
+    /* the solution is a function of (P, warm start): keeping the warm start lets a loaded
+     * state recompute the same bits (skein_carpet_save) */
+    memcpy(c->epp_in, c->epp, sizeof(double) * c->nw);
     if (c->par.chi == 0.0 || c->par.density == 0.0) {
         for (i = 0; i < c->nw; i++)
             c->epp[i] = 0.0;
         stress_jump(c, c->epp);
         st = skein_carpet_solve_forcing(c, ws, c->fbx, c->fby, c->fbz, NULL);
         c->fp_iters = 1;
+        c->fp_change = 0.0;
         if (st == SKEIN_OK)
             for (i = 0; i < c->nw; i++)
                 c->epp[i] = strain_pp(c, i);
@@ -54,7 +58,7 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
      * (a contraction when rho chi times the wall-shear response is below 2; docs/carpet.md). */
     scale = c->par.density * (fabs(c->par.activity) + fabs(c->par.chi) * c->par.restoring) / c->par.viscosity;
     for (it = 1; it <= c->par.fixed_point_max; it++) {
-        double dmax = 0.0, gmax = 0.0;
+        double dmax = 0.0, gmax = 0.0, rel;
         memcpy(ws->eold, c->epp, sizeof(double) * c->nw);
         stress_jump(c, ws->eold);
         st = skein_carpet_solve_forcing(c, ws, c->fbx, c->fby, c->fbz, NULL);
@@ -73,8 +77,14 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
             return SKEIN_ERR_NAN;
         /* relative to the larger of the actual and the natural shear scale rho sigma / mu, so
          * that a nearly quiescent state (shear at round-off level) still converges */
-        if (dmax <= c->par.fixed_point_tol * fmax(gmax, scale))
+        rel = dmax / fmax(gmax, scale);
+        /* converged; or at the round-off floor of the solve: the change stopped shrinking
+         * (the contraction itself is ~1/100 per iteration) while already tiny */
+        if (rel <= c->par.fixed_point_tol || (it > 1 && rel <= c->par.fixed_point_floor && rel > 0.5 * c->fp_change)) {
+            c->fp_change = rel;
             return SKEIN_OK;
+        }
+        c->fp_change = rel;
     }
     return SKEIN_ERR_NO_CONVERGENCE;
 }
@@ -121,7 +131,7 @@ skein_status skein_carpet_step(skein_carpet *c, skein_carpet_work *ws, double dt
 {
     skein_status st;
     double *k2x = ws ? ws->ux : NULL, *k2y = ws ? ws->uy : NULL, *k2z = ws ? ws->uz : NULL;
-    if (!c || !ws || !(dt > 0) || !isfinite(dt))
+    if (!c || !ws || !(dt > 0) || !isfinite(dt) || !(dt < skein_carpet_max_dt(&c->par)))
         return SKEIN_ERR_ARG;
     if (!c->ready)
         return SKEIN_ERR_STATE;
@@ -151,6 +161,25 @@ skein_status skein_carpet_step(skein_carpet *c, skein_carpet_work *ws, double dt
     c->t += dt;
     c->steps++;
     return SKEIN_OK;
+}
+
+skein_status skein_carpet_advance(skein_carpet *c, skein_carpet_work *ws, double t_stop)
+{
+    skein_status st;
+    double dt;
+    if (!c || !ws || !isfinite(t_stop))
+        return SKEIN_ERR_ARG;
+    if (!c->ready)
+        return SKEIN_ERR_STATE;
+    if (!(t_stop > c->t))
+        return SKEIN_ERR_ARG;
+    dt = c->par.dt;
+    if (c->t + dt > t_stop)
+        dt = t_stop - c->t;
+    st = skein_carpet_step(c, ws, dt);
+    if (st == SKEIN_OK && fabs(c->t - t_stop) < 1e-12 * (1.0 + fabs(t_stop)))
+        c->t = t_stop; /* land exactly on output times */
+    return st;
 }
 
 skein_status skein_carpet_observe(skein_carpet *c, skein_carpet_work *ws, skein_carpet_obs *o)
@@ -213,5 +242,6 @@ skein_status skein_carpet_observe(skein_carpet *c, skein_carpet_work *ws, skein_
         o->nucleus_torque[2] -= rx * c->fy[i] - ry * c->fx[i];
     }
     o->fixed_point_iters = c->fp_iters;
+    o->fixed_point_change = c->fp_change;
     return SKEIN_OK;
 }
