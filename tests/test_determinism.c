@@ -115,25 +115,20 @@ static uint64_t golden(void)
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
 }
 
-static void state_hash_is_reproducible(void **state)
+/* (a) 2 threads and (b) N/2 steps continued from a copy of the state struct (what a
+ * checkpoint restores) give the straight 1-thread hash h1. */
+static void same_with_threads_and_split(uint64_t h1, const char *what)
 {
-    uint64_t h1, h2, hr, g;
-    (void)state;
-    skein_port_set_threads(1);
-    setup();
-    steps(&sim, NSTEPS);
-    h1 = hash_sim(&sim);
-    printf("state hash after %d steps (t = %.6g, %ld rejected): %016llx\n", NSTEPS, sim.set.t,
-           sim.set.rejected, (unsigned long long)h1);
+    uint64_t h2, hr;
     if (skein_port_set_threads(2) == SKEIN_OK) {
         setup();
         steps(&sim, NSTEPS);
         h2 = hash_sim(&sim);
         skein_port_set_threads(1);
         if (h2 != h1)
-            fail_msg("2 threads give %016llx, 1 thread %016llx", (unsigned long long)h2, (unsigned long long)h1);
+            fail_msg("%s2 threads give %016llx, 1 thread %016llx", what, (unsigned long long)h2,
+                     (unsigned long long)h1);
     }
-    /* N/2 steps, then continue from a copy of the state struct (what a checkpoint restores) */
     setup();
     steps(&sim, NSTEPS / 2);
     memcpy(&copy, &sim, sizeof sim);
@@ -141,8 +136,21 @@ static void state_hash_is_reproducible(void **state)
     steps(&copy, NSTEPS - NSTEPS / 2);
     hr = hash_sim(&copy);
     if (hr != h1)
-        fail_msg("split run %016llx differs from straight run %016llx", (unsigned long long)hr,
+        fail_msg("%ssplit run %016llx differs from straight run %016llx", what, (unsigned long long)hr,
                  (unsigned long long)h1);
+}
+
+static void state_hash_is_reproducible(void **state)
+{
+    uint64_t h1, g;
+    (void)state;
+    skein_port_set_threads(1);
+    setup();
+    steps(&sim, NSTEPS);
+    h1 = hash_sim(&sim);
+    printf("state hash after %d steps (t = %.6g, %ld rejected): %016llx\n", NSTEPS, sim.set.t,
+           sim.set.rejected, (unsigned long long)h1);
+    same_with_threads_and_split(h1, "");
     g = golden();
     if (g == 0)
         printf("no golden value for this build flavour (%s, %s); hash %016llx\n", skein_build_info()->preset,
@@ -161,7 +169,7 @@ static void near_wall_hash_is_reproducible(void **state)
 {
     static double tx[4] = {0.0, 1.9, -1.0, 0.3}, ty[4] = {0.0, 0.2, 1.6, -1.95};
     static double tz[4] = {0.5, 0.3, 0.2, 0.1}, u1[12], u2[12];
-    uint64_t h1, h2, hr, hp;
+    uint64_t h1, hp;
     (void)state;
     skein_port_set_threads(1);
     setup();
@@ -180,25 +188,8 @@ static void near_wall_hash_is_reproducible(void **state)
     SKEIN_ASSERT_OK(skein_sim_flow(&sim, 4, tx, ty, tz, u2, u2 + 4, u2 + 8));
     if (memcmp(u1, u2, sizeof u1) != 0)
         fail_msg("the rebuilt near-wall stored flow differs from the stored one");
-    if (skein_port_set_threads(2) == SKEIN_OK) {
-        setup();
-        steps(&sim, NSTEPS);
-        h2 = hash_sim(&sim);
-        skein_port_set_threads(1);
-        if (h2 != h1)
-            fail_msg("near-wall: 2 threads give %016llx, 1 thread %016llx", (unsigned long long)h2,
-                     (unsigned long long)h1);
-    }
-    setup();
-    steps(&sim, NSTEPS / 2);
-    memcpy(&copy, &sim, sizeof sim);
-    memset(&sim, 0xA5, sizeof sim);
-    steps(&copy, NSTEPS - NSTEPS / 2);
-    hr = hash_sim(&copy);
+    same_with_threads_and_split(h1, "near-wall: ");
     use_near = 0;
-    if (hr != h1)
-        fail_msg("near-wall split run %016llx differs from straight run %016llx", (unsigned long long)hr,
-                 (unsigned long long)h1);
 }
 
 int main(void)
