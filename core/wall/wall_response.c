@@ -5,86 +5,133 @@
 #include <string.h>
 #include "skein_wall.h"
 #include "skein_stokes.h"
+#include "wall_internal.h"
+#include "skein_port.h"
 
-/* v <- -2 (v / -2 + u_S + u_B) at n points: adds the known part k = -2 (u_S + u_B) of
- * every Stokeslet and the imaged ones' Blake images, the density a locally flat wall carries
- * for them (the half-space double layer of density 2 g has boundary value g, here
- * g = -(u_S + u_B)). Halving and doubling are exact in binary floating point. */
-static skein_status add_known(size_t ns, const double *sx, const double *sy, const double *sz,
-                              const double *fx, const double *fy, const double *fz, size_t ni,
-                              const skein_wall_image *img, double mu, size_t n, const double *x,
-                              const double *y, const double *z, double *vx, double *vy,
-                              double *vz)
+/* v += K = sum over the imaged Stokeslets of window(|y - foot|) k(y), k = -2 (u_S + u_B):
+ * the density a locally flat wall carries for each of them (the half-space double layer of
+ * density 2 g has boundary value g, here g = -(u_S + u_B)), kept only within
+ * SKEIN_WALL_PATCH_OUTER h of the foot. k is peaked on the scale of the height d < 4 h of
+ * the force; beyond PATCH_INNER h it is smooth on the wall grid, so q - K interpolates
+ * spectrally and only the nodes of a patch around each foot are touched. */
+typedef struct known_ctx {
+    const skein_wall_geom *g;
+    const skein_wall_grid *gr;
+    size_t ni;
+    const skein_wall_image *img;
+    double mu, *vx, *vy, *vz;
+} known_ctx;
+
+/* Rings [b, e) of the grid: every image in index order adds to the nodes of these rings
+ * (so each node sums in the same order for any thread count). */
+static void known_range(void *ctx, size_t b, size_t e, int worker)
 {
-    skein_status st;
-    size_t i;
-    for (i = 0; i < n; i++) {
-        vx[i] *= -0.5;
-        vy[i] *= -0.5;
-        vz[i] *= -0.5;
+    const known_ctx *c = (const known_ctx *)ctx;
+    const skein_wall_grid *gr = c->gr;
+    int ring[SKEIN_WALL_FINE_MAX_RINGS], m0[SKEIN_WALL_FINE_MAX_RINGS];
+    int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k, j;
+    const double r1 = SKEIN_WALL_KNOWN_INNER * c->g->spacing;
+    const double r2 = SKEIN_WALL_KNOWN_OUTER * c->g->spacing;
+    const double pre = 1.0 / (8.0 * 3.14159265358979323846 * c->mu);
+    size_t s;
+    (void)worker;
+    for (s = 0; s < c->ni; s++) {
+        const skein_wall_image *im = &c->img[s];
+        nrun = skein_wall_ball_runs(gr, im->foot, r2, ring, m0, cnt);
+        for (k = 0; k < nrun; k++) {
+            if ((size_t)ring[k] < b || (size_t)ring[k] >= e)
+                continue;
+            for (j = 0; j < cnt[k]; j++) {
+                size_t i = (size_t)ring[k] * gr->n_az + (size_t)((m0[k] + j) % gr->n_az);
+                double y[3] = {gr->x[i], gr->y[i], gr->z[i]}, r[3], u[3];
+                double d2 = 0.0, w, rn, fr;
+                int a;
+                for (a = 0; a < 3; a++) {
+                    double dd = y[a] - im->foot[a];
+                    d2 += dd * dd;
+                }
+                if (d2 >= r2 * r2)
+                    continue;
+                w = -2.0 * skein_wall_window(sqrt(d2), r1, r2);
+                for (a = 0; a < 3; a++)
+                    r[a] = y[a] - im->x[a];
+                rn = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+                fr = (im->f[0] * r[0] + im->f[1] * r[1] + im->f[2] * r[2]) / (rn * rn * rn);
+                for (a = 0; a < 3; a++)
+                    u[a] = pre * (im->f[a] / rn + r[a] * fr);
+                skein_wall_blake_add(im, c->mu, y, u);
+                c->vx[i] += w * u[0];
+                c->vy[i] += w * u[1];
+                c->vz[i] += w * u[2];
+            }
+        }
     }
-    st = skein_stokeslet_sum(n, x, y, z, ns, sx, sy, sz, fx, fy, fz, mu, vx, vy, vz);
-    if (st == SKEIN_OK)
-        st = skein_wall_image_velocity(ni, img, mu, n, x, y, z, vx, vy, vz);
-    for (i = 0; i < n; i++) {
-        vx[i] *= -2.0;
-        vy[i] *= -2.0;
-        vz[i] *= -2.0;
-    }
-    return st;
 }
 
-skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
-                                           skein_wall_work *ws, size_t ns, const double *sx,
-                                           const double *sy, const double *sz,
-                                           const double *fx, const double *fy,
-                                           const double *fz, double mu, const double *uox,
-                                           const double *uoy, const double *uoz, double *qx,
-                                           double *qy, double *qz, skein_wall_image *img,
-                                           size_t *nimg)
+/* v += K = sum over the imaged Stokeslets of window(|y - foot|) k(y), k = -2 (u_S + u_B):
+ * the density a locally flat wall carries for each of them (the half-space double layer of
+ * density 2 g has boundary value g, here g = -(u_S + u_B)), kept only within
+ * SKEIN_WALL_KNOWN_OUTER h of the foot. k is peaked on the scale of the height d < 4 h of
+ * the force; beyond KNOWN_INNER h it is smooth on the wall grid, so q - K interpolates
+ * spectrally and only the nodes of a patch around each foot are touched. */
+static skein_status add_known(const skein_wall_geom *g, const skein_wall_grid *gr, size_t ni,
+                              const skein_wall_image *img, double mu, double *vx, double *vy,
+                              double *vz)
 {
-    const skein_wall_geom *g;
-    double lim, *kx, *ky, *kz, *rx, *ry, *rz;
-    size_t n, i, ni = 0;
-    skein_status st;
-    if (!s || !f || !ws || !qx || !qy || !qz || !nimg || (ns > 0 && (!img || !sx || !sy ||
-        !sz || !fx || !fy || !fz)) || !(mu > 0.0))
+    known_ctx c;
+    if (ni == 0)
+        return SKEIN_OK;
+    c.g = g;
+    c.gr = gr;
+    c.ni = ni;
+    c.img = img;
+    c.mu = mu;
+    c.vx = vx;
+    c.vy = vy;
+    c.vz = vz;
+    return skein_port_parallel_for((size_t)gr->n_rings, known_range, &c);
+}
+
+skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double *sx,
+                               const double *sy, const double *sz, const double *fx,
+                               const double *fy, const double *fz, skein_wall_image *img,
+                               size_t *nimg)
+{
+    const double lim = g ? SKEIN_WALL_NEAR_SPACINGS * g->spacing : 0.0;
+    size_t i, ni = 0;
+    if (!g || !nimg || (ns > 0 && (!img || !sx || !sy || !sz || !fx || !fy || !fz)))
         return SKEIN_ERR_ARG;
-    if (!s->ready || !s->geom)
-        return SKEIN_ERR_STATE;
-    g = s->geom;
-    n = g->n;
-    lim = SKEIN_WALL_NEAR_SPACINGS * g->spacing;
     for (i = 0; i < ns; i++) {
         double p[3] = {sx[i], sy[i], sz[i]}, F[3] = {fx[i], fy[i], fz[i]};
-        st = skein_wall_image_make(g, p, F, &img[ni]);
+        skein_status st = skein_wall_image_make(g, p, F, &img[ni]);
         if (st != SKEIN_OK)
             return st;
         if (img[ni].h < lim)
             ni++;
     }
     *nimg = ni;
-    /* wall data: every Stokeslet plus the images of the near ones (in qx.. as scratch) */
-    for (i = 0; i < n; i++) {
-        qx[i] = uox ? uox[i] : 0.0;
-        qy[i] = uoy ? uoy[i] : 0.0;
-        qz[i] = uoz ? uoz[i] : 0.0;
-    }
-    st = skein_stokeslet_sum(n, g->x, g->y, g->z, ns, sx, sy, sz, fx, fy, fz, mu, qx, qy, qz);
-    if (st == SKEIN_OK)
-        st = skein_wall_image_velocity(ni, img, mu, n, g->x, g->y, g->z, qx, qy, qz);
-    if (st != SKEIN_OK)
-        return st;
-    /* in place: every solver path copies its data into the work struct before writing q */
-    st = skein_wall_solve(s, qx, qy, qz, qx, qy, qz, ws);
-    if (st != SKEIN_OK)
-        return st;
-    /* density on the fine grid: interp(q - k) + k with k known on both grids */
+    return SKEIN_OK;
+}
+
+skein_status skein_wall_fine_response(const skein_wall_geom *g, skein_wall_fine *f,
+                                      skein_wall_work *ws, size_t ni,
+                                      const skein_wall_image *img, double mu, const double *qx,
+                                      const double *qy, const double *qz)
+{
+    skein_wall_grid gc, gf;
+    double *kx, *ky, *kz, *rx, *ry, *rz;
+    size_t n, i;
+    skein_status st;
+    if (!g || !f || !ws || !qx || !qy || !qz || (ni > 0 && !img) || !(mu > 0.0))
+        return SKEIN_ERR_ARG;
+    n = g->n;
+    skein_wall_grid_coarse(g, &gc);
+    skein_wall_grid_fine(g, f, &gf);
     kx = ws->b;
     ky = ws->b + n;
     kz = ws->b + 2 * n;
     memset(ws->b, 0, 3 * n * sizeof *ws->b);
-    st = add_known(ns, sx, sy, sz, fx, fy, fz, ni, img, mu, n, g->x, g->y, g->z, kx, ky, kz);
+    st = add_known(g, &gc, ni, img, mu, kx, ky, kz);
     if (st != SKEIN_OK)
         return st;
     rx = ws->v;
@@ -98,6 +145,45 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
     st = skein_wall_fine_density(g, f, rx, ry, rz);
     if (st != SKEIN_OK)
         return st;
-    return add_known(ns, sx, sy, sz, fx, fy, fz, ni, img, mu, f->n, f->x, f->y, f->z, f->qx,
-                     f->qy, f->qz);
+    return add_known(g, &gf, ni, img, mu, f->qx, f->qy, f->qz);
+}
+
+skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
+                                           skein_wall_work *ws, size_t ns, const double *sx,
+                                           const double *sy, const double *sz,
+                                           const double *fx, const double *fy,
+                                           const double *fz, double mu, const double *uox,
+                                           const double *uoy, const double *uoz, double *qx,
+                                           double *qy, double *qz, skein_wall_image *img,
+                                           size_t *nimg)
+{
+    const skein_wall_geom *g;
+    size_t n, i;
+    skein_status st;
+    if (!s || !f || !ws || !qx || !qy || !qz || !nimg || !(mu > 0.0))
+        return SKEIN_ERR_ARG;
+    if (!s->ready || !s->geom)
+        return SKEIN_ERR_STATE;
+    g = s->geom;
+    n = g->n;
+    st = skein_wall_images(g, ns, sx, sy, sz, fx, fy, fz, img, nimg);
+    if (st != SKEIN_OK)
+        return st;
+    /* wall data: every Stokeslet plus the images of the near ones (in qx.. as scratch) */
+    for (i = 0; i < n; i++) {
+        qx[i] = uox ? uox[i] : 0.0;
+        qy[i] = uoy ? uoy[i] : 0.0;
+        qz[i] = uoz ? uoz[i] : 0.0;
+    }
+    st = skein_stokeslet_sum(n, g->x, g->y, g->z, ns, sx, sy, sz, fx, fy, fz, mu, qx, qy, qz);
+    if (st == SKEIN_OK)
+        st = skein_wall_image_velocity(*nimg, img, mu, n, g->x, g->y, g->z, qx, qy, qz);
+    if (st != SKEIN_OK)
+        return st;
+    /* in place: every solver path copies its data into the work struct before writing q */
+    st = skein_wall_solve(s, qx, qy, qz, qx, qy, qz, ws);
+    if (st != SKEIN_OK)
+        return st;
+    /* density on the fine grid: interp(q - K) + K with K known on both grids */
+    return skein_wall_fine_response(g, f, ws, *nimg, img, mu, qx, qy, qz);
 }
