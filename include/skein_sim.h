@@ -22,11 +22,37 @@
  *            that start;
  *  NONE      fibers feel only the point forces and the wall's response to them.
  *
- * Time step: linearly implicit backward Euler with adaptive dt (the fiber set's stepper):
- * a step is accepted when GMRES converged, every fiber is finite and the length error is
- * <= length_tol; otherwise dt is halved and the step redone (SKEIN_ERR_DT_MIN below dt_min,
- * the state kept at the last accepted step). dt grows by `grow` after steps with an error
- * under tol/4. Steps are clipped at t_stop without changing the proposed dt.
+ * Time step (defaults): linearly implicit variable-step BDF2 (fiber time_order 2; the first
+ * step of a history is backward Euler) with dt chosen by accuracy. A trial step of size h
+ * is accepted when GMRES converged, every fiber is finite, the length error is
+ * <= length_tol and the local truncation error estimate is <= time_tol:
+ *   time_error = max_{fibers, points} |LTE| / max_{fibers, points} |X^{n+1} - X^n|,
+ * the largest position error of the step relative to the largest displacement of the step
+ * (points: the n nodes and the plus end; 0 when nothing moves). Controlling the error per
+ * unit of motion makes the global error proportional to time_tol (halving time_tol halves
+ * it; docs/validation.md) and makes time_tol dimensionless. The estimate (Milne's device)
+ * compares the solution with the polynomial predictor through the accepted history:
+ *   LTE = h/a0 / (h/a0 + h + h1 [+ h2]) * (X^{n+1} - X_pred),
+ * X_pred the quadratic (BDF2) or linear (backward Euler) extrapolation through X^n,
+ * X^{n-1} [, X^{n-2}] (steps h1 = t^n - t^{n-1}, h2 = t^{n-1} - t^{n-2}; a0 the scheme's
+ * leading coefficient, 1 for BE); this is the principal error term of both for smooth
+ * motion, and exact (up to rounding) when the motion is polynomial of the scheme's order.
+ * Steps without enough history (the first one, the first BDF2 step, after a shape change
+ * that cleared a fiber's history) are not estimated (time_error = NaN) and do not grow dt.
+ * A step above time_tol is rejected and redone with h * max(0.2, 0.9 (time_tol/err)^(1/p))
+ * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted step proposes the same factor, at most `grow`
+ * (so the BDF2 step ratio stays below its zero-stability bound 1 + sqrt 2), and no growth
+ * while the length error is >= length_tol / 4. A step failing GMRES, finiteness or
+ * length_tol is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the
+ * last accepted step. Steps never pass t_stop: a step that would end within one step of
+ * t_stop is split in two halves so no tiny step (and no large BDF2 step ratio) is left;
+ * shortened steps do not change the proposed dt. time_tol = 0 switches the error control
+ * off (length_tol alone, the reference code's rule: dt grows by `grow` after steps with
+ * length error under length_tol / 4, and only the last step before t_stop is shortened).
+ *
+ * Controller state: set.dt (the proposal) and the history the estimate needs, which lives
+ * in skein_sim (w_prev2, tip_c_prev2, dt_prev2; the fibers hold levels n and n-1): a copy of
+ * the skein_sim struct resumes bit-identically.
  *
  * "The flow of the state": after every accepted step the sim stores the weighted forces F
  * it used, their positions (the frozen geometry of that step) and the wall density, so the
@@ -61,7 +87,13 @@ typedef struct skein_sim_params {
     double gmres_tol;         /* relative residual (default 1e-8) */
     int gmres_max_iter;       /* default 300 */
     int lagged_corrections;   /* LAGGED: GMRES iterations after the lagged solve (default 0) */
+    double time_tol;          /* local error per unit displacement (above; default
+                                 SKEIN_SIM_TIME_TOL_DEFAULT), 0 = no error control */
 } skein_sim_params;
+
+/* Default time_tol (dimensionless; docs/validation.md: demo error against dt-converged
+ * reference at this value). */
+#define SKEIN_SIM_TIME_TOL_DEFAULT 1e-2
 
 typedef struct skein_sim {
     skein_sim_params p;
@@ -76,9 +108,16 @@ typedef struct skein_sim {
     double fx[SKEIN_SIM_SOURCES], fy[SKEIN_SIM_SOURCES], fz[SKEIN_SIM_SOURCES];
     double qx[SKEIN_MAX_WALL_NODES], qy[SKEIN_MAX_WALL_NODES], qz[SKEIN_MAX_WALL_NODES];
     double flow_t;                       /* time at which the point forces of that flow act */
+    /* history of the error estimate: each fiber two accepted steps back */
+    double w_prev2[SKEIN_MAX_FIBERS][3 * SKEIN_FIBER_NODES]; /* W at t^{n-2} */
+    double tip_c_prev2[SKEIN_MAX_FIBERS][3];                /* tip-load X_sss(L) at t^{n-2} */
+    double dt_prev2[SKEIN_MAX_FIBERS];   /* t^{n-1} - t^{n-2}; 0 = no such level */
     /* statistics of the last accepted step */
     int gmres_iters;
     double gmres_residual;
+    double time_error;                   /* its error estimate (above); NaN = not estimated */
+    long time_rejected;                  /* steps rejected by time_tol so far (also counted in
+                                            set.rejected) */
 } skein_sim;
 
 typedef struct skein_sim_work {
@@ -100,15 +139,17 @@ typedef struct skein_sim_work {
     const skein_sim *sim;
 } skein_sim_work;
 
-/* Defaults: fiber and stepper defaults of skein_fiber.h, IMPLICIT, gmres_tol 1e-8,
- * gmres_max_iter 300, lagged_corrections 0. */
+/* Defaults: fiber and stepper defaults of skein_fiber.h except time_order 2 (BDF2),
+ * IMPLICIT, gmres_tol 1e-8, gmres_max_iter 300, lagged_corrections 0,
+ * time_tol SKEIN_SIM_TIME_TOL_DEFAULT. */
 void skein_sim_params_default(skein_sim_params *p);
 
 /* Straight fibers at anchors/dirs (3 count doubles each, fiber-major); wall/wsolver may be
  * NULL (free space; wsolver must be set up when wall is given); npf point forces.
  * Computes the step-0 flow (forces of the straight fibers) so skein_sim_flow works at once.
- * SKEIN_ERR_LIMIT (counts above the maxima), SKEIN_ERR_ARG, SKEIN_ERR_STATE (wall solver not
- * set up), or a status of the first flow evaluation. */
+ * SKEIN_ERR_LIMIT (counts above the maxima), SKEIN_ERR_ARG (also time_tol < 0 or not
+ * finite), SKEIN_ERR_STATE (wall solver not set up), or a status of the first flow
+ * evaluation. Clears the error-estimate history. */
 skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_params *p,
                             int count, const double *anchors, const double *dirs,
                             const skein_wall_geom *wall, skein_wall_solver *wsolver,

@@ -4,7 +4,12 @@
  * (b) N steps against N/2 steps + a copy of the state (what a checkpoint holds) + N/2 steps;
  * (c) against a golden value per build flavour (preset, algebra backend, AVX-512 kernels),
  *     printing the new hash when a deliberate change alters it.
- * A change of numerics that moves the golden value must update it here on purpose. */
+ * A change of numerics that moves the golden value must update it here on purpose.
+ * Two steppings: the length_tol-only backward Euler rule (time_tol = 0, time_order 1), whose
+ * golden values were recorded before BDF2 with error control became the default, and the
+ * default stepping (BDF2, time_tol: its rejections and its history in skein_sim are part of
+ * what (a) and (b) check); the default's golden values are printed by the test and still
+ * have to be recorded on an AVX-512 machine. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -28,7 +33,7 @@ static skein_anchors anchors;
 
 #define NSTEPS 6
 
-static void setup(void)
+static void setup(int legacy)
 {
     skein_sim_params p;
     skein_surface surf;
@@ -40,6 +45,10 @@ static void setup(void)
     p.gmres_tol = 1e-9;
     p.stepper.length_tol = 1e-3;
     p.stepper.dt_max = 2.0;
+    if (legacy) {
+        p.fiber.time_order = 1;
+        p.time_tol = 0;
+    }
     SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 2, 2, 2));
     SKEIN_ASSERT_OK(skein_anchor_fibonacci(&surf, 30, 0.0, &anchors, &awork));
     for (i = 0; i < 30; i++) {
@@ -82,8 +91,10 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n)
     return h;
 }
 
-/* Everything that evolves: fibers, time, dt, counters, the stored flow. */
-static uint64_t hash_sim(const skein_sim *s)
+/* Everything that evolves: fibers, time, dt, counters, the stored flow; with_control: also
+ * the error controller's history (left out of the legacy hash, whose golden values predate
+ * it and which never reads it). */
+static uint64_t hash_sim(const skein_sim *s, int with_control)
 {
     uint64_t h = 1469598103934665603ULL;
     h = fnv(h, s->set.fiber, (size_t)s->set.count * sizeof(skein_fiber));
@@ -95,51 +106,61 @@ static uint64_t hash_sim(const skein_sim *s)
     h = fnv(h, s->fy, s->nsrc * sizeof(double));
     h = fnv(h, s->fz, s->nsrc * sizeof(double));
     h = fnv(h, s->qx, geom.n * sizeof(double));
+    if (with_control) {
+        h = fnv(h, s->w_prev2, (size_t)s->set.count * sizeof s->w_prev2[0]);
+        h = fnv(h, s->dt_prev2, (size_t)s->set.count * sizeof s->dt_prev2[0]);
+        h = fnv(h, &s->time_rejected, sizeof s->time_rejected);
+    }
     return h;
 }
 
-/* Golden hashes by build flavour. Update deliberately (the test prints the new value). */
-static uint64_t golden(void)
+/* Golden hashes by build flavour. Update deliberately (the test prints the new value).
+ * legacy: the length_tol-only backward Euler stepping; else the default stepping. */
+static uint64_t golden(int legacy)
 {
 #if defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
     const char *la = skein_build_info()->linalg;
-    if (!strcmp(la, "openblas"))
+    if (legacy && !strcmp(la, "openblas"))
         return 0xb9da0766876e8fb5ULL;
-    if (!strcmp(la, "reference"))
+    if (legacy && !strcmp(la, "reference"))
         return 0x6d5fee1afdab8ebfULL;
+#else
+    (void)legacy;
 #endif
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
 }
 
-static void state_hash_is_reproducible(void **state)
+static void check_stepping(int legacy)
 {
     uint64_t h1, h2, hr, g;
-    (void)state;
+    const char *name = legacy ? "length_tol-only BE" : "default";
     skein_port_set_threads(1);
-    setup();
+    setup(legacy);
     steps(&sim, NSTEPS);
-    h1 = hash_sim(&sim);
-    printf("state hash after %d steps (t = %.6g, %ld rejected): %016llx\n", NSTEPS, sim.set.t,
-           sim.set.rejected, (unsigned long long)h1);
+    h1 = hash_sim(&sim, !legacy);
+    printf("%s stepping: state hash after %d steps (t = %.6g, %ld rejected, %ld by time_tol): %016llx\n", name,
+           NSTEPS, sim.set.t, sim.set.rejected, sim.time_rejected, (unsigned long long)h1);
+    if (!legacy && sim.time_rejected == 0)
+        fail_msg("the default stepping rejected no step by time_tol: the controller is not exercised");
     if (skein_port_set_threads(2) == SKEIN_OK) {
-        setup();
+        setup(legacy);
         steps(&sim, NSTEPS);
-        h2 = hash_sim(&sim);
+        h2 = hash_sim(&sim, !legacy);
         skein_port_set_threads(1);
         if (h2 != h1)
             fail_msg("2 threads give %016llx, 1 thread %016llx", (unsigned long long)h2, (unsigned long long)h1);
     }
     /* N/2 steps, then continue from a copy of the state struct (what a checkpoint restores) */
-    setup();
+    setup(legacy);
     steps(&sim, NSTEPS / 2);
     memcpy(&copy, &sim, sizeof sim);
     memset(&sim, 0xA5, sizeof sim); /* garbage in the original proves nothing else is read */
     steps(&copy, NSTEPS - NSTEPS / 2);
-    hr = hash_sim(&copy);
+    hr = hash_sim(&copy, !legacy);
     if (hr != h1)
         fail_msg("split run %016llx differs from straight run %016llx", (unsigned long long)hr,
                  (unsigned long long)h1);
-    g = golden();
+    g = golden(legacy);
     if (g == 0)
         printf("no golden value for this build flavour (%s, %s); hash %016llx\n", skein_build_info()->preset,
                skein_build_info()->linalg, (unsigned long long)h1);
@@ -150,10 +171,23 @@ static void state_hash_is_reproducible(void **state)
                  skein_build_info()->linalg);
 }
 
+static void legacy_state_hash_is_reproducible(void **state)
+{
+    (void)state;
+    check_stepping(1);
+}
+
+static void default_state_hash_is_reproducible(void **state)
+{
+    (void)state;
+    check_stepping(0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(state_hash_is_reproducible),
+        cmocka_unit_test(legacy_state_hash_is_reproducible),
+        cmocka_unit_test(default_state_hash_is_reproducible),
     };
     return cmocka_run_group_tests_name("determinism", tests, 0, 0);
 }

@@ -30,6 +30,7 @@ static void params(skein_sim_params *p, int nodes, int hydro)
     p->fiber.nodes = nodes;
     p->fiber.bending_rigidity = 1.0; /* relaxation time zeta L^4 / E ~ 2.6 */
     p->fiber.motor_force = 0.0;
+    p->fiber.time_order = 1; /* these cases were set up for backward Euler */
     p->hydro = hydro;
     p->gmres_tol = 1e-10;
     p->stepper.adaptive = 0;

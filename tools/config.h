@@ -33,6 +33,7 @@ typedef struct skein_cfg_run {
     double dt_min, dt_max, length_tol, gmres_tol;
     int implicit_hydro;   /* enum skein_cfg_hydro */
     long time_order;      /* 1 backward Euler, 2 variable-step BDF2 */
+    double time_tol;      /* local error per unit displacement (skein_sim.h), 0 = off */
 } skein_cfg_run;
 
 typedef struct skein_cfg_periphery {

@@ -228,6 +228,7 @@ static int fiber_params(const skein_cfg *cfg, skein_sim_params *sp, char *err, s
     sp->stepper.dt_min = cfg->run.dt_min;
     sp->stepper.dt_max = cfg->run.dt_max;
     sp->stepper.length_tol = cfg->run.length_tol;
+    sp->time_tol = cfg->run.time_tol;
     sp->stepper.adaptive = cfg->run.adaptive ? 1 : 0;
     sp->hydro = cfg->run.implicit_hydro == SKEIN_CFG_HYDRO_LAGGED ? SKEIN_HYDRO_LAGGED : SKEIN_HYDRO_IMPLICIT;
     sp->gmres_tol = cfg->run.gmres_tol;
@@ -441,7 +442,7 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
         goto fail;
     }
     snprintf(m->header, sizeof m->header, "%s,tip_x,tip_y,tip_z,rigid_fraction,flow_max_speed,kinetic_energy,"
-             "net_force_x,net_force_y,net_force_z,rejected_steps", SKEIN_SERIES_COMMON);
+             "net_force_x,net_force_y,net_force_z,rejected_steps,time_error,time_rejected", SKEIN_SERIES_COMMON);
     free(an);
     free(dr);
     *self = m;
@@ -503,11 +504,11 @@ static int cm_row(void *self, char *buf, size_t len)
         skein_fiber_tip(&s->set.disc, &s->set.fiber[0], tip);
     skein_sim_net_force(s, F);
     k = snprintf(buf, len, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                 "%.17g,%.17g,%.17g,%ld",
+                 "%.17g,%.17g,%.17g,%ld,%.17g,%ld",
                  skein_fiber_set_energy(&s->set), fit.omega[0], fit.omega[1], fit.omega[2], fit.phi_deg,
                  skein_fiber_set_max_speed(&s->set), skein_fiber_set_length_error(&s->set), s->gmres_iters,
                  tip[0], tip[1], tip[2], fit.fraction, fit.max_speed, m->ns ? fit.kinetic / (double)m->ns : NAN,
-                 F[0], F[1], F[2], s->set.rejected);
+                 F[0], F[1], F[2], s->set.rejected, s->time_error, s->time_rejected);
     return (k < 0 || (size_t)k >= len) ? -1 : 0;
 }
 
@@ -684,10 +685,50 @@ static int cm_static(void *self, const char *dir, char *err, size_t errlen)
 
 /* Stored flow of the last step after the fibers: counts, gmres statistics, flow_t, then the
  * source positions/forces and the wall density. */
+/* The step controller's state (skein_sim.h): time_error, time_rejected and each fiber's
+ * level t^{n-2} (dt_prev2, tip_c_prev2, w_prev2), after the flow; a resumed run then
+ * chooses the same dt sequence. */
+static size_t ctrl_bytes(const skein_sim *s)
+{
+    size_t c = (size_t)s->set.count;
+    return 2 * sizeof(double) + c * (4 + 3 * (size_t)s->set.disc.n) * sizeof(double);
+}
+
+static unsigned char *put(unsigned char *p, const void *src, size_t n);
+static const unsigned char *get(const unsigned char *p, void *dst, size_t n);
+
+static void ctrl_save(const skein_sim *s, unsigned char *p)
+{
+    double misc[2];
+    int i, n3 = 3 * s->set.disc.n;
+    misc[0] = s->time_error;
+    misc[1] = (double)s->time_rejected;
+    p = put(p, misc, sizeof misc);
+    p = put(p, s->dt_prev2, (size_t)s->set.count * sizeof(double));
+    for (i = 0; i < s->set.count; i++) {
+        p = put(p, s->tip_c_prev2[i], 3 * sizeof(double));
+        p = put(p, s->w_prev2[i], (size_t)n3 * sizeof(double));
+    }
+}
+
+static void ctrl_load(skein_sim *s, const unsigned char *p)
+{
+    double misc[2];
+    int i, n3 = 3 * s->set.disc.n;
+    p = get(p, misc, sizeof misc);
+    s->time_error = misc[0];
+    s->time_rejected = (long)misc[1];
+    p = get(p, s->dt_prev2, (size_t)s->set.count * sizeof(double));
+    for (i = 0; i < s->set.count; i++) {
+        p = get(p, s->tip_c_prev2[i], 3 * sizeof(double));
+        p = get(p, s->w_prev2[i], (size_t)n3 * sizeof(double));
+    }
+}
+
 static size_t flow_bytes(const cell_model *m)
 {
     size_t nw = m->wall.present ? m->wall.geom->n : 0;
-    return 4 * sizeof(double) + 6 * m->sim->nsrc * sizeof(double) + 3 * nw * sizeof(double);
+    return 4 * sizeof(double) + 6 * m->sim->nsrc * sizeof(double) + 3 * nw * sizeof(double) + ctrl_bytes(m->sim);
 }
 
 static size_t cm_state_bytes(const void *self)
@@ -740,7 +781,8 @@ static int cm_save(const void *self, unsigned char *buf, size_t len)
     p = put(p, s->fz, N * sizeof(double));
     p = put(p, s->qx, nw * sizeof(double));
     p = put(p, s->qy, nw * sizeof(double));
-    put(p, s->qz, nw * sizeof(double));
+    p = put(p, s->qz, nw * sizeof(double));
+    ctrl_save(s, p);
     return 0;
 }
 
@@ -789,7 +831,8 @@ static int cm_load(void *self, const unsigned char *buf, size_t len)
     p = get(p, s->fz, N * sizeof(double));
     p = get(p, s->qx, nw * sizeof(double));
     p = get(p, s->qy, nw * sizeof(double));
-    get(p, s->qz, nw * sizeof(double));
+    p = get(p, s->qz, nw * sizeof(double));
+    ctrl_load(s, p);
     return 0;
 }
 

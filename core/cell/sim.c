@@ -12,6 +12,8 @@ void skein_sim_params_default(skein_sim_params *p)
     p->gmres_tol = 1e-8;
     p->gmres_max_iter = 300;
     p->lagged_corrections = 0;
+    p->fiber.time_order = 2;
+    p->time_tol = SKEIN_SIM_TIME_TOL_DEFAULT;
 }
 
 static int nodes_of(const skein_sim *s) { return s->set.disc.n; }
@@ -346,7 +348,7 @@ skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_par
     if (wall && (!wsolver || !wsolver->ready))
         return SKEIN_ERR_STATE;
     if (p->hydro < SKEIN_HYDRO_IMPLICIT || p->hydro > SKEIN_HYDRO_NONE || !(p->gmres_tol > 0) ||
-        p->gmres_max_iter < 1 || p->lagged_corrections < 0)
+        p->gmres_max_iter < 1 || p->lagged_corrections < 0 || !(p->time_tol >= 0) || !isfinite(p->time_tol))
         return SKEIN_ERR_ARG;
     s->p = *p;
     st = skein_fiber_set_init(&s->set, &p->fiber, &p->stepper, count, anchors, dirs, dt0);
@@ -359,6 +361,11 @@ skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_par
         memcpy(s->pf, pf, npf * sizeof *pf);
     s->gmres_iters = 0;
     s->gmres_residual = 0;
+    s->time_error = NAN;
+    s->time_rejected = 0;
+    memset(s->dt_prev2, 0, sizeof s->dt_prev2);
+    memset(s->tip_c_prev2, 0, sizeof s->tip_c_prev2);
+    memset(s->w_prev2, 0, sizeof s->w_prev2);
     w->sim = s;
     return skein_sim_refresh_flow(s, w);
 }
@@ -502,6 +509,143 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
     return skein_port_parallel_for((size_t)s->set.count, update_range, &u);
 }
 
+/* ---- accuracy control (the method is in include/skein_sim.h) --------------------------------- */
+
+#define CTRL_SAFETY 0.9 /* aim below time_tol so the next step is rarely rejected */
+#define CTRL_SHRINK 0.2 /* smallest factor after a rejection */
+#define BDF2_RATIO 2.0  /* largest h / h1 (zero-stable below 1 + sqrt 2) */
+
+/* Node-and-tip displacement of the W-space vector (dw, dc) (the affine part cancels in
+ * every difference used here): max over the points 1..n+1 of the Euclidean norm. */
+static double points_max(const skein_fiber_disc *d, const double *dw, const double *dc)
+{
+    int n = d->n, p, m, k;
+    double mx = 0;
+    for (p = 1; p <= n + 1; p++) {
+        double a2 = 0;
+        for (k = 0; k < 3; k++) {
+            double a = dc[k] * d->tip_x[p];
+            for (m = 0; m < n; m++)
+                a += d->x[p][m] * dw[3 * m + k];
+            a2 += a * a;
+        }
+        if (!(a2 <= mx))
+            mx = a2;
+    }
+    return sqrt(mx);
+}
+
+/* Milne estimate of the step h from s->set.fiber (t^n) to w->trial (t^{n+1}); NaN when no
+ * fiber has the history it needs. *order: 2 if the step was BDF2, else 1. */
+static double time_error(const skein_sim *s, const skein_sim_work *w, double h, int *order)
+{
+    const skein_fiber_disc *d = &s->set.disc;
+    int n = d->n, i, j, any = 0;
+    double lte = 0, moved = 0;
+    *order = 1;
+    for (i = 0; i < s->set.count; i++) {
+        const skein_fiber *f = &s->set.fiber[i], *g = &w->trial[i];
+        double h1 = f->dt_prev, h2 = s->dt_prev2[i], l0, l1, l2 = 0, a0 = 1, span, fac, e;
+        double dw[3 * SKEIN_FIBER_NODES], dc[3];
+        int bdf2 = s->set.params.time_order == 2 && h1 > 0;
+        for (j = 0; j < 3 * n; j++)
+            dw[j] = g->w[j] - f->w[j];
+        for (j = 0; j < 3; j++)
+            dc[j] = g->tip_c[j] - f->tip_c[j];
+        e = points_max(d, dw, dc);
+        if (!(e <= moved))
+            moved = e;
+        if (bdf2)
+            *order = 2;
+        if (!(h1 > 0) || (bdf2 && !(h2 > 0)))
+            continue;
+        if (bdf2) { /* quadratic Lagrange extrapolation through t^n, t^{n-1}, t^{n-2} */
+            double r = h / h1;
+            a0 = (1.0 + 2.0 * r) / (1.0 + r);
+            l0 = (h + h1) * (h + h1 + h2) / (h1 * (h1 + h2));
+            l1 = -h * (h + h1 + h2) / (h1 * h2);
+            l2 = h * (h + h1) / ((h1 + h2) * h2);
+            span = h + h1 + h2;
+        } else { /* linear extrapolation through t^n, t^{n-1} */
+            l0 = (h + h1) / h1;
+            l1 = -h / h1;
+            span = h + h1;
+        }
+        fac = (h / a0) / (h / a0 + span);
+        for (j = 0; j < 3 * n; j++)
+            dw[j] = g->w[j] - l0 * f->w[j] - l1 * f->w_prev[j] - l2 * s->w_prev2[i][j];
+        for (j = 0; j < 3; j++)
+            dc[j] = g->tip_c[j] - l0 * f->tip_c[j] - l1 * f->tip_c_prev[j] - l2 * s->tip_c_prev2[i][j];
+        e = fac * points_max(d, dw, dc);
+        any = 1;
+        if (!(e <= lte))
+            lte = e;
+    }
+    if (!any)
+        return NAN;
+    return lte > 0 ? lte / moved : 0.0; /* moved >= |X^{n+1} - X^n| > 0 whenever lte > 0 */
+}
+
+/* (tol / err)^(1 / order), the step factor that puts the error at tol: the local error of
+ * a scheme of order p is O(h^(p+1)), the displacement O(h), their ratio O(h^p). */
+static double error_factor(double tol, double err, int order)
+{
+    double x = tol / err;
+    return order == 2 ? sqrt(x) : x;
+}
+
+/* Size of the next trial step toward t_stop; *last: it ends at t_stop. */
+static double trial_size(const skein_sim *s, double t_stop, int *last)
+{
+    double dt = s->set.dt, rest = t_stop - s->set.t, h1 = 0;
+    int i;
+    *last = rest <= dt;
+    if (*last)
+        return rest;
+    if (!(s->p.time_tol > 0) || !s->set.stepper.adaptive)
+        return dt;
+    if (s->set.params.time_order == 2) {
+        for (i = 0; i < s->set.count; i++)
+            h1 = fmax(h1, s->set.fiber[i].dt_prev);
+        if (h1 > 0 && dt > BDF2_RATIO * h1)
+            dt = BDF2_RATIO * h1;
+    }
+    if (rest <= dt) { /* only when the ratio cap shortened dt */
+        *last = 1;
+        return rest;
+    }
+    return rest < 2.0 * dt ? 0.5 * rest : dt;
+}
+
+/* dt proposed after an accepted step of size h (dt: the proposal it was tried under). */
+static double next_dt(const skein_sim *s, double dt, double h, double length_err, double err, int order)
+{
+    const skein_fiber_stepper *c = &s->set.stepper;
+    double fac = length_err < 0.25 * c->length_tol ? c->grow : 1.0;
+    if (s->p.time_tol > 0) {
+        if (isnan(err))
+            fac = fmin(fac, 1.0);
+        else if (err > 0)
+            fac = fmin(fac, CTRL_SAFETY * error_factor(s->p.time_tol, err, order));
+    }
+    if (h < dt) /* a shortened step keeps the proposal unless its error asks for less */
+        return fac >= 1.0 ? dt : fmax(c->dt_min, fmin(dt, h * fac));
+    return fmax(c->dt_min, fmin(dt * fac, c->dt_max));
+}
+
+/* Accept w->trial: the estimate's history moves one level back, then the fibers advance. */
+static void accept_trial(skein_sim *s, skein_sim_work *w)
+{
+    int i, n = nodes_of(s);
+    for (i = 0; i < s->set.count; i++) {
+        const skein_fiber *f = &s->set.fiber[i];
+        memcpy(s->w_prev2[i], f->w_prev, sizeof(double) * (size_t)(3 * n));
+        memcpy(s->tip_c_prev2[i], f->tip_c_prev, sizeof f->tip_c_prev);
+        s->dt_prev2[i] = f->dt_prev;
+    }
+    memcpy(s->set.fiber, w->trial, (size_t)s->set.count * sizeof(skein_fiber));
+}
+
 skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber)
 {
     skein_fiber_stepper *c;
@@ -513,18 +657,30 @@ skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int 
     if (!(t_stop > s->set.t))
         return SKEIN_ERR_ARG;
     for (;;) {
-        double dt = s->set.dt, dt_try = fmin(dt, t_stop - s->set.t), err;
-        int clipped = dt_try < dt, worst = -1;
-        skein_status st = trial_step(s, w, dt_try);
+        double dt = s->set.dt, dt_try, err, terr = NAN;
+        int last, worst = -1, order = 1;
+        skein_status st;
+        dt_try = trial_size(s, t_stop, &last);
+        st = trial_step(s, w, dt_try);
         err = st == SKEIN_OK ? max_length_error(s, w->trial, &worst) : NAN;
         if (st == SKEIN_OK && err <= c->length_tol) {
-            size_t bytes = (size_t)s->set.count * sizeof(skein_fiber);
-            memcpy(s->set.fiber, w->trial, bytes);
-            s->set.t = clipped ? t_stop : s->set.t + dt_try;
+            terr = time_error(s, w, dt_try, &order);
+            if (c->adaptive && s->p.time_tol > 0 && terr > s->p.time_tol) {
+                double f = fmax(CTRL_SHRINK, CTRL_SAFETY * error_factor(s->p.time_tol, terr, order));
+                s->set.rejected++;
+                s->time_rejected++;
+                if (f * dt_try < c->dt_min)
+                    return SKEIN_ERR_DT_MIN;
+                s->set.dt = f * dt_try;
+                continue;
+            }
+            accept_trial(s, w);
+            s->set.t = last ? t_stop : s->set.t + dt_try;
             s->set.steps++;
             s->set.last_length_error = err;
-            if (!clipped && c->adaptive && err < 0.25 * c->length_tol)
-                s->set.dt = fmin(dt * c->grow, c->dt_max);
+            s->time_error = terr;
+            if (c->adaptive)
+                s->set.dt = next_dt(s, dt, dt_try, err, terr, order);
             /* the flow of this step: forces of the solution at the frozen geometry */
             return finish_flow(s, w, w->zz, w->t_new);
         }

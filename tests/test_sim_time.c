@@ -1,0 +1,206 @@
+/* Time steps chosen by accuracy (include/skein_sim.h): on a 24-fiber motor-loaded bed in
+ * a no-slip sphere,
+ *  - the Milne estimate of one BDF2 step from an exact history matches the step's true
+ *    local error (measured against a run at dt / 16);
+ *  - the controller converges: the error at t_end against a dt-converged reference falls
+ *    in proportion to time_tol (error per unit displacement gives a global error ~ tol);
+ *  - steps above time_tol are rejected and redone, and a run resumed from a copy of the
+ *    state mid-way is bit-identical (the controller's state lives in skein_sim). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+#include "skein.h"
+#include "skein_sim.h"
+#include "skein_anchor.h"
+#include "skein_test.h"
+
+#define NFIB 24
+#define NPT (3 * NFIB)
+
+static skein_sim sim, copy;
+static skein_sim_work work;
+static skein_wall_geom geom;
+static skein_wall_solver wsolver;
+static skein_wall_work wwork;
+static skein_anchor_work awork;
+static skein_anchors anchors;
+
+/* sigma L^3 / E = 30 on E = 1: buckling within t ~ 0.3; time_tol = 0 gives fixed-rule
+ * stepping (with adaptive = 0: fixed dt). */
+static void bed(double dt0, int adaptive, double time_tol)
+{
+    skein_sim_params p;
+    skein_surface surf;
+    static double an[3 * NFIB], dr[3 * NFIB];
+    int i, nr, na;
+    skein_sim_params_default(&p);
+    p.fiber.nodes = 12;
+    p.fiber.bending_rigidity = 1.0;
+    p.fiber.motor_force = 30.0;
+    p.gmres_tol = 1e-11;
+    p.stepper.adaptive = adaptive;
+    p.stepper.length_tol = 1e-3;
+    p.stepper.dt_max = 0.1;
+    p.time_tol = time_tol;
+    SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 3, 3, 3));
+    SKEIN_ASSERT_OK(skein_anchor_fibonacci(&surf, NFIB, 0.0, &anchors, &awork));
+    for (i = 0; i < NFIB; i++) {
+        an[3 * i] = anchors.x[i];
+        an[3 * i + 1] = anchors.y[i];
+        an[3 * i + 2] = anchors.z[i];
+        dr[3 * i] = anchors.nx[i];
+        dr[3 * i + 1] = anchors.ny[i];
+        dr[3 * i + 2] = anchors.nz[i];
+    }
+    SKEIN_ASSERT_OK(skein_wall_ring_grid(400, &nr, &na));
+    SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 3 * 1.04, nr, na));
+    SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));
+    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, NFIB, an, dr, &geom, &wsolver, 0, 0, dt0));
+    for (i = 0; i < NFIB; i++) {
+        double e[3] = {cos(1.3 * i), sin(1.3 * i), cos(0.7 * i)};
+        SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[i], &sim.set.disc, 1, 0.05, e));
+    }
+    SKEIN_ASSERT_OK(skein_sim_refresh_flow(&sim, &work));
+}
+
+static void run_to(skein_sim *s, double t_end)
+{
+    int bad;
+    while (s->set.t < t_end) {
+        skein_status st = skein_sim_step(s, &work, t_end, &bad);
+        if (st != SKEIN_OK)
+            fail_msg("step at t = %g failed: %s (fiber %d)", s->set.t, skein_status_name(st), bad);
+    }
+}
+
+static void tips(const skein_sim *s, double *x)
+{
+    int i;
+    for (i = 0; i < NFIB; i++)
+        skein_fiber_tip(&s->set.disc, &s->set.fiber[i], x + 3 * i);
+}
+
+static double max_dist(const double *a, const double *b)
+{
+    int i;
+    double m = 0;
+    for (i = 0; i < NFIB; i++) {
+        double dx = a[3 * i] - b[3 * i], dy = a[3 * i + 1] - b[3 * i + 1], dz = a[3 * i + 2] - b[3 * i + 2];
+        m = fmax(m, sqrt(dx * dx + dy * dy + dz * dz));
+    }
+    return m;
+}
+
+/* One BDF2 step of size h from the history of a fine run (dt = h / 16) at t0 - 2h, t0 - h,
+ * t0: estimated vs. true local error, both relative to the largest tip displacement. */
+static void estimate_matches_local_error(void **state)
+{
+    static skein_fiber hist[2][NFIB];
+    static double x0[NPT], xh[NPT], xf[NPT];
+    const double h = 0.03125, t0 = 0.1875; /* binary fractions: the fine run lands on them */
+    double est, err, moved;
+    int i, k;
+    (void)state;
+    bed(h / 16, 0, 0);
+    for (k = 0; k < 2; k++) {
+        run_to(&sim, t0 - (2 - k) * h);
+        memcpy(hist[k], sim.set.fiber, sizeof hist[k]);
+    }
+    run_to(&sim, t0);
+    tips(&sim, x0);
+    memcpy(&copy, &sim, sizeof sim);
+    run_to(&sim, t0 + h);
+    tips(&sim, xf);
+    /* the copy at t0 gets the fine run's levels t0 - h and t0 - 2h as its history */
+    for (i = 0; i < NFIB; i++) {
+        skein_fiber *f = &copy.set.fiber[i];
+        memcpy(f->w_prev, hist[1][i].w, sizeof f->w_prev);
+        memcpy(f->tip_c_prev, hist[1][i].tip_c, sizeof f->tip_c_prev);
+        f->dt_prev = h;
+        memcpy(copy.w_prev2[i], hist[0][i].w, sizeof copy.w_prev2[i]);
+        memcpy(copy.tip_c_prev2[i], hist[0][i].tip_c, sizeof copy.tip_c_prev2[i]);
+        copy.dt_prev2[i] = h;
+    }
+    copy.set.dt = h;
+    run_to(&copy, t0 + h);
+    tips(&copy, xh);
+    est = copy.time_error;
+    moved = max_dist(xh, x0);
+    /* the fine run's own error is ~ (1/16)^2 of the step's: negligible */
+    err = max_dist(xh, xf) / moved;
+    printf("one BDF2 step h = %g at t = %g: tip displacement %.4g, estimated error %.4g, true %.4g "
+           "(ratio %.3f)\n", h, t0, moved, est, err, est / err);
+    assert_true(moved > 1e-3);
+    assert_true(est / err > 0.5 && est / err < 2.0);
+}
+
+/* Tips at t_end of an adaptive run at time_tol; *steps, *rejected of that run. */
+static void adaptive_run(double tol, double t_end, double *x, long *steps, long *rejected)
+{
+    bed(0.005, 1, tol);
+    run_to(&sim, t_end);
+    tips(&sim, x);
+    *steps = sim.set.steps;
+    *rejected = sim.time_rejected;
+}
+
+static void error_falls_with_time_tol(void **state)
+{
+    static double xr[NPT], xa[NPT], x0[NPT];
+    const double t_end = 0.625, tol[3] = {4e-2, 2e-2, 1e-2};
+    double e[3], moved;
+    long steps, rej;
+    int k;
+    (void)state;
+    bed(1.0 / 128, 0, 0);
+    tips(&sim, x0);
+    run_to(&sim, t_end); /* reference: fixed dt = 1/128 BDF2 */
+    tips(&sim, xr);
+    moved = max_dist(xr, x0);
+    for (k = 0; k < 3; k++) {
+        adaptive_run(tol[k], t_end, xa, &steps, &rej);
+        e[k] = max_dist(xa, xr) / moved;
+        printf("time_tol %.3g: %ld steps (%ld rejected by time_tol), tip error / motion %.4g\n", tol[k], steps,
+               rej, e[k]);
+    }
+    printf("error ratios per halving of time_tol: %.3f, %.3f (tip motion %.4g)\n", e[1] / e[0], e[2] / e[1], moved);
+    assert_true(moved > 0.03); /* the bed moves: 0.069 measured */
+    /* first order in time_tol: each halving halves the error (0.5 expected) */
+    for (k = 1; k < 3; k++)
+        assert_true(e[k] / e[k - 1] > 0.35 && e[k] / e[k - 1] < 0.7);
+}
+
+/* The controller rejects steps above time_tol, and a copy of the state continues exactly. */
+static void rejections_and_resume_are_exact(void **state)
+{
+    static double xs[NPT], xr[NPT];
+    long steps;
+    (void)state;
+    bed(0.1, 1, 1e-2); /* a first step far above what the tolerance allows */
+    run_to(&sim, 0.3);
+    memcpy(&copy, &sim, sizeof sim);
+    run_to(&sim, 0.6);
+    tips(&sim, xs);
+    steps = sim.set.steps;
+    printf("from dt0 = 0.1: %ld steps to t = 0.6, %ld rejected by time_tol, last time_error %.3g\n", steps,
+           sim.time_rejected, sim.time_error);
+    assert_true(sim.time_rejected > 0);
+    assert_true(sim.time_error <= 1e-2);
+    run_to(&copy, 0.6);
+    tips(&copy, xr);
+    assert_true(copy.set.steps == steps && copy.set.dt == sim.set.dt);
+    assert_memory_equal(xs, xr, sizeof xs);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(estimate_matches_local_error),
+        cmocka_unit_test(error_falls_with_time_tol),
+        cmocka_unit_test(rejections_and_resume_are_exact),
+    };
+    return cmocka_run_group_tests_name("sim_time", tests, 0, 0);
+}
