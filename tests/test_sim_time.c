@@ -3,7 +3,7 @@
  *  - the Milne estimate of one BDF2 step from an exact history matches the step's true
  *    local error (measured against a run at dt / 16);
  *  - the controller converges: the error at t_end against a dt-converged reference falls
- *    in proportion to time_tol (error per unit displacement gives a global error ~ tol);
+ *    with time_tol close to proportionally (error per unit displacement: global ~ tol);
  *  - steps above time_tol are rejected and redone, and a run resumed from a copy of the
  *    state mid-way is bit-identical (the controller's state lives in skein_sim). */
 #include <stdarg.h>
@@ -140,7 +140,7 @@ static void estimate_matches_local_error(void **state)
 /* Tips at t_end of an adaptive run at time_tol; *steps, *rejected of that run. */
 static void adaptive_run(double tol, double t_end, double *x, long *steps, long *rejected)
 {
-    bed(0.005, 1, tol);
+    bed(0.001, 1, tol); /* the first two steps (BE, then BDF2) are not estimated: start small */
     run_to(&sim, t_end);
     tips(&sim, x);
     *steps = sim.set.steps;
@@ -149,16 +149,23 @@ static void adaptive_run(double tol, double t_end, double *x, long *steps, long 
 
 static void error_falls_with_time_tol(void **state)
 {
-    static double xr[NPT], xa[NPT], x0[NPT];
-    const double t_end = 0.625, tol[3] = {4e-2, 2e-2, 1e-2};
+    static double xr[NPT], x2[NPT], xa[NPT], x0[NPT];
+    const double t_end = 0.625, tol[3] = {2e-2, 1e-2, 5e-3};
     double e[3], moved;
     long steps, rej;
     int k;
     (void)state;
+    /* reference: fixed-dt BDF2 at 1/128 and 1/256, Richardson-extrapolated (order 2) */
     bed(1.0 / 128, 0, 0);
     tips(&sim, x0);
-    run_to(&sim, t_end); /* reference: fixed dt = 1/128 BDF2 */
+    run_to(&sim, t_end);
     tips(&sim, xr);
+    bed(1.0 / 256, 0, 0);
+    run_to(&sim, t_end);
+    tips(&sim, x2);
+    printf("reference: |dt 1/128 - dt 1/256| = %.3g\n", max_dist(xr, x2));
+    for (k = 0; k < NPT; k++)
+        xr[k] = (4.0 * x2[k] - xr[k]) / 3.0;
     moved = max_dist(xr, x0);
     for (k = 0; k < 3; k++) {
         adaptive_run(tol[k], t_end, xa, &steps, &rej);
@@ -168,7 +175,8 @@ static void error_falls_with_time_tol(void **state)
     }
     printf("error ratios per halving of time_tol: %.3f, %.3f (tip motion %.4g)\n", e[1] / e[0], e[2] / e[1], moved);
     assert_true(moved > 0.03); /* the bed moves: 0.069 measured */
-    /* first order in time_tol: each halving halves the error (0.5 expected) */
+    /* close to first order in time_tol (0.5 per halving for error per unit displacement;
+     * measured 0.56 and 0.64, docs/validation.md) */
     for (k = 1; k < 3; k++)
         assert_true(e[k] / e[k - 1] > 0.35 && e[k] / e[k - 1] < 0.7);
 }

@@ -535,6 +535,30 @@ static double points_max(const skein_fiber_disc *d, const double *dw, const doub
     return sqrt(mx);
 }
 
+/* The predictor difference (dw, dc) passed through the step's own block (Shampine's
+ * filter): z = A^{-1} [(a0/h) dX; 0], the estimate is the displacement of z's W. For
+ * motion slow against the block's modes z reproduces dX (A ~ a0/h on it); a stiff bending
+ * mode, which the implicit step damps but the explicit predictor does not, is divided by
+ * (1 + h / (a0 tau)) instead of dominating the estimate and forcing h down to its tau. */
+static double filtered_max(const skein_fiber_disc *d, const skein_fiber_block *b, double h, const double *dw,
+                           const double *dc)
+{
+    double z[SKEIN_FIBER_UNKNOWNS], zero[3] = {0, 0, 0}, c = b->a0 / h;
+    int n = d->n, j, k, m;
+    for (j = 0; j < n; j++)
+        for (k = 0; k < 3; k++) {
+            double a = dc[k] * d->tip_x[j + 1];
+            for (m = 0; m < n; m++)
+                a += d->x[j + 1][m] * dw[3 * m + k];
+            z[3 * j + k] = c * a;
+        }
+    for (j = 0; j < n; j++)
+        z[3 * n + j] = 0.0;
+    if (skein_fiber_block_inverse(b, z) != SKEIN_OK)
+        return NAN;
+    return points_max(d, z, zero);
+}
+
 /* Milne estimate of the step h from s->set.fiber (t^n) to w->trial (t^{n+1}); NaN when no
  * fiber has the history it needs. *order: 2 if the step was BDF2, else 1. */
 static double time_error(const skein_sim *s, const skein_sim_work *w, double h, int *order)
@@ -576,7 +600,7 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
             dw[j] = g->w[j] - l0 * f->w[j] - l1 * f->w_prev[j] - l2 * s->w_prev2[i][j];
         for (j = 0; j < 3; j++)
             dc[j] = g->tip_c[j] - l0 * f->tip_c[j] - l1 * f->tip_c_prev[j] - l2 * s->tip_c_prev2[i][j];
-        e = fac * points_max(d, dw, dc);
+        e = fac * filtered_max(d, &w->block[i], h, dw, dc);
         any = 1;
         if (!(e <= lte))
             lte = e;
@@ -617,11 +641,13 @@ static double trial_size(const skein_sim *s, double t_stop, int *last)
     return rest < 2.0 * dt ? 0.5 * rest : dt;
 }
 
-/* dt proposed after an accepted step of size h (dt: the proposal it was tried under). */
-static double next_dt(const skein_sim *s, double dt, double h, double length_err, double err, int order)
+/* dt proposed after an accepted step of size h (dt: the proposal it was tried under); no
+ * growth right after a rejection by time_tol (the usual guard against reject cycles). */
+static double next_dt(const skein_sim *s, double dt, double h, double length_err, double err, int order,
+                      int after_reject)
 {
     const skein_fiber_stepper *c = &s->set.stepper;
-    double fac = length_err < 0.25 * c->length_tol ? c->grow : 1.0;
+    double fac = length_err < 0.25 * c->length_tol && !after_reject ? c->grow : 1.0;
     if (s->p.time_tol > 0) {
         if (isnan(err))
             fac = fmin(fac, 1.0);
@@ -649,6 +675,7 @@ static void accept_trial(skein_sim *s, skein_sim_work *w)
 skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber)
 {
     skein_fiber_stepper *c;
+    int time_rejects;
     if (!s || !w)
         return SKEIN_ERR_ARG;
     c = &s->set.stepper;
@@ -656,7 +683,7 @@ skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int 
         *bad_fiber = -1;
     if (!(t_stop > s->set.t))
         return SKEIN_ERR_ARG;
-    for (;;) {
+    for (time_rejects = 0;; ) {
         double dt = s->set.dt, dt_try, err, terr = NAN;
         int last, worst = -1, order = 1;
         skein_status st;
@@ -669,6 +696,7 @@ skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int 
                 double f = fmax(CTRL_SHRINK, CTRL_SAFETY * error_factor(s->p.time_tol, terr, order));
                 s->set.rejected++;
                 s->time_rejected++;
+                time_rejects++;
                 if (f * dt_try < c->dt_min)
                     return SKEIN_ERR_DT_MIN;
                 s->set.dt = f * dt_try;
@@ -680,7 +708,7 @@ skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int 
             s->set.last_length_error = err;
             s->time_error = terr;
             if (c->adaptive)
-                s->set.dt = next_dt(s, dt, dt_try, err, terr, order);
+                s->set.dt = next_dt(s, dt, dt_try, err, terr, order, time_rejects > 0);
             /* the flow of this step: forces of the solution at the frozen geometry */
             return finish_flow(s, w, w->zz, w->t_new);
         }
