@@ -36,7 +36,11 @@
  * X_pred the quadratic (BDF2) or linear (backward Euler) extrapolation through X^n,
  * X^{n-1} [, X^{n-2}] (steps h1 = t^n - t^{n-1}, h2 = t^{n-1} - t^{n-2}; a0 the scheme's
  * leading coefficient, 1 for BE); this is the principal error term of both for smooth
- * motion, and exact (up to rounding) when the motion is polynomial of the scheme's order.
+ * motion. The difference is filtered through the step's own fiber block (Shampine):
+ * z = A_i^{-1} [(a0/h) (X^{n+1} - X_pred); 0] and |LTE| is the displacement of z, so a stiff
+ * bending mode (relaxation time tau < h), which the implicit step damps and the predictor
+ * does not, counts with 1 / (1 + h / (a0 tau)) instead of forcing h down to tau; slow
+ * motion passes unchanged.
  * Steps without enough history (the first one, the first BDF2 step, after a shape change
  * that cleared a fiber's history) are not estimated (time_error = NaN) and do not grow dt.
  * A step above time_tol is rejected and redone with h * max(0.2, 0.9 (time_tol/err)^(1/p))
