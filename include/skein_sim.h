@@ -46,7 +46,7 @@
  * A step above time_tol is rejected and redone with h * max(0.2, 0.9 (time_tol/err)^(1/p))
  * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted step proposes the same factor, at most `grow`
  * (so the BDF2 step ratio stays below its zero-stability bound 1 + sqrt 2), and no growth
- * while the length error is >= length_tol / 4. A step failing GMRES, finiteness or
+ * while the length error is >= length_tol / 4 or right after a rejection by time_tol. A step failing GMRES, finiteness or
  * length_tol is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the
  * last accepted step. Steps never pass t_stop: a step that would end within one step of
  * t_stop is split in two halves so no tiny step (and no large BDF2 step ratio) is left;
