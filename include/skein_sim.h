@@ -29,8 +29,9 @@
  *   time_error = max_{fibers, points} |LTE| / max_{fibers, points} |X^{n+1} - X^n|,
  * the largest position error of the step relative to the largest displacement of the step
  * (points: the n nodes and the plus end; 0 when nothing moves). Controlling the error per
- * unit of motion makes the global error proportional to time_tol (halving time_tol halves
- * it; docs/validation.md) and makes time_tol dimensionless. The estimate (Milne's device)
+ * unit of motion bounds the global error by time_tol times the distance travelled and
+ * makes time_tol dimensionless (measured: halving time_tol cuts the error by 0.56-0.64,
+ * docs/validation.md). The estimate (Milne's device)
  * compares the solution with the polynomial predictor through the accepted history:
  *   LTE = h/a0 / (h/a0 + h + h1 [+ h2]) * (X^{n+1} - X_pred),
  * X_pred the quadratic (BDF2) or linear (backward Euler) extrapolation through X^n,
@@ -44,10 +45,10 @@
  * Steps without enough history (the first one, the first BDF2 step, after a shape change
  * that cleared a fiber's history) are not estimated (time_error = NaN) and do not grow dt.
  * A step above time_tol is rejected and redone with h * max(0.2, 0.9 (time_tol/err)^(1/p))
- * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted step proposes the same factor, at most `grow`
- * (so the BDF2 step ratio stays below its zero-stability bound 1 + sqrt 2), and no growth
- * while the length error is >= length_tol / 4 or right after a rejection by time_tol. A step failing GMRES, finiteness or
- * length_tol is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the
+ * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted step proposes the same factor,
+ * at most `grow` (so the BDF2 step ratio stays below its zero-stability bound 1 + sqrt 2),
+ * and no growth while the length error is >= length_tol / 4 or right after a rejection by
+ * time_tol. A step failing GMRES, finiteness or length_tol is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the
  * last accepted step. Steps never pass t_stop: a step that would end within one step of
  * t_stop is split in two halves so no tiny step (and no large BDF2 step ratio) is left;
  * shortened steps do not change the proposed dt. time_tol = 0 switches the error control
