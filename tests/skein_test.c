@@ -73,3 +73,13 @@ double skein_test_relerr(double a, double b, double floor_)
     double d = fabs(b) > floor_ ? fabs(b) : floor_;
     return fabs(a - b) / d;
 }
+
+void skein_test_interleave(size_t n, const double *x, const double *y, const double *z, double *xyz)
+{
+    size_t k;
+    for (k = 0; k < n; k++) {
+        xyz[3 * k] = x[k];
+        xyz[3 * k + 1] = y[k];
+        xyz[3 * k + 2] = z[k];
+    }
+}

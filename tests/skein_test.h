@@ -20,6 +20,9 @@ void skein_test_allow_heap(int allow);
 /* Number of wrapped allocations attempted since start (each also fails the test). */
 unsigned long skein_test_alloc_violations(void);
 
+/* xyz[3k..3k+2] = (x[k], y[k], z[k]) for k < n: SoA (anchors, normals) to interleaved. */
+void skein_test_interleave(size_t n, const double *x, const double *y, const double *z, double *xyz);
+
 /* Relative error |a-b| / max(|b|, floor). */
 double skein_test_relerr(double a, double b, double floor_);
 

@@ -51,14 +51,8 @@ static void setup(int legacy)
     }
     SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 2, 2, 2));
     SKEIN_ASSERT_OK(skein_anchor_fibonacci(&surf, 30, 0.0, &anchors, &awork));
-    for (i = 0; i < 30; i++) {
-        an[3 * i] = anchors.x[i];
-        an[3 * i + 1] = anchors.y[i];
-        an[3 * i + 2] = anchors.z[i];
-        dr[3 * i] = anchors.nx[i];
-        dr[3 * i + 1] = anchors.ny[i];
-        dr[3 * i + 2] = anchors.nz[i];
-    }
+    skein_test_interleave((size_t)30, anchors.x, anchors.y, anchors.z, an);
+    skein_test_interleave((size_t)30, anchors.nx, anchors.ny, anchors.nz, dr);
     SKEIN_ASSERT_OK(skein_wall_ring_grid(600, &nr, &na));
     SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 2.08, nr, na));
     SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));

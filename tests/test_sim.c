@@ -173,14 +173,8 @@ static void bed(int hydro, int corrections, double dt, double t_end, double *tip
     p.lagged_corrections = corrections;
     SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 3, 3, 3));
     SKEIN_ASSERT_OK(skein_anchor_fibonacci(&surf, (size_t)n, 0.0, &anchors, &awork));
-    for (i = 0; i < n; i++) {
-        an[3 * i] = anchors.x[i];
-        an[3 * i + 1] = anchors.y[i];
-        an[3 * i + 2] = anchors.z[i];
-        dr[3 * i] = anchors.nx[i];
-        dr[3 * i + 1] = anchors.ny[i];
-        dr[3 * i + 2] = anchors.nz[i];
-    }
+    skein_test_interleave((size_t)n, anchors.x, anchors.y, anchors.z, an);
+    skein_test_interleave((size_t)n, anchors.nx, anchors.ny, anchors.nz, dr);
     sphere_wall(3 * 1.04, 800);
     SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, n, an, dr, &geom, &wsolver, 0, 0, dt));
     for (i = 0; i < n; i++) {

@@ -47,14 +47,8 @@ static void bed(double dt0, int adaptive, double time_tol)
     p.time_tol = time_tol;
     SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 3, 3, 3));
     SKEIN_ASSERT_OK(skein_anchor_fibonacci(&surf, NFIB, 0.0, &anchors, &awork));
-    for (i = 0; i < NFIB; i++) {
-        an[3 * i] = anchors.x[i];
-        an[3 * i + 1] = anchors.y[i];
-        an[3 * i + 2] = anchors.z[i];
-        dr[3 * i] = anchors.nx[i];
-        dr[3 * i + 1] = anchors.ny[i];
-        dr[3 * i + 2] = anchors.nz[i];
-    }
+    skein_test_interleave((size_t)NFIB, anchors.x, anchors.y, anchors.z, an);
+    skein_test_interleave((size_t)NFIB, anchors.nx, anchors.ny, anchors.nz, dr);
     SKEIN_ASSERT_OK(skein_wall_ring_grid(400, &nr, &na));
     SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 3 * 1.04, nr, na));
     SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));
