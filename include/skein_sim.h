@@ -98,7 +98,7 @@ typedef struct skein_sim_params {
 
 /* Default time_tol (dimensionless; docs/validation.md: demo error against dt-converged
  * reference at this value). */
-#define SKEIN_SIM_TIME_TOL_DEFAULT 1e-2
+#define SKEIN_SIM_TIME_TOL_DEFAULT 1.5e-3
 
 typedef struct skein_sim {
     skein_sim_params p;

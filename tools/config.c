@@ -16,6 +16,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include "config.h"
+#include "skein_sim.h"
+
+/* a macro's value as the default string of a key (one definition of the default) */
+#define STR_(x) #x
+#define STR(x) STR_(x)
 
 typedef enum { K_REAL, K_INT, K_BOOL, K_ENUM, K_VEC3, K_PATH } ktype;
 
@@ -56,7 +61,7 @@ static const key keys[] = {
     {S_RUN, "length_tol", K_REAL, OFF(skein_cfg_run, length_tol), "1e-3", 0, 1, 1, 0, 0, 0, "accepted max | |X_s| - 1 | (relative length error)"},
     {S_RUN, "gmres_tol", K_REAL, OFF(skein_cfg_run, gmres_tol), "1e-8", 0, 1, 1, 1, 0, 0, "relative residual of the coupled GMRES solve"},
     {S_RUN, "time_order", K_INT, OFF(skein_cfg_run, time_order), "2", 1, 2, 0, 0, 0, 0, "1: linearly implicit backward Euler; 2: variable-step BDF2"},
-    {S_RUN, "time_tol", K_REAL, OFF(skein_cfg_run, time_tol), "1e-2", 0, 1, 0, 0, 0, 0, "accepted local time error per unit displacement (0 = length_tol alone)"},
+    {S_RUN, "time_tol", K_REAL, OFF(skein_cfg_run, time_tol), STR(SKEIN_SIM_TIME_TOL_DEFAULT), 0, 1, 0, 0, 0, 0, "accepted local time error per unit displacement (0 = length_tol alone)"},
     {S_RUN, "implicit_hydro", K_ENUM, OFF(skein_cfg_run, implicit_hydro), "true", 0, 0, 0, 0, "true|lagged", 0, "fiber-fiber hydrodynamics implicit (true) or lagged"},
     /* [fluid] */
     {S_FLUID, "viscosity", K_REAL, 0, "1", 0, 1e12, 1, 0, 0, 0, "dynamic viscosity mu (pN s/um^2 = Pa s)"},
