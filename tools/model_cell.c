@@ -6,7 +6,9 @@
  * Observables per output: elastic energy, the best-fit rigid rotation Omega of the flow on a
  * fixed lattice of ~SAMPLE_TARGET points inside the attachment surface (unit weights, centre =
  * their centroid), phi to the long axis x, the rigid-rotation energy fraction, max fiber
- * speed, length error, GMRES iterations. The flow is that of the last step (skein_sim.h). */
+ * speed, length error, GMRES iterations, rejected steps, and the step controller's
+ * time_error (of the last accepted step; nan when not estimated) and time_rejected (steps
+ * rejected by time_tol so far). The flow is that of the last step (skein_sim.h). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
