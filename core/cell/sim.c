@@ -605,7 +605,7 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
         if (!(e <= lte))
             lte = e;
     }
-    if (!any)
+    if (!any || isnan(lte))
         return NAN;
     return lte > 0 ? lte / moved : 0.0; /* moved >= |X^{n+1} - X^n| > 0 whenever lte > 0 */
 }
