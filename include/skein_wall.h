@@ -235,7 +235,8 @@ size_t skein_wall_factor_bytes(const skein_wall_geom *g, int method);
  *     image of the plane tangent to the wall at its foot point (skein_wall_image); the wall
  *     solve then only carries the smooth remainder -(u_S + u_Blake) on the wall, and the
  *     wall's field is u_Blake + D[q_remainder]. The split is exact; only the remainder is
- *     discretised. The Blake images sit outside the cell (at the mirror point, height d
+ *     discretised. The remainder's own peak, -2 (u_S + u_Blake) near each foot, is kept exact on
+ *     the fine grid within a window of the foot (skein_wall_fine_response). The Blake images sit outside the cell (at the mirror point, height d
  *     beyond the wall) as long as d is below the wall's smallest radius of curvature. */
 
 /* Fine evaluation grid: nodes, weighted normals, and the interpolated density. */
@@ -279,8 +280,11 @@ skein_status skein_wall_fine_density(const skein_wall_geom *g, skein_wall_fine *
  * Targets closer than two fine spacings h / SKEIN_WALL_UPSAMPLE are interpolated along the
  * wall normal through the wall's interior limit at the foot point (density at the foot by
  * local 4 x 4 Lagrange interpolation on the fine grid, weakly singular surface sum) and
- * fine-grid sums at 2, 3, 4, 5 fine spacings. Cost: one wall-grid sum per far target,
- * SKEIN_WALL_UPSAMPLE^2 of them per near target, 5x that per very near target.
+ * fine-grid sums at 2, 3, 4, 5 fine spacings. The fine grid enters only locally: a near
+ * target p gets c + D_h[(1 - w)(q - c)] + D_fine[w (q_fine - c)] with a smooth window
+ * w(|y - p|) (1 within SKEIN_WALL_NEAR_SPACINGS h, 0 beyond 3 h more; core/wall/
+ * wall_internal.h). Cost: one wall-grid sum per target plus the ~2500 fine and ~150 wall
+ * nodes of its patch per near target, 5x that per very near target.
  * SKEIN_ERR_ARG for NULL. */
 skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall_fine *f,
                                       const double *qx, const double *qy, const double *qz,
@@ -322,11 +326,9 @@ skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, d
 /* The wall's response to ns Stokeslets (positions sx.., forces fx.., viscosity mu > 0) plus
  * optional extra wall data u_other (uox.., length n, may be NULL), accurate near the wall:
  * each Stokeslet within SKEIN_WALL_NEAR_SPACINGS wall spacings of the wall gets its Blake
- * image (img[0..*nimg-1], capacity ns); the wall is solved for the remainder q (qx.., length
- * n); the fine grid f (built by skein_wall_fine_setup for s's geometry) gets
- * interp(q - k) + k with k = -2 (u_S + u_Blake) of all Stokeslets and the images, the
- * density a locally flat wall carries (exact on both grids, so its sharp peaks at the feet
- * of near-wall Stokeslets are never interpolated). The wall's field at targets is then
+ * image (img[0..*nimg-1], capacity ns; skein_wall_images); the wall is solved for the
+ * remainder q (qx.., length n); the fine grid f (built by skein_wall_fine_setup for s's
+ * geometry) gets the density of skein_wall_fine_response. The wall's field at targets is then
  *   skein_wall_velocity_near(g, f, q, ..) + skein_wall_image_velocity(*nimg, img, mu, ..).
  * Uses ws->b and ws->v as scratch. SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE
  * before setup; SKEIN_ERR_GEOMETRY for a Stokeslet on or outside the wall; solver errors. */
@@ -338,5 +340,25 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
                                            const double *uoy, const double *uoz, double *qx,
                                            double *qy, double *qz, skein_wall_image *img,
                                            size_t *nimg);
+
+/* The Blake images of the ns Stokeslets closer to the wall than SKEIN_WALL_NEAR_SPACINGS
+ * wall spacings, in source order (img capacity ns, count *nimg). SKEIN_ERR_ARG for NULL;
+ * SKEIN_ERR_GEOMETRY for a Stokeslet on or outside the wall. */
+skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double *sx,
+                               const double *sy, const double *sz, const double *fx,
+                               const double *fy, const double *fz, skein_wall_image *img,
+                               size_t *nimg);
+
+/* Fine-grid density of a near-wall response with wall-grid remainder q and images img:
+ * interp(q - K) + K, where K = sum over the images of w(|y - foot|) k(y),
+ * k = -2 (u_S + u_Blake) (the density a locally flat wall carries for that force, whose peak
+ * at the foot is never interpolated) and w the smooth window of core/wall/wall_internal.h
+ * (1 within SKEIN_WALL_NEAR_SPACINGS h of the foot, 0 beyond 3 h more): only the wall and
+ * fine nodes of a patch around each foot are touched. Uses ws->b, ws->v as scratch.
+ * SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE as skein_wall_fine_density. */
+skein_status skein_wall_fine_response(const skein_wall_geom *g, skein_wall_fine *f,
+                                      skein_wall_work *ws, size_t ni,
+                                      const skein_wall_image *img, double mu, const double *qx,
+                                      const double *qy, const double *qz);
 
 #endif

@@ -5,10 +5,10 @@
  * (c) against a golden value per build flavour (preset, algebra backend, AVX-512 kernels),
  *     printing the new hash when a deliberate change alters it.
  * A change of numerics that moves the golden value must update it here on purpose.
- * Two steppings: the length_tol-only backward Euler rule (time_tol = 0, time_order 1), whose
- * golden values were recorded before BDF2 with error control became the default, and the
- * default stepping (BDF2, time_tol: its rejections and its history in skein_sim are part of
- * what (a) and (b) check); the default's golden values are printed by the test and still
+ * Two steppings: the length_tol-only backward Euler rule (legacy: time_tol = 0, time_order 1),
+ * whose golden values were recorded before BDF2 with error control became the default, and
+ * the default stepping (BDF2, time_tol: its rejections and its history in skein_sim are part
+ * of what (a) and (b) check); the default's golden values are printed by the test and still
  * have to be recorded on an AVX-512 machine. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -30,10 +30,13 @@ static skein_wall_solver wsolver;
 static skein_wall_work wwork;
 static skein_anchor_work awork;
 static skein_anchors anchors;
+static skein_sim_near nearw;
+static int use_near;
+static int legacy; /* length_tol-only backward Euler instead of the default stepping */
 
 #define NSTEPS 6
 
-static void setup(int legacy)
+static void setup(void)
 {
     skein_sim_params p;
     skein_surface surf;
@@ -57,6 +60,8 @@ static void setup(int legacy)
     SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 2.08, nr, na));
     SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));
     SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, 30, an, dr, &geom, &wsolver, 0, 0, 0.5));
+    if (use_near)
+        SKEIN_ASSERT_OK(skein_sim_set_near_wall(&sim, &work, &nearw));
     for (i = 0; i < 30; i++) {
         double e[3] = {cos(2.1 * i), sin(2.1 * i), cos(0.9 * i)};
         SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[i], &sim.set.disc, 1, 0.02, e));
@@ -85,10 +90,10 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n)
     return h;
 }
 
-/* Everything that evolves: fibers, time, dt, counters, the stored flow; with_control: also
- * the error controller's history (left out of the legacy hash, whose golden values predate
- * it and which never reads it). */
-static uint64_t hash_sim(const skein_sim *s, int with_control)
+/* Everything that evolves: fibers, time, dt, counters, the stored flow, and with the default
+ * stepping the error controller's history (left out of the legacy hash, whose golden values
+ * predate it and which never reads it). */
+static uint64_t hash_sim(const skein_sim *s)
 {
     uint64_t h = 1469598103934665603ULL;
     h = fnv(h, s->set.fiber, (size_t)s->set.count * sizeof(skein_fiber));
@@ -100,7 +105,7 @@ static uint64_t hash_sim(const skein_sim *s, int with_control)
     h = fnv(h, s->fy, s->nsrc * sizeof(double));
     h = fnv(h, s->fz, s->nsrc * sizeof(double));
     h = fnv(h, s->qx, geom.n * sizeof(double));
-    if (with_control) {
+    if (!legacy) {
         h = fnv(h, s->w_prev2, (size_t)s->set.count * sizeof s->w_prev2[0]);
         h = fnv(h, s->dt_prev2, (size_t)s->set.count * sizeof s->dt_prev2[0]);
         h = fnv(h, &s->time_rejected, sizeof s->time_rejected);
@@ -109,8 +114,8 @@ static uint64_t hash_sim(const skein_sim *s, int with_control)
 }
 
 /* Golden hashes by build flavour. Update deliberately (the test prints the new value).
- * legacy: the length_tol-only backward Euler stepping; else the default stepping. */
-static uint64_t golden(int legacy)
+ * Recorded for the legacy stepping only. */
+static uint64_t golden(void)
 {
 #if defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
     const char *la = skein_build_info()->linalg;
@@ -118,43 +123,49 @@ static uint64_t golden(int legacy)
         return 0xb9da0766876e8fb5ULL;
     if (legacy && !strcmp(la, "reference"))
         return 0x6d5fee1afdab8ebfULL;
-#else
-    (void)legacy;
 #endif
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
 }
 
-static void check_stepping(int legacy)
+/* (a) 2 threads and (b) N/2 steps continued from a copy of the state struct (what a
+ * checkpoint restores) give the straight 1-thread hash h1. */
+static void same_with_threads_and_split(uint64_t h1, const char *what)
 {
-    uint64_t h1, h2, hr, g;
-    const char *name = legacy ? "length_tol-only BE" : "default";
-    skein_port_set_threads(1);
-    setup(legacy);
-    steps(&sim, NSTEPS);
-    h1 = hash_sim(&sim, !legacy);
-    printf("%s stepping: state hash after %d steps (t = %.6g, %ld rejected, %ld by time_tol): %016llx\n", name,
-           NSTEPS, sim.set.t, sim.set.rejected, sim.time_rejected, (unsigned long long)h1);
-    if (!legacy && sim.time_rejected == 0)
-        fail_msg("the default stepping rejected no step by time_tol: the controller is not exercised");
+    uint64_t h2, hr;
     if (skein_port_set_threads(2) == SKEIN_OK) {
-        setup(legacy);
+        setup();
         steps(&sim, NSTEPS);
-        h2 = hash_sim(&sim, !legacy);
+        h2 = hash_sim(&sim);
         skein_port_set_threads(1);
         if (h2 != h1)
-            fail_msg("2 threads give %016llx, 1 thread %016llx", (unsigned long long)h2, (unsigned long long)h1);
+            fail_msg("%s2 threads give %016llx, 1 thread %016llx", what, (unsigned long long)h2,
+                     (unsigned long long)h1);
     }
-    /* N/2 steps, then continue from a copy of the state struct (what a checkpoint restores) */
-    setup(legacy);
+    setup();
     steps(&sim, NSTEPS / 2);
     memcpy(&copy, &sim, sizeof sim);
     memset(&sim, 0xA5, sizeof sim); /* garbage in the original proves nothing else is read */
     steps(&copy, NSTEPS - NSTEPS / 2);
-    hr = hash_sim(&copy, !legacy);
+    hr = hash_sim(&copy);
     if (hr != h1)
-        fail_msg("split run %016llx differs from straight run %016llx", (unsigned long long)hr,
+        fail_msg("%ssplit run %016llx differs from straight run %016llx", what, (unsigned long long)hr,
                  (unsigned long long)h1);
-    g = golden(legacy);
+}
+
+static void check_stepping(void)
+{
+    uint64_t h1, g;
+    skein_port_set_threads(1);
+    setup();
+    steps(&sim, NSTEPS);
+    h1 = hash_sim(&sim);
+    printf("%s stepping: state hash after %d steps (t = %.6g, %ld rejected, %ld by time_tol): %016llx\n",
+           legacy ? "length_tol-only BE" : "default", NSTEPS, sim.set.t, sim.set.rejected, sim.time_rejected,
+           (unsigned long long)h1);
+    if (!legacy && sim.time_rejected == 0)
+        fail_msg("the default stepping rejected no step by time_tol: the controller is not exercised");
+    same_with_threads_and_split(h1, "");
+    g = golden();
     if (g == 0)
         printf("no golden value for this build flavour (%s, %s); hash %016llx\n", skein_build_info()->preset,
                skein_build_info()->linalg, (unsigned long long)h1);
@@ -168,13 +179,45 @@ static void check_stepping(int legacy)
 static void legacy_state_hash_is_reproducible(void **state)
 {
     (void)state;
-    check_stepping(1);
+    legacy = 1;
+    check_stepping();
+    legacy = 0;
 }
 
 static void default_state_hash_is_reproducible(void **state)
 {
     (void)state;
-    check_stepping(0);
+    check_stepping();
+}
+
+/* Near-wall evaluation on ([periphery] near_wall = on): the same thread- and split-run
+ * identity, a different trajectory than the plain path, and a stored flow that
+ * skein_sim_sync_near rebuilds bit for bit (what a resumed run does after loading). */
+static void near_wall_hash_is_reproducible(void **state)
+{
+    static double tx[4] = {0.0, 1.9, -1.0, 0.3}, ty[4] = {0.0, 0.2, 1.6, -1.95};
+    static double tz[4] = {0.5, 0.3, 0.2, 0.1}, u1[12], u2[12];
+    uint64_t h1, hp;
+    (void)state;
+    skein_port_set_threads(1);
+    setup();
+    steps(&sim, NSTEPS);
+    hp = hash_sim(&sim);
+    use_near = 1;
+    setup();
+    steps(&sim, NSTEPS);
+    h1 = hash_sim(&sim);
+    printf("near-wall state hash after %d steps (t = %.6g): %016llx (plain %016llx)\n", NSTEPS, sim.set.t,
+           (unsigned long long)h1, (unsigned long long)hp);
+    if (h1 == hp)
+        fail_msg("near-wall and plain runs give the same state");
+    SKEIN_ASSERT_OK(skein_sim_flow(&sim, 4, tx, ty, tz, u1, u1 + 4, u1 + 8));
+    SKEIN_ASSERT_OK(skein_sim_sync_near(&sim, &work));
+    SKEIN_ASSERT_OK(skein_sim_flow(&sim, 4, tx, ty, tz, u2, u2 + 4, u2 + 8));
+    if (memcmp(u1, u2, sizeof u1) != 0)
+        fail_msg("the rebuilt near-wall stored flow differs from the stored one");
+    same_with_threads_and_split(h1, "near-wall: ");
+    use_near = 0;
 }
 
 int main(void)
@@ -182,6 +225,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(legacy_state_hash_is_reproducible),
         cmocka_unit_test(default_state_hash_is_reproducible),
+        cmocka_unit_test(near_wall_hash_is_reproducible),
     };
     return cmocka_run_group_tests_name("determinism", tests, 0, 0);
 }
