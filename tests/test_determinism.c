@@ -4,7 +4,12 @@
  * (b) N steps against N/2 steps + a copy of the state (what a checkpoint holds) + N/2 steps;
  * (c) against a golden value per build flavour (preset, algebra backend, AVX-512 kernels),
  *     printing the new hash when a deliberate change alters it.
- * A change of numerics that moves the golden value must update it here on purpose. */
+ * A change of numerics that moves the golden value must update it here on purpose.
+ * Two steppings: the length_tol-only backward Euler rule (legacy: time_tol = 0, time_order 1),
+ * whose golden values were recorded before BDF2 with error control became the default, and
+ * the default stepping (BDF2, time_tol: its rejections and its history in skein_sim are part
+ * of what (a) and (b) check); the default's golden values are printed by the test and still
+ * have to be recorded on an AVX-512 machine. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -27,6 +32,7 @@ static skein_anchor_work awork;
 static skein_anchors anchors;
 static skein_sim_near nearw;
 static int use_near;
+static int legacy; /* length_tol-only backward Euler instead of the default stepping */
 
 #define NSTEPS 6
 
@@ -42,16 +48,14 @@ static void setup(void)
     p.gmres_tol = 1e-9;
     p.stepper.length_tol = 1e-3;
     p.stepper.dt_max = 2.0;
+    if (legacy) {
+        p.fiber.time_order = 1;
+        p.time_tol = 0;
+    }
     SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 2, 2, 2));
     SKEIN_ASSERT_OK(skein_anchor_fibonacci(&surf, 30, 0.0, &anchors, &awork));
-    for (i = 0; i < 30; i++) {
-        an[3 * i] = anchors.x[i];
-        an[3 * i + 1] = anchors.y[i];
-        an[3 * i + 2] = anchors.z[i];
-        dr[3 * i] = anchors.nx[i];
-        dr[3 * i + 1] = anchors.ny[i];
-        dr[3 * i + 2] = anchors.nz[i];
-    }
+    skein_test_interleave((size_t)30, anchors.x, anchors.y, anchors.z, an);
+    skein_test_interleave((size_t)30, anchors.nx, anchors.ny, anchors.nz, dr);
     SKEIN_ASSERT_OK(skein_wall_ring_grid(600, &nr, &na));
     SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 2.08, nr, na));
     SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));
@@ -86,7 +90,9 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n)
     return h;
 }
 
-/* Everything that evolves: fibers, time, dt, counters, the stored flow. */
+/* Everything that evolves: fibers, time, dt, counters, the stored flow, and with the default
+ * stepping the error controller's history (left out of the legacy hash, whose golden values
+ * predate it and which never reads it). */
 static uint64_t hash_sim(const skein_sim *s)
 {
     uint64_t h = 1469598103934665603ULL;
@@ -99,17 +105,23 @@ static uint64_t hash_sim(const skein_sim *s)
     h = fnv(h, s->fy, s->nsrc * sizeof(double));
     h = fnv(h, s->fz, s->nsrc * sizeof(double));
     h = fnv(h, s->qx, geom.n * sizeof(double));
+    if (!legacy) {
+        h = fnv(h, s->w_prev2, (size_t)s->set.count * sizeof s->w_prev2[0]);
+        h = fnv(h, s->dt_prev2, (size_t)s->set.count * sizeof s->dt_prev2[0]);
+        h = fnv(h, &s->time_rejected, sizeof s->time_rejected);
+    }
     return h;
 }
 
-/* Golden hashes by build flavour. Update deliberately (the test prints the new value). */
+/* Golden hashes by build flavour. Update deliberately (the test prints the new value).
+ * Recorded for the legacy stepping only. */
 static uint64_t golden(void)
 {
 #if defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
     const char *la = skein_build_info()->linalg;
-    if (!strcmp(la, "openblas"))
+    if (legacy && !strcmp(la, "openblas"))
         return 0xb9da0766876e8fb5ULL;
-    if (!strcmp(la, "reference"))
+    if (legacy && !strcmp(la, "reference"))
         return 0x6d5fee1afdab8ebfULL;
 #endif
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
@@ -140,16 +152,18 @@ static void same_with_threads_and_split(uint64_t h1, const char *what)
                  (unsigned long long)h1);
 }
 
-static void state_hash_is_reproducible(void **state)
+static void check_stepping(void)
 {
     uint64_t h1, g;
-    (void)state;
     skein_port_set_threads(1);
     setup();
     steps(&sim, NSTEPS);
     h1 = hash_sim(&sim);
-    printf("state hash after %d steps (t = %.6g, %ld rejected): %016llx\n", NSTEPS, sim.set.t,
-           sim.set.rejected, (unsigned long long)h1);
+    printf("%s stepping: state hash after %d steps (t = %.6g, %ld rejected, %ld by time_tol): %016llx\n",
+           legacy ? "length_tol-only BE" : "default", NSTEPS, sim.set.t, sim.set.rejected, sim.time_rejected,
+           (unsigned long long)h1);
+    if (!legacy && sim.time_rejected == 0)
+        fail_msg("the default stepping rejected no step by time_tol: the controller is not exercised");
     same_with_threads_and_split(h1, "");
     g = golden();
     if (g == 0)
@@ -160,6 +174,20 @@ static void state_hash_is_reproducible(void **state)
                  "was deliberate, update golden() in tests/test_determinism.c",
                  (unsigned long long)h1, (unsigned long long)g, skein_build_info()->preset,
                  skein_build_info()->linalg);
+}
+
+static void legacy_state_hash_is_reproducible(void **state)
+{
+    (void)state;
+    legacy = 1;
+    check_stepping();
+    legacy = 0;
+}
+
+static void default_state_hash_is_reproducible(void **state)
+{
+    (void)state;
+    check_stepping();
 }
 
 /* Near-wall evaluation on ([periphery] near_wall = on): the same thread- and split-run
@@ -195,7 +223,8 @@ static void near_wall_hash_is_reproducible(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(state_hash_is_reproducible),
+        cmocka_unit_test(legacy_state_hash_is_reproducible),
+        cmocka_unit_test(default_state_hash_is_reproducible),
         cmocka_unit_test(near_wall_hash_is_reproducible),
     };
     return cmocka_run_group_tests_name("determinism", tests, 0, 0);
