@@ -1,0 +1,73 @@
+/* skein_tree.h: fast Stokeslet and stresslet sums, a barycentric Lagrange treecode
+ * (Wang, Krasny & Tlupova, Commun. Comput. Phys. 28 (2020); kernel-independent: the kernel
+ * itself is interpolated at tensor Chebyshev points of every source cluster).
+ *
+ * What it computes: the same sums as skein_stokeslet_sum / skein_stresslet_sum
+ * (skein_stokes.h: same arguments, units, accumulation into u, r^2 == 0 pairs skipped), to a
+ * relative error of about `tol` in the 2-norm over the targets. Far clusters act through
+ * (degree+1)^3 proxy points carrying interpolated forces (Stokeslet) or interpolated q n^T
+ * and n (stresslet: the per-target subtraction c stays exact); near clusters are summed
+ * directly with the SIMD kernels.
+ * Trees: k-d trees split at the median along the longest side of each cluster's tight
+ * bounding box, built serially and deterministically on every call (sources into clusters
+ * of <= leaf points, targets into batches of <= batch points).
+ * Threads: the proxy charges are computed in parallel over clusters and the targets in
+ * parallel over batches; each value is one sequential sum fixed by the tree, so results are
+ * bit-identical for any thread count.
+ * Memory: none of its own; the caller passes `mem` of at least skein_tree_bytes(nt, ns, p)
+ * bytes (aligned for double), or SKEIN_TREE_BYTES_MAX(nt, ns) for any parameters derived by
+ * skein_tree_params_from_tol (a compile-time bound for static storage).
+ * Status: SKEIN_OK; SKEIN_ERR_ARG (as the direct kernels, or bad params, or mem NULL);
+ * SKEIN_ERR_LIMIT if `bytes` is below the size query. */
+#ifndef SKEIN_TREE_H
+#define SKEIN_TREE_H
+
+#include <stddef.h>
+#include "skein_status.h"
+
+/* Highest interpolation degree the treecode accepts. */
+#define SKEIN_TREE_MAX_DEGREE 14
+
+typedef struct skein_tree_params {
+    int degree;    /* Chebyshev interpolation degree per axis, 1..SKEIN_TREE_MAX_DEGREE */
+    double theta;  /* MAC: approximate when (r_batch + r_cluster) < theta * distance; 0..1 */
+    int leaf;      /* most sources in a leaf cluster (>= 1) */
+    int batch;     /* most targets in a batch (>= 1) */
+} skein_tree_params;
+
+/* Parameters for a relative 2-norm error of about tol (1e-14 <= tol < 1; the calibration,
+ * measured on uniform and fiber-like point sets, is in docs/performance.md).
+ * SKEIN_ERR_ARG for tol outside that range or p NULL. */
+skein_status skein_tree_params_from_tol(double tol, skein_tree_params *p);
+
+/* Bytes of caller memory the sums need for nt targets and ns sources with parameters p
+ * (0 if p is invalid). The same memory serves both kernels. */
+size_t skein_tree_bytes(size_t nt, size_t ns, const skein_tree_params *p);
+
+/* Compile-time bound on skein_tree_bytes for every p from skein_tree_params_from_tol
+ * (leaf and batch >= 64 there): per source 10 doubles (index, coordinates, data) and at most
+ * 3 proxy points of 15 doubles (the median split keeps the clusters with more points than
+ * proxies below 3 ns proxies in all), per target 10 doubles, 16 per tree node. */
+#define SKEIN_TREE_BYTES_MAX(nt, ns)                                                       \
+    (sizeof(double) * ((size_t)(ns) * 55 + (size_t)(nt) * 28 +                          \
+                       ((size_t)(ns) / 16 + (size_t)(nt) / 16 + 8) * 17 + 64))
+
+/* Treecode Stokeslet sum (skein_stokeslet_sum's arguments, plus p and the memory). */
+skein_status skein_tree_stokeslet_sum(const skein_tree_params *p, void *mem, size_t bytes,
+                                      size_t nt, const double *tx, const double *ty,
+                                      const double *tz, size_t ns, const double *sx,
+                                      const double *sy, const double *sz, const double *fx,
+                                      const double *fy, const double *fz, double mu,
+                                      double *ux, double *uy, double *uz);
+
+/* Treecode stresslet sum (skein_stresslet_sum's arguments, plus p and the memory). */
+skein_status skein_tree_stresslet_sum(const skein_tree_params *p, void *mem, size_t bytes,
+                                      size_t nt, const double *tx, const double *ty,
+                                      const double *tz, size_t ns, const double *sx,
+                                      const double *sy, const double *sz, const double *qx,
+                                      const double *qy, const double *qz, const double *nwx,
+                                      const double *nwy, const double *nwz, const double *cx,
+                                      const double *cy, const double *cz, double *ux,
+                                      double *uy, double *uz);
+
+#endif
