@@ -47,12 +47,17 @@
 #include "skein_fiber.h"
 #include "skein_gmres.h"
 #include "skein_stokes.h"
+#include "skein_tree.h"
 #include "skein_wall.h"
 
 enum skein_sim_hydro { SKEIN_HYDRO_IMPLICIT = 0, SKEIN_HYDRO_LAGGED = 1, SKEIN_HYDRO_NONE = 2 };
 
 #define SKEIN_SIM_SOURCES (SKEIN_MAX_FIBERS * SKEIN_FIBER_NODES)
 #define SKEIN_SIM_UNKNOWNS ((size_t)SKEIN_MAX_FIBERS * SKEIN_FIBER_UNKNOWNS)
+/* treecode memory for every sum of the sim (fiber and wall nodes as targets or sources) */
+#define SKEIN_SIM_TREE_DOUBLES                                                               \
+    (SKEIN_TREE_BYTES_MAX(SKEIN_SIM_SOURCES + SKEIN_MAX_WALL_NODES,                            \
+                          SKEIN_SIM_SOURCES + SKEIN_MAX_WALL_NODES) / sizeof(double) + 1)
 
 typedef struct skein_sim_params {
     skein_fiber_params fiber;
@@ -61,6 +66,9 @@ typedef struct skein_sim_params {
     double gmres_tol;         /* relative residual (default 1e-8) */
     int gmres_max_iter;       /* default 300 */
     int lagged_corrections;   /* LAGGED: GMRES iterations after the lagged solve (default 0) */
+    int summation;            /* enum skein_summation: fiber-fiber and fiber-wall Stokeslet sums
+                                 (default AUTO: treecode from SKEIN_TREE_AUTO_PAIRS pairs) */
+    double summation_tol;     /* relative error of the treecode sums (default 1e-7) */
 } skein_sim_params;
 
 typedef struct skein_sim {
@@ -95,19 +103,21 @@ typedef struct skein_sim_work {
     double zz[SKEIN_SIM_UNKNOWNS], rhs[SKEIN_SIM_UNKNOWNS];
     double gmres[SKEIN_GMRES_WORK_DOUBLES(SKEIN_SIM_UNKNOWNS)];
     skein_wall_work wallw;
+    double tree[SKEIN_SIM_TREE_DOUBLES]; /* treecode memory (skein_tree.h) */
     double dt;                           /* dt of the blocks being solved */
     double t_new;                        /* time of the step's end (point forces act then) */
     const skein_sim *sim;
 } skein_sim_work;
 
 /* Defaults: fiber and stepper defaults of skein_fiber.h, IMPLICIT, gmres_tol 1e-8,
- * gmres_max_iter 300, lagged_corrections 0. */
+ * gmres_max_iter 300, lagged_corrections 0, summation AUTO, summation_tol 1e-7. */
 void skein_sim_params_default(skein_sim_params *p);
 
 /* Straight fibers at anchors/dirs (3 count doubles each, fiber-major); wall/wsolver may be
  * NULL (free space; wsolver must be set up when wall is given); npf point forces.
  * Computes the step-0 flow (forces of the straight fibers) so skein_sim_flow works at once.
- * SKEIN_ERR_LIMIT (counts above the maxima), SKEIN_ERR_ARG, SKEIN_ERR_STATE (wall solver not
+ * SKEIN_ERR_LIMIT (counts above the maxima), SKEIN_ERR_ARG (also: summation not one of
+ * enum skein_summation, or summation_tol outside [1e-14, 1) when not DIRECT), SKEIN_ERR_STATE (wall solver not
  * set up), or a status of the first flow evaluation. */
 skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_params *p,
                             int count, const double *anchors, const double *dirs,

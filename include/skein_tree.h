@@ -70,4 +70,41 @@ skein_status skein_tree_stresslet_sum(const skein_tree_params *p, void *mem, siz
                                       const double *cy, const double *cz, double *ux,
                                       double *uy, double *uz);
 
+/* ---- choosing the method per sum ([run] summation = direct | fast | auto) -------------- */
+
+enum skein_summation { SKEIN_SUM_DIRECT = 0, SKEIN_SUM_FAST = 1, SKEIN_SUM_AUTO = 2 };
+
+/* AUTO uses the treecode from this many target-source pairs on (the measured crossover of
+ * the 2-core benchmark, docs/performance.md); below it the direct sum is faster. */
+#ifndef SKEIN_TREE_AUTO_PAIRS
+#define SKEIN_TREE_AUTO_PAIRS 4.0e9
+#endif
+
+typedef struct skein_sum_opts {
+    int mode;    /* enum skein_summation */
+    double tol;  /* relative error of the fast sums (skein_tree_params_from_tol) */
+    void *mem;   /* treecode memory (may be NULL with mode DIRECT) */
+    size_t bytes;
+} skein_sum_opts;
+
+/* 1 if a sum of nt targets and ns sources goes through the treecode under o. */
+int skein_sum_uses_tree(const skein_sum_opts *o, size_t nt, size_t ns);
+
+/* skein_stokeslet_sum or skein_tree_stokeslet_sum as o chooses (o NULL: direct). Status as
+ * those, or SKEIN_ERR_ARG for a bad mode or tolerance. */
+skein_status skein_sum_stokeslet(const skein_sum_opts *o, size_t nt, const double *tx,
+                                 const double *ty, const double *tz, size_t ns,
+                                 const double *sx, const double *sy, const double *sz,
+                                 const double *fx, const double *fy, const double *fz,
+                                 double mu, double *ux, double *uy, double *uz);
+
+/* skein_stresslet_sum or skein_tree_stresslet_sum as o chooses (o NULL: direct). */
+skein_status skein_sum_stresslet(const skein_sum_opts *o, size_t nt, const double *tx,
+                                 const double *ty, const double *tz, size_t ns,
+                                 const double *sx, const double *sy, const double *sz,
+                                 const double *qx, const double *qy, const double *qz,
+                                 const double *nwx, const double *nwy, const double *nwz,
+                                 const double *cx, const double *cy, const double *cz,
+                                 double *ux, double *uy, double *uz);
+
 #endif

@@ -3,7 +3,10 @@
  * nodes, fully implicit (GMRES tolerance 1e-8) and lagged, on all cores. Reference-code
  * figures on this machine (issue text): 0.75 / 1.95 / 5 / 22 s per step for 50-800 fibers,
  * 9 -> 24 GMRES iterations, 576 MB for the dense wall operator at 2000 nodes.
- * usage: bench_sim [max_fibers] [steps] [threads] */
+ * The table uses direct sums throughout; then [run] summation = fast against direct (issue 14):
+ * 2000 fibers x 32 nodes with 6000 wall nodes, fully implicit, same steps, seconds per step
+ * and how far the two trajectories drift apart (fiber nodes, tips).
+ * usage: bench_sim [max_fibers] [steps] [threads] [fast-case fibers (0: skip)] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <math.h>
@@ -31,6 +34,8 @@ static double peak_mb(void)
     return (double)u.ru_maxrss / 1024.0;
 }
 
+static int summation = SKEIN_SUM_DIRECT;
+
 static int setup(int n, int hydro, double R)
 {
     skein_sim_params p;
@@ -43,6 +48,7 @@ static int setup(int n, int hydro, double R)
     p.gmres_tol = 1e-8;
     p.stepper.adaptive = 0;
     p.stepper.length_tol = 1e-2;
+    p.summation = summation;
     if (skein_surface_ellipsoid(&surf, R, R, R) != SKEIN_OK ||
         skein_anchor_fibonacci(&surf, (size_t)n, 0.0, &anchors, &awork) != SKEIN_OK)
         return -1;
@@ -61,6 +67,69 @@ static int setup(int n, int hydro, double R)
         skein_fiber_add_mode(&sim.set.fiber[i], &sim.set.disc, 1, 0.01, e);
     }
     return skein_sim_refresh_flow(&sim, &work) == SKEIN_OK ? 0 : -1;
+}
+
+/* Every fiber node of the sim into x (3 per node), for comparing trajectories. */
+static size_t all_nodes(double *x)
+{
+    int i;
+    size_t n = (size_t)sim.set.disc.n;
+    for (i = 0; i < sim.set.count; i++)
+        skein_fiber_nodes(&sim.set.disc, &sim.set.fiber[i], x + 3 * n * (size_t)i);
+    return 3 * n * (size_t)sim.set.count;
+}
+
+static double run_steps(int steps, double *iters)
+{
+    double t0 = now();
+    int s;
+    *iters = 0;
+    for (s = 0; s < steps; s++) {
+        if (skein_sim_step(&sim, &work, 1e9, 0) != SKEIN_OK)
+            return -1;
+        *iters += sim.gmres_iters;
+    }
+    *iters /= steps;
+    return (now() - t0) / steps;
+}
+
+static void fast_vs_direct(int n, long wall_nodes, int steps, double R)
+{
+    static double xd[3 * SKEIN_SIM_SOURCES], xf[3 * SKEIN_SIM_SOURCES];
+    double td, tf, id, itf, dmax = 0, moved = 0;
+    size_t k, m;
+    int nr, na;
+    if (n <= 0)
+        return;
+    if (n > SKEIN_MAX_FIBERS || skein_wall_ring_grid(wall_nodes, &nr, &na) != SKEIN_OK ||
+        skein_wall_geom_sphere(&geom, 1.04 * R, nr, na) != SKEIN_OK ||
+        skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork) != SKEIN_OK) {
+        printf("fast vs direct: %d fibers / %ld wall nodes do not fit this build\n", n, wall_nodes);
+        return;
+    }
+    printf("\n[run] summation = fast vs direct: %d fibers x 32, wall %d nodes, implicit, %d steps each\n",
+           n, (int)geom.n, steps);
+    summation = SKEIN_SUM_DIRECT;
+    if (setup(n, SKEIN_HYDRO_IMPLICIT, R) != 0)
+        return;
+    m = all_nodes(xf);
+    td = run_steps(steps, &id);
+    all_nodes(xd);
+    for (k = 0; k < m; k++)
+        moved = fmax(moved, fabs(xd[k] - xf[k]));
+    summation = SKEIN_SUM_FAST;
+    if (setup(n, SKEIN_HYDRO_IMPLICIT, R) != 0)
+        return;
+    tf = run_steps(steps, &itf);
+    all_nodes(xf);
+    summation = SKEIN_SUM_DIRECT;
+    for (k = 0; k < m; k++)
+        dmax = fmax(dmax, fabs(xd[k] - xf[k]));
+    printf("  direct %.2f s/step (%.1f GMRES), fast %.2f s/step (%.1f GMRES): %.2fx; peak %.0f MB\n",
+           td, id, tf, itf, td / tf, peak_mb());
+    printf("  max node displacement over the run %.3e; max |fast - direct| node position %.3e\n"
+           "  (relative %.2e; target: >= 5x and agreement to 1e-6)\n",
+           moved, dmax, dmax / moved);
 }
 
 int main(int argc, char **argv)
@@ -106,6 +175,7 @@ int main(int argc, char **argv)
     }
     printf("wall factor storage: %.1f MB (no precompute file)\n",
            skein_wall_factor_bytes(&geom, wsolver.method) / 1048576.0);
+    fast_vs_direct(argc > 4 ? atoi(argv[4]) : 2000, 6000, steps, R);
     skein_port_shutdown();
     return 0;
 }

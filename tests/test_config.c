@@ -18,7 +18,8 @@ static void write_then_load_is_identity(void **state)
     char err[SKEIN_CFG_ERR_MAX], *text = 0;
     size_t len = 0;
     FILE *m;
-    const char *src = "[run]\ndt = 0.003\nseed = 42\nimplicit_hydro = lagged\n"
+    const char *src = "[run]\ndt = 0.003\nseed = 42\nimplicit_hydro = lagged\nsummation = fast\n"
+                      "summation_tol = 2.5e-6\n"
                       "[periphery]\nshape = ellipsoid\naxes = 7 5 3.25\noffset = 1\n"
                       "[fibers]\ncount = 3\nmotor_force = 0.123456789012345678\nmobility = leading\n"
                       "[fiber]\nanchor = 0 0 -4.5\ndirection = 0 0 1\n"
@@ -33,6 +34,8 @@ static void write_then_load_is_identity(void **state)
     assert_true(a.has_nucleus && a.has_carpet);
     assert_int_equal(a.carpet.initial, SKEIN_CFG_CARPET_SWIRL_Y);
     assert_int_equal(a.run.implicit_hydro, SKEIN_CFG_HYDRO_LAGGED);
+    assert_int_equal(a.run.summation, SKEIN_SUM_FAST);
+    assert_true(a.run.summation_tol == 2.5e-6);
     assert_true(a.fiber[1].direction[2] == 1.0); /* default of a repeated section */
     assert_true(a.fibers.motor_force == 0.123456789012345678);
     m = open_memstream(&text, &len);
@@ -58,6 +61,8 @@ static void defaults_parse_and_match_help(void **state)
     memset(b.path, 0, sizeof b.path);
     assert_memory_equal(&a, &b, sizeof a);
     assert_true(a.fluid.viscosity == 1.0);
+    assert_int_equal(a.run.summation, SKEIN_SUM_AUTO);
+    assert_true(a.run.summation_tol == 1e-7);
     assert_true(a.periphery.offset == 1.04);
     assert_int_equal(a.fibers.nodes, 32 <= SKEIN_FIBER_NODES ? 32 : a.fibers.nodes);
 }

@@ -57,6 +57,8 @@ static const key keys[] = {
     {S_RUN, "gmres_tol", K_REAL, OFF(skein_cfg_run, gmres_tol), "1e-8", 0, 1, 1, 1, 0, 0, "relative residual of the coupled GMRES solve"},
     {S_RUN, "time_order", K_INT, OFF(skein_cfg_run, time_order), "1", 1, 2, 0, 0, 0, 0, "1: linearly implicit backward Euler; 2: variable-step BDF2"},
     {S_RUN, "implicit_hydro", K_ENUM, OFF(skein_cfg_run, implicit_hydro), "true", 0, 0, 0, 0, "true|lagged", 0, "fiber-fiber hydrodynamics implicit (true) or lagged"},
+    {S_RUN, "summation", K_ENUM, OFF(skein_cfg_run, summation), "auto", 0, 0, 0, 0, "direct|fast|auto", 0, "fiber-fiber and fiber-wall Stokeslet sums: direct (exact), fast (barycentric Lagrange treecode) or auto (treecode from 4e9 target-source pairs, about 63000 fiber nodes)"},
+    {S_RUN, "summation_tol", K_REAL, OFF(skein_cfg_run, summation_tol), "1e-7", 1e-14, 1, 0, 1, 0, 0, "relative error of the treecode sums (sets its interpolation degree)"},
     /* [fluid] */
     {S_FLUID, "viscosity", K_REAL, 0, "1", 0, 1e12, 1, 0, 0, 0, "dynamic viscosity mu (pN s/um^2 = Pa s)"},
     /* [periphery] */

@@ -32,6 +32,8 @@ typedef struct skein_cfg_run {
     int adaptive;
     double dt_min, dt_max, length_tol, gmres_tol;
     int implicit_hydro;   /* enum skein_cfg_hydro */
+    int summation;        /* enum skein_summation (direct|fast|auto, same order) */
+    double summation_tol; /* relative error of the treecode sums */
     long time_order;      /* 1 backward Euler, 2 variable-step BDF2 */
 } skein_cfg_run;
 

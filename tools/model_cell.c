@@ -231,6 +231,8 @@ static int fiber_params(const skein_cfg *cfg, skein_sim_params *sp, char *err, s
     sp->stepper.adaptive = cfg->run.adaptive ? 1 : 0;
     sp->hydro = cfg->run.implicit_hydro == SKEIN_CFG_HYDRO_LAGGED ? SKEIN_HYDRO_LAGGED : SKEIN_HYDRO_IMPLICIT;
     sp->gmres_tol = cfg->run.gmres_tol;
+    sp->summation = cfg->run.summation; /* same order as enum skein_summation */
+    sp->summation_tol = cfg->run.summation_tol;
     return 0;
 }
 

@@ -12,6 +12,8 @@ void skein_sim_params_default(skein_sim_params *p)
     p->gmres_tol = 1e-8;
     p->gmres_max_iter = 300;
     p->lagged_corrections = 0;
+    p->summation = SKEIN_SUM_AUTO;
+    p->summation_tol = 1e-7;
 }
 
 static int nodes_of(const skein_sim *s) { return s->set.disc.n; }
@@ -97,6 +99,42 @@ static void fiber_fiber_range(void *c, size_t b, size_t e, int worker)
     }
 }
 
+/* The treecode path of the fiber-fiber flow: all nodes onto all nodes in one sum, then each
+ * fiber's own (direct) contribution taken out again, so the own fiber stays excluded. */
+static void own_fiber_range(void *c, size_t b, size_t e, int worker)
+{
+    pass_ctx *p = c;
+    const skein_sim *s = p->s;
+    skein_sim_work *w = p->w;
+    size_t n = (size_t)nodes_of(s), i, k;
+    double *vx = w->nodes3[worker], *vy = vx + n, *vz = vy + n;
+    for (i = b; i < e; i++) {
+        size_t o = i * n;
+        skein_status st;
+        for (k = 0; k < 3 * n; k++)
+            vx[k] = 0.0;
+        st = skein_stokeslet_sum(n, w->x + o, w->y + o, w->z + o, n, w->x + o, w->y + o, w->z + o,
+                                 w->fx + o, w->fy + o, w->fz + o, s->set.params.viscosity, vx, vy, vz);
+        if (st != SKEIN_OK && p->st[worker] == SKEIN_OK)
+            p->st[worker] = st;
+        for (k = 0; k < n; k++) {
+            w->ux[o + k] -= vx[k];
+            w->uy[o + k] -= vy[k];
+            w->uz[o + k] -= vz[k];
+        }
+    }
+}
+
+static skein_sum_opts sum_opts(const skein_sim *s, skein_sim_work *w)
+{
+    skein_sum_opts o;
+    o.mode = s->p.summation;
+    o.tol = s->p.summation_tol;
+    o.mem = w->tree;
+    o.bytes = sizeof w->tree;
+    return o;
+}
+
 static skein_status first_error(const pass_ctx *p)
 {
     int t;
@@ -129,9 +167,11 @@ static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibe
     skein_status st = SKEIN_OK;
     for (k = 0; k < nw; k++)
         w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
-    if (with_fibers)
-        st = skein_stokeslet_sum(nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z, w->fx,
-                                 w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
+    if (with_fibers) {
+        skein_sum_opts o = sum_opts(s, w);
+        st = skein_sum_stokeslet(&o, nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z,
+                                 w->fx, w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
+    }
     if (st == SKEIN_OK && with_pf && s->npf)
         st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y, s->wall->z,
                                         w->wux, w->wuy, w->wuz);
@@ -144,8 +184,18 @@ static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibe
  * fibers + the wall's response (q left in w->wq*). */
 static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
 {
-    size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
-    skein_status st = run_pass(s, w, fiber_fiber_range, 0, 0);
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), k;
+    skein_sum_opts o = sum_opts(s, w);
+    skein_status st;
+    if (skein_sum_uses_tree(&o, N, N)) {
+        for (k = 0; k < N; k++)
+            w->ux[k] = w->uy[k] = w->uz[k] = 0.0;
+        st = skein_sum_stokeslet(&o, N, w->x, w->y, w->z, N, w->x, w->y, w->z, w->fx, w->fy, w->fz,
+                                 s->set.params.viscosity, w->ux, w->uy, w->uz);
+        if (st == SKEIN_OK)
+            st = run_pass(s, w, own_fiber_range, 0, 0);
+    } else
+        st = run_pass(s, w, fiber_fiber_range, 0, 0);
     if (st != SKEIN_OK || !s->wall)
         return st;
     st = wall_response(s, w, 1, 0, 0.0);
@@ -346,7 +396,9 @@ skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_par
     if (wall && (!wsolver || !wsolver->ready))
         return SKEIN_ERR_STATE;
     if (p->hydro < SKEIN_HYDRO_IMPLICIT || p->hydro > SKEIN_HYDRO_NONE || !(p->gmres_tol > 0) ||
-        p->gmres_max_iter < 1 || p->lagged_corrections < 0)
+        p->gmres_max_iter < 1 || p->lagged_corrections < 0 || p->summation < SKEIN_SUM_DIRECT ||
+        p->summation > SKEIN_SUM_AUTO ||
+        (p->summation != SKEIN_SUM_DIRECT && !(p->summation_tol >= 1e-14 && p->summation_tol < 1)))
         return SKEIN_ERR_ARG;
     s->p = *p;
     st = skein_fiber_set_init(&s->set, &p->fiber, &p->stepper, count, anchors, dirs, dt0);

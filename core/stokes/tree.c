@@ -121,8 +121,8 @@ skein_status skein_tree_params_from_tol(double tol, skein_tree_params *p)
         d++;
     p->degree = d;
     p->theta = 0.7;
-    p->leaf = 2000;
-    p->batch = 2000;
+    p->leaf = 1000;
+    p->batch = 1000;
     return SKEIN_OK;
 }
 

@@ -1,0 +1,56 @@
+/* Direct or treecode per sum (skein_tree.h, [run] summation): the one place that decides. */
+#include "skein_tree.h"
+#include "skein_stokes.h"
+
+int skein_sum_uses_tree(const skein_sum_opts *o, size_t nt, size_t ns)
+{
+    if (!o || o->mode == SKEIN_SUM_DIRECT)
+        return 0;
+    if (o->mode == SKEIN_SUM_FAST)
+        return 1;
+    return (double)nt * (double)ns >= SKEIN_TREE_AUTO_PAIRS;
+}
+
+static skein_status tree_params(const skein_sum_opts *o, skein_tree_params *p)
+{
+    if (o->mode != SKEIN_SUM_FAST && o->mode != SKEIN_SUM_AUTO)
+        return SKEIN_ERR_ARG;
+    return skein_tree_params_from_tol(o->tol, p);
+}
+
+skein_status skein_sum_stokeslet(const skein_sum_opts *o, size_t nt, const double *tx,
+                                 const double *ty, const double *tz, size_t ns,
+                                 const double *sx, const double *sy, const double *sz,
+                                 const double *fx, const double *fy, const double *fz,
+                                 double mu, double *ux, double *uy, double *uz)
+{
+    skein_tree_params p;
+    skein_status st;
+    if (!skein_sum_uses_tree(o, nt, ns))
+        return skein_stokeslet_sum(nt, tx, ty, tz, ns, sx, sy, sz, fx, fy, fz, mu, ux, uy, uz);
+    st = tree_params(o, &p);
+    if (st != SKEIN_OK)
+        return st;
+    return skein_tree_stokeslet_sum(&p, o->mem, o->bytes, nt, tx, ty, tz, ns, sx, sy, sz, fx,
+                                    fy, fz, mu, ux, uy, uz);
+}
+
+skein_status skein_sum_stresslet(const skein_sum_opts *o, size_t nt, const double *tx,
+                                 const double *ty, const double *tz, size_t ns,
+                                 const double *sx, const double *sy, const double *sz,
+                                 const double *qx, const double *qy, const double *qz,
+                                 const double *nwx, const double *nwy, const double *nwz,
+                                 const double *cx, const double *cy, const double *cz,
+                                 double *ux, double *uy, double *uz)
+{
+    skein_tree_params p;
+    skein_status st;
+    if (!skein_sum_uses_tree(o, nt, ns))
+        return skein_stresslet_sum(nt, tx, ty, tz, ns, sx, sy, sz, qx, qy, qz, nwx, nwy, nwz, cx,
+                                   cy, cz, ux, uy, uz);
+    st = tree_params(o, &p);
+    if (st != SKEIN_OK)
+        return st;
+    return skein_tree_stresslet_sum(&p, o->mem, o->bytes, nt, tx, ty, tz, ns, sx, sy, sz, qx,
+                                    qy, qz, nwx, nwy, nwz, cx, cy, cz, ux, uy, uz);
+}
