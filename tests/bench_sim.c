@@ -1,8 +1,8 @@
 /* Benchmark of the coupled solver (issue 5 targets): seconds per step, GMRES iterations and
  * peak memory for 50 / 200 / 400 / 800 / 2000 fibers x 32 nodes in a sphere with ~2000 wall
- * nodes, fully implicit (GMRES tolerance 1e-8) and lagged, on all cores. Reference-code
- * figures on this machine (issue text): 0.75 / 1.95 / 5 / 22 s per step for 50-800 fibers,
- * 9 -> 24 GMRES iterations, 576 MB for the dense wall operator at 2000 nodes.
+ * nodes, fully implicit (GMRES tolerance 1e-8) and lagged, on all cores. Reference code with
+ * its AVX-512 kernels on this machine kind (issue 14): 0.40 / 0.90 / 5.1 / 26 s per step at
+ * 50 / 200 / 800 / 2000 fibers, 576 MB for the dense wall operator at 2000 nodes.
  * The table uses direct sums throughout; then [run] summation = fast against direct (issue 14):
  * 2000 fibers x 32 nodes with 6000 wall nodes, fully implicit, same steps, seconds per step
  * and how far the two trajectories drift apart (fiber nodes, tips).

@@ -23,6 +23,8 @@ static skein_anchor_work awork;
 static skein_anchors anchors;
 
 static const double PI = 3.14159265358979323846;
+static int summation = SKEIN_SUM_AUTO; /* [run] summation of the runs below */
+static double summation_tol = 1e-7;
 
 static void params(skein_sim_params *p, int nodes, int hydro)
 {
@@ -34,6 +36,8 @@ static void params(skein_sim_params *p, int nodes, int hydro)
     p->gmres_tol = 1e-10;
     p->stepper.adaptive = 0;
     p->stepper.length_tol = 1e-3;
+    p->summation = summation;
+    p->summation_tol = summation_tol;
 }
 
 static void sphere_wall(double R, long nodes)
@@ -161,13 +165,13 @@ static void far_field_is_the_net_force_stokeslet(void **state)
 }
 
 /* A bed of 50 fibers on a sphere of radius 3 with motor load, stepped a few times. */
-static void bed(int hydro, int corrections, double dt, double t_end, double *tips)
+static void bed_n(int n, int nodes, int hydro, int corrections, double dt, double t_end, double *tips)
 {
     skein_sim_params p;
     skein_surface surf;
-    static double an[3 * 64], dr[3 * 64];
-    int i, n = 50;
-    params(&p, 12, hydro);
+    static double an[3 * 400], dr[3 * 400];
+    int i;
+    params(&p, nodes, hydro);
     p.fiber.motor_force = 10.0; /* sigma L^3 / E = 10 */
     p.lagged_corrections = corrections;
     SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 3, 3, 3));
@@ -191,6 +195,11 @@ static void bed(int hydro, int corrections, double dt, double t_end, double *tip
     run_to(t_end);
     for (i = 0; i < n; i++)
         tip(i, tips + 3 * i);
+}
+
+static void bed(int hydro, int corrections, double dt, double t_end, double *tips)
+{
+    bed_n(50, 12, hydro, corrections, dt, t_end, tips);
 }
 
 static double max_diff(const double *a, const double *b, int n)
@@ -267,6 +276,49 @@ static void one_and_two_threads_give_identical_bits(void **state)
     assert_memory_equal(t1, t2, sizeof t1);
 }
 
+/* [run] summation: the treecode path (all nodes at once, own fiber taken out again) follows
+ * the direct trajectory to the sum tolerance, is bit-identical for 1 and 2 threads, and a
+ * loose tolerance visibly changes the result (the knob acts). 300 fibers x 24 nodes. */
+static void fast_summation_follows_direct(void **state)
+{
+    static double t0[900], td[900], tf[900], tf2[900], tl[900];
+    double moved, df, dl;
+    uint64_t h1, h2;
+    (void)state;
+    summation = SKEIN_SUM_DIRECT;
+    bed_n(300, 24, SKEIN_HYDRO_NONE, 0, 0.02, 0.0, t0);
+    bed_n(300, 24, SKEIN_HYDRO_IMPLICIT, 0, 0.02, 0.06, td);
+    summation = SKEIN_SUM_FAST;
+    if (skein_port_set_threads(1) != SKEIN_OK)
+        skip();
+    bed_n(300, 24, SKEIN_HYDRO_IMPLICIT, 0, 0.02, 0.06, tf);
+    h1 = hash_state();
+    if (skein_port_set_threads(2) == SKEIN_OK) {
+        bed_n(300, 24, SKEIN_HYDRO_IMPLICIT, 0, 0.02, 0.06, tf2);
+        h2 = hash_state();
+        skein_port_set_threads(1);
+        assert_true(h1 == h2);
+        assert_memory_equal(tf, tf2, sizeof tf);
+    }
+    summation_tol = 1e-3;
+    bed_n(300, 24, SKEIN_HYDRO_IMPLICIT, 0, 0.02, 0.06, tl);
+    summation_tol = 1e-7;
+    summation = SKEIN_SUM_AUTO;
+    moved = max_diff(td, t0, 900);
+    df = max_diff(tf, td, 900);
+    dl = max_diff(tl, td, 900);
+    printf("300-fiber bed, 3 steps: tip motion %.4g; |fast - direct| %.3g at tol 1e-7, %.3g at tol 1e-3\n",
+           moved, df, dl);
+    assert_true(moved > 1e-3);
+    assert_true(df <= 1e-6 * moved);
+    /* the loose tolerance (degree 4, clusters of 125) does approximate at this size, the
+       default one (degree 9, clusters of 1000 points) finds no well-separated pair here.
+       tol bounds the 2-norm error of a sum; this is a max-norm over tips after 3 steps of
+       coupled motion (measured 1.7e-2 of the motion at tol 1e-3): it stays well inside the
+       10% by which the coupling itself moves the tips (lagged vs implicit above) */
+    assert_true(dl > df && dl < 0.1 * moved);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -275,6 +327,7 @@ int main(void)
         cmocka_unit_test(far_field_is_the_net_force_stokeslet),
         cmocka_unit_test(implicit_lagged_and_refined_dt_agree),
         cmocka_unit_test(one_and_two_threads_give_identical_bits),
+        cmocka_unit_test(fast_summation_follows_direct),
     };
     return cmocka_run_group_tests_name("sim", tests, 0, 0);
 }

@@ -121,8 +121,13 @@ skein_status skein_tree_params_from_tol(double tol, skein_tree_params *p)
         d++;
     p->degree = d;
     p->theta = 0.7;
-    p->leaf = 1000;
-    p->batch = 1000;
+    /* clusters just above the proxy count: a cluster of fewer points than proxies is
+       never approximated, much larger leaves only add near-field work (measured at 64k:
+       leaves of 400 and 1000 at degree 8 cost the same) */
+    p->leaf = (d + 1) * (d + 1) * (d + 1);
+    if (p->leaf < 64)
+        p->leaf = 64;
+    p->batch = p->leaf;
     return SKEIN_OK;
 }
 
