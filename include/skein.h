@@ -16,6 +16,7 @@
 #include "skein_wall.h"
 #include "skein_fiber.h"
 #include "skein_sim.h"
+#include "skein_cell.h"
 #include "skein_anchor.h"
 #include "skein_flowfit.h"
 #include "skein_rng.h"

@@ -196,6 +196,15 @@
 #define SKEIN_CARPET_MAX_INTERIOR 4096
 #endif
 
+/* ---- cell model (include/skein_cell.h) ------------------------------------------------- */
+
+/* Maximum flow samples of the cell model's observables (the lattice of about 1000 points
+ * inside the attachment surface). Range 16..1048576. Default 4096 (skein_cell holds 3 and
+ * skein_cell_work 3 doubles per sample). */
+#ifndef SKEIN_CELL_MAX_SAMPLES
+#define SKEIN_CELL_MAX_SAMPLES 4096
+#endif
+
 /* ---- analysis (include/skein_analysis.h) ------------------------------------------- */
 
 /* Maximum rows (theta, pole to pole) and columns (phi) of the surface polarity grid.
@@ -275,6 +284,9 @@
 #endif
 #if SKEIN_ANALYSIS_MAX_DEFECTS < 2 || SKEIN_ANALYSIS_MAX_DEFECTS > 1024
 #error "skein: SKEIN_ANALYSIS_MAX_DEFECTS must be in 2..1024"
+#endif
+#if SKEIN_CELL_MAX_SAMPLES < 16 || SKEIN_CELL_MAX_SAMPLES > 1048576
+#error "skein: SKEIN_CELL_MAX_SAMPLES must be in 16..1048576"
 #endif
 #if SKEIN_ANALYSIS_MAX_CURVE < 4 || SKEIN_ANALYSIS_MAX_CURVE > 4096
 #error "skein: SKEIN_ANALYSIS_MAX_CURVE must be in 4..4096"

@@ -1,7 +1,9 @@
-/* Box2D-style determinism: hash the full state of a small coupled case (30 motor-loaded
- * fibers in a no-slip sphere, fully implicit, adaptive dt) after N steps and compare
+/* Box2D-style determinism: hash the full state (the bytes skein_cell_save writes) of a small
+ * coupled case (30 motor-loaded fibers in a no-slip sphere, fully implicit, adaptive dt)
+ * after N steps and compare
  * (a) 1 thread against 2 threads, bit for bit;
- * (b) N steps against N/2 steps + a copy of the state (what a checkpoint holds) + N/2 steps;
+ * (b) N steps against N/2 steps + skein_cell_save / skein_cell_load into a second cell + N/2
+ *     steps (what a checkpoint does);
  * (c) against a golden value per build flavour (preset, algebra backend, AVX-512 kernels),
  *     printing the new hash when a deliberate change alters it.
  * A change of numerics that moves the golden value must update it here on purpose. */
@@ -12,60 +14,49 @@
 #include <string.h>
 #include <cmocka.h>
 #include "skein.h"
-#include "skein_sim.h"
-#include "skein_anchor.h"
+#include "skein_cell.h"
 #include "skein_port.h"
 #include "skein_la.h"
 #include "skein_test.h"
 
-static skein_sim sim, copy;
-static skein_sim_work work;
-static skein_wall_geom geom;
-static skein_wall_solver wsolver;
-static skein_wall_work wwork;
-static skein_anchor_work awork;
-static skein_anchors anchors;
+static skein_cell cell, copy;
+static skein_cell_work work;
+static unsigned char state_buf[sizeof(skein_cell) + 4096];
 
 #define NSTEPS 6
 
-static void setup(void)
+/* 30 fibers on the Fibonacci lattice of a sphere of radius 2, wall at 1.04 x that (600
+ * nodes), each bent by its own mode 1 (not the seeded protocol, so the test does not lean on
+ * it), then the flow of that state. */
+static void setup(skein_cell *c)
 {
-    skein_sim_params p;
-    skein_surface surf;
-    static double an[3 * 30], dr[3 * 30];
-    int i, nr, na;
-    skein_sim_params_default(&p);
-    p.fiber.nodes = 12;
-    p.fiber.motor_force = 0.05;
-    p.gmres_tol = 1e-9;
-    p.stepper.length_tol = 1e-3;
-    p.stepper.dt_max = 2.0;
-    SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 2, 2, 2));
-    SKEIN_ASSERT_OK(skein_anchor_fibonacci(&surf, 30, 0.0, &anchors, &awork));
-    for (i = 0; i < 30; i++) {
-        an[3 * i] = anchors.x[i];
-        an[3 * i + 1] = anchors.y[i];
-        an[3 * i + 2] = anchors.z[i];
-        dr[3 * i] = anchors.nx[i];
-        dr[3 * i + 1] = anchors.ny[i];
-        dr[3 * i + 2] = anchors.nz[i];
-    }
-    SKEIN_ASSERT_OK(skein_wall_ring_grid(600, &nr, &na));
-    SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 2.08, nr, na));
-    SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));
-    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, 30, an, dr, &geom, &wsolver, 0, 0, 0.5));
+    skein_cell_params p;
+    int i;
+    skein_cell_params_default(&p);
+    p.sim.fiber.nodes = 12;
+    p.sim.fiber.motor_force = 0.05;
+    p.sim.gmres_tol = 1e-9;
+    p.sim.stepper.length_tol = 1e-3;
+    p.sim.stepper.dt_max = 2.0;
+    p.dt = 0.5;
+    p.radius = 2;
+    p.wall_nodes = 600;
+    p.count = 30;
+    p.min_spacing = 0.0;
+    p.perturbation = 0.0;
+    SKEIN_ASSERT_OK(skein_cell_init(c, &work, &p));
     for (i = 0; i < 30; i++) {
         double e[3] = {cos(2.1 * i), sin(2.1 * i), cos(0.9 * i)};
-        SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[i], &sim.set.disc, 1, 0.02, e));
+        SKEIN_ASSERT_OK(skein_fiber_add_mode(&c->sim.set.fiber[i], &c->sim.set.disc, 1, 0.02, e));
     }
-    SKEIN_ASSERT_OK(skein_sim_refresh_flow(&sim, &work));
+    SKEIN_ASSERT_OK(skein_sim_refresh_flow(&c->sim, &work.sim));
 }
 
-static void steps(skein_sim *s, int n)
+static void steps(skein_cell *c, int n)
 {
     int k, bad;
     for (k = 0; k < n; k++) {
-        skein_status st = skein_sim_step(s, &work, 1e9, &bad);
+        skein_status st = skein_cell_step(c, &work, 1e9, &bad);
         if (st != SKEIN_OK)
             fail_msg("step %d: %s (fiber %d)", k, skein_status_name(st), bad);
     }
@@ -82,31 +73,27 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n)
     return h;
 }
 
-/* Everything that evolves: fibers, time, dt, counters, the stored flow. */
-static uint64_t hash_sim(const skein_sim *s)
+/* Everything that evolves, as the kernel serializes it (skein_cell_save walks the one field
+ * table of core/cell/cell_state.c: fibers, time, dt controller, counters, the stored flow). */
+static uint64_t hash_cell(const skein_cell *c)
 {
-    uint64_t h = 1469598103934665603ULL;
-    h = fnv(h, s->set.fiber, (size_t)s->set.count * sizeof(skein_fiber));
-    h = fnv(h, &s->set.t, sizeof s->set.t);
-    h = fnv(h, &s->set.dt, sizeof s->set.dt);
-    h = fnv(h, &s->set.steps, sizeof s->set.steps);
-    h = fnv(h, &s->set.rejected, sizeof s->set.rejected);
-    h = fnv(h, s->fx, s->nsrc * sizeof(double));
-    h = fnv(h, s->fy, s->nsrc * sizeof(double));
-    h = fnv(h, s->fz, s->nsrc * sizeof(double));
-    h = fnv(h, s->qx, geom.n * sizeof(double));
-    return h;
+    size_t n = skein_cell_state_size(c);
+    if (n > sizeof state_buf)
+        fail_msg("state of %lu bytes does not fit the test's buffer", (unsigned long)n);
+    SKEIN_ASSERT_OK(skein_cell_save(c, state_buf, n));
+    return fnv(1469598103934665603ULL, state_buf, n);
 }
 
 /* Golden hashes by build flavour. Update deliberately (the test prints the new value). */
 static uint64_t golden(void)
 {
-#if defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
-    const char *la = skein_build_info()->linalg;
-    if (!strcmp(la, "openblas"))
-        return 0xb9da0766876e8fb5ULL;
-    if (!strcmp(la, "reference"))
-        return 0x6d5fee1afdab8ebfULL;
+    /* The hash covers the bytes of skein_cell_save (header + field table) since the cell model
+     * moved into the kernel; the AVX-512 goldens of the former field list could not be
+     * recomputed (no AVX-512 machine at hand). The state itself did not change: the former
+     * field-list hash of this flavour, e9f8e15246d54d61, was reproduced from the kernel cell. */
+#if defined(__AVX2__) && !defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
+    if (!strcmp(skein_build_info()->linalg, "openblas"))
+        return 0x23b39a1b654d16cdULL;
 #endif
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
 }
@@ -116,26 +103,32 @@ static void state_hash_is_reproducible(void **state)
     uint64_t h1, h2, hr, g;
     (void)state;
     skein_port_set_threads(1);
-    setup();
-    steps(&sim, NSTEPS);
-    h1 = hash_sim(&sim);
-    printf("state hash after %d steps (t = %.6g, %ld rejected): %016llx\n", NSTEPS, sim.set.t,
-           sim.set.rejected, (unsigned long long)h1);
+    setup(&cell);
+    steps(&cell, NSTEPS);
+    h1 = hash_cell(&cell);
+    printf("state hash after %d steps (t = %.6g, %ld rejected): %016llx\n", NSTEPS, cell.sim.set.t,
+           cell.sim.set.rejected, (unsigned long long)h1);
     if (skein_port_set_threads(2) == SKEIN_OK) {
-        setup();
-        steps(&sim, NSTEPS);
-        h2 = hash_sim(&sim);
+        setup(&cell);
+        steps(&cell, NSTEPS);
+        h2 = hash_cell(&cell);
         skein_port_set_threads(1);
         if (h2 != h1)
             fail_msg("2 threads give %016llx, 1 thread %016llx", (unsigned long long)h2, (unsigned long long)h1);
     }
-    /* N/2 steps, then continue from a copy of the state struct (what a checkpoint restores) */
-    setup();
-    steps(&sim, NSTEPS / 2);
-    memcpy(&copy, &sim, sizeof sim);
-    memset(&sim, 0xA5, sizeof sim); /* garbage in the original proves nothing else is read */
+    /* N/2 steps, then save, load into a second cell set up alike (what a checkpoint does), and
+       continue there; garbage in the original proves nothing else is read */
+    setup(&cell);
+    steps(&cell, NSTEPS / 2);
+    {
+        size_t n = skein_cell_state_size(&cell);
+        SKEIN_ASSERT_OK(skein_cell_save(&cell, state_buf, n));
+        setup(&copy); /* a freshly set-up cell (a cell is not relocatable: its sim points at its wall) */
+        SKEIN_ASSERT_OK(skein_cell_load(&copy, state_buf, n));
+        memset(&cell, 0xA5, sizeof cell);
+    }
     steps(&copy, NSTEPS - NSTEPS / 2);
-    hr = hash_sim(&copy);
+    hr = hash_cell(&copy);
     if (hr != h1)
         fail_msg("split run %016llx differs from straight run %016llx", (unsigned long long)hr,
                  (unsigned long long)h1);

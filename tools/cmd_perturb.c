@@ -7,6 +7,7 @@
 #include <string.h>
 #include "skein.h"
 #include "skein_analysis.h"
+#include "skein_cell.h"
 #include "skein_tools.h"
 #include "config.h"
 #include "fileio.h"
@@ -28,165 +29,200 @@ static void rot(const double q[9], double v[3])
     memcpy(v, t, sizeof t);
 }
 
-int skein_cmd_perturb(int argc, char **argv)
+/* What the command line asks for. */
+typedef struct perturb_args {
+    const char *dir, *out;
+    double aspect, axis[3];          /* axis NaN: the last row of series.csv */
+    char skc[1400];                  /* NEW.skc next to NEW.ini */
+} perturb_args;
+
+/* The protocol's result: the new config (in place) and the moved fibers. */
+typedef struct perturb_result {
+    skein_cfg *cfg;
+    skein_tool_fiber_state_header h; /* of the checkpoint (t, dt, steps carried over) */
+    skein_fiber *fibers;
+    double axis[3], q[9], ab[2];     /* rotation axis, frame, spheroid semi-axes a, b */
+} perturb_result;
+
+static int parse_args(int argc, char **argv, perturb_args *a)
 {
-    const char *dir = NULL, *out = NULL;
-    double aspect = NAN, axis[3] = {NAN, NAN, NAN}, q[9], a, b, ax2[2];
-    skein_cfg *cfg = NULL;
-    skein_tool_series ser;
-    skein_tool_fiber_state_header h;
-    const skein_fiber *fin = NULL;
-    skein_fiber *fo = NULL;
-    unsigned char *buf = NULL;
-    char path[1400], skc[1400], err[SKEIN_CFG_ERR_MAX + 200];
-    int i, ret = SKEIN_EXIT_USAGE;
-    skein_status st;
-    memset(&ser, 0, sizeof ser);
+    int i;
+    size_t n;
+    memset(a, 0, sizeof *a);
+    a->aspect = a->axis[0] = a->axis[1] = a->axis[2] = NAN;
     for (i = 1; i < argc; i++) {
         char *e;
         if (!strcmp(argv[i], "--aspect") && i + 1 < argc) {
-            aspect = strtod(argv[++i], &e);
+            a->aspect = strtod(argv[++i], &e);
             if (*e)
                 return perr("--aspect: not a number", argv[i]);
         } else if (!strcmp(argv[i], "--axis") && i + 3 < argc) {
             int k;
             for (k = 0; k < 3; k++) {
-                axis[k] = strtod(argv[++i], &e);
+                a->axis[k] = strtod(argv[++i], &e);
                 if (*e)
                     return perr("--axis: not a number", argv[i]);
             }
         } else if (!strcmp(argv[i], "-o") && i + 1 < argc)
-            out = argv[++i];
+            a->out = argv[++i];
         else if (argv[i][0] == '-')
             return perr("unknown option or missing value", argv[i]);
-        else if (!dir)
-            dir = argv[i];
+        else if (!a->dir)
+            a->dir = argv[i];
         else
             return perr("more than one run directory", argv[i]);
     }
-    if (!dir || !out || !(aspect >= 1) || aspect > 100)
+    if (!a->dir || !a->out || !(a->aspect >= 1) || a->aspect > 100)
         return perr("usage: skein perturb DIR --aspect AR -o NEW.ini (AR in 1..100)", NULL);
-    {
-        size_t n = strlen(out);
-        if (n < 5 || strcmp(out + n - 4, ".ini") || n + 1 > sizeof skc)
-            return perr("-o must name a .ini file", out);
-        memcpy(skc, out, n - 4);
-        strcpy(skc + n - 4, ".skc");
-    }
-    if (!(cfg = malloc(sizeof *cfg))) {
-        fprintf(stderr, "skein perturb: out of memory\n");
-        return SKEIN_EXIT_RUNTIME;
-    }
-    skein_tool_path_join(path, sizeof path, dir, "run.ini");
-    if (skein_cfg_load(path, cfg, err, sizeof err) != 0) {
+    n = strlen(a->out);
+    if (n < 5 || strcmp(a->out + n - 4, ".ini") || n + 1 > sizeof a->skc)
+        return perr("-o must name a .ini file", a->out);
+    memcpy(a->skc, a->out, n - 4);
+    strcpy(a->skc + n - 4, ".skc");
+    return SKEIN_EXIT_OK;
+}
+
+/* The rotation axis: --axis, else omega of the last row of DIR/series.csv. */
+static int rotation_axis(const perturb_args *a, double axis[3])
+{
+    skein_tool_series ser;
+    char path[1400], err[SKEIN_CFG_ERR_MAX + 200];
+    int ret = SKEIN_EXIT_USAGE;
+    memcpy(axis, a->axis, 3 * sizeof *axis);
+    if (isfinite(axis[0]))
+        return SKEIN_EXIT_OK;
+    memset(&ser, 0, sizeof ser);
+    skein_tool_path_join(path, sizeof path, a->dir, "series.csv");
+    if (skein_tool_series_read(path, &ser, err, sizeof err) != 0)
         fprintf(stderr, "skein perturb: %s\n", err);
-        goto done;
-    }
-    if (cfg->periphery.shape != SKEIN_CFG_SHAPE_SPHERE) {
-        fprintf(stderr, "skein perturb: %s: [periphery] shape must be sphere (the protocol starts from a sphere)\n", path);
-        goto done;
-    }
-    if (!isfinite(axis[0])) {
-        skein_tool_path_join(path, sizeof path, dir, "series.csv");
-        if (skein_tool_series_read(path, &ser, err, sizeof err) != 0) {
-            fprintf(stderr, "skein perturb: %s\n", err);
-            goto done;
-        }
-        if (ser.nrow < 1) {
-            fprintf(stderr, "skein perturb: %s: no rows\n", path);
-            goto done;
-        }
+    else if (ser.nrow < 1)
+        fprintf(stderr, "skein perturb: %s: no rows\n", path);
+    else {
         axis[0] = skein_tool_series_get(&ser, ser.nrow - 1, "omega_x");
         axis[1] = skein_tool_series_get(&ser, ser.nrow - 1, "omega_y");
         axis[2] = skein_tool_series_get(&ser, ser.nrow - 1, "omega_z");
-        if (!isfinite(axis[0] + axis[1] + axis[2]) || axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2] == 0) {
+        if (!isfinite(axis[0] + axis[1] + axis[2]) || axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2] == 0)
             fprintf(stderr, "skein perturb: %s: the last row has no rotation axis (omega_x,y,z = %g %g %g); "
                             "give one with --axis X Y Z\n", path, axis[0], axis[1], axis[2]);
-            goto done;
-        }
+        else
+            ret = SKEIN_EXIT_OK;
     }
-    skein_tool_path_join(path, sizeof path, dir, "checkpoint.skc");
-    if (skein_tool_fiber_state_read(path, &h, &fin, &buf, err, sizeof err) != 0) {
+    skein_tool_series_free(&ser);
+    return ret;
+}
+
+/* Read the run (config, axis, checkpoint) and apply the kernel's spheroid protocol; the new
+ * config: same physics, spheroid wall, fibers from the state file, point forces and the
+ * nucleus rotated into the new frame. */
+static int compute(const perturb_args *a, perturb_result *r)
+{
+    char path[1400], err[SKEIN_CFG_ERR_MAX + 200];
+    const skein_fiber *fin = NULL;
+    unsigned char *buf = NULL;
+    double *axis = r->axis;
+    skein_cfg *cfg = r->cfg;
+    const char *base;
+    int i, bad, ret = SKEIN_EXIT_USAGE;
+    skein_status st;
+    skein_tool_path_join(path, sizeof path, a->dir, "run.ini");
+    if (skein_cfg_load(path, cfg, err, sizeof err) != 0) {
         fprintf(stderr, "skein perturb: %s\n", err);
-        goto done;
+        return ret;
     }
-    if (h.count < 1) {
+    if (cfg->periphery.shape != SKEIN_CFG_SHAPE_SPHERE) {
+        fprintf(stderr, "skein perturb: %s: [periphery] shape must be sphere (the protocol starts from a sphere)\n", path);
+        return ret;
+    }
+    if (rotation_axis(a, axis) != SKEIN_EXIT_OK)
+        return ret;
+    skein_tool_path_join(path, sizeof path, a->dir, "checkpoint.skc");
+    if (skein_tool_fiber_state_read(path, &r->h, &fin, &buf, err, sizeof err) != 0) {
+        fprintf(stderr, "skein perturb: %s\n", err);
+        return ret;
+    }
+    if (r->h.count < 1) {
         fprintf(stderr, "skein perturb: %s: no fibers\n", path);
-        goto done;
-    }
-    if ((st = skein_analysis_spheroid_equal_area(cfg->periphery.radius, aspect, &a, &b)) != SKEIN_OK ||
-        (st = skein_analysis_perturb_frame(axis, q)) != SKEIN_OK) {
-        fprintf(stderr, "skein perturb: %s\n", skein_status_str(st));
-        goto done;
-    }
-    ax2[0] = a;
-    ax2[1] = b;
-    if (!(fo = malloc((size_t)h.count * sizeof *fo))) {
+    } else if (!(r->fibers = malloc((size_t)r->h.count * sizeof *r->fibers))) {
         fprintf(stderr, "skein perturb: out of memory\n");
         ret = SKEIN_EXIT_RUNTIME;
-        goto done;
-    }
-    for (i = 0; i < h.count; i++)
-        if ((st = skein_analysis_perturb_fiber(&fin[i], h.nodes, q, cfg->periphery.radius, ax2, &fo[i])) != SKEIN_OK) {
-            fprintf(stderr, "skein perturb: fiber %d: %s\n", i, skein_status_str(st));
-            goto done;
-        }
-    if (skein_tool_fiber_state_write(skc, &h, fo, err, sizeof err) != 0) {
-        fprintf(stderr, "skein perturb: %s\n", err);
-        ret = SKEIN_EXIT_RUNTIME;
-        goto done;
-    }
-    /* the config: same physics, spheroid wall, fibers from the state file; point forces and the
-       nucleus rotated into the new frame */
+    } else if ((st = skein_cell_spheroid_protocol(fin, r->h.count, r->h.nodes, cfg->periphery.radius, a->aspect,
+                                                  axis, r->fibers, r->ab, r->q, &bad)) != SKEIN_OK) {
+        if (bad >= 0)
+            fprintf(stderr, "skein perturb: fiber %d: %s\n", bad, skein_status_str(st));
+        else
+            fprintf(stderr, "skein perturb: %s\n", skein_status_str(st));
+    } else
+        ret = SKEIN_EXIT_OK;
+    free(buf);
+    if (ret != SKEIN_EXIT_OK)
+        return ret;
     cfg->periphery.shape = SKEIN_CFG_SHAPE_SPHEROID;
-    cfg->periphery.axes[0] = a;
-    cfg->periphery.axes[1] = b;
-    cfg->periphery.axes[2] = b;
+    cfg->periphery.axes[0] = r->ab[0];
+    cfg->periphery.axes[1] = r->ab[1];
+    cfg->periphery.axes[2] = r->ab[1];
     cfg->fibers.count = 0;
     cfg->n_fiber = 0;
-    {
-        const char *base = strrchr(skc, '/');
-        size_t bl;
-        base = base ? base + 1 : skc;
-        bl = strlen(base);
-        if (bl >= sizeof cfg->fibers.initial_state) {
-            fprintf(stderr, "skein perturb: %s: name too long\n", skc);
-            goto done;
-        }
-        memcpy(cfg->fibers.initial_state, base, bl + 1);
+    base = strrchr(a->skc, '/');
+    base = base ? base + 1 : a->skc;
+    if (strlen(base) >= sizeof cfg->fibers.initial_state) {
+        fprintf(stderr, "skein perturb: %s: name too long\n", a->skc);
+        return SKEIN_EXIT_USAGE;
     }
+    strcpy(cfg->fibers.initial_state, base);
     for (i = 0; i < cfg->n_point_force; i++) {
-        rot(q, cfg->point_force[i].position);
-        rot(q, cfg->point_force[i].force);
-        rot(q, cfg->point_force[i].torque);
+        rot(r->q, cfg->point_force[i].position);
+        rot(r->q, cfg->point_force[i].force);
+        rot(r->q, cfg->point_force[i].torque);
     }
     if (cfg->has_nucleus)
-        rot(q, cfg->nucleus.center);
-    {
-        skein_tool_afile af;
-        FILE *f = skein_tool_afile_open(&af, out);
-        if (!f) {
-            fprintf(stderr, "skein perturb: %s: %s\n", out, strerror(errno));
-            ret = SKEIN_EXIT_RUNTIME;
-            goto done;
-        }
-        fprintf(f, "; skein perturb %s --aspect %.17g: prolate spheroid of the sphere's area (R = %.17g),\n"
-                   "; long axis perpendicular to omega = %.17g %.17g %.17g (new z); fibers from %s\n",
-                dir, aspect, cfg->periphery.radius, axis[0], axis[1], axis[2], cfg->fibers.initial_state);
-        if (skein_cfg_write(cfg, f) != 0 || ferror(f) || skein_tool_afile_commit(&af) != 0) {
-            fprintf(stderr, "skein perturb: %s: write failed\n", out);
-            ret = SKEIN_EXIT_RUNTIME;
-            goto done;
-        }
+        rot(r->q, cfg->nucleus.center);
+    return SKEIN_EXIT_OK;
+}
+
+/* NEW.skc (the moved fibers) and NEW.ini, each written atomically. */
+static int write_outputs(const perturb_args *a, const perturb_result *r)
+{
+    const skein_cfg *cfg = r->cfg;
+    char err[SKEIN_CFG_ERR_MAX + 200];
+    skein_tool_afile af;
+    FILE *f;
+    if (skein_tool_fiber_state_write(a->skc, &r->h, r->fibers, err, sizeof err) != 0) {
+        fprintf(stderr, "skein perturb: %s\n", err);
+        return SKEIN_EXIT_RUNTIME;
     }
-    printf("spheroid a = %.15g b = c = %.15g (area %.15g = sphere's %.15g); %d fibers -> %s, %s\n", a, b,
-           skein_analysis_spheroid_area(a, b), 4 * 3.14159265358979323846 * cfg->periphery.radius * cfg->periphery.radius,
-           h.count, out, skc);
-    ret = SKEIN_EXIT_OK;
-done:
-    skein_tool_series_free(&ser);
-    free(buf);
-    free(fo);
-    free(cfg);
+    if (!(f = skein_tool_afile_open(&af, a->out))) {
+        fprintf(stderr, "skein perturb: %s: %s\n", a->out, strerror(errno));
+        return SKEIN_EXIT_RUNTIME;
+    }
+    fprintf(f, "; skein perturb %s --aspect %.17g: prolate spheroid of the sphere's area (R = %.17g),\n"
+               "; long axis perpendicular to omega = %.17g %.17g %.17g (new z); fibers from %s\n",
+            a->dir, a->aspect, cfg->periphery.radius, r->axis[0], r->axis[1], r->axis[2], cfg->fibers.initial_state);
+    if (skein_cfg_write(cfg, f) != 0 || ferror(f) || skein_tool_afile_commit(&af) != 0) {
+        fprintf(stderr, "skein perturb: %s: write failed\n", a->out);
+        return SKEIN_EXIT_RUNTIME;
+    }
+    printf("spheroid a = %.15g b = c = %.15g (area %.15g = sphere's %.15g); %d fibers -> %s, %s\n", r->ab[0], r->ab[1],
+           skein_analysis_spheroid_area(r->ab[0], r->ab[1]),
+           4 * 3.14159265358979323846 * cfg->periphery.radius * cfg->periphery.radius, r->h.count, a->out, a->skc);
+    return SKEIN_EXIT_OK;
+}
+
+int skein_cmd_perturb(int argc, char **argv)
+{
+    perturb_args a;
+    perturb_result r;
+    int ret = parse_args(argc, argv, &a);
+    if (ret != SKEIN_EXIT_OK)
+        return ret;
+    memset(&r, 0, sizeof r);
+    if (!(r.cfg = malloc(sizeof *r.cfg))) {
+        fprintf(stderr, "skein perturb: out of memory\n");
+        return SKEIN_EXIT_RUNTIME;
+    }
+    ret = compute(&a, &r);
+    if (ret == SKEIN_EXIT_OK)
+        ret = write_outputs(&a, &r);
+    free(r.fibers);
+    free(r.cfg);
     return ret;
 }

@@ -4,6 +4,7 @@
 #include <string.h>
 #include "checkpoint.h"
 #include "fiber_state.h"
+#include "skein_cell.h"
 
 int skein_tool_fiber_state_parse(const unsigned char *buf, size_t len,
                                  skein_tool_fiber_state_header *h, const skein_fiber **fibers,
@@ -49,7 +50,31 @@ int skein_tool_fiber_state_read(const char *path, skein_tool_fiber_state_header 
     char e2[512];
     if (skein_tool_ckpt_read(path, &info, buf, &len, err, errlen) != 0)
         return 2;
-    if (strcmp(info.model, "fibers") != 0 && strcmp(info.model, "fibers-initial") != 0) {
+    if (strcmp(info.model, "fibers") == 0) {
+        /* a run's checkpoint: the payload is the kernel's cell state */
+        skein_cell_state_info ci;
+        skein_status st = skein_cell_state_peek(*buf, len, &ci);
+        if (st != SKEIN_OK) {
+            snprintf(err, errlen, "%s: %s (a cell state of another version or build)", path, skein_status_str(st));
+            free(*buf);
+            *buf = 0;
+            return 2;
+        }
+        memset(h, 0, sizeof *h);
+        h->magic = SKEIN_FIBER_STATE_MAGIC;
+        h->version = SKEIN_FIBER_STATE_VERSION;
+        h->nodes = ci.nodes;
+        h->count = ci.count;
+        h->fiber_bytes = sizeof(skein_fiber);
+        h->t = ci.t;
+        h->dt = ci.dt;
+        h->length = ci.length;
+        h->steps = ci.steps;
+        h->rejected = ci.rejected;
+        *fibers = (const skein_fiber *)(const void *)(*buf + ci.fibers_offset);
+        return 0;
+    }
+    if (strcmp(info.model, "fibers-initial") != 0) {
         snprintf(err, errlen, "%s: state of model '%s', not of the fiber model", path, info.model);
         free(*buf);
         *buf = 0;

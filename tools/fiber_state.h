@@ -1,10 +1,10 @@
-/* The fiber model's state as bytes: the payload of its checkpoints and of initial-state
- * files (`[fibers] initial_state = FILE`, written by `skein perturb`). Both are .skc
- * containers (tools/checkpoint.h); the payload starts with this header, then `count`
- * skein_fiber structs (skein_fiber.h: anchor, dir, W = X_ssss at the nodes, Q, tension,
- * speed), then, in checkpoints only (flow_bytes > 0), the stored flow of the last step.
- * Readers check magic, version, node count and struct sizes, so a foreign or mismatched
- * file is an error, never garbage. */
+/* Fiber shapes as bytes for initial-state files (`[fibers] initial_state = FILE`, written by
+ * `skein perturb`): a .skc container (tools/checkpoint.h, model name "fibers-initial") whose
+ * payload is this header, then `count` skein_fiber structs (skein_fiber.h: anchor, dir,
+ * W = X_ssss at the nodes, Q, tension, speed). A run's checkpoint (model "fibers") holds the
+ * kernel's cell state instead (skein_cell_save); the reader below takes either. Readers
+ * check magic, version, node count and struct sizes, so a foreign or mismatched file is an
+ * error, never garbage. */
 #ifndef SKEIN_TOOLS_FIBER_STATE_H
 #define SKEIN_TOOLS_FIBER_STATE_H
 
@@ -21,10 +21,10 @@ typedef struct skein_tool_fiber_state_header {
     uint64_t fiber_bytes;      /* sizeof(skein_fiber) of the writer */
     double t, dt, last_length_error, length;
     int64_t steps, rejected;
-    uint64_t flow_bytes;       /* bytes of the stored flow after the fibers (0: none) */
+    uint64_t flow_bytes;       /* 0 (kept for the layout of version 2 files) */
 } skein_tool_fiber_state_header;
 
-/* Header + fibers of the payload in buf (a checkpoint's or an initial-state file's).
+/* Header + fibers of an initial-state payload in buf.
  * Returns 0, or 2 with a message. *fibers points into buf. */
 int skein_tool_fiber_state_parse(const unsigned char *buf, size_t len,
                                  skein_tool_fiber_state_header *h, const skein_fiber **fibers,
