@@ -155,7 +155,8 @@ typedef struct skein_cell_observables {
 
 /* Defaults (the INI defaults of `skein run`, tools/config.c): sim defaults of skein_sim.h,
  * dt 0.01, seed 1, sphere of radius 5 (axes 6 4 4), 2000 wall nodes, offset 1.04, no fibers,
- * fibonacci, min_spacing 0.1, perturbation 1e-4, no point forces. */
+ * fibonacci, min_spacing 0.1, perturbation 1e-4, no point forces (npf = 0; every slot zero,
+ * acting from t_start = 0 to t_end = 1e300). tests/test_config.c checks every INI key. */
 void skein_cell_params_default(skein_cell_params *p);
 
 /* Set up the cell (see above). On failure c->diag says what (enum skein_cell_fault) and the

@@ -117,8 +117,8 @@ typedef struct skein_fiber_block {
 
 /* ---- parameters and discretisation ------------------------------------------------------ */
 
-/* Defaults: L = 1, n = min(32, SKEIN_FIBER_NODES), E = 2.5e-3, radius = 0.0125, mu = 1,
- * sigma = 0, b = 0, cargo_reaction = 1, SBT mobility, time_order = 1. */
+/* Defaults (the INI's [fibers] defaults): L = 1, n = min(32, SKEIN_FIBER_NODES), E = 2.5e-3,
+ * radius = 0.0125, mu = 1, sigma = 0.05, b = 0, cargo_reaction = 1, SBT mobility, time_order = 1. */
 void skein_fiber_params_default(skein_fiber_params *p);
 
 /* SKEIN_OK; SKEIN_ERR_LIMIT if nodes > SKEIN_FIBER_NODES; SKEIN_ERR_ARG for any other bad
@@ -237,7 +237,8 @@ typedef struct skein_fiber_workspace {
     int status[SKEIN_MAX_FIBERS];
 } skein_fiber_workspace;
 
-/* Defaults: dt_min = 1e-8, dt_max = 1, length_tol = 1e-6, adaptive = 1, grow = 1.2. */
+/* Defaults (the INI's [run] defaults): dt_min = 1e-6, dt_max = 0.1, length_tol = 1e-3,
+ * adaptive = 1, grow = 1.2. */
 void skein_fiber_stepper_default(skein_fiber_stepper *s);
 
 /* Set up `count` straight fibers from anchors/directions (3 count doubles each).

@@ -1,6 +1,7 @@
 #!/bin/sh
 # make install PREFIX=... installs libskein.a, the headers and skein.pc; an external program
-# builds against it with pkg-config alone and runs.
+# (docs/examples/embed.c, the cell model through the kernel API) builds against it with
+# pkg-config alone, runs, and prints the energy and Omega of `skein run` to the last digit.
 . "$(dirname "$0")/lib_cli.sh"
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
 make -s install PREFIX="$d/prefix" B="${SKEIN_BUILD:-build}" >"$d/install.log" 2>&1 || { cat "$d/install.log"; fail "make install failed"; }
@@ -10,8 +11,21 @@ done
 export PKG_CONFIG_PATH="$d/prefix/lib/pkgconfig"
 flags=$(pkg-config --cflags --libs skein) || fail "pkg-config does not know skein"
 cc -std=c99 -Wall -Werror -o "$d/embed" docs/examples/embed.c $flags || fail "embed.c does not build: cc ... $flags"
+# the same case through `skein run` of the installed build, in parallel: demo.ini at
+# t_final = 30 (frames off: they do not touch the state); its last series row must carry the
+# same digits as embed.c's line
+main=${SKEIN_MAIN:-build/skein}
+sed -e 's/^t_final = .*/t_final = 30/' -e 's/^frames = .*/frames = false/' -e 's/^flow_slices = .*/flow_slices = 0/' \
+    docs/examples/demo.ini > "$d/demo30.ini"
+"$main" run "$d/demo30.ini" -o "$d/run" --quiet > "$d/run.log" 2>&1 &
+run_pid=$!
 "$d/embed" > "$d/out.txt" || fail "embed did not run"
-grep -q "^skein $(sed -n 's/^#define SKEIN_VERSION_STRING "\(.*\)"/\1/p' include/skein_build.h): t = .* after 20 steps, energy" "$d/out.txt" \
-    || fail "unexpected output: $(cat "$d/out.txt")"
 cat "$d/out.txt"
+grep -q "^skein $(sed -n 's/^#define SKEIN_VERSION_STRING "\(.*\)"/\1/p' include/skein_build.h): t = 30 after [0-9]* steps, energy" "$d/out.txt" \
+    || fail "unexpected output: $(cat "$d/out.txt")"
+wait $run_pid || { cat "$d/run.log"; fail "skein run demo30 failed"; }
+want=$(tail -n 1 "$d/run/series.csv" | awk -F, '{print "t = " $2 " after " $1 " steps, energy " $4 ", omega " $5 " " $6 " " $7}')
+got=$(sed 's/^skein [^:]*: //' "$d/out.txt")
+[ "$got" = "$want" ] || fail "embed.c and skein run differ: embed '$got', run '$want'"
+echo "embed.c = skein run to the last digit: $want"
 echo "install + pkg-config build ok ($flags)"

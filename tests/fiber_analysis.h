@@ -82,6 +82,7 @@ static void fa_unit_params(skein_fiber_params *p, int n)
     p->nodes = n;
     p->length = 1;
     p->bending_rigidity = 1;
+    p->motor_force = 0; /* unloaded unless a test sets it */
     c = log(exp(1.0) * p->radius * p->radius);
     p->viscosity = (2.0 - c) / (8.0 * 3.14159265358979323846); /* perp mobility = 1 */
 }

@@ -9,6 +9,7 @@
 #include <cmocka.h>
 #include "skein.h"
 #include "config.h"
+#include "cell_cfg.h"
 #include "skein_test.h"
 
 static skein_cfg a, b;
@@ -70,11 +71,100 @@ static void error_names_line_and_range(void **state)
     assert_string_equal(err, "x.ini:4: [run] gmres_tol = 2: out of range (allowed (0, 1))");
 }
 
+/* One source of defaults: every key of the INI table either maps onto a kernel parameter
+ * whose default it equals (through the host's own config -> params mapping), or is the
+ * host's (run loop, output, files) or another model's, as listed here. A new key fails this
+ * test until it is classified. */
+static skein_cell_params kd, hd;
+
+#define SAME(expr) ((hd.expr) == (kd.expr))
+static int cell_key_matches(const char *sec, const char *key)
+{
+    const skein_fiber_params *hf = &hd.sim.fiber, *kf = &kd.sim.fiber;
+    const skein_fiber_stepper *hs = &hd.sim.stepper, *ks = &kd.sim.stepper;
+    const skein_point_force *hp = &hd.pf[0], *kp = &kd.pf[0];
+#define KEY(s, k) (!strcmp(sec, s) && !strcmp(key, k))
+    if (KEY("run", "dt")) return SAME(dt);
+    if (KEY("run", "seed")) return SAME(seed);
+    if (KEY("run", "adaptive")) return hs->adaptive == ks->adaptive;
+    if (KEY("run", "dt_min")) return hs->dt_min == ks->dt_min;
+    if (KEY("run", "dt_max")) return hs->dt_max == ks->dt_max;
+    if (KEY("run", "length_tol")) return hs->length_tol == ks->length_tol;
+    if (KEY("run", "gmres_tol")) return SAME(sim.gmres_tol);
+    if (KEY("run", "time_order")) return hf->time_order == kf->time_order;
+    if (KEY("run", "implicit_hydro")) return SAME(sim.hydro);
+    if (KEY("fluid", "viscosity")) return hf->viscosity == kf->viscosity;
+    if (KEY("periphery", "shape")) return SAME(shape);
+    if (KEY("periphery", "radius")) return SAME(radius);
+    if (KEY("periphery", "axes")) return !memcmp(hd.axes, kd.axes, sizeof hd.axes);
+    if (KEY("periphery", "nodes")) return SAME(wall_nodes);
+    if (KEY("periphery", "offset")) return SAME(offset);
+    if (KEY("fibers", "count")) return SAME(count);
+    if (KEY("fibers", "length")) return hf->length == kf->length;
+    if (KEY("fibers", "nodes")) return hf->nodes == kf->nodes;
+    if (KEY("fibers", "bending_rigidity")) return hf->bending_rigidity == kf->bending_rigidity;
+    if (KEY("fibers", "radius")) return hf->radius == kf->radius;
+    if (KEY("fibers", "motor_force")) return hf->motor_force == kf->motor_force;
+    if (KEY("fibers", "cargo_reaction")) return hf->cargo_reaction == kf->cargo_reaction;
+    if (KEY("fibers", "placement")) return SAME(placement);
+    if (KEY("fibers", "min_spacing")) return SAME(min_spacing);
+    if (KEY("fibers", "perturbation")) return SAME(perturbation);
+    if (KEY("fibers", "mobility")) return hf->mobility == kf->mobility;
+    if (KEY("point_force", "position")) return !memcmp(hp->position, kp->position, sizeof hp->position);
+    if (KEY("point_force", "force")) return !memcmp(hp->force, kp->force, sizeof hp->force);
+    if (KEY("point_force", "torque")) return !memcmp(hp->torque, kp->torque, sizeof hp->torque);
+    if (KEY("point_force", "t_start")) return hp->t_start == kp->t_start;
+    if (KEY("point_force", "t_end")) return hp->t_end == kp->t_end;
+#undef KEY
+    return -1; /* not a cell-model parameter */
+}
+#undef SAME
+
+/* Keys without a kernel default of the cell model, and why. */
+static const char *not_cell_key(const char *sec, const char *key)
+{
+    static const char *const host[][2] = {
+        {"run", "t_final"}, {"run", "output_interval"}, {"run", "checkpoint_interval"}, {"run", "threads"},
+        {"periphery", "profile"}, {"fibers", "initial_state"}, {"fiber", "anchor"}, {"fiber", "direction"},
+    };
+    size_t i;
+    for (i = 0; i < sizeof host / sizeof host[0]; i++)
+        if (!strcmp(sec, host[i][0]) && !strcmp(key, host[i][1]))
+            return "host: run loop, port, a file, or a per-fiber input without default";
+    if (!strcmp(sec, "output"))
+        return "host: output formats";
+    if (!strcmp(sec, "carpet") || !strcmp(sec, "nucleus"))
+        return "carpet model (skein_carpet_params_default)";
+    return 0;
+}
+
+static void cell_ini_defaults_are_the_kernels(void **state)
+{
+    char err[SKEIN_CFG_ERR_MAX];
+    const char *sec, *key;
+    size_t i, matched = 0;
+    (void)state;
+    /* a [point_force] section so its defaults are in pf[0] */
+    assert_int_equal(skein_cfg_load_string("d.ini", "[point_force]\n", &a, err, sizeof err), 0);
+    skein_tool_cell_params_of(&a, &hd);
+    skein_cell_params_default(&kd);
+    for (i = 0; skein_cfg_key_at(i, &sec, &key); i++) {
+        int m = cell_key_matches(sec, key);
+        if (m == 0)
+            fail_msg("[%s] %s: the INI default differs from skein_cell_params_default's", sec, key);
+        if (m < 0 && !not_cell_key(sec, key))
+            fail_msg("[%s] %s: neither a cell-model parameter nor listed as another's in this test", sec, key);
+        matched += m > 0;
+    }
+    assert_int_equal(matched, 31);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(write_then_load_is_identity),
         cmocka_unit_test(defaults_parse_and_match_help),
+        cmocka_unit_test(cell_ini_defaults_are_the_kernels),
         cmocka_unit_test(error_names_line_and_range),
     };
     return cmocka_run_group_tests_name("config", tests, 0, 0);

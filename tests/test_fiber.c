@@ -106,6 +106,7 @@ static void straight_fiber_axial_flow_exact_sbt_drag(void **state)
         skein_fiber_params_default(&p);
         p.nodes = 12;
         p.viscosity = 2.0;
+        p.motor_force = 0.0; /* a passive rod */
         p.mobility = mob;
         p.length = 1.0;
         SKEIN_ASSERT_OK(skein_fiber_disc_init(&disc, 12, 1.0));

@@ -626,6 +626,15 @@ int skein_cfg_write(const skein_cfg *cfg, FILE *to)
     return ferror(to) ? -1 : 0;
 }
 
+int skein_cfg_key_at(size_t i, const char **section, const char **name)
+{
+    if (i >= NKEYS)
+        return 0;
+    *section = section_names[keys[i].section];
+    *name = keys[i].name;
+    return 1;
+}
+
 void skein_cfg_print_keys(FILE *to)
 {
     size_t i;

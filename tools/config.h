@@ -119,6 +119,9 @@ int skein_cfg_write(const skein_cfg *cfg, FILE *to);
 /* Print the key table (section, key, type, default, range, help) for `skein help config`. */
 void skein_cfg_print_keys(FILE *to);
 
+/* Key i of the table (its section and name); 0 past the end (tests walk every key). */
+int skein_cfg_key_at(size_t i, const char **section, const char **name);
+
 /* Resolve a path given in the config relative to the config file's directory. */
 void skein_cfg_resolve_path(const skein_cfg *cfg, const char *rel, char *out, size_t outlen);
 

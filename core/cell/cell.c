@@ -6,6 +6,7 @@
 
 void skein_cell_params_default(skein_cell_params *p)
 {
+    size_t k;
     memset(p, 0, sizeof *p);
     skein_sim_params_default(&p->sim);
     p->dt = 0.01;
@@ -20,6 +21,8 @@ void skein_cell_params_default(skein_cell_params *p)
     p->placement = SKEIN_CELL_PLACE_FIBONACCI;
     p->min_spacing = 0.1;
     p->perturbation = 1e-4;
+    for (k = 0; k < sizeof p->pf / sizeof p->pf[0]; k++)
+        p->pf[k].t_end = 1e300; /* a point force acts from t = 0 on (the [point_force] default) */
 }
 
 skein_status skein_cell_record_fault(skein_cell *c, int fault, skein_status st, long index)

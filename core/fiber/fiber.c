@@ -13,7 +13,7 @@ void skein_fiber_params_default(skein_fiber_params *p)
     p->bending_rigidity = 2.5e-3;
     p->radius = 0.0125;
     p->viscosity = 1.0;
-    p->motor_force = 0.0;
+    p->motor_force = 0.05; /* [fibers] motor_force of the INI (sigma L^3 / E = 20) */
     p->cargo_reaction = 1;
     p->mobility = SKEIN_FIBER_MOB_SBT;
     p->time_order = 1;

@@ -7,9 +7,10 @@
 
 void skein_fiber_stepper_default(skein_fiber_stepper *s)
 {
-    s->dt_min = 1e-8;
-    s->dt_max = 1.0;
-    s->length_tol = 1e-6;
+    /* the [run] defaults of the INI (one source of defaults: tests/test_config.c) */
+    s->dt_min = 1e-6;
+    s->dt_max = 0.1;
+    s->length_tol = 1e-3;
     s->adaptive = 1;
     s->grow = 1.2;
 }

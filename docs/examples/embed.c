@@ -1,41 +1,63 @@
-/* Embedding skein: params_default -> init (caller's static storage) -> step -> observe -> deinit.
+/* Embedding skein: the cell model that `skein run` runs, through the kernel API alone:
+ * params_default -> init (caller's static storage) -> step -> observe -> deinit.
  *   cc embed.c $(pkg-config --cflags --libs skein)
- * One motor-loaded fiber in free space, its flow sampled around it and fitted by a rotation. */
-#include <math.h>
+ * The case is docs/examples/demo.ini with t_final = 30 (its keys set below; every other key
+ * is at its default, which is the kernel's default): 400 motor-loaded fibers clamped in a
+ * no-slip sphere buckle and start the cytoplasm rotating. It steps exactly as the run loop
+ * does (never past an output time, here every 10) and prints energy and Omega with %.17g:
+ * the same digits as the last row of `skein run`'s series.csv (tests/cli_install.sh). */
 #include <stdio.h>
 #include "skein.h"
 
-static skein_sim sim;            /* state: caller-owned, static storage */
-static skein_sim_work work;      /* scratch */
+static skein_cell cell;          /* state and geometry: caller-owned, static storage */
+static skein_cell_work work;     /* scratch */
 
 int main(void)
 {
-    skein_sim_params p;
-    skein_rigid_fit fit;
-    double anchor[3] = {0, 0, 0}, dir[3] = {0, 0, 1}, e[3] = {1, 0, 0}, c[3] = {0, 0, 0.5};
-    double x[8], y[8], z[8], ux[8], uy[8], uz[8];
+    skein_cell_params p;
+    skein_cell_observables o;
+    const double output_interval = 10, t_final = 30;
     int k;
-    skein_sim_params_default(&p);
-    p.fiber.nodes = 16;
-    p.fiber.motor_force = 0.1;     /* sigma L^3 / E = 40 */
-    p.stepper.length_tol = 1e-3;   /* the [run] default; the 0.05 L bend below starts at ~1e-3 */
-    if (skein_sim_init(&sim, &work, &p, 1, anchor, dir, NULL, NULL, 0, NULL, 0.01) != SKEIN_OK ||
-        skein_fiber_add_mode(&sim.set.fiber[0], &sim.set.disc, 1, 0.05, e) != SKEIN_OK)
+    skein_status st;
+    skein_cell_params_default(&p);
+    /* [run] */
+    p.dt = 0.05;
+    p.sim.stepper.dt_max = 2;
+    p.sim.stepper.length_tol = 1e-3;
+    p.sim.gmres_tol = 1e-6;
+    p.seed = 1;
+    /* [fluid] */
+    p.sim.fiber.viscosity = 1;
+    /* [periphery] */
+    p.shape = SKEIN_CELL_SHAPE_SPHERE;
+    p.radius = 3;
+    p.wall_nodes = 1200;
+    /* [fibers] */
+    p.count = 400;
+    p.sim.fiber.length = 1;
+    p.sim.fiber.nodes = 16;
+    p.sim.fiber.bending_rigidity = 2.5e-3;
+    p.sim.fiber.radius = 0.0125;
+    p.sim.fiber.motor_force = 0.05;
+    p.perturbation = 1e-3;
+    p.placement = SKEIN_CELL_PLACE_FIBONACCI;
+    if ((st = skein_cell_init(&cell, &work, &p)) != SKEIN_OK) {
+        fprintf(stderr, "init: %s (fault %d)\n", skein_status_str(st), cell.diag.fault);
         return 1;
-    for (k = 0; k < 20; k++)
-        if (skein_sim_step(&sim, &work, 1e9, NULL) != SKEIN_OK)
-            return 1;
-    for (k = 0; k < 8; k++) {    /* a ring of points around the fiber */
-        x[k] = cos(0.785398 * k);
-        y[k] = sin(0.785398 * k);
-        z[k] = 0.5 + 0.1 * (k % 2);
     }
-    if (skein_sim_flow(&sim, 8, x, y, z, ux, uy, uz) != SKEIN_OK ||
-        skein_flow_rigid_fit(8, x, y, z, NULL, ux, uy, uz, c, &fit) != SKEIN_OK)
+    for (k = 1; (double)k * output_interval <= t_final; k++) {
+        double t_stop = (double)k * output_interval;
+        while (skein_cell_time(&cell) < t_stop)
+            if ((st = skein_cell_step(&cell, &work, t_stop, NULL)) != SKEIN_OK) {
+                fprintf(stderr, "step at t = %g: %s\n", skein_cell_time(&cell), skein_status_str(st));
+                return 1;
+            }
+    }
+    if (skein_cell_observe(&cell, &work, &o) != SKEIN_OK)
         return 1;
-    printf("skein %s: t = %g after %ld steps, energy %.6g, omega (%.3g %.3g %.3g)\n",
-           skein_build_info()->version, sim.set.t, sim.set.steps, skein_fiber_set_energy(&sim.set),
-           fit.omega[0], fit.omega[1], fit.omega[2]);
-    skein_sim_deinit(&sim);
+    printf("skein %s: t = %g after %ld steps, energy %.17g, omega %.17g %.17g %.17g\n",
+           skein_build_info()->version, skein_cell_time(&cell), skein_cell_steps(&cell), o.energy, o.omega[0],
+           o.omega[1], o.omega[2]);
+    skein_cell_deinit(&cell);
     return 0;
 }
