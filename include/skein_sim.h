@@ -104,15 +104,28 @@ typedef struct skein_sim_work {
  * gmres_max_iter 300, lagged_corrections 0. */
 void skein_sim_params_default(skein_sim_params *p);
 
-/* Straight fibers at anchors/dirs (3 count doubles each, fiber-major); wall/wsolver may be
- * NULL (free space; wsolver must be set up when wall is given); npf point forces.
+/* What skein_sim_init sets up (pointers are read during init, except wall and wsolver, which
+ * the sim keeps: they must outlive it). */
+typedef struct skein_sim_def {
+    skein_sim_params params;
+    int count;                       /* fibers */
+    const double *anchors, *dirs;    /* 3 count doubles each, fiber-major */
+    const skein_wall_geom *wall;     /* NULL: free space */
+    skein_wall_solver *wsolver;      /* set up for wall */
+    size_t npf;                      /* point forces */
+    const skein_point_force *pf;
+    double dt0;                      /* first dt */
+} skein_sim_def;
+
+/* Defaults: skein_sim_params_default, no fibers, free space, no point forces, dt0 = 0.01. */
+void skein_sim_def_default(skein_sim_def *d);
+
+/* Straight fibers at d->anchors/dirs; wall/wsolver may be NULL (free space; wsolver must be
+ * set up when wall is given); npf point forces.
  * Computes the step-0 flow (forces of the straight fibers) so skein_sim_flow works at once.
  * SKEIN_ERR_LIMIT (counts above the maxima), SKEIN_ERR_ARG, SKEIN_ERR_STATE (wall solver not
  * set up), or a status of the first flow evaluation. */
-skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_params *p,
-                            int count, const double *anchors, const double *dirs,
-                            const skein_wall_geom *wall, skein_wall_solver *wsolver,
-                            size_t npf, const skein_point_force *pf, double dt0);
+skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_def *d);
 
 /* One accepted step (see above), never past t_stop. *bad_fiber (may be NULL) names a
  * fiber responsible for a failure. Returns SKEIN_OK, SKEIN_ERR_DT_MIN, SKEIN_ERR_NAN,

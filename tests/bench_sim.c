@@ -34,6 +34,7 @@ static double peak_mb(void)
 static int setup(int n, int hydro, double R)
 {
     skein_sim_params p;
+    skein_sim_def def;
     skein_surface surf;
     int i;
     skein_sim_params_default(&p);
@@ -54,7 +55,14 @@ static int setup(int n, int hydro, double R)
         dr[3 * i + 1] = anchors.ny[i];
         dr[3 * i + 2] = anchors.nz[i];
     }
-    if (skein_sim_init(&sim, &work, &p, n, an, dr, &geom, &wsolver, 0, 0, 0.01) != SKEIN_OK)
+    skein_sim_def_default(&def);
+    def.params = p;
+    def.count = n;
+    def.anchors = an;
+    def.dirs = dr;
+    def.wall = &geom;
+    def.wsolver = &wsolver;
+    if (skein_sim_init(&sim, &work, &def) != SKEIN_OK)
         return -1;
     for (i = 0; i < n; i++) {
         double e[3] = {cos(1.3 * i), sin(1.3 * i), cos(0.7 * i)};

@@ -24,6 +24,22 @@ static skein_anchors anchors;
 
 static const double PI = 3.14159265358979323846;
 
+/* skein_sim_init from its def: count fibers at a/d, an optional wall, no point forces. */
+static skein_status init_sim(const skein_sim_params *p, int count, const double *a, const double *d,
+                             const skein_wall_geom *g, skein_wall_solver *ws, double dt)
+{
+    skein_sim_def def;
+    skein_sim_def_default(&def);
+    def.params = *p;
+    def.count = count;
+    def.anchors = a;
+    def.dirs = d;
+    def.wall = g;
+    def.wsolver = ws;
+    def.dt0 = dt;
+    return skein_sim_init(&sim, &work, &def);
+}
+
 static void params(skein_sim_params *p, int nodes, int hydro)
 {
     skein_sim_params_default(p);
@@ -62,7 +78,7 @@ static double neighbour_tip_y(int nodes, int hydro, double dt)
     skein_sim_params p;
     double a[6] = {0, 0, 0, 0.25, 0, 0}, d[6] = {0, 0, 1, 0, 0, 1}, e[3] = {0, 1, 0}, t1[3];
     params(&p, nodes, hydro);
-    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, 2, a, d, 0, 0, 0, 0, dt));
+    SKEIN_ASSERT_OK(init_sim(&p, 2, a, d, 0, 0, dt));
     SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[0], &sim.set.disc, 1, 0.1, e));
     SKEIN_ASSERT_OK(skein_sim_refresh_flow(&sim, &work));
     run_to(0.1);
@@ -97,8 +113,7 @@ static double wall_tip_displacement(double R, int with_wall, int at_wall)
     params(&p, 16, SKEIN_HYDRO_IMPLICIT);
     if (with_wall)
         sphere_wall(1.04 * R, 1200);
-    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, 1, a, d, with_wall ? &geom : 0,
-                                   with_wall ? &wsolver : 0, 0, 0, 0.01));
+    SKEIN_ASSERT_OK(init_sim(&p, 1, a, d, with_wall ? &geom : 0, with_wall ? &wsolver : 0, 0.01));
     SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[0], &sim.set.disc, 1, 0.1, e));
     SKEIN_ASSERT_OK(skein_sim_refresh_flow(&sim, &work));
     run_to(0.1);
@@ -134,7 +149,7 @@ static void far_field_is_the_net_force_stokeslet(void **state)
     (void)state;
     params(&p, 16, SKEIN_HYDRO_IMPLICIT);
     p.fiber.motor_force = 3.0; /* loaded fiber: the clamp takes a net force, the fluid the opposite */
-    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, 1, a, d, 0, 0, 0, 0, 0.01));
+    SKEIN_ASSERT_OK(init_sim(&p, 1, a, d, 0, 0, 0.01));
     SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[0], &sim.set.disc, 1, 0.2, e));
     SKEIN_ASSERT_OK(skein_sim_refresh_flow(&sim, &work));
     run_to(0.05);
@@ -181,7 +196,7 @@ static void bed(int hydro, int corrections, double dt, double t_end, double *tip
         dr[3 * i + 2] = anchors.nz[i];
     }
     sphere_wall(3 * 1.04, 800);
-    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, n, an, dr, &geom, &wsolver, 0, 0, dt));
+    SKEIN_ASSERT_OK(init_sim(&p, n, an, dr, &geom, &wsolver, dt));
     for (i = 0; i < n; i++) {
         /* a deterministic tangent perturbation: mode 1 along a direction that varies */
         double e[3] = {cos(1.3 * i), sin(1.3 * i), cos(0.7 * i)};

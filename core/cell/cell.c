@@ -81,6 +81,23 @@ static skein_status anchors_of(skein_cell *c, skein_cell_work *w, const skein_ce
     return SKEIN_OK;
 }
 
+/* The coupled fibers at the anchors of w->u.place, in c's wall, with p's point forces. */
+static skein_status init_sim(skein_cell *c, skein_cell_work *w, const skein_cell_params *p, int count)
+{
+    skein_sim_def d;
+    skein_sim_def_default(&d);
+    d.params = p->sim;
+    d.count = count;
+    d.anchors = w->u.place.an;
+    d.dirs = w->u.place.dr;
+    d.wall = c->has_wall ? &c->wall : 0;
+    d.wsolver = c->has_wall ? &c->solver : 0;
+    d.npf = p->npf;
+    d.pf = p->pf;
+    d.dt0 = p->dt;
+    return skein_sim_init(&c->sim, &w->sim, &d);
+}
+
 skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell_params *p)
 {
     skein_status st;
@@ -99,9 +116,7 @@ skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell
     if ((st = check_params(c, p)) != SKEIN_OK || (st = skein_cell_setup_wall(c, w, p)) != SKEIN_OK ||
         (st = anchors_of(c, w, p, &count)) != SKEIN_OK)
         return st;
-    st = skein_sim_init(&c->sim, &w->sim, &p->sim, count, w->u.place.an, w->u.place.dr, c->has_wall ? &c->wall : 0,
-                        c->has_wall ? &c->solver : 0, p->npf, p->pf, p->dt);
-    if (st != SKEIN_OK)
+    if ((st = init_sim(c, w, p, count)) != SKEIN_OK)
         return skein_cell_record_fault(c, SKEIN_CELL_FAULT_FIBERS, st, -1);
     if (p->n_initial > 0)
         memcpy(c->sim.set.fiber, p->initial, (size_t)p->n_initial * sizeof(skein_fiber));

@@ -333,7 +333,7 @@ skein_status skein_sim_refresh_flow(skein_sim *s, skein_sim_work *w)
     return finish_flow(s, w, w->zz, s->set.t);
 }
 
-skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_params *p,
+static skein_status init_with(skein_sim *s, skein_sim_work *w, const skein_sim_params *p,
                             int count, const double *anchors, const double *dirs,
                             const skein_wall_geom *wall, skein_wall_solver *wsolver,
                             size_t npf, const skein_point_force *pf, double dt0)
@@ -574,4 +574,20 @@ void skein_sim_net_force(const skein_sim *s, double f[3])
         f[1] += pf[1];
         f[2] += pf[2];
     }
+}
+
+/* ---- the def of init ----------------------------------------------------------------------- */
+
+void skein_sim_def_default(skein_sim_def *d)
+{
+    memset(d, 0, sizeof *d);
+    skein_sim_params_default(&d->params);
+    d->dt0 = 0.01;
+}
+
+skein_status skein_sim_init(skein_sim *s, skein_sim_work *w, const skein_sim_def *d)
+{
+    if (!d)
+        return SKEIN_ERR_ARG;
+    return init_with(s, w, &d->params, d->count, d->anchors, d->dirs, d->wall, d->wsolver, d->npf, d->pf, d->dt0);
 }
