@@ -206,7 +206,7 @@ typedef struct skein_cell_state_info {
     uint32_t version;
     int count, nodes;           /* fibers x nodes */
     double length;              /* fiber length */
-    double t, dt;
+    double t, dt, last_length_error;
     long steps, rejected;
     size_t fibers_offset;       /* byte offset of the count skein_fiber structs */
 } skein_cell_state_info;

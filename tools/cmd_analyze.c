@@ -505,108 +505,236 @@ done:
     return ret;
 }
 
-int skein_cmd_analyze(int argc, char **argv)
-{
-    an_opts o;
-    skein_cfg *cfg = NULL;
+/* ---- parse: the run's config, attachment axes and series ----------------------------------- */
+
+typedef struct an_run {
+    skein_cfg *cfg;
+    double axes[3];          /* attachment surface (0 without a closed wall) */
     skein_tool_series ser;
-    skein_analysis_grid *g = NULL;
-    skein_analysis_hodge_ws *hws = NULL;
-    frame_row *rows = NULL;
-    long nfr = 0, cap = 0, k;
+    int have_series;
+} an_run;
+
+/* Returns SKEIN_EXIT_OK or an exit code (message printed). */
+static int load_run(const an_opts *o, an_run *r)
+{
     char err[SKEIN_CFG_ERR_MAX + 200], path[1400];
-    double axes[3] = {0, 0, 0};
-    int rc, ret = SKEIN_EXIT_RUNTIME, have_series;
-    skein_tool_afile af;
-    FILE *f;
-    memset(&ser, 0, sizeof ser);
-    if ((rc = parse_args(argc, argv, &o)) != 0)
-        return rc;
-    cfg = malloc(sizeof *cfg);
-    g = malloc(sizeof *g);
-    hws = malloc(sizeof *hws);
-    if (!cfg || !g || !hws) {
-        fprintf(stderr, "skein analyze: out of memory\n");
-        goto out;
-    }
-    skein_tool_path_join(path, sizeof path, o.dir, "run.ini");
-    if (skein_cfg_load(path, cfg, err, sizeof err) != 0) {
+    const skein_cfg *cfg = r->cfg;
+    skein_tool_path_join(path, sizeof path, o->dir, "run.ini");
+    if (skein_cfg_load(path, r->cfg, err, sizeof err) != 0) {
         fprintf(stderr, "skein analyze: %s\n", err);
-        ret = SKEIN_EXIT_USAGE;
-        goto out;
+        return SKEIN_EXIT_USAGE;
     }
     if (cfg->has_carpet) {
         fprintf(stderr, "skein analyze: %s: an active-carpet run (analyze reads fiber runs)\n", path);
-        ret = SKEIN_EXIT_USAGE;
-        goto out;
+        return SKEIN_EXIT_USAGE;
     }
     if (cfg->periphery.shape == SKEIN_CFG_SHAPE_SPHERE)
-        axes[0] = axes[1] = axes[2] = cfg->periphery.radius;
+        r->axes[0] = r->axes[1] = r->axes[2] = cfg->periphery.radius;
     else if (cfg->periphery.shape == SKEIN_CFG_SHAPE_SPHEROID || cfg->periphery.shape == SKEIN_CFG_SHAPE_ELLIPSOID)
-        memcpy(axes, cfg->periphery.axes, sizeof axes);
-    if (o.flow_csv) {
-        if (!(axes[0] > 0)) {
-            fprintf(stderr, "skein analyze: --flow-csv needs a [periphery] shape in %s/run.ini\n", o.dir);
-            ret = SKEIN_EXIT_USAGE;
-        } else
-            ret = flow_csv_mode(&o, axes);
-        goto out;
-    }
-    skein_tool_path_join(path, sizeof path, o.dir, "series.csv");
-    have_series = file_exists(path);
-    if (have_series && skein_tool_series_read(path, &ser, err, sizeof err) != 0) {
+        memcpy(r->axes, cfg->periphery.axes, sizeof r->axes);
+    if (o->flow_csv)
+        return SKEIN_EXIT_OK;
+    skein_tool_path_join(path, sizeof path, o->dir, "series.csv");
+    r->have_series = file_exists(path);
+    if (r->have_series && skein_tool_series_read(path, &r->ser, err, sizeof err) != 0) {
         fprintf(stderr, "skein analyze: %s\n", err);
-        ret = SKEIN_EXIT_USAGE;
-        goto out;
+        return SKEIN_EXIT_USAGE;
     }
+    return SKEIN_EXIT_OK;
+}
+
+/* ---- compute: per-frame measures ------------------------------------------------------------ */
+
+typedef struct an_frames {
+    frame_row *rows;
+    long n, cap;
+} an_frames;
+
+static int collect_frames(const an_opts *o, const an_run *r, skein_analysis_grid *g, skein_analysis_hodge_ws *hws,
+                          an_frames *fr)
+{
+    char err[SKEIN_CFG_ERR_MAX + 200];
+    const skein_tool_series *ser = &r->ser;
+    double axes[3];
+    long k;
+    int rc;
+    memcpy(axes, r->axes, sizeof axes);
     for (k = 0;; k++) {
-        frame_row r;
-        memset(&r, 0, sizeof r);
-        rc = do_frame(&o, cfg, k, g, hws, axes, &r, err, sizeof err);
+        frame_row row;
+        memset(&row, 0, sizeof row);
+        rc = do_frame(o, r->cfg, k, g, hws, axes, &row, err, sizeof err);
         if (rc == -1)
             break;
         if (rc != 0) {
             fprintf(stderr, "skein analyze: %s\n", err);
-            ret = rc == 2 ? SKEIN_EXIT_USAGE : SKEIN_EXIT_RUNTIME;
-            goto out;
+            return rc == 2 ? SKEIN_EXIT_USAGE : SKEIN_EXIT_RUNTIME;
         }
-        r.t = have_series ? skein_tool_series_get(&ser, k, "t") : (double)k;
-        if (!isfinite(r.t))
-            r.t = (double)k;
-        r.e_series = skein_tool_series_get(&ser, k, "energy");
-        r.phi_series = skein_tool_series_get(&ser, k, "phi_deg");
-        if (!isfinite(r.om[0])) {
-            r.om[0] = skein_tool_series_get(&ser, k, "omega_x");
-            r.om[1] = skein_tool_series_get(&ser, k, "omega_y");
-            r.om[2] = skein_tool_series_get(&ser, k, "omega_z");
+        row.t = r->have_series ? skein_tool_series_get(ser, k, "t") : (double)k;
+        if (!isfinite(row.t))
+            row.t = (double)k;
+        row.e_series = skein_tool_series_get(ser, k, "energy");
+        row.phi_series = skein_tool_series_get(ser, k, "phi_deg");
+        if (!isfinite(row.om[0])) {
+            row.om[0] = skein_tool_series_get(ser, k, "omega_x");
+            row.om[1] = skein_tool_series_get(ser, k, "omega_y");
+            row.om[2] = skein_tool_series_get(ser, k, "omega_z");
         }
-        if (nfr == cap) {
+        if (fr->n == fr->cap) {
             frame_row *nr;
-            cap = cap ? 2 * cap : 64;
-            nr = realloc(rows, (size_t)cap * sizeof *rows);
+            fr->cap = fr->cap ? 2 * fr->cap : 64;
+            nr = realloc(fr->rows, (size_t)fr->cap * sizeof *fr->rows);
             if (!nr) {
                 fprintf(stderr, "skein analyze: out of memory\n");
-                goto out;
+                return SKEIN_EXIT_RUNTIME;
             }
-            rows = nr;
+            fr->rows = nr;
         }
-        rows[nfr++] = r;
+        fr->rows[fr->n++] = row;
     }
-    if (nfr == 0) {
-        fprintf(stderr, "skein analyze: %s: no frames/fibers_000000.vtp (is this a fiber run directory?)\n", o.dir);
-        ret = SKEIN_EXIT_USAGE;
-        goto out;
+    if (fr->n == 0) {
+        fprintf(stderr, "skein analyze: %s: no frames/fibers_000000.vtp (is this a fiber run directory?)\n", o->dir);
+        return SKEIN_EXIT_USAGE;
     }
-    skein_tool_path_join(path, sizeof path, o.dir, "analysis.csv");
+    return SKEIN_EXIT_OK;
+}
+
+/* ---- compute: time-series measures (plateau, exponential fit of phi) ------------------------ */
+
+#define FIT_CURVE 200
+
+typedef struct an_series {
+    long n, nfr;             /* series samples (series rows when present, else frames), frames */
+    double *t, *e, *ph, *om; /* series: t, energy, phi, |Omega| */
+    double *ft, *fy;         /* fitted samples (t - t0, phi) */
+    double *ct, *c1, *c2, *c3; /* frames: t, spectral energy (then |Omega|), FD energy, phi defects */
+    double *fc, *fcx;        /* the fitted curve */
+    skein_analysis_expfit fit;
+    int fit_ok, at_end, use_series_phi;
+    size_t first;            /* plateau start (n: none) */
+    long fit_samples;
+    double t0, t45;
+} an_series;
+
+static void series_free(an_series *m)
+{
+    free(m->t); free(m->e); free(m->ph); free(m->om); free(m->ft); free(m->fy);
+    free(m->ct); free(m->c1); free(m->c2); free(m->c3); free(m->fc); free(m->fcx);
+}
+
+static int series_alloc(an_series *m, long n, long nfr)
+{
+    memset(m, 0, sizeof *m);
+    m->n = n;
+    m->nfr = nfr;
+    m->t = malloc((size_t)n * sizeof(double));
+    m->e = malloc((size_t)n * sizeof(double));
+    m->ph = malloc((size_t)n * sizeof(double));
+    m->om = malloc((size_t)n * sizeof(double));
+    m->ft = malloc((size_t)n * sizeof(double));
+    m->fy = malloc((size_t)n * sizeof(double));
+    m->ct = malloc((size_t)(nfr + 1) * sizeof(double));
+    m->c1 = malloc((size_t)(nfr + 1) * sizeof(double));
+    m->c2 = malloc((size_t)(nfr + 1) * sizeof(double));
+    m->c3 = malloc((size_t)(nfr + 1) * sizeof(double));
+    m->fc = malloc(FIT_CURVE * sizeof(double));
+    m->fcx = malloc(FIT_CURVE * sizeof(double));
+    return m->t && m->e && m->ph && m->om && m->ft && m->fy && m->ct && m->c1 && m->c2 && m->c3 && m->fc && m->fcx ? 0 : -1;
+}
+
+/* The samples: series rows when present (more samples than frames), else the frames. */
+static void series_samples(const an_opts *o, const an_run *r, const an_frames *fr, an_series *m)
+{
+    const skein_tool_series *ser = &r->ser;
+    long i, finite_phi = 0;
+    for (i = 0; i < m->n; i++) {
+        if (r->have_series && ser->nrow > 0) {
+            double ox = skein_tool_series_get(ser, i, "omega_x"), oy = skein_tool_series_get(ser, i, "omega_y");
+            double oz = skein_tool_series_get(ser, i, "omega_z");
+            m->t[i] = skein_tool_series_get(ser, i, "t");
+            m->e[i] = skein_tool_series_get(ser, i, "energy");
+            m->ph[i] = skein_tool_series_get(ser, i, "phi_deg");
+            m->om[i] = sqrt(ox * ox + oy * oy + oz * oz);
+        } else {
+            m->t[i] = fr->rows[i].t;
+            m->e[i] = fr->rows[i].e_spec;
+            m->ph[i] = fr->rows[i].phi_def;
+            m->om[i] = NAN;
+        }
+        if (isfinite(m->ph[i]))
+            finite_phi++;
+    }
+    m->use_series_phi = o->fit_source == 0 && finite_phi >= 4;
+    for (i = 0; i < m->nfr; i++) {
+        m->ct[i] = fr->rows[i].t;
+        m->c1[i] = fr->rows[i].e_spec;
+        m->c2[i] = fr->rows[i].e_fd;
+        m->c3[i] = fr->rows[i].phi_def;
+    }
+}
+
+/* Plateau of the energy; exponential fit of phi from fit_from (default: the first sample). */
+static void series_measures(const an_opts *o, an_series *m)
+{
+    long n = m->n, i, k = 0;
+    double win = o->plateau_window;
+    long ok = 0, src_n = m->use_series_phi ? n : m->nfr;
+    const double *st = m->use_series_phi ? m->t : m->ct, *sy = m->use_series_phi ? m->ph : m->c3;
+    for (i = 0; i < n; i++)
+        ok += isfinite(m->e[i]) && isfinite(m->t[i]);
+    if (!(win > 0))
+        win = 0.25 * (m->t[n - 1] - m->t[0]);
+    m->first = (size_t)n;
+    if (ok == n && n >= 3 && win > 0)
+        skein_analysis_plateau((size_t)n, m->t, m->e, win, o->plateau_rtol, &m->first, &m->at_end);
+    m->t0 = isfinite(o->fit_from) ? o->fit_from : (m->use_series_phi ? m->t[0] : m->ct[0]);
+    m->t45 = NAN;
+    /* --fit-below: start where phi first drops below the given angle (the start at phi = 90 is
+       an unstable equilibrium, flat at first, not exponential) */
+    if (isfinite(o->fit_below) && !isfinite(o->fit_from))
+        for (i = 0; i < src_n; i++)
+            if (isfinite(sy[i]) && sy[i] < o->fit_below) {
+                m->t0 = st[i];
+                break;
+            }
+    /* model-free relaxation time: first crossing of 45 degrees (linear interpolation) */
+    for (i = 1; i < src_n; i++)
+        if (isfinite(sy[i - 1]) && isfinite(sy[i]) && sy[i - 1] > 45 && sy[i] <= 45) {
+            m->t45 = st[i - 1] + (st[i] - st[i - 1]) * (sy[i - 1] - 45) / (sy[i - 1] - sy[i]);
+            break;
+        }
+    for (i = 0; i < src_n; i++)
+        if (st[i] >= m->t0 && isfinite(sy[i])) {
+            m->ft[k] = st[i] - m->t0;
+            m->fy[k] = sy[i];
+            k++;
+        }
+    m->fit_samples = k;
+    if (k >= 4 && skein_analysis_exp_fit((size_t)k, m->ft, m->fy, o->fit_offset, &m->fit) == SKEIN_OK)
+        m->fit_ok = 1;
+    for (i = 0; i < FIT_CURVE; i++) {
+        m->fcx[i] = m->t0 + (k > 0 ? m->ft[k - 1] : 0) * i / (FIT_CURVE - 1.0);
+        m->fc[i] = m->fit_ok ? m->fit.phi0 * exp(-(m->fcx[i] - m->t0) / m->fit.lambda) + m->fit.offset : NAN;
+    }
+}
+
+/* ---- write ---------------------------------------------------------------------------------- */
+
+static int write_analysis_csv(const an_opts *o, const an_frames *fr)
+{
+    char path[1400];
+    skein_tool_afile af;
+    FILE *f;
+    long k;
+    skein_tool_path_join(path, sizeof path, o->dir, "analysis.csv");
     if (!(f = skein_tool_afile_open(&af, path))) {
         fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
-        goto out;
+        return -1;
     }
     fputs("frame,t,energy_series,energy_spectral,energy_fd,phi_defects,phi_flow,phi_series,omega_x,omega_y,omega_z,"
           "rigid_fraction,n_defects,index_sum,d1_x,d1_y,d1_z,d1_index,d2_x,d2_y,d2_z,d2_index,pmag_mean,pmag_min,"
           "pmag_max,psi_defect_angle,hodge_div_free,hodge_curl_free,slab_count,slab_vx,slab_vy,slab_vz\n", f);
-    for (k = 0; k < nfr; k++) {
-        const frame_row *r = &rows[k];
+    for (k = 0; k < fr->n; k++) {
+        const frame_row *r = &fr->rows[k];
         fprintf(f, "%ld,%.10g,%.10g,%.10g,%.10g,%.6f,%.6f,%.6f,%.10g,%.10g,%.10g,%.6f,%d,%d,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%d,"
                    "%.6f,%.6f,%.6f,%.4f,%.6f,%.6f,%ld,%.6g,%.6g,%.6g\n",
                 k, r->t, r->e_series, r->e_spec, r->e_fd, r->phi_def, r->phi_flow, r->phi_series, r->om[0], r->om[1],
@@ -616,179 +744,152 @@ int skein_cmd_analyze(int argc, char **argv)
     }
     if (ferror(f) || skein_tool_afile_commit(&af) != 0) {
         fprintf(stderr, "skein analyze: %s: write failed\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+static int write_summary(const an_opts *o, const an_run *r, const an_frames *fr, const an_series *m)
+{
+    char path[1400];
+    skein_tool_afile saf;
+    FILE *sf, *echo = o->quiet ? NULL : stdout;
+    const frame_row *last = &fr->rows[fr->n - 1];
+    const skein_analysis_expfit *fit = &m->fit;
+    skein_tool_path_join(path, sizeof path, o->dir, "analysis_summary.txt");
+    if (!(sf = skein_tool_afile_open(&saf, path))) {
+        fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    summary_line(sf, echo, "frames = %ld\n", fr->n);
+    summary_line(sf, echo, "attachment_axes = %.10g %.10g %.10g\n", r->axes[0], r->axes[1], r->axes[2]);
+    summary_line(sf, echo, "steady_state_t = %.10g\n", m->first < (size_t)m->n ? m->t[m->first] : NAN);
+    summary_line(sf, echo, "plateau_at_end = %d\n", m->at_end);
+    summary_line(sf, echo, "final_energy = %.10g\n", m->e[m->n - 1]);
+    summary_line(sf, echo, "fit_source = %s\n", m->use_series_phi ? "series phi_deg (flow fit)" : "defects");
+    summary_line(sf, echo, "t_phi45 = %.10g\n", m->t45);
+    summary_line(sf, echo, "fit_t0 = %.10g\nfit_samples = %ld\n", m->t0, m->fit_samples);
+    summary_line(sf, echo, "fit_ok = %d\nfit_phi0 = %.10g\nfit_se_phi0 = %.10g\n", m->fit_ok, fit->phi0, fit->se_phi0);
+    summary_line(sf, echo, "fit_lambda = %.10g\nfit_se_lambda = %.10g\n", fit->lambda, fit->se_lambda);
+    summary_line(sf, echo, "fit_offset = %.10g\nfit_se_offset = %.10g\nfit_rms = %.10g\n", fit->offset, fit->se_offset,
+                 fit->rms);
+    summary_line(sf, echo, "final_phi_defects = %.6f\nfinal_phi_series = %.6f\n", last->phi_def, last->phi_series);
+    summary_line(sf, echo, "final_omega = %.10g %.10g %.10g\n", last->om[0], last->om[1], last->om[2]);
+    /* handedness against the +x direction: clockwise seen from +x looking at the centre */
+    summary_line(sf, echo, "handedness_x = %s\n", !isfinite(last->om[0]) || last->om[0] == 0 ? "none"
+                 : last->om[0] < 0 ? "clockwise" : "counterclockwise");
+    summary_line(sf, echo, "final_n_defects = %d\nfinal_index_sum = %d\n", last->n_def, last->index_sum);
+    if (ferror(sf) || skein_tool_afile_commit(&saf) != 0) {
+        fprintf(stderr, "skein analyze: %s: write failed\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+static int write_plot(const an_opts *o, const char *name, const skein_tool_plot *pl)
+{
+    char path[1400], err[SKEIN_CFG_ERR_MAX + 200];
+    skein_tool_path_join(path, sizeof path, o->dir, name);
+    if (skein_tool_plot_svg(path, pl, err, sizeof err) != 0) {
+        fprintf(stderr, "skein analyze: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* energy.svg, phi.svg, omega.svg (m->c1 becomes the frames' |Omega|). */
+static int write_plots(const an_opts *o, const an_run *r, const an_frames *fr, an_series *m)
+{
+    size_t n = (size_t)m->n, nfr = (size_t)fr->n;
+    skein_tool_plot pl;
+    long i;
+    memset(&pl, 0, sizeof pl);
+    pl.title = "Elastic energy";
+    pl.xlabel = "t";
+    pl.ylabel = "E";
+    if (r->have_series)
+        pl.s[pl.n_series++] = (skein_tool_plot_series){"series (spectral)", n, m->t, m->e, 0};
+    pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, spectral", nfr, m->ct, m->c1, 1};
+    pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, 2nd-order FD", nfr, m->ct, m->c2, 1};
+    if (write_plot(o, "energy.svg", &pl) != 0)
+        return -1;
+    memset(&pl, 0, sizeof pl);
+    pl.title = "Angle phi of the rotation axis to the long (x) axis";
+    pl.xlabel = "t";
+    pl.ylabel = "phi (degrees)";
+    if (r->have_series)
+        pl.s[pl.n_series++] = (skein_tool_plot_series){"flow fit (series)", n, m->t, m->ph, 0};
+    pl.s[pl.n_series++] = (skein_tool_plot_series){"defect pair", nfr, m->ct, m->c3, 1};
+    if (m->fit_ok)
+        pl.s[pl.n_series++] = (skein_tool_plot_series){"exponential fit", FIT_CURVE, m->fcx, m->fc, 0};
+    if (write_plot(o, "phi.svg", &pl) != 0)
+        return -1;
+    memset(&pl, 0, sizeof pl);
+    pl.title = "|Omega| of the best-fit rigid rotation";
+    pl.xlabel = "t";
+    pl.ylabel = "|Omega|";
+    for (i = 0; i < fr->n; i++) {
+        const double *w = fr->rows[i].om;
+        m->c1[i] = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    }
+    if (r->have_series)
+        pl.s[pl.n_series++] = (skein_tool_plot_series){"series", n, m->t, m->om, 0};
+    pl.s[pl.n_series++] = (skein_tool_plot_series){"frames", nfr, m->ct, m->c1, 1};
+    return write_plot(o, "omega.svg", &pl);
+}
+
+/* ---- the command ---------------------------------------------------------------------------- */
+
+int skein_cmd_analyze(int argc, char **argv)
+{
+    an_opts o;
+    an_run run;
+    an_frames fr;
+    an_series m;
+    skein_analysis_grid *g = NULL;
+    skein_analysis_hodge_ws *hws = NULL;
+    int ret;
+    memset(&run, 0, sizeof run);
+    memset(&fr, 0, sizeof fr);
+    memset(&m, 0, sizeof m);
+    if ((ret = parse_args(argc, argv, &o)) != 0)
+        return ret;
+    ret = SKEIN_EXIT_RUNTIME;
+    run.cfg = malloc(sizeof *run.cfg);
+    g = malloc(sizeof *g);
+    hws = malloc(sizeof *hws);
+    if (!run.cfg || !g || !hws) {
+        fprintf(stderr, "skein analyze: out of memory\n");
         goto out;
     }
-    /* time series over all series rows when present (more samples than frames) */
-    {
-        long n = have_series && ser.nrow > 0 ? ser.nrow : nfr, i, m = 0, first_i;
-        double *t = malloc((size_t)n * sizeof(double)), *e = malloc((size_t)n * sizeof(double));
-        double *ph = malloc((size_t)n * sizeof(double)), *om = malloc((size_t)n * sizeof(double));
-        double *ft = malloc((size_t)n * sizeof(double)), *fy = malloc((size_t)n * sizeof(double));
-        double *ct = malloc((size_t)(nfr + 1) * sizeof(double)), *c1 = malloc((size_t)(nfr + 1) * sizeof(double));
-        double *c2 = malloc((size_t)(nfr + 1) * sizeof(double)), *c3 = malloc((size_t)(nfr + 1) * sizeof(double));
-        double *fc = malloc(200 * sizeof(double)), *fcx = malloc(200 * sizeof(double));
-        skein_analysis_expfit fit;
-        int fit_ok = 0, at_end = 0, use_series_phi = 0;
-        size_t first = 0;
-        FILE *sf;
-        skein_tool_afile saf;
-        skein_tool_plot pl;
-        memset(&fit, 0, sizeof fit);
-        if (!t || !e || !ph || !om || !ft || !fy || !ct || !c1 || !c2 || !c3 || !fc || !fcx) {
-            fprintf(stderr, "skein analyze: out of memory\n");
-            goto series_done;
-        }
-        for (i = 0; i < n; i++) {
-            if (have_series && ser.nrow > 0) {
-                double ox = skein_tool_series_get(&ser, i, "omega_x"), oy = skein_tool_series_get(&ser, i, "omega_y");
-                double oz = skein_tool_series_get(&ser, i, "omega_z");
-                t[i] = skein_tool_series_get(&ser, i, "t");
-                e[i] = skein_tool_series_get(&ser, i, "energy");
-                ph[i] = skein_tool_series_get(&ser, i, "phi_deg");
-                om[i] = sqrt(ox * ox + oy * oy + oz * oz);
-            } else {
-                t[i] = rows[i].t;
-                e[i] = rows[i].e_spec;
-                ph[i] = rows[i].phi_def;
-                om[i] = NAN;
-            }
-            if (isfinite(ph[i]))
-                use_series_phi++;
-        }
-        use_series_phi = o.fit_source == 0 && use_series_phi >= 4;
-        for (i = 0; i < nfr; i++) {
-            ct[i] = rows[i].t;
-            c1[i] = rows[i].e_spec;
-            c2[i] = rows[i].e_fd;
-            c3[i] = rows[i].phi_def;
-        }
-        /* plateau on the energy */
-        {
-            double win = o.plateau_window;
-            long ok = 0;
-            for (i = 0; i < n; i++)
-                ok += isfinite(e[i]) && isfinite(t[i]);
-            if (!(win > 0))
-                win = 0.25 * (t[n - 1] - t[0]);
-            first = (size_t)n;
-            if (ok == n && n >= 3 && win > 0)
-                skein_analysis_plateau((size_t)n, t, e, win, o.plateau_rtol, &first, &at_end);
-        }
-        /* exponential fit of phi from fit_from (default: the first sample) */
-        first_i = 0;
-        {
-            double t0 = isfinite(o.fit_from) ? o.fit_from : (use_series_phi ? t[0] : ct[0]), t45 = NAN;
-            long src_n = use_series_phi ? n : nfr;
-            const double *st = use_series_phi ? t : ct, *sy = use_series_phi ? ph : c3;
-            /* --fit-below: start where phi first drops below the given angle (the start at
-               phi = 90 is an unstable equilibrium, flat at first, not exponential) */
-            if (isfinite(o.fit_below) && !isfinite(o.fit_from))
-                for (i = 0; i < src_n; i++)
-                    if (isfinite(sy[i]) && sy[i] < o.fit_below) {
-                        t0 = st[i];
-                        break;
-                    }
-            /* model-free relaxation time: first crossing of 45 degrees (linear interpolation) */
-            for (i = 1; i < src_n; i++)
-                if (isfinite(sy[i - 1]) && isfinite(sy[i]) && sy[i - 1] > 45 && sy[i] <= 45) {
-                    t45 = st[i - 1] + (st[i] - st[i - 1]) * (sy[i - 1] - 45) / (sy[i - 1] - sy[i]);
-                    break;
-                }
-            for (i = 0; i < src_n; i++)
-                if (st[i] >= t0 && isfinite(sy[i])) {
-                    ft[m] = st[i] - t0;
-                    fy[m] = sy[i];
-                    m++;
-                }
-            first_i = m;
-            if (m >= 4 && skein_analysis_exp_fit((size_t)m, ft, fy, o.fit_offset, &fit) == SKEIN_OK)
-                fit_ok = 1;
-            for (i = 0; i < 200; i++) {
-                fcx[i] = t0 + (m > 0 ? ft[m - 1] : 0) * i / 199.0;
-                fc[i] = fit_ok ? fit.phi0 * exp(-(fcx[i] - t0) / fit.lambda) + fit.offset : NAN;
-            }
-            skein_tool_path_join(path, sizeof path, o.dir, "analysis_summary.txt");
-            if (!(sf = skein_tool_afile_open(&saf, path))) {
-                fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
-                goto series_done;
-            }
-            summary_line(sf, o.quiet ? NULL : stdout, "frames = %ld\n", nfr);
-            summary_line(sf, o.quiet ? NULL : stdout, "attachment_axes = %.10g %.10g %.10g\n", axes[0], axes[1], axes[2]);
-            summary_line(sf, o.quiet ? NULL : stdout, "steady_state_t = %.10g\n", first < (size_t)n ? t[first] : NAN);
-            summary_line(sf, o.quiet ? NULL : stdout, "plateau_at_end = %d\n", at_end);
-            summary_line(sf, o.quiet ? NULL : stdout, "final_energy = %.10g\n", e[n - 1]);
-            summary_line(sf, o.quiet ? NULL : stdout, "fit_source = %s\n", use_series_phi ? "series phi_deg (flow fit)" : "defects");
-            summary_line(sf, o.quiet ? NULL : stdout, "t_phi45 = %.10g\n", t45);
-            summary_line(sf, o.quiet ? NULL : stdout, "fit_t0 = %.10g\nfit_samples = %ld\n", t0, first_i);
-            summary_line(sf, o.quiet ? NULL : stdout, "fit_ok = %d\nfit_phi0 = %.10g\nfit_se_phi0 = %.10g\n", fit_ok, fit.phi0, fit.se_phi0);
-            summary_line(sf, o.quiet ? NULL : stdout, "fit_lambda = %.10g\nfit_se_lambda = %.10g\n", fit.lambda, fit.se_lambda);
-            summary_line(sf, o.quiet ? NULL : stdout, "fit_offset = %.10g\nfit_se_offset = %.10g\nfit_rms = %.10g\n", fit.offset,
-                         fit.se_offset, fit.rms);
-            summary_line(sf, o.quiet ? NULL : stdout, "final_phi_defects = %.6f\nfinal_phi_series = %.6f\n", rows[nfr - 1].phi_def,
-                         rows[nfr - 1].phi_series);
-            summary_line(sf, o.quiet ? NULL : stdout, "final_omega = %.10g %.10g %.10g\n", rows[nfr - 1].om[0], rows[nfr - 1].om[1],
-                         rows[nfr - 1].om[2]);
-            /* handedness against the +x direction: clockwise seen from +x looking at the centre */
-            summary_line(sf, o.quiet ? NULL : stdout, "handedness_x = %s\n",
-                         !isfinite(rows[nfr - 1].om[0]) || rows[nfr - 1].om[0] == 0 ? "none"
-                         : rows[nfr - 1].om[0] < 0 ? "clockwise" : "counterclockwise");
-            summary_line(sf, o.quiet ? NULL : stdout, "final_n_defects = %d\nfinal_index_sum = %d\n", rows[nfr - 1].n_def,
-                         rows[nfr - 1].index_sum);
-            if (ferror(sf) || skein_tool_afile_commit(&saf) != 0) {
-                fprintf(stderr, "skein analyze: %s: write failed\n", path);
-                goto series_done;
-            }
-        }
-        memset(&pl, 0, sizeof pl);
-        pl.title = "Elastic energy";
-        pl.xlabel = "t";
-        pl.ylabel = "E";
-        pl.n_series = 0;
-        if (have_series)
-            pl.s[pl.n_series++] = (skein_tool_plot_series){"series (spectral)", (size_t)n, t, e, 0};
-        pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, spectral", (size_t)nfr, ct, c1, 1};
-        pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, 2nd-order FD", (size_t)nfr, ct, c2, 1};
-        skein_tool_path_join(path, sizeof path, o.dir, "energy.svg");
-        if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
-            fprintf(stderr, "skein analyze: %s\n", err);
-            goto series_done;
-        }
-        memset(&pl, 0, sizeof pl);
-        pl.title = "Angle phi of the rotation axis to the long (x) axis";
-        pl.xlabel = "t";
-        pl.ylabel = "phi (degrees)";
-        if (have_series)
-            pl.s[pl.n_series++] = (skein_tool_plot_series){"flow fit (series)", (size_t)n, t, ph, 0};
-        pl.s[pl.n_series++] = (skein_tool_plot_series){"defect pair", (size_t)nfr, ct, c3, 1};
-        if (fit_ok)
-            pl.s[pl.n_series++] = (skein_tool_plot_series){"exponential fit", 200, fcx, fc, 0};
-        skein_tool_path_join(path, sizeof path, o.dir, "phi.svg");
-        if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
-            fprintf(stderr, "skein analyze: %s\n", err);
-            goto series_done;
-        }
-        memset(&pl, 0, sizeof pl);
-        pl.title = "|Omega| of the best-fit rigid rotation";
-        pl.xlabel = "t";
-        pl.ylabel = "|Omega|";
-        for (i = 0; i < nfr; i++)
-            c1[i] = sqrt(rows[i].om[0] * rows[i].om[0] + rows[i].om[1] * rows[i].om[1] + rows[i].om[2] * rows[i].om[2]);
-        if (have_series)
-            pl.s[pl.n_series++] = (skein_tool_plot_series){"series", (size_t)n, t, om, 0};
-        pl.s[pl.n_series++] = (skein_tool_plot_series){"frames", (size_t)nfr, ct, c1, 1};
-        skein_tool_path_join(path, sizeof path, o.dir, "omega.svg");
-        if (skein_tool_plot_svg(path, &pl, err, sizeof err) != 0) {
-            fprintf(stderr, "skein analyze: %s\n", err);
-            goto series_done;
-        }
-        ret = SKEIN_EXIT_OK;
-    series_done:
-        free(t); free(e); free(ph); free(om); free(ft); free(fy); free(ct); free(c1); free(c2); free(c3); free(fc); free(fcx);
+    if ((ret = load_run(&o, &run)) != SKEIN_EXIT_OK)
+        goto out;
+    if (o.flow_csv) {
+        if (!(run.axes[0] > 0)) {
+            fprintf(stderr, "skein analyze: --flow-csv needs a [periphery] shape in %s/run.ini\n", o.dir);
+            ret = SKEIN_EXIT_USAGE;
+        } else
+            ret = flow_csv_mode(&o, run.axes);
+        goto out;
     }
+    if ((ret = collect_frames(&o, &run, g, hws, &fr)) != SKEIN_EXIT_OK)
+        goto out;
+    ret = SKEIN_EXIT_RUNTIME;
+    if (write_analysis_csv(&o, &fr) != 0)
+        goto out;
+    if (series_alloc(&m, run.have_series && run.ser.nrow > 0 ? run.ser.nrow : fr.n, fr.n) != 0) {
+        fprintf(stderr, "skein analyze: out of memory\n");
+        goto out;
+    }
+    series_samples(&o, &run, &fr, &m);
+    series_measures(&o, &m);
+    if (write_summary(&o, &run, &fr, &m) == 0 && write_plots(&o, &run, &fr, &m) == 0)
+        ret = SKEIN_EXIT_OK;
 out:
-    skein_tool_series_free(&ser);
-    free(rows);
-    free(cfg);
+    series_free(&m);
+    skein_tool_series_free(&run.ser);
+    free(fr.rows);
+    free(run.cfg);
     free(g);
     free(hws);
     return ret;

@@ -68,6 +68,7 @@ int skein_tool_fiber_state_read(const char *path, skein_tool_fiber_state_header 
         h->fiber_bytes = sizeof(skein_fiber);
         h->t = ci.t;
         h->dt = ci.dt;
+        h->last_length_error = ci.last_length_error;
         h->length = ci.length;
         h->steps = ci.steps;
         h->rejected = ci.rejected;

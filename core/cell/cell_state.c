@@ -21,7 +21,8 @@ typedef struct cell_field {
 #define ONE(m) {offsetof(skein_cell, m), sizeof(((const skein_cell *)0)->m), PER_ONE}
 #define EACH(m, per) {offsetof(skein_cell, m[0]), sizeof(((const skein_cell *)0)->m[0]), per}
 
-/* The scalars come first, in this order (peek reads t, dt, steps, rejected from them). */
+/* The scalars come first, in this order (peek reads t, dt, steps, rejected, the length error
+ * from them). */
 static const cell_field fields[] = {
     ONE(sim.set.t), ONE(sim.set.dt), ONE(sim.set.steps), ONE(sim.set.rejected),
     ONE(sim.set.last_length_error), ONE(sim.gmres_iters), ONE(sim.gmres_residual), ONE(sim.flow_t),
@@ -31,7 +32,7 @@ static const cell_field fields[] = {
     EACH(sim.qx, PER_WALL), EACH(sim.qy, PER_WALL), EACH(sim.qz, PER_WALL),
 };
 #define NFIELDS (sizeof fields / sizeof fields[0])
-enum { F_T, F_DT, F_STEPS, F_REJECTED }; /* indices of the scalars peek reports */
+enum { F_T, F_DT, F_STEPS, F_REJECTED, F_LENGTH_ERROR }; /* indices of the scalars peek reports */
 
 /* Header: fixed-width, no padding. */
 typedef struct cell_header {
@@ -155,6 +156,7 @@ skein_status skein_cell_state_peek(const void *buf, size_t len, skein_cell_state
     info->length = h.length;
     info->t = scalar_double(buf, &h, F_T);
     info->dt = scalar_double(buf, &h, F_DT);
+    info->last_length_error = scalar_double(buf, &h, F_LENGTH_ERROR);
     info->steps = scalar_long(buf, &h, F_STEPS);
     info->rejected = scalar_long(buf, &h, F_REJECTED);
     {
