@@ -266,6 +266,11 @@ skein_status skein_analysis_perturb_fiber(const skein_fiber *in, int nodes, cons
 void skein_analysis_ellipsoid_project(const double axes[3], const double x[3], double out[3],
                                       double normal[3]);
 
+/* Unit t1, t2 across the unit vector n (t1 from the x axis projected, or y when n is within
+ * ~25 degrees of x; t2 = n x t1): the tangent frame of defect charts and of the cell model's
+ * perturbation protocol. */
+void skein_analysis_perp_basis(const double n[3], double t1[3], double t2[3]);
+
 /* Area of the spheroid with semi-axes a (polar, along x) and b = c (closed form). */
 double skein_analysis_spheroid_area(double a, double b);
 

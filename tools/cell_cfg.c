@@ -141,6 +141,12 @@ int skein_tool_cell_params(const skein_cfg *cfg, skein_cell_params *p, skein_too
     return 0;
 }
 
+static int outside(const skein_cfg *cfg, int line, const char *what, const double x[3], char *err, size_t errlen)
+{
+    snprintf(err, errlen, "%s:%d: %s = %g %g %g is not inside the cell wall", cfg->path, line, what, x[0], x[1], x[2]);
+    return 2;
+}
+
 int skein_tool_cell_init_message(const skein_cfg *cfg, const skein_cell *c, skein_status st, char *err,
                                  size_t errlen)
 {
@@ -168,12 +174,8 @@ int skein_tool_cell_init_message(const skein_cfg *cfg, const skein_cell *c, skei
     case SKEIN_CELL_FAULT_WALL_SETUP:
         snprintf(err, errlen, "%s: wall solver setup failed: %s", cfg->path, why);
         return 1;
-    case SKEIN_CELL_FAULT_POINT_FORCE: {
-        const skein_cfg_point_force *f = &cfg->point_force[k];
-        snprintf(err, errlen, "%s:%d: [point_force] position = %g %g %g is not inside the cell wall", cfg->path, f->line,
-                 f->position[0], f->position[1], f->position[2]);
-        return 2;
-    }
+    case SKEIN_CELL_FAULT_POINT_FORCE:
+        return outside(cfg, cfg->point_force[k].line, "[point_force] position", cfg->point_force[k].position, err, errlen);
     case SKEIN_CELL_FAULT_NO_WALL:
         snprintf(err, errlen, "%s: [fibers] count = %ld needs a wall to place them on ([periphery] shape = none); "
                  "give [fiber] sections instead", cfg->path, cfg->fibers.count);
@@ -189,12 +191,8 @@ int skein_tool_cell_init_message(const skein_cfg *cfg, const skein_cell *c, skei
         else
             snprintf(err, errlen, "%s: [fibers] placement: %s", cfg->path, why);
         return 2;
-    case SKEIN_CELL_FAULT_FIXED_OUTSIDE: {
-        const skein_cfg_fiber *f = &cfg->fiber[k];
-        snprintf(err, errlen, "%s:%d: [fiber] anchor = %g %g %g is not inside the cell wall", cfg->path, f->line,
-                 f->anchor[0], f->anchor[1], f->anchor[2]);
-        return 2;
-    }
+    case SKEIN_CELL_FAULT_FIXED_OUTSIDE:
+        return outside(cfg, cfg->fiber[k].line, "[fiber] anchor", cfg->fiber[k].anchor, err, errlen);
     case SKEIN_CELL_FAULT_FLOW:
         snprintf(err, errlen, "%s: the initial flow failed: %s", cfg->path, why);
         return 1;

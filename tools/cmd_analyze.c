@@ -786,6 +786,14 @@ static int write_summary(const an_opts *o, const an_run *r, const an_frames *fr,
     return 0;
 }
 
+static void plot_begin(skein_tool_plot *pl, const char *title, const char *ylabel)
+{
+    memset(pl, 0, sizeof *pl);
+    pl->title = title;
+    pl->xlabel = "t";
+    pl->ylabel = ylabel;
+}
+
 static int write_plot(const an_opts *o, const char *name, const skein_tool_plot *pl)
 {
     char path[1400], err[SKEIN_CFG_ERR_MAX + 200];
@@ -803,20 +811,14 @@ static int write_plots(const an_opts *o, const an_run *r, const an_frames *fr, a
     size_t n = (size_t)m->n, nfr = (size_t)fr->n;
     skein_tool_plot pl;
     long i;
-    memset(&pl, 0, sizeof pl);
-    pl.title = "Elastic energy";
-    pl.xlabel = "t";
-    pl.ylabel = "E";
+    plot_begin(&pl, "Elastic energy", "E");
     if (r->have_series)
         pl.s[pl.n_series++] = (skein_tool_plot_series){"series (spectral)", n, m->t, m->e, 0};
     pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, spectral", nfr, m->ct, m->c1, 1};
     pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, 2nd-order FD", nfr, m->ct, m->c2, 1};
     if (write_plot(o, "energy.svg", &pl) != 0)
         return -1;
-    memset(&pl, 0, sizeof pl);
-    pl.title = "Angle phi of the rotation axis to the long (x) axis";
-    pl.xlabel = "t";
-    pl.ylabel = "phi (degrees)";
+    plot_begin(&pl, "Angle phi of the rotation axis to the long (x) axis", "phi (degrees)");
     if (r->have_series)
         pl.s[pl.n_series++] = (skein_tool_plot_series){"flow fit (series)", n, m->t, m->ph, 0};
     pl.s[pl.n_series++] = (skein_tool_plot_series){"defect pair", nfr, m->ct, m->c3, 1};
@@ -824,10 +826,7 @@ static int write_plots(const an_opts *o, const an_run *r, const an_frames *fr, a
         pl.s[pl.n_series++] = (skein_tool_plot_series){"exponential fit", FIT_CURVE, m->fcx, m->fc, 0};
     if (write_plot(o, "phi.svg", &pl) != 0)
         return -1;
-    memset(&pl, 0, sizeof pl);
-    pl.title = "|Omega| of the best-fit rigid rotation";
-    pl.xlabel = "t";
-    pl.ylabel = "|Omega|";
+    plot_begin(&pl, "|Omega| of the best-fit rigid rotation", "|Omega|");
     for (i = 0; i < fr->n; i++) {
         const double *w = fr->rows[i].om;
         m->c1[i] = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);

@@ -16,7 +16,7 @@ typedef struct chart {
     double x0[3], t1[3], t2[3];
 } chart;
 
-static void chart_frame(const double nr[3], double t1[3], double t2[3])
+void skein_analysis_perp_basis(const double nr[3], double t1[3], double t2[3])
 {
     double ref[3] = {1, 0, 0}, d, m;
     int k;
@@ -44,7 +44,7 @@ static void chart_init(chart *c, const skein_analysis_grid *g, size_t n, const d
     c->pos = pos;
     c->pv = pv;
     skein_analysis_ellipsoid_project(g->axes, x, c->x0, nr);
-    chart_frame(nr, c->t1, c->t2);
+    skein_analysis_perp_basis(nr, c->t1, c->t2);
 }
 
 static void chart_point(const chart *c, double u, double v, double out[3])

@@ -81,26 +81,6 @@ skein_status skein_cell_place_anchors(skein_cell *c, skein_cell_work *w, const s
     return SKEIN_OK;
 }
 
-/* Unit e1, e2 across the unit d (e1 from x, or y when d is near x). */
-static void perp_basis(const double d[3], double e1[3], double e2[3])
-{
-    double a[3] = {1, 0, 0}, dot, nrm;
-    int k;
-    if (fabs(d[0]) > 0.9) {
-        a[0] = 0;
-        a[1] = 1;
-    }
-    dot = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
-    for (k = 0; k < 3; k++)
-        e1[k] = a[k] - dot * d[k];
-    nrm = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-    for (k = 0; k < 3; k++)
-        e1[k] /= nrm;
-    e2[0] = d[1] * e1[2] - d[2] * e1[1];
-    e2[1] = d[2] * e1[0] - d[0] * e1[2];
-    e2[2] = d[0] * e1[1] - d[1] * e1[0];
-}
-
 void skein_cell_perturb_straight(skein_cell *c)
 {
     skein_fiber_set *s = &c->sim.set;
@@ -112,7 +92,7 @@ void skein_cell_perturb_straight(skein_cell *c)
         skein_fiber *f = &s->fiber[i];
         double e1[3], e2[3], a[3], b[3];
         double th = 6.283185307179586 * skein_rng_uniform(c->p.seed, 2, (uint64_t)i);
-        perp_basis(f->dir, e1, e2);
+        skein_analysis_perp_basis(f->dir, e1, e2);
         for (k = 0; k < 3; k++) {
             a[k] = cos(th) * e1[k] + sin(th) * e2[k];
             b[k] = -sin(th) * e1[k] + cos(th) * e2[k];
