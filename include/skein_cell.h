@@ -185,6 +185,15 @@ skein_status skein_cell_flow(const skein_cell *c, size_t n, const double *x, con
 skein_status skein_cell_lattice(const skein_cell *c, double h, size_t cap, double *x, double *y,
                                 double *z, size_t *count);
 
+/* The geometry alone (no cell, no solver): the wall quadrature surface of p at `scale` x the
+ * attachment surface (the wall: scale = p->offset; the attachment surface: 1), and the
+ * anchors of p->count placed fibers as skein_cell_init places them (attach: scratch for a
+ * surface of revolution). *fault (may be NULL) gets the enum skein_cell_fault of a failure.
+ * Statuses as skein_cell_init's. Hosts use them to check a configuration before a run. */
+skein_status skein_cell_wall_geometry(const skein_cell_params *p, double scale, skein_wall_geom *g, int *fault);
+skein_status skein_cell_anchors(const skein_cell_params *p, skein_wall_geom *attach, skein_anchors *a,
+                                skein_anchor_work *w, int *fault);
+
 /* Read-only views: time, the dt of the next step, accepted steps; the fibers; the wall
  * (NULL without one). */
 double skein_cell_time(const skein_cell *c);

@@ -90,10 +90,12 @@ static uint64_t golden(void)
     /* The hash covers the bytes of skein_cell_save (header + field table) since the cell model
      * moved into the kernel; the AVX-512 goldens of the former field list could not be
      * recomputed (no AVX-512 machine at hand). The state itself did not change: the former
-     * field-list hash of this flavour, e9f8e15246d54d61, was reproduced from the kernel cell. */
+     * field-list hash of this flavour, e9f8e15246d54d61, was reproduced from the kernel cell
+     * (again after the header dropped sizeof(skein_cell), which made the golden depend on
+     * struct sizes rather than on the state). */
 #if defined(__AVX2__) && !defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
     if (!strcmp(skein_build_info()->linalg, "openblas"))
-        return 0x23b39a1b654d16cdULL;
+        return 0x637653a4d683af06ULL;
 #endif
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
 }

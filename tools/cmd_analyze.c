@@ -21,6 +21,7 @@
 
 typedef struct an_opts {
     const char *dir, *flow_csv;
+    const char *out;      /* -o OUTDIR: where analysis.csv, the summary, SVGs and polarity frames go (default DIR) */
     int n_theta, n_phi, fd_points, fit_offset, quiet, with_vtp;
     double width, threshold, fit_from, fit_below, plateau_window, plateau_rtol;
     skein_analysis_slab_params slab;
@@ -90,6 +91,7 @@ static int parse_args(int argc, char **argv, an_opts *o)
         else if (!strcmp(a, "--no-vtp")) o->with_vtp = 0;
         else if (!strcmp(a, "--flow-csv")) { if (!more) return usage_error("missing value after", a); o->flow_csv = argv[++i]; }
         else if (!strcmp(a, "--quiet")) o->quiet = 1;
+        else if (!strcmp(a, "-o")) { if (!more) return usage_error("missing value after", a); o->out = argv[++i]; }
         else if (a[0] == '-') return usage_error("unknown option", a);
         else if (!o->dir) o->dir = a;
         else return usage_error("more than one run directory", a);
@@ -97,6 +99,8 @@ static int parse_args(int argc, char **argv, an_opts *o)
     }
     if (!o->dir)
         return usage_error("missing run directory (usage: skein analyze DIR)", NULL);
+    if (!o->out)
+        o->out = o->dir;
     if (o->n_theta < 4 || o->n_theta > SKEIN_ANALYSIS_MAX_THETA || o->n_phi < 8 || o->n_phi > SKEIN_ANALYSIS_MAX_PHI || o->n_phi % 2)
         return usage_error("--grid NT NP out of range (4..SKEIN_ANALYSIS_MAX_THETA, even 8..SKEIN_ANALYSIS_MAX_PHI; see skein info)", NULL);
     if (o->fd_points < 4 || o->fd_points > SKEIN_ANALYSIS_MAX_CURVE)
@@ -333,7 +337,7 @@ static int do_frame(const an_opts *o, const skein_cfg *cfg, long k, skein_analys
     }
     if (o->with_vtp) {
         snprintf(name, sizeof name, "frames/polarity_%06ld.vtp", k);
-        skein_tool_path_join(path, sizeof path, o->dir, name);
+        skein_tool_path_join(path, sizeof path, o->out, name);
         if (write_polarity_vtp(path, g, &def, cfg->output.vtk_binary, err, errlen) != 0) {
             rc = 1;
             goto done;
@@ -725,7 +729,7 @@ static int write_analysis_csv(const an_opts *o, const an_frames *fr)
     skein_tool_afile af;
     FILE *f;
     long k;
-    skein_tool_path_join(path, sizeof path, o->dir, "analysis.csv");
+    skein_tool_path_join(path, sizeof path, o->out, "analysis.csv");
     if (!(f = skein_tool_afile_open(&af, path))) {
         fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
         return -1;
@@ -756,11 +760,13 @@ static int write_summary(const an_opts *o, const an_run *r, const an_frames *fr,
     FILE *sf, *echo = o->quiet ? NULL : stdout;
     const frame_row *last = &fr->rows[fr->n - 1];
     const skein_analysis_expfit *fit = &m->fit;
-    skein_tool_path_join(path, sizeof path, o->dir, "analysis_summary.txt");
+    skein_tool_path_join(path, sizeof path, o->out, "analysis_summary.txt");
     if (!(sf = skein_tool_afile_open(&saf, path))) {
         fprintf(stderr, "skein analyze: %s: %s\n", path, strerror(errno));
         return -1;
     }
+    summary_line(sf, echo, "# units: times (steady_state_t, t_phi45, fit_t0, fit_lambda) s, "
+                 "energy pN um, angles (phi) deg, omega rad/s, axes um\n");
     summary_line(sf, echo, "frames = %ld\n", fr->n);
     summary_line(sf, echo, "attachment_axes = %.10g %.10g %.10g\n", r->axes[0], r->axes[1], r->axes[2]);
     summary_line(sf, echo, "steady_state_t = %.10g\n", m->first < (size_t)m->n ? m->t[m->first] : NAN);
@@ -790,14 +796,14 @@ static void plot_begin(skein_tool_plot *pl, const char *title, const char *ylabe
 {
     memset(pl, 0, sizeof *pl);
     pl->title = title;
-    pl->xlabel = "t";
+    pl->xlabel = "t (s)";
     pl->ylabel = ylabel;
 }
 
 static int write_plot(const an_opts *o, const char *name, const skein_tool_plot *pl)
 {
     char path[1400], err[SKEIN_CFG_ERR_MAX + 200];
-    skein_tool_path_join(path, sizeof path, o->dir, name);
+    skein_tool_path_join(path, sizeof path, o->out, name);
     if (skein_tool_plot_svg(path, pl, err, sizeof err) != 0) {
         fprintf(stderr, "skein analyze: %s\n", err);
         return -1;
@@ -811,14 +817,14 @@ static int write_plots(const an_opts *o, const an_run *r, const an_frames *fr, a
     size_t n = (size_t)m->n, nfr = (size_t)fr->n;
     skein_tool_plot pl;
     long i;
-    plot_begin(&pl, "Elastic energy", "E");
+    plot_begin(&pl, "Elastic energy", "E, elastic energy (pN um)");
     if (r->have_series)
         pl.s[pl.n_series++] = (skein_tool_plot_series){"series (spectral)", n, m->t, m->e, 0};
     pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, spectral", nfr, m->ct, m->c1, 1};
     pl.s[pl.n_series++] = (skein_tool_plot_series){"frames, 2nd-order FD", nfr, m->ct, m->c2, 1};
     if (write_plot(o, "energy.svg", &pl) != 0)
         return -1;
-    plot_begin(&pl, "Angle phi of the rotation axis to the long (x) axis", "phi (degrees)");
+    plot_begin(&pl, "Angle phi of the rotation axis to the long (x) axis", "phi (deg)");
     if (r->have_series)
         pl.s[pl.n_series++] = (skein_tool_plot_series){"flow fit (series)", n, m->t, m->ph, 0};
     pl.s[pl.n_series++] = (skein_tool_plot_series){"defect pair", nfr, m->ct, m->c3, 1};
@@ -826,7 +832,7 @@ static int write_plots(const an_opts *o, const an_run *r, const an_frames *fr, a
         pl.s[pl.n_series++] = (skein_tool_plot_series){"exponential fit", FIT_CURVE, m->fcx, m->fc, 0};
     if (write_plot(o, "phi.svg", &pl) != 0)
         return -1;
-    plot_begin(&pl, "|Omega| of the best-fit rigid rotation", "|Omega|");
+    plot_begin(&pl, "|Omega| of the best-fit rigid rotation", "abs(Omega) (rad/s)");
     for (i = 0; i < fr->n; i++) {
         const double *w = fr->rows[i].om;
         m->c1[i] = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
@@ -853,6 +859,14 @@ int skein_cmd_analyze(int argc, char **argv)
     memset(&m, 0, sizeof m);
     if ((ret = parse_args(argc, argv, &o)) != 0)
         return ret;
+    if (strcmp(o.out, o.dir) != 0 && !o.flow_csv) {
+        char path[1400];
+        skein_tool_path_join(path, sizeof path, o.out, "frames");
+        if (skein_tool_mkdirs(o.with_vtp ? path : o.out) != 0) {
+            fprintf(stderr, "skein analyze: cannot create %s: %s\n", o.with_vtp ? path : o.out, strerror(errno));
+            return SKEIN_EXIT_RUNTIME;
+        }
+    }
     ret = SKEIN_EXIT_RUNTIME;
     run.cfg = malloc(sizeof *run.cfg);
     g = malloc(sizeof *g);

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "skein_tools.h"
 #include "config.h"
+#include "skein.h"
 
 static const char info_usage[] =
     "usage: skein info\n"
@@ -14,11 +15,14 @@ static const char help_usage[] =
     "  key with its type, default and allowed range.\n";
 
 static const char run_usage[] =
-    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume] [--quiet]\n"
+    "usage: skein run CONFIG.ini [-o DIR] [-t THREADS] [--resume | --force] [--quiet]\n"
     "  Runs the simulation CONFIG describes (fibers, point forces or the active carpet) and\n"
     "  writes DIR (default CONFIG without .ini plus .out): run.ini (resolved config),\n"
     "  series.csv (one row per output interval, step 0 first), frames/*.vtp, wall.vtp,\n"
-    "  checkpoint.skc and log.txt. Ctrl-C writes a checkpoint; --resume continues from it.\n"
+    "  checkpoint.skc (from step 0 on) and log.txt. Ctrl-C writes a checkpoint; --resume\n"
+    "  continues from it after checking it and series.csv (a run killed before its first\n"
+    "  checkpoint starts over). DIR must be new or empty unless --resume or --force (which\n"
+    "  first removes the files skein writes there).\n"
     "  -t THREADS overrides [run] threads (0 = all cores); results do not depend on it.\n"
     "  Exit: 0 done, 1 numerical or I/O failure, 2 bad input, 128+signal when interrupted.\n";
 
@@ -38,20 +42,23 @@ static const char track_usage[] =
     "                   --max-gap-distance D2] [--splitting D] [--merging D] [--linker lap|nn]\n"
     "                   [--alt-factor 1.05] [--percentile 0.9] [--min-spots N] [--min-frames N]\n"
     "                   [--frame-interval T] -o links.csv\n"
-    "       skein track flow links.csv [--boundary points.csv --posterior X,Y] [--grid H]\n"
-    "                   [--interp-radius 5] [--min-vectors 30] [--window 0.75] [--bins 10]\n"
-    "                   [--slab-side +1|-1] [--max-curl C] -o DIR\n"
+    "       skein track flow links.csv [--boundary points.csv --posterior X,Y] [--grid 5]\n"
+    "                   [--min-vectors 30] [--grid-rule boxes|grow] [--interp-radius 5]\n"
+    "                   [--window 0.75] [--bins 10] [--slab-side +1|-1] [--max-curl C]\n"
+    "                   [--frame-interval T] -o DIR\n"
     "       skein track STACK [all of the above] [-t THREADS] -o DIR\n"
     "  The experimental pipeline (docs/tracking.md). STACK: an ImageJ TIFF (hyperstack XYCZT,\n"
     "  8/16/32-bit, either byte order) or a folder of TIFFs, one per frame, sorted by name;\n"
     "  calibration from the ImageJ metadata unless given. detect: TrackMate's DoG detector\n"
     "  (radius in physical units) on the max projection over z (--3d: in 3D), sub-pixel.\n"
-    "  link: TrackMate's LAP tracker (default max link 15, like TrackMate); spots from any CSV\n"
-    "  with id, frame, x,y[,z] or position_x,... columns, or a TrackMate XML. links.csv has\n"
-    "  source_id,target_id,cost,track_id and per-link midpoint and velocity. flow: vectors\n"
-    "  on a grid (radius grows until min-vectors), the cell frame from an ellipse fit of the\n"
-    "  boundary (posterior end given), theta per long-axis bin, handedness (sign of the\n"
-    "  rotation about the posterior-pointing axis; slab on the +z or -z side), max curl.\n"
+    "  link: TrackMate's LAP tracker (max link 15 if not given, with a warning); spots from\n"
+    "  any CSV with id, frame, x,y[,z] or position_x,... columns, or a TrackMate XML (expat;\n"
+    "  invisible spots dropped). The frame interval travels as a '# frame_interval' line of\n"
+    "  spots.csv and links.csv (or POSITION_T, or the XML's timeinterval). flow: the paper's\n"
+    "  grid rule (boxes of --grid um kept with >= --min-vectors vectors; --grid-rule grow:\n"
+    "  growing radius), the cell frame from an ellipse fit of the boundary (posterior end\n"
+    "  given), theta per long-axis bin, handedness (sign of the rotation about the\n"
+    "  posterior-pointing axis; slab on the +z or -z side; 0 if not resolved), max curl.\n"
     "  STACK: everything: spots, links, tracks, grid, bins CSV, summary.txt, tracks.xml\n"
     "  (TrackMate), projection.png, tracks.svg, field.svg. Exit 2 on bad input (message\n"
     "  names the file), 1 on runtime failure. -t: worker threads (0 = all cores); results do\n"
@@ -76,14 +83,15 @@ static const char analyze_usage[] =
     "                     [--fit-from T | --fit-below DEG] [--fit-offset] [--fit-defects]\n"
     "                     [--plateau-window W]\n"
     "                     [--plateau-rtol R] [--slab-normal X Y Z] [--slab-thickness T]\n"
-    "                     [--slab-depth D] [--slab-window F] [--no-vtp] [--quiet]\n"
+    "                     [--slab-depth D] [--slab-window F] [--no-vtp] [--quiet] [-o OUTDIR]\n"
     "       skein analyze DIR --flow-csv FLOW.csv [slab options]\n"
     "  Reads a fiber run directory (run.ini, series.csv, frames/fibers_*.vtp, frames/flow_*.vtp)\n"
     "  and writes DIR/analysis.csv (per frame: energy spectral and 2nd-order FD, phi from the\n"
     "  defect pair and from the flow, defects and their indices, |p| statistics, Hodge split,\n"
     "  cortical-slab mean |v_x| |v_y| |v_z|), DIR/analysis_summary.txt (steady state, fit of\n"
     "  phi(t) = phi0 exp(-(t - T)/lambda) [+ offset] with standard errors, handedness),\n"
-    "  DIR/frames/polarity_*.vtp and energy.svg, phi.svg, omega.svg. Defaults: grid 32 x 64,\n"
+    "  DIR/frames/polarity_*.vtp and energy.svg (pN um), phi.svg (deg), omega.svg (rad/s); -o\n"
+    "  OUTDIR writes all of these there instead of into DIR. Defaults: grid 32 x 64,\n"
     "  width 1.5 x the mean anchor spacing, threshold 0.5 (x max |p|), 33 FD points, plateau\n"
     "  window 1/4 of the run with rtol 0.01, slab normal z, thickness 0.2 c, window 0.75.\n"
     "  --flow-csv: only the rigid fit and the slab statistics of the samples in FLOW.csv\n"
@@ -170,8 +178,10 @@ int skein_tool_main(int argc, char **argv)
         return SKEIN_EXIT_OK;
     }
     if (!strcmp(argv[1], "--version")) {
-        char *v[] = {"info", 0};
-        return skein_cmd_info(1, v);
+        /* one line, as scripts expect; `skein info` has the sizes and footprint */
+        const skein_build_info_t *b = skein_build_info();
+        printf("skein %s (preset %s, port %s, algebra %s)\n", b->version, b->preset, b->port, b->linalg);
+        return SKEIN_EXIT_OK;
     }
     for (c = skein_tool_commands; c->name; c++)
         if (!strcmp(c->name, argv[1])) {

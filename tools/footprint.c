@@ -15,6 +15,8 @@ const skein_tool_footprint skein_tool_footprints[] = {
     {"skein_fiber_block", sizeof(skein_fiber_block)},
     {"skein_sim (coupled state)", sizeof(skein_sim)},
     {"skein_sim_work (coupled scratch)", sizeof(skein_sim_work)},
+    {"skein_cell (cell model: sim + wall + samples)", sizeof(skein_cell)},
+    {"skein_cell_work (cell model scratch)", sizeof(skein_cell_work)},
     {"skein_anchors", sizeof(skein_anchors)},
     {"skein_anchor_work", sizeof(skein_anchor_work)},
     {"skein_carpet", sizeof(skein_carpet)},
@@ -51,6 +53,7 @@ const skein_tool_footprint skein_tool_extra_sizes[] = {
     {"SKEIN_ANALYSIS_MAX_PHI", SKEIN_ANALYSIS_MAX_PHI},
     {"SKEIN_ANALYSIS_MAX_DEFECTS", SKEIN_ANALYSIS_MAX_DEFECTS},
     {"SKEIN_ANALYSIS_MAX_CURVE", SKEIN_ANALYSIS_MAX_CURVE},
+    {"SKEIN_CELL_MAX_SAMPLES", SKEIN_CELL_MAX_SAMPLES},
     {"SKEIN_TRACK_MAX_BINS", SKEIN_TRACK_MAX_BINS},
     {0, 0}
 };

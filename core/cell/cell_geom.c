@@ -16,23 +16,31 @@ static double grid_ratio(const skein_cell_params *p)
     return 2.0;
 }
 
-skein_status skein_cell_build_geometry(skein_cell *c, const skein_cell_params *p, double scale,
-                                       skein_wall_geom *g)
+static skein_status fail(int *fault, int f, skein_status st)
+{
+    if (fault)
+        *fault = f;
+    return st;
+}
+
+skein_status skein_cell_wall_geometry(const skein_cell_params *p, double scale, skein_wall_geom *g, int *fault)
 {
     int nr, na;
     skein_status st;
+    if (!p || !g)
+        return SKEIN_ERR_ARG;
     if (p->shape == SKEIN_CELL_SHAPE_REVOLUTION) {
         /* any failure of a profile is its shape's (too few or bad samples) */
         if (!p->profile_x || !p->profile_r)
-            return skein_cell_record_fault(c, SKEIN_CELL_FAULT_WALL_SHAPE, SKEIN_ERR_ARG, -1);
+            return fail(fault, SKEIN_CELL_FAULT_WALL_SHAPE, SKEIN_ERR_ARG);
         st = skein_wall_ring_grid_ratio(p->wall_nodes, grid_ratio(p), &nr, &na);
         if (st == SKEIN_OK)
             st = skein_wall_geom_revolution(g, p->n_profile, p->profile_x, p->profile_r, scale, nr, na);
-        return st == SKEIN_OK ? st : skein_cell_record_fault(c, SKEIN_CELL_FAULT_WALL_SHAPE, st, -1);
+        return st == SKEIN_OK ? st : fail(fault, SKEIN_CELL_FAULT_WALL_SHAPE, st);
     }
     st = skein_wall_ring_grid_ratio(p->wall_nodes, grid_ratio(p), &nr, &na);
     if (st != SKEIN_OK)
-        return skein_cell_record_fault(c, SKEIN_CELL_FAULT_WALL_GRID, st, -1);
+        return fail(fault, SKEIN_CELL_FAULT_WALL_GRID, st);
     if (p->shape == SKEIN_CELL_SHAPE_SPHERE)
         st = skein_wall_geom_sphere(g, scale * p->radius, nr, na);
     else if (p->shape == SKEIN_CELL_SHAPE_SPHEROID)
@@ -41,21 +49,21 @@ skein_status skein_cell_build_geometry(skein_cell *c, const skein_cell_params *p
         st = skein_wall_geom_ellipsoid(g, scale * p->axes[0], scale * p->axes[1], scale * p->axes[2], nr, na);
     else
         st = SKEIN_ERR_ARG;
-    return st == SKEIN_OK ? st : skein_cell_record_fault(c, SKEIN_CELL_FAULT_WALL_SHAPE, st, -1);
+    return st == SKEIN_OK ? st : fail(fault, SKEIN_CELL_FAULT_WALL_SHAPE, st);
 }
 
 skein_status skein_cell_setup_wall(skein_cell *c, skein_cell_work *w, const skein_cell_params *p)
 {
-    int method = SKEIN_WALL_AUTO;
+    int method = SKEIN_WALL_AUTO, fault = SKEIN_CELL_FAULT_NONE;
     skein_status st;
     c->has_wall = 0;
     if (p->shape == SKEIN_CELL_SHAPE_NONE)
         return SKEIN_OK;
     if (!(p->offset >= 1.0))
         return skein_cell_record_fault(c, SKEIN_CELL_FAULT_WALL_SHAPE, SKEIN_ERR_ARG, -1);
-    st = skein_cell_build_geometry(c, p, p->offset, &c->wall);
+    st = skein_cell_wall_geometry(p, p->offset, &c->wall, &fault);
     if (st != SKEIN_OK)
-        return st;
+        return skein_cell_record_fault(c, fault, st, -1);
     if (!c->wall.axisymmetric && c->wall.n <= SKEIN_MAX_DENSE_WALL_NODES && p->dense)
         method = SKEIN_WALL_DENSE;
     st = skein_wall_setup(&c->solver, &c->wall, method, method == SKEIN_WALL_DENSE ? p->dense : 0, &w->wall);

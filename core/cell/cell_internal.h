@@ -7,10 +7,6 @@
 /* Record why init failed and return st. */
 skein_status skein_cell_record_fault(skein_cell *c, int fault, skein_status st, long index);
 
-/* Wall quadrature surface at `scale` x the attachment surface (cell_geom.c). */
-skein_status skein_cell_build_geometry(skein_cell *c, const skein_cell_params *p, double scale,
-                                  skein_wall_geom *g);
-
 /* The wall and its solver (nothing for shape NONE); faults recorded. */
 skein_status skein_cell_setup_wall(skein_cell *c, skein_cell_work *w, const skein_cell_params *p);
 

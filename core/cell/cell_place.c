@@ -25,33 +25,57 @@ static void revolution_map(const skein_surface *s, double u, double v, double X[
     Xv[2] = r * cv;
 }
 
-static skein_status attachment_surface(skein_cell *c, const skein_cell_params *p, skein_surface *s)
+static skein_status attachment_surface(const skein_cell_params *p, skein_wall_geom *attach, skein_surface *s,
+                                       int *fault)
 {
     skein_status st;
+    *fault = SKEIN_CELL_FAULT_WALL_SHAPE;
     if (p->shape == SKEIN_CELL_SHAPE_SPHERE)
         st = skein_surface_ellipsoid(s, p->radius, p->radius, p->radius);
     else if (p->shape == SKEIN_CELL_SHAPE_SPHEROID || p->shape == SKEIN_CELL_SHAPE_ELLIPSOID)
         st = skein_surface_ellipsoid(s, p->axes[0], p->axes[1], p->axes[2]);
     else if (p->shape == SKEIN_CELL_SHAPE_REVOLUTION) {
-        st = skein_cell_build_geometry(c, p, 1.0, &c->attach);
-        if (st != SKEIN_OK)
+        if (!attach)
+            return SKEIN_ERR_ARG;
+        if ((st = skein_cell_wall_geometry(p, 1.0, attach, fault)) != SKEIN_OK)
             return st;
         memset(s, 0, sizeof *s);
         s->map = revolution_map;
-        s->ctx = &c->attach;
+        s->ctx = attach;
         s->axisymmetric = 1;
-    } else
-        return skein_cell_record_fault(c, SKEIN_CELL_FAULT_NO_WALL, SKEIN_ERR_UNSUPPORTED, -1);
-    return st == SKEIN_OK ? st : skein_cell_record_fault(c, SKEIN_CELL_FAULT_WALL_SHAPE, st, -1);
+    } else {
+        *fault = SKEIN_CELL_FAULT_NO_WALL;
+        return SKEIN_ERR_UNSUPPORTED;
+    }
+    return st;
+}
+
+skein_status skein_cell_anchors(const skein_cell_params *p, skein_wall_geom *attach, skein_anchors *a,
+                                skein_anchor_work *w, int *fault)
+{
+    skein_surface surf;
+    skein_status st;
+    int f = SKEIN_CELL_FAULT_NONE;
+    if (!p || !a || !w || p->count < 0)
+        return SKEIN_ERR_ARG;
+    if ((st = attachment_surface(p, attach, &surf, &f)) == SKEIN_OK) {
+        f = SKEIN_CELL_FAULT_PLACEMENT;
+        if (p->placement == SKEIN_CELL_PLACE_RANDOM)
+            st = skein_anchor_random(&surf, (size_t)p->count, p->min_spacing, p->seed, 0, a, w);
+        else
+            st = skein_anchor_fibonacci(&surf, (size_t)p->count, p->min_spacing, a, w);
+    }
+    if (st != SKEIN_OK && fault)
+        *fault = f;
+    return st;
 }
 
 skein_status skein_cell_place_anchors(skein_cell *c, skein_cell_work *w, const skein_cell_params *p)
 {
     double *an = w->u.place.an, *dr = w->u.place.dr;
     skein_anchors *a = &w->u.place.anchors;
-    skein_surface surf;
     skein_status st;
-    int i, k;
+    int i, k, fault;
     for (i = 0; i < p->n_fixed; i++)
         for (k = 0; k < 3; k++) {
             an[3 * i + k] = p->fixed_anchors[3 * i + k];
@@ -59,15 +83,10 @@ skein_status skein_cell_place_anchors(skein_cell *c, skein_cell_work *w, const s
         }
     if (p->count <= 0)
         return SKEIN_OK;
-    if ((st = attachment_surface(c, p, &surf)) != SKEIN_OK)
-        return st;
-    if (p->placement == SKEIN_CELL_PLACE_RANDOM)
-        st = skein_anchor_random(&surf, (size_t)p->count, p->min_spacing, p->seed, 0, a, &w->u.place.table);
-    else
-        st = skein_anchor_fibonacci(&surf, (size_t)p->count, p->min_spacing, a, &w->u.place.table);
-    if (st != SKEIN_OK) {
-        c->diag.area = a->area;
-        return skein_cell_record_fault(c, SKEIN_CELL_FAULT_PLACEMENT, st, -1);
+    if ((st = skein_cell_anchors(p, &c->attach, a, &w->u.place.table, &fault)) != SKEIN_OK) {
+        if (fault == SKEIN_CELL_FAULT_PLACEMENT)
+            c->diag.area = a->area;
+        return skein_cell_record_fault(c, fault, st, -1);
     }
     for (i = 0; i < p->count; i++) {
         int j = p->n_fixed + i;

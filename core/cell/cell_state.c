@@ -37,7 +37,8 @@ enum { F_T, F_DT, F_STEPS, F_REJECTED, F_LENGTH_ERROR }; /* indices of the scala
 /* Header: fixed-width, no padding. */
 typedef struct cell_header {
     uint32_t magic, version;
-    uint64_t fiber_bytes, cell_bytes;  /* sizeof(skein_fiber), sizeof(skein_cell) of the writer */
+    uint64_t fiber_bytes;              /* sizeof(skein_fiber) of the writer (the host's container
+                                          checks every other build size) */
     uint64_t count, nodes, nsrc, nwall;
     uint64_t bytes;                    /* the whole buffer */
     double length;
@@ -72,7 +73,6 @@ static void header_of(const skein_cell *c, cell_header *h)
     h->magic = SKEIN_CELL_STATE_MAGIC;
     h->version = SKEIN_CELL_STATE_VERSION;
     h->fiber_bytes = sizeof(skein_fiber);
-    h->cell_bytes = sizeof(skein_cell);
     h->count = (uint64_t)c->sim.set.count;
     h->nodes = (uint64_t)c->sim.set.disc.n;
     h->nsrc = (uint64_t)c->sim.nsrc;
@@ -131,7 +131,7 @@ static skein_status read_header(const unsigned char *buf, size_t len, cell_heade
         return SKEIN_ERR_FORMAT;
     memcpy(h, buf, sizeof *h);
     if (h->magic != SKEIN_CELL_STATE_MAGIC || h->version != SKEIN_CELL_STATE_VERSION ||
-        h->fiber_bytes != sizeof(skein_fiber) || h->cell_bytes != sizeof(skein_cell) ||
+        h->fiber_bytes != sizeof(skein_fiber) ||
         h->count > SKEIN_MAX_FIBERS || h->nodes < 4 || h->nodes > SKEIN_FIBER_NODES ||
         h->nsrc != h->count * h->nodes || h->nwall > SKEIN_MAX_WALL_NODES || h->bytes != len ||
         bytes_of(h) != len || !(h->length > 0))
