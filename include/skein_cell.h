@@ -68,7 +68,8 @@ enum skein_cell_fault {
     SKEIN_CELL_FAULT_FIBERS,         /* skein_sim_init refused the fibers */
     SKEIN_CELL_FAULT_INITIAL,        /* n_initial does not match the fiber count */
     SKEIN_CELL_FAULT_FLOW,           /* the initial flow failed */
-    SKEIN_CELL_FAULT_SAMPLES         /* more lattice points than SKEIN_CELL_MAX_SAMPLES */
+    SKEIN_CELL_FAULT_SAMPLES,        /* more lattice points than SKEIN_CELL_MAX_SAMPLES */
+    SKEIN_CELL_FAULT_NEAR_WALL       /* skein_sim_set_near_wall failed */
 };
 
 typedef struct skein_cell_diag {
@@ -93,6 +94,9 @@ typedef struct skein_cell_params {
     long wall_nodes;          /* approximate wall quadrature nodes (default 2000) */
     double offset;            /* wall = offset x attachment surface, >= 1 (default 1.04) */
     skein_wall_dense *dense;  /* ELLIPSOID: dense LU storage if n fits (NULL: GMRES) */
+    skein_sim_near *near;     /* near-wall evaluation grids ([periphery] near_wall = on; the
+                                 caller's, must outlive the cell; NULL: off). After a load,
+                                 skein_sim_sync_near(&c->sim, &w->sim) rebuilds them. */
     /* fibers */
     int count;                /* fibers placed on the attachment surface (default 0) */
     int placement;            /* enum skein_cell_placement (default FIBONACCI) */

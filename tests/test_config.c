@@ -107,6 +107,7 @@ static int cell_key_matches(const char *sec, const char *key)
     if (KEY("periphery", "axes")) return !memcmp(hd.axes, kd.axes, sizeof hd.axes);
     if (KEY("periphery", "nodes")) return SAME(wall_nodes);
     if (KEY("periphery", "offset")) return SAME(offset);
+    if (KEY("periphery", "near_wall")) return (a.periphery.near_wall != 0) == (kd.near != NULL); /* off */
     if (KEY("fibers", "count")) return SAME(count);
     if (KEY("fibers", "length")) return hf->length == kf->length;
     if (KEY("fibers", "nodes")) return hf->nodes == kf->nodes;
@@ -164,7 +165,7 @@ static void cell_ini_defaults_are_the_kernels(void **state)
             fail_msg("[%s] %s: neither a cell-model parameter nor listed as another's in this test", sec, key);
         matched += m > 0;
     }
-    assert_int_equal(matched, 31);
+    assert_int_equal(matched, 32);
 }
 
 /* One source of defaults: a [carpet] config that sets nothing gives the kernel's

@@ -21,6 +21,8 @@
 
 static skein_cell cell, copy;
 static skein_cell_work work;
+static skein_sim_near nearw;
+static int use_near;
 static unsigned char state_buf[sizeof(skein_cell) + 4096];
 
 #define NSTEPS 6
@@ -44,6 +46,7 @@ static void setup(skein_cell *c)
     p.count = 30;
     p.min_spacing = 0.0;
     p.perturbation = 0.0;
+    p.near = use_near ? &nearw : 0;
     SKEIN_ASSERT_OK(skein_cell_init(c, &work, &p));
     for (i = 0; i < 30; i++) {
         double e[3] = {cos(2.1 * i), sin(2.1 * i), cos(0.9 * i)};
@@ -100,26 +103,20 @@ static uint64_t golden(void)
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
 }
 
-static void state_hash_is_reproducible(void **state)
+/* (a) and (b): 1 vs 2 threads, and N/2 steps + save/load into a fresh cell + N/2 steps. */
+static void same_with_threads_and_split(uint64_t h1, const char *what)
 {
-    uint64_t h1, h2, hr, g;
-    (void)state;
-    skein_port_set_threads(1);
-    setup(&cell);
-    steps(&cell, NSTEPS);
-    h1 = hash_cell(&cell);
-    printf("state hash after %d steps (t = %.6g, %ld rejected): %016llx\n", NSTEPS, cell.sim.set.t,
-           cell.sim.set.rejected, (unsigned long long)h1);
+    uint64_t h2, hr;
     if (skein_port_set_threads(2) == SKEIN_OK) {
         setup(&cell);
         steps(&cell, NSTEPS);
         h2 = hash_cell(&cell);
         skein_port_set_threads(1);
         if (h2 != h1)
-            fail_msg("2 threads give %016llx, 1 thread %016llx", (unsigned long long)h2, (unsigned long long)h1);
+            fail_msg("%s2 threads give %016llx, 1 thread %016llx", what, (unsigned long long)h2, (unsigned long long)h1);
     }
-    /* N/2 steps, then save, load into a second cell set up alike (what a checkpoint does), and
-       continue there; garbage in the original proves nothing else is read */
+    /* save, load into a second cell set up alike (what a checkpoint does), continue there;
+       garbage in the original proves nothing else is read */
     setup(&cell);
     steps(&cell, NSTEPS / 2);
     {
@@ -127,13 +124,27 @@ static void state_hash_is_reproducible(void **state)
         SKEIN_ASSERT_OK(skein_cell_save(&cell, state_buf, n));
         setup(&copy); /* a freshly set-up cell (a cell is not relocatable: its sim points at its wall) */
         SKEIN_ASSERT_OK(skein_cell_load(&copy, state_buf, n));
+        SKEIN_ASSERT_OK(skein_sim_sync_near(&copy.sim, &work.sim)); /* what the host does after a load */
         memset(&cell, 0xA5, sizeof cell);
     }
     steps(&copy, NSTEPS - NSTEPS / 2);
     hr = hash_cell(&copy);
     if (hr != h1)
-        fail_msg("split run %016llx differs from straight run %016llx", (unsigned long long)hr,
+        fail_msg("%ssplit run %016llx differs from straight run %016llx", what, (unsigned long long)hr,
                  (unsigned long long)h1);
+}
+
+static void state_hash_is_reproducible(void **state)
+{
+    uint64_t h1, g;
+    (void)state;
+    skein_port_set_threads(1);
+    setup(&cell);
+    steps(&cell, NSTEPS);
+    h1 = hash_cell(&cell);
+    printf("state hash after %d steps (t = %.6g, %ld rejected): %016llx\n", NSTEPS, cell.sim.set.t,
+           cell.sim.set.rejected, (unsigned long long)h1);
+    same_with_threads_and_split(h1, "");
     g = golden();
     if (g == 0)
         printf("no golden value for this build flavour (%s, %s); hash %016llx\n", skein_build_info()->preset,
@@ -145,10 +156,38 @@ static void state_hash_is_reproducible(void **state)
                  skein_build_info()->linalg);
 }
 
+/* Near-wall evaluation on ([periphery] near_wall = on): the same thread- and split-run
+ * identities, the state differs from the plain one, and the near-wall grids that
+ * skein_sim_sync_near rebuilds leave the saved state bit for bit unchanged. */
+static void near_wall_hash_is_reproducible(void **state)
+{
+    uint64_t hp, h1, hs;
+    (void)state;
+    skein_port_set_threads(1);
+    setup(&cell);
+    steps(&cell, NSTEPS);
+    hp = hash_cell(&cell);
+    use_near = 1;
+    setup(&cell);
+    steps(&cell, NSTEPS);
+    h1 = hash_cell(&cell);
+    printf("near-wall state hash after %d steps (t = %.6g): %016llx (plain %016llx)\n", NSTEPS, cell.sim.set.t,
+           (unsigned long long)h1, (unsigned long long)hp);
+    if (h1 == hp)
+        fail_msg("near-wall and plain runs give the same state");
+    SKEIN_ASSERT_OK(skein_sim_sync_near(&cell.sim, &work.sim));
+    hs = hash_cell(&cell);
+    if (hs != h1)
+        fail_msg("the rebuilt near-wall stored flow differs from the stored one");
+    same_with_threads_and_split(h1, "near-wall: ");
+    use_near = 0;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(state_hash_is_reproducible),
+        cmocka_unit_test(near_wall_hash_is_reproducible),
     };
     return cmocka_run_group_tests_name("determinism", tests, 0, 0);
 }

@@ -196,6 +196,9 @@ int skein_tool_cell_init_message(const skein_cfg *cfg, const skein_cell *c, skei
     case SKEIN_CELL_FAULT_FLOW:
         snprintf(err, errlen, "%s: the initial flow failed: %s", cfg->path, why);
         return 1;
+    case SKEIN_CELL_FAULT_NEAR_WALL:
+        snprintf(err, errlen, "%s: near-wall setup failed: %s", cfg->path, why);
+        return 1;
     case SKEIN_CELL_FAULT_SAMPLES:
         snprintf(err, errlen, "%s: more flow samples than SKEIN_CELL_MAX_SAMPLES = %d: %s", cfg->path,
                  SKEIN_CELL_MAX_SAMPLES, why);

@@ -19,6 +19,7 @@ typedef struct cell_model {
     skein_cell *cell;
     skein_cell_work *work;
     skein_wall_dense *dense;      /* ellipsoids only (lazily touched pages) */
+    skein_sim_near *near;         /* [periphery] near_wall = on */
     size_t nf;                    /* flow-frame lattice (output.flow_slices > 0) */
     double *fx, *fy, *fz, *fux, *fuy, *fuz;
     int vtk_binary, flow_frames;
@@ -36,6 +37,7 @@ static void cm_destroy(void *self)
     free(m->cell);
     free(m->work);
     free(m->dense);
+    free(m->near);
     free(m->fx); free(m->fy); free(m->fz); free(m->fux); free(m->fuy); free(m->fuz);
     free(m);
 }
@@ -81,7 +83,8 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
     }
     m = calloc(1, sizeof *m);
     if (!m || !(m->cell = malloc(sizeof *m->cell)) || !(m->work = malloc(sizeof *m->work)) ||
-        (p.shape == SKEIN_CELL_SHAPE_ELLIPSOID && !(m->dense = malloc(sizeof *m->dense)))) {
+        (p.shape == SKEIN_CELL_SHAPE_ELLIPSOID && !(m->dense = malloc(sizeof *m->dense))) ||
+        (cfg->periphery.near_wall && p.shape != SKEIN_CELL_SHAPE_NONE && !(m->near = malloc(sizeof *m->near)))) {
         snprintf(err, errlen, "out of memory for %ld fibers", (long)p.count + p.n_fixed + p.n_initial);
         rc = 1;
         goto fail;
@@ -89,6 +92,7 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
     m->vtk_binary = cfg->output.vtk_binary;
     m->flow_frames = cfg->output.flow_slices > 0;
     p.dense = m->dense;
+    p.near = m->near;
     if ((st = skein_cell_init(m->cell, m->work, &p)) != SKEIN_OK) {
         rc = skein_tool_cell_init_message(cfg, m->cell, st, err, errlen);
         goto fail;
@@ -335,7 +339,11 @@ static int cm_save(const void *self, unsigned char *buf, size_t len)
 
 static int cm_load(void *self, const unsigned char *buf, size_t len)
 {
-    return skein_cell_load(((cell_model *)self)->cell, buf, len) == SKEIN_OK ? 0 : -1;
+    cell_model *m = self;
+    if (skein_cell_load(m->cell, buf, len) != SKEIN_OK)
+        return -1;
+    /* the near-wall grids are derived from the loaded state: rebuild them bit for bit */
+    return skein_sim_sync_near(&m->cell->sim, &m->work->sim) == SKEIN_OK ? 0 : -1;
 }
 
 /* ---- sample ---------------------------------------------------------------------------------- */

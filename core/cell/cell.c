@@ -118,6 +118,8 @@ skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell
         return st;
     if ((st = init_sim(c, w, p, count)) != SKEIN_OK)
         return skein_cell_record_fault(c, SKEIN_CELL_FAULT_FIBERS, st, -1);
+    if (p->near && c->has_wall && (st = skein_sim_set_near_wall(&c->sim, &w->sim, p->near)) != SKEIN_OK)
+        return skein_cell_record_fault(c, SKEIN_CELL_FAULT_NEAR_WALL, st, -1);
     if (p->n_initial > 0)
         memcpy(c->sim.set.fiber, p->initial, (size_t)p->n_initial * sizeof(skein_fiber));
     else
