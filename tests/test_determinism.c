@@ -1,15 +1,12 @@
-/* Box2D-style determinism: hash the full state of a small coupled case (30 motor-loaded
- * fibers in a no-slip sphere, fully implicit, adaptive dt) after N steps and compare
+/* Box2D-style determinism: hash the full state (the bytes skein_cell_save writes) of a small
+ * coupled case (30 motor-loaded fibers in a no-slip sphere, fully implicit, adaptive dt)
+ * after N steps and compare
  * (a) 1 thread against 2 threads, bit for bit;
- * (b) N steps against N/2 steps + a copy of the state (what a checkpoint holds) + N/2 steps;
+ * (b) N steps against N/2 steps + skein_cell_save / skein_cell_load into a second cell + N/2
+ *     steps (what a checkpoint does);
  * (c) against a golden value per build flavour (preset, algebra backend, AVX-512 kernels),
  *     printing the new hash when a deliberate change alters it.
- * A change of numerics that moves the golden value must update it here on purpose.
- * Two steppings: the length_tol-only backward Euler rule (legacy: time_tol = 0, time_order 1),
- * whose golden values were recorded before BDF2 with error control became the default, and
- * the default stepping (BDF2, time_tol: its rejections and its history in skein_sim are part
- * of what (a) and (b) check); the default's golden values are printed by the test and still
- * have to be recorded on an AVX-512 machine. */
+ * A change of numerics that moves the golden value must update it here on purpose. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -17,63 +14,57 @@
 #include <string.h>
 #include <cmocka.h>
 #include "skein.h"
-#include "skein_sim.h"
-#include "skein_anchor.h"
+#include "skein_cell.h"
 #include "skein_port.h"
 #include "skein_la.h"
 #include "skein_test.h"
 
-static skein_sim sim, copy;
-static skein_sim_work work;
-static skein_wall_geom geom;
-static skein_wall_solver wsolver;
-static skein_wall_work wwork;
-static skein_anchor_work awork;
-static skein_anchors anchors;
+static skein_cell cell, copy;
+static skein_cell_work work;
 static skein_sim_near nearw;
 static int use_near;
-static int legacy; /* length_tol-only backward Euler instead of the default stepping */
+static int legacy; /* length_tol-only backward Euler (time_tol = 0, time_order 1) instead of the default */
+static unsigned char state_buf[sizeof(skein_cell) + 4096];
 
 #define NSTEPS 6
 
-static void setup(void)
+/* 30 fibers on the Fibonacci lattice of a sphere of radius 2, wall at 1.04 x that (600
+ * nodes), each bent by its own mode 1 (not the seeded protocol, so the test does not lean on
+ * it), then the flow of that state. */
+static void setup(skein_cell *c)
 {
-    skein_sim_params p;
-    skein_surface surf;
-    static double an[3 * 30], dr[3 * 30];
-    int i, nr, na;
-    skein_sim_params_default(&p);
-    p.fiber.nodes = 12;
-    p.fiber.motor_force = 0.05;
-    p.gmres_tol = 1e-9;
-    p.stepper.length_tol = 1e-3;
-    p.stepper.dt_max = 2.0;
+    skein_cell_params p;
+    int i;
+    skein_cell_params_default(&p);
+    p.sim.fiber.nodes = 12;
+    p.sim.fiber.motor_force = 0.05;
+    p.sim.gmres_tol = 1e-9;
+    p.sim.stepper.length_tol = 1e-3;
+    p.sim.stepper.dt_max = 2.0;
+    p.dt = 0.5;
+    p.radius = 2;
+    p.wall_nodes = 600;
+    p.count = 30;
+    p.min_spacing = 0.0;
+    p.perturbation = 0.0;
+    p.near = use_near ? &nearw : 0;
     if (legacy) {
-        p.fiber.time_order = 1;
-        p.time_tol = 0;
+        p.sim.fiber.time_order = 1;
+        p.sim.time_tol = 0;
     }
-    SKEIN_ASSERT_OK(skein_surface_ellipsoid(&surf, 2, 2, 2));
-    SKEIN_ASSERT_OK(skein_anchor_fibonacci(&surf, 30, 0.0, &anchors, &awork));
-    skein_test_interleave((size_t)30, anchors.x, anchors.y, anchors.z, an);
-    skein_test_interleave((size_t)30, anchors.nx, anchors.ny, anchors.nz, dr);
-    SKEIN_ASSERT_OK(skein_wall_ring_grid(600, &nr, &na));
-    SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 2.08, nr, na));
-    SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));
-    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, 30, an, dr, &geom, &wsolver, 0, 0, 0.5));
-    if (use_near)
-        SKEIN_ASSERT_OK(skein_sim_set_near_wall(&sim, &work, &nearw));
+    SKEIN_ASSERT_OK(skein_cell_init(c, &work, &p));
     for (i = 0; i < 30; i++) {
         double e[3] = {cos(2.1 * i), sin(2.1 * i), cos(0.9 * i)};
-        SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[i], &sim.set.disc, 1, 0.02, e));
+        SKEIN_ASSERT_OK(skein_fiber_add_mode(&c->sim.set.fiber[i], &c->sim.set.disc, 1, 0.02, e));
     }
-    SKEIN_ASSERT_OK(skein_sim_refresh_flow(&sim, &work));
+    SKEIN_ASSERT_OK(skein_sim_refresh_flow(&c->sim, &work.sim));
 }
 
-static void steps(skein_sim *s, int n)
+static void steps(skein_cell *c, int n)
 {
     int k, bad;
     for (k = 0; k < n; k++) {
-        skein_status st = skein_sim_step(s, &work, 1e9, &bad);
+        skein_status st = skein_cell_step(c, &work, 1e9, &bad);
         if (st != SKEIN_OK)
             fail_msg("step %d: %s (fiber %d)", k, skein_status_name(st), bad);
     }
@@ -90,79 +81,77 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n)
     return h;
 }
 
-/* Everything that evolves: fibers, time, dt, counters, the stored flow, and with the default
- * stepping the error controller's history (left out of the legacy hash, whose golden values
- * predate it and which never reads it). */
-static uint64_t hash_sim(const skein_sim *s)
+/* Everything that evolves, as the kernel serializes it (skein_cell_save walks the one field
+ * table of core/cell/cell_state.c: fibers, time, dt controller, counters, the stored flow). */
+static uint64_t hash_cell(const skein_cell *c)
 {
-    uint64_t h = 1469598103934665603ULL;
-    h = fnv(h, s->set.fiber, (size_t)s->set.count * sizeof(skein_fiber));
-    h = fnv(h, &s->set.t, sizeof s->set.t);
-    h = fnv(h, &s->set.dt, sizeof s->set.dt);
-    h = fnv(h, &s->set.steps, sizeof s->set.steps);
-    h = fnv(h, &s->set.rejected, sizeof s->set.rejected);
-    h = fnv(h, s->fx, s->nsrc * sizeof(double));
-    h = fnv(h, s->fy, s->nsrc * sizeof(double));
-    h = fnv(h, s->fz, s->nsrc * sizeof(double));
-    h = fnv(h, s->qx, geom.n * sizeof(double));
-    if (!legacy) {
-        h = fnv(h, s->w_prev2, (size_t)s->set.count * sizeof s->w_prev2[0]);
-        h = fnv(h, s->dt_prev2, (size_t)s->set.count * sizeof s->dt_prev2[0]);
-        h = fnv(h, &s->time_rejected, sizeof s->time_rejected);
-    }
-    return h;
+    size_t n = skein_cell_state_size(c);
+    if (n > sizeof state_buf)
+        fail_msg("state of %lu bytes does not fit the test's buffer", (unsigned long)n);
+    SKEIN_ASSERT_OK(skein_cell_save(c, state_buf, n));
+    return fnv(1469598103934665603ULL, state_buf, n);
 }
 
-/* Golden hashes by build flavour. Update deliberately (the test prints the new value).
- * Recorded for the legacy stepping only. */
+/* Golden hashes by build flavour. Update deliberately (the test prints the new value). */
 static uint64_t golden(void)
 {
-#if defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
-    const char *la = skein_build_info()->linalg;
-    if (legacy && !strcmp(la, "openblas"))
-        return 0xb9da0766876e8fb5ULL;
-    if (legacy && !strcmp(la, "reference"))
-        return 0x6d5fee1afdab8ebfULL;
+    /* The hash covers the bytes of skein_cell_save (header + field table) since the cell model
+     * moved into the kernel; the AVX-512 goldens of the former field list could not be
+     * recomputed (no AVX-512 machine at hand). The state itself did not change: the former
+     * field-list hash of this flavour, e9f8e15246d54d61, was reproduced from the kernel cell
+     * (again after the header dropped sizeof(skein_cell), which made the golden depend on
+     * struct sizes rather than on the state). */
+#if defined(__AVX2__) && !defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
+    if (legacy && !strcmp(skein_build_info()->linalg, "openblas"))
+        return 0x637653a4d683af06ULL;
 #endif
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
 }
 
-/* (a) 2 threads and (b) N/2 steps continued from a copy of the state struct (what a
- * checkpoint restores) give the straight 1-thread hash h1. */
+/* (a) and (b): 1 vs 2 threads, and N/2 steps + save/load into a fresh cell + N/2 steps. */
 static void same_with_threads_and_split(uint64_t h1, const char *what)
 {
     uint64_t h2, hr;
     if (skein_port_set_threads(2) == SKEIN_OK) {
-        setup();
-        steps(&sim, NSTEPS);
-        h2 = hash_sim(&sim);
+        setup(&cell);
+        steps(&cell, NSTEPS);
+        h2 = hash_cell(&cell);
         skein_port_set_threads(1);
         if (h2 != h1)
-            fail_msg("%s2 threads give %016llx, 1 thread %016llx", what, (unsigned long long)h2,
-                     (unsigned long long)h1);
+            fail_msg("%s2 threads give %016llx, 1 thread %016llx", what, (unsigned long long)h2, (unsigned long long)h1);
     }
-    setup();
-    steps(&sim, NSTEPS / 2);
-    memcpy(&copy, &sim, sizeof sim);
-    memset(&sim, 0xA5, sizeof sim); /* garbage in the original proves nothing else is read */
+    /* save, load into a second cell set up alike (what a checkpoint does), continue there;
+       garbage in the original proves nothing else is read */
+    setup(&cell);
+    steps(&cell, NSTEPS / 2);
+    {
+        size_t n = skein_cell_state_size(&cell);
+        SKEIN_ASSERT_OK(skein_cell_save(&cell, state_buf, n));
+        setup(&copy); /* a freshly set-up cell (a cell is not relocatable: its sim points at its wall) */
+        SKEIN_ASSERT_OK(skein_cell_load(&copy, state_buf, n));
+        SKEIN_ASSERT_OK(skein_sim_sync_near(&copy.sim, &work.sim)); /* what the host does after a load */
+        memset(&cell, 0xA5, sizeof cell);
+    }
     steps(&copy, NSTEPS - NSTEPS / 2);
-    hr = hash_sim(&copy);
+    hr = hash_cell(&copy);
     if (hr != h1)
         fail_msg("%ssplit run %016llx differs from straight run %016llx", what, (unsigned long long)hr,
                  (unsigned long long)h1);
 }
 
+/* Two steppings: the length_tol-only backward Euler rule (legacy) and the default (BDF2 with
+ * time_tol: its rejections and its history are part of what (a) and (b) check). */
 static void check_stepping(void)
 {
     uint64_t h1, g;
     skein_port_set_threads(1);
-    setup();
-    steps(&sim, NSTEPS);
-    h1 = hash_sim(&sim);
+    setup(&cell);
+    steps(&cell, NSTEPS);
+    h1 = hash_cell(&cell);
     printf("%s stepping: state hash after %d steps (t = %.6g, %ld rejected, %ld by time_tol): %016llx\n",
-           legacy ? "length_tol-only BE" : "default", NSTEPS, sim.set.t, sim.set.rejected, sim.time_rejected,
-           (unsigned long long)h1);
-    if (!legacy && sim.time_rejected == 0)
+           legacy ? "length_tol-only BE" : "default", NSTEPS, cell.sim.set.t, cell.sim.set.rejected,
+           cell.sim.time_rejected, (unsigned long long)h1);
+    if (!legacy && cell.sim.time_rejected == 0)
         fail_msg("the default stepping rejected no step by time_tol: the controller is not exercised");
     same_with_threads_and_split(h1, "");
     g = golden();
@@ -191,30 +180,27 @@ static void default_state_hash_is_reproducible(void **state)
 }
 
 /* Near-wall evaluation on ([periphery] near_wall = on): the same thread- and split-run
- * identity, a different trajectory than the plain path, and a stored flow that
- * skein_sim_sync_near rebuilds bit for bit (what a resumed run does after loading). */
+ * identities, the state differs from the plain one, and the near-wall grids that
+ * skein_sim_sync_near rebuilds leave the saved state bit for bit unchanged. */
 static void near_wall_hash_is_reproducible(void **state)
 {
-    static double tx[4] = {0.0, 1.9, -1.0, 0.3}, ty[4] = {0.0, 0.2, 1.6, -1.95};
-    static double tz[4] = {0.5, 0.3, 0.2, 0.1}, u1[12], u2[12];
-    uint64_t h1, hp;
+    uint64_t hp, h1, hs;
     (void)state;
     skein_port_set_threads(1);
-    setup();
-    steps(&sim, NSTEPS);
-    hp = hash_sim(&sim);
+    setup(&cell);
+    steps(&cell, NSTEPS);
+    hp = hash_cell(&cell);
     use_near = 1;
-    setup();
-    steps(&sim, NSTEPS);
-    h1 = hash_sim(&sim);
-    printf("near-wall state hash after %d steps (t = %.6g): %016llx (plain %016llx)\n", NSTEPS, sim.set.t,
+    setup(&cell);
+    steps(&cell, NSTEPS);
+    h1 = hash_cell(&cell);
+    printf("near-wall state hash after %d steps (t = %.6g): %016llx (plain %016llx)\n", NSTEPS, cell.sim.set.t,
            (unsigned long long)h1, (unsigned long long)hp);
     if (h1 == hp)
         fail_msg("near-wall and plain runs give the same state");
-    SKEIN_ASSERT_OK(skein_sim_flow(&sim, 4, tx, ty, tz, u1, u1 + 4, u1 + 8));
-    SKEIN_ASSERT_OK(skein_sim_sync_near(&sim, &work));
-    SKEIN_ASSERT_OK(skein_sim_flow(&sim, 4, tx, ty, tz, u2, u2 + 4, u2 + 8));
-    if (memcmp(u1, u2, sizeof u1) != 0)
+    SKEIN_ASSERT_OK(skein_sim_sync_near(&cell.sim, &work.sim));
+    hs = hash_cell(&cell);
+    if (hs != h1)
         fail_msg("the rebuilt near-wall stored flow differs from the stored one");
     same_with_threads_and_split(h1, "near-wall: ");
     use_near = 0;

@@ -33,6 +33,7 @@ static skein_anchors anchors;
 static void bed(double dt0, int adaptive, double time_tol)
 {
     skein_sim_params p;
+    skein_sim_def def;
     skein_surface surf;
     static double an[3 * NFIB], dr[3 * NFIB];
     int i, nr, na;
@@ -52,7 +53,15 @@ static void bed(double dt0, int adaptive, double time_tol)
     SKEIN_ASSERT_OK(skein_wall_ring_grid(400, &nr, &na));
     SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 3 * 1.04, nr, na));
     SKEIN_ASSERT_OK(skein_wall_setup(&wsolver, &geom, SKEIN_WALL_AUTO, 0, &wwork));
-    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &p, NFIB, an, dr, &geom, &wsolver, 0, 0, dt0));
+    skein_sim_def_default(&def);
+    def.params = p;
+    def.count = NFIB;
+    def.anchors = an;
+    def.dirs = dr;
+    def.wall = &geom;
+    def.wsolver = &wsolver;
+    def.dt0 = dt0;
+    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &def));
     for (i = 0; i < NFIB; i++) {
         double e[3] = {cos(1.3 * i), sin(1.3 * i), cos(0.7 * i)};
         SKEIN_ASSERT_OK(skein_fiber_add_mode(&sim.set.fiber[i], &sim.set.disc, 1, 0.05, e));

@@ -149,6 +149,9 @@ int skein_cfg_write(const skein_cfg *cfg, FILE *to);
 /* Print the key table (section, key, type, default, range, help) for `skein help config`. */
 void skein_cfg_print_keys(FILE *to);
 
+/* Key i of the table (its section and name); 0 past the end (tests walk every key). */
+int skein_cfg_key_at(size_t i, const char **section, const char **name);
+
 /* Line at which [section] key was set; the section header's line if the key was left at
  * its default (key NULL: the header); 0 if neither was in the file. */
 int skein_cfg_line(const skein_cfg *cfg, int section, const char *key);

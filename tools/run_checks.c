@@ -11,7 +11,7 @@
 #include "skein_wall.h"
 #include "profile.h"
 #include "run_checks.h"
-#include "wall_cfg.h"
+#include "cell_cfg.h"
 
 /* "FILE:LINE: " (no line when 0) then the message; returns 2 */
 static int refuse(const skein_cfg *cfg, int line, char *err, size_t errlen, const char *fmt, ...)
@@ -172,22 +172,6 @@ static int check_profile(const skein_cfg *cfg, char *err, size_t errlen)
 
 /* ---- fibers inside the wall ---------------------------------------------------------------- */
 
-/* The attachment surface of a surface of revolution as a (meridian, azimuth) map. */
-static void meridian_map(const skein_surface *s, double u, double v, double X[3], double Xu[3], double Xv[3])
-{
-    double x, r, dx, dr, c = cos(v), sn = sin(v);
-    skein_wall_meridian((const skein_wall_geom *)s->ctx, u, &x, &r, &dx, &dr);
-    X[0] = x;
-    X[1] = r * c;
-    X[2] = r * sn;
-    Xu[0] = dx;
-    Xu[1] = dr * c;
-    Xu[2] = dr * sn;
-    Xv[0] = 0.0;
-    Xv[1] = -r * sn;
-    Xv[2] = r * c;
-}
-
 typedef struct fit_scan {
     long bad, first;          /* fibers that leave the wall; index of the first */
     double first_s;           /* where the first one leaves (distance from its anchor) */
@@ -223,35 +207,15 @@ static void scan_fiber(fit_scan *f, long i, const skein_wall_geom *wall, const d
     f->longest = fmin(f->longest, s - L / (double)steps);
 }
 
-/* Anchors of [fibers] count on the attachment surface, as the fiber model places them.
- * Returns 0, 1 (no memory) or -1 (the placement itself fails: the model reports it). */
-static int place(const skein_cfg *cfg, skein_anchors *a, skein_wall_geom *attach, char *err, size_t errlen)
+/* Anchors of [fibers] count on the attachment surface: the kernel's placement itself.
+ * Returns 0, 1 (no memory) or -1 (the placement fails: the model reports it). */
+static int place(const skein_cell_params *p, skein_anchors *a, skein_wall_geom *attach)
 {
-    const skein_cfg_periphery *p = &cfg->periphery;
-    skein_surface surf;
-    skein_anchor_work *w;
+    skein_anchor_work *w = malloc(sizeof *w);
     skein_status st;
-    if (p->shape == SKEIN_CFG_SHAPE_SPHERE)
-        st = skein_surface_ellipsoid(&surf, p->radius, p->radius, p->radius);
-    else if (p->shape == SKEIN_CFG_SHAPE_SPHEROID || p->shape == SKEIN_CFG_SHAPE_ELLIPSOID)
-        st = skein_surface_ellipsoid(&surf, p->axes[0], p->axes[1], p->axes[2]);
-    else if (p->shape == SKEIN_CFG_SHAPE_REVOLUTION && skein_tool_wall_geometry(cfg, 1.0, attach, err, errlen) == 0) {
-        memset(&surf, 0, sizeof surf);
-        surf.map = meridian_map;
-        surf.ctx = attach;
-        surf.axisymmetric = 1;
-        st = SKEIN_OK;
-    } else
-        return -1;
-    if (st != SKEIN_OK)
-        return -1;
-    if (!(w = malloc(sizeof *w)))
+    if (!w)
         return 1;
-    if (cfg->fibers.placement == SKEIN_CFG_PLACE_RANDOM)
-        st = skein_anchor_random(&surf, (size_t)cfg->fibers.count, cfg->fibers.min_spacing, (uint64_t)cfg->run.seed,
-                                 0, a, w);
-    else
-        st = skein_anchor_fibonacci(&surf, (size_t)cfg->fibers.count, cfg->fibers.min_spacing, a, w);
+    st = skein_cell_anchors(p, attach, a, w, NULL);
     free(w);
     return st == SKEIN_OK ? 0 : -1;
 }
@@ -272,18 +236,22 @@ static int check_fibers(const skein_cfg *cfg, char *err, size_t errlen)
     const long steps = 4 * (cfg->fibers.nodes - 1);
     skein_wall_geom *wall = 0, *attach = 0;
     skein_anchors *an = 0;
+    skein_cell_params cp;
+    skein_tool_cell_inputs in;
     fit_scan f;
     long i;
     int rc = 0;
     if (cfg->periphery.shape == SKEIN_CFG_SHAPE_NONE || cfg->fibers.initial_state[0] ||
         (cfg->fibers.count == 0 && cfg->n_fiber == 0))
         return 0; /* free space, or shapes from a file */
+    memset(&in, 0, sizeof in);
     if (!(wall = malloc(sizeof *wall)) || !(attach = malloc(sizeof *attach)) || !(an = malloc(sizeof *an))) {
         snprintf(err, errlen, "out of memory for the fiber geometry checks");
         rc = 1;
         goto done;
     }
-    if (skein_tool_wall_geometry(cfg, cfg->periphery.offset, wall, err, errlen) != 0) {
+    if (skein_tool_cell_params(cfg, &cp, &in, err, errlen) != 0 ||
+        skein_cell_wall_geometry(&cp, cp.offset, wall, NULL) != SKEIN_OK) {
         err[0] = 0; /* the model reports a bad wall with its own message */
         goto done;
     }
@@ -305,7 +273,7 @@ static int check_fibers(const skein_cfg *cfg, char *err, size_t errlen)
         }
     }
     if (cfg->fibers.count > 0) {
-        int pr = place(cfg, an, attach, err, errlen);
+        int pr = place(&cp, an, attach);
         if (pr != 0) {
             if (pr < 0)
                 err[0] = 0; /* a placement that fails is the model's message */
@@ -325,6 +293,7 @@ static int check_fibers(const skein_cfg *cfg, char *err, size_t errlen)
         }
     }
 done:
+    skein_tool_cell_inputs_free(&in);
     free(wall);
     free(attach);
     free(an);
