@@ -11,9 +11,13 @@ TEST_PRESET ?= small
 OPT  ?= -O3 -march=native -fno-math-errno
 WARN := -std=c99 -pedantic -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
         -Wcast-qual -Wpointer-arith -Wvla -Werror
-# FMA contraction is fixed explicitly (gcc's ISO mode would otherwise turn it off): it is
-# part of the determinism contract, the same in every build of a preset.
-FPFLAGS := -ffp-contract=fast -fopenmp-simd
+# No FMA contraction: a fused a*b+c rounds once where the source rounds twice, and whether a
+# compiler fuses depends on the ISA (none without FMA, x86-64 baseline) and the compiler (gcc
+# and clang fuse different pairs), so contraction would make the bits depend on the build.
+# With it off and no -ffast-math, every operation and its order is fixed by the source
+# (part of the determinism contract, docs/architecture.md). -fopenmp-simd only lets the lane
+# loops of core/base/lanes.h vectorise; it enables no reassociation.
+FPFLAGS := -ffp-contract=off -fopenmp-simd
 
 ifeq ($(filter $(PRESET),small fine oocyte large),)
 $(error PRESET must be small, fine, oocyte or large (got '$(PRESET)'))
@@ -27,7 +31,7 @@ endif
 
 PRESET_DEF := -DSKEIN_PRESET_$(shell echo $(PRESET) | tr a-z A-Z)
 LA_NAME    := $(if $(filter ref,$(LA)),reference,openblas)
-DEFS := $(PRESET_DEF) -DSKEIN_PORT_NAME='"$(PORT)"' -DSKEIN_LA_NAME='"$(LA_NAME)"' -DSKEIN_FP_CONTRACT=1
+DEFS := $(PRESET_DEF) -DSKEIN_PORT_NAME='"$(PORT)"' -DSKEIN_LA_NAME='"$(LA_NAME)"' -DSKEIN_FP_CONTRACT=0
 # Include paths narrowed per layer: the kernel (core/, port/) sees only the public headers and
 # the port; host code (tools/) and tests see the tools' headers too.
 CORE_INC := -Iinclude -Iport

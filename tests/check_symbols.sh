@@ -1,6 +1,7 @@
 #!/bin/sh
 # Fails the build when libskein.a exports a symbol without the skein_ prefix, or when a
-# core/ object references an allocator, stdio output, exit, a clock, an RNG or the environment.
+# core/ object references an allocator, stdio output, exit, a clock, an RNG or the environment,
+# or a libm function whose result IEEE 754 does not fix (core/base/elem.h has the kernel's own).
 # usage: check_symbols.sh LIB CORE_OBJ_DIR
 lib=$1; core=$2; rc=0
 bad=$(nm -g --defined-only "$lib" 2>/dev/null | awk 'NF==3 && $2 ~ /[TDBRCGSV]/ {print $3}' | grep -v '^skein_' | sort -u)
@@ -10,11 +11,17 @@ if [ -n "$bad" ]; then
     rc=1
 fi
 forbidden='^(malloc|calloc|realloc|free|printf|fprintf|vprintf|vfprintf|puts|fputs|putchar|perror|exit|_exit|abort|rand|srand|random|drand48|time|clock|clock_gettime|gettimeofday|getenv|fopen|fwrite|fread)$'
+libm='^(exp|exp2|expm1|log|log2|log10|log1p|sin|cos|tan|sincos|asin|acos|atan|atan2|sinh|cosh|tanh|pow|cbrt|hypot|erf|erfc|tgamma|lgamma)$'
 for o in $(find "$core" -name "*.o"); do
     [ -f "$o" ] || continue
     hits=$(nm -u "$o" | awk '{print $NF}' | grep -E "$forbidden")
     if [ -n "$hits" ]; then
         echo "check_symbols: core object $o references forbidden functions: $(echo $hits)" >&2
+        rc=1
+    fi
+    hits=$(nm -u "$o" | awk '{print $NF}' | grep -E "$libm")
+    if [ -n "$hits" ]; then
+        echo "check_symbols: core object $o calls libm functions that differ between libms and CPUs: $(echo $hits) (use core/base/elem.h)" >&2
         rc=1
     fi
 done

@@ -127,6 +127,11 @@ fresh la; patch_ckpt "$d/la/checkpoint.skc" 128 16s otherblas
 expect2 "checkpoint of another linear-algebra build" "linear algebra 'otherblas'" "$SKEIN" run "$d/c.ini" -o "$d/la" --resume
 fresh port; patch_ckpt "$d/port/checkpoint.skc" 112 16s otherport
 expect2 "checkpoint of another port" "port 'otherport'" "$SKEIN" run "$d/c.ini" -o "$d/port" --resume
+# the posix and null ports round alike: a checkpoint recording the other one resumes exactly
+other=null; "$SKEIN" info 2>/dev/null | grep -q "^port  *null" && other=posix
+fresh xport; patch_ckpt "$d/xport/checkpoint.skc" 112 16s "$other"
+run "$d/c.ini" -o "$d/xport" --resume || fail "resume of a checkpoint from the $other port refused"
+same_run "$d/xport" "resume across the posix and null ports"
 sed 's/t_final = 40/t_final = 10/' "$d/c.ini" > "$d/short.ini"
 expect2 "t_final below the checkpoint" "beyond t_final = 10" "$SKEIN" run "$d/short.ini" -o "$d/half" --resume
 # every refusal left the directory resumable: the undamaged copy still completes exactly

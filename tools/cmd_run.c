@@ -374,6 +374,21 @@ static int say(run_ctx *r, int code, const char *fmt, ...)
     return code;
 }
 
+/* Ports whose results are bit-identical (the port only splits index ranges; every output
+ * element depends on its own index: skein_port.h), so a checkpoint of one resumes exactly on
+ * the other. tests/cli_adversarial.sh and .ci/run check it. */
+static int same_rounding(const char *port_there, const char *port_here)
+{
+    static const char *const exact[] = {"posix", "null"};
+    int there = 0, here = 0;
+    size_t i;
+    for (i = 0; i < sizeof exact / sizeof exact[0]; i++) {
+        there |= strcmp(port_there, exact[i]) == 0;
+        here |= strcmp(port_here, exact[i]) == 0;
+    }
+    return strcmp(port_there, port_here) == 0 || (there && here);
+}
+
 /* The checkpoint header against this build, config and model (before its state is loaded). */
 static int check_identity(run_ctx *r, const skein_tool_ckpt_info *info)
 {
@@ -381,11 +396,12 @@ static int check_identity(run_ctx *r, const skein_tool_ckpt_info *info)
     if (strcmp(info->model, r->ops->name) != 0)
         return say(r, SKEIN_EXIT_USAGE, "%s: checkpoint of model '%s', this config runs '%s'", r->ckpt_path,
                    info->model, r->ops->name);
-    if (strcmp(info->port, b->port) != 0 || strcmp(info->linalg, b->linalg) != 0)
+    if (!same_rounding(info->port, b->port) || strcmp(info->linalg, b->linalg) != 0)
         return say(r, SKEIN_EXIT_USAGE,
                    "%s: checkpoint of a build with port '%s' and linear algebra '%s', this build has '%s' and '%s'; "
                    "their rounding differs, so a resumed run would follow neither build's trajectory: resume with "
-                   "the build that wrote it", r->ckpt_path, info->port, info->linalg, b->port, b->linalg);
+                   "a build of the same linear algebra (posix and null ports, gcc or clang, any -march agree)",
+                   r->ckpt_path, info->port, info->linalg, b->port, b->linalg);
     if (info->config_hash != r->config_hash)
         return say(r, SKEIN_EXIT_USAGE,
                    "%s: the configuration changed in a way that affects the physics since this checkpoint "

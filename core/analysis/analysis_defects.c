@@ -4,6 +4,7 @@
 #include "skein_analysis.h"
 #include "skein_flowfit.h"
 #include "analysis_internal.h"
+#include "../base/elem.h"
 
 #define PI_ 3.14159265358979323846
 #define CAND_MAX 64
@@ -140,13 +141,13 @@ skein_status skein_analysis_winding(const skein_analysis_grid *g, size_t n, cons
     chart_init(&c, g, n, pos, pv, x0);
     for (k = 0; k <= LOOP_POINTS; k++) {
         double a = 2 * PI_ * (k % LOOP_POINTS) / LOOP_POINTS, x[3], p[3], p1, p2, ang;
-        chart_point(&c, r * cos(a), r * sin(a), x);
+        chart_point(&c, r * skein_cos(a), r * skein_sin(a), x);
         skein_analysis_field_eval(g, n, pos, pv, x, p);
         p1 = p[0] * c.t1[0] + p[1] * c.t1[1] + p[2] * c.t1[2];
         p2 = p[0] * c.t2[0] + p[1] * c.t2[1] + p[2] * c.t2[2];
         if (p1 == 0 && p2 == 0)
             return SKEIN_ERR_GEOMETRY;
-        ang = atan2(p2, p1);
+        ang = skein_atan2(p2, p1);
         if (k > 0) {
             double d = ang - prev;
             while (d > PI_)

@@ -3,6 +3,7 @@
  * from equispaced positions that the paper's codes used. Also the per-fiber polarity. */
 #include <math.h>
 #include "skein_analysis.h"
+#include "../base/elem.h"
 
 #define PI_ 3.14159265358979323846
 
@@ -158,7 +159,7 @@ skein_status skein_analysis_curve_energy_cheb(const double *pts, int m, double l
         return SKEIN_ERR_LIMIT;
     for (j = 0; j < m; j++) {
         th[j] = PI_ * j / nn;
-        x[j] = cos(th[j]);
+        x[j] = skein_cos(th[j]);
     }
     /* Clenshaw-Curtis weights (Trefethen's clencurt.m) */
     for (j = 0; j < m; j++) {
@@ -170,11 +171,11 @@ skein_status skein_analysis_curve_energy_cheb(const double *pts, int m, double l
             double v = 1;
             if (nn % 2 == 0) {
                 for (k = 1; k < nn / 2; k++)
-                    v -= 2 * cos(2 * k * th[j]) / (4.0 * k * k - 1);
-                v -= cos(nn * th[j]) / ((double)nn * nn - 1);
+                    v -= 2 * skein_cos(2 * k * th[j]) / (4.0 * k * k - 1);
+                v -= skein_cos(nn * th[j]) / ((double)nn * nn - 1);
             } else {
                 for (k = 1; k <= (nn - 1) / 2; k++)
-                    v -= 2 * cos(2 * k * th[j]) / (4.0 * k * k - 1);
+                    v -= 2 * skein_cos(2 * k * th[j]) / (4.0 * k * k - 1);
             }
             w[j] = 2 * v / nn;
         }

@@ -3,6 +3,7 @@
 #include <math.h>
 #include "skein_analysis.h"
 #include "analysis_internal.h"
+#include "../base/elem.h"
 
 #define PI_ 3.14159265358979323846
 
@@ -30,7 +31,7 @@ void skein_analysis_ellipsoid_project(const double axes[3], const double x[3], d
 
 double skein_analysis_spheroid_area(double a, double b)
 {
-    /* prolate (a > b): 2 pi b^2 (1 + a asin(e) / (b e)), e^2 = 1 - b^2/a^2; oblate (a < b):
+    /* prolate (a > b): 2 pi b^2 (1 + a skein_asin(e) / (b e)), e^2 = 1 - b^2/a^2; oblate (a < b):
        2 pi b^2 (1 + (a^2 / (b^2 e)) atanh(e)), e^2 = 1 - a^2/b^2; the series near e = 0 avoids
        the 0/0 (relative error < 1e-16 for e < 1e-4) */
     double e;
@@ -40,7 +41,7 @@ double skein_analysis_spheroid_area(double a, double b)
         e = sqrt(1 - (b * b) / (a * a));
         if (e < 1e-4)
             return 2 * PI_ * b * b * (1 + (a / b) * (1 + e * e / 6 + 3 * e * e * e * e / 40));
-        return 2 * PI_ * b * b * (1 + a * asin(e) / (b * e));
+        return 2 * PI_ * b * b * (1 + a * skein_asin(e) / (b * e));
     }
     e = sqrt(1 - (a * a) / (b * b));
     if (e < 1e-4)
@@ -76,10 +77,10 @@ skein_status skein_analysis_grid_init(skein_analysis_grid *g, const double axes[
     g->dtheta = PI_ / n_theta;
     g->dphi = 2 * PI_ / n_phi;
     for (i = 0; i < n_theta; i++) {
-        double th = (i + 0.5) * g->dtheta, st = sin(th), ct = cos(th);
+        double th = (i + 0.5) * g->dtheta, st = skein_sin(th), ct = skein_cos(th);
         for (j = 0; j < n_phi; j++) {
             int c = i * n_phi + j;
-            double ph = j * g->dphi, sp = sin(ph), cp = cos(ph);
+            double ph = j * g->dphi, sp = skein_sin(ph), cp = skein_cos(ph);
             double xt[3], xp[3], cr[3];
             g->x[c][0] = axes[0] * ct;
             g->x[c][1] = axes[1] * st * cp;
@@ -134,7 +135,7 @@ skein_status skein_analysis_field_at(const skein_analysis_grid *g, size_t n, con
         double q = (dx * dx + dy * dy + dz * dz) * inv2, w;
         if (q > KERNEL_CUTOFF2)
             continue;
-        w = exp(-0.5 * q);
+        w = skein_exp(-0.5 * q);
         wsum += w;
         for (k = 0; k < 3; k++)
             acc[k] += w * pv[3 * i + k];
@@ -157,8 +158,8 @@ void skein_analysis_param_of(const skein_analysis_grid *g, const double x[3], do
         cx = 1;
     if (cx < -1)
         cx = -1;
-    *theta = acos(cx);
-    ph = atan2(x[2] / g->axes[2], x[1] / g->axes[1]);
+    *theta = skein_acos(cx);
+    ph = skein_atan2(x[2] / g->axes[2], x[1] / g->axes[1]);
     if (ph < 0)
         ph += 2 * PI_;
     *phi = ph;

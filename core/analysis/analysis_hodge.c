@@ -5,22 +5,23 @@
 #include <math.h>
 #include "skein_analysis.h"
 #include "analysis_internal.h"
+#include "../base/elem.h"
 
 /* |X_theta| and |X_phi| of the spheroid X = (a cos t, b sin t cos p, b sin t sin p) */
 static double h_theta(const skein_analysis_grid *g, double t)
 {
-    double s = sin(t), c = cos(t);
+    double s = skein_sin(t), c = skein_cos(t);
     return sqrt(g->axes[0] * g->axes[0] * s * s + g->axes[1] * g->axes[1] * c * c);
 }
 static double h_phi(const skein_analysis_grid *g, double t)
 {
-    return g->axes[1] * fabs(sin(t));
+    return g->axes[1] * fabs(skein_sin(t));
 }
 
 static void point_at(const skein_analysis_grid *g, double t, double p, double x[3], double xt[3],
                      double xp[3])
 {
-    double st = sin(t), ct = cos(t), sp = sin(p), cp = cos(p);
+    double st = skein_sin(t), ct = skein_cos(t), sp = skein_sin(p), cp = skein_cos(p);
     x[0] = g->axes[0] * ct;
     x[1] = g->axes[1] * st * cp;
     x[2] = g->axes[2] * st * sp;

@@ -3,13 +3,14 @@
  * equal-area map, each fiber rotated rigidly so its base is clamped along the new normal. */
 #include <math.h>
 #include "skein_analysis.h"
+#include "../base/elem.h"
 
 #define PI_ 3.14159265358979323846
 
 /* int_{w0}^{w1} sqrt(1 - w^2) dw */
 static double semicircle(double w0, double w1)
 {
-    return 0.5 * (w1 * sqrt(1 - w1 * w1) + asin(w1) - w0 * sqrt(1 - w0 * w0) - asin(w0));
+    return 0.5 * (w1 * sqrt(1 - w1 * w1) + skein_asin(w1) - w0 * sqrt(1 - w0 * w0) - skein_asin(w0));
 }
 
 double skein_analysis_spheroid_cap_area(double a, double b, double x)
@@ -29,7 +30,7 @@ double skein_analysis_spheroid_cap_area(double a, double b, double x)
 
 skein_status skein_analysis_spheroid_equal_area(double r, double aspect, double *a, double *b)
 {
-    double target = 4 * PI_ * r * r, bb = r / pow(aspect, 1.0 / 3.0);
+    double target = 4 * PI_ * r * r, bb = r / skein_pow(aspect, 1.0 / 3.0);
     int it;
     if (!a || !b || !(r > 0) || !(aspect >= 1))
         return SKEIN_ERR_ARG;
@@ -181,12 +182,12 @@ skein_status skein_analysis_perturb_fiber(const skein_fiber *in, int nodes, cons
     cap = 0.5 * (1 - x[0] / rad) * skein_analysis_spheroid_cap_area(axes[0], axes[1], -axes[0]);
     xn = x_of_cap(axes[0], axes[1], cap);
     rr = axes[1] * sqrt(fmax(0.0, 1 - xn * xn / (axes[0] * axes[0])));
-    az = atan2(x[2], x[1]);
+    az = skein_atan2(x[2], x[1]);
     if (x[1] == 0 && x[2] == 0)
         az = 0;
     na[0] = xn;
-    na[1] = rr * cos(az);
-    na[2] = rr * sin(az);
+    na[1] = rr * skein_cos(az);
+    na[2] = rr * skein_sin(az);
     /* inward normal: -grad (x^2/a^2 + (y^2 + z^2)/b^2) */
     nn[0] = -na[0] / (axes[0] * axes[0]);
     nn[1] = -na[1] / (axes[1] * axes[1]);

@@ -3,6 +3,7 @@
 #include <math.h>
 #include "skein_analysis.h"
 #include "skein_la.h"
+#include "../base/elem.h"
 
 void skein_analysis_slab_params_default(skein_analysis_slab_params *p)
 {
@@ -105,7 +106,7 @@ static double rss_of(size_t n, const double *t, const double *y, const double q[
     double s = 0;
     size_t i;
     for (i = 0; i < n; i++) {
-        double r = y[i] - (q[0] * exp(-q[1] * t[i]) + (np == 3 ? q[2] : 0));
+        double r = y[i] - (q[0] * skein_exp(-q[1] * t[i]) + (np == 3 ? q[2] : 0));
         s += r * r;
     }
     return s;
@@ -122,7 +123,7 @@ static void normal_eq(size_t n, const double *t, const double *y, const double q
     for (a = 0; a < 3; a++)
         jtr[a] = 0;
     for (i = 0; i < n; i++) {
-        double ex = exp(-q[1] * t[i]), jr[3], r;
+        double ex = skein_exp(-q[1] * t[i]), jr[3], r;
         jr[0] = ex;
         jr[1] = -q[0] * t[i] * ex;
         jr[2] = 1;
@@ -160,14 +161,14 @@ skein_status skein_analysis_exp_fit(size_t n, const double *t, const double *y, 
         double st = 0, sl = 0, stt = 0, stl = 0, c = 0, den;
         for (i = 0; i < n; i++)
             if (y[i] - q[2] > 0) {
-                double l = log(y[i] - q[2]);
+                double l = skein_log(y[i] - q[2]);
                 st += t[i]; sl += l; stt += t[i] * t[i]; stl += t[i] * l; c += 1;
             }
         den = c * stt - st * st;
         if (c >= 2 && den > 0) {
             double slope = (c * stl - st * sl) / den;
             q[1] = -slope;
-            q[0] = exp((sl - slope * st) / c);
+            q[0] = skein_exp((sl - slope * st) / c);
         }
         if (!(q[1] > 0) || !isfinite(q[0])) {
             q[1] = 1.0 / (tmax - tmin);

@@ -1,6 +1,7 @@
 /* Gauss-Legendre nodes and weights, shared by the wall geometry and the carpet quadrature. */
 #include <math.h>
 #include "skein_quad.h"
+#include "elem.h"
 
 skein_status skein_quad_gauss_legendre(int n, double *x, double *w)
 {
@@ -16,7 +17,7 @@ skein_status skein_quad_gauss_legendre(int n, double *x, double *w)
     for (i = 0; i < (n + 1) / 2; i++) {
         /* Tricomi's initial guess is close enough for Newton to converge in a few steps
          * for every n in range; iterate a fixed count past convergence for reproducibility. */
-        double z = cos(pi * (i + 0.75) / (n + 0.5)), dp = 1.0;
+        double z = skein_cos(pi * (i + 0.75) / (n + 0.5)), dp = 1.0;
         for (it = 0; it < 100; it++) {
             double p0 = 1.0, p1 = z, dz;
             for (k = 2; k <= n; k++) {

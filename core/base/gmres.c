@@ -3,6 +3,8 @@
 #include <math.h>
 #include <string.h>
 #include "skein_gmres.h"
+#include "lanes.h"
+#include "elem.h"
 
 #define M_RST SKEIN_GMRES_RESTART
 
@@ -13,14 +15,20 @@ size_t skein_gmres_work_doubles(size_t n)
 
 double skein_gmres_dot(size_t n, const double *a, const double *b)
 {
-    /* The simd reduction splits into lanes fixed by the compile-time vector width, never
-       by threads: the same binary always gives the same bits. */
-    double s = 0.0;
-    size_t i;
-#pragma omp simd reduction(+ : s)
-    for (i = 0; i < n; i++)
-        s += a[i] * b[i];
-    return s;
+    /* Fixed partial sums (lanes.h): the same bits for any thread count, vector width and
+       compiler. */
+    double p[SKEIN_LANES];
+    size_t i = 0;
+    int k;
+    skein_lanes_zero(p);
+    for (; i + SKEIN_LANES <= n; i += SKEIN_LANES) {
+#pragma omp simd
+        for (k = 0; k < SKEIN_LANES; k++)
+            p[k] += a[i + (size_t)k] * b[i + (size_t)k];
+    }
+    for (k = 0; i + (size_t)k < n; k++)
+        p[k] += a[i + (size_t)k] * b[i + (size_t)k];
+    return skein_lanes_total(p);
 }
 
 double skein_gmres_norm(size_t n, const double *a)
@@ -132,7 +140,7 @@ skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, 
                 h[j + 1] = -sn[j] * h[j] + cs[j] * h[j + 1];
                 h[j] = t;
             }
-            t = hypot(h[k], h[k + 1]);
+            t = skein_hypot(h[k], h[k + 1]);
             if (t == 0.0) {
                 cs[k] = 1.0;
                 sn[k] = 0.0;

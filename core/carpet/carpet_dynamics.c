@@ -4,6 +4,7 @@
 #include <string.h>
 #include "skein_carpet.h"
 #include "skein_stokes.h"
+#include "../base/elem.h"
 
 #define PI_ 3.14159265358979323846
 
@@ -184,7 +185,7 @@ skein_status skein_carpet_observe(skein_carpet *c, skein_carpet_work *ws, skein_
     for (i = 0; i < 3; i++)
         o->omega[i] = c->inertia_inv[3 * i] * L[0] + c->inertia_inv[3 * i + 1] * L[1] + c->inertia_inv[3 * i + 2] * L[2];
     om = sqrt(o->omega[0] * o->omega[0] + o->omega[1] * o->omega[1] + o->omega[2] * o->omega[2]);
-    o->phi_deg = om > 0 ? acos(fmin(1.0, fabs(o->omega[0]) / om)) * 180.0 / PI_ : NAN;
+    o->phi_deg = om > 0 ? skein_acos(fmin(1.0, fabs(o->omega[0]) / om)) * 180.0 / PI_ : NAN;
     o->max_speed = sqrt(umax);
     o->kinetic_energy = 0.5 * u2;
     rig = o->omega[0] * L[0] + o->omega[1] * L[1] + o->omega[2] * L[2]; /* Omega.I.Omega */

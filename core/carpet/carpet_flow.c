@@ -5,6 +5,7 @@
 #include <string.h>
 #include "skein_carpet.h"
 #include "skein_la.h"
+#include "../base/lanes.h"
 #include "skein_port.h"
 #include "skein_stokes.h"
 
@@ -99,32 +100,46 @@ typedef struct grad_ctx {
 
 /* g += (d . grad) u for u = sum G(x - y) F:
  *   8 pi mu (d.grad) u = [-(r.d) F + d (r.F) + r (F.d)] / r^3 - 3 r (r.d)(r.F) / r^5. */
+/* Source j into lane k of the target's partial sums (core/base/lanes.h). */
+static inline void grad_pair(const grad_ctx *g, const double *t, const double *e, size_t j, int k,
+                             double *ax, double *ay, double *az)
+{
+    const double fx = g->fx[j], fy = g->fy[j], fz = g->fz[j];
+    double rx = t[0] - g->sx[j], ry = t[1] - g->sy[j], rz = t[2] - g->sz[j];
+    double r2 = rx * rx + ry * ry + rz * rz;
+    double ri = r2 > 0.0 ? 1.0 / sqrt(r2) : 0.0;
+    double r3 = ri * ri * ri, r5 = r3 * ri * ri;
+    double rd = rx * e[0] + ry * e[1] + rz * e[2], rf = rx * fx + ry * fy + rz * fz;
+    double fd = fx * e[0] + fy * e[1] + fz * e[2];
+    double c3 = 3.0 * rd * rf * r5;
+    ax[k] += (-rd * fx + e[0] * rf + rx * fd) * r3 - rx * c3;
+    ay[k] += (-rd * fy + e[1] * rf + ry * fd) * r3 - ry * c3;
+    az[k] += (-rd * fz + e[2] * rf + rz * fd) * r3 - rz * c3;
+}
+
 static void grad_range(void *vctx, size_t b, size_t e, int worker)
 {
     const grad_ctx *g = (const grad_ctx *)vctx;
     size_t i, j;
+    int k;
     (void)worker;
     for (i = b; i < e; i++) {
-        const double x = g->tx[i], y = g->ty[i], z = g->tz[i];
-        const double ex = g->dx[i], ey = g->dy[i], ez = g->dz[i];
-        double ax = 0.0, ay = 0.0, az = 0.0;
-        const double *sx = g->sx, *sy = g->sy, *sz = g->sz, *fx = g->fx, *fy = g->fy, *fz = g->fz;
-#pragma omp simd reduction(+ : ax, ay, az)
-        for (j = 0; j < g->ns; j++) {
-            double rx = x - sx[j], ry = y - sy[j], rz = z - sz[j];
-            double r2 = rx * rx + ry * ry + rz * rz;
-            double ri = r2 > 0.0 ? 1.0 / sqrt(r2) : 0.0;
-            double r3 = ri * ri * ri, r5 = r3 * ri * ri;
-            double rd = rx * ex + ry * ey + rz * ez, rf = rx * fx[j] + ry * fy[j] + rz * fz[j];
-            double fd = fx[j] * ex + fy[j] * ey + fz[j] * ez;
-            double c3 = 3.0 * rd * rf * r5;
-            ax += (-rd * fx[j] + ex * rf + rx * fd) * r3 - rx * c3;
-            ay += (-rd * fy[j] + ey * rf + ry * fd) * r3 - ry * c3;
-            az += (-rd * fz[j] + ez * rf + rz * fd) * r3 - rz * c3;
+        const double t[3] = {g->tx[i], g->ty[i], g->tz[i]};
+        const double d[3] = {g->dx[i], g->dy[i], g->dz[i]};
+        double ax[SKEIN_LANES], ay[SKEIN_LANES], az[SKEIN_LANES];
+        skein_lanes_zero(ax);
+        skein_lanes_zero(ay);
+        skein_lanes_zero(az);
+        for (j = 0; j + SKEIN_LANES <= g->ns; j += SKEIN_LANES) {
+#pragma omp simd
+            for (k = 0; k < SKEIN_LANES; k++)
+                grad_pair(g, t, d, j + (size_t)k, k, ax, ay, az);
         }
-        g->gx[i] += g->k8 * ax;
-        g->gy[i] += g->k8 * ay;
-        g->gz[i] += g->k8 * az;
+        for (k = 0; j + (size_t)k < g->ns; k++)
+            grad_pair(g, t, d, j + (size_t)k, k, ax, ay, az);
+        g->gx[i] += g->k8 * skein_lanes_total(ax);
+        g->gy[i] += g->k8 * skein_lanes_total(ay);
+        g->gz[i] += g->k8 * skein_lanes_total(az);
     }
 }
 

@@ -5,6 +5,7 @@
 #include "skein_carpet.h"
 #include "skein_la.h"
 #include "skein_port.h"
+#include "../base/elem.h"
 
 #define PI_ 3.14159265358979323846
 
@@ -151,7 +152,7 @@ static skein_status build_interior(skein_carpet *c)
             double cs = ct[i], sn = sqrt(1.0 - cs * cs);
             for (j = 0; j < np; j++) {
                 double ph = 2.0 * PI_ * j / np;
-                double x = r * a * cs, y = r * b * sn * cos(ph), z = r * cc * sn * sin(ph);
+                double x = r * a * cs, y = r * b * sn * skein_cos(ph), z = r * cc * sn * skein_sin(ph);
                 double w = wr * wt[i] * 2.0 * PI_ / np;
                 if (p->has_nucleus) {
                     double dx = x - p->nucleus_center[0], dy = y - p->nucleus_center[1],
@@ -240,8 +241,8 @@ static skein_status build_fine(skein_carpet *c)
             c->lag_odd[(size_t)i * c->nt + j] = c->lag_even[(size_t)i * c->nt + j] * sf / sqrt(1.0 - ct[j] * ct[j]);
     }
     for (k = 0; k < c->nfp; k++) {
-        c->ctab[k] = cos(2.0 * PI_ * k / c->nfp);
-        c->stab[k] = sin(2.0 * PI_ * k / c->nfp);
+        c->ctab[k] = skein_cos(2.0 * PI_ * k / c->nfp);
+        c->stab[k] = skein_sin(2.0 * PI_ * k / c->nfp);
     }
     return SKEIN_OK;
 }
@@ -405,8 +406,8 @@ skein_status skein_carpet_set_polarity(skein_carpet *c, int kind, double perturb
     {
         /* random axis of the smooth part of the 'normal' perturbation */
         double u = 2.0 * lcg01(&s) - 1.0, ph = 2.0 * PI_ * lcg01(&s), r = sqrt(1.0 - u * u);
-        ax[0] = r * cos(ph);
-        ax[1] = r * sin(ph);
+        ax[0] = r * skein_cos(ph);
+        ax[1] = r * skein_sin(ph);
         ax[2] = u;
     }
     for (i = 0; i < c->nw; i++) {
@@ -430,8 +431,8 @@ skein_status skein_carpet_set_polarity(skein_carpet *c, int kind, double perturb
             vz = nz + perturbation * tz;
         } else if (kind == SKEIN_CARPET_INIT_RANDOM) {
             double u = 2.0 * lcg01(&s) - 1.0, ph = 2.0 * PI_ * lcg01(&s), r = sqrt(1.0 - u * u);
-            vx = r * cos(ph);
-            vy = r * sin(ph);
+            vx = r * skein_cos(ph);
+            vy = r * skein_sin(ph);
             vz = u;
             if (vx * nx + vy * ny + vz * nz < 0) {
                 vx = -vx;
@@ -471,7 +472,7 @@ double skein_carpet_toroidal_rate(const skein_carpet_params *p, int l)
         return NAN;
     R = p->axes[0];
     s = R - p->offset;
-    return p->density * (p->activity - p->chi * p->restoring) * pow(s / R, l + 2) / p->viscosity - p->restoring;
+    return p->density * (p->activity - p->chi * p->restoring) * skein_pow(s / R, l + 2) / p->viscosity - p->restoring;
 }
 
 double skein_carpet_threshold_activity(const skein_carpet_params *p)
@@ -481,5 +482,5 @@ double skein_carpet_threshold_activity(const skein_carpet_params *p)
         return NAN;
     R = p->axes[0];
     s = R - p->offset;
-    return p->restoring * (p->viscosity * pow(R / s, 3) / p->density + p->chi);
+    return p->restoring * (p->viscosity * skein_pow(R / s, 3) / p->density + p->chi);
 }

@@ -4,6 +4,7 @@
  * cos t times the trapezoidal rule in p is spectrally accurate for it. */
 #include <math.h>
 #include "skein_carpet.h"
+#include "../base/elem.h"
 
 
 skein_status skein_quad_ring_ellipsoid(const double axes[3], const double center[3], int nt, int np,
@@ -34,7 +35,7 @@ skein_status skein_quad_ring_ellipsoid(const double axes[3], const double center
     for (i = 0; i < nt; i++) {
         double cs = ct[i], sn = sqrt(1.0 - cs * cs);
         for (j = 0; j < np; j++) {
-            double p = 2.0 * pi * j / np, cp = cos(p), sp = sin(p);
+            double p = 2.0 * pi * j / np, cp = skein_cos(p), sp = skein_sin(p);
             double X = a * cs, Y = b * sn * cp, Z = c * sn * sp;
             /* (X_t x X_p) / sin t: outward, its length is the Jacobian of d(cos t) dp. */
             double gx = b * c * cs, gy = a * c * sn * cp, gz = a * b * sn * sp;
@@ -114,8 +115,8 @@ skein_status skein_quad_ring_filter(int nt, int np, int lmax, double *v, double 
     if (s != SKEIN_OK)
         return s;
     for (j = 0; j < np; j++) {
-        ct[j] = cos(2.0 * pi * j / np);
-        st_[j] = sin(2.0 * pi * j / np);
+        ct[j] = skein_cos(2.0 * pi * j / np);
+        st_[j] = skein_sin(2.0 * pi * j / np);
     }
     for (i = 0; i < nt; i++)
         for (m = 0; m < nh; m++) {

@@ -1,5 +1,6 @@
 #include <math.h>
 #include "skein_flowfit.h"
+#include "../base/elem.h"
 
 double skein_axis_angle_deg(const double v[3])
 {
@@ -7,7 +8,7 @@ double skein_axis_angle_deg(const double v[3])
     if (!(n > 0))
         return NAN;
     c = fabs(v[0]) / n;
-    return 57.295779513082320876798154814105 * acos(c > 1 ? 1 : c);
+    return 57.295779513082320876798154814105 * skein_acos(c > 1 ? 1 : c);
 }
 
 /* Solve the symmetric 3x3 system by Cramer's rule (I is positive definite here). */

@@ -2,6 +2,7 @@
 #include <math.h>
 #include "skein_anchor.h"
 #include "skein_rng.h"
+#include "../base/elem.h"
 
 #define NU SKEIN_ANCHOR_TABLE_U
 #define NV SKEIN_ANCHOR_TABLE_V
@@ -12,7 +13,7 @@ static void ellipsoid_map(const skein_surface *s, double u, double v, double X[3
                           double Xv[3])
 {
     double a = s->axes[0], b = s->axes[1], c = s->axes[2];
-    double t = u * 3.14159265358979323846, st = sin(t), ct = cos(t), sv = sin(v), cv = cos(v);
+    double t = u * 3.14159265358979323846, st = skein_sin(t), ct = skein_cos(t), sv = skein_sin(v), cv = skein_cos(v);
     X[0] = a * ct;
     X[1] = b * st * cv;
     X[2] = c * st * sv;

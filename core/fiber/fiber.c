@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "skein_fiber.h"
+#include "../base/elem.h"
 
 static const double PI_ = 3.14159265358979323846;
 
@@ -31,7 +32,7 @@ skein_status skein_fiber_params_check(const skein_fiber_params *p)
         !isfinite(p->motor_force))
         return SKEIN_ERR_ARG;
     /* c = ln(e eps^2) must be negative for positive drag */
-    if (!(p->radius > 0) || !(log(exp(1.0) * (p->radius / p->length) * (p->radius / p->length)) < 0))
+    if (!(p->radius > 0) || !(skein_log(skein_exp(1.0) * (p->radius / p->length) * (p->radius / p->length)) < 0))
         return SKEIN_ERR_ARG;
     for (k = 0; k < 3; k++)
         if (!isfinite(p->body_force[k]) || !isfinite(p->tip_force[k]))
@@ -48,7 +49,7 @@ skein_status skein_fiber_params_check(const skein_fiber_params *p)
 void skein_fiber_mobility_coeffs(const skein_fiber_params *p, double *perp, double *par)
 {
     double eps = p->radius / p->length;
-    double c = log(exp(1.0) * eps * eps);
+    double c = skein_log(skein_exp(1.0) * eps * eps);
     double k = 1.0 / (8.0 * PI_ * p->viscosity);
     if (p->mobility == SKEIN_FIBER_MOB_LEADING) {
         *perp = -c * k;       /* 1 / eta */
@@ -87,9 +88,9 @@ double skein_fiber_beam_root(int k)
         return NAN;
     /* cos b cosh b = -1  <=>  g(b) = cos b + 1 / cosh b = 0 */
     for (it = 0; it < 50; it++) {
-        double ch = cosh(b);
-        double g = cos(b) + 1.0 / ch;
-        double dg = -sin(b) - sinh(b) / (ch * ch);
+        double ch = skein_cosh(b);
+        double g = skein_cos(b) + 1.0 / ch;
+        double dg = -skein_sin(b) - skein_sinh(b) / (ch * ch);
         double db = g / dg;
         b -= db;
         if (fabs(db) < 1e-15 * b)
@@ -101,11 +102,11 @@ double skein_fiber_beam_root(int k)
 /* Clamped-free mode shape at x = beta s, written without the cosh - sinh cancellation. */
 static double beam_mode(double bk, double x)
 {
-    double den = sinh(bk) + sin(bk);
-    double sig = (cosh(bk) + cos(bk)) / den;
-    double one_minus = (-exp(-bk) + sin(bk) - cos(bk)) / den; /* 1 - sig */
-    double hyper = 0.5 * (one_minus * exp(x) + (1.0 + sig) * exp(-x)); /* cosh x - sig sinh x */
-    return hyper - cos(x) + sig * sin(x);
+    double den = skein_sinh(bk) + skein_sin(bk);
+    double sig = (skein_cosh(bk) + skein_cos(bk)) / den;
+    double one_minus = (-skein_exp(-bk) + skein_sin(bk) - skein_cos(bk)) / den; /* 1 - sig */
+    double hyper = 0.5 * (one_minus * skein_exp(x) + (1.0 + sig) * skein_exp(-x)); /* cosh x - sig sinh x */
+    return hyper - skein_cos(x) + sig * skein_sin(x);
 }
 
 skein_status skein_fiber_add_mode(skein_fiber *f, const skein_fiber_disc *d, int mode,

@@ -4,13 +4,14 @@
 #include <math.h>
 #include <string.h>
 #include "skein_fiber.h"
+#include "../base/elem.h"
 
 #define NC (SKEIN_FIBER_NODES + 5) /* coefficients after four integrations, plus slack */
 
 static const double PI_ = 3.14159265358979323846;
 
 /* Chebyshev coefficients c[0..n-1] (f = sum c_k T_k) of the interpolant through values at
- * the first-kind points x_j = -cos(pi (j + 1/2) / n), by discrete orthogonality. */
+ * the first-kind points x_j = -skein_cos(pi (j + 1/2) / n), by discrete orthogonality. */
 static void values_to_coeffs(int n, const double *v, double *c)
 {
     int k, j;
@@ -18,8 +19,8 @@ static void values_to_coeffs(int n, const double *v, double *c)
         double acc = 0;
         for (j = 0; j < n; j++) {
             double th = PI_ * (j + 0.5) / n;
-            /* T_k(-cos th) = (-1)^k cos(k th) */
-            acc += v[j] * cos(k * th);
+            /* T_k(-cos th) = (-1)^k skein_cos(k th) */
+            acc += v[j] * skein_cos(k * th);
         }
         acc *= (k % 2 ? -1.0 : 1.0) * 2.0 / n;
         c[k] = k == 0 ? 0.5 * acc : acc;
@@ -92,7 +93,7 @@ skein_status skein_fiber_disc_init(skein_fiber_disc *d, int n, double length)
     h = 0.5 * length;
     xp[0] = -1.0;
     for (m = 0; m < n; m++)
-        xp[m + 1] = -cos(PI_ * (m + 0.5) / n);
+        xp[m + 1] = -skein_cos(PI_ * (m + 0.5) / n);
     xp[n + 1] = 1.0;
     for (p = 0; p < n + 2; p++)
         d->s[p] = h * (1.0 + xp[p]);

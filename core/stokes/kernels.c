@@ -1,12 +1,13 @@
 /* Direct-sum Stokes kernels (Stokeslet, double layer, rotlet).
- * One target per outer iteration and an inner `omp simd` reduction over the sources: the
- * sources stream through in index order, so each target's sum is the same sequence of
- * operations whichever thread runs it (the reduction's lane split depends only on the
- * compile-time vector width, never on threads). r^2 == 0 pairs are masked out rather than
- * branched over so the loop stays vectorised. */
+ * One target per outer iteration and an inner sum over the sources in SKEIN_LANES fixed
+ * partial sums (core/base/lanes.h): each target's sum is the same sequence of operations
+ * whichever thread runs it, whatever vector width the compiler picks and whichever compiler
+ * builds it. r^2 == 0 pairs are masked out rather than branched over so the lane loop stays
+ * vectorised. */
 #include <math.h>
 #include "skein_stokes.h"
 #include "skein_port.h"
+#include "../base/lanes.h"
 
 #define SK_PI 3.14159265358979323846
 
@@ -24,84 +25,91 @@ typedef struct kernel_ctx {
     double *ux, *uy, *uz;
 } kernel_ctx;
 
-static void stokeslet_range(const kernel_ctx *c, size_t b, size_t e)
+/* One target's running sums: lane k holds the sources j with j % SKEIN_LANES == k. */
+typedef struct lane_acc {
+    double x, y, z;     /* target */
+    double cx, cy, cz;  /* stresslet: subtracted density */
+    double vx[SKEIN_LANES], vy[SKEIN_LANES], vz[SKEIN_LANES];
+} lane_acc;
+
+/* 1/r, or 0 for a coincident pair: computed unconditionally and then selected, so the lane
+ * loop has no branch to if-convert (1/0 = inf is discarded; no trap is enabled). */
+static inline double inv_r(double r2)
 {
-    const double *restrict sx = c->sx, *restrict sy = c->sy, *restrict sz = c->sz;
-    const double *restrict fx = c->ax, *restrict fy = c->ay, *restrict fz = c->az;
-    const size_t ns = c->ns;
-    size_t i, j;
-    for (i = b; i < e; i++) {
-        const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
-        double vx = 0, vy = 0, vz = 0;
-#pragma omp simd reduction(+ : vx, vy, vz)
-        for (j = 0; j < ns; j++) {
-            const double dx = x - sx[j], dy = y - sy[j], dz = z - sz[j];
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double inv = r2 > 0.0 ? 1.0 / sqrt(r2) : 0.0;
-            const double fr = (dx * fx[j] + dy * fy[j] + dz * fz[j]) * inv * inv * inv;
-            vx += fx[j] * inv + dx * fr;
-            vy += fy[j] * inv + dy * fr;
-            vz += fz[j] * inv + dz * fr;
-        }
-        c->ux[i] += c->scale * vx;
-        c->uy[i] += c->scale * vy;
-        c->uz[i] += c->scale * vz;
-    }
+    const double inv = 1.0 / sqrt(r2);
+    return r2 > 0.0 ? inv : 0.0;
 }
 
-static void stresslet_range(const kernel_ctx *c, size_t b, size_t e)
+/* Source j into lane k (the three kernels' pair formulas). */
+static inline void stokeslet_pair(const kernel_ctx *c, lane_acc *a, size_t j, int k)
 {
-    const double *restrict sx = c->sx, *restrict sy = c->sy, *restrict sz = c->sz;
-    const double *restrict qx = c->ax, *restrict qy = c->ay, *restrict qz = c->az;
-    const double *restrict nx = c->nx, *restrict ny = c->ny, *restrict nz = c->nz;
-    const size_t ns = c->ns;
-    size_t i, j;
-    for (i = b; i < e; i++) {
-        const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
-        const double cx = c->cx ? c->cx[i] : 0.0, cy = c->cy ? c->cy[i] : 0.0,
-                     cz = c->cz ? c->cz[i] : 0.0;
-        double vx = 0, vy = 0, vz = 0;
-#pragma omp simd reduction(+ : vx, vy, vz)
-        for (j = 0; j < ns; j++) {
-            const double dx = x - sx[j], dy = y - sy[j], dz = z - sz[j];
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double inv = r2 > 0.0 ? 1.0 / sqrt(r2) : 0.0;
-            const double inv2 = inv * inv;
-            const double rq = dx * (qx[j] - cx) + dy * (qy[j] - cy) + dz * (qz[j] - cz);
-            const double rn = dx * nx[j] + dy * ny[j] + dz * nz[j];
-            const double s = rq * rn * (inv2 * inv2 * inv);
-            vx += dx * s;
-            vy += dy * s;
-            vz += dz * s;
-        }
-        c->ux[i] += c->scale * vx;
-        c->uy[i] += c->scale * vy;
-        c->uz[i] += c->scale * vz;
-    }
+    const double dx = a->x - c->sx[j], dy = a->y - c->sy[j], dz = a->z - c->sz[j];
+    const double fx = c->ax[j], fy = c->ay[j], fz = c->az[j];
+    const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+    const double fr = (dx * fx + dy * fy + dz * fz) * inv * inv * inv;
+    a->vx[k] += fx * inv + dx * fr;
+    a->vy[k] += fy * inv + dy * fr;
+    a->vz[k] += fz * inv + dz * fr;
 }
 
-static void rotlet_range(const kernel_ctx *c, size_t b, size_t e)
+static inline void stresslet_pair(const kernel_ctx *c, lane_acc *a, size_t j, int k)
 {
-    const double *restrict sx = c->sx, *restrict sy = c->sy, *restrict sz = c->sz;
-    const double *restrict lx = c->ax, *restrict ly = c->ay, *restrict lz = c->az;
-    const size_t ns = c->ns;
-    size_t i, j;
+    const double dx = a->x - c->sx[j], dy = a->y - c->sy[j], dz = a->z - c->sz[j];
+    const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+    const double inv2 = inv * inv;
+    const double rq = dx * (c->ax[j] - a->cx) + dy * (c->ay[j] - a->cy) + dz * (c->az[j] - a->cz);
+    const double rn = dx * c->nx[j] + dy * c->ny[j] + dz * c->nz[j];
+    const double s = rq * rn * (inv2 * inv2 * inv);
+    a->vx[k] += dx * s;
+    a->vy[k] += dy * s;
+    a->vz[k] += dz * s;
+}
+
+static inline void rotlet_pair(const kernel_ctx *c, lane_acc *a, size_t j, int k)
+{
+    const double dx = a->x - c->sx[j], dy = a->y - c->sy[j], dz = a->z - c->sz[j];
+    const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+    const double inv3 = inv * inv * inv;
+    a->vx[k] += (c->ay[j] * dz - c->az[j] * dy) * inv3;
+    a->vy[k] += (c->az[j] * dx - c->ax[j] * dz) * inv3;
+    a->vz[k] += (c->ax[j] * dy - c->ay[j] * dx) * inv3;
+}
+
+/* Full blocks of SKEIN_LANES sources through the elementwise (vectorisable) lane loop, the
+ * remainder through the same formula lane by lane: identical operations either way. */
+#define LANE_SWEEP(PAIR, c, a)                                                  \
+    do {                                                                        \
+        size_t j0_ = 0;                                                         \
+        int k_;                                                                 \
+        for (; j0_ + SKEIN_LANES <= (c)->ns; j0_ += SKEIN_LANES) {              \
+            _Pragma("omp simd")                                                 \
+            for (k_ = 0; k_ < SKEIN_LANES; k_++)                                \
+                PAIR((c), (a), j0_ + (size_t)k_, k_);                           \
+        }                                                                       \
+        for (k_ = 0; j0_ + (size_t)k_ < (c)->ns; k_++)                          \
+            PAIR((c), (a), j0_ + (size_t)k_, k_);                               \
+    } while (0)
+
+static void target_range(const kernel_ctx *c, size_t b, size_t e)
+{
+    size_t i;
     for (i = b; i < e; i++) {
-        const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
-        double vx = 0, vy = 0, vz = 0;
-#pragma omp simd reduction(+ : vx, vy, vz)
-        for (j = 0; j < ns; j++) {
-            const double dx = x - sx[j], dy = y - sy[j], dz = z - sz[j];
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double inv = r2 > 0.0 ? 1.0 / sqrt(r2) : 0.0;
-            const double inv3 = inv * inv * inv;
-            vx += (ly[j] * dz - lz[j] * dy) * inv3;
-            vy += (lz[j] * dx - lx[j] * dz) * inv3;
-            vz += (lx[j] * dy - ly[j] * dx) * inv3;
+        lane_acc a;
+        a.x = c->tx[i]; a.y = c->ty[i]; a.z = c->tz[i];
+        a.cx = c->cx ? c->cx[i] : 0.0;
+        a.cy = c->cy ? c->cy[i] : 0.0;
+        a.cz = c->cz ? c->cz[i] : 0.0;
+        skein_lanes_zero(a.vx);
+        skein_lanes_zero(a.vy);
+        skein_lanes_zero(a.vz);
+        switch (c->kind) {
+        case K_STOKESLET: LANE_SWEEP(stokeslet_pair, c, &a); break;
+        case K_STRESSLET: LANE_SWEEP(stresslet_pair, c, &a); break;
+        default: LANE_SWEEP(rotlet_pair, c, &a); break;
         }
-        c->ux[i] += c->scale * vx;
-        c->uy[i] += c->scale * vy;
-        c->uz[i] += c->scale * vz;
+        c->ux[i] += c->scale * skein_lanes_total(a.vx);
+        c->uy[i] += c->scale * skein_lanes_total(a.vy);
+        c->uz[i] += c->scale * skein_lanes_total(a.vz);
     }
 }
 
@@ -109,11 +117,7 @@ static void kernel_range(void *ctx, size_t b, size_t e, int worker)
 {
     const kernel_ctx *c = (const kernel_ctx *)ctx;
     (void)worker;
-    switch (c->kind) {
-    case K_STOKESLET: stokeslet_range(c, b, e); break;
-    case K_STRESSLET: stresslet_range(c, b, e); break;
-    default: rotlet_range(c, b, e); break;
-    }
+    target_range(c, b, e);
 }
 
 static int any_null3(const double *a, const double *b, const double *c)

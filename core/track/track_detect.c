@@ -6,6 +6,7 @@
 #include "skein_track.h"
 #include "skein_la.h"
 #include "skein_port.h"
+#include "../base/elem.h"
 
 void skein_track_detect_params_default(skein_track_detect_params *p)
 {
@@ -81,7 +82,7 @@ static void half_kernel(double sigma, int len, double *k)
     int x;
     k[0] = 1.0;
     for (x = 1; x < len; x++)
-        k[x] = exp(-(double)(x * x) / (2.0 * sigma * sigma));
+        k[x] = skein_exp(-(double)(x * x) / (2.0 * sigma * sigma));
     sum = 0.5 * k[0];
     for (x = 1; x < len; x++)
         sum += k[x];

@@ -5,6 +5,7 @@
 #include <string.h>
 #include "skein_track.h"
 #include "skein_la.h"
+#include "../base/elem.h"
 
 #define SKEIN_TRACK_PI_ 3.14159265358979323846
 
@@ -150,13 +151,13 @@ static int cubic_roots(double a, double b, double c, double *r)
     double q = (a * a - 3.0 * b) / 9.0, rr = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
     double q3 = q * q * q;
     if (rr * rr < q3) {
-        double th = acos(rr / sqrt(q3)), sq = -2.0 * sqrt(q);
-        r[0] = sq * cos(th / 3.0) - a / 3.0;
-        r[1] = sq * cos((th + 2.0 * SKEIN_TRACK_PI_) / 3.0) - a / 3.0;
-        r[2] = sq * cos((th - 2.0 * SKEIN_TRACK_PI_) / 3.0) - a / 3.0;
+        double th = skein_acos(rr / sqrt(q3)), sq = -2.0 * sqrt(q);
+        r[0] = sq * skein_cos(th / 3.0) - a / 3.0;
+        r[1] = sq * skein_cos((th + 2.0 * SKEIN_TRACK_PI_) / 3.0) - a / 3.0;
+        r[2] = sq * skein_cos((th - 2.0 * SKEIN_TRACK_PI_) / 3.0) - a / 3.0;
         return 3;
     } else {
-        double A = -copysign(cbrt(fabs(rr) + sqrt(rr * rr - q3)), rr), B = A != 0 ? q / A : 0;
+        double A = -copysign(skein_cbrt(fabs(rr) + sqrt(rr * rr - q3)), rr), B = A != 0 ? q / A : 0;
         r[0] = A + B - a / 3.0;
         return 1;
     }
@@ -198,7 +199,7 @@ static void conic_to_geometry(const double *cf, double *cx, double *cy, double *
             vy = 0;
         }
     }
-    *ang = atan2(vy, vx);
+    *ang = skein_atan2(vy, vx);
     if (*ang > SKEIN_TRACK_PI_ / 2)
         *ang -= SKEIN_TRACK_PI_;
     if (*ang <= -SKEIN_TRACK_PI_ / 2)
@@ -357,8 +358,8 @@ skein_status skein_track_cell_frame(const skein_track_ellipse *e, double post_x,
     double c, s, d;
     if (!e || !f || !isfinite(post_x) || !isfinite(post_y))
         return SKEIN_ERR_ARG;
-    c = cos(e->angle);
-    s = sin(e->angle);
+    c = skein_cos(e->angle);
+    s = skein_sin(e->angle);
     d = (post_x - e->cx) * c + (post_y - e->cy) * s;
     if (d == 0 && (post_x != e->cx || post_y != e->cy))
         d = 1e-300; /* on the short axis: ambiguous, keep +angle */
@@ -463,7 +464,7 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
         if (out->count[b] > 0) {
             out->v1[b] /= out->count[b];
             out->v2[b] /= out->count[b];
-            out->theta[b] = atan2(fabs(out->v2[b]), fabs(out->v1[b])) * 180.0 / SKEIN_TRACK_PI_;
+            out->theta[b] = skein_atan2(fabs(out->v2[b]), fabs(out->v1[b])) * 180.0 / SKEIN_TRACK_PI_;
         } else
             out->theta[b] = NAN;
     }
@@ -471,7 +472,7 @@ skein_status skein_track_flow_bins(const skein_track_frame *f, const double *gvx
         out->v1_all = s1 / nall;
         out->v2_all = s2 / nall;
         out->speed_all = sp / nall;
-        out->theta_all = atan2(fabs(out->v2_all), fabs(out->v1_all)) * 180.0 / SKEIN_TRACK_PI_;
+        out->theta_all = skein_atan2(fabs(out->v2_all), fabs(out->v1_all)) * 180.0 / SKEIN_TRACK_PI_;
     } else
         out->theta_all = NAN;
     if (nall > 1) {

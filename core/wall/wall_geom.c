@@ -4,6 +4,7 @@
 #include <string.h>
 #include "skein_wall.h"
 #include "skein_quad.h"
+#include "../base/elem.h"
 
 #define SK_PI 3.14159265358979323846
 
@@ -65,7 +66,7 @@ double skein_wall_meridian_ratio_profile(size_t np, const double *px, const doub
         if (pr[k] > rmax)
             rmax = pr[k];
         if (k > 0)
-            len += hypot(px[k] - px[k - 1], pr[k] - pr[k - 1]);
+            len += skein_hypot(px[k] - px[k - 1], pr[k] - pr[k - 1]);
     }
     return len > 0.0 && rmax > 0.0 ? 2.0 * SK_PI * rmax / len : 2.0;
 }
@@ -88,7 +89,7 @@ static void expand_rings(skein_wall_geom *g)
     for (i = 0; i < g->n_rings; i++)
         for (m = 0; m < g->n_az; m++) {
             size_t k = (size_t)i * g->n_az + m;
-            double ph = 2.0 * SK_PI * m / g->n_az, c = cos(ph), s = sin(ph);
+            double ph = 2.0 * SK_PI * m / g->n_az, c = skein_cos(ph), s = skein_sin(ph);
             g->x[k] = g->ring_x[i];
             g->y[k] = g->ring_rho[i] * c;
             g->z[k] = g->ring_rho[i] * s;
@@ -184,7 +185,7 @@ skein_status skein_wall_geom_ellipsoid(skein_wall_geom *g, double a, double b, d
         double s = sqrt(1.0 - t[i] * t[i]);
         for (m = 0; m < n_az; m++) {
             size_t k = (size_t)i * n_az + m;
-            double ph = 2.0 * SK_PI * m / n_az, cp = cos(ph), sp = sin(ph);
+            double ph = 2.0 * SK_PI * m / n_az, cp = skein_cos(ph), sp = skein_sin(ph);
             /* |X_t x X_phi| = |(bc t, ac s cos, ab s sin)|, parallel to the outward normal */
             double vx = b * c * t[i], vy = a * c * s * cp, vz = a * b * s * sp;
             double vn = sqrt(vx * vx + vy * vy + vz * vz);
@@ -344,7 +345,7 @@ skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const dou
     g->spl_u[0] = 0.0;
     for (k = 0; k < q; k++) {
         int k1 = (k + 1) % q;
-        g->spl_u[k + 1] = g->spl_u[k] + hypot(g->spl_x[k1] - g->spl_x[k], g->spl_r[k1] - g->spl_r[k]);
+        g->spl_u[k + 1] = g->spl_u[k] + skein_hypot(g->spl_x[k1] - g->spl_x[k], g->spl_r[k1] - g->spl_r[k]);
     }
     for (k = 0; k < q; k++) {
         int km = (k + q - 1) % q, k1 = (k + 1) % q;
@@ -361,7 +362,7 @@ skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const dou
         spline_eval(g, q, v, &x, &r, &dx, &dr);
         if (!(r > 0.0))
             return SKEIN_ERR_GEOMETRY;
-        tn = hypot(dx, dr);
+        tn = skein_hypot(dx, dr);
         g->ring_x[i] = x;
         g->ring_rho[i] = r;
         /* outward normal: rotate the tangent by -90 degrees when the upper half runs

@@ -6,6 +6,7 @@
 #include "skein_stokes.h"
 #include "skein_port.h"
 #include "skein_la.h"
+#include "../base/elem.h"
 
 #define SK_PI 3.14159265358979323846
 #define DL_SCALE (-3.0 / (4.0 * SK_PI))
@@ -77,7 +78,7 @@ static size_t nearest_node(const skein_wall_geom *g, double x, double y, double 
     size_t j, best = 0;
     double bd = HUGE_VAL;
     if (g->axisymmetric) {
-        double rho = sqrt(y * y + z * z), ph = atan2(z, y);
+        double rho = sqrt(y * y + z * z), ph = skein_atan2(z, y);
         long m;
         int i, bi = 0;
         for (i = 0; i < g->n_rings; i++) {
@@ -175,8 +176,8 @@ static void twiddles(int na, int nk, double *tw)
         for (d = 0; d < na; d++) {
             /* reduce k d mod na first so every angle is exact to one rounding */
             double ph = 2.0 * SK_PI * (double)(((long)k * d) % na) / na;
-            tw[(size_t)k * na + d] = cos(ph);
-            tw[(size_t)(nk + k) * na + d] = sin(ph);
+            tw[(size_t)k * na + d] = skein_cos(ph);
+            tw[(size_t)(nk + k) * na + d] = skein_sin(ph);
         }
 }
 
@@ -232,7 +233,7 @@ static skein_status axi_setup(skein_wall_solver *s, const skein_wall_geom *g,
                 double *col = cm + (size_t)d * rows + 9 * (size_t)j;
                 double rx = tx - g->x[src], ry = ty - g->y[src], rz = -g->z[src];
                 double r2 = rx * rx + ry * ry + rz * rz, r5, rn;
-                double ph = 2.0 * SK_PI * d / na, cp = cos(ph), sp = sin(ph);
+                double ph = 2.0 * SK_PI * d / na, cp = skein_cos(ph), sp = skein_sin(ph);
                 double er[3], ep[3], r[3] = {rx, ry, rz}, rb[3];
                 int a, bb;
                 if (i == j && d == 0) {
@@ -310,7 +311,7 @@ static skein_status axi_solve(skein_wall_solver *s, const double *uox, const dou
     for (i = 0; i < nr; i++)
         for (m = 0; m < na; m++) {
             size_t p = (size_t)i * na + m;
-            double ph = 2.0 * SK_PI * m / na, c = cos(ph), sn = sin(ph);
+            double ph = 2.0 * SK_PI * m / na, c = skein_cos(ph), sn = skein_sin(ph);
             loc[p] = -uox[p];
             loc[n + p] = -(uoy[p] * c + uoz[p] * sn);
             loc[2 * n + p] = -(-uoy[p] * sn + uoz[p] * c);
@@ -357,7 +358,7 @@ static skein_status axi_solve(skein_wall_solver *s, const double *uox, const dou
     for (i = 0; i < nr; i++)
         for (m = 0; m < na; m++) {
             size_t p = (size_t)i * na + m;
-            double ph = 2.0 * SK_PI * m / na, c = cos(ph), sn = sin(ph);
+            double ph = 2.0 * SK_PI * m / na, c = skein_cos(ph), sn = skein_sin(ph);
             double qr = loc[n + p], qp = loc[2 * n + p];
             qx[p] = loc[p];
             qy[p] = qr * c - qp * sn;

@@ -1,0 +1,33 @@
+/* lanes.h (internal to libskein): the fixed-order reduction every vectorised sum of the
+ * kernel uses, so a sum has the same bits whatever vector width the compiler picks (SSE2's
+ * 2 lanes, AVX2's 4, AVX-512's 8) and whichever compiler builds it.
+ *
+ * A sum over j = 0 .. n-1 keeps SKEIN_LANES partial sums: term j goes into partial
+ * j % SKEIN_LANES, in increasing j (the loop over the lanes of one block is elementwise, so
+ * the compiler may vectorise it at any width without reassociating anything), and the
+ * partials are combined by the one pairwise tree of skein_lanes_total. Together with
+ * -ffp-contract=off (no fused multiply-add the source does not spell) every operation and
+ * its order is fixed by the source alone. */
+#ifndef SKEIN_LANES_H
+#define SKEIN_LANES_H
+
+#include <stddef.h>
+
+/* Partial sums per reduction: 8 fills one AVX-512 vector, two AVX2 and four SSE2 ones
+ * (independent chains that hide the add latency). Changing it changes results. */
+#define SKEIN_LANES 8
+
+/* ((p0 + p1) + (p2 + p3)) + ((p4 + p5) + (p6 + p7)). */
+static inline double skein_lanes_total(const double *p)
+{
+    return ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
+}
+
+static inline void skein_lanes_zero(double *p)
+{
+    int k;
+    for (k = 0; k < SKEIN_LANES; k++)
+        p[k] = 0.0;
+}
+
+#endif
