@@ -122,8 +122,8 @@ static uint64_t golden(void)
 {
     const char *la = skein_build_info()->linalg, *preset = skein_build_info()->preset;
     static const struct { const char *preset, *la, *core; uint64_t h; } g[] = {
-        {"small", "reference", "", 0x0ULL},
-        {"small", "openblas", "Zen", 0x0ULL},
+        {"small", "reference", "", 0x5b11168c8096da7aULL},
+        {"small", "openblas", "Zen", 0xb025e51cffe779ceULL},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)
