@@ -2,8 +2,8 @@
  * One target per outer iteration and an inner sum over the sources in SKEIN_LANES fixed
  * partial sums (core/base/lanes.h): each target's sum is the same sequence of operations
  * whichever thread runs it, whatever vector width the compiler picks and whichever compiler
- * builds it. r^2 == 0 pairs are masked out rather than branched over so the lane loop stays
- * vectorised. */
+ * builds it (the lane loop is elementwise: vectorised at any width, or not at all, it
+ * performs the same operations). r^2 == 0 pairs are masked out rather than branched over. */
 #include <math.h>
 #include "skein_stokes.h"
 #include "skein_port.h"
@@ -25,91 +25,99 @@ typedef struct kernel_ctx {
     double *ux, *uy, *uz;
 } kernel_ctx;
 
-/* One target's running sums: lane k holds the sources j with j % SKEIN_LANES == k. */
-typedef struct lane_acc {
-    double x, y, z;     /* target */
-    double cx, cy, cz;  /* stresslet: subtracted density */
-    double vx[SKEIN_LANES], vy[SKEIN_LANES], vz[SKEIN_LANES];
-} lane_acc;
-
 /* 1/r, or 0 for a coincident pair: computed unconditionally and then selected, so the lane
- * loop has no branch to if-convert (1/0 = inf is discarded; no trap is enabled). */
+ * loop has no branch (1/0 = inf is discarded; no trap is enabled). */
 static inline double inv_r(double r2)
 {
     const double inv = 1.0 / sqrt(r2);
     return r2 > 0.0 ? inv : 0.0;
 }
 
-/* Source j into lane k (the three kernels' pair formulas). */
-static inline void stokeslet_pair(const kernel_ctx *c, lane_acc *a, size_t j, int k)
+/* Sources j0 .. j0 + w - 1 of a block: w = SKEIN_LANES but in the last block. */
+static inline int block_width(size_t ns, size_t j0)
 {
-    const double dx = a->x - c->sx[j], dy = a->y - c->sy[j], dz = a->z - c->sz[j];
-    const double fx = c->ax[j], fy = c->ay[j], fz = c->az[j];
-    const double inv = inv_r(dx * dx + dy * dy + dz * dz);
-    const double fr = (dx * fx + dy * fy + dz * fz) * inv * inv * inv;
-    a->vx[k] += fx * inv + dx * fr;
-    a->vy[k] += fy * inv + dy * fr;
-    a->vz[k] += fz * inv + dz * fr;
+    return ns - j0 < SKEIN_LANES ? (int)(ns - j0) : SKEIN_LANES;
 }
 
-static inline void stresslet_pair(const kernel_ctx *c, lane_acc *a, size_t j, int k)
+/* Each target: source j into partial sum j % SKEIN_LANES (lane loop k), then the fixed tree. */
+static void stokeslet_range(const kernel_ctx *c, size_t b, size_t e)
 {
-    const double dx = a->x - c->sx[j], dy = a->y - c->sy[j], dz = a->z - c->sz[j];
-    const double inv = inv_r(dx * dx + dy * dy + dz * dz);
-    const double inv2 = inv * inv;
-    const double rq = dx * (c->ax[j] - a->cx) + dy * (c->ay[j] - a->cy) + dz * (c->az[j] - a->cz);
-    const double rn = dx * c->nx[j] + dy * c->ny[j] + dz * c->nz[j];
-    const double s = rq * rn * (inv2 * inv2 * inv);
-    a->vx[k] += dx * s;
-    a->vy[k] += dy * s;
-    a->vz[k] += dz * s;
-}
-
-static inline void rotlet_pair(const kernel_ctx *c, lane_acc *a, size_t j, int k)
-{
-    const double dx = a->x - c->sx[j], dy = a->y - c->sy[j], dz = a->z - c->sz[j];
-    const double inv = inv_r(dx * dx + dy * dy + dz * dz);
-    const double inv3 = inv * inv * inv;
-    a->vx[k] += (c->ay[j] * dz - c->az[j] * dy) * inv3;
-    a->vy[k] += (c->az[j] * dx - c->ax[j] * dz) * inv3;
-    a->vz[k] += (c->ax[j] * dy - c->ay[j] * dx) * inv3;
-}
-
-/* Full blocks of SKEIN_LANES sources through the elementwise (vectorisable) lane loop, the
- * remainder through the same formula lane by lane: identical operations either way. */
-#define LANE_SWEEP(PAIR, c, a)                                                  \
-    do {                                                                        \
-        size_t j0_ = 0;                                                         \
-        int k_;                                                                 \
-        for (; j0_ + SKEIN_LANES <= (c)->ns; j0_ += SKEIN_LANES) {              \
-            _Pragma("omp simd")                                                 \
-            for (k_ = 0; k_ < SKEIN_LANES; k_++)                                \
-                PAIR((c), (a), j0_ + (size_t)k_, k_);                           \
-        }                                                                       \
-        for (k_ = 0; j0_ + (size_t)k_ < (c)->ns; k_++)                          \
-            PAIR((c), (a), j0_ + (size_t)k_, k_);                               \
-    } while (0)
-
-static void target_range(const kernel_ctx *c, size_t b, size_t e)
-{
-    size_t i;
+    const double *restrict sx = c->sx, *restrict sy = c->sy, *restrict sz = c->sz;
+    const double *restrict fx = c->ax, *restrict fy = c->ay, *restrict fz = c->az;
+    const size_t ns = c->ns;
+    size_t i, j;
+    int k, w;
     for (i = b; i < e; i++) {
-        lane_acc a;
-        a.x = c->tx[i]; a.y = c->ty[i]; a.z = c->tz[i];
-        a.cx = c->cx ? c->cx[i] : 0.0;
-        a.cy = c->cy ? c->cy[i] : 0.0;
-        a.cz = c->cz ? c->cz[i] : 0.0;
-        skein_lanes_zero(a.vx);
-        skein_lanes_zero(a.vy);
-        skein_lanes_zero(a.vz);
-        switch (c->kind) {
-        case K_STOKESLET: LANE_SWEEP(stokeslet_pair, c, &a); break;
-        case K_STRESSLET: LANE_SWEEP(stresslet_pair, c, &a); break;
-        default: LANE_SWEEP(rotlet_pair, c, &a); break;
-        }
-        c->ux[i] += c->scale * skein_lanes_total(a.vx);
-        c->uy[i] += c->scale * skein_lanes_total(a.vy);
-        c->uz[i] += c->scale * skein_lanes_total(a.vz);
+        const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
+        double vx[SKEIN_LANES] = {0}, vy[SKEIN_LANES] = {0}, vz[SKEIN_LANES] = {0};
+        for (j = 0; j < ns; j += SKEIN_LANES)
+            for (k = 0, w = block_width(ns, j); k < w; k++) {
+                const double dx = x - sx[j + k], dy = y - sy[j + k], dz = z - sz[j + k];
+                const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+                const double fr = (dx * fx[j + k] + dy * fy[j + k] + dz * fz[j + k]) * inv * inv * inv;
+                vx[k] += fx[j + k] * inv + dx * fr;
+                vy[k] += fy[j + k] * inv + dy * fr;
+                vz[k] += fz[j + k] * inv + dz * fr;
+            }
+        c->ux[i] += c->scale * skein_lanes_total(vx);
+        c->uy[i] += c->scale * skein_lanes_total(vy);
+        c->uz[i] += c->scale * skein_lanes_total(vz);
+    }
+}
+
+static void stresslet_range(const kernel_ctx *c, size_t b, size_t e)
+{
+    const double *restrict sx = c->sx, *restrict sy = c->sy, *restrict sz = c->sz;
+    const double *restrict qx = c->ax, *restrict qy = c->ay, *restrict qz = c->az;
+    const double *restrict nx = c->nx, *restrict ny = c->ny, *restrict nz = c->nz;
+    const size_t ns = c->ns;
+    size_t i, j;
+    int k, w;
+    for (i = b; i < e; i++) {
+        const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
+        const double cx = c->cx ? c->cx[i] : 0.0, cy = c->cy ? c->cy[i] : 0.0,
+                     cz = c->cz ? c->cz[i] : 0.0;
+        double vx[SKEIN_LANES] = {0}, vy[SKEIN_LANES] = {0}, vz[SKEIN_LANES] = {0};
+        for (j = 0; j < ns; j += SKEIN_LANES)
+            for (k = 0, w = block_width(ns, j); k < w; k++) {
+                const double dx = x - sx[j + k], dy = y - sy[j + k], dz = z - sz[j + k];
+                const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+                const double inv2 = inv * inv;
+                const double rq = dx * (qx[j + k] - cx) + dy * (qy[j + k] - cy) + dz * (qz[j + k] - cz);
+                const double rn = dx * nx[j + k] + dy * ny[j + k] + dz * nz[j + k];
+                const double s = rq * rn * (inv2 * inv2 * inv);
+                vx[k] += dx * s;
+                vy[k] += dy * s;
+                vz[k] += dz * s;
+            }
+        c->ux[i] += c->scale * skein_lanes_total(vx);
+        c->uy[i] += c->scale * skein_lanes_total(vy);
+        c->uz[i] += c->scale * skein_lanes_total(vz);
+    }
+}
+
+static void rotlet_range(const kernel_ctx *c, size_t b, size_t e)
+{
+    const double *restrict sx = c->sx, *restrict sy = c->sy, *restrict sz = c->sz;
+    const double *restrict lx = c->ax, *restrict ly = c->ay, *restrict lz = c->az;
+    const size_t ns = c->ns;
+    size_t i, j;
+    int k, w;
+    for (i = b; i < e; i++) {
+        const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
+        double vx[SKEIN_LANES] = {0}, vy[SKEIN_LANES] = {0}, vz[SKEIN_LANES] = {0};
+        for (j = 0; j < ns; j += SKEIN_LANES)
+            for (k = 0, w = block_width(ns, j); k < w; k++) {
+                const double dx = x - sx[j + k], dy = y - sy[j + k], dz = z - sz[j + k];
+                const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+                const double inv3 = inv * inv * inv;
+                vx[k] += (ly[j + k] * dz - lz[j + k] * dy) * inv3;
+                vy[k] += (lz[j + k] * dx - lx[j + k] * dz) * inv3;
+                vz[k] += (lx[j + k] * dy - ly[j + k] * dx) * inv3;
+            }
+        c->ux[i] += c->scale * skein_lanes_total(vx);
+        c->uy[i] += c->scale * skein_lanes_total(vy);
+        c->uz[i] += c->scale * skein_lanes_total(vz);
     }
 }
 
@@ -117,7 +125,11 @@ static void kernel_range(void *ctx, size_t b, size_t e, int worker)
 {
     const kernel_ctx *c = (const kernel_ctx *)ctx;
     (void)worker;
-    target_range(c, b, e);
+    switch (c->kind) {
+    case K_STOKESLET: stokeslet_range(c, b, e); break;
+    case K_STRESSLET: stresslet_range(c, b, e); break;
+    default: rotlet_range(c, b, e); break;
+    }
 }
 
 static int any_null3(const double *a, const double *b, const double *c)
