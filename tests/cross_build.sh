@@ -68,4 +68,4 @@ for f in $FLAVOURS; do
     cmp "$root/$first.run/series.csv" "$root/resume.$f/series.csv" || fail "$f: resumed series.csv differs"
     cmp "$root/$first.run/frames/$last" "$root/resume.$f/frames/$last" || fail "$f: resumed $last differs"
 done
-echo "ok  a $first checkpoint at t = 15 resumes bit-identically on: $FLAVOURS"
+echo "ok  a $first checkpoint at t = 15 resumes bit-identically on the others of: $FLAVOURS"
