@@ -18,6 +18,7 @@
 #include "skein_port.h"
 #include "skein_la.h"
 #include "skein_test.h"
+#include "../core/base/elem.h"
 
 static skein_cell cell, copy;
 static skein_cell_work work;
@@ -54,7 +55,7 @@ static void setup(skein_cell *c)
     }
     SKEIN_ASSERT_OK(skein_cell_init(c, &work, &p));
     for (i = 0; i < 30; i++) {
-        double e[3] = {cos(2.1 * i), sin(2.1 * i), cos(0.9 * i)};
+        double e[3] = {skein_cos(2.1 * i), skein_sin(2.1 * i), skein_cos(0.9 * i)};
         SKEIN_ASSERT_OK(skein_fiber_add_mode(&c->sim.set.fiber[i], &c->sim.set.disc, 1, 0.02, e));
     }
     SKEIN_ASSERT_OK(skein_sim_refresh_flow(&c->sim, &work.sim));
@@ -92,19 +93,43 @@ static uint64_t hash_cell(const skein_cell *c)
     return fnv(1469598103934665603ULL, state_buf, n);
 }
 
-/* Golden hashes by build flavour. Update deliberately (the test prints the new value). */
+#if defined(__GNUC__)
+/* OpenBLAS picks its kernels by CPU at run time: NULL when the build has no OpenBLAS. */
+extern char *openblas_get_corename(void) __attribute__((weak));
+#endif
+
+static const char *openblas_core(void)
+{
+#if defined(__GNUC__)
+    if (openblas_get_corename)
+        return openblas_get_corename();
+#endif
+    return "";
+}
+
+/* Golden hashes of the saved state by preset, backend and stepping, the same for every
+ * compiler, -march and port on x86-64 (the determinism contract across builds: no
+ * contraction, fixed-lane sums, the kernel's own elementary functions). An OpenBLAS build's
+ * bits also depend on the kernel OpenBLAS picked for the CPU, so its value is checked where
+ * it was recorded (core "Zen"). Other ISAs (aarch64 under qemu) are not yet shown to match,
+ * so they check only (a) and (b). Update deliberately (the test prints the new value). */
 static uint64_t golden(void)
 {
-    /* The hash covers the bytes of skein_cell_save (header + field table) since the cell model
-     * moved into the kernel; the AVX-512 goldens of the former field list could not be
-     * recomputed (no AVX-512 machine at hand). The state itself did not change: the former
-     * field-list hash of this flavour, e9f8e15246d54d61, was reproduced from the kernel cell
-     * (again after the header dropped sizeof(skein_cell), which made the golden depend on
-     * struct sizes rather than on the state). */
-#if defined(__AVX2__) && !defined(__AVX512F__) && defined(SKEIN_PRESET_SMALL)
-    if (legacy && !strcmp(skein_build_info()->linalg, "openblas"))
-        return 0x637653a4d683af06ULL;
+    const char *la = skein_build_info()->linalg, *preset = skein_build_info()->preset;
+    static const struct { const char *preset, *la, *core; int legacy; uint64_t h; } g[] = {
+        {"small", "reference", "", 1, 0x0ULL},
+        {"small", "reference", "", 0, 0x0ULL},
+        {"small", "openblas", "Zen", 1, 0x949b406ecc08938cULL},
+        {"small", "openblas", "Zen", 0, 0xc6e56dea935f60c8ULL},
+    };
+    size_t i;
+#if !defined(__x86_64__)
+    return 0;
 #endif
+    for (i = 0; i < sizeof g / sizeof g[0]; i++)
+        if (g[i].h && g[i].legacy == legacy && !strcmp(g[i].preset, preset) && !strcmp(g[i].la, la) &&
+            (!g[i].core[0] || !strcmp(g[i].core, openblas_core())))
+            return g[i].h;
     return 0; /* no golden value for this flavour: only (a) and (b) are checked */
 }
 

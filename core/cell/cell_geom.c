@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 #include "cell_internal.h"
+#include "../base/elem.h"
 
 /* Meridian length / half circumference of the shape, which sets the ring grid's aspect. */
 static double grid_ratio(const skein_cell_params *p)
@@ -144,8 +145,8 @@ skein_status skein_cell_make_samples(skein_cell *c)
     c->center[0] = c->center[1] = c->center[2] = 0.0;
     if (!c->has_wall)
         return SKEIN_OK;
-    vol = 4.0 / 3.0 * 3.14159265358979323846 * g->axes[0] * g->axes[1] * g->axes[2] / pow(off, 3);
-    h = cbrt(vol / SKEIN_CELL_SAMPLE_TARGET);
+    vol = 4.0 / 3.0 * 3.14159265358979323846 * g->axes[0] * g->axes[1] * g->axes[2] / skein_pow(off, 3);
+    h = skein_cbrt(vol / SKEIN_CELL_SAMPLE_TARGET);
     st = skein_cell_lattice(c, h, SKEIN_CELL_MAX_SAMPLES, c->sx, c->sy, c->sz, &c->ns);
     if (st != SKEIN_OK) {
         c->ns = 0;

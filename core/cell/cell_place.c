@@ -6,13 +6,14 @@
 #include "cell_internal.h"
 #include "skein_analysis.h"
 #include "skein_rng.h"
+#include "../base/elem.h"
 
 /* The attachment surface of revolution (c->attach) as an anchor map: u along the meridian,
  * v the azimuth about x. */
 static void revolution_map(const skein_surface *s, double u, double v, double X[3], double Xu[3],
                            double Xv[3])
 {
-    double x, r, dx, dr, cv = cos(v), sv = sin(v);
+    double x, r, dx, dr, cv = skein_cos(v), sv = skein_sin(v);
     skein_wall_meridian((const skein_wall_geom *)s->ctx, u, &x, &r, &dx, &dr);
     X[0] = x;
     X[1] = r * cv;
@@ -113,8 +114,8 @@ void skein_cell_perturb_straight(skein_cell *c)
         double th = 6.283185307179586 * skein_rng_uniform(c->p.seed, 2, (uint64_t)i);
         skein_analysis_perp_basis(f->dir, e1, e2);
         for (k = 0; k < 3; k++) {
-            a[k] = cos(th) * e1[k] + sin(th) * e2[k];
-            b[k] = -sin(th) * e1[k] + cos(th) * e2[k];
+            a[k] = skein_cos(th) * e1[k] + skein_sin(th) * e2[k];
+            b[k] = -skein_sin(th) * e1[k] + skein_cos(th) * e2[k];
         }
         skein_fiber_add_mode(f, &s->disc, 1, amp, a);
         skein_fiber_add_mode(f, &s->disc, 2, 0.5 * amp, b);

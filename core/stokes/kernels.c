@@ -1,12 +1,13 @@
 /* Direct-sum Stokes kernels (Stokeslet, double layer, rotlet).
- * One target per outer iteration and an inner `omp simd` reduction over the sources: the
- * sources stream through in index order, so each target's sum is the same sequence of
- * operations whichever thread runs it (the reduction's lane split depends only on the
- * compile-time vector width, never on threads). r^2 == 0 pairs are masked out rather than
- * branched over so the loop stays vectorised. */
+ * One target per outer iteration and an inner sum over the sources in SKEIN_LANES fixed
+ * partial sums (core/base/lanes.h): each target's sum is the same sequence of operations
+ * whichever thread runs it, whatever vector width the compiler picks and whichever compiler
+ * builds it (the lane loop is elementwise: vectorised at any width, or not at all, it
+ * performs the same operations). r^2 == 0 pairs are masked out rather than branched over. */
 #include <math.h>
 #include "skein_stokes.h"
 #include "skein_port.h"
+#include "../base/lanes.h"
 
 #define SK_PI 3.14159265358979323846
 
@@ -24,28 +25,43 @@ typedef struct kernel_ctx {
     double *ux, *uy, *uz;
 } kernel_ctx;
 
+/* 1/r, or 0 for a coincident pair: computed unconditionally and then selected, so the lane
+ * loop has no branch (1/0 = inf is discarded; no trap is enabled). */
+static inline double inv_r(double r2)
+{
+    const double inv = 1.0 / sqrt(r2);
+    return r2 > 0.0 ? inv : 0.0;
+}
+
+/* Sources j0 .. j0 + w - 1 of a block: w = SKEIN_LANES but in the last block. */
+static inline int block_width(size_t ns, size_t j0)
+{
+    return ns - j0 < SKEIN_LANES ? (int)(ns - j0) : SKEIN_LANES;
+}
+
+/* Each target: source j into partial sum j % SKEIN_LANES (lane loop k), then the fixed tree. */
 static void stokeslet_range(const kernel_ctx *c, size_t b, size_t e)
 {
     const double *restrict sx = c->sx, *restrict sy = c->sy, *restrict sz = c->sz;
     const double *restrict fx = c->ax, *restrict fy = c->ay, *restrict fz = c->az;
     const size_t ns = c->ns;
     size_t i, j;
+    int k, w;
     for (i = b; i < e; i++) {
         const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
-        double vx = 0, vy = 0, vz = 0;
-#pragma omp simd reduction(+ : vx, vy, vz)
-        for (j = 0; j < ns; j++) {
-            const double dx = x - sx[j], dy = y - sy[j], dz = z - sz[j];
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double inv = r2 > 0.0 ? 1.0 / sqrt(r2) : 0.0;
-            const double fr = (dx * fx[j] + dy * fy[j] + dz * fz[j]) * inv * inv * inv;
-            vx += fx[j] * inv + dx * fr;
-            vy += fy[j] * inv + dy * fr;
-            vz += fz[j] * inv + dz * fr;
-        }
-        c->ux[i] += c->scale * vx;
-        c->uy[i] += c->scale * vy;
-        c->uz[i] += c->scale * vz;
+        double vx[SKEIN_LANES] = {0}, vy[SKEIN_LANES] = {0}, vz[SKEIN_LANES] = {0};
+        for (j = 0; j < ns; j += SKEIN_LANES)
+            for (k = 0, w = block_width(ns, j); k < w; k++) {
+                const double dx = x - sx[j + k], dy = y - sy[j + k], dz = z - sz[j + k];
+                const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+                const double fr = (dx * fx[j + k] + dy * fy[j + k] + dz * fz[j + k]) * inv * inv * inv;
+                vx[k] += fx[j + k] * inv + dx * fr;
+                vy[k] += fy[j + k] * inv + dy * fr;
+                vz[k] += fz[j + k] * inv + dz * fr;
+            }
+        c->ux[i] += c->scale * skein_lanes_total(vx);
+        c->uy[i] += c->scale * skein_lanes_total(vy);
+        c->uz[i] += c->scale * skein_lanes_total(vz);
     }
 }
 
@@ -56,27 +72,27 @@ static void stresslet_range(const kernel_ctx *c, size_t b, size_t e)
     const double *restrict nx = c->nx, *restrict ny = c->ny, *restrict nz = c->nz;
     const size_t ns = c->ns;
     size_t i, j;
+    int k, w;
     for (i = b; i < e; i++) {
         const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
         const double cx = c->cx ? c->cx[i] : 0.0, cy = c->cy ? c->cy[i] : 0.0,
                      cz = c->cz ? c->cz[i] : 0.0;
-        double vx = 0, vy = 0, vz = 0;
-#pragma omp simd reduction(+ : vx, vy, vz)
-        for (j = 0; j < ns; j++) {
-            const double dx = x - sx[j], dy = y - sy[j], dz = z - sz[j];
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double inv = r2 > 0.0 ? 1.0 / sqrt(r2) : 0.0;
-            const double inv2 = inv * inv;
-            const double rq = dx * (qx[j] - cx) + dy * (qy[j] - cy) + dz * (qz[j] - cz);
-            const double rn = dx * nx[j] + dy * ny[j] + dz * nz[j];
-            const double s = rq * rn * (inv2 * inv2 * inv);
-            vx += dx * s;
-            vy += dy * s;
-            vz += dz * s;
-        }
-        c->ux[i] += c->scale * vx;
-        c->uy[i] += c->scale * vy;
-        c->uz[i] += c->scale * vz;
+        double vx[SKEIN_LANES] = {0}, vy[SKEIN_LANES] = {0}, vz[SKEIN_LANES] = {0};
+        for (j = 0; j < ns; j += SKEIN_LANES)
+            for (k = 0, w = block_width(ns, j); k < w; k++) {
+                const double dx = x - sx[j + k], dy = y - sy[j + k], dz = z - sz[j + k];
+                const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+                const double inv2 = inv * inv;
+                const double rq = dx * (qx[j + k] - cx) + dy * (qy[j + k] - cy) + dz * (qz[j + k] - cz);
+                const double rn = dx * nx[j + k] + dy * ny[j + k] + dz * nz[j + k];
+                const double s = rq * rn * (inv2 * inv2 * inv);
+                vx[k] += dx * s;
+                vy[k] += dy * s;
+                vz[k] += dz * s;
+            }
+        c->ux[i] += c->scale * skein_lanes_total(vx);
+        c->uy[i] += c->scale * skein_lanes_total(vy);
+        c->uz[i] += c->scale * skein_lanes_total(vz);
     }
 }
 
@@ -86,22 +102,22 @@ static void rotlet_range(const kernel_ctx *c, size_t b, size_t e)
     const double *restrict lx = c->ax, *restrict ly = c->ay, *restrict lz = c->az;
     const size_t ns = c->ns;
     size_t i, j;
+    int k, w;
     for (i = b; i < e; i++) {
         const double x = c->tx[i], y = c->ty[i], z = c->tz[i];
-        double vx = 0, vy = 0, vz = 0;
-#pragma omp simd reduction(+ : vx, vy, vz)
-        for (j = 0; j < ns; j++) {
-            const double dx = x - sx[j], dy = y - sy[j], dz = z - sz[j];
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            const double inv = r2 > 0.0 ? 1.0 / sqrt(r2) : 0.0;
-            const double inv3 = inv * inv * inv;
-            vx += (ly[j] * dz - lz[j] * dy) * inv3;
-            vy += (lz[j] * dx - lx[j] * dz) * inv3;
-            vz += (lx[j] * dy - ly[j] * dx) * inv3;
-        }
-        c->ux[i] += c->scale * vx;
-        c->uy[i] += c->scale * vy;
-        c->uz[i] += c->scale * vz;
+        double vx[SKEIN_LANES] = {0}, vy[SKEIN_LANES] = {0}, vz[SKEIN_LANES] = {0};
+        for (j = 0; j < ns; j += SKEIN_LANES)
+            for (k = 0, w = block_width(ns, j); k < w; k++) {
+                const double dx = x - sx[j + k], dy = y - sy[j + k], dz = z - sz[j + k];
+                const double inv = inv_r(dx * dx + dy * dy + dz * dz);
+                const double inv3 = inv * inv * inv;
+                vx[k] += (ly[j + k] * dz - lz[j + k] * dy) * inv3;
+                vy[k] += (lz[j + k] * dx - lx[j + k] * dz) * inv3;
+                vz[k] += (lx[j + k] * dy - ly[j + k] * dx) * inv3;
+            }
+        c->ux[i] += c->scale * skein_lanes_total(vx);
+        c->uy[i] += c->scale * skein_lanes_total(vy);
+        c->uz[i] += c->scale * skein_lanes_total(vz);
     }
 }
 

@@ -9,6 +9,7 @@
 #include "skein_stokes.h"
 #include "skein_config.h"
 #include "skein_port.h"
+#include "../base/elem.h"
 
 #define SK_PI 3.14159265358979323846
 #define NO_PROXY ((size_t)-1)
@@ -249,7 +250,7 @@ static void cheb(double lo, double hi, double wide, int p1, double *s, double *w
     if (h < 1e-3 * wide)
         h = 1e-3 * wide;
     for (k = 0; k < p1; k++) {
-        s[k] = mid + 0.5 * h * cos(SK_PI * k / p);
+        s[k] = mid + 0.5 * h * skein_cos(SK_PI * k / p);
         w[k] = (k % 2 ? -1.0 : 1.0) * (k == 0 || k == p ? 0.5 : 1.0);
     }
 }
@@ -363,7 +364,8 @@ static void stresslet_proxy(const plan *P, const tnode *bt, const tnode *nd)
         const double c0 = P->tc[0] ? P->tc[0][i] : 0.0, c1 = P->tc[1] ? P->tc[1][i] : 0.0,
                      c2 = P->tc[2] ? P->tc[2][i] : 0.0;
         double vx = 0, vy = 0, vz = 0;
-#pragma omp simd reduction(+ : vx, vy, vz)
+        /* a plain in-order sum: a simd reduction would let the vector width pick the
+           summation order (the determinism contract across builds, core/base/lanes.h) */
         for (k = 0; k < p3; k++) {
             const double dx = x - px[k], dy = y - py[k], dz = z - pz[k];
             const double r2 = dx * dx + dy * dy + dz * dz;

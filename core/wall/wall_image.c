@@ -7,6 +7,7 @@
 #include "skein_quad.h"
 #include "skein_port.h"
 #include "wall_internal.h"
+#include "../base/elem.h"
 
 #define SK_PI 3.14159265358979323846
 #define FOOT_ITER 60
@@ -56,7 +57,7 @@ static double foot_revolution(const skein_wall_geom *g, const double p[3], doubl
                               double nrm[3])
 {
     double t[SKEIN_WALL_MAX_RINGS], wt[SKEIN_WALL_MAX_RINGS];
-    double rho = sqrt(p[1] * p[1] + p[2] * p[2]), ph = atan2(p[2], p[1]);
+    double rho = sqrt(p[1] * p[1] + p[2] * p[2]), ph = skein_atan2(p[2], p[1]);
     double bd = HUGE_VAL, f, x = 0.0, r = 0.0, dx = 1.0, dr = 0.0, orient = 0.0, tn, mx, mr;
     int i, it;
     size_t k;
@@ -84,16 +85,16 @@ static double foot_revolution(const skein_wall_geom *g, const double p[3], doubl
     skein_wall_meridian(g, f, &x, &r, &dx, &dr);
     for (k = 1; k < g->n_profile; k++)
         orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
-    tn = hypot(dx, dr);
+    tn = skein_hypot(dx, dr);
     /* outward normal in the meridian plane, as skein_wall_geom_revolution orients it */
     mx = (orient > 0 ? -dr : dr) / tn;
     mr = (orient > 0 ? dx : -dx) / tn;
     y[0] = x;
-    y[1] = r * cos(ph);
-    y[2] = r * sin(ph);
+    y[1] = r * skein_cos(ph);
+    y[2] = r * skein_sin(ph);
     nrm[0] = mx;
-    nrm[1] = mr * cos(ph);
-    nrm[2] = mr * sin(ph);
+    nrm[1] = mr * skein_cos(ph);
+    nrm[2] = mr * skein_sin(ph);
     return 2.0 * f - 1.0;
 }
 
@@ -108,7 +109,7 @@ skein_status skein_wall_foot_param(const skein_wall_geom *g, const double p[3],
         return SKEIN_ERR_ARG;
     if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION) {
         *t = foot_revolution(g, p, foot, normal);
-        *phi = atan2(p[2], p[1]);
+        *phi = skein_atan2(p[2], p[1]);
     } else if (g->shape == SKEIN_WALL_SHAPE_SPHERE) {
         double r = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]), a = g->axes[0];
         int i;
@@ -122,7 +123,7 @@ skein_status skein_wall_foot_param(const skein_wall_geom *g, const double p[3],
     if (g->shape != SKEIN_WALL_SHAPE_REVOLUTION) {
         *t = foot[0] / g->axes[0];
         *t = *t > 1.0 ? 1.0 : *t < -1.0 ? -1.0 : *t;
-        *phi = atan2(foot[2] / g->axes[2], foot[1] / g->axes[1]);
+        *phi = skein_atan2(foot[2] / g->axes[2], foot[1] / g->axes[1]);
     }
     if (*phi < 0.0)
         *phi += 2.0 * SK_PI;

@@ -8,6 +8,7 @@
 #include "skein_port.h"
 #include "skein_quad.h"
 #include "wall_internal.h"
+#include "../base/elem.h"
 
 #define SK_PI 3.14159265358979323846
 #define NEAR_BLOCK 64
@@ -23,7 +24,7 @@ static void fine_ring(const skein_wall_geom *g, skein_wall_fine *f, int j, doubl
     if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION) {
         double dx, dr, tn, half = 1.0;
         skein_wall_meridian(g, 0.5 * (1.0 + t), &x, &rho, &dx, &dr);
-        tn = hypot(dx, dr);
+        tn = skein_hypot(dx, dr);
         nx = (orient > 0 ? -dr : dr) / tn;
         nr = (orient > 0 ? dx : -dx) / tn;
         /* df = dt / 2 */
@@ -39,7 +40,7 @@ static void fine_ring(const skein_wall_geom *g, skein_wall_fine *f, int j, doubl
     f->ring_t[j] = t;
     for (m = 0; m < f->n_az; m++) {
         size_t k = (size_t)j * f->n_az + m;
-        double ph = dph * m, cp = cos(ph), sp = sin(ph);
+        double ph = dph * m, cp = skein_cos(ph), sp = skein_sin(ph);
         if (g->axisymmetric) {
             f->x[k] = x;
             f->y[k] = rho * cp;
@@ -117,8 +118,8 @@ static void fine_component(const skein_wall_geom *g, skein_wall_fine *f, const d
             double re = 0.0, im = 0.0, sc;
             for (p = 0; p < na; p++) {
                 double ph = 2.0 * SK_PI * (double)(((long)m * p) % na) / na;
-                re += row[p] * cos(ph);
-                im -= row[p] * sin(ph);
+                re += row[p] * skein_cos(ph);
+                im -= row[p] * skein_sin(ph);
             }
             sc = (m % 2) ? 1.0 / f->pole[i] : 1.0;
             f->modes[2 * ((size_t)i * nk + m)] = re * sc;
@@ -133,7 +134,7 @@ static void fine_component(const skein_wall_geom *g, skein_wall_fine *f, const d
                 re += w[i] * f->modes[2 * ((size_t)i * nk + m)];
                 im += w[i] * f->modes[2 * ((size_t)i * nk + m) + 1];
             }
-            /* the Nyquist mode counts once, as cos(na phi / 2); the others twice */
+            /* the Nyquist mode counts once, as skein_cos(na phi / 2); the others twice */
             sc *= (m == 0 || 2 * m == na) ? 1.0 / na : 2.0 / na;
             f->fmodes[2 * m] = re * sc;
             f->fmodes[2 * m + 1] = (2 * m == na) ? 0.0 : im * sc;
@@ -142,7 +143,7 @@ static void fine_component(const skein_wall_geom *g, skein_wall_fine *f, const d
             double v = 0.0;
             for (m = 0; m < nk; m++) {
                 double ph = 2.0 * SK_PI * (double)(((long)m * p) % fa) / fa;
-                v += f->fmodes[2 * m] * cos(ph) - f->fmodes[2 * m + 1] * sin(ph);
+                v += f->fmodes[2 * m] * skein_cos(ph) - f->fmodes[2 * m + 1] * skein_sin(ph);
             }
             out[(size_t)j * fa + p] = v;
         }
@@ -183,7 +184,7 @@ static size_t grid_nearest(int axi, int nrings, int naz, size_t n, const double 
     double bd = HUGE_VAL;
     size_t j, best = 0;
     if (axi) {
-        double rho = sqrt(p[1] * p[1] + p[2] * p[2]), ph = atan2(p[2], p[1]);
+        double rho = sqrt(p[1] * p[1] + p[2] * p[2]), ph = skein_atan2(p[2], p[1]);
         int i, bi = 0;
         long m;
         for (i = 0; i < nrings; i++) {

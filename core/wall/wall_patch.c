@@ -2,6 +2,7 @@
  * splits a near-wall correction into a local part and a remainder the wall grid carries. */
 #include <math.h>
 #include "wall_internal.h"
+#include "../base/elem.h"
 
 #define SK_PI 3.14159265358979323846
 
@@ -35,7 +36,7 @@ int skein_wall_ball_runs(const skein_wall_grid *gr, const double c[3], double r,
 {
     const int na = gr->n_az;
     const double dph = 2.0 * SK_PI / na, rc = sqrt(c[1] * c[1] + c[2] * c[2]);
-    double phc = atan2(c[2], c[1]);
+    double phc = skein_atan2(c[2], c[1]);
     int i, k = 0;
     for (i = 0; i < gr->n_rings; i++) {
         double dx, ri, C, half;
@@ -57,7 +58,7 @@ int skein_wall_ball_runs(const skein_wall_grid *gr, const double c[3], double r,
             cnt[k++] = na;
             continue;
         }
-        half = acos(C > 1.0 ? 1.0 : C);
+        half = skein_acos(C > 1.0 ? 1.0 : C);
         lo = (long)ceil((phc - half) / dph - 1e-9);
         hi = (long)floor((phc + half) / dph + 1e-9);
         if (hi < lo)
