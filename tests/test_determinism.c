@@ -4,8 +4,9 @@
  * (a) 1 thread against 2 threads, bit for bit;
  * (b) N steps against N/2 steps + skein_cell_save / skein_cell_load into a second cell + N/2
  *     steps (what a checkpoint does);
- * (c) against a golden value per build flavour (preset, algebra backend, AVX-512 kernels),
- *     printing the new hash when a deliberate change alters it.
+ * (c) against a golden value per preset, algebra backend and stepping, the same for every
+ *     compiler, -march and port on x86-64, printing the new hash when a deliberate change
+ *     alters it.
  * A change of numerics that moves the golden value must update it here on purpose. */
 #include <stdarg.h>
 #include <stddef.h>
