@@ -173,7 +173,7 @@ static void cell_ini_defaults_are_the_kernels(void **state)
             fail_msg("[%s] %s: neither a cell-model parameter nor listed as another's in this test", sec, key);
         matched += m > 0;
     }
-    assert_int_equal(matched, 32);
+    assert_int_equal(matched, 35);
 }
 
 /* One source of defaults: a [carpet] config that sets nothing gives the kernel's
