@@ -30,10 +30,13 @@ int skein_cmd_info(int argc, char **argv)
         printf("  %-22s %ld\n", f->name, (long)f->bytes);
     printf("memory footprint of the caller-owned objects (bytes, MiB):\n");
     for (f = skein_tool_footprints; f->name; f++) {
-        printf("  %-28s %14lu  %10.1f\n", f->name, (unsigned long)f->bytes, f->bytes / 1048576.0);
-        total += (double)f->bytes;
+        printf("  %-28s %14lu  %10.1f%s%s%s\n", f->name, (unsigned long)f->bytes, f->bytes / 1048576.0,
+               f->in ? "  (part of " : "", f->in ? f->in : "", f->in ? ")" : "");
+        if (!f->in)
+            total += (double)f->bytes;
     }
-    printf("  %-28s %14.0f  %10.1f\n", "total", total, total / 1048576.0);
+    printf("  %-28s %14.0f  %10.1f  (each object once; parts are inside their holder)\n", "total", total,
+           total / 1048576.0);
     {
         /* buffers sized by the run, not the build: the carpet's dense LU */
         const double paper = 8.0 * (double)SKEIN_CARPET_SYSTEM_DOUBLES(2738, 882);

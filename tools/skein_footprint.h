@@ -8,6 +8,7 @@
 typedef struct skein_tool_footprint {
     const char *name;
     size_t bytes;
+    const char *in; /* the object that holds this one (not added to the total again), or 0 */
 } skein_tool_footprint;
 
 extern const skein_tool_footprint skein_tool_footprints[];  /* {0} terminated */
