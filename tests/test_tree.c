@@ -186,6 +186,10 @@ static void threads_bit_identical(void **state)
     skein_tree_params p = small_params(5);
     int t;
     (void)state;
+    if (skein_port_set_threads(2) != SKEIN_OK) {
+        print_message("port without threads (null port): 2-thread comparison skipped\n");
+        skip();
+    }
     fill(0);
     for (t = 0; t < 2; t++) {
         double *a = t ? ux : vx, *b = t ? uy : vy, *c = t ? uz : vz;
