@@ -102,7 +102,7 @@ static void list_static(skein_vtk_pvd *c)
         size_t len = strlen(e->d_name);
         if (len > 4 && len < SKEIN_VTK_PVD_STEM_MAX && !strcmp(e->d_name + len - 4, ".vtp") &&
             c->n_static < SKEIN_VTK_PVD_MAX_SERIES)
-            snprintf(c->static_name[c->n_static++], SKEIN_VTK_PVD_STEM_MAX, "%s", e->d_name);
+            memcpy(c->static_name[c->n_static++], e->d_name, len + 1); /* len < STEM_MAX: fits */
     }
     closedir(d);
     for (i = 1; i < c->n_static; i++) /* insertion sort: a handful of names */
