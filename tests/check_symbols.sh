@@ -3,8 +3,10 @@
 # core/ object references an allocator, stdio output, exit, a clock, an RNG or the environment,
 # or a libm function whose result IEEE 754 does not fix (core/base/elem.h has the kernel's own).
 # usage: check_symbols.sh LIB CORE_OBJ_DIR   (NM: the target's nm, default nm)
+# (AddressSanitizer adds an __odr_asan.NAME indicator for each exported global, such as the ABI
+# guard object: those follow their skein_ names.)
 lib=$1; core=$2; rc=0; NM=${NM:-nm}
-bad=$("$NM" -g --defined-only "$lib" 2>/dev/null | awk 'NF==3 && $2 ~ /[TDBRCGSV]/ {print $3}' | grep -v '^skein_' | sort -u)
+bad=$("$NM" -g --defined-only "$lib" 2>/dev/null | awk 'NF==3 && $2 ~ /[TDBRCGSV]/ {print $3}' | grep -v '^skein_' | grep -v '^__odr_asan\.skein_' | sort -u)
 if [ -n "$bad" ]; then
     echo "check_symbols: $lib exports symbols without the skein_ prefix:" >&2
     echo "$bad" | sed 's/^/  /' >&2
