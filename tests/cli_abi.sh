@@ -3,7 +3,11 @@
 # (skein_build.h pastes every layout-changing size into one symbol name that skein.h references).
 . "$(dirname "$0")/lib_cli.sh"
 lib=${SKEIN_BUILD:-build}/libskein.a
-[ -f "$lib" ] || fail "$lib missing (make all first)"
+if [ ! -f "$lib" ]; then
+    # make sanitize builds only the instrumented test binaries; make test checks the guard
+    [ -n "${SKEIN_BUILD:-}" ] && case "$SKEIN_BUILD" in *asan*) echo "skip: no $lib in the sanitizer build"; exit 0;; esac
+    fail "$lib missing (make all first)"
+fi
 preset=$("${SKEIN_MAIN:-build/skein}" info | sed -n 's/^preset *//p')
 P=$(echo "$preset" | tr a-z A-Z)
 other=SMALL; [ "$P" = SMALL ] && other=LARGE
