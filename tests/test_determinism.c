@@ -114,8 +114,9 @@ static const char *openblas_core(void)
  * fixed-lane sums, the kernel's own elementary functions; docs/architecture.md). The
  * reference backend's values hold on x86-64 (gcc native / x86-64-v3 / baseline, clang) and
  * on aarch64 (gcc, run under qemu-user in CI). An OpenBLAS build's bits also depend on the
- * kernel OpenBLAS picked for the CPU, so its value is checked where it was recorded (core
- * "Zen"). Runs: 1 legacy stepping, 0 default, 2 default with the near-wall evaluation.
+ * kernel OpenBLAS picked for the CPU, so its value is checked where it was recorded (cores
+ * "Zen": AMD Zen 3, AVX2; "Cooperlake": AMD Zen 4, AVX-512). Runs: 1 legacy stepping, 0
+ * default, 2 default with the near-wall evaluation.
  * Update deliberately (the test prints the new value). */
 static uint64_t golden(int run)
 {
@@ -127,6 +128,9 @@ static uint64_t golden(int run)
         {"small", "openblas", "Zen", 1, 0x97530786ee4e306dULL},
         {"small", "openblas", "Zen", 0, 0xd0a90e9806c5b7f1ULL},
         {"small", "openblas", "Zen", 2, 0x4e93c07140030048ULL},
+        {"small", "openblas", "Cooperlake", 1, 0x5f95692ac2be75acULL},
+        {"small", "openblas", "Cooperlake", 0, 0xe547bf6edfc6bcd3ULL},
+        {"small", "openblas", "Cooperlake", 2, 0x803e074584f410d9ULL},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)

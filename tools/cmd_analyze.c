@@ -192,59 +192,47 @@ static double angle_lines(const double a[3], const double b[3])
     return acos(c > 1 ? 1 : c) * 180 / PI_;
 }
 
-/* One frame: read fibers (and flow samples), compute the row. Returns 0, -1 (no such frame),
+/* The fibers of one frame: each fiber's anchor and tangential tip polarity (pos, pv: 3 nl each,
+   the caller frees them) and the bending energy, spectral and by finite differences. Returns 0,
    2 (bad input), 1 (runtime). */
-static int do_frame(const an_opts *o, const skein_cfg *cfg, long k, skein_analysis_grid *g,
-                    skein_analysis_hodge_ws *hws, double axes[3], frame_row *row, char *err, size_t errlen)
+static int frame_fibers(const an_opts *o, const skein_cfg *cfg, const char *path, const skein_tool_vtp *v,
+                        double **pos_out, double **pv_out, long *nl_out, frame_row *row, char *err, size_t errlen)
 {
-    char name[64], path[1400];
-    skein_tool_vtp v;
     const double *pts, *tan, *curv, *arc, *off;
-    long npts, nl, i, cnt;
-    int rc, comps;
-    double *pos = NULL, *pv = NULL, e_spec = 0, e_fd = 0, width;
+    long npts, nl, i;
+    int comps;
+    double *pos, *pv, e_spec = 0, e_fd = 0;
     static skein_fiber_disc disc;
     int disc_n = -1;
-    skein_analysis_defects def;
-    skein_analysis_hodge h;
     skein_status st;
-    snprintf(name, sizeof name, "frames/fibers_%06ld.vtp", k);
-    skein_tool_path_join(path, sizeof path, o->dir, name);
-    if (!file_exists(path))
-        return -1;
-    if ((rc = skein_tool_vtp_read(path, &v, err, errlen)) != 0)
-        return rc < 0 ? 2 : rc;
-    pts = skein_tool_vtp_get(&v, "Points", 2, &comps, &npts);
-    tan = skein_tool_vtp_get(&v, "tangent", 0, NULL, NULL);
-    curv = skein_tool_vtp_get(&v, "curvature", 0, NULL, NULL);
-    arc = skein_tool_vtp_get(&v, "arclength", 0, NULL, NULL);
-    off = skein_tool_vtp_get(&v, "offsets", 4, NULL, &nl);
-    if (!pts || comps != 3 || !tan || !curv || !arc || !off || nl != v.n_lines || npts != 3 * v.n_points || nl < 1) {
+    pts = skein_tool_vtp_get(v, "Points", 2, &comps, &npts);
+    tan = skein_tool_vtp_get(v, "tangent", 0, NULL, NULL);
+    curv = skein_tool_vtp_get(v, "curvature", 0, NULL, NULL);
+    arc = skein_tool_vtp_get(v, "arclength", 0, NULL, NULL);
+    off = skein_tool_vtp_get(v, "offsets", 4, NULL, &nl);
+    if (!pts || comps != 3 || !tan || !curv || !arc || !off || nl != v->n_lines || npts != 3 * v->n_points || nl < 1) {
         snprintf(err, errlen, "%s: not a fiber frame (needs Points, lines and point data tangent, curvature, arclength)", path);
-        skein_tool_vtp_free(&v);
         return 2;
     }
-    pos = malloc(3 * (size_t)nl * sizeof(double));
-    pv = malloc(3 * (size_t)nl * sizeof(double));
+    *pos_out = pos = malloc(3 * (size_t)nl * sizeof(double));
+    *pv_out = pv = malloc(3 * (size_t)nl * sizeof(double));
+    *nl_out = nl;
     if (!pos || !pv) {
         snprintf(err, errlen, "out of memory");
-        rc = 1;
-        goto done;
+        return 1;
     }
     for (i = 0; i < nl; i++) {
         long b = i ? (long)off[i - 1] : 0, e = (long)off[i], np = e - b, j, c;
         double L, tip[3], nrm[3], dn = 0, m = 0, fd, rs[3 * SKEIN_ANALYSIS_MAX_CURVE];
-        if (np < 6 || np - 2 > SKEIN_FIBER_NODES || e > v.n_points || b < 0) {
+        if (np < 6 || np - 2 > SKEIN_FIBER_NODES || e > v->n_points || b < 0) {
             snprintf(err, errlen, "%s: fiber %ld has %ld points (needs 6..%d)", path, i, np, SKEIN_FIBER_NODES + 2);
-            rc = 2;
-            goto done;
+            return 2;
         }
         L = arc[e - 1];
         if ((int)(np - 2) != disc_n || fabs(disc.length - L) > 1e-12 * L) {
             if (skein_fiber_disc_init(&disc, (int)(np - 2), L) != SKEIN_OK) {
                 snprintf(err, errlen, "%s: fiber %ld: bad length %g", path, i, L);
-                rc = 2;
-                goto done;
+                return 2;
             }
             disc_n = (int)(np - 2);
         }
@@ -255,8 +243,7 @@ static int do_frame(const an_opts *o, const skein_cfg *cfg, long k, skein_analys
             st = skein_analysis_energy_fd(rs, o->fd_points, L / (o->fd_points - 1), cfg->fibers.bending_rigidity, &fd);
         if (st != SKEIN_OK) {
             snprintf(err, errlen, "%s: fiber %ld: %s", path, i, skein_status_str(st));
-            rc = 2;
-            goto done;
+            return 2;
         }
         e_fd += fd;
         for (c = 0; c < 3; c++) {
@@ -275,6 +262,23 @@ static int do_frame(const an_opts *o, const skein_cfg *cfg, long k, skein_analys
     }
     row->e_spec = e_spec;
     row->e_fd = e_fd;
+    return 0;
+}
+
+/* The polarity field of nl fibers on the grid: defects, their axis, the Hodge split, |p|
+   statistics; frames/polarity_K.vtp when asked. Fills axes from the anchors when the config has
+   no shape. Returns 0 or 1 (runtime). */
+static int frame_polarity(const an_opts *o, const skein_cfg *cfg, long k, skein_analysis_grid *g,
+                          skein_analysis_hodge_ws *hws, double axes[3], long nl, const double *pos,
+                          const double *pv, frame_row *row, char *err, size_t errlen)
+{
+    char name[64], path[1400];
+    double width, axis[3], s = 0, ar = 0, mn = INFINITY, mx = 0;
+    skein_analysis_defects def;
+    skein_analysis_hodge h;
+    skein_status st;
+    long i;
+    int a = 0, c;
     if (!(axes[0] > 0)) { /* no shape in the config: a sphere through the mean anchor radius */
         double r = 0;
         for (i = 0; i < nl; i++)
@@ -288,130 +292,134 @@ static int do_frame(const an_opts *o, const skein_cfg *cfg, long k, skein_analys
     }
     if ((st = skein_analysis_grid_init(g, axes, o->n_theta, o->n_phi, width)) != SKEIN_OK ||
         (st = skein_analysis_grid_average(g, (size_t)nl, pos, pv)) != SKEIN_OK) {
-        snprintf(err, errlen, "%s: polarity grid: %s", path, skein_status_str(st));
-        rc = 1;
-        goto done;
+        snprintf(err, errlen, "frame %ld: polarity grid: %s", k, skein_status_str(st));
+        return 1;
     }
     st = skein_analysis_find_defects(g, (size_t)nl, pos, pv, o->threshold, 0, 0, &def);
     if (st != SKEIN_OK && st != SKEIN_ERR_LIMIT) {
-        snprintf(err, errlen, "%s: defects: %s", path, skein_status_str(st));
-        rc = 1;
-        goto done;
+        snprintf(err, errlen, "frame %ld: defects: %s", k, skein_status_str(st));
+        return 1;
     }
     row->n_def = def.count;
     row->index_sum = def.index_sum;
-    {
-        double axis[3];
-        int a = 0, c;
-        row->d_index[0] = row->d_index[1] = 0;
-        for (c = 0; c < 3; c++)
-            row->d[0][c] = row->d[1][c] = NAN;
-        for (i = 0; i < def.count && a < 2; i++)
-            if (def.index[i] == 1) {
-                for (c = 0; c < 3; c++)
-                    row->d[a][c] = def.x[i][c];
-                row->d_index[a++] = 1;
-            }
-        skein_analysis_defect_axis(&def, axis, &row->phi_def);
-        row->psi_dev = row->div_free = row->curl_free = NAN;
-        if (skein_analysis_hodge_solve(g, hws, 0, 0, &h) == SKEIN_OK) {
-            double pa[3] = {h.psi_max_x[0] - h.psi_min_x[0], h.psi_max_x[1] - h.psi_min_x[1], h.psi_max_x[2] - h.psi_min_x[2]};
-            row->div_free = h.div_free;
-            row->curl_free = h.curl_free;
-            if (isfinite(row->phi_def))
-                row->psi_dev = angle_lines(pa, axis);
+    row->d_index[0] = row->d_index[1] = 0;
+    for (c = 0; c < 3; c++)
+        row->d[0][c] = row->d[1][c] = NAN;
+    for (i = 0; i < def.count && a < 2; i++)
+        if (def.index[i] == 1) {
+            for (c = 0; c < 3; c++)
+                row->d[a][c] = def.x[i][c];
+            row->d_index[a++] = 1;
         }
+    skein_analysis_defect_axis(&def, axis, &row->phi_def);
+    row->psi_dev = row->div_free = row->curl_free = NAN;
+    if (skein_analysis_hodge_solve(g, hws, 0, 0, &h) == SKEIN_OK) {
+        double pa[3] = {h.psi_max_x[0] - h.psi_min_x[0], h.psi_max_x[1] - h.psi_min_x[1], h.psi_max_x[2] - h.psi_min_x[2]};
+        row->div_free = h.div_free;
+        row->curl_free = h.curl_free;
+        if (isfinite(row->phi_def))
+            row->psi_dev = angle_lines(pa, axis);
     }
-    {
-        double s = 0, a = 0, mn = INFINITY, mx = 0;
-        int c;
-        for (c = 0; c < g->cells; c++) {
-            s += g->area[c] * g->pmag[c];
-            a += g->area[c];
-            if (g->pmag[c] < mn) mn = g->pmag[c];
-            if (g->pmag[c] > mx) mx = g->pmag[c];
-        }
-        row->pmean = s / a;
-        row->pmin = mn;
-        row->pmax = mx;
+    for (c = 0; c < g->cells; c++) {
+        s += g->area[c] * g->pmag[c];
+        ar += g->area[c];
+        if (g->pmag[c] < mn) mn = g->pmag[c];
+        if (g->pmag[c] > mx) mx = g->pmag[c];
     }
+    row->pmean = s / ar;
+    row->pmin = mn;
+    row->pmax = mx;
     if (o->with_vtp) {
         snprintf(name, sizeof name, "frames/polarity_%06ld.vtp", k);
         skein_tool_path_join(path, sizeof path, o->out, name);
-        if (write_polarity_vtp(path, g, &def, cfg->output.vtk_binary, err, errlen) != 0) {
-            rc = 1;
-            goto done;
-        }
+        if (write_polarity_vtp(path, g, &def, cfg->output.vtk_binary, err, errlen) != 0)
+            return 1;
     }
-    /* flow samples, when the run wrote them */
+    return 0;
+}
+
+/* The flow samples of frame k, when the run wrote them: the best rigid rotation and the cortical
+   slab statistics. Returns 0, 2 (bad input), 1 (runtime). */
+static int frame_flow(const an_opts *o, long k, const double axes[3], frame_row *row, char *err, size_t errlen)
+{
+    char name[64], path[1400];
+    skein_tool_vtp v;
+    const double *fx, *fv;
+    double *xu, c0[3] = {0, 0, 0};
+    long nf, nv, cnt, i;
+    int comps, rc, d;
+    skein_rigid_fit fit;
+    skein_analysis_slab_params sp = o->slab;
+    skein_analysis_slab sl;
     row->phi_flow = row->frac = NAN;
     row->om[0] = row->om[1] = row->om[2] = NAN;
     row->slab_n = 0;
     row->slab[0] = row->slab[1] = row->slab[2] = NAN;
-    skein_tool_vtp_free(&v);
     snprintf(name, sizeof name, "frames/flow_%06ld.vtp", k);
     skein_tool_path_join(path, sizeof path, o->dir, name);
-    if (file_exists(path)) {
-        const double *fx, *fv;
-        long nf, nv;
-        if ((rc = skein_tool_vtp_read(path, &v, err, errlen)) != 0) {
-            rc = 2;
-            goto done;
-        }
-        fx = skein_tool_vtp_get(&v, "Points", 2, NULL, &nf);
-        fv = skein_tool_vtp_get(&v, "velocity", 0, &comps, &nv);
-        if (!fx || !fv || comps != 3 || nv != nf) {
-            snprintf(err, errlen, "%s: flow frame needs Points and a 3-component point array 'velocity'", path);
-            rc = 2;
-            goto done;
-        }
-        cnt = nf / 3;
-        {
-            double *x = malloc(3 * (size_t)cnt * sizeof(double)), c0[3] = {0, 0, 0};
-            skein_rigid_fit fit;
-            skein_analysis_slab sl;
-            if (!x) {
-                rc = 1;
-                goto done;
-            }
-            for (i = 0; i < cnt; i++) {
-                x[i] = fx[3 * i];
-                x[cnt + i] = fx[3 * i + 1];
-                x[2 * cnt + i] = fx[3 * i + 2];
-            }
-            {
-                double *u = malloc(3 * (size_t)cnt * sizeof(double));
-                if (u) {
-                    for (i = 0; i < cnt; i++) {
-                        u[i] = fv[3 * i];
-                        u[cnt + i] = fv[3 * i + 1];
-                        u[2 * cnt + i] = fv[3 * i + 2];
-                    }
-                    if (cnt >= 3 && skein_flow_rigid_fit((size_t)cnt, x, x + cnt, x + 2 * cnt, NULL, u, u + cnt, u + 2 * cnt,
-                                                         c0, &fit) == SKEIN_OK) {
-                        row->phi_flow = fit.phi_deg;
-                        row->frac = fit.fraction;
-                        memcpy(row->om, fit.omega, sizeof row->om);
-                    }
-                    free(u);
-                }
-            }
-            free(x);
-            {
-                skein_analysis_slab_params sp = o->slab;
-                memcpy(sp.axes, axes, sizeof sp.axes);
-                if (!(sp.thickness > 0))
-                    sp.thickness = 0.2 * axes[2];
-                if (skein_analysis_slab_stats(&sp, (size_t)cnt, fx, fv, &sl) == SKEIN_OK) {
-                    row->slab_n = sl.count;
-                    memcpy(row->slab, sl.mean_abs, sizeof row->slab);
-                }
-            }
-        }
+    if (!file_exists(path))
+        return 0;
+    if (skein_tool_vtp_read(path, &v, err, errlen) != 0)
+        return 2;
+    fx = skein_tool_vtp_get(&v, "Points", 2, NULL, &nf);
+    fv = skein_tool_vtp_get(&v, "velocity", 0, &comps, &nv);
+    if (!fx || !fv || comps != 3 || nv != nf) {
+        snprintf(err, errlen, "%s: flow frame needs Points and a 3-component point array 'velocity'", path);
+        skein_tool_vtp_free(&v);
+        return 2;
     }
-    rc = 0;
-done:
+    cnt = nf / 3;
+    rc = 1;
+    xu = malloc(6 * (size_t)cnt * sizeof(double)); /* positions, then velocities, by component */
+    if (xu) {
+        for (i = 0; i < cnt; i++)
+            for (d = 0; d < 3; d++) {
+                xu[d * cnt + i] = fx[3 * i + d];
+                xu[(3 + d) * cnt + i] = fv[3 * i + d];
+            }
+        if (cnt >= 3 && skein_flow_rigid_fit((size_t)cnt, xu, xu + cnt, xu + 2 * cnt, NULL, xu + 3 * cnt,
+                                             xu + 4 * cnt, xu + 5 * cnt, c0, &fit) == SKEIN_OK) {
+            row->phi_flow = fit.phi_deg;
+            row->frac = fit.fraction;
+            memcpy(row->om, fit.omega, sizeof row->om);
+        }
+        free(xu);
+        memcpy(sp.axes, axes, sizeof sp.axes);
+        if (!(sp.thickness > 0))
+            sp.thickness = 0.2 * axes[2];
+        if (skein_analysis_slab_stats(&sp, (size_t)cnt, fx, fv, &sl) == SKEIN_OK) {
+            row->slab_n = sl.count;
+            memcpy(row->slab, sl.mean_abs, sizeof row->slab);
+        }
+        rc = 0;
+    } else
+        snprintf(err, errlen, "out of memory");
     skein_tool_vtp_free(&v);
+    return rc;
+}
+
+/* One frame: read fibers (and flow samples), compute the row. Returns 0, -1 (no such frame),
+   2 (bad input), 1 (runtime). */
+static int do_frame(const an_opts *o, const skein_cfg *cfg, long k, skein_analysis_grid *g,
+                    skein_analysis_hodge_ws *hws, double axes[3], frame_row *row, char *err, size_t errlen)
+{
+    char name[64], path[1400];
+    skein_tool_vtp v;
+    double *pos = NULL, *pv = NULL;
+    long nl = 0;
+    int rc;
+    snprintf(name, sizeof name, "frames/fibers_%06ld.vtp", k);
+    skein_tool_path_join(path, sizeof path, o->dir, name);
+    if (!file_exists(path))
+        return -1;
+    if ((rc = skein_tool_vtp_read(path, &v, err, errlen)) != 0)
+        return rc < 0 ? 2 : rc;
+    rc = frame_fibers(o, cfg, path, &v, &pos, &pv, &nl, row, err, errlen);
+    skein_tool_vtp_free(&v);
+    if (rc == 0)
+        rc = frame_polarity(o, cfg, k, g, hws, axes, nl, pos, pv, row, err, errlen);
+    if (rc == 0)
+        rc = frame_flow(o, k, axes, row, err, errlen);
     free(pos);
     free(pv);
     return rc;

@@ -84,10 +84,20 @@ static void b64_put(b64 *s, const void *data, size_t len)
     }
 }
 
+/* a VTK binary DataArray: a uint64 byte count, then the data, as one base64 stream */
+static void b64_begin(b64 *s, FILE *f, uint64_t nbytes)
+{
+    s->f = f;
+    s->n_in = 0;
+    memset(s->in, 0, sizeof s->in);
+    b64_put(s, &nbytes, sizeof nbytes);
+}
+
 static void b64_end(b64 *s)
 {
     if (s->n_in > 0)
         b64_flush3(s);
+    fputc('\n', s->f);
 }
 
 /* ---- arrays ------------------------------------------------------------------------------ */
@@ -96,14 +106,9 @@ static void write_doubles(FILE *f, const double *v, long count, int binary)
     long i;
     if (binary) {
         b64 s;
-        uint64_t nbytes = (uint64_t)count * sizeof(double);
-        s.f = f;
-        s.n_in = 0;
-        memset(s.in, 0, sizeof s.in);
-        b64_put(&s, &nbytes, sizeof nbytes);
+        b64_begin(&s, f, (uint64_t)count * sizeof(double));
         b64_put(&s, v, (size_t)count * sizeof(double));
         b64_end(&s);
-        fputc('\n', f);
         return;
     }
     for (i = 0; i < count; i++)
@@ -118,17 +123,12 @@ static void write_longs(FILE *f, const long *v, long first, long count, int bina
     long i;
     if (binary) {
         b64 s;
-        uint64_t nbytes = (uint64_t)count * sizeof(int64_t);
-        s.f = f;
-        s.n_in = 0;
-        memset(s.in, 0, sizeof s.in);
-        b64_put(&s, &nbytes, sizeof nbytes);
+        b64_begin(&s, f, (uint64_t)count * sizeof(int64_t));
         for (i = 0; i < count; i++) {
             int64_t x = (int64_t)(v ? v[i] : first + i);
             b64_put(&s, &x, sizeof x);
         }
         b64_end(&s);
-        fputc('\n', f);
         return;
     }
     for (i = 0; i < count; i++)

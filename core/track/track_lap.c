@@ -396,6 +396,26 @@ static void exact_costs(const skein_track_spot *s, skein_track_link *links, long
         links[k].cost = sqdist(&s[links[k].source], &s[links[k].target]);
 }
 
+static int cmp_id(const void *ctx, long a, long b)
+{
+    const skein_track_spot *s = (const skein_track_spot *)ctx;
+    return s[a].id < s[b].id ? -1 : s[a].id > s[b].id ? 1 : 0;
+}
+
+static skein_status unique_ids(const skein_track_spot *s, long n, skein_track_link_ws *ws)
+{
+    long i;
+    for (i = 0; i < n; i++)
+        ws->head[i] = i;
+    heapsort_idx(ws->head, n, cmp_id, s);
+    for (i = 1; i < n; i++)
+        if (s[ws->head[i]].id == s[ws->head[i - 1]].id)
+            return SKEIN_ERR_ARG;
+    return SKEIN_OK;
+}
+
+/* Shared by both linkers: checks the arguments, indexes the spots by frame (ws->first), refuses
+ * duplicate ids, sorts each frame by x. */
 static skein_status prepare(const skein_track_link_params *p, const skein_track_spot *s, long n,
                             skein_track_link_ws *ws, skein_track_link *links, long max_links,
                             long *n_links, int *max_frame)
@@ -441,24 +461,9 @@ static skein_status prepare(const skein_track_link_params *p, const skein_track_
     for (f = 0; f <= fmax; f++)
         ws->first[f + 1] += ws->first[f];
     *max_frame = fmax;
-    return SKEIN_OK;
-}
-
-static int cmp_id(const void *ctx, long a, long b)
-{
-    const skein_track_spot *s = (const skein_track_spot *)ctx;
-    return s[a].id < s[b].id ? -1 : s[a].id > s[b].id ? 1 : 0;
-}
-
-static skein_status unique_ids(const skein_track_spot *s, long n, skein_track_link_ws *ws)
-{
-    long i;
-    for (i = 0; i < n; i++)
-        ws->head[i] = i;
-    heapsort_idx(ws->head, n, cmp_id, s);
-    for (i = 1; i < n; i++)
-        if (s[ws->head[i]].id == s[ws->head[i - 1]].id)
-            return SKEIN_ERR_ARG;
+    if (unique_ids(s, n, ws) != SKEIN_OK)
+        return SKEIN_ERR_ARG;
+    sort_frames_by_x(s, ws, fmax);
     return SKEIN_OK;
 }
 
@@ -600,10 +605,6 @@ skein_status skein_track_lap_link(const skein_track_link_params *p, const skein_
     skein_status st = prepare(p, s, n, ws, links, max_links, n_links, &fmax);
     if (st != SKEIN_OK)
         return st;
-    st = unique_ids(s, n, ws);
-    if (st != SKEIN_OK)
-        return st;
-    sort_frames_by_x(s, ws, fmax);
     /* Frame to frame. */
     for (f = 0; f < fmax; f++) {
         long nc = 0, before = nl;
@@ -690,10 +691,6 @@ skein_status skein_track_nn_link(const skein_track_link_params *p, const skein_t
     skein_status st = prepare(p, s, n, ws, links, max_links, n_links, &fmax);
     if (st != SKEIN_OK)
         return st;
-    st = unique_ids(s, n, ws);
-    if (st != SKEIN_OK)
-        return st;
-    sort_frames_by_x(s, ws, fmax);
     ctx.s = s;
     ctx.ws = ws;
     for (f = 0; f < fmax; f++) {
