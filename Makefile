@@ -181,7 +181,7 @@ SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-fr
 sanitize: deps
 	$(MAKE) --no-print-directory -j$(JOBS) B=$(B)/asan PRESET=$(TEST_PRESET) OPT="-O1 -march=native -fno-math-errno" \
 	    CFLAGS="$(SAN)" LDFLAGS="$(SAN)" tests
-	ASAN_OPTIONS=detect_leaks=0 sh tests/run_all.sh $(B)/asan/obj/$(TEST_PRESET)-$(PORT)-$(LA) $(B)/asan cli_
+	ASAN_OPTIONS=detect_leaks=0 SKEIN_TEST_SANITIZED=1 sh tests/run_all.sh $(B)/asan/obj/$(TEST_PRESET)-$(PORT)-$(LA) $(B)/asan cli_
 
 # libFuzzer (clang) on the config parser and the checkpoint reader; FUZZ_SECONDS each.
 FUZZ_SECONDS ?= 300

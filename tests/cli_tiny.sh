@@ -28,9 +28,15 @@ head -n 1 "$p" | grep -q '^region,calls,seconds,share' || fail "profile.csv head
 for r in stokeslet wall_solve wall_velocity block_build_lu gmres io rest total; do
     grep -q "^$r," "$p" || fail "profile.csv has no $r row"
 done
-# the regions the kernel and driver mark cover >= 95% of the run's wall time
-awk -F, 'NR > 1 && $1 != "rest" && $1 != "total" { s += $4 } END { printf "named regions: %.1f%% of wall time\n", 100 * s; exit !(s >= 0.95) }' "$p" \
-    || fail "named regions account for < 95% of the wall time"
+# the regions the kernel and driver mark cover >= 95% of the run's wall time; not under the
+# sanitizers (make sanitize sets SKEIN_TEST_SANITIZED): there the unmarked setup (config,
+# allocation, init) runs many times slower than the kernel, so the shares mean little (93.6% seen)
+if [ -z "${SKEIN_TEST_SANITIZED:-}" ]; then
+    awk -F, 'NR > 1 && $1 != "rest" && $1 != "total" { s += $4 } END { printf "named regions: %.1f%% of wall time\n", 100 * s; exit !(s >= 0.95) }' "$p" \
+        || fail "named regions account for < 95% of the wall time"
+else
+    echo "  sanitizer build: region coverage not checked"
+fi
 # the rows (with rest) add up to the total
 awk -F, 'NR > 1 && $1 != "total" { s += $3 } $1 == "total" { t = $3 } END { exit !(t > 0 && s > 0.999 * t && s < 1.001 * t) }' "$p" \
     || fail "profile rows do not add up to the total"
