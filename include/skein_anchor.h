@@ -65,6 +65,14 @@ skein_status skein_surface_sample(const skein_surface *s, const skein_anchor_wor
 skein_status skein_anchor_fibonacci(const skein_surface *s, size_t n, double min_spacing,
                                     skein_anchors *out, skein_anchor_work *w);
 
+/* The same lattice, mirrored in the azimuth (mirror != 0: s2 -> 1 - s2, the spiral's other
+ * hand about the surface's pole axis) and turned by the fraction turn in [0, 1) of the azimuth
+ * range. The golden spiral is chiral about that axis; mirroring it for half of an ensemble is
+ * how a handedness study separates the lattice's hand from the dynamics' choice.
+ * skein_anchor_fibonacci is (mirror 0, turn 0). */
+skein_status skein_anchor_spiral(const skein_surface *s, size_t n, double min_spacing, int mirror,
+                                 double turn, skein_anchors *out, skein_anchor_work *w);
+
 /* n anchors uniform by area, pairwise >= min_spacing apart. SKEIN_ERR_GEOMETRY when
  * max_attempts (0 = 2000 n + 100000) candidates were drawn without placing all of them:
  * skein_anchor_random_capacity() estimates how many fit. */

@@ -52,7 +52,10 @@ enum skein_cell_shape {
     SKEIN_CELL_SHAPE_NONE = 0, SKEIN_CELL_SHAPE_SPHERE, SKEIN_CELL_SHAPE_SPHEROID,
     SKEIN_CELL_SHAPE_ELLIPSOID, SKEIN_CELL_SHAPE_REVOLUTION
 };
-enum skein_cell_placement { SKEIN_CELL_PLACE_FIBONACCI = 0, SKEIN_CELL_PLACE_RANDOM };
+/* FIBONACCI: the golden-spiral lattice (chiral about x); RANDOM: uniform by area with
+ * min_spacing; SPIRAL_RANDOM: the lattice mirrored about x for a random half of the seeds and
+ * turned about x by a random angle (skein_cell_spiral_hand gives the seed's choice). */
+enum skein_cell_placement { SKEIN_CELL_PLACE_FIBONACCI = 0, SKEIN_CELL_PLACE_RANDOM, SKEIN_CELL_PLACE_SPIRAL_RANDOM };
 
 /* Why skein_cell_init failed (skein_cell.diag.fault); diag.index names the item. */
 enum skein_cell_fault {
@@ -201,6 +204,9 @@ skein_status skein_cell_lattice(const skein_cell *c, double h, size_t cap, doubl
 skein_status skein_cell_wall_geometry(const skein_cell_params *p, double scale, skein_wall_geom *g, int *fault);
 skein_status skein_cell_anchors(const skein_cell_params *p, skein_wall_geom *attach, skein_anchors *a,
                                 skein_anchor_work *w, int *fault);
+/* The lattice of SKEIN_CELL_PLACE_SPIRAL_RANDOM for a seed: mirrored (1) or not (0), and the
+ * turn about x as a fraction of a full turn in [0, 1) (skein_anchor_spiral). */
+void skein_cell_spiral_hand(uint64_t seed, int *mirror, double *turn);
 
 /* Read-only views: time, the dt of the next step, accepted steps; the fibers; the wall
  * (NULL without one). */

@@ -159,6 +159,40 @@ static void rng_is_a_pure_function_and_uniform(void **state)
     SKEIN_ASSERT_NEAR(sum2 / 1e5, 1.0 / 3.0, 0.003);
 }
 
+/* The spiral's other hand is the mirror image through the plane z = 0 (which contains the pole
+ * axis x), and a turn is a rotation about x; SPIRAL_RANDOM mirrors about half of the seeds. */
+static void spiral_mirror_and_turn_are_isometries(void **state)
+{
+    skein_surface s;
+    size_t k, n = 400;
+    int mirrored = 0, m;
+    uint64_t seed;
+    double turn;
+    (void)state;
+    assert_int_equal(skein_surface_ellipsoid(&s, 3.0, 2.0, 2.0), SKEIN_OK);
+    assert_int_equal(skein_anchor_fibonacci(&s, n, 0.0, &A, &work), SKEIN_OK);
+    assert_int_equal(skein_anchor_spiral(&s, n, 0.0, 1, 0.0, &B, &work), SKEIN_OK);
+    for (k = 0; k < n; k++) {
+        SKEIN_ASSERT_NEAR(B.x[k], A.x[k], 1e-12);
+        SKEIN_ASSERT_NEAR(B.y[k], A.y[k], 1e-12);
+        SKEIN_ASSERT_NEAR(B.z[k], -A.z[k], 1e-12);
+        SKEIN_ASSERT_NEAR(B.nz[k], -A.nz[k], 1e-12);
+    }
+    assert_int_equal(skein_anchor_spiral(&s, n, 0.0, 0, 0.25, &B, &work), SKEIN_OK);
+    for (k = 0; k < n; k++) { /* a quarter turn about x: (y, z) -> (-z, y) */
+        SKEIN_ASSERT_NEAR(B.x[k], A.x[k], 1e-12);
+        SKEIN_ASSERT_NEAR(B.y[k], -A.z[k], 1e-12);
+        SKEIN_ASSERT_NEAR(B.z[k], A.y[k], 1e-12);
+    }
+    assert_int_equal(skein_anchor_spiral(&s, n, 0.0, 0, 1.0, &B, &work), SKEIN_ERR_ARG);
+    for (seed = 1; seed <= 1000; seed++) {
+        skein_cell_spiral_hand(seed, &m, &turn);
+        assert_true(turn >= 0 && turn < 1);
+        mirrored += m;
+    }
+    assert_in_range(mirrored, 500 - 63, 500 + 63); /* 4 standard deviations of Binomial(1000, 1/2) */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -166,6 +200,7 @@ int main(void)
         cmocka_unit_test(anchors_lie_on_surface_with_inward_normals),
         cmocka_unit_test(placement_is_equal_area_on_spheroid_and_ellipsoid),
         cmocka_unit_test(random_placement_respects_spacing_and_seed),
+        cmocka_unit_test(spiral_mirror_and_turn_are_isometries),
         cmocka_unit_test(impossible_requests_are_errors),
         cmocka_unit_test(rng_is_a_pure_function_and_uniform),
     };

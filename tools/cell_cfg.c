@@ -49,7 +49,9 @@ void skein_tool_cell_params_of(const skein_cfg *cfg, skein_cell_params *p)
     p->wall_nodes = cfg->periphery.nodes;
     p->offset = cfg->periphery.offset;
     p->count = (int)cfg->fibers.count;
-    p->placement = cfg->fibers.placement == SKEIN_CFG_PLACE_RANDOM ? SKEIN_CELL_PLACE_RANDOM : SKEIN_CELL_PLACE_FIBONACCI;
+    p->placement = cfg->fibers.placement == SKEIN_CFG_PLACE_RANDOM          ? SKEIN_CELL_PLACE_RANDOM
+                   : cfg->fibers.placement == SKEIN_CFG_PLACE_SPIRAL_RANDOM ? SKEIN_CELL_PLACE_SPIRAL_RANDOM
+                                                                            : SKEIN_CELL_PLACE_FIBONACCI;
     p->min_spacing = cfg->fibers.min_spacing;
     p->perturbation = cfg->fibers.perturbation;
     p->npf = (size_t)cfg->n_point_force;

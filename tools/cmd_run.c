@@ -644,6 +644,12 @@ static int open_run_dir(run_ctx *r, const run_opts *o)
     if (rc == 0 && r->log)
         fprintf(r->log, "skein %s %s model, %d threads, preset %s, output %s\n", skein_build_info()->version,
                 r->ops->name, skein_port_threads(), skein_build_info()->preset, r->dir);
+    if (rc == 0 && r->log && r->cfg->fibers.placement == SKEIN_CFG_PLACE_SPIRAL_RANDOM) {
+        int mirror;
+        double turn;
+        skein_cell_spiral_hand((uint64_t)r->cfg->run.seed, &mirror, &turn);
+        fprintf(r->log, "anchors: golden spiral, mirrored %d, turn %.6f\n", mirror, turn);
+    }
     return rc;
 }
 

@@ -87,7 +87,7 @@ static const key keys[] = {
     {S_FIBERS, "radius", K_REAL, OFF(skein_cfg_fibers, radius), "0.0125", 0, 1e9, 1, 0, 0, 0, "fiber radius (slender-body eps = radius / length)"},
     {S_FIBERS, "motor_force", K_REAL, OFF(skein_cfg_fibers, motor_force), "0.05", -1e12, 1e12, 0, 0, 0, 0, "motor force density sigma (>= 0 compresses: -sigma X_s on the fiber)"},
     {S_FIBERS, "cargo_reaction", K_BOOL, OFF(skein_cfg_fibers, cargo_reaction), "true", 0, 0, 0, 0, 0, 0, "fluid feels +sigma X_s (fluid force f); false: f - sigma X_s"},
-    {S_FIBERS, "placement", K_ENUM, OFF(skein_cfg_fibers, placement), "fibonacci", 0, 0, 0, 0, "fibonacci|random", 0, "anchor placement on the attachment surface"},
+    {S_FIBERS, "placement", K_ENUM, OFF(skein_cfg_fibers, placement), "fibonacci", 0, 0, 0, 0, "fibonacci|random|spiral_random", 0, "anchor placement on the attachment surface (spiral_random: the golden spiral mirrored for a random half of the seeds, turned about x by a random angle)"},
     {S_FIBERS, "min_spacing", K_REAL, OFF(skein_cfg_fibers, min_spacing), "0.1", 0, 1e9, 0, 0, 0, 0, "random placement: minimum anchor distance"},
     {S_FIBERS, "perturbation", K_REAL, OFF(skein_cfg_fibers, perturbation), "1e-4", 0, 1, 0, 0, 0, 0, "amplitude of the deterministic initial perturbation (fraction of L)"},
     {S_FIBERS, "mobility", K_ENUM, OFF(skein_cfg_fibers, mobility), "sbt", 0, 0, 0, 0, "sbt|leading", 0, "local slender-body mobility: full local SBT or leading order"},

@@ -10,9 +10,11 @@
       (aspect, seed, fitted lambda +- se, phi at the start and end, final energy) and
       DIR/aspect_summary.csv (per aspect ratio: mean lambda, its standard error over seeds,
       mean final energy).
-  sweep.py handedness --config SPHERE.ini --seeds 1-40 --out DIR
-      many seeds in the sphere; the sign of the final omega_x (clockwise seen from +x when
-      negative) and the fraction clockwise with a 95% Wilson score interval.
+  sweep.py handedness --config CELL.ini --seeds 1-40 --out DIR [--placement P]
+      many seeds (sphere or spheroid; x is the lattice's pole axis and a spheroid's long axis);
+      the sign of the final omega_x (clockwise seen from +x when negative) and the fraction
+      clockwise with a 95% Wilson score interval. --placement sets [fibers] placement;
+      DIR/handedness.csv has seed,placement,aspect,omega_long,sign (+ per-run extras).
   sweep.py plot       --dir DIR
       SVG figures of an aspect sweep: phi(t) and E(t) per aspect ratio, lambda and t(phi = 45)
       against aspect ratio, final energy against aspect ratio.
@@ -105,7 +107,10 @@ def sphere_runs(args, skein):
         extra = {"seed": s}
         if args.t_final:
             extra["t_final"] = args.t_final
-        open(ini, "w").write(set_keys(cfg, "run", extra))
+        text = set_keys(cfg, "run", extra)
+        if getattr(args, "placement", None):
+            text = set_keys(text, "fibers", {"placement": args.placement})
+        open(ini, "w").write(text)
         if not os.path.exists(os.path.join(out, "series.csv")) or args.force:
             run([skein, "run", ini, "-o", out, "--quiet", "--force"], out + ".log")
         run([skein, "analyze", out, "--quiet", "--no-vtp"])
@@ -120,16 +125,45 @@ def cmd_spinup(args, skein):
               (s, sm.get("steady_state_t"), sm.get("final_energy"), sm.get("final_omega")))
 
 
+def ini_value(text, section, key, default=None):
+    cur = None
+    for line in text.splitlines():
+        m = re.match(r"\s*\[(\w+)\]", line)
+        if m:
+            cur = m.group(1)
+            continue
+        m = re.match(r"\s*(\w+)\s*=\s*([^;#]*)", line)
+        if m and cur == section and m.group(1) == key:
+            return m.group(2).strip()
+    return default
+
+
+def lattice_mirror(run_dir):
+    """spiral_random placement: the seed's lattice hand, from the run's log.txt (else '')."""
+    with open(os.path.join(run_dir, "log.txt")) as f:
+        for line in f:
+            m = re.match(r"anchors: golden spiral, mirrored (\d)", line)
+            if m:
+                return int(m.group(1))
+    return ""
+
+
 def cmd_handedness(args, skein):
     rows, k, n = [], 0, 0
     for s, out in sphere_runs(args, skein):
         sm = summary(out)
+        ini = open(os.path.join(out, "run.ini")).read()
+        axes = [float(x) for x in (ini_value(ini, "periphery", "axes") or "1 1 1").split()]
         om = [float(x) for x in sm["final_omega"].split()]
         mag = math.sqrt(sum(x * x for x in om))
         hand = sm["handedness_x"]
-        rows.append({"seed": s, "omega_x": om[0], "omega_y": om[1], "omega_z": om[2], "abs_omega": mag,
-                     "handedness_x": hand, "steady_state_t": sm.get("steady_state_t")})
-        if hand in ("clockwise", "counterclockwise") and mag > args.min_omega:
+        counted = hand in ("clockwise", "counterclockwise") and mag > args.min_omega
+        rows.append({"seed": s, "placement": ini_value(ini, "fibers", "placement", "fibonacci"),
+                     "aspect": "%.4g" % (axes[0] / axes[1]), "omega_long": om[0],
+                     "sign": (1 if om[0] > 0 else -1) if counted else 0, "lattice_mirror": lattice_mirror(out),
+                     "abs_omega": mag, "phi_end": sm.get("final_phi_series", ""), "handedness_x": hand,
+                     "steady_state_t": sm.get("steady_state_t")})
+        if counted:
             n += 1
             k += hand == "clockwise"
     lo, hi = wilson(k, n)
@@ -235,6 +269,7 @@ def main():
         q.add_argument("--force", action="store_true")
         if name == "handedness":
             q.add_argument("--min-omega", type=float, default=0.0, help="count only runs with |Omega| above this")
+            q.add_argument("--placement", default=None, help="[fibers] placement for every run")
     q = sub.add_parser("aspect")
     q.add_argument("--bases", required=True)
     q.add_argument("--aspects", default="1.2,1.4,1.6,1.8,2.0,2.2")

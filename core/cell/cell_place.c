@@ -51,6 +51,13 @@ static skein_status attachment_surface(const skein_cell_params *p, skein_wall_ge
     return st;
 }
 
+/* rng stream 3 of the seed (1: random anchors, 2: the straight bed's perturbation) */
+void skein_cell_spiral_hand(uint64_t seed, int *mirror, double *turn)
+{
+    *mirror = skein_rng_uniform(seed, 3, 0) < 0.5;
+    *turn = skein_rng_uniform(seed, 3, 1);
+}
+
 skein_status skein_cell_anchors(const skein_cell_params *p, skein_wall_geom *attach, skein_anchors *a,
                                 skein_anchor_work *w, int *fault)
 {
@@ -63,7 +70,12 @@ skein_status skein_cell_anchors(const skein_cell_params *p, skein_wall_geom *att
         f = SKEIN_CELL_FAULT_PLACEMENT;
         if (p->placement == SKEIN_CELL_PLACE_RANDOM)
             st = skein_anchor_random(&surf, (size_t)p->count, p->min_spacing, p->seed, 0, a, w);
-        else
+        else if (p->placement == SKEIN_CELL_PLACE_SPIRAL_RANDOM) {
+            int mirror;
+            double turn;
+            skein_cell_spiral_hand(p->seed, &mirror, &turn);
+            st = skein_anchor_spiral(&surf, (size_t)p->count, p->min_spacing, mirror, turn, a, w);
+        } else
             st = skein_anchor_fibonacci(&surf, (size_t)p->count, p->min_spacing, a, w);
     }
     if (st != SKEIN_OK && fault)

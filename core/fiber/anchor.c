@@ -164,10 +164,16 @@ static double min_pair_distance(const skein_anchors *a)
 skein_status skein_anchor_fibonacci(const skein_surface *s, size_t n, double min_spacing,
                                     skein_anchors *out, skein_anchor_work *w)
 {
+    return skein_anchor_spiral(s, n, min_spacing, 0, 0.0, out, w);
+}
+
+skein_status skein_anchor_spiral(const skein_surface *s, size_t n, double min_spacing, int mirror,
+                                 double turn, skein_anchors *out, skein_anchor_work *w)
+{
     /* 1/golden ratio; frac(k * g) is the classical low-discrepancy azimuth sequence */
     const double g = 0.61803398874989484820458683436564;
     size_t k;
-    if (!s || !s->map || !out || !w || !(min_spacing >= 0))
+    if (!s || !s->map || !out || !w || !(min_spacing >= 0) || !(turn >= 0 && turn < 1))
         return SKEIN_ERR_ARG;
     if (n > SKEIN_MAX_FIBERS)
         return SKEIN_ERR_LIMIT;
@@ -176,7 +182,9 @@ skein_status skein_anchor_fibonacci(const skein_surface *s, size_t n, double min
     out->n = n;
     for (k = 0; k < n; k++) {
         double X[3], nn[3], s2 = fmod((double)k * g, 1.0);
-        skein_status st = skein_surface_sample(s, w, ((double)k + 0.5) / (double)n, s2, X, nn);
+        skein_status st;
+        s2 = fmod((mirror ? 1.0 - s2 : s2) + turn, 1.0);
+        st = skein_surface_sample(s, w, ((double)k + 0.5) / (double)n, s2, X, nn);
         if (st != SKEIN_OK)
             return st;
         store(out, k, X, nn);
