@@ -59,6 +59,13 @@
 #define SKEIN_CARPET_TRIG_MAX (2 * SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_MAX_UPSAMPLE)
 #define SKEIN_CARPET_COEF_MAX ((SKEIN_CARPET_MAX_UPSAMPLE + 1) * (SKEIN_MAX_CARPET_NODES / 2 + SKEIN_CARPET_RINGS_CAP + 1))
 
+/* Flow solvers (params.solver; docs/carpet.md section 2). */
+enum skein_carpet_solver {
+    SKEIN_CARPET_SOLVER_MFS = 0, /* displaced Stokeslets, dense collocation LU (any ellipsoid, any nucleus) */
+    SKEIN_CARPET_SOLVER_BIE      /* single-layer boundary integral, azimuthal modes (axisymmetric cells) */
+};
+#define SKEIN_CARPET_BIE_GL_MAX 20 /* points of the largest Gauss rule of the BIE quadratures */
+
 enum skein_carpet_shape { SKEIN_CARPET_SPHERE = 0, SKEIN_CARPET_SPHEROID, SKEIN_CARPET_ELLIPSOID };
 enum skein_carpet_initial {
     SKEIN_CARPET_INIT_NORMAL = 0, SKEIN_CARPET_INIT_RANDOM, SKEIN_CARPET_INIT_SWIRL_X,
@@ -67,6 +74,8 @@ enum skein_carpet_initial {
 
 typedef struct skein_carpet_params {
     int shape;              /* enum skein_carpet_shape (all are ellipsoids internally) */
+    int solver;             /* enum skein_carpet_solver (default MFS); BIE needs axes[1] == axes[2]
+                             * and the nucleus centre on the x axis (else SKEIN_ERR_GEOMETRY) */
     double axes[3];         /* wall semi-axes a, b, c (x = long axis); sphere: a = b = c = R */
     int wall_rings;         /* rings of the wall grid: Nw = 2 rings^2 nodes (>= 4) */
     double viscosity;       /* mu > 0 */
@@ -164,6 +173,15 @@ typedef struct skein_carpet {
     double dux[SKEIN_MAX_CARPET_NODES], duy[SKEIN_MAX_CARPET_NODES], duz[SKEIN_MAX_CARPET_NODES]; /* d_n u on D */
     double epp[SKEIN_MAX_CARPET_NODES];   /* P.grad u.P (warm start of the next fixed point) */
     double epp_in[SKEIN_MAX_CARPET_NODES]; /* the warm start the last solve began from (saved state) */
+    /* boundary-integral solver (solver = BIE, core/carpet/carpet_bie.c): azimuthal modes
+     * 0..bm, bn3 = 3 (nt + nnt) unknowns per mode and family (cylindrical x, rho, phi per ring) */
+    int bm, bn3;
+    double bct[2][SKEIN_CARPET_RINGS_CAP], bst[2][SKEIN_CARPET_RINGS_CAP]; /* cos t, sin t: wall, nucleus rings */
+    double blam[2][SKEIN_CARPET_RINGS_CAP];  /* barycentric weights of the rings in cos t */
+    double bwt[2][SKEIN_CARPET_RINGS_CAP];   /* int_0^pi g dt = sum g(t_j) bwt_j */
+    double bglx[3][SKEIN_CARPET_BIE_GL_MAX], bglw[3][SKEIN_CARPET_BIE_GL_MAX]; /* Gauss rules on [0, 1] */
+    double bfrc[2 * SKEIN_CARPET_SYS_MAX];   /* modes of the stress jump: [m][family][3 nt] */
+    double bsol[2 * SKEIN_CARPET_SYS_MAX];   /* modes of the tractions (force on the fluid): [m][family][bn3] */
 } skein_carpet;
 
 /* Scratch of every carpet call; never read as results. */

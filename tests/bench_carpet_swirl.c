@@ -22,9 +22,11 @@ int main(int argc, char **argv)
     const double rs[NSHELL] = {1.02 * 0.3, 0.45, 0.6, 0.75, 0.95, 0.99};
     int rings[] = {12, 16, 20, 24, 28, 32, 37}, nr = (int)(sizeof rings / sizeof rings[0]), q, k;
     int upsample = argc > 1 ? atoi(argv[1]) : 3;
+    int solver = argc > 2 && argv[2][0] == 'b' ? SKEIN_CARPET_SOLVER_BIE : SKEIN_CARPET_SOLVER_MFS;
+    int rmax = argc > 3 ? atoi(argv[3]) : 99, rmin = argc > 4 ? atoi(argv[4]) : 0;
     skein_port_set_threads(0);
-    printf("# swirl_z closed form: R %g, a %g, c %g, A1 %.15g, A2 %.15g, torque %.15g, upsample %d, threads %d\n",
-           e.R, e.a, e.c, e.A1, e.A2, e.torque, upsample, skein_port_threads());
+    printf("# swirl_z closed form: R %g, a %g, c %g, A1 %.15g, A2 %.15g, torque %.15g, upsample %d, solver %s, threads %d\n",
+           e.R, e.a, e.c, e.A1, e.A2, e.torque, upsample, solver ? "bie" : "mfs", skein_port_threads());
     printf("# %5s %6s %6s %10s", "rings", "wall", "nucl", "maxrelA");
     for (q = 0; q < NSHELL; q++)
         printf("  r=%-7.4f", rs[q]);
@@ -37,7 +39,10 @@ int main(int argc, char **argv)
         int nn = (4 * rings[k] + 3) / 7; /* about the paper's 900 : 2700 */
         if (2 * rings[k] * rings[k] > SKEIN_MAX_CARPET_NODES || 2 * nn * nn > SKEIN_MAX_NUCLEUS_NODES)
             break;
+        if (rings[k] > rmax || rings[k] < rmin)
+            continue;
         cs_params(&p, rings[k], nn, 0.1, 0.3, upsample);
+        p.solver = solver;
         sys = malloc(sizeof(double) * skein_carpet_system_doubles(&p));
         if (!sys)
             return 1;

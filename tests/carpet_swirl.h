@@ -14,7 +14,7 @@
 #include "skein_carpet.h"
 
 #define CS_PI 3.14159265358979323846
-#define CS_T 24 /* shell quadrature: Gauss-Legendre in cos(theta_z) x trapezoid in phi */
+#define CS_T 24 /* shell quadrature: Gauss-Legendre in cos(theta_x) x trapezoid in phi */
 #define CS_P 48
 
 typedef struct cs_exact {
@@ -52,9 +52,10 @@ static skein_status cs_amplitude(const skein_carpet *c, double r, double *a_out)
     for (i = 0; i < CS_T; i++)
         for (j = 0; j < CS_P; j++, k++) {
             const double sn = sqrt(1.0 - ct[i] * ct[i]), ph = 2.0 * CS_PI * (j + 0.5) / CS_P;
-            x[k] = r * sn * cos(ph);
-            y[k] = r * sn * sin(ph);
-            z[k] = r * ct[i];
+            /* rings about x, the pole of the carpet grids (the BIE evaluates ring by ring) */
+            x[k] = r * ct[i];
+            y[k] = r * sn * cos(ph);
+            z[k] = r * sn * sin(ph);
             w[k] = wt[i] * 2.0 * CS_PI / CS_P;
         }
     st = skein_carpet_velocity(c, (size_t)k, x, y, z, ux, uy, uz);

@@ -8,6 +8,7 @@
 #include "../base/lanes.h"
 #include "skein_port.h"
 #include "skein_stokes.h"
+#include "carpet_bie.h"
 
 #define PI_ 3.14159265358979323846
 
@@ -178,6 +179,8 @@ skein_status skein_carpet_wall_shear(const skein_carpet *c, size_t n, const doub
         return SKEIN_ERR_ARG;
     if (!c->ready || !c->solved)
         return SKEIN_ERR_STATE;
+    if (c->par.solver == SKEIN_CARPET_SOLVER_BIE)
+        return skein_carpet_bie_wall_shear(c, n, x, y, z, nx, ny, nz, gx, gy, gz);
     memset(gx, 0, n * sizeof *gx);
     memset(gy, 0, n * sizeof *gy);
     memset(gz, 0, n * sizeof *gz);
@@ -197,6 +200,8 @@ skein_status skein_carpet_velocity(const skein_carpet *c, size_t n, const double
         return SKEIN_ERR_ARG;
     if (!c->ready || !c->solved)
         return SKEIN_ERR_STATE;
+    if (c->par.solver == SKEIN_CARPET_SOLVER_BIE)
+        return skein_carpet_bie_velocity(c, n, x, y, z, ux, uy, uz);
     memset(ux, 0, n * sizeof *ux);
     memset(uy, 0, n * sizeof *uy);
     memset(uz, 0, n * sizeof *uz);
@@ -207,6 +212,8 @@ skein_status skein_carpet_velocity(const skein_carpet *c, size_t n, const double
                     uy, uz);
     return st;
 }
+
+static skein_status wall_shear_finish(skein_carpet *c, skein_carpet_work *ws);
 
 skein_status skein_carpet_solve_forcing(skein_carpet *c, skein_carpet_work *ws, const double *fbx,
                                         const double *fby, const double *fbz, const double motion[6])
@@ -242,6 +249,14 @@ skein_status skein_carpet_solve_forcing(skein_carpet *c, skein_carpet_work *ws, 
             if (st != SKEIN_OK)
                 return st;
         }
+    }
+    if (c->par.solver == SKEIN_CARPET_SOLVER_BIE) {
+        skein_port_trace("carpet_bie_solve", 1);
+        st = skein_carpet_bie_solve(c, ws, ws->fsub[0], ws->fsub[1], ws->fsub[2], motion);
+        skein_port_trace("carpet_bie_solve", 0);
+        if (st != SKEIN_OK)
+            return st;
+        return wall_shear_finish(c, ws);
     }
     skein_port_trace("carpet_upsample", 1);
     upsample(c, ws, ws->fsub[0], ws->fsub[1], ws->fsub[2], c->gfx, c->gfy, c->gfz);
@@ -290,6 +305,15 @@ skein_status skein_carpet_solve_forcing(skein_carpet *c, skein_carpet_work *ws, 
         c->solved = 0;
         return st;
     }
+    return wall_shear_finish(c, ws);
+}
+
+/* The wall shear at the nodes (in c->dux..) band-limited like fbar and made tangential. */
+static skein_status wall_shear_finish(skein_carpet *c, skein_carpet_work *ws)
+{
+    skein_status st;
+    int i;
+    c->solved = 1;
     st = skein_quad_ring_filter(c->nt, c->np, filter_degree(c), c->dux, ws->fscr);
     if (st == SKEIN_OK)
         st = skein_quad_ring_filter(c->nt, c->np, filter_degree(c), c->duy, ws->fscr);

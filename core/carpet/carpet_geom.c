@@ -6,6 +6,7 @@
 #include "skein_la.h"
 #include "skein_port.h"
 #include "../base/elem.h"
+#include "carpet_bie.h"
 
 #define PI_ 3.14159265358979323846
 
@@ -63,6 +64,8 @@ size_t skein_carpet_system_doubles(const skein_carpet_params *p)
         return 0;
     nw = 2 * (size_t)p->wall_rings * (size_t)p->wall_rings;
     nn = p->has_nucleus ? 2 * (size_t)p->nucleus_rings * (size_t)p->nucleus_rings : 0;
+    if (p->solver == SKEIN_CARPET_SOLVER_BIE)
+        return p->wall_rings < 2 ? 0 : skein_carpet_bie_doubles(p);
     return SKEIN_CARPET_SYSTEM_DOUBLES(nw, nn);
 }
 
@@ -296,7 +299,8 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, do
         !(p->axes[0] > 0 && p->axes[1] > 0 && p->axes[2] > 0) || p->wall_rings < 4 ||
         p->upsample < 1 || p->upsample > SKEIN_CARPET_MAX_UPSAMPLE || !(p->source_distance > 0) ||
         !isfinite(p->activity) || !isfinite(p->chi) || !(p->filter > 0 && p->filter <= 1) || !(p->fixed_point_tol > 0) || p->fixed_point_max < 1 || !(p->fixed_point_floor >= 0) ||
-        p->shape < SKEIN_CARPET_SPHERE || p->shape > SKEIN_CARPET_ELLIPSOID)
+        p->shape < SKEIN_CARPET_SPHERE || p->shape > SKEIN_CARPET_ELLIPSOID ||
+        p->solver < SKEIN_CARPET_SOLVER_MFS || p->solver > SKEIN_CARPET_SOLVER_BIE)
         return SKEIN_ERR_ARG;
     if (p->has_nucleus && (!(p->nucleus_radius > 0) || p->nucleus_rings < 4))
         return SKEIN_ERR_ARG;
@@ -388,6 +392,13 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, do
     if (st != SKEIN_OK)
         return st;
 
+    if (p->solver == SKEIN_CARPET_SOLVER_BIE) {
+        st = skein_carpet_bie_init(c);
+        if (st != SKEIN_OK)
+            return st;
+        c->ready = 1;
+        return skein_carpet_set_polarity(c, p->initial, p->perturbation, p->seed);
+    }
     c->nsys = 3 * c->nsrc;
     actx.c = c;
     skein_port_trace("carpet_assemble", 1);

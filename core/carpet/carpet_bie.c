@@ -1,0 +1,797 @@
+/* Active carpet: the single-layer boundary integral for cells of revolution about x
+ * (solver = bie; docs/carpet.md section 2).
+ *
+ * Unknowns: the tractions q (force per area on the fluid) on the wall D and the nucleus N,
+ * with u = S_S[fbar] + S_D[q_w] + S_N[q_n] and u = 0 on D, the rigid motion on N. Every
+ * surface (D, S, N) is a surface of revolution about x, so in cylindrical components
+ * (x, rho, phi) and azimuthal modes e^{i m phi} the single layer is diagonal in m: per mode
+ * a 1-D integral along the generating curve with the ring kernel
+ *     K_m(t, t') = int_0^{2 pi} G_cyl(t, t', psi) e^{i m psi} dpsi,
+ * log-singular at t' = t. Discretisation (Nystrom with interpolation): the unknowns are the
+ * modal values at the Gauss rings of each grid (collocation at the rings); for each target
+ * ring the t' integral runs on Gauss panels that are bisected until each is farther from
+ * the target than its length, and on the two panels touching the target itself a
+ * substitution t' = t + L s^5 removes the log singularity; the density at the quadrature
+ * points is the parity-aware Lagrange interpolant in cos t of the ring values (mode m of a
+ * smooth field is sin^|m| t times a polynomial in cos t for the x component, and sin^|m+-1|
+ * for rho, phi). The psi integral is the trapezoidal rule (periodic) when the source ring
+ * is far compared to its radius and Gauss panels graded towards psi = 0 otherwise. The same
+ * quadrature evaluates the flow at any point (near evaluation by the same bisection).
+ * Real form: with the families A = (Re c_x, Re c_rho, -Im c_phi), B = (Im c_x, Im c_rho,
+ * Re c_phi) of the complex mode c_m, both obey one real system per mode (cos entries of the
+ * even kernel components, sin entries of the odd ones); one LU per mode, two right sides.
+ * The single layer of a closed surface has the normal as null vector (a uniform pressure
+ * jump moves no fluid): mode 0 gets the rank-one term n (x) int n.q dS on D and on N. */
+#include <math.h>
+#include <string.h>
+#include "skein_carpet.h"
+#include "skein_la.h"
+#include "skein_port.h"
+#include "../base/elem.h"
+#include "carpet_bie.h"
+
+#define PI_ 3.14159265358979323846
+#define BIE_QMAX 4096      /* t' points per target and curve */
+#define BIE_MODES_MAX (SKEIN_CARPET_RINGS_CAP + 1)
+#define BIE_SING_POWER 5   /* t' = t + L s^p on the panels touching a target on the curve */
+#define BIE_DEPTH_MAX 48   /* bisections of a t' panel */
+#define BIE_PSI_LEVELS 60  /* graded psi panels towards 0 */
+enum { GL_BASE = 0, GL_GRADED, GL_SING };
+static const int gl_n[3] = {16, 12, 20};
+enum { CV_WALL = 0, CV_NUC, CV_S };
+
+typedef struct bie_curve {
+    int kind, n;
+    double a, b, l, xc, r;
+    const double *ct, *st, *lam;
+} bie_curve;
+
+typedef struct qrule {
+    int n, overflow;
+    double t[BIE_QMAX], w[BIE_QMAX];
+} qrule;
+
+int skein_carpet_bie_modes(const skein_carpet_params *p)
+{
+    int nt = p->wall_rings, l = (int)floor(p->filter * (nt - 1) + 1e-9);
+    if (l < 1)
+        l = 1;
+    return l > nt - 1 ? nt - 1 : l;
+}
+
+size_t skein_carpet_bie_doubles(const skein_carpet_params *p)
+{
+    size_t nt = (size_t)p->wall_rings, n3 = 3 * (nt + (p->has_nucleus ? (size_t)p->nucleus_rings : 0));
+    return (size_t)(skein_carpet_bie_modes(p) + 1) * (n3 * n3 + n3 * 3 * nt);
+}
+
+/* ---- geometry of the generating curves --------------------------------------------------- */
+
+static bie_curve curve_of(const skein_carpet *c, int kind)
+{
+    bie_curve cv;
+    cv.kind = kind;
+    cv.a = c->par.axes[0];
+    cv.b = c->par.axes[1];
+    cv.l = c->par.offset;
+    cv.xc = c->par.nucleus_center[0];
+    cv.r = c->par.nucleus_radius;
+    cv.n = kind == CV_NUC ? c->nnt : c->nt;
+    cv.ct = c->bct[kind == CV_NUC];
+    cv.st = c->bst[kind == CV_NUC];
+    cv.lam = c->blam[kind == CV_NUC];
+    return cv;
+}
+
+/* Point (X, R) of the curve at cos t, sin t, and J = R |dC/dt| (dS = J dt dphi). */
+static void curve_cs(const bie_curve *cv, double ct, double st, double *X, double *R, double *J)
+{
+    if (cv->kind == CV_NUC) {
+        *X = cv->xc + cv->r * ct;
+        *R = cv->r * st;
+        *J = cv->r * cv->r * st;
+    } else {
+        const double a = cv->a, b = cv->b, N = sqrt(b * b * ct * ct + a * a * st * st);
+        if (cv->kind == CV_WALL) {
+            *X = a * ct;
+            *R = b * st;
+            *J = b * st * N;
+        } else {
+            /* S = D + l n_in, n_in = -(b cos t, a sin t) / N */
+            const double l = cv->l, Np = (a * a - b * b) * st * ct / N;
+            const double dX = -st * (a - l * b / N) + ct * l * b * Np / (N * N);
+            const double dR = ct * (b - l * a / N) + st * l * a * Np / (N * N);
+            *X = ct * (a - l * b / N);
+            *R = st * (b - l * a / N);
+            *J = *R * sqrt(dX * dX + dR * dR);
+        }
+    }
+}
+
+static void curve_at(const bie_curve *cv, double t, double *X, double *R, double *J)
+{
+    curve_cs(cv, skein_cos(t), skein_sin(t), X, R, J);
+}
+
+static double dist_at(const bie_curve *cv, double t, double X0, double R0)
+{
+    double X, R, J;
+    curve_at(cv, t, &X, &R, &J);
+    return sqrt((X - X0) * (X - X0) + (R - R0) * (R - R0));
+}
+
+/* Nearest point of the curve to (X0, R0) in the meridian half plane: a sampled bracket and
+ * golden-section search. Returns the distance, *tc its parameter. */
+static double curve_closest(const bie_curve *cv, double X0, double R0, double *tc)
+{
+    const int ns = 128;
+    const double g = 0.5 * (sqrt(5.0) - 1.0);
+    double best = HUGE_VAL, lo, hi, x1, x2, f1, f2;
+    int k, kb = 0, it;
+    for (k = 0; k <= ns; k++) {
+        double d = dist_at(cv, PI_ * k / ns, X0, R0);
+        if (d < best) {
+            best = d;
+            kb = k;
+        }
+    }
+    lo = PI_ * (kb > 0 ? kb - 1 : 0) / ns;
+    hi = PI_ * (kb < ns ? kb + 1 : ns) / ns;
+    x1 = hi - g * (hi - lo);
+    x2 = lo + g * (hi - lo);
+    f1 = dist_at(cv, x1, X0, R0);
+    f2 = dist_at(cv, x2, X0, R0);
+    for (it = 0; it < 80 && hi - lo > 1e-15; it++) {
+        if (f1 < f2) {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - g * (hi - lo);
+            f1 = dist_at(cv, x1, X0, R0);
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + g * (hi - lo);
+            f2 = dist_at(cv, x2, X0, R0);
+        }
+    }
+    *tc = 0.5 * (lo + hi);
+    f1 = dist_at(cv, *tc, X0, R0);
+    if (f1 > best) { /* an end of [0, pi] (a pole) was the nearest sample */
+        *tc = PI_ * kb / ns;
+        return best;
+    }
+    return f1;
+}
+
+/* ---- quadrature along the curve ---------------------------------------------------------- */
+
+static void add_gl(const skein_carpet *c, qrule *q, int rule, double a, double b)
+{
+    const int n = gl_n[rule];
+    int k;
+    if (q->n + n > BIE_QMAX) {
+        q->overflow = 1;
+        return;
+    }
+    for (k = 0; k < n; k++) {
+        q->t[q->n] = a + (b - a) * c->bglx[rule][k];
+        q->w[q->n] = (b - a) * c->bglw[rule][k];
+        q->n++;
+    }
+}
+
+/* Panel touching the log singularity at tc: t' = tc + L s^p (L signed). */
+static void add_sing(const skein_carpet *c, qrule *q, double tc, double L)
+{
+    const int n = gl_n[GL_SING], p = BIE_SING_POWER;
+    int k;
+    if (q->n + n > BIE_QMAX) {
+        q->overflow = 1;
+        return;
+    }
+    for (k = 0; k < n; k++) {
+        const double s = c->bglx[GL_SING][k], sp1 = s * s * s * s; /* s^(p-1), p = 5 */
+        q->t[q->n] = tc + L * sp1 * s;
+        q->w[q->n] = fabs(L) * p * sp1 * c->bglw[GL_SING][k];
+        q->n++;
+    }
+}
+
+/* Gauss panel [a, b], bisected while the target is nearer than 0.6 of its arc length. */
+static void add_panel(const skein_carpet *c, qrule *q, const bie_curve *cv, double X0, double R0, double tc,
+                      double dmin, double a, double b, int depth)
+{
+    double Xa, Ra, Xb, Rb, Xm, Rm, J, arc, dp;
+    const double m = 0.5 * (a + b);
+    curve_at(cv, a, &Xa, &Ra, &J);
+    curve_at(cv, b, &Xb, &Rb, &J);
+    curve_at(cv, m, &Xm, &Rm, &J);
+    arc = sqrt((Xm - Xa) * (Xm - Xa) + (Rm - Ra) * (Rm - Ra)) + sqrt((Xb - Xm) * (Xb - Xm) + (Rb - Rm) * (Rb - Rm));
+    if (tc >= a && tc <= b)
+        dp = dmin;
+    else {
+        const double da = sqrt((Xa - X0) * (Xa - X0) + (Ra - R0) * (Ra - R0));
+        const double db = sqrt((Xb - X0) * (Xb - X0) + (Rb - R0) * (Rb - R0));
+        dp = da < db ? da : db;
+    }
+    if (dp >= 0.6 * arc || depth >= BIE_DEPTH_MAX) {
+        add_gl(c, q, GL_BASE, a, b);
+        return;
+    }
+    add_panel(c, q, cv, X0, R0, tc, dmin, a, m, depth + 1);
+    add_panel(c, q, cv, X0, R0, tc, dmin, m, b, depth + 1);
+}
+
+/* Rule for the integral over t' in [0, pi] of a target at (X0, R0), nearest point tc at
+ * distance dmin; self = the target lies on the curve at tc. */
+static void build_rule(const skein_carpet *c, qrule *q, const bie_curve *cv, double X0, double R0, double tc,
+                       double dmin, int self)
+{
+    const int nb = cv->n < 12 ? 6 : (cv->n + 1) / 2;
+    const double H = PI_ / nb, Ls = fmin(0.5 * H, 0.5 / (cv->n + 1));
+    int k;
+    q->n = q->overflow = 0;
+    for (k = 0; k < nb; k++) {
+        const double a = H * k, b = k == nb - 1 ? PI_ : H * (k + 1);
+        if (self && tc >= a && (tc < b || k == nb - 1)) {
+            const double l1 = fmin(Ls, tc - a), l2 = fmin(Ls, b - tc);
+            if (tc - l1 > a)
+                add_panel(c, q, cv, X0, R0, tc, 0.0, a, tc - l1, 0);
+            if (l1 > 0)
+                add_sing(c, q, tc, -l1);
+            if (l2 > 0)
+                add_sing(c, q, tc, l2);
+            if (tc + l2 < b)
+                add_panel(c, q, cv, X0, R0, tc, 0.0, tc + l2, b, 0);
+            self = 0;
+        } else
+            add_panel(c, q, cv, X0, R0, tc, dmin, a, b, 0);
+    }
+}
+
+/* ---- the ring kernel ----------------------------------------------------------------------- */
+
+typedef struct ring_pair {
+    double A, dR, d2, rr, R0, R1;
+    int M;
+    double *kr;
+} ring_pair;
+
+/* One psi point of weight w (full-circle integral): the 9 real-form entries times cos or
+ * sin (m psi) for every mode. Entries, target frame at phi = 0, source at psi:
+ * [xx, x rho, x phi; rho x, rho rho, rho phi; -phi x, -phi rho, phi phi] (times 8 pi mu). */
+static void psi_point(const ring_pair *p, double psi, double w)
+{
+    const double s2 = skein_sin(0.5 * psi), cps = skein_cos(psi), sps = skein_sin(psi);
+    const double r2 = p->d2 + 4.0 * p->rr * s2 * s2, ri = 1.0 / sqrt(r2), ri3 = ri / r2;
+    const double A = p->A, Bt = p->dR + 2.0 * p->R1 * s2 * s2, Ct = -p->R1 * sps;
+    const double Bs = p->dR - 2.0 * p->R0 * s2 * s2, Cs = -p->R0 * sps;
+    double g[9], cm = 1.0, sm = 0.0;
+    double *kr = p->kr;
+    int m;
+    g[0] = ri + A * A * ri3;
+    g[1] = A * Bs * ri3;
+    g[2] = A * Cs * ri3;
+    g[3] = Bt * A * ri3;
+    g[4] = cps * ri + Bt * Bs * ri3;
+    g[5] = -sps * ri + Bt * Cs * ri3;
+    g[6] = -(Ct * A * ri3);
+    g[7] = -(sps * ri + Ct * Bs * ri3);
+    g[8] = cps * ri + Ct * Cs * ri3;
+    for (m = 0; m <= p->M; m++, kr += 9) {
+        const double wc = w * cm, ws = w * sm, cn = cm * cps - sm * sps;
+        kr[0] += wc * g[0];
+        kr[1] += wc * g[1];
+        kr[2] += ws * g[2];
+        kr[3] += wc * g[3];
+        kr[4] += wc * g[4];
+        kr[5] += ws * g[5];
+        kr[6] += ws * g[6];
+        kr[7] += ws * g[7];
+        kr[8] += wc * g[8];
+        sm = sm * cps + cm * sps;
+        cm = cn;
+    }
+}
+
+/* kr[9 m + e] = int_0^{2 pi} of the entries for target ring (X0, R0), source ring (X1, R1). */
+static void ring_kernel(const skein_carpet *c, double X0, double R0, double X1, double R1, double *kr)
+{
+    ring_pair p;
+    double beta;
+    int k;
+    p.A = X0 - X1;
+    p.dR = R0 - R1;
+    p.d2 = p.A * p.A + p.dR * p.dR;
+    p.rr = R0 * R1;
+    p.R0 = R0;
+    p.R1 = R1;
+    p.M = c->bm;
+    p.kr = kr;
+    memset(kr, 0, sizeof(double) * 9 * (size_t)(c->bm + 1));
+    beta = p.rr > 0 ? sqrt(p.d2 / p.rr) : HUGE_VAL;
+    if (beta >= 0.5) {
+        /* periodic and analytic in a strip of half width ~beta: trapezoidal rule */
+        int N = 2 * c->bm + 8 + (beta < 1e3 ? (int)ceil(40.0 / beta) : 0);
+        double h;
+        N += N % 2;
+        h = 2.0 * PI_ / N;
+        for (k = 0; k <= N / 2; k++)
+            psi_point(&p, h * k, (k == 0 || 2 * k == N) ? h : 2.0 * h);
+    } else {
+        /* Gauss panels on [0, pi] (x 2: the integrands are even), the first one graded
+         * towards the near singularity at psi = 0 (width beta) */
+        int nb = (int)ceil(PI_ * (c->bm + 1) / 16.0), lev, i;
+        double H, x;
+        if (nb < 4)
+            nb = 4;
+        H = PI_ / nb;
+        for (k = 1; k < nb; k++)
+            for (i = 0; i < gl_n[GL_BASE]; i++)
+                psi_point(&p, H * (k + c->bglx[GL_BASE][i]), 2.0 * H * c->bglw[GL_BASE][i]);
+        x = H;
+        for (lev = 0; x > beta && lev < BIE_PSI_LEVELS; lev++, x *= 0.5)
+            for (i = 0; i < gl_n[GL_GRADED]; i++)
+                psi_point(&p, x * (0.5 + 0.5 * c->bglx[GL_GRADED][i]), x * c->bglw[GL_GRADED][i]);
+        for (i = 0; i < gl_n[GL_GRADED]; i++)
+            psi_point(&p, x * c->bglx[GL_GRADED][i], 2.0 * x * c->bglw[GL_GRADED][i]);
+    }
+}
+
+/* Lagrange rows in cos t at a point of the curve: even (polynomial) and odd (sin t times a
+ * polynomial) parity. */
+static void lagrange_rows(const bie_curve *cv, double ctq, double stq, double *Le, double *Lo)
+{
+    double s = 0.0;
+    int j, hit = -1;
+    for (j = 0; j < cv->n; j++) {
+        const double d = ctq - cv->ct[j];
+        if (d == 0.0) {
+            hit = j;
+            break;
+        }
+        Le[j] = cv->lam[j] / d;
+        s += Le[j];
+    }
+    for (j = 0; j < cv->n; j++) {
+        Le[j] = hit >= 0 ? (j == hit ? 1.0 : 0.0) : Le[j] / s;
+        Lo[j] = Le[j] * stq / cv->st[j];
+    }
+}
+
+/* Parity of mode m of component b (0 = x: m; rho, phi: m + 1). */
+static int parity(int b, int m) { return (b == 0 ? m : m + 1) & 1; }
+
+/* ---- assembly ---------------------------------------------------------------------------- */
+
+typedef struct asm_ctx {
+    skein_carpet *c;
+    size_t stride; /* doubles per mode in c->lu */
+} asm_ctx;
+
+static void node_of(const skein_carpet *c, int ring, double *X, double *R, double *t, int *kind)
+{
+    bie_curve cv;
+    double J;
+    *kind = ring < c->nt ? CV_WALL : CV_NUC;
+    cv = curve_of(c, *kind);
+    if (*kind == CV_NUC)
+        ring -= c->nt;
+    curve_cs(&cv, cv.ct[ring], cv.st[ring], X, R, &J);
+    *t = skein_acos(cv.ct[ring]);
+}
+
+static void asm_range(void *vctx, size_t b0, size_t e0, int worker)
+{
+    const asm_ctx *ctx = (const asm_ctx *)vctx;
+    skein_carpet *c = ctx->c;
+    qrule qr, *q = &qr; /* 64 KiB on the worker's stack */
+    double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
+    const int n3 = c->bn3, nt = c->nt, M = c->bm;
+    const double k8 = 1.0 / (8.0 * PI_ * c->par.viscosity);
+    size_t it;
+    (void)worker;
+    for (it = b0; it < e0; it++) {
+        const int i = (int)it;
+        double X0, R0, ti;
+        int tkind, src;
+        node_of(c, i, &X0, &R0, &ti, &tkind);
+        for (src = CV_WALL; src <= CV_S; src++) {
+            bie_curve cv;
+            double tc = ti, dmin = 0.0;
+            int self = src == tkind, k, m, a, b, j;
+            if (src == CV_NUC && c->nn == 0)
+                continue;
+            cv = curve_of(c, src);
+            if (src == CV_S && tkind == CV_WALL)
+                dmin = dist_at(&cv, ti, X0, R0); /* S(t) is the nearest point of S to D(t) */
+            else if (!self)
+                dmin = curve_closest(&cv, X0, R0, &tc);
+            build_rule(c, q, &cv, X0, R0, tc, dmin, self);
+            for (k = 0; k < q->n; k++) {
+                const double ctq = skein_cos(q->t[k]), stq = skein_sin(q->t[k]);
+                double X1, R1, J1, sc;
+                curve_cs(&cv, ctq, stq, &X1, &R1, &J1);
+                ring_kernel(c, X0, R0, X1, R1, kr);
+                sc = q->w[k] * J1 * k8;
+                lagrange_rows(&cv, ctq, stq, Le, Lo);
+                for (m = 0; m <= M; m++) {
+                    double *mat = c->lu + ctx->stride * (size_t)m;
+                    int ld = n3, off = src == CV_NUC ? nt : 0;
+                    if (src == CV_S)
+                        mat += (size_t)n3 * n3; /* the forcing matrix: n3 x 3 nt */
+                    for (a = 0; a < 3; a++)
+                        for (b = 0; b < 3; b++) {
+                            const double coef = sc * kr[9 * m + 3 * a + b];
+                            const double *L = parity(b, m) ? Lo : Le;
+                            double *col = mat + (size_t)(3 * (off + 0) + b) * ld + 3 * i + a;
+                            for (j = 0; j < cv.n; j++)
+                                col[(size_t)3 * j * ld] += coef * L[j];
+                        }
+                }
+            }
+        }
+    }
+}
+
+/* Mode-0 rank-one term n(x) int n.q dS on each closed surface (fixes the pressure). */
+static void add_null_term(skein_carpet *c, double *mat, int kind)
+{
+    bie_curve cv = curve_of(c, kind);
+    const int off = kind == CV_NUC ? c->nt : 0, n3 = c->bn3;
+    double nx[SKEIN_CARPET_RINGS_CAP], nr[SKEIN_CARPET_RINGS_CAP], wj[SKEIN_CARPET_RINGS_CAP], area = 0.0, al;
+    int i, j;
+    for (j = 0; j < cv.n; j++) {
+        double X, R, J;
+        curve_cs(&cv, cv.ct[j], cv.st[j], &X, &R, &J);
+        if (kind == CV_NUC) {
+            nx[j] = cv.ct[j];
+            nr[j] = cv.st[j];
+        } else {
+            const double N = sqrt(cv.b * cv.b * cv.ct[j] * cv.ct[j] + cv.a * cv.a * cv.st[j] * cv.st[j]);
+            nx[j] = -cv.b * cv.ct[j] / N;
+            nr[j] = -cv.a * cv.st[j] / N;
+        }
+        wj[j] = 2.0 * PI_ * c->bwt[kind == CV_NUC][j] * J;
+        area += wj[j];
+    }
+    al = 1.0 / (8.0 * PI_ * c->par.viscosity * sqrt(area / (4.0 * PI_)));
+    for (i = 0; i < cv.n; i++)
+        for (j = 0; j < cv.n; j++) {
+            const size_t r0 = (size_t)3 * (off + i), c0 = (size_t)3 * (off + j);
+            mat[(c0 + 0) * n3 + r0 + 0] += al * nx[i] * nx[j] * wj[j];
+            mat[(c0 + 1) * n3 + r0 + 0] += al * nx[i] * nr[j] * wj[j];
+            mat[(c0 + 0) * n3 + r0 + 1] += al * nr[i] * nx[j] * wj[j];
+            mat[(c0 + 1) * n3 + r0 + 1] += al * nr[i] * nr[j] * wj[j];
+        }
+}
+
+static skein_status ring_tables(skein_carpet *c, int which, int n)
+{
+    double x[SKEIN_CARPET_RINGS_CAP], w[SKEIN_CARPET_RINGS_CAP];
+    int j, k;
+    skein_status st = skein_quad_gauss_legendre(n, x, w);
+    if (st != SKEIN_OK)
+        return st;
+    for (j = 0; j < n; j++) {
+        double p = 1.0;
+        c->bct[which][j] = x[j];
+        c->bst[which][j] = sqrt(1.0 - x[j] * x[j]);
+        c->bwt[which][j] = w[j] / c->bst[which][j];
+        for (k = 0; k < n; k++)
+            if (k != j)
+                p *= x[j] - x[k];
+        c->blam[which][j] = 1.0 / p;
+    }
+    return SKEIN_OK;
+}
+
+skein_status skein_carpet_bie_init(skein_carpet *c)
+{
+    const skein_carpet_params *p = &c->par;
+    asm_ctx ctx;
+    size_t m;
+    int r, i;
+    skein_status st;
+    if (p->axes[1] != p->axes[2] ||
+        (p->has_nucleus && (p->nucleus_center[1] != 0.0 || p->nucleus_center[2] != 0.0)))
+        return SKEIN_ERR_GEOMETRY;
+    c->bm = skein_carpet_bie_modes(p);
+    c->bn3 = 3 * (c->nt + c->nnt);
+    if ((size_t)(c->bm + 1) * (size_t)c->bn3 > SKEIN_CARPET_SYS_MAX)
+        return SKEIN_ERR_LIMIT;
+    for (r = 0; r < 3; r++) {
+        double x[SKEIN_CARPET_BIE_GL_MAX], w[SKEIN_CARPET_BIE_GL_MAX];
+        st = skein_quad_gauss_legendre(gl_n[r], x, w);
+        if (st != SKEIN_OK)
+            return st;
+        for (i = 0; i < gl_n[r]; i++) {
+            c->bglx[r][i] = 0.5 * (x[i] + 1.0);
+            c->bglw[r][i] = 0.5 * w[i];
+        }
+    }
+    st = ring_tables(c, 0, c->nt);
+    if (st == SKEIN_OK && c->nnt > 0)
+        st = ring_tables(c, 1, c->nnt);
+    if (st != SKEIN_OK)
+        return st;
+    ctx.c = c;
+    ctx.stride = (size_t)c->bn3 * c->bn3 + (size_t)c->bn3 * 3 * c->nt;
+    memset(c->lu, 0, sizeof(double) * ctx.stride * (size_t)(c->bm + 1));
+    skein_port_trace("carpet_bie_assemble", 1);
+    st = skein_port_parallel_for((size_t)(c->nt + c->nnt), asm_range, &ctx);
+    skein_port_trace("carpet_bie_assemble", 0);
+    if (st != SKEIN_OK)
+        return st;
+    add_null_term(c, c->lu, CV_WALL);
+    if (c->nnt > 0)
+        add_null_term(c, c->lu, CV_NUC);
+    for (m = 0; m <= (size_t)c->bm; m++) {
+        st = skein_la_dgetrf(c->bn3, c->lu + ctx.stride * m, c->bn3, c->ipiv + (size_t)c->bn3 * m);
+        if (st != SKEIN_OK)
+            return st;
+    }
+    /* the nucleus node forces go through the displaced-source arrays of the observables */
+    c->nsrc = c->nw + c->nn;
+    for (i = 0; i < c->nn; i++) {
+        c->qx[c->nw + i] = c->nx[i];
+        c->qy[c->nw + i] = c->ny[i];
+        c->qz[c->nw + i] = c->nz[i];
+    }
+    return SKEIN_OK;
+}
+
+/* ---- modes of ring fields ------------------------------------------------------------------ */
+
+/* Cartesian field on nr rings x np azimuths -> families A, B of modes 0..M of its cylindrical
+ * components: out[(2 m + f) ld + 3 i + comp]. */
+static void ring_analyze(int nr, int np, int M, const double *fx, const double *fy, const double *fz, double *out,
+                         size_t ld)
+{
+    int i, j, m;
+    for (i = 0; i < nr; i++)
+        for (m = 0; m <= M; m++) {
+            double ax = 0, bx = 0, ar = 0, br = 0, ap = 0, bp = 0;
+            for (j = 0; j < np; j++) {
+                const int k = i * np + j;
+                const double ph = 2.0 * PI_ * j / np, cp = skein_cos(ph), sp = skein_sin(ph);
+                const double cm = skein_cos(2.0 * PI_ * (double)(((long)m * j) % np) / np);
+                const double sm = skein_sin(2.0 * PI_ * (double)(((long)m * j) % np) / np);
+                const double vr = fy[k] * cp + fz[k] * sp, vp = -fy[k] * sp + fz[k] * cp;
+                ax += fx[k] * cm;
+                bx -= fx[k] * sm;
+                ar += vr * cm;
+                br -= vr * sm;
+                ap += vp * sm;
+                bp += vp * cm;
+            }
+            out[(2 * (size_t)m) * ld + 3 * i + 0] = ax / np;
+            out[(2 * (size_t)m) * ld + 3 * i + 1] = ar / np;
+            out[(2 * (size_t)m) * ld + 3 * i + 2] = ap / np;
+            out[(2 * (size_t)m + 1) * ld + 3 * i + 0] = bx / np;
+            out[(2 * (size_t)m + 1) * ld + 3 * i + 1] = br / np;
+            out[(2 * (size_t)m + 1) * ld + 3 * i + 2] = bp / np;
+        }
+}
+
+/* Value at azimuth phi of the modes v[(2 m + f) ld + comp] (cylindrical) as Cartesian. */
+static void synth_point(int M, const double *v, size_t ld, double phi, double out[3])
+{
+    const double cp = skein_cos(phi), sp = skein_sin(phi);
+    double ux = 0, ur = 0, uf = 0;
+    int m;
+    for (m = 0; m <= M; m++) {
+        const double w = m == 0 ? 1.0 : 2.0, cm = skein_cos(m * phi), sm = skein_sin(m * phi);
+        const double *A = v + 2 * (size_t)m * ld, *B = A + ld;
+        ux += w * (A[0] * cm - B[0] * sm);
+        ur += w * (A[1] * cm - B[1] * sm);
+        uf += w * (B[2] * cm + A[2] * sm);
+    }
+    out[0] = ux;
+    out[1] = ur * cp - uf * sp;
+    out[2] = ur * sp + uf * cp;
+}
+
+/* ---- solve ----------------------------------------------------------------------------------- */
+
+skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, const double *f0, const double *f1,
+                                    const double *f2, const double motion[6])
+{
+    double mot[2 * 2 * 3 * SKEIN_CARPET_RINGS_CAP];
+    const int M = c->bm, n3 = c->bn3, nt = c->nt, np = c->np, nw = c->nw;
+    const size_t stride = (size_t)n3 * n3 + (size_t)n3 * 3 * nt, ldf = (size_t)3 * nt;
+    int m, f, i, j, k;
+    skein_status st;
+    ring_analyze(nt, np, M, f0, f1, f2, c->bfrc, ldf);
+    if (c->nn > 0 && motion) {
+        for (k = 0; k < c->nn; k++) {
+            const double rx = c->nx[k] - c->par.nucleus_center[0], ry = c->ny[k] - c->par.nucleus_center[1],
+                         rz = c->nz[k] - c->par.nucleus_center[2];
+            ws->ux[k] = motion[0] + motion[4] * rz - motion[5] * ry;
+            ws->uy[k] = motion[1] + motion[5] * rx - motion[3] * rz;
+            ws->uz[k] = motion[2] + motion[3] * ry - motion[4] * rx;
+        }
+        ring_analyze(c->nnt, c->nnp, M < 1 ? M : 1, ws->ux, ws->uy, ws->uz, mot, (size_t)3 * c->nnt);
+    }
+    for (m = 0; m <= M; m++) {
+        const double *lu = c->lu + stride * (size_t)m, *F = lu + (size_t)n3 * n3;
+        for (f = 0; f < 2; f++) {
+            double *rhs = ws->rhs + (size_t)f * n3;
+            const double *fb = c->bfrc + (2 * (size_t)m + f) * ldf;
+            for (i = 0; i < n3; i++)
+                rhs[i] = 0.0;
+            if (c->nn > 0 && motion && m <= 1)
+                for (i = 0; i < 3 * c->nnt; i++)
+                    rhs[3 * nt + i] = mot[(2 * (size_t)m + f) * 3 * c->nnt + i];
+            for (j = 0; j < 3 * nt; j++) {
+                const double fj = fb[j];
+                const double *col = F + (size_t)j * n3;
+                for (i = 0; i < n3; i++)
+                    rhs[i] -= col[i] * fj;
+            }
+        }
+        st = skein_la_dgetrs(n3, 2, lu, n3, c->ipiv + (size_t)n3 * m, ws->rhs, n3);
+        if (st != SKEIN_OK)
+            return st;
+        memcpy(c->bsol + 2 * (size_t)m * n3, ws->rhs, sizeof(double) * 2 * (size_t)n3);
+    }
+    /* tractions at the nodes: wall shear d_n u = -(q)_t / mu (sigma.n_in = -q on D, the
+     * flow outside D vanishing), nucleus node forces q w (force on the fluid) */
+    for (i = 0; i < nt; i++)
+        for (j = 0; j < np; j++) {
+            double q[3];
+            k = i * np + j;
+            synth_point(M, c->bsol + 3 * i, (size_t)n3, 2.0 * PI_ * j / np, q);
+            c->dux[k] = -q[0] / c->par.viscosity;
+            c->duy[k] = -q[1] / c->par.viscosity;
+            c->duz[k] = -q[2] / c->par.viscosity;
+            c->fx[k] = q[0] * c->ww[k];
+            c->fy[k] = q[1] * c->ww[k];
+            c->fz[k] = q[2] * c->ww[k];
+        }
+    for (i = 0; i < c->nnt; i++)
+        for (j = 0; j < c->nnp; j++) {
+            double q[3];
+            k = i * c->nnp + j;
+            synth_point(M, c->bsol + 3 * (nt + i), (size_t)n3, 2.0 * PI_ * j / c->nnp, q);
+            c->fx[nw + k] = q[0] * c->nw_[k];
+            c->fy[nw + k] = q[1] * c->nw_[k];
+            c->fz[nw + k] = q[2] * c->nw_[k];
+        }
+    return SKEIN_OK;
+}
+
+/* ---- evaluation -------------------------------------------------------------------------------- */
+
+/* Modes v[(2 m + f) 3 + a] of the velocity on the ring (X0, R0). */
+static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0, double *v)
+{
+    double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
+    const int M = c->bm, n3 = c->bn3, nt = c->nt;
+    const double k8 = 1.0 / (8.0 * PI_ * c->par.viscosity);
+    int src;
+    memset(v, 0, sizeof(double) * 6 * (size_t)(M + 1));
+    for (src = CV_WALL; src <= CV_S; src++) {
+        bie_curve cv;
+        const double *dens;
+        size_t ld;
+        double tc, dmin, scale;
+        int k, m, f, a, b, j;
+        if (src == CV_NUC && c->nn == 0)
+            continue;
+        cv = curve_of(c, src);
+        dens = src == CV_S ? c->bfrc : c->bsol + (src == CV_NUC ? 3 * nt : 0);
+        ld = src == CV_S ? (size_t)3 * nt : (size_t)n3;
+        dmin = curve_closest(&cv, X0, R0, &tc);
+        scale = src == CV_NUC ? cv.r : cv.a;
+        build_rule(c, q, &cv, X0, R0, tc, dmin, dmin <= 1e-12 * scale);
+        for (k = 0; k < q->n; k++) {
+            const double ctq = skein_cos(q->t[k]), stq = skein_sin(q->t[k]);
+            double X1, R1, J1, sc;
+            curve_cs(&cv, ctq, stq, &X1, &R1, &J1);
+            ring_kernel(c, X0, R0, X1, R1, kr);
+            sc = q->w[k] * J1 * k8;
+            lagrange_rows(&cv, ctq, stq, Le, Lo);
+            for (m = 0; m <= M; m++)
+                for (f = 0; f < 2; f++) {
+                    const double *dm = dens + (2 * (size_t)m + f) * ld;
+                    double dq[3];
+                    for (b = 0; b < 3; b++) {
+                        const double *L = parity(b, m) ? Lo : Le;
+                        double s = 0.0;
+                        for (j = 0; j < cv.n; j++)
+                            s += L[j] * dm[3 * j + b];
+                        dq[b] = s;
+                    }
+                    for (a = 0; a < 3; a++)
+                        v[(2 * m + f) * 3 + a] +=
+                            sc * (kr[9 * m + 3 * a] * dq[0] + kr[9 * m + 3 * a + 1] * dq[1] + kr[9 * m + 3 * a + 2] * dq[2]);
+                }
+        }
+    }
+}
+
+typedef struct vel_ctx {
+    const skein_carpet *c;
+    const double *x, *y, *z;
+    double *ux, *uy, *uz;
+} vel_ctx;
+
+static int same_ring(const vel_ctx *v, size_t i, size_t j)
+{
+    const double ri = sqrt(v->y[i] * v->y[i] + v->z[i] * v->z[i]), rj = sqrt(v->y[j] * v->y[j] + v->z[j] * v->z[j]);
+    return fabs(v->x[i] - v->x[j]) <= 1e-13 * (1.0 + fabs(v->x[i])) && fabs(ri - rj) <= 1e-13 * (1.0 + ri);
+}
+
+/* Points come ring by ring from the callers' grids: consecutive points on one ring about x
+ * share the modal velocity, evaluated at the first point of their run (found by scanning
+ * back, so the result does not depend on how the range is split between threads). */
+static void vel_range(void *vctx, size_t b, size_t e, int worker)
+{
+    const vel_ctx *v = (const vel_ctx *)vctx;
+    qrule q;
+    double modes[6 * BIE_MODES_MAX];
+    size_t i, cur = (size_t)-1;
+    (void)worker;
+    for (i = b; i < e; i++) {
+        size_t g = i;
+        double u[3];
+        while (g > 0 && same_ring(v, g - 1, g))
+            g--;
+        if (g != cur) {
+            ring_velocity(v->c, &q, v->x[g], sqrt(v->y[g] * v->y[g] + v->z[g] * v->z[g]), modes);
+            cur = g;
+        }
+        synth_point(v->c->bm, modes, 3, skein_atan2(v->z[i], v->y[i]), u);
+        v->ux[i] = u[0];
+        v->uy[i] = u[1];
+        v->uz[i] = u[2];
+    }
+}
+
+skein_status skein_carpet_bie_velocity(const skein_carpet *c, size_t n, const double *x, const double *y,
+                                       const double *z, double *ux, double *uy, double *uz)
+{
+    vel_ctx v;
+    v.c = c;
+    v.x = x;
+    v.y = y;
+    v.z = z;
+    v.ux = ux;
+    v.uy = uy;
+    v.uz = uz;
+    return skein_port_parallel_for(n, vel_range, &v);
+}
+
+skein_status skein_carpet_bie_wall_shear(const skein_carpet *c, size_t n, const double *x, const double *y,
+                                         const double *z, const double *nx, const double *ny, const double *nz,
+                                         double *gx, double *gy, double *gz)
+{
+    double dq[6 * BIE_MODES_MAX];
+    double Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
+    const bie_curve cv = curve_of(c, CV_WALL);
+    size_t i;
+    int m, f, b, j;
+    for (i = 0; i < n; i++) {
+        const double ct = fmax(-1.0, fmin(1.0, x[i] / c->par.axes[0])), st = sqrt(1.0 - ct * ct);
+        double q[3], qn;
+        lagrange_rows(&cv, ct, st, Le, Lo);
+        for (m = 0; m <= c->bm; m++)
+            for (f = 0; f < 2; f++)
+                for (b = 0; b < 3; b++) {
+                    const double *L = parity(b, m) ? Lo : Le, *dm = c->bsol + (2 * (size_t)m + f) * c->bn3;
+                    double s = 0.0;
+                    for (j = 0; j < cv.n; j++)
+                        s += L[j] * dm[3 * j + b];
+                    dq[(2 * m + f) * 3 + b] = s;
+                }
+        synth_point(c->bm, dq, 3, skein_atan2(z[i], y[i]), q);
+        qn = q[0] * nx[i] + q[1] * ny[i] + q[2] * nz[i];
+        gx[i] = -(q[0] - qn * nx[i]) / c->par.viscosity;
+        gy[i] = -(q[1] - qn * ny[i]) / c->par.viscosity;
+        gz[i] = -(q[2] - qn * nz[i]) / c->par.viscosity;
+    }
+    return SKEIN_OK;
+}
