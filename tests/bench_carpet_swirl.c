@@ -15,10 +15,19 @@
 
 static skein_carpet C;
 static skein_carpet_work W;
+static double FB[3 * SKEIN_MAX_CARPET_NODES];
+
+/* Torque of the nucleus of the last solution (z component). */
+static double torque_z(void)
+{
+    skein_carpet_obs o;
+    return skein_carpet_observe(&C, &W, &o) == SKEIN_OK ? o.nucleus_torque[2] : NAN;
+}
 
 int main(int argc, char **argv)
 {
     const cs_exact e = cs_closed_form(1.0, 0.1, 0.3, 1.0, 1.0);
+    const cs_exact e1 = cs_closed_form(1.0, 0.1, 0.3, 1.0, 8.0 / (3.0 * CS_PI)); /* smooth l = 1 forcing */
     const double rs[NSHELL] = {1.02 * 0.3, 0.45, 0.6, 0.75, 0.95, 0.99};
     int rings[] = {12, 16, 20, 24, 28, 32, 37}, nr = (int)(sizeof rings / sizeof rings[0]), q, k;
     int upsample = argc > 1 ? atoi(argv[1]) : 3;
@@ -30,7 +39,10 @@ int main(int argc, char **argv)
     printf("# %5s %6s %6s %10s", "rings", "wall", "nucl", "maxrelA");
     for (q = 0; q < NSHELL; q++)
         printf("  r=%-7.4f", rs[q]);
-    printf(" %10s %8s %8s\n", "torque", "init_s", "solve_s");
+    printf(" %10s %8s %8s %10s %10s %10s", "torque", "init_s", "solve_s", "grid_l1", "corr_A", "corr_T");
+    for (q = 0; q < NSHELL; q++)
+        printf("  l1:%-7.4f", rs[q]);
+    printf(" %10s\n", "l1_torque");
     for (k = 0; k < nr; k++) {
         skein_carpet_params p;
         skein_carpet_obs o;
@@ -63,8 +75,30 @@ int main(int argc, char **argv)
         printf("  %5d %6d %6d %10.3e", rings[k], C.nw, C.nn, emax);
         for (q = 0; q < NSHELL; q++)
             printf("  %9.3e", err[q]);
-        printf(" %10.3e %8.1f %8.2f\n", fabs(o.nucleus_torque[2] / e.torque - 1.0), (t1 - t0) * 1e-9,
+        printf(" %10.3e %8.1f %8.2f", fabs(o.nucleus_torque[2] / e.torque - 1.0), (t1 - t0) * 1e-9,
                (t2 - t1) * 1e-9);
+        {
+            /* against the closed form of the discrete forcing's own l = 1 content, and the
+             * smooth l = 1 forcing against its closed form: the solver's own error */
+            const double g = cs_grid_content(&C, e.a);
+            double cmax = 0.0;
+            for (q = 0; q < NSHELL; q++) {
+                double num = 0.0;
+                if (cs_amplitude(&C, rs[q], &num) != SKEIN_OK)
+                    return 1;
+                cmax = fmax(cmax, fabs(num / (g * cs_amplitude_exact(&e, rs[q])) - 1.0));
+            }
+            printf(" %10.3e %10.3e %10.3e", g - 1.0, cmax, fabs(o.nucleus_torque[2] / (g * e.torque) - 1.0));
+            if (cs_solve_l1(&C, &W, FB) != SKEIN_OK)
+                return 1;
+            for (q = 0; q < NSHELL; q++) {
+                double num = 0.0;
+                if (cs_amplitude(&C, rs[q], &num) != SKEIN_OK)
+                    return 1;
+                printf("  %9.3e", fabs(num / cs_amplitude_exact(&e1, rs[q]) - 1.0));
+            }
+            printf(" %10.3e\n", fabs(torque_z() / e1.torque - 1.0));
+        }
         fflush(stdout);
         skein_carpet_deinit(&C);
         free(sys);

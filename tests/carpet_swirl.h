@@ -67,6 +67,35 @@ static skein_status cs_amplitude(const skein_carpet *c, double r, double *a_out)
     return SKEIN_OK;
 }
 
+/* The grid's own l = 1 content of the unit swirl relative to the exact 3 pi / 8: the ring
+ * quadrature int sin(theta_z) dA over S / (pi^2 a^2) (the swirl's defects sit at the z poles,
+ * which are not grid poles, so this converges only algebraically). */
+static double cs_grid_content(const skein_carpet *c, double a)
+{
+    double q = 0.0;
+    int i;
+    for (i = 0; i < c->nw; i++) {
+        const double r = sqrt(c->sx[i] * c->sx[i] + c->sy[i] * c->sy[i] + c->sz[i] * c->sz[i]);
+        q += c->sw[i] * sqrt(c->sx[i] * c->sx[i] + c->sy[i] * c->sy[i]) / r;
+    }
+    return q / (CS_PI * CS_PI * a * a);
+}
+
+/* Solve the smooth l = 1 forcing fbar = z x rhat (the swirl's l = 1 part with coefficient 1:
+ * the closed form is cs_closed_form with tau = 8 / (3 pi)); fb: 3 nw doubles of scratch. */
+static skein_status cs_solve_l1(skein_carpet *c, skein_carpet_work *ws, double *fb)
+{
+    double *fx = fb, *fy = fb + c->nw, *fz = fb + 2 * c->nw;
+    int i;
+    for (i = 0; i < c->nw; i++) {
+        const double r = sqrt(c->wx[i] * c->wx[i] + c->wy[i] * c->wy[i] + c->wz[i] * c->wz[i]);
+        fx[i] = -c->wy[i] / r;
+        fy[i] = c->wx[i] / r;
+        fz[i] = 0.0;
+    }
+    return skein_carpet_solve_forcing(c, ws, fx, fy, fz, NULL);
+}
+
 /* Swirl params: unit sphere R, offset l, nucleus c with nr rings, wall rings nt. */
 static void cs_params(skein_carpet_params *p, int nt, int nr, double l, double c, int upsample)
 {

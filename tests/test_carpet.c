@@ -630,6 +630,223 @@ static void fixed_point_stops_at_its_round_off_floor(void **state)
     assert_int_equal(skein_carpet_solve(&C, &W), SKEIN_ERR_NO_CONVERGENCE);
 }
 
+/* ---- the boundary-integral solver (solver = bie) -------------------------------------- */
+
+static void bie_params(skein_carpet_params *p, int rings, int nrings)
+{
+    cs_params(p, rings, nrings, 0.1, 0.3, 3);
+    p->solver = SKEIN_CARPET_SOLVER_BIE;
+}
+
+/* The smooth l = 1 forcing z x rhat (the swirl's l = 1 part, coefficient 1): flow at 2% of c
+ * off the nucleus, in the carpet, 1% and 0.1% of R off the wall, the nucleus torque and the
+ * wall shear -3 A2 (z x rhat) against the closed form of tests/carpet_swirl.h. */
+static void bie_l1_forcing_matches_closed_form(void **state)
+{
+    static double fb[3 * SKEIN_MAX_CARPET_NODES];
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    const cs_exact e = cs_closed_form(1.0, 0.1, 0.3, 1.0, 8.0 / (3.0 * PI_));
+    const double rs[5] = {1.02 * 0.3, 0.6, 0.95, 0.99, 0.999};
+    double emax = 0.0, es = 0.0, et;
+    int i, k;
+    (void)state;
+    bie_params(&p, 16, 9);
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(cs_solve_l1(&C, &W, fb));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    for (k = 0; k < 5; k++) {
+        double num = 0.0;
+        SKEIN_ASSERT_OK(cs_amplitude(&C, rs[k], &num));
+        emax = fmax(emax, fabs(num / cs_amplitude_exact(&e, rs[k]) - 1.0));
+    }
+    et = fabs(o.nucleus_torque[2] / e.torque - 1.0);
+    for (i = 0; i < C.nw; i++) {
+        const double gx = 3.0 * e.A2 * C.wy[i], gy = -3.0 * e.A2 * C.wx[i]; /* -3 A2 (z x r), R = 1 */
+        es = fmax(es, sqrt(pow(C.dux[i] - gx, 2) + pow(C.duy[i] - gy, 2) + C.duz[i] * C.duz[i]) / fabs(3.0 * e.A2));
+    }
+    print_message("bie l = 1 forcing, rings 16+9: A err %.2e (5 shells), torque %.2e, wall shear %.2e\n", emax, et, es);
+    assert_true(emax < 1e-10 && et < 1e-10 && es < 1e-10);
+}
+
+/* The unit swirl (issue 15): the error is the grid's own l = 1 content of the swirl; against
+ * the closed form of that content the solver's error is far below it. */
+static void bie_swirl_matches_its_discrete_l1_content(void **state)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    const cs_exact e = cs_closed_form(1.0, 0.1, 0.3, 1.0, 1.0);
+    const double rs[4] = {1.02 * 0.3, 0.6, 0.95, 0.99};
+    double g, raw = 0.0, corr = 0.0, et;
+    int k;
+    (void)state;
+    bie_params(&p, 20, 11);
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    g = cs_grid_content(&C, e.a);
+    for (k = 0; k < 4; k++) {
+        double num = 0.0, ex = cs_amplitude_exact(&e, rs[k]);
+        SKEIN_ASSERT_OK(cs_amplitude(&C, rs[k], &num));
+        raw = fmax(raw, fabs(num / ex - 1.0));
+        corr = fmax(corr, fabs(num / (g * ex) - 1.0));
+    }
+    et = fabs(o.nucleus_torque[2] / (g * e.torque) - 1.0);
+    print_message("bie unit swirl, rings 20+11: A err %.2e (grid l = 1 content %.2e), against that content %.2e, "
+                  "torque %.2e\n", raw, g - 1.0, corr, et);
+    assert_true(corr < 1e-7 && et < 1e-7);
+    assert_true(fabs(raw - fabs(g - 1.0)) < 1e-7);
+}
+
+/* Happel & Brenner's concentric spheres: torque of a turning and drag of a translating
+ * nucleus (about and along z and x: azimuthal modes 1 and 0). */
+static void bie_concentric_torque_and_drag(void **state)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    const double a = 0.4, lam = 0.4, mu = 1.5;
+    double rz[6] = {0, 0, 0, 0, 0, 0.7}, rx[6] = {0, 0, 0, 0.7, 0, 0}, tx[6] = {0.3, 0, 0, 0, 0, 0},
+           tz[6] = {0, 0, 0.3, 0, 0, 0};
+    double T, K, Fd;
+    int i;
+    (void)state;
+    sphere_params(&p, 16);
+    p.solver = SKEIN_CARPET_SOLVER_BIE;
+    p.viscosity = mu;
+    p.has_nucleus = 1;
+    p.nucleus_radius = a;
+    p.nucleus_rings = 12;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    for (i = 0; i < C.nw; i++)
+        fx[i] = fy[i] = fz[i] = 0.0;
+    T = -8.0 * PI_ * mu * a * a * a * 0.7 / (1.0 - lam * lam * lam);
+    K = (1 - pow(lam, 5)) / (1 - 2.25 * lam + 2.5 * pow(lam, 3) - 2.25 * pow(lam, 5) + pow(lam, 6));
+    Fd = -6.0 * PI_ * mu * a * 0.3 * K;
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, rz));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    print_message("bie torque z rel %.2e", fabs(o.nucleus_torque[2] / T - 1));
+    SKEIN_ASSERT_NEAR(o.nucleus_torque[2], T, 1e-10 * fabs(T));
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, rx));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    print_message(", x %.2e", fabs(o.nucleus_torque[0] / T - 1));
+    SKEIN_ASSERT_NEAR(o.nucleus_torque[0], T, 1e-10 * fabs(T));
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, tx));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    print_message("; drag x %.2e", fabs(o.nucleus_force[0] / Fd - 1));
+    SKEIN_ASSERT_NEAR(o.nucleus_force[0], Fd, 1e-10 * fabs(Fd));
+    SKEIN_ASSERT_NEAR(o.nucleus_torque[2], 0.0, 1e-12);
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, tz));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    print_message(", z %.2e\n", fabs(o.nucleus_force[2] / Fd - 1));
+    SKEIN_ASSERT_NEAR(o.nucleus_force[2], Fd, 1e-10 * fabs(Fd));
+}
+
+/* A prolate cell with an off-centre nucleus on the axis and a smooth generic forcing: the BIE
+ * and the displaced-Stokeslet solver agree on the wall shear and the flow to the MFS's
+ * accuracy, and the BIE's flow vanishes on the wall between the nodes. (A random polarity
+ * is no comparison: the MFS leaves a slip of 5% of the flow on the wall for it, the BIE 1e-14
+ * on the sphere.) */
+static void bie_agrees_with_mfs_in_a_prolate_cell(void **state)
+{
+    static double g[3][SKEIN_MAX_CARPET_NODES], xs[40], ys[40], zs[40], u[2][3][40];
+    skein_carpet_params p;
+    double dmax = 0.0, gmax = 0.0, du = 0.0, umax = 0.0, wall = 0.0;
+    int s, i;
+    (void)state;
+    skein_carpet_params_default(&p);
+    p.shape = SKEIN_CARPET_SPHEROID;
+    p.axes[0] = 1.5;
+    p.axes[1] = p.axes[2] = 1.0;
+    p.offset = 0.15;
+    p.wall_rings = 20;
+    p.has_nucleus = 1;
+    p.nucleus_center[0] = 0.5;
+    p.nucleus_radius = 0.35;
+    p.nucleus_rings = 10;
+    for (i = 0; i < 40; i++) { /* a ray from 2% of the radius off the nucleus, clear of S */
+        const double r = 0.357 + (0.65 - 0.357) * i / 39.0, d = sqrt(0.36 + 0.49 + 0.39 * 0.39);
+        xs[i] = 0.5 + r * 0.6 / d;
+        ys[i] = r * 0.7 / d;
+        zs[i] = r * 0.39 / d;
+    }
+    for (s = 0; s < 2; s++) {
+        p.solver = s ? SKEIN_CARPET_SOLVER_BIE : SKEIN_CARPET_SOLVER_MFS;
+        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+        for (i = 0; i < C.nw; i++) {
+            fx[i] = 0.3 + C.sy[i] * C.sz[i];
+            fy[i] = C.sx[i] - 0.5 * C.sz[i];
+            fz[i] = C.sx[i] * C.sy[i];
+        }
+        SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, NULL));
+        SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 40, xs, ys, zs, u[s][0], u[s][1], u[s][2]));
+        for (i = 0; i < C.nw; i++) {
+            if (s == 0) {
+                g[0][i] = C.dux[i];
+                g[1][i] = C.duy[i];
+                g[2][i] = C.duz[i];
+            } else {
+                dmax = fmax(dmax, sqrt(pow(C.dux[i] - g[0][i], 2) + pow(C.duy[i] - g[1][i], 2) +
+                                       pow(C.duz[i] - g[2][i], 2)));
+                gmax = fmax(gmax, sqrt(g[0][i] * g[0][i] + g[1][i] * g[1][i] + g[2][i] * g[2][i]));
+            }
+        }
+    }
+    for (i = 0; i < 40; i++) {
+        du = fmax(du, sqrt(pow(u[1][0][i] - u[0][0][i], 2) + pow(u[1][1][i] - u[0][1][i], 2) +
+                           pow(u[1][2][i] - u[0][2][i], 2)));
+        umax = fmax(umax, sqrt(u[0][0][i] * u[0][0][i] + u[0][1][i] * u[0][1][i] + u[0][2][i] * u[0][2][i]));
+    }
+    { /* no slip between the nodes: a ring grid of other size on the wall */
+        static double x[800], y[800], z[800], ux[800], uy[800], uz[800];
+        SKEIN_ASSERT_OK(skein_quad_ring_ellipsoid(p.axes, NULL, 17, 34, -1.0, x, y, z, NULL, NULL, NULL, NULL, NULL, NULL));
+        SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 17 * 34, x, y, z, ux, uy, uz));
+        for (i = 0; i < 17 * 34; i++)
+            wall = fmax(wall, sqrt(ux[i] * ux[i] + uy[i] * uy[i] + uz[i] * uz[i]));
+    }
+    print_message("bie vs mfs, prolate 20+10 rings: wall shear %.2e, flow %.2e (relative); bie |u| on the wall %.2e\n",
+                  dmax / gmax, du / umax, wall / umax);
+    assert_true(dmax < 3e-3 * gmax && du < 3e-4 * umax && wall < 1e-6 * umax);
+}
+
+/* The BIE needs a cell of revolution about x; same bits for any thread count. */
+static void bie_geometry_and_threads(void **state)
+{
+    static double d1[3][800];
+    skein_carpet_params p;
+    int t, i;
+    (void)state;
+    bie_params(&p, 12, 8);
+    p.shape = SKEIN_CARPET_ELLIPSOID;
+    p.axes[0] = 1.4;
+    p.axes[1] = 1.0;
+    p.axes[2] = 0.9;
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_GEOMETRY);
+    bie_params(&p, 12, 8);
+    p.nucleus_center[1] = 0.1;
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_GEOMETRY);
+    bie_params(&p, 12, 8);
+    p.chi = 0.3;
+    p.restoring = 1.0;
+    p.activity = 3.0;
+    for (t = 1; t <= 2; t++) {
+        if (skein_port_set_threads(t) != SKEIN_OK) {
+            skip();
+            return;
+        }
+        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+        SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_RANDOM, 0.0, 5));
+        SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.05));
+        for (i = 0; i < C.nw; i++) {
+            if (t == 1) {
+                d1[0][i] = C.px[i];
+                d1[1][i] = C.py[i];
+                d1[2][i] = C.pz[i];
+            } else
+                assert_true(d1[0][i] == C.px[i] && d1[1][i] == C.py[i] && d1[2][i] == C.pz[i]);
+        }
+    }
+    skein_port_set_threads(0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -652,6 +869,11 @@ int main(void)
         cmocka_unit_test(defects_of_a_swirl_are_its_poles),
         cmocka_unit_test(swirl_with_held_nucleus_matches_closed_form),
         cmocka_unit_test(fixed_point_stops_at_its_round_off_floor),
+        cmocka_unit_test(bie_l1_forcing_matches_closed_form),
+        cmocka_unit_test(bie_swirl_matches_its_discrete_l1_content),
+        cmocka_unit_test(bie_concentric_torque_and_drag),
+        cmocka_unit_test(bie_agrees_with_mfs_in_a_prolate_cell),
+        cmocka_unit_test(bie_geometry_and_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
