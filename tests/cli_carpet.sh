@@ -73,4 +73,17 @@ sed 's/center = 0 0 0.1/center = 0 0 0.7/' "$d/c.ini" > "$d/bad2.ini"
 sed 's/activity = 3/activity = 3\nrestoring = 50/' "$d/c.ini" > "$d/bad3.ini"
 "$S" run "$d/bad3.ini" -o "$d/b3" --quiet > "$d/e3" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "restoring x dt < 2" "$d/e3" || fail "dt above the explicit limit: exit $rc: $(cat "$d/e3")"
+# solver = bie: refused for the nucleus off the x axis (exit 2, says why); with the nucleus on
+# the axis it runs, and a resume is bit-exact with the straight run
+sed 's/initial = swirl_z/initial = swirl_z\nsolver = bie/' "$d/c.ini" > "$d/bie0.ini"
+"$S" run "$d/bie0.ini" -o "$d/bb" --quiet > "$d/e4" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "solver = bie needs a cell of revolution" "$d/e4" || fail "bie with an off-axis nucleus: exit $rc: $(cat "$d/e4")"
+sed 's/center = 0 0 0.1/center = 0.1 0 0/' "$d/bie0.ini" > "$d/bie.ini"
+sed 's/t_final = 0.2/t_final = 0.3/' "$d/bie.ini" > "$d/bie2.ini"
+"$S" run "$d/bie.ini" -o "$d/bo" --quiet > "$d/l5" 2>&1 || { cat "$d/l5"; fail "bie run"; }
+"$S" run "$d/bie2.ini" -o "$d/bo" --resume --quiet > "$d/l6" 2>&1 || { cat "$d/l6"; fail "bie resume"; }
+"$S" run "$d/bie2.ini" -o "$d/bs" --quiet > "$d/l7" 2>&1 || fail "bie straight run"
+cmp -s "$d/bs/series.csv" "$d/bo/series.csv" || { diff "$d/bs/series.csv" "$d/bo/series.csv" | head -5; fail "bie: resumed series differs"; }
+oz=$(sed -n 2p "$d/bo/series.csv" | cut -d, -f7)
+awk -v v="$oz" 'BEGIN { exit !(v > 0) }' || fail "bie: swirl_z should turn the fluid about +z (omega_z = $oz)"
 echo "ok"

@@ -184,7 +184,7 @@ static void carpet_ini_defaults_are_the_kernels(void **state)
     char err[SKEIN_CFG_ERR_MAX];
     skein_carpet_params k, h;
     (void)state;
-    assert_int_equal(sizeof(skein_cfg_carpet), 8 * sizeof(double)); /* 5 reals, nodes, initial, perturbation */
+    assert_int_equal(sizeof(skein_cfg_carpet), 8 * sizeof(double)); /* 5 reals, nodes, initial + solver, perturbation */
     assert_int_equal(skein_cfg_load_string("c.ini", "[periphery]\nshape = sphere\n[carpet]\n", &a, err, sizeof err), 0);
     skein_carpet_params_default(&k);
     assert_int_equal(skein_tool_carpet_params(&a, &h, err, sizeof err), 0);
@@ -197,6 +197,7 @@ static void carpet_ini_defaults_are_the_kernels(void **state)
     assert_int_equal(a.carpet.nodes, 2L * k.wall_rings * k.wall_rings);
     assert_int_equal(h.initial, k.initial);
     assert_true(h.perturbation == k.perturbation);
+    assert_int_equal(h.solver, k.solver);
     assert_true(h.dt == k.dt);
     assert_true(h.seed == k.seed);
     assert_true(h.viscosity == k.viscosity);

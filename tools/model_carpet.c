@@ -89,6 +89,7 @@ int skein_tool_carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char 
     p->offset = cfg->carpet.offset;
     p->initial = carpet_init_kind(cfg->carpet.initial);
     p->perturbation = cfg->carpet.perturbation;
+    p->solver = cfg->carpet.solver == 1 ? SKEIN_CARPET_SOLVER_BIE : SKEIN_CARPET_SOLVER_MFS;
     p->seed = (unsigned long)cfg->run.seed;
     p->dt = cfg->run.dt;
     if (!(p->dt < skein_carpet_max_dt(p))) {
@@ -120,6 +121,13 @@ static int carpet_build(const skein_cfg *cfg, carpet_model *m, char *err, size_t
     int rc = skein_tool_carpet_params(cfg, &p, err, errlen);
     if (rc)
         return rc;
+    if (p.solver == SKEIN_CARPET_SOLVER_BIE &&
+        ((p.shape == SKEIN_CARPET_ELLIPSOID && p.axes[1] != p.axes[2]) ||
+         (p.has_nucleus && (p.nucleus_center[1] != 0.0 || p.nucleus_center[2] != 0.0)))) {
+        snprintf(err, errlen, "%s: [carpet] solver = bie needs a cell of revolution about x (semi-axes b = c) "
+                 "with the nucleus centre on the x axis; use solver = mfs for this cell", cfg->path);
+        return 2;
+    }
     nsys = skein_carpet_system_doubles(&p);
     m->c = calloc(1, sizeof *m->c);
     m->ws = calloc(1, sizeof *m->ws);
