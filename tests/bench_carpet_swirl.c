@@ -29,7 +29,7 @@ int main(int argc, char **argv)
     const cs_exact e = cs_closed_form(1.0, 0.1, 0.3, 1.0, 1.0);
     const cs_exact e1 = cs_closed_form(1.0, 0.1, 0.3, 1.0, 8.0 / (3.0 * CS_PI)); /* smooth l = 1 forcing */
     const double rs[NSHELL] = {1.02 * 0.3, 0.45, 0.6, 0.75, 0.95, 0.99};
-    int rings[] = {12, 16, 20, 24, 28, 32, 37}, nr = (int)(sizeof rings / sizeof rings[0]), q, k;
+    int rings[] = {6, 8, 10, 12, 16, 20, 24, 28, 32, 37}, nr = (int)(sizeof rings / sizeof rings[0]), q, k;
     int upsample = argc > 1 ? atoi(argv[1]) : 3;
     int solver = argc > 2 && argv[2][0] == 'b' ? SKEIN_CARPET_SOLVER_BIE : SKEIN_CARPET_SOLVER_MFS;
     int rmax = argc > 3 ? atoi(argv[3]) : 99, rmin = argc > 4 ? atoi(argv[4]) : 0;
@@ -48,7 +48,7 @@ int main(int argc, char **argv)
         skein_carpet_obs o;
         double *sys, err[NSHELL], emax = 0.0;
         uint64_t t0, t1, t2;
-        int nn = (4 * rings[k] + 3) / 7; /* about the paper's 900 : 2700 */
+        int nn = (4 * rings[k] + 3) / 7 < 4 ? 4 : (4 * rings[k] + 3) / 7; /* about the paper's 900 : 2700 */
         if (2 * rings[k] * rings[k] > SKEIN_MAX_CARPET_NODES || 2 * nn * nn > SKEIN_MAX_NUCLEUS_NODES)
             break;
         if (rings[k] > rmax || rings[k] < rmin)
