@@ -27,6 +27,7 @@
 #include "skein_carpet.h"
 #include "skein_la.h"
 #include "skein_port.h"
+#include "skein_stokes.h"
 #include "../base/elem.h"
 #include "carpet_bie.h"
 
@@ -36,6 +37,7 @@
 #define BIE_SING_POWER 5   /* t' = t + L s^p on the panels touching a target on the curve */
 #define BIE_DEPTH_MAX 48   /* bisections of a t' panel */
 #define BIE_PSI_LEVELS 60  /* graded psi panels towards 0 */
+#define BIE_FAR_SPACINGS 6.0 /* evaluation: plain ring-grid sums for surfaces this many spacings away */
 enum { GL_BASE = 0, GL_GRADED, GL_SING };
 static const int gl_n[3] = {16, 12, 20};
 enum { CV_WALL = 0, CV_NUC, CV_S };
@@ -665,14 +667,26 @@ skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, cons
 
 /* ---- evaluation -------------------------------------------------------------------------------- */
 
-/* Modes v[(2 m + f) 3 + a] of the velocity on the ring (X0, R0). */
-static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0, double *v)
+/* Largest node spacing of a surface's grid (the S grid: the fine one of the far sums). */
+static double spacing(const skein_carpet *c, int kind)
+{
+    const double a = fmax(c->par.axes[0], c->par.axes[1]);
+    if (kind == CV_NUC)
+        return PI_ * c->par.nucleus_radius / c->nnt;
+    return PI_ * a / (kind == CV_S ? c->nft : c->nt);
+}
+
+/* Modes v[(2 m + f) 3 + a] of the velocity on the ring (X0, R0) from the surfaces nearer than
+ * BIE_FAR_SPACINGS of their spacing; far[src] = 1 for the others, whose flow the plain
+ * ring-grid sum gives to round-off (spectral in the distance over the spacing). */
+static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0, double *v, int far[3])
 {
     double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
     const int M = c->bm, n3 = c->bn3, nt = c->nt;
     const double k8 = 1.0 / (8.0 * PI_ * c->par.viscosity);
     int src;
     memset(v, 0, sizeof(double) * 6 * (size_t)(M + 1));
+    far[0] = far[1] = far[2] = 1;
     for (src = CV_WALL; src <= CV_S; src++) {
         bie_curve cv;
         const double *dens;
@@ -685,6 +699,9 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
         dens = src == CV_S ? c->bfrc : c->bsol + (src == CV_NUC ? 3 * nt : 0);
         ld = src == CV_S ? (size_t)3 * nt : (size_t)n3;
         dmin = curve_closest(&cv, X0, R0, &tc);
+        far[src] = dmin >= BIE_FAR_SPACINGS * spacing(c, src);
+        if (far[src])
+            continue;
         scale = src == CV_NUC ? cv.r : cv.a;
         build_rule(c, q, &cv, X0, R0, tc, dmin, dmin <= 1e-12 * scale);
         for (k = 0; k < q->n; k++) {
@@ -731,9 +748,11 @@ static int same_ring(const vel_ctx *v, size_t i, size_t j)
 static void vel_range(void *vctx, size_t b, size_t e, int worker)
 {
     const vel_ctx *v = (const vel_ctx *)vctx;
+    const skein_carpet *c = v->c;
     qrule q;
     double modes[6 * BIE_MODES_MAX];
     size_t i, cur = (size_t)-1;
+    int far[3] = {0, 0, 0};
     (void)worker;
     for (i = b; i < e; i++) {
         size_t g = i;
@@ -741,10 +760,21 @@ static void vel_range(void *vctx, size_t b, size_t e, int worker)
         while (g > 0 && same_ring(v, g - 1, g))
             g--;
         if (g != cur) {
-            ring_velocity(v->c, &q, v->x[g], sqrt(v->y[g] * v->y[g] + v->z[g] * v->z[g]), modes);
+            ring_velocity(c, &q, v->x[g], sqrt(v->y[g] * v->y[g] + v->z[g] * v->z[g]), modes, far);
             cur = g;
         }
-        synth_point(v->c->bm, modes, 3, skein_atan2(v->z[i], v->y[i]), u);
+        synth_point(c->bm, modes, 3, skein_atan2(v->z[i], v->y[i]), u);
+        /* far surfaces: node forces q w on D and N, fbar w on the fine S grid (a nested
+         * parallel_for runs serially here) */
+        if (far[CV_WALL])
+            skein_stokeslet_sum(1, v->x + i, v->y + i, v->z + i, (size_t)c->nw, c->wx, c->wy, c->wz, c->fx, c->fy,
+                                c->fz, c->par.viscosity, u, u + 1, u + 2);
+        if (far[CV_NUC] && c->nn > 0)
+            skein_stokeslet_sum(1, v->x + i, v->y + i, v->z + i, (size_t)c->nn, c->nx, c->ny, c->nz, c->fx + c->nw,
+                                c->fy + c->nw, c->fz + c->nw, c->par.viscosity, u, u + 1, u + 2);
+        if (far[CV_S])
+            skein_stokeslet_sum(1, v->x + i, v->y + i, v->z + i, (size_t)c->nf, c->gx, c->gy, c->gz, c->gfx, c->gfy,
+                                c->gfz, c->par.viscosity, u, u + 1, u + 2);
         v->ux[i] = u[0];
         v->uy[i] = u[1];
         v->uz[i] = u[2];
