@@ -667,18 +667,17 @@ skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, cons
 
 /* ---- evaluation -------------------------------------------------------------------------------- */
 
-/* Largest node spacing of a surface's grid (the S grid: the fine one of the far sums). */
+/* Largest node spacing of the wall or nucleus grid. */
 static double spacing(const skein_carpet *c, int kind)
 {
-    const double a = fmax(c->par.axes[0], c->par.axes[1]);
     if (kind == CV_NUC)
         return PI_ * c->par.nucleus_radius / c->nnt;
-    return PI_ * a / (kind == CV_S ? c->nft : c->nt);
+    return PI_ * fmax(c->par.axes[0], c->par.axes[1]) / c->nt;
 }
 
-/* Modes v[(2 m + f) 3 + a] of the velocity on the ring (X0, R0) from the surfaces nearer than
- * BIE_FAR_SPACINGS of their spacing; far[src] = 1 for the others, whose flow the plain
- * ring-grid sum gives to round-off (spectral in the distance over the spacing). */
+/* Modes v[(2 m + f) 3 + a] of the velocity on the ring (X0, R0) from S and from the wall and
+ * nucleus where nearer than BIE_FAR_SPACINGS of their spacing; far[src] = 1 for the others,
+ * whose flow the plain ring-grid sum gives to round-off (spectral in distance / spacing). */
 static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0, double *v, int far[3])
 {
     double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
@@ -699,7 +698,9 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
         dens = src == CV_S ? c->bfrc : c->bsol + (src == CV_NUC ? 3 * nt : 0);
         ld = src == CV_S ? (size_t)3 * nt : (size_t)n3;
         dmin = curve_closest(&cv, X0, R0, &tc);
-        far[src] = dmin >= BIE_FAR_SPACINGS * spacing(c, src);
+        /* S has no fine-grid density in this path (upsampling it costs as much as a solve):
+         * its flow is always the modal quadrature */
+        far[src] = src != CV_S && dmin >= BIE_FAR_SPACINGS * spacing(c, src);
         if (far[src])
             continue;
         scale = src == CV_NUC ? cv.r : cv.a;
@@ -764,17 +765,13 @@ static void vel_range(void *vctx, size_t b, size_t e, int worker)
             cur = g;
         }
         synth_point(c->bm, modes, 3, skein_atan2(v->z[i], v->y[i]), u);
-        /* far surfaces: node forces q w on D and N, fbar w on the fine S grid (a nested
-         * parallel_for runs serially here) */
+        /* far walls and nucleus: the node forces q w (a nested parallel_for runs serially) */
         if (far[CV_WALL])
             skein_stokeslet_sum(1, v->x + i, v->y + i, v->z + i, (size_t)c->nw, c->wx, c->wy, c->wz, c->fx, c->fy,
                                 c->fz, c->par.viscosity, u, u + 1, u + 2);
         if (far[CV_NUC] && c->nn > 0)
             skein_stokeslet_sum(1, v->x + i, v->y + i, v->z + i, (size_t)c->nn, c->nx, c->ny, c->nz, c->fx + c->nw,
                                 c->fy + c->nw, c->fz + c->nw, c->par.viscosity, u, u + 1, u + 2);
-        if (far[CV_S])
-            skein_stokeslet_sum(1, v->x + i, v->y + i, v->z + i, (size_t)c->nf, c->gx, c->gy, c->gz, c->gfx, c->gfy,
-                                c->gfz, c->par.viscosity, u, u + 1, u + 2);
         v->ux[i] = u[0];
         v->uy[i] = u[1];
         v->uz[i] = u[2];

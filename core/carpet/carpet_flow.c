@@ -251,8 +251,6 @@ skein_status skein_carpet_solve_forcing(skein_carpet *c, skein_carpet_work *ws, 
         }
     }
     if (c->par.solver == SKEIN_CARPET_SOLVER_BIE) {
-        /* the fine S grid serves the BIE's evaluation at points far from S */
-        upsample(c, ws, ws->fsub[0], ws->fsub[1], ws->fsub[2], c->gfx, c->gfy, c->gfz);
         skein_port_trace("carpet_bie_solve", 1);
         st = skein_carpet_bie_solve(c, ws, ws->fsub[0], ws->fsub[1], ws->fsub[2], motion);
         skein_port_trace("carpet_bie_solve", 0);
