@@ -28,6 +28,21 @@ static void sphere_params(skein_carpet_params *p, int rings)
     p->wall_rings = rings;
 }
 
+/* Prolate cell 1.5 x 1 x 1, wall rings 20, a nucleus of radius r at (x, y, 0) with 10 rings. */
+static void prolate_params(skein_carpet_params *p, double x, double y, double r)
+{
+    skein_carpet_params_default(p);
+    p->shape = SKEIN_CARPET_SPHEROID;
+    p->axes[0] = 1.5;
+    p->axes[1] = p->axes[2] = 1.0;
+    p->wall_rings = 20;
+    p->has_nucleus = 1;
+    p->nucleus_center[0] = x;
+    p->nucleus_center[1] = y;
+    p->nucleus_radius = r;
+    p->nucleus_rings = 10;
+}
+
 /* ---- quadrature ---------------------------------------------------------------------- */
 
 static void gauss_legendre_is_exact(void **state)
@@ -248,16 +263,7 @@ static void no_slip_and_zero_flux(void **state)
     double umax = 0, flux = 0, area = 0, ax[3] = {1.5, 1.0, 1.0}, na[3];
     int i;
     (void)state;
-    skein_carpet_params_default(&p);
-    p.shape = SKEIN_CARPET_SPHEROID;
-    p.axes[0] = 1.5;
-    p.axes[1] = p.axes[2] = 1.0;
-    p.wall_rings = 20;
-    p.has_nucleus = 1;
-    p.nucleus_radius = 0.3;
-    p.nucleus_center[0] = 0.6;
-    p.nucleus_center[1] = 0.1;
-    p.nucleus_rings = 10;
+    prolate_params(&p, 0.6, 0.1, 0.3);
     SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_SWIRL_Y, 0.0, 3));
     SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
@@ -752,16 +758,8 @@ static void bie_agrees_with_mfs_in_a_prolate_cell(void **state)
     double dmax = 0.0, gmax = 0.0, du = 0.0, umax = 0.0, wall = 0.0;
     int s, i;
     (void)state;
-    skein_carpet_params_default(&p);
-    p.shape = SKEIN_CARPET_SPHEROID;
-    p.axes[0] = 1.5;
-    p.axes[1] = p.axes[2] = 1.0;
+    prolate_params(&p, 0.5, 0.0, 0.35);
     p.offset = 0.15;
-    p.wall_rings = 20;
-    p.has_nucleus = 1;
-    p.nucleus_center[0] = 0.5;
-    p.nucleus_radius = 0.35;
-    p.nucleus_rings = 10;
     for (i = 0; i < 40; i++) { /* a ray from 2% of the radius off the nucleus, clear of S */
         const double r = 0.357 + (0.65 - 0.357) * i / 39.0, d = sqrt(0.36 + 0.49 + 0.39 * 0.39);
         xs[i] = 0.5 + r * 0.6 / d;

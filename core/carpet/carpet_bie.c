@@ -366,6 +366,19 @@ static void lagrange_rows(const bie_curve *cv, double ctq, double stq, double *L
 /* Parity of mode m of component b (0 = x: m; rho, phi: m + 1). */
 static int parity(int b, int m) { return (b == 0 ? m : m + 1) & 1; }
 
+/* Point k of the rule on curve cv for the target ring (X0, R0): the ring kernel kr of every
+ * mode, the Lagrange rows of the density there; returns the weight w J / (8 pi mu). */
+static double rule_point(const skein_carpet *c, const bie_curve *cv, const qrule *q, int k, double X0, double R0,
+                         double *kr, double *Le, double *Lo)
+{
+    const double ctq = skein_cos(q->t[k]), stq = skein_sin(q->t[k]);
+    double X1, R1, J1;
+    curve_cs(cv, ctq, stq, &X1, &R1, &J1);
+    ring_kernel(c, X0, R0, X1, R1, kr);
+    lagrange_rows(cv, ctq, stq, Le, Lo);
+    return q->w[k] * J1 / (8.0 * PI_ * c->par.viscosity);
+}
+
 /* ---- assembly ---------------------------------------------------------------------------- */
 
 typedef struct asm_ctx {
@@ -392,7 +405,6 @@ static void asm_range(void *vctx, size_t b0, size_t e0, int worker)
     qrule qr, *q = &qr; /* 64 KiB on the worker's stack */
     double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
     const int n3 = c->bn3, nt = c->nt, M = c->bm;
-    const double k8 = 1.0 / (8.0 * PI_ * c->par.viscosity);
     size_t it;
     (void)worker;
     for (it = b0; it < e0; it++) {
@@ -413,12 +425,7 @@ static void asm_range(void *vctx, size_t b0, size_t e0, int worker)
                 dmin = curve_closest(&cv, X0, R0, &tc);
             build_rule(c, q, &cv, X0, R0, tc, dmin, self);
             for (k = 0; k < q->n; k++) {
-                const double ctq = skein_cos(q->t[k]), stq = skein_sin(q->t[k]);
-                double X1, R1, J1, sc;
-                curve_cs(&cv, ctq, stq, &X1, &R1, &J1);
-                ring_kernel(c, X0, R0, X1, R1, kr);
-                sc = q->w[k] * J1 * k8;
-                lagrange_rows(&cv, ctq, stq, Le, Lo);
+                const double sc = rule_point(c, &cv, q, k, X0, R0, kr, Le, Lo);
                 for (m = 0; m <= M; m++) {
                     double *mat = c->lu + ctx->stride * (size_t)m;
                     int ld = n3, off = src == CV_NUC ? nt : 0;
@@ -682,7 +689,6 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
 {
     double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
     const int M = c->bm, n3 = c->bn3, nt = c->nt;
-    const double k8 = 1.0 / (8.0 * PI_ * c->par.viscosity);
     int src;
     memset(v, 0, sizeof(double) * 6 * (size_t)(M + 1));
     far[0] = far[1] = far[2] = 1;
@@ -706,12 +712,7 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
         scale = src == CV_NUC ? cv.r : cv.a;
         build_rule(c, q, &cv, X0, R0, tc, dmin, dmin <= 1e-12 * scale);
         for (k = 0; k < q->n; k++) {
-            const double ctq = skein_cos(q->t[k]), stq = skein_sin(q->t[k]);
-            double X1, R1, J1, sc;
-            curve_cs(&cv, ctq, stq, &X1, &R1, &J1);
-            ring_kernel(c, X0, R0, X1, R1, kr);
-            sc = q->w[k] * J1 * k8;
-            lagrange_rows(&cv, ctq, stq, Le, Lo);
+            const double sc = rule_point(c, &cv, q, k, X0, R0, kr, Le, Lo);
             for (m = 0; m <= M; m++)
                 for (f = 0; f < 2; f++) {
                     const double *dm = dens + (2 * (size_t)m + f) * ld;
