@@ -221,16 +221,15 @@ static void upsampling_fixes_near_singular_forcing(void **state)
  * at U: -6 pi mu a U K, K = (1 - lambda^5) / (1 - 9/4 lambda + 5/2 lambda^3 - 9/4 lambda^5 +
  * lambda^6), lambda = a/b (Happel & Brenner, Low Reynolds Number Hydrodynamics, 4-22; Haberman
  * & Sayre 1958). */
-static void nucleus_concentric_torque_and_drag(void **state)
+/* Nucleus a = 0.4 held in the unit sphere (lambda = 0.4, mu = 1.5, rings 16 + 12), no forcing
+ * (fx..fz zero); Happel & Brenner's torque for a turn of 0.7 and drag for a translation of 0.3. */
+static void concentric_init(int solver, double *T, double *Fd)
 {
-    skein_carpet_params p;
-    skein_carpet_obs o;
     const double a = 0.4, lam = 0.4, mu = 1.5;
-    double rot[6] = {0, 0, 0, 0, 0, 0.7}, tr[6] = {0.3, 0, 0, 0, 0, 0};
-    double T, K, Fd;
+    skein_carpet_params p;
     int i;
-    (void)state;
     sphere_params(&p, 16);
+    p.solver = solver;
     p.viscosity = mu;
     p.has_nucleus = 1;
     p.nucleus_radius = a;
@@ -238,16 +237,25 @@ static void nucleus_concentric_torque_and_drag(void **state)
     SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     for (i = 0; i < C.nw; i++)
         fx[i] = fy[i] = fz[i] = 0.0;
+    *T = -8.0 * PI_ * mu * a * a * a * 0.7 / (1.0 - lam * lam * lam);
+    *Fd = -6.0 * PI_ * mu * a * 0.3 * (1 - pow(lam, 5)) /
+          (1 - 2.25 * lam + 2.5 * pow(lam, 3) - 2.25 * pow(lam, 5) + pow(lam, 6));
+}
+
+static void nucleus_concentric_torque_and_drag(void **state)
+{
+    skein_carpet_obs o;
+    double rot[6] = {0, 0, 0, 0, 0, 0.7}, tr[6] = {0.3, 0, 0, 0, 0, 0};
+    double T, Fd;
+    (void)state;
+    concentric_init(SKEIN_CARPET_SOLVER_MFS, &T, &Fd);
     SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, rot));
     SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
-    T = -8.0 * PI_ * mu * a * a * a * 0.7 / (1.0 - lam * lam * lam);
     print_message("torque %.12g exact %.12g rel %.2e\n", o.nucleus_torque[2], T, fabs(o.nucleus_torque[2] / T - 1));
     SKEIN_ASSERT_NEAR(o.nucleus_torque[2], T, 1e-6 * fabs(T));
     SKEIN_ASSERT_NEAR(o.nucleus_force[0], 0.0, 1e-9);
     SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, tr));
     SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
-    K = (1 - pow(lam, 5)) / (1 - 2.25 * lam + 2.5 * pow(lam, 3) - 2.25 * pow(lam, 5) + pow(lam, 6));
-    Fd = -6.0 * PI_ * mu * a * 0.3 * K;
     print_message("drag %.12g exact %.12g rel %.2e\n", o.nucleus_force[0], Fd, fabs(o.nucleus_force[0] / Fd - 1));
     SKEIN_ASSERT_NEAR(o.nucleus_force[0], Fd, 1e-5 * fabs(Fd));
     SKEIN_ASSERT_NEAR(o.nucleus_torque[2], 0.0, 1e-9);
@@ -379,23 +387,20 @@ static void swirl_z_turns_fluid_about_plus_z(void **state)
     SKEIN_ASSERT_NEAR(o.phi_deg, 0.0, 1e-6);
 }
 
-static void same_bits_for_any_thread_count(void **state)
+/* steps Heun steps from a seeded random bed on 1 and on 2 threads give the same bits of P
+ * (skips when a second thread cannot be started). */
+static void threads_give_same_bits(const skein_carpet_params *p, int steps, unsigned long seed)
 {
-    static double p1[3][288];
-    skein_carpet_params p;
+    static double p1[3][SKEIN_MAX_CARPET_NODES];
     int t, s, i;
-    (void)state;
-    sphere_params(&p, 12);
-    p.activity = 3.0;
-    p.chi = 0.3;
     for (t = 1; t <= 2; t++) {
         if (skein_port_set_threads(t) != SKEIN_OK) {
             skip();
             return;
         }
-        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
-        SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_RANDOM, 0.0, 11));
-        for (s = 0; s < 3; s++)
+        SKEIN_ASSERT_OK(skein_carpet_init(&C, p, SYS, SYS_LEN, &W));
+        SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_RANDOM, 0.0, seed));
+        for (s = 0; s < steps; s++)
             SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.05));
         for (i = 0; i < C.nw; i++) {
             if (t == 1) {
@@ -408,6 +413,16 @@ static void same_bits_for_any_thread_count(void **state)
         }
     }
     skein_port_set_threads(0);
+}
+
+static void same_bits_for_any_thread_count(void **state)
+{
+    skein_carpet_params p;
+    (void)state;
+    sphere_params(&p, 12);
+    p.activity = 3.0;
+    p.chi = 0.3;
+    threads_give_same_bits(&p, 3, 11);
 }
 
 static void errors_are_reported(void **state)
@@ -707,26 +722,12 @@ static void bie_swirl_matches_its_discrete_l1_content(void **state)
  * nucleus (about and along z and x: azimuthal modes 1 and 0). */
 static void bie_concentric_torque_and_drag(void **state)
 {
-    skein_carpet_params p;
     skein_carpet_obs o;
-    const double a = 0.4, lam = 0.4, mu = 1.5;
     double rz[6] = {0, 0, 0, 0, 0, 0.7}, rx[6] = {0, 0, 0, 0.7, 0, 0}, tx[6] = {0.3, 0, 0, 0, 0, 0},
            tz[6] = {0, 0, 0.3, 0, 0, 0};
-    double T, K, Fd;
-    int i;
+    double T, Fd;
     (void)state;
-    sphere_params(&p, 16);
-    p.solver = SKEIN_CARPET_SOLVER_BIE;
-    p.viscosity = mu;
-    p.has_nucleus = 1;
-    p.nucleus_radius = a;
-    p.nucleus_rings = 12;
-    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
-    for (i = 0; i < C.nw; i++)
-        fx[i] = fy[i] = fz[i] = 0.0;
-    T = -8.0 * PI_ * mu * a * a * a * 0.7 / (1.0 - lam * lam * lam);
-    K = (1 - pow(lam, 5)) / (1 - 2.25 * lam + 2.5 * pow(lam, 3) - 2.25 * pow(lam, 5) + pow(lam, 6));
-    Fd = -6.0 * PI_ * mu * a * 0.3 * K;
+    concentric_init(SKEIN_CARPET_SOLVER_BIE, &T, &Fd);
     SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, rz));
     SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
     print_message("bie torque z rel %.2e", fabs(o.nucleus_torque[2] / T - 1));
@@ -808,9 +809,7 @@ static void bie_agrees_with_mfs_in_a_prolate_cell(void **state)
 /* The BIE needs a cell of revolution about x; same bits for any thread count. */
 static void bie_geometry_and_threads(void **state)
 {
-    static double d1[3][800];
     skein_carpet_params p;
-    int t, i;
     (void)state;
     bie_params(&p, 12, 8);
     p.shape = SKEIN_CARPET_ELLIPSOID;
@@ -825,24 +824,7 @@ static void bie_geometry_and_threads(void **state)
     p.chi = 0.3;
     p.restoring = 1.0;
     p.activity = 3.0;
-    for (t = 1; t <= 2; t++) {
-        if (skein_port_set_threads(t) != SKEIN_OK) {
-            skip();
-            return;
-        }
-        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
-        SKEIN_ASSERT_OK(skein_carpet_set_polarity(&C, SKEIN_CARPET_INIT_RANDOM, 0.0, 5));
-        SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.05));
-        for (i = 0; i < C.nw; i++) {
-            if (t == 1) {
-                d1[0][i] = C.px[i];
-                d1[1][i] = C.py[i];
-                d1[2][i] = C.pz[i];
-            } else
-                assert_true(d1[0][i] == C.px[i] && d1[1][i] == C.py[i] && d1[2][i] == C.pz[i]);
-        }
-    }
-    skein_port_set_threads(0);
+    threads_give_same_bits(&p, 1, 5);
 }
 
 int main(void)
