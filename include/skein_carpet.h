@@ -23,7 +23,12 @@
  *  - the unknown wall and nucleus tractions are a desingularised single layer: one Stokeslet
  *    per node, displaced off the surface by `source_distance` mean node spacings (out of the
  *    fluid), with strengths F_j = -f(y_j) w_j fixed by u = 0 at every wall and nucleus node.
- *    The dense 3(Nw+Nn) system is LU-factorised once at init (geometry only).
+ *    The dense 3(Nw+Nn) system is LU-factorised once at init (geometry only). That is
+ *    solver = MFS (the default). solver = BIE (core/carpet/carpet_bie.c, cells of revolution
+ *    about x with the nucleus on the axis) solves the single-layer equation itself: azimuthal
+ *    modes of the ring kernels along the generating curves, a high-order rule for their log
+ *    singularity, near-singular quadrature for the S integral and for the flow near any
+ *    surface, one small LU per mode (docs/carpet.md section 2).
  *
  * Lifecycle: skein_carpet_params_default -> (edit) -> skein_carpet_init (geometry, LU, the
  * initial polarity of the params) -> skein_carpet_advance / skein_carpet_step ->
@@ -215,8 +220,9 @@ double skein_carpet_max_dt(const skein_carpet_params *p);
  * 900 -> 21 = 882). */
 int skein_carpet_rings_for_nodes(long nodes);
 
-/* Doubles of the dense system a run of these params needs, (3 (Nw + Nn))^2 with Nw = 2
- * wall_rings^2 and Nn = 2 nucleus_rings^2 (0 without nucleus); 0 for NULL. */
+/* Doubles of the system a run of these params needs: MFS (3 (Nw + Nn))^2 with Nw = 2
+ * wall_rings^2 and Nn = 2 nucleus_rings^2 (0 without nucleus); BIE (M + 1) (n3^2 + 3 n3 nt)
+ * with n3 = 3 (wall_rings + nucleus_rings), M the filter degree; 0 for NULL. */
 size_t skein_carpet_system_doubles(const skein_carpet_params *p);
 
 /* Bytes of the struct types (for hosts that allocate them). */
@@ -232,8 +238,9 @@ size_t skein_carpet_work_bytes(void);
  * SKEIN_ERR_LIMIT (2 rings^2 above SKEIN_MAX_CARPET_NODES / SKEIN_MAX_NUCLEUS_NODES, too
  * many interior points, rings > SKEIN_CARPET_RINGS_CAP), SKEIN_ERR_GEOMETRY (offset not
  * smaller than the smallest radius of curvature / 2, nucleus not inside S with a gap of
- * at least half an offset: every nucleus node inside the ellipsoid of semi-axes a_k - 1.5 offset),
- * SKEIN_ERR_SINGULAR (the collocation matrix). c must not be
+ * at least half an offset: every nucleus node inside the ellipsoid of semi-axes a_k - 1.5 offset;
+ * solver = BIE with a wall not of revolution about x (axes[1] != axes[2]) or a nucleus centre
+ * off the x axis), SKEIN_ERR_SINGULAR (the collocation matrix). c must not be
  * moved while in use. Threads: via skein_port_parallel_for. */
 skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, double *system, size_t system_len,
                                skein_carpet_work *ws);
@@ -267,9 +274,11 @@ skein_status skein_carpet_solve_forcing(skein_carpet *c, skein_carpet_work *ws, 
  * SKEIN_ERR_NAN, SKEIN_ERR_STATE. */
 skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws);
 
-/* Velocity of the last solution at n points (SoA, u overwritten). Spectrally accurate on D and
- * inside S; within about a quarter offset of S itself the smooth rule loses accuracy (1e-2 at
- * l/4, O(1) on S: docs/validation.md (carpet section)). SKEIN_ERR_STATE if nothing was solved yet. */
+/* Velocity of the last solution at n points (SoA, u overwritten). MFS: spectrally accurate on
+ * D and inside S; within about a quarter offset of S itself the smooth rule loses accuracy (1e-2
+ * at l/4, O(1) on S: docs/validation.md (carpet section)). BIE: near-singular quadrature at any
+ * point, also next to or on D, N and S; points on one ring about x given one after the other
+ * share the work (~10 ms per ring near a surface). SKEIN_ERR_STATE if nothing was solved yet. */
 skein_status skein_carpet_velocity(const skein_carpet *c, size_t n, const double *x, const double *y,
                                    const double *z, double *ux, double *uy, double *uz);
 
