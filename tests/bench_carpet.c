@@ -29,18 +29,18 @@ static double cpu(void)
 int main(int argc, char **argv)
 {
     const int bie = argc > 1 && argv[1][0] == 'b';
-    int rings[8] = {12, 16, 20, 24, 28, 32, 37, 40}, k, i, nn;
+    int rings[11] = {12, 16, 20, 24, 28, 32, 37, 40, 52, 64, 74}, k, i, nn; /* 52+: large preset, bie only */
     skein_port_set_threads(0);
     printf("threads %d, preset max wall nodes %d, nucleus %d\n", skein_port_threads(), SKEIN_MAX_CARPET_NODES,
            SKEIN_MAX_NUCLEUS_NODES);
     printf("solver %s\n", bie ? "bie" : "mfs");
     printf("%6s %6s %6s %9s %10s %10s %10s %12s %10s %10s %9s\n", "rings", "wall", "nucl", "unknowns", "init_s", "solve_s",
            "step_s", "shear_err", "init_cpu", "step_cpu", "sys_MB");
-    for (k = 0; k < 8; k++) {
+    for (k = 0; k < 11; k++) {
         skein_carpet_params p;
         uint64_t t0, t1, t2, t3;
         double s, e = 0, m = 0, c0, c1, cstep = 0;
-        if (2 * rings[k] * rings[k] > SKEIN_MAX_CARPET_NODES)
+        if (2 * rings[k] * rings[k] > SKEIN_MAX_CARPET_NODES || (!bie && rings[k] > 40))
             break;
         skein_carpet_params_default(&p);
         p.wall_rings = rings[k];
