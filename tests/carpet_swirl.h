@@ -14,7 +14,7 @@
 #include "skein_carpet.h"
 
 #define CS_PI 3.14159265358979323846
-#define CS_T 24 /* shell quadrature: Gauss-Legendre in cos(theta_z) x trapezoid in phi */
+#define CS_T 24 /* shell quadrature: Gauss-Legendre in cos(theta_x) x trapezoid in phi */
 #define CS_P 48
 
 typedef struct cs_exact {
@@ -52,9 +52,10 @@ static skein_status cs_amplitude(const skein_carpet *c, double r, double *a_out)
     for (i = 0; i < CS_T; i++)
         for (j = 0; j < CS_P; j++, k++) {
             const double sn = sqrt(1.0 - ct[i] * ct[i]), ph = 2.0 * CS_PI * (j + 0.5) / CS_P;
-            x[k] = r * sn * cos(ph);
-            y[k] = r * sn * sin(ph);
-            z[k] = r * ct[i];
+            /* rings about x, the pole of the carpet grids (the BIE evaluates ring by ring) */
+            x[k] = r * ct[i];
+            y[k] = r * sn * cos(ph);
+            z[k] = r * sn * sin(ph);
             w[k] = wt[i] * 2.0 * CS_PI / CS_P;
         }
     st = skein_carpet_velocity(c, (size_t)k, x, y, z, ux, uy, uz);
@@ -64,6 +65,35 @@ static skein_status cs_amplitude(const skein_carpet *c, double r, double *a_out)
         s += w[k] * (uy[k] * x[k] - ux[k] * y[k]) / r; /* u . (z x rhat) */
     *a_out = s / (8.0 * CS_PI / 3.0);
     return SKEIN_OK;
+}
+
+/* The grid's own l = 1 content of the unit swirl relative to the exact 3 pi / 8: the ring
+ * quadrature int sin(theta_z) dA over S / (pi^2 a^2) (the swirl's defects sit at the z poles,
+ * which are not grid poles, so this converges only algebraically). */
+static double cs_grid_content(const skein_carpet *c, double a)
+{
+    double q = 0.0;
+    int i;
+    for (i = 0; i < c->nw; i++) {
+        const double r = sqrt(c->sx[i] * c->sx[i] + c->sy[i] * c->sy[i] + c->sz[i] * c->sz[i]);
+        q += c->sw[i] * sqrt(c->sx[i] * c->sx[i] + c->sy[i] * c->sy[i]) / r;
+    }
+    return q / (CS_PI * CS_PI * a * a);
+}
+
+/* Solve the smooth l = 1 forcing fbar = z x rhat (the swirl's l = 1 part with coefficient 1:
+ * the closed form is cs_closed_form with tau = 8 / (3 pi)); fb: 3 nw doubles of scratch. */
+static skein_status cs_solve_l1(skein_carpet *c, skein_carpet_work *ws, double *fb)
+{
+    double *fx = fb, *fy = fb + c->nw, *fz = fb + 2 * c->nw;
+    int i;
+    for (i = 0; i < c->nw; i++) {
+        const double r = sqrt(c->wx[i] * c->wx[i] + c->wy[i] * c->wy[i] + c->wz[i] * c->wz[i]);
+        fx[i] = -c->wy[i] / r;
+        fy[i] = c->wx[i] / r;
+        fz[i] = 0.0;
+    }
+    return skein_carpet_solve_forcing(c, ws, fx, fy, fz, NULL);
 }
 
 /* Swirl params: unit sphere R, offset l, nucleus c with nr rings, wall rings nt. */
