@@ -149,6 +149,9 @@ $(O)/tests/test_%: $(O)/tests/test_%.o $(O)/tests/skein_test.o $(TOOLSLIB) $(TRA
 	$(CC) $(ALL_CFLAGS) -o $@ $^ -lcmocka $(HOST_LIBS) $(WRAP) $(LDFLAGS)
 $(O)/tests/bench_%: $(O)/tests/bench_%.o $(TOOLSLIB) $(TRACKLIB) $(LIB)
 	$(CC) $(ALL_CFLAGS) -o $@ $^ $(HOST_LIBS) $(LDFLAGS)
+# tests/mpi_*.c: programs for mpirun, built by tests/cli_mpi.sh with PORT=mpi
+$(O)/tests/mpi_%: $(O)/tests/mpi_%.o $(LIB)
+	$(CC) $(ALL_CFLAGS) -o $@ $^ $(LIBS_SYS) $(LDFLAGS)
 
 tests: $(TEST_BIN) $(DRIVER)
 

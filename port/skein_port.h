@@ -27,6 +27,10 @@ skein_status skein_port_parallel_for(size_t n, skein_port_range_fn fn, void *ctx
  * serial pass (the determinism contract above makes row i depend on i alone). Nothing else is
  * communicated: inner products, GMRES and time-step control are computed redundantly and in
  * the same order everywhere, so results are bit-identical for any rank and thread count.
+ * Collective or local is decided by the call alone (nested in a running pass or not, whichever
+ * thread runs it), so every rank decides alike; every collective (gathered pass, bcast,
+ * max_int) first checks that the ranks are at the same one (sequence number, kind, size,
+ * pass) and ends the job with an "out of step" message if not, instead of hanging.
  * In posix and null, a gathered pass is parallel_for and there is one rank. */
 
 /* Output of a gathered pass: row i of an array is the `bytes` bytes at base + i * bytes;

@@ -1,10 +1,13 @@
 #!/bin/sh
-# The MPI port (issue 19): `skein run` under mpirun on 1 and 2 ranks gives series.csv
-# byte-identical to the posix driver's, and checkpoint.skc identical between rank counts; a
-# checkpoint of 1 rank (and one of the posix build) resumed on 2 ranks ends as the straight
-# run; a rank killed mid-run ends the whole job with a non-zero exit, and the checkpoint it
-# leaves resumes to the straight run's series. Builds the MPI driver of the test preset
-# (make PORT=mpi); skipped when Open MPI (mpirun, mpicc) is absent.
+# The MPI port (issue 19): `skein run` under mpirun on 1 and 2 ranks (2 threads each) gives
+# series.csv byte-identical to the posix driver's, and checkpoint.skc identical between rank
+# counts; checkpoints move between rank counts (1 -> 2, posix -> 2, 2 -> posix, posix -> 4,
+# 4 -> posix) and end as the straight run; a rank killed mid-run ends the whole job with a
+# non-zero exit, and the checkpoint it leaves resumes to the straight run's series. Before
+# that, tests/mpi_port.c: nested gathered passes from pool threads stay local on every rank
+# (2 ranks x 4 threads), and ranks whose collectives differ end with "out of step", not a hang.
+# Builds the MPI driver of the test preset (make PORT=mpi); skipped when Open MPI (mpirun,
+# mpicc) is absent.
 . "$(dirname "$0")/lib_cli.sh"
 if ! command -v mpirun >/dev/null 2>&1 || ! command -v mpicc >/dev/null 2>&1; then
     echo "cli_mpi: SKIPPED (no mpirun/mpicc: Debian openmpi-bin, libopenmpi-dev)"
@@ -17,16 +20,24 @@ case "$(basename "$objdir")" in *-posix-*) ;; *) echo "cli_mpi: SKIPPED (runs wi
 case "$bdir" in *asan*) echo "cli_mpi: SKIPPED in the sanitizer build"; exit 0;; esac
 preset=$(basename "$objdir" | cut -d- -f1)
 la=$(basename "$objdir" | cut -d- -f3)
-make -s -j2 PORT=mpi LA="$la" PRESET="$preset" B="$bdir" driver >/dev/null || fail "make PORT=mpi driver failed"
-M="$bdir/obj/$preset-mpi-$la/skein"
+mo="$bdir/obj/$preset-mpi-$la"
+make -s -j2 PORT=mpi LA="$la" PRESET="$preset" B="$bdir" driver "$mo/tests/mpi_port" >/dev/null ||
+    fail "make PORT=mpi driver failed"
+M="$mo/skein"
 [ -x "$M" ] || fail "no MPI driver at $M"
-# Every run uses one thread per rank: with several threads per rank a pass may reach its
-# collective from a pool thread on one rank and the main thread on another, and the ranks'
-# collectives then mismatch (MPI_ERR_TRUNCATE seen once in CI on a --resume; a known bug of the
-# MPI port, issue 19). root in CI; more ranks than cores on a small machine; no pinning to a core (on a loaded
-# machine a pinned rank waits for its core: 6x slower here) and no spinning while a rank waits
-MR="mpirun --oversubscribe --allow-run-as-root --bind-to none --mca mpi_yield_when_idle 1"
+# root in CI; more ranks than cores on a small machine; no pinning to a core (on a loaded
+# machine a pinned rank waits for its core: 6x slower here). The port itself sleeps while a
+# rank waits (port/mpi/port_mpi.c), so ranks x threads may exceed the cores.
+MR="timeout 300 mpirun --oversubscribe --allow-run-as-root --bind-to none"
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
+
+# the port alone: nested passes run from pool workers and the main thread's chunk (the first
+# port's lost depth count failed this within a few hundred rounds), then a divergence
+$MR -np 2 "$mo/tests/mpi_port" nested 400 4 || fail "mpi_port nested (2 ranks x 4 threads) failed"
+if timeout 120 mpirun --oversubscribe --allow-run-as-root --bind-to none -np 2 "$mo/tests/mpi_port" mismatch > "$d/mm.log" 2>&1; then
+    fail "ranks with different collectives ended with exit 0"
+fi
+grep -q "out of step" "$d/mm.log" || fail "no 'out of step' message for mismatched collectives: $(head -c 600 "$d/mm.log")"
 # A small demo: fibers in a no-slip sphere (fiber-fiber sums, wall sums and the wall's
 # Fourier-mode solves are all split between the ranks).
 mk() { # t_final
@@ -57,31 +68,34 @@ EOC
 }
 mk 4 > "$d/full.ini"; mk 2 > "$d/half.ini"
 "$SKEIN" run "$d/full.ini" -o "$d/posix" -t 1 --quiet || fail "posix run failed"
-$MR -np 1 "$M" run "$d/full.ini" -o "$d/np1" -t 1 --quiet || fail "mpirun -np 1 failed"
-$MR -np 2 "$M" run "$d/full.ini" -o "$d/np2" -t 1 --quiet || fail "mpirun -np 2 failed"
+$MR -np 1 "$M" run "$d/full.ini" -o "$d/np1" -t 2 --quiet || fail "mpirun -np 1 failed"
+$MR -np 2 "$M" run "$d/full.ini" -o "$d/np2" -t 2 --quiet || fail "mpirun -np 2 (2 threads each) failed"
 [ "$(wc -l < "$d/posix/series.csv")" -eq 6 ] || fail "posix series.csv has not 6 lines"
 cmp "$d/posix/series.csv" "$d/np1/series.csv" || fail "1 rank: series.csv differs from the posix build's"
 cmp "$d/posix/series.csv" "$d/np2/series.csv" || fail "2 ranks: series.csv differs from the posix build's"
 cmp "$d/np1/checkpoint.skc" "$d/np2/checkpoint.skc" || fail "checkpoint.skc differs between 1 and 2 ranks"
 [ ! -e "$d/np2/log.txt" ] || grep -q "threads" "$d/np2/log.txt" || fail "2 ranks: no log line from rank 0"
 
-# a 1-rank checkpoint at t = 2 resumed on 2 ranks, and a posix one likewise
-$MR -np 1 "$M" run "$d/half.ini" -o "$d/r1" -t 1 --quiet || fail "1-rank half run failed"
-$MR -np 2 "$M" run "$d/full.ini" -o "$d/r1" --resume -t 1 --quiet || fail "resume on 2 ranks failed"
-cmp "$d/r1/series.csv" "$d/posix/series.csv" || fail "1 rank -> 2 ranks resume: series.csv differs"
-cmp "$d/r1/checkpoint.skc" "$d/np1/checkpoint.skc" || fail "1 rank -> 2 ranks resume: checkpoint differs"
-"$SKEIN" run "$d/half.ini" -o "$d/rp" -t 1 --quiet || fail "posix half run failed"
-$MR -np 2 "$M" run "$d/full.ini" -o "$d/rp" --resume -t 1 --quiet || fail "posix checkpoint on 2 ranks failed"
-cmp "$d/rp/series.csv" "$d/posix/series.csv" || fail "posix -> 2 ranks resume: series.csv differs"
-# and 2 ranks -> the posix build
-$MR -np 2 "$M" run "$d/half.ini" -o "$d/r2" -t 1 --quiet || fail "2-rank half run failed"
-"$SKEIN" run "$d/full.ini" -o "$d/r2" --resume -t 1 --quiet || fail "posix resume of a 2-rank checkpoint failed"
-cmp "$d/r2/series.csv" "$d/posix/series.csv" || fail "2 ranks -> posix resume: series.csv differs"
+# checkpoints at t = 2 resumed to t = 4 on another rank count end as the straight run (series,
+# and checkpoint.skc against the straight run of the same driver). usage: moved NAME "LAUNCH" THREADS "LAUNCH" THREADS (the run to t = 2, then
+# the resume; a launch is the posix driver or mpirun with the MPI driver)
+moved() {
+    $2 run "$d/half.ini" -o "$d/$1" -t "$3" --quiet || fail "$1: the run to t = 2 failed"
+    $4 run "$d/full.ini" -o "$d/$1" --resume -t "$5" --quiet || fail "$1: the resume failed"
+    cmp "$d/$1/series.csv" "$d/posix/series.csv" || fail "$1: resumed series.csv differs from the straight run's"
+    ref=np1; [ "$4" = "$SKEIN" ] && ref=posix # (the header names the writer's port)
+    cmp "$d/$1/checkpoint.skc" "$d/$ref/checkpoint.skc" || fail "$1: resumed checkpoint.skc differs from the straight run's"
+}
+moved 1-rank-to-2 "$MR -np 1 $M" 1 "$MR -np 2 $M" 2
+moved posix-to-2 "$SKEIN" 1 "$MR -np 2 $M" 2
+moved 2-to-posix "$MR -np 2 $M" 2 "$SKEIN" 1
+moved posix-to-4 "$SKEIN" 1 "$MR -np 4 $M" 1
+moved 4-to-posix "$MR -np 4 $M" 2 "$SKEIN" 2
 
 # a rank that dies (SIGKILL of rank 1 once rank 0 has written the t = 2 row and checkpoint)
 # ends the job non-zero with a message; the checkpoint left resumes to the straight run
 mk 400 > "$d/long.ini"
-$MR -np 2 "$M" run "$d/long.ini" -o "$d/k" -t 1 --quiet > "$d/k.log" 2>&1 &
+$MR -np 2 "$M" run "$d/long.ini" -o "$d/k" -t 2 --quiet > "$d/k.log" 2>&1 &
 job=$!
 i=0
 while [ $i -lt 1500 ] && [ "$(cat "$d/k/series.csv" 2>/dev/null | wc -l)" -lt 4 ]; do sleep 0.1; i=$((i + 1)); done
@@ -95,11 +109,13 @@ kill -9 "$victim"
 wait $job; rc=$?
 [ $rc -ne 0 ] || fail "the job went on (exit 0) after rank 1 was killed"
 grep -qi "signal\|killed\|rank" "$d/k.log" || fail "no message about the lost rank: $(cat "$d/k.log")"
-mk 4 > "$d/k.ini"
-if out=$("$SKEIN" run "$d/k.ini" -o "$d/k" --resume -t 1 --quiet 2>&1); then
-    cmp "$d/k/series.csv" "$d/posix/series.csv" || fail "after the lost rank: resumed series.csv differs"
+# (the kill lands at t = 2 .. 12 here: compared up to t = 24 against a straight posix run)
+mk 24 > "$d/k.ini"
+"$SKEIN" run "$d/k.ini" -o "$d/kref" -t 2 --quiet || fail "posix run to t = 24 failed"
+if out=$("$SKEIN" run "$d/k.ini" -o "$d/k" --resume -t 2 --quiet 2>&1); then
+    cmp "$d/k/series.csv" "$d/kref/series.csv" || fail "after the lost rank: resumed series.csv differs"
 else
     echo "$out" | grep -q "beyond t_final" || fail "the checkpoint left by the lost rank does not resume: $out"
-    echo "cli_mpi: the lost-rank run got past t = 4 before the kill; its checkpoint loads (resume refused only as too late)"
+    echo "cli_mpi: the lost-rank run got past t = 24 before the kill; its checkpoint loads (resume refused only as too late)"
 fi
 echo "cli_mpi: OK"
