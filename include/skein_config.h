@@ -268,6 +268,19 @@
 #define SKEIN_MAX_RANKS 1024
 #endif
 
+/* How a rank of the MPI port waits in a collective (port/mpi/port_mpi.c): it polls back to
+ * back for SKEIN_MPI_SPIN_NS nanoseconds, then sleeps between polls, the sleep doubling from
+ * 2 us up to SKEIN_MPI_NAP_MAX_NS (the most a wait overshoots), so a waiting rank gives its
+ * core to the ranks still computing. Ranges 0..10^9 and 2000..10^8. Defaults 20000 (20 us)
+ * and 200000 (200 us); a spin of 10^9 makes every wait a busy poll (the blocking behaviour,
+ * for measurement: docs/performance.md). Timing only: results never depend on them. */
+#ifndef SKEIN_MPI_SPIN_NS
+#define SKEIN_MPI_SPIN_NS 20000
+#endif
+#ifndef SKEIN_MPI_NAP_MAX_NS
+#define SKEIN_MPI_NAP_MAX_NS 200000
+#endif
+
 /* ---- active carpet (include/skein_carpet.h) ------------------------------------------- */
 
 /* Maximum wall nodes of the active carpet (ring grids hold 2 rings^2 nodes). Range 32..131072.
@@ -383,6 +396,12 @@
 #endif
 #if SKEIN_MAX_RANKS < 1 || SKEIN_MAX_RANKS > 65536
 #error "skein: SKEIN_MAX_RANKS must be in 1..65536"
+#endif
+#if SKEIN_MPI_SPIN_NS < 0 || SKEIN_MPI_SPIN_NS > 1000000000
+#error "skein: SKEIN_MPI_SPIN_NS must be in 0..10^9"
+#endif
+#if SKEIN_MPI_NAP_MAX_NS < 2000 || SKEIN_MPI_NAP_MAX_NS > 100000000
+#error "skein: SKEIN_MPI_NAP_MAX_NS must be in 2000..10^8"
 #endif
 
 #if SKEIN_MAX_CARPET_NODES < 32 || SKEIN_MAX_CARPET_NODES > 131072

@@ -37,12 +37,10 @@ static int counts[SKEIN_MAX_RANKS], displs[SKEIN_MAX_RANKS];
  * A blocking collective spins until the other ranks arrive (Open MPI's mpi_yield_when_idle
  * only adds sched_yield, which CFS barely honours). With more threads than cores the spinning
  * rank takes a core from the ranks still computing, and each pass then waits for scheduler
- * time slices. Here a wait polls MPI_Test back to back for SPIN_NS (a rank arriving just after
- * the others), then sleeps between polls, the nap doubling from NAP_MIN_NS to NAP_MAX_NS (the
- * most a wait overshoots). */
-#define SPIN_NS 20000L
+ * time slices. Here a wait polls MPI_Test back to back for SKEIN_MPI_SPIN_NS (a rank arriving
+ * just after the others), then sleeps between polls, the nap doubling from NAP_MIN_NS to
+ * SKEIN_MPI_NAP_MAX_NS (include/skein_config.h). */
 #define NAP_MIN_NS 2000L
-#define NAP_MAX_NS 200000L
 
 static skein_status wait_quietly(MPI_Request *rq)
 {
@@ -54,12 +52,12 @@ static skein_status wait_quietly(MPI_Request *rq)
             return SKEIN_ERR_PORT;
         if (done)
             return SKEIN_OK;
-        if (skein_port_clock_ns() - t0 > (uint64_t)SPIN_NS) {
+        if (skein_port_clock_ns() - t0 > (uint64_t)SKEIN_MPI_SPIN_NS) {
             struct timespec ts;
             ts.tv_sec = 0;
             ts.tv_nsec = nap;
             nanosleep(&ts, 0);
-            nap = nap * 2 > NAP_MAX_NS ? NAP_MAX_NS : nap * 2;
+            nap = nap * 2 > SKEIN_MPI_NAP_MAX_NS ? SKEIN_MPI_NAP_MAX_NS : nap * 2;
         }
     }
 }
