@@ -5,7 +5,8 @@
 # 4 -> posix) and end as the straight run; a rank killed mid-run ends the whole job with a
 # non-zero exit, and the checkpoint it leaves resumes to the straight run's series. Before
 # that, tests/mpi_port.c: nested gathered passes from pool threads stay local on every rank
-# (2 ranks x 4 threads), and ranks whose collectives differ end with "out of step", not a hang.
+# (2 ranks x 4 threads, 4 x 2), and ranks whose collectives differ end with "out of step", not a
+# hang.
 # Builds the MPI driver of the test preset (make PORT=mpi); skipped when Open MPI (mpirun,
 # mpicc) is absent.
 . "$(dirname "$0")/lib_cli.sh"
@@ -34,6 +35,7 @@ d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
 # the port alone: nested passes run from pool workers and the main thread's chunk (the first
 # port's lost depth count failed this within a few hundred rounds), then a divergence
 $MR -np 2 "$mo/tests/mpi_port" nested 400 4 || fail "mpi_port nested (2 ranks x 4 threads) failed"
+$MR -np 4 "$mo/tests/mpi_port" nested 100 2 || fail "mpi_port nested (4 ranks x 2 threads) failed"
 if timeout 120 mpirun --oversubscribe --allow-run-as-root --bind-to none -np 2 "$mo/tests/mpi_port" mismatch > "$d/mm.log" 2>&1; then
     fail "ranks with different collectives ended with exit 0"
 fi
@@ -90,7 +92,7 @@ moved 1-rank-to-2 "$MR -np 1 $M" 1 "$MR -np 2 $M" 2
 moved posix-to-2 "$SKEIN" 1 "$MR -np 2 $M" 2
 moved 2-to-posix "$MR -np 2 $M" 2 "$SKEIN" 1
 moved posix-to-4 "$SKEIN" 1 "$MR -np 4 $M" 1
-moved 4-to-posix "$MR -np 4 $M" 2 "$SKEIN" 2
+moved 4-to-posix "$MR -np 4 $M" 1 "$SKEIN" 2
 
 # a rank that dies (SIGKILL of rank 1 once rank 0 has written the t = 2 row and checkpoint)
 # ends the job non-zero with a message; the checkpoint left resumes to the straight run
