@@ -31,9 +31,16 @@ done
 # the regions the kernel and driver mark cover >= 95% of the run's wall time; not under the
 # sanitizers (make sanitize sets SKEIN_TEST_SANITIZED): there the unmarked setup (config,
 # allocation, init) runs many times slower than the kernel, so the shares mean little (93.6% seen)
+# A wall-time share is noisy on a loaded machine (93.1% seen once at load 15, 95-97% alone):
+# a second profiled run is taken before failing, the best of the two counts.
+covered() {
+    awk -F, 'NR > 1 && $1 != "rest" && $1 != "total" { s += $4 } END { printf "  named regions: %.1f%% of wall time\n", 100 * s; exit !(s >= 0.95) }' "$1"
+}
 if [ -z "${SKEIN_TEST_SANITIZED:-}" ]; then
-    awk -F, 'NR > 1 && $1 != "rest" && $1 != "total" { s += $4 } END { printf "named regions: %.1f%% of wall time\n", 100 * s; exit !(s >= 0.95) }' "$p" \
-        || fail "named regions account for < 95% of the wall time"
+    if ! covered "$p"; then
+        "$T" run docs/examples/tiny_bed.ini -o "$d/bed2" --profile 2> /dev/null || fail "tiny bed (second profile) failed"
+        covered "$d/bed2/profile.csv" || fail "named regions account for < 95% of the wall time (twice)"
+    fi
 else
     echo "  sanitizer build: region coverage not checked"
 fi
