@@ -54,10 +54,17 @@
  * Steps without enough history (the first one, the first BDF2 step, after a shape change
  * that cleared a fiber's history) are not estimated (time_error = NaN) and do not grow dt.
  * A step above time_tol is rejected and redone with h * max(0.2, 0.9 (time_tol/err)^(1/p))
- * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted step proposes the same factor,
- * at most `grow` (so the BDF2 step ratio stays below its zero-stability bound 1 + sqrt 2),
- * and no growth while the length error is >= length_tol / 4 or right after a rejection by
- * time_tol. A step failing GMRES, finiteness or length_tol is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the
+ * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted BDF2 step whose predecessor was
+ * estimated too proposes the PI factor 0.9 (time_tol/err)^0.35 (err_prev/time_tol)^0.2
+ * (Gustafsson's controller, exponents 0.7/p and 0.4/p; it settles at err ~ time_tol / 2 and
+ * slows the growth of dt while the error rises, so few steps are rejected), other steps the
+ * plain factor; at most `grow` (so the BDF2 step ratio stays below its zero-stability bound
+ * 1 + sqrt 2), and no growth while the length error is >= length_tol / 4 or right after a
+ * rejection by time_tol. Forcing switches (a point force's t_start or t_end): steps end
+ * exactly there, the point forces of a step are those active at its midpoint, and the step
+ * from a switch starts a new history (backward Euler, then BDF2, neither estimated) with
+ * the proposal times 0.2: the flow jumps, and a predictor through the old history would
+ * read the jump as an O(1) error at any dt. A step failing GMRES, finiteness or length_tol is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the
  * last accepted step. Steps never pass t_stop: a step that would end within one step of
  * t_stop is split in two halves so no tiny step (and no large BDF2 step ratio) is left;
  * shortened steps do not change the proposed dt. time_tol = 0 switches the error control
@@ -113,9 +120,9 @@ typedef struct skein_sim_params {
     double summation_tol;     /* relative error of the treecode sums (default 1e-7) */
 } skein_sim_params;
 
-/* Default time_tol (dimensionless; docs/validation.md: the demo to t = 60 is -2.73% in
- * elastic energy against BDF2 at dt_max = 0.1, 3.3-3.6x cheaper in CPU; 1e-3 gives -1.97%
- * at 2.7-2.8x but fails tests/cli_resume.sh's point-force switch-off with DT_MIN). */
+/* Default time_tol (dimensionless; docs/validation.md: the demo to t = 60 is -1.88% in
+ * elastic energy against the dt-converged reference, 3.67x cheaper in CPU than BDF2 at
+ * dt_max = 0.1 timed in the same run). */
 #define SKEIN_SIM_TIME_TOL_DEFAULT 1.5e-3
 
 /* Near-wall evaluation of the coupled flow (skein_wall.h, near-wall accuracy): the wall's

@@ -115,18 +115,20 @@ static const char *openblas_core(void)
  * reference backend's values hold on x86-64 (gcc native / x86-64-v3 / baseline, clang) and
  * on aarch64 (gcc, run under qemu-user in CI). An OpenBLAS build's bits also depend on the
  * kernel OpenBLAS picked for the CPU, so its value is checked where it was recorded (core
- * "Zen"). Runs: 1 legacy stepping, 0 default, 2 default with the near-wall evaluation.
+ * "Zen"; on another CPU OPENBLAS_CORETYPE=Zen selects it, which is how the values were
+ * re-recorded on a "Cooperlake" core). Runs: 1 legacy stepping, 0 default, 2 default with the
+ * near-wall evaluation.
  * Update deliberately (the test prints the new value). */
 static uint64_t golden(int run)
 {
     const char *la = skein_build_info()->linalg, *preset = skein_build_info()->preset;
     static const struct { const char *preset, *la, *core; int run; uint64_t h; } g[] = {
         {"small", "reference", "", 1, 0x370b0a70c5a66d9bULL},
-        {"small", "reference", "", 0, 0x95fee8fa396e6962ULL},
-        {"small", "reference", "", 2, 0xf781cf75a5afbb1cULL},
+        {"small", "reference", "", 0, 0x0f03df329675526cULL},
+        {"small", "reference", "", 2, 0xc8a5e82b292a9c1dULL},
         {"small", "openblas", "Zen", 1, 0x97530786ee4e306dULL},
-        {"small", "openblas", "Zen", 0, 0xd0a90e9806c5b7f1ULL},
-        {"small", "openblas", "Zen", 2, 0x4e93c07140030048ULL},
+        {"small", "openblas", "Zen", 0, 0x4474b3417ffa9beaULL},
+        {"small", "openblas", "Zen", 2, 0xd1fdf1f7d7642041ULL},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)

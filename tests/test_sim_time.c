@@ -5,7 +5,8 @@
  *  - the controller converges: the error at t_end against a dt-converged reference falls
  *    with time_tol close to proportionally (error per unit displacement: global ~ tol);
  *  - steps above time_tol are rejected and redone, and a run resumed from a copy of the
- *    state mid-way is bit-identical (the controller's state lives in skein_sim). */
+ *    state mid-way is bit-identical (the controller's state lives in skein_sim);
+ *  - steps end at a point force's switch-off and a new history starts there. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -27,6 +28,7 @@ static skein_wall_solver wsolver;
 static skein_wall_work wwork;
 static skein_anchor_work awork;
 static skein_anchors anchors;
+static const skein_point_force *bed_pf; /* one point force of the next bed(), or none */
 
 /* sigma L^3 / E = 30 on E = 1: buckling within t ~ 0.3; time_tol = 0 gives fixed-rule
  * stepping (with adaptive = 0: fixed dt). */
@@ -61,6 +63,8 @@ static void bed(double dt0, int adaptive, double time_tol)
     def.wall = &geom;
     def.wsolver = &wsolver;
     def.dt0 = dt0;
+    def.npf = bed_pf ? 1 : 0;
+    def.pf = bed_pf;
     SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &def));
     for (i = 0; i < NFIB; i++) {
         double e[3] = {cos(1.3 * i), sin(1.3 * i), cos(0.7 * i)};
@@ -254,6 +258,39 @@ static void rejections_and_resume_are_exact(void **state)
     assert_memory_equal(xs, xr, sizeof xs);
 }
 
+/* A point force switched off mid-run (tests/cli_resume.sh has one): the flow jumps, so the
+ * Milne estimate of a step across the switch stays O(1) at any dt and the controller would
+ * end in SKEIN_ERR_DT_MIN. Steps end exactly at the switch and a new history starts there
+ * (the first step after it is backward Euler, not estimated); the run goes on at the usual
+ * cost. The force moves the tips at ~3x the bed's own speed. */
+static void forcing_switch_restarts_history(void **state)
+{
+    static const skein_point_force pf = {{0, 0, 0}, {20, 0, 0}, {0, 0, 0}, 0.0, 0.25};
+    long steps_free, rej_free;
+    double x[NPT];
+    int landed = 0, after = 0, bad;
+    (void)state;
+    adaptive_run(1e-2, 0.5, x, &steps_free, &rej_free);
+    bed_pf = &pf;
+    bed(0.001, 1, 1e-2);
+    bed_pf = 0;
+    while (sim.set.t < 0.5) {
+        int at_switch = sim.set.t == pf.t_end;
+        skein_status st = skein_sim_step(&sim, &work, 0.5, &bad);
+        if (st != SKEIN_OK)
+            fail_msg("step at t = %g failed: %s (fiber %d)", sim.set.t, skein_status_name(st), bad);
+        landed |= sim.set.t == pf.t_end;
+        if (at_switch) {
+            after = 1;
+            assert_true(isnan(sim.time_error));
+        }
+    }
+    printf("point force off at t = 0.25: %ld steps to t = 0.5 (%ld rejected by time_tol); without it %ld (%ld)\n",
+           sim.set.steps, sim.time_rejected, steps_free, rej_free);
+    assert_true(landed && after);
+    assert_true(sim.set.steps < 2 * steps_free);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -261,6 +298,7 @@ int main(void)
         cmocka_unit_test(estimate_matches_local_error),
         cmocka_unit_test(error_falls_with_time_tol),
         cmocka_unit_test(rejections_and_resume_are_exact),
+        cmocka_unit_test(forcing_switch_restarts_history),
     };
     return cmocka_run_group_tests_name("sim_time", tests, 0, 0);
 }

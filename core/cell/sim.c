@@ -3,6 +3,7 @@
 #include <string.h>
 #include "skein_sim.h"
 #include "skein_port.h"
+#include "../base/elem.h"
 
 void skein_sim_params_default(skein_sim_params *p)
 {
@@ -595,7 +596,8 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
     w->t_new = s->set.t + dt;
     st = build_blocks(s, w);
     if (st == SKEIN_OK)
-        st = point_force_flow(s, w, w->t_new);
+        st = point_force_flow(s, w, s->set.t + 0.5 * dt); /* the forces of the whole step: it
+                                                             crosses no switch (forcing_switch) */
     if (st != SKEIN_OK)
         return st;
     state_to_z(s, w->zz);
@@ -787,6 +789,19 @@ static double trial_size(const skein_sim *s, double t_stop, int *last)
     return rest < 2.0 * dt ? 0.5 * rest : dt;
 }
 
+/* Step factor after an accepted step with estimate err, err_prev the previous accepted
+ * step's (s->time_error before this step; NaN if not estimated). BDF2 with both: the PI
+ * controller (Gustafsson; Hairer & Wanner II, IV.2) 0.9 (tol/err)^0.35 (err_prev/tol)^0.2,
+ * i.e. exponents 0.7/k and 0.4/k for err ~ h^k, k = 2: it follows a steadily rising error
+ * before it crosses tol (measured on the demo: 4 instead of 19 rejections to t = 60, and
+ * fewer steps at matched accuracy, docs/validation.md). Else the plain factor. */
+static double accept_factor(double tol, double err, double err_prev, int order)
+{
+    if (order == 2 && err_prev > 0 && isfinite(err_prev))
+        return CTRL_SAFETY * skein_pow(tol / err, 0.35) * skein_pow(err_prev / tol, 0.2);
+    return CTRL_SAFETY * error_factor(tol, err, order);
+}
+
 /* dt proposed after an accepted step of size h (dt: the proposal it was tried under); no
  * growth right after a rejection by time_tol (the usual guard against reject cycles). */
 static double next_dt(const skein_sim *s, double dt, double h, double length_err, double err, int order,
@@ -798,7 +813,7 @@ static double next_dt(const skein_sim *s, double dt, double h, double length_err
         if (isnan(err))
             fac = fmin(fac, 1.0);
         else if (err > 0)
-            fac = fmin(fac, CTRL_SAFETY * error_factor(s->p.time_tol, err, order));
+            fac = fmin(fac, accept_factor(s->p.time_tol, err, s->time_error, order));
     }
     if (h < dt) /* a shortened step keeps the proposal unless its error asks for less */
         return fac >= 1.0 ? dt : fmax(c->dt_min, fmin(dt, h * fac));
@@ -818,6 +833,39 @@ static void accept_trial(skein_sim *s, skein_sim_work *w)
     memcpy(s->set.fiber, w->trial, (size_t)s->set.count * sizeof(skein_fiber));
 }
 
+/* Earliest point-force switch (t_start or t_end) after t, or t_stop if none comes first. The
+ * forcing jumps there: the velocity is discontinuous and a step across it is first order,
+ * and its Milne estimate (the predictor extrapolating the old forcing) stays O(1) however
+ * small the step, so the controller would shrink it to dt_min. Steps end at the switch. */
+static double forcing_switch(const skein_sim *s, double t, double t_stop)
+{
+    size_t k;
+    for (k = 0; k < s->npf; k++) {
+        const skein_point_force *p = &s->pf[k];
+        if (p->t_start > t && p->t_start < t_stop)
+            t_stop = p->t_start;
+        if (p->t_end > t && p->t_end < t_stop)
+            t_stop = p->t_end;
+    }
+    return t_stop;
+}
+
+/* At a switch the history describes the old forcing: start a new one (a backward Euler step,
+ * then BDF2, unestimated, as at t = 0) from a dt shrunk by CTRL_SHRINK, since those first
+ * steps are not checked. Decided from t alone, so a resume at the switch does the same. */
+static void restart_at_switch(skein_sim *s)
+{
+    size_t k;
+    int i, at = 0;
+    for (k = 0; k < s->npf; k++)
+        at |= s->pf[k].t_start == s->set.t || s->pf[k].t_end == s->set.t;
+    if (!at || s->set.t == 0.0)
+        return;
+    for (i = 0; i < s->set.count; i++)
+        s->set.fiber[i].dt_prev = s->dt_prev2[i] = 0.0;
+    s->set.dt = fmax(s->set.stepper.dt_min, CTRL_SHRINK * s->set.dt);
+}
+
 skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber)
 {
     skein_fiber_stepper *c;
@@ -829,6 +877,10 @@ skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int 
         *bad_fiber = -1;
     if (!(t_stop > s->set.t))
         return SKEIN_ERR_ARG;
+    if (c->adaptive && s->p.time_tol > 0) {
+        restart_at_switch(s);
+        t_stop = forcing_switch(s, s->set.t, t_stop);
+    }
     for (time_rejects = 0;; ) {
         double dt = s->set.dt, dt_try, err, terr = NAN;
         int last, worst = -1, order = 1;
@@ -852,9 +904,9 @@ skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int 
             s->set.t = last ? t_stop : s->set.t + dt_try;
             s->set.steps++;
             s->set.last_length_error = err;
-            s->time_error = terr;
-            if (c->adaptive)
+            if (c->adaptive) /* before time_error moves on: the PI factor needs the previous one */
                 s->set.dt = next_dt(s, dt, dt_try, err, terr, order, time_rejects > 0);
+            s->time_error = terr;
             /* the flow of this step: forces of the solution at the frozen geometry */
             return finish_flow(s, w, w->zz, w->t_new);
         }
