@@ -36,9 +36,9 @@
  * the largest position error of the step relative to the largest displacement of the step
  * (points: the n nodes and the plus end; 0 when nothing moves). Controlling the error per
  * unit of motion bounds the global error by time_tol times the distance travelled and
- * makes time_tol dimensionless (measured: halving time_tol cuts the error by 0.58-0.67 on the
- * test bed, 0.50-0.56 on the demo to t = 60 from 3e-3 to 1.5e-3,
- * docs/validation.md; the elastic energy, a curvature integral, is not in the norm: curvature
+ * makes time_tol dimensionless (measured with the PI controller below: halving time_tol
+ * cuts the error by 0.59 and 0.50 on the test bed, by 0.63 on the demo to t = 60 from 3e-3
+ * to 1.5e-3, docs/validation.md; the elastic energy, a curvature integral, is not in the norm: curvature
  * and energy parts were tried and bought less accuracy per step than a smaller time_tol).
  * The estimate (Milne's device) compares the solution with the polynomial predictor
  * through the accepted history:

@@ -262,7 +262,7 @@ static void rejections_and_resume_are_exact(void **state)
  * Milne estimate of a step across the switch stays O(1) at any dt and the controller would
  * end in SKEIN_ERR_DT_MIN. Steps end exactly at the switch and a new history starts there
  * (the first step after it is backward Euler, not estimated); the run goes on at the usual
- * cost. The force moves the tips at ~3x the bed's own speed. */
+ * cost (below twice the steps of the same bed without the force). */
 static void forcing_switch_restarts_history(void **state)
 {
     static const skein_point_force pf = {{0, 0, 0}, {20, 0, 0}, {0, 0, 0}, 0.0, 0.25};
