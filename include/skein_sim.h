@@ -60,12 +60,14 @@
  * slows the growth of dt while the error rises, so few steps are rejected), other steps the
  * plain factor; at most `grow` (so the BDF2 step ratio stays below its zero-stability bound
  * 1 + sqrt 2), and no growth while the length error is >= length_tol / 4 or right after a
- * rejection by time_tol. Forcing switches (a point force's t_start or t_end): steps end
- * exactly there, the point forces of a step are those active at its midpoint, and the step
+ * rejection by time_tol. Forcing switches (a point force's t_start or t_end), under time_tol:
+ * steps end exactly there, the point forces of a step are those active at its midpoint (also
+ * with time_tol = 0, where a step may cross a switch), and the step
  * from a switch starts a new history (backward Euler, then BDF2, neither estimated) with
  * the proposal times 0.2: the flow jumps, and a predictor through the old history would
- * read the jump as an O(1) error at any dt. A step failing GMRES, finiteness or length_tol is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the
- * last accepted step. Steps never pass t_stop: a step that would end within one step of
+ * read the jump as an O(1) error at any dt. A step failing GMRES, finiteness or length_tol
+ * is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the last accepted
+ * step. Steps never pass t_stop: a step that would end within one step of
  * t_stop is split in two halves so no tiny step (and no large BDF2 step ratio) is left;
  * shortened steps do not change the proposed dt. time_tol = 0 switches the error control
  * off (length_tol alone, the reference code's rule: dt grows by `grow` after steps with

@@ -596,8 +596,8 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
     w->t_new = s->set.t + dt;
     st = build_blocks(s, w);
     if (st == SKEIN_OK)
-        st = point_force_flow(s, w, s->set.t + 0.5 * dt); /* the forces of the whole step: it
-                                                             crosses no switch (forcing_switch) */
+        st = point_force_flow(s, w, s->set.t + 0.5 * dt); /* the whole step's forces (under time_tol
+                                                             it crosses no switch: forcing_switch) */
     if (st != SKEIN_OK)
         return st;
     state_to_z(s, w->zz);
@@ -793,7 +793,7 @@ static double trial_size(const skein_sim *s, double t_stop, int *last)
  * step's (s->time_error before this step; NaN if not estimated). BDF2 with both: the PI
  * controller (Gustafsson; Hairer & Wanner II, IV.2) 0.9 (tol/err)^0.35 (err_prev/tol)^0.2,
  * i.e. exponents 0.7/k and 0.4/k for err ~ h^k, k = 2: it follows a steadily rising error
- * before it crosses tol (measured on the demo: 4 instead of 19 rejections to t = 60, and
+ * before it crosses tol (measured on the demo at 1e-3: 4 instead of 19 rejections to t = 60, and
  * fewer steps at matched accuracy, docs/validation.md). Else the plain factor. */
 static double accept_factor(double tol, double err, double err_prev, int order)
 {
