@@ -124,8 +124,8 @@ typedef struct skein_sim_params {
 
 /* Default time_tol (dimensionless; docs/validation.md: the demo to t = 60 is -1.88% in
  * elastic energy against the dt-converged reference; against BDF2 at dt_max = 0.1 started
- * together with it, 3.67x cheaper in CPU in one pair and 2.61x in a second, more loaded one;
- * 3.86x fewer trial steps). */
+ * together with it, 3.67x, 2.61x and 3.02x cheaper in CPU in three pairs on the loaded
+ * machine; 3.86x fewer trial steps). */
 #define SKEIN_SIM_TIME_TOL_DEFAULT 1.5e-3
 
 /* Near-wall evaluation of the coupled flow (skein_wall.h, near-wall accuracy): the wall's
