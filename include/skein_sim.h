@@ -36,9 +36,9 @@
  * the largest position error of the step relative to the largest displacement of the step
  * (points: the n nodes and the plus end; 0 when nothing moves). Controlling the error per
  * unit of motion bounds the global error by time_tol times the distance travelled and
- * makes time_tol dimensionless (measured: halving time_tol cuts the error by 0.58-0.67 on the
- * test bed, 0.50-0.56 on the demo to t = 60 from 3e-3 to 1.5e-3,
- * docs/validation.md; the elastic energy, a curvature integral, is not in the norm: curvature
+ * makes time_tol dimensionless (measured with the PI controller below: halving time_tol
+ * cuts the error by 0.59 and 0.50 on the test bed, by 0.63 on the demo to t = 60 from 3e-3
+ * to 1.5e-3, docs/validation.md; the elastic energy, a curvature integral, is not in the norm: curvature
  * and energy parts were tried and bought less accuracy per step than a smaller time_tol).
  * The estimate (Milne's device) compares the solution with the polynomial predictor
  * through the accepted history:
@@ -54,11 +54,20 @@
  * Steps without enough history (the first one, the first BDF2 step, after a shape change
  * that cleared a fiber's history) are not estimated (time_error = NaN) and do not grow dt.
  * A step above time_tol is rejected and redone with h * max(0.2, 0.9 (time_tol/err)^(1/p))
- * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted step proposes the same factor,
- * at most `grow` (so the BDF2 step ratio stays below its zero-stability bound 1 + sqrt 2),
- * and no growth while the length error is >= length_tol / 4 or right after a rejection by
- * time_tol. A step failing GMRES, finiteness or length_tol is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the
- * last accepted step. Steps never pass t_stop: a step that would end within one step of
+ * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted BDF2 step whose predecessor was
+ * estimated too proposes the PI factor 0.9 (time_tol/err)^0.35 (err_prev/time_tol)^0.2
+ * (Gustafsson's controller, exponents 0.7/p and 0.4/p; it settles at err ~ time_tol / 2 and
+ * slows the growth of dt while the error rises, so few steps are rejected), other steps the
+ * plain factor; at most `grow` (so the BDF2 step ratio stays below its zero-stability bound
+ * 1 + sqrt 2), and no growth while the length error is >= length_tol / 4 or right after a
+ * rejection by time_tol. Forcing switches (a point force's t_start or t_end), under time_tol:
+ * steps end exactly there, the point forces of a step are those active at its midpoint (also
+ * with time_tol = 0, where a step may cross a switch), and the step
+ * from a switch starts a new history (backward Euler, then BDF2, neither estimated) with
+ * the proposal times 0.2: the flow jumps, and a predictor through the old history would
+ * read the jump as an O(1) error at any dt. A step failing GMRES, finiteness or length_tol
+ * is halved as before. Below dt_min: SKEIN_ERR_DT_MIN, the state kept at the last accepted
+ * step. Steps never pass t_stop: a step that would end within one step of
  * t_stop is split in two halves so no tiny step (and no large BDF2 step ratio) is left;
  * shortened steps do not change the proposed dt. time_tol = 0 switches the error control
  * off (length_tol alone, the reference code's rule: dt grows by `grow` after steps with
@@ -113,9 +122,10 @@ typedef struct skein_sim_params {
     double summation_tol;     /* relative error of the treecode sums (default 1e-7) */
 } skein_sim_params;
 
-/* Default time_tol (dimensionless; docs/validation.md: the demo to t = 60 is -2.73% in
- * elastic energy against BDF2 at dt_max = 0.1, 3.3-3.6x cheaper in CPU; 1e-3 gives -1.97%
- * at 2.7-2.8x but fails tests/cli_resume.sh's point-force switch-off with DT_MIN). */
+/* Default time_tol (dimensionless; docs/validation.md: the demo to t = 60 is -1.88% in
+ * elastic energy against the dt-converged reference; against BDF2 at dt_max = 0.1 started
+ * together with it, 3.67x, 2.61x and 3.02x cheaper in CPU in three pairs on the loaded
+ * machine; 3.86x fewer trial steps). */
 #define SKEIN_SIM_TIME_TOL_DEFAULT 1.5e-3
 
 /* Near-wall evaluation of the coupled flow (skein_wall.h, near-wall accuracy): the wall's
