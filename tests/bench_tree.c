@@ -152,7 +152,9 @@ static void stresslet_case(const skein_tree_params *p)
     free(t); free(q); free(mem);
 }
 
-int main(void)
+/* With arguments N DEGREE THETA LEAF BATCH: that one Stokeslet case (parameter sweeps,
+ * docs/data/tree_calibration.txt); without: the make bench table. */
+int main(int argc, char **argv)
 {
     static const size_t sizes[4] = {25600, 64000, 96000, 320000};
     skein_tree_params p;
@@ -161,6 +163,17 @@ int main(void)
     int k;
     skein_port_set_threads(0);
     skein_tree_params_from_tol(1e-7, &p);
+    if (argc == 6) {
+        size_t n = (size_t)atol(argv[1]);
+        p.degree = atoi(argv[2]);
+        p.theta = atof(argv[3]);
+        p.leaf = atoi(argv[4]);
+        p.batch = atoi(argv[5]);
+        printf("degree %d theta %.2f leaf %d batch %d\n", p.degree, p.theta, p.leaf, p.batch);
+        k = stokeslet_case(n, &p, &prev, &prev_n);
+        skein_port_shutdown();
+        return k;
+    }
     printf("treecode vs direct, Stokeslet all-to-all, tol 1e-7 (degree %d, theta %.2f, leaf %d, "
            "batch %d), %d threads\n", p.degree, p.theta, p.leaf, p.batch, skein_port_threads());
     printf("  %7s %10s %10s %9s %10s %12s %9s %9s\n", "N", "direct cpu", "tree cpu", "speed-up",

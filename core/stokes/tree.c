@@ -26,6 +26,7 @@ typedef struct tnode {
     size_t kid[2];       /* children, or NO_PROXY for a leaf */
     size_t proxy;        /* offset of the proxy block, or NO_PROXY */
     size_t parent;       /* NO_PROXY at the root */
+    int depth;           /* 0 at the root */
 } tnode;
 
 typedef struct tree {
@@ -49,7 +50,8 @@ typedef struct plan {
     double *tproxy;        /* target proxy blocks (Stokeslet): 3 coordinate, 3 velocity arrays */
     size_t *plist, nplist; /* source clusters with a proxy block */
     size_t *task, ntask;   /* target nodes with work of their own: proxy nodes and leaves */
-    size_t *leaf, nleaf;   /* target leaves */
+    size_t *sorder, *torder; /* source / target proxy nodes by depth (level lists) */
+    size_t slvl[MAX_DEPTH + 2], tlvl[MAX_DEPTH + 2]; /* level d: order[lvl[d], lvl[d+1]) */
     double *ux, *uy, *uz;  /* caller output, original order */
     skein_status st[SKEIN_MAX_THREADS];
 } plan;
@@ -94,7 +96,7 @@ static layout layout_of(size_t nt, size_t ns, const skein_tree_params *p)
         count_tree(nt, (size_t)p->batch, p3, &L.nodes_t, &L.tproxies);
     L.bytes = round16((L.nodes_s + L.nodes_t) * sizeof(tnode)) +
               round16((ns + nt) * sizeof(size_t)) +
-              round16((L.nodes_s + 2 * L.nodes_t) * sizeof(size_t)) +
+              round16(2 * (L.nodes_s + L.nodes_t) * sizeof(size_t)) +
               round16(sizeof(double) *
                       (9 * ns + 9 * nt + PROXY_STRIDE * L.proxies + 6 * L.tproxies));
     return L;
@@ -217,6 +219,7 @@ static size_t build(build_ctx *c, size_t b, size_t e, size_t parent, int depth)
     nd->kid[0] = nd->kid[1] = NO_PROXY;
     nd->proxy = NO_PROXY;
     nd->parent = parent;
+    nd->depth = depth;
     if (c->plist && e - b > c->p3) {
         /* reserve even for a zero-extent cluster (the size query counted it); only
            clusters with extent are interpolated */
@@ -303,20 +306,19 @@ static void grid_coords(double s[3][P1MAX], int p1, size_t p3, double *blk)
             }
 }
 
-/* Source cluster: proxy coordinates and the charges interpolated onto them,
- * Q_k = sum_j L_k(y_j) q_j (anterpolation). */
-static void source_proxy(const plan *P, const tnode *nd)
+/* Point charges of sources [b, e) interpolated onto nd's proxies and added to its charges,
+ * Q_k += sum_j L_k(y_j) q_j (anterpolation). The weights are formed as
+ * L_x(a) q * (L_y(b) L_z(c)) so that the innermost loop runs over the p1^2 contiguous
+ * (b, c) of one x-plane: elementwise, so it vectorises without reordering any sum. */
+static void p2m(const plan *P, double s[3][P1MAX], double w[3][P1MAX], size_t b, size_t e,
+                double *ch)
 {
-    double s[3][P1MAX], w[3][P1MAX], L[3][P1MAX], q[NCH];
-    const int p1 = P->p1, nch = P->kind == K_STOKESLET ? 3 : NCH;
+    double L[3][P1MAX], q[NCH], wbc[P1MAX * P1MAX];
+    const int p1 = P->p1, p2 = p1 * p1, nch = P->kind == K_STOKESLET ? 3 : NCH;
     const size_t p3 = P->p3;
-    double *blk = P->proxy + nd->proxy, *ch = blk + 3 * p3;
-    size_t i, k;
-    int a, b, c, m;
-    node_grid(nd, p1, s, w);
-    grid_coords(s, p1, p3, blk);
-    memset(ch, 0, (size_t)nch * p3 * sizeof *ch);
-    for (i = nd->b; i < nd->e; i++) {
+    size_t i;
+    int a, k, m;
+    for (i = b; i < e; i++) {
         lagrange(s[0], w[0], p1, P->sx[i], L[0]);
         lagrange(s[1], w[1], p1, P->sy[i], L[1]);
         lagrange(s[2], w[2], p1, P->sz[i], L[2]);
@@ -324,29 +326,131 @@ static void source_proxy(const plan *P, const tnode *nd)
             q[0] = P->d[0][i]; q[1] = P->d[1][i]; q[2] = P->d[2][i];
         } else {
             for (a = 0; a < 3; a++)
-                for (b = 0; b < 3; b++)
-                    q[3 * a + b] = P->d[a][i] * P->d[3 + b][i];
+                for (k = 0; k < 3; k++)
+                    q[3 * a + k] = P->d[a][i] * P->d[3 + k][i];
             q[9] = P->d[3][i]; q[10] = P->d[4][i]; q[11] = P->d[5][i];
         }
-        for (a = 0, k = 0; a < p1; a++)
-            for (b = 0; b < p1; b++) {
-                const double lab = L[0][a] * L[1][b];
-                for (c = 0; c < p1; c++, k++) {
-                    const double l = lab * L[2][c];
-                    for (m = 0; m < nch; m++)
-                        ch[(size_t)m * p3 + k] += l * q[m];
-                }
+        for (k = 0; k < p2; k++)
+            wbc[k] = L[1][k / p1] * L[2][k % p1];
+        for (m = 0; m < nch; m++)
+            for (a = 0; a < p1; a++) {
+                const double lq = L[0][a] * q[m];
+                double *restrict row = ch + (size_t)m * p3 + (size_t)a * (size_t)p2;
+                for (k = 0; k < p2; k++)
+                    row[k] += lq * wbc[k];
             }
     }
 }
 
-static void proxy_range(void *ctx, size_t b, size_t e, int worker)
+/* A[d][i * p1 + j] = L_j(x_i): the Lagrange basis of the grid (s, w) on axis d evaluated at
+ * the points x[d][i] of another grid (the child's, inside the same box or not: a polynomial
+ * of degree p is reproduced exactly, so grid-to-grid transfers add rounding only). */
+static void transfer(double s[3][P1MAX], double w[3][P1MAX], double x[3][P1MAX], int p1,
+                     double A[3][P1MAX * P1MAX])
 {
-    const plan *P = (const plan *)ctx;
+    int d, i;
+    for (d = 0; d < 3; d++)
+        for (i = 0; i < p1; i++)
+            lagrange(s[d], w[d], p1, x[d][i], A[d] + i * p1);
+}
+
+/* out[i0 i1 i2] += sum_j A0[j0][i0] A1[j1][i1] A2[j2][i2] in[j0 j1 j2] with M[d] given as
+ * M[d][j * p1 + i] (trans = 1: the transposed tensor product, M[d][i * p1 + j]); three
+ * passes of p1^4 each, x slowest. Every loop innermost is elementwise over a contiguous
+ * row, every sum runs in increasing j. */
+static void tensor_apply(double A[3][P1MAX * P1MAX], int trans, int p1, const double *in,
+                         double *out)
+{
+    double t1[P1MAX * P1MAX * P1MAX], t2[P1MAX * P1MAX * P1MAX];
+    double M[3][P1MAX * P1MAX];
+    const int p2 = p1 * p1;
+    int d, i, j, r, k;
+    /* M[d][j][i]: row j holds the weights of input index j on every output index i */
+    for (d = 0; d < 3; d++)
+        for (j = 0; j < p1; j++)
+            for (i = 0; i < p1; i++)
+                M[d][j * p1 + i] = trans ? A[d][i * p1 + j] : A[d][j * p1 + i];
+    /* z: t1[j0 j1][i2] */
+    for (r = 0; r < p2; r++) {
+        double *restrict o = t1 + r * p1;
+        for (i = 0; i < p1; i++)
+            o[i] = 0.0;
+        for (j = 0; j < p1; j++) {
+            const double v = in[r * p1 + j];
+            for (i = 0; i < p1; i++)
+                o[i] += M[2][j * p1 + i] * v;
+        }
+    }
+    /* y: t2[j0][i1][i2] */
+    for (r = 0; r < p1; r++)
+        for (i = 0; i < p1; i++) {
+            double *restrict o = t2 + (r * p1 + i) * p1;
+            for (k = 0; k < p1; k++)
+                o[k] = 0.0;
+            for (j = 0; j < p1; j++) {
+                const double a = M[1][j * p1 + i];
+                const double *restrict v = t1 + (r * p1 + j) * p1;
+                for (k = 0; k < p1; k++)
+                    o[k] += a * v[k];
+            }
+        }
+    /* x: out[i0][i1 i2] */
+    for (i = 0; i < p1; i++) {
+        double *restrict o = out + i * p2;
+        for (j = 0; j < p1; j++) {
+            const double a = M[0][j * p1 + i];
+            const double *restrict v = t2 + j * p2;
+            for (k = 0; k < p2; k++)
+                o[k] += a * v[k];
+        }
+    }
+}
+
+/* Upward pass, one source cluster: proxy coordinates, then its charges from each child's
+ * proxies (exact polynomial transfer, cheap: 3 p1^4 per charge) or, for a child without
+ * proxies (or a leaf cluster), from the points themselves. Children are done first (the
+ * levels run deepest first), and the order of the additions is fixed by the tree. */
+static void up_node(const plan *P, const tnode *nd)
+{
+    double s[3][P1MAX], w[3][P1MAX], sc[3][P1MAX], wc[3][P1MAX], A[3][P1MAX * P1MAX];
+    const int p1 = P->p1, nch = P->kind == K_STOKESLET ? 3 : NCH;
+    const size_t p3 = P->p3;
+    double *blk = P->proxy + nd->proxy, *ch = blk + 3 * p3;
+    int k, m;
+    node_grid(nd, p1, s, w);
+    grid_coords(s, p1, p3, blk);
+    memset(ch, 0, (size_t)nch * p3 * sizeof *ch);
+    if (nd->kid[0] == NO_PROXY) {
+        p2m(P, s, w, nd->b, nd->e, ch);
+        return;
+    }
+    for (k = 0; k < 2; k++) {
+        const tnode *c = &P->s.node[nd->kid[k]];
+        if (c->proxy == NO_PROXY) {
+            p2m(P, s, w, c->b, c->e, ch);
+            continue;
+        }
+        node_grid(c, p1, sc, wc);
+        transfer(s, w, sc, p1, A);
+        /* parent charge i gets sum over child proxies j of L_i(x_j) Q_j */
+        for (m = 0; m < nch; m++)
+            tensor_apply(A, 0, p1, P->proxy + c->proxy + (size_t)(3 + m) * p3,
+                         ch + (size_t)m * p3);
+    }
+}
+
+typedef struct level_ctx {
+    plan *P;
+    const size_t *list;
+} level_ctx;
+
+static void up_range(void *ctx, size_t b, size_t e, int worker)
+{
+    const level_ctx *c = (const level_ctx *)ctx;
     size_t i;
     (void)worker;
     for (i = b; i < e; i++)
-        source_proxy(P, &P->s.node[P->plist[i]]);
+        up_node(c->P, &c->P->s.node[c->list[i]]);
 }
 
 /* ---- evaluation -------------------------------------------------------------------------- */
@@ -490,57 +594,86 @@ static void task_range(void *ctx, size_t b, size_t e, int worker)
     }
 }
 
-/* A target leaf's last step: the velocities collected at its own and its ancestors'
- * proxy points, interpolated to its targets, then everything added to the caller's u. */
-static void leaf_down(const plan *P, const tnode *T)
+/* Velocities at T's proxy points interpolated to its targets [b, e) and added to v. */
+static void l2p(const plan *P, const tnode *T, size_t b, size_t e)
 {
     double s[3][P1MAX], w[3][P1MAX], L[3][P1MAX];
     const int p1 = P->p1;
     const size_t p3 = P->p3;
-    size_t i, k, id = (size_t)(T - P->t.node);
-    int a, b, c;
-    while (id != NO_PROXY) {
-        const tnode *A = &P->t.node[id];
-        if (A->proxy != NO_PROXY) {
-            const double *U = P->tproxy + A->proxy + 3 * p3;
-            node_grid(A, p1, s, w);
-            for (i = T->b; i < T->e; i++) {
-                double vx = 0, vy = 0, vz = 0;
-                lagrange(s[0], w[0], p1, P->tx[i], L[0]);
-                lagrange(s[1], w[1], p1, P->ty[i], L[1]);
-                lagrange(s[2], w[2], p1, P->tz[i], L[2]);
-                for (a = 0, k = 0; a < p1; a++)
-                    for (b = 0; b < p1; b++) {
-                        const double lab = L[0][a] * L[1][b];
-                        for (c = 0; c < p1; c++, k++) {
-                            const double l = lab * L[2][c];
-                            vx += l * U[k];
-                            vy += l * U[p3 + k];
-                            vz += l * U[2 * p3 + k];
-                        }
-                    }
-                P->vx[i] += vx;
-                P->vy[i] += vy;
-                P->vz[i] += vz;
+    const double *U = P->tproxy + T->proxy + 3 * p3;
+    size_t i, k;
+    int a, bb, c;
+    node_grid(T, p1, s, w);
+    for (i = b; i < e; i++) {
+        double vx = 0, vy = 0, vz = 0;
+        lagrange(s[0], w[0], p1, P->tx[i], L[0]);
+        lagrange(s[1], w[1], p1, P->ty[i], L[1]);
+        lagrange(s[2], w[2], p1, P->tz[i], L[2]);
+        for (a = 0, k = 0; a < p1; a++)
+            for (bb = 0; bb < p1; bb++) {
+                const double lab = L[0][a] * L[1][bb];
+                for (c = 0; c < p1; c++, k++) {
+                    const double l = lab * L[2][c];
+                    vx += l * U[k];
+                    vy += l * U[p3 + k];
+                    vz += l * U[2 * p3 + k];
+                }
             }
-        }
-        id = A->parent;
+        P->vx[i] += vx;
+        P->vy[i] += vy;
+        P->vz[i] += vz;
     }
-    for (i = T->b; i < T->e; i++) {
-        size_t o = P->t.perm[i];
-        P->ux[o] += P->vx[i];
-        P->uy[o] += P->vy[i];
-        P->uz[o] += P->vz[i];
+}
+
+/* Downward pass, one target node with proxies (levels run root first, so its velocities
+ * are complete): passed on to each child's proxies (exact polynomial transfer) or, for a
+ * child without proxies (or a leaf node), interpolated to the targets. */
+static void down_node(const plan *P, const tnode *T)
+{
+    double s[3][P1MAX], w[3][P1MAX], sc[3][P1MAX], wc[3][P1MAX], A[3][P1MAX * P1MAX];
+    const int p1 = P->p1;
+    const size_t p3 = P->p3;
+    int k, m;
+    if (T->kid[0] == NO_PROXY) {
+        l2p(P, T, T->b, T->e);
+        return;
+    }
+    node_grid(T, p1, s, w);
+    for (k = 0; k < 2; k++) {
+        const tnode *c = &P->t.node[T->kid[k]];
+        if (c->proxy == NO_PROXY) {
+            l2p(P, T, c->b, c->e);
+            continue;
+        }
+        node_grid(c, p1, sc, wc);
+        transfer(s, w, sc, p1, A);
+        for (m = 0; m < 3; m++)
+            tensor_apply(A, 1, p1, P->tproxy + T->proxy + (size_t)(3 + m) * p3,
+                         P->tproxy + c->proxy + (size_t)(3 + m) * p3);
     }
 }
 
 static void down_range(void *ctx, size_t b, size_t e, int worker)
 {
-    const plan *P = (const plan *)ctx;
+    const level_ctx *c = (const level_ctx *)ctx;
     size_t i;
     (void)worker;
     for (i = b; i < e; i++)
-        leaf_down(P, &P->t.node[P->leaf[i]]);
+        down_node(c->P, &c->P->t.node[c->list[i]]);
+}
+
+/* Every target's total into the caller's u (original order). */
+static void scatter_range(void *ctx, size_t b, size_t e, int worker)
+{
+    const plan *P = (const plan *)ctx;
+    size_t i;
+    (void)worker;
+    for (i = b; i < e; i++) {
+        size_t o = P->t.perm[i];
+        P->ux[o] += P->vx[i];
+        P->uy[o] += P->vy[i];
+        P->uz[o] += P->vz[i];
+    }
 }
 
 /* ---- driver ------------------------------------------------------------------------------ */
@@ -568,8 +701,9 @@ static void carve(plan *P, const layout *L, char *m)
     m += round16((P->ns + P->nt) * sizeof(size_t));
     P->plist = (size_t *)(void *)m;
     P->task = P->plist + L->nodes_s;
-    P->leaf = P->task + L->nodes_t;
-    m += round16((L->nodes_s + 2 * L->nodes_t) * sizeof(size_t));
+    P->sorder = P->task + L->nodes_t;
+    P->torder = P->sorder + L->nodes_s;
+    m += round16(2 * (L->nodes_s + L->nodes_t) * sizeof(size_t));
     x = (double *)(void *)m;
     P->sx = x; P->sy = x + P->ns; P->sz = x + 2 * P->ns;
     for (d = 0; d < 6; d++)
@@ -582,6 +716,43 @@ static void carve(plan *P, const layout *L, char *m)
     x += 9 * P->nt;
     P->proxy = x;
     P->tproxy = x + PROXY_STRIDE * L->proxies;
+}
+
+/* The n nodes of list sorted by depth (stable: build order within a level) into order;
+ * level d is order[lvl[d], lvl[d + 1]). */
+static void level_order(const tree *t, const size_t *list, size_t n, size_t *order,
+                        size_t *lvl)
+{
+    size_t i;
+    int d;
+    for (d = 0; d < MAX_DEPTH + 2; d++)
+        lvl[d] = 0;
+    for (i = 0; i < n; i++)
+        lvl[t->node[list[i]].depth + 1]++;
+    for (d = 0; d < MAX_DEPTH + 1; d++)
+        lvl[d + 1] += lvl[d];
+    for (i = 0; i < n; i++)
+        order[lvl[t->node[list[i]].depth]++] = list[i];
+    for (d = MAX_DEPTH + 1; d > 0; d--)
+        lvl[d] = lvl[d - 1];
+    lvl[0] = 0;
+}
+
+/* One parallel pass per level of order, deepest first (up) or root first (down). */
+static skein_status level_passes(plan *P, const size_t *order, const size_t *lvl, int up,
+                                 skein_port_range_fn fn)
+{
+    level_ctx c;
+    int k;
+    skein_status st = SKEIN_OK;
+    c.P = P;
+    for (k = 0; k <= MAX_DEPTH && st == SKEIN_OK; k++) {
+        const int d = up ? MAX_DEPTH - k : k;
+        c.list = order + lvl[d];
+        if (lvl[d + 1] > lvl[d])
+            st = skein_port_parallel_for(lvl[d + 1] - lvl[d], fn, &c);
+    }
+    return st;
 }
 
 static void build_trees(plan *P, const sum_args *A, const skein_tree_params *p)
@@ -617,13 +788,11 @@ static void build_trees(plan *P, const sum_args *A, const skein_tree_params *p)
     bc.nplist = 0;
     build(&bc, 0, A->nt, NO_PROXY, 0);
     P->ntask = bc.nplist;
-    P->nleaf = 0;
+    level_order(&P->s, P->plist, P->nplist, P->sorder, P->slvl);
+    level_order(&P->t, P->task, P->ntask, P->torder, P->tlvl);
     for (i = 0; i < P->t.nnode; i++)
-        if (is_leaf(&P->t.node[i])) {
-            P->leaf[P->nleaf++] = i;
-            if (P->t.node[i].proxy == NO_PROXY)
-                P->task[P->ntask++] = i;
-        }
+        if (is_leaf(&P->t.node[i]) && P->t.node[i].proxy == NO_PROXY)
+            P->task[P->ntask++] = i;
     for (i = 0; i < A->ns; i++) {
         size_t o = P->s.perm[i];
         P->sx[i] = A->s[0][o]; P->sy[i] = A->s[1][o]; P->sz[i] = A->s[2][o];
@@ -683,13 +852,15 @@ static skein_status tree_sum(const skein_tree_params *p, void *mem, size_t bytes
     P.ux = A->u[0]; P.uy = A->u[1]; P.uz = A->u[2];
     carve(&P, &L, (char *)mem);
     build_trees(&P, A, p);
-    st = skein_port_parallel_for(P.nplist, proxy_range, &P);
+    st = level_passes(&P, P.sorder, P.slvl, 1, up_range);
     if (st == SKEIN_OK)
         st = skein_port_parallel_for(P.ntask, task_range, &P);
     for (w = 0; w < SKEIN_MAX_THREADS && st == SKEIN_OK; w++)
         st = P.st[w];
+    if (st == SKEIN_OK && A->kind == K_STOKESLET)
+        st = level_passes(&P, P.torder, P.tlvl, 0, down_range);
     if (st == SKEIN_OK)
-        st = skein_port_parallel_for(P.nleaf, down_range, &P);
+        st = skein_port_parallel_for(P.nt, scatter_range, &P);
     return st;
 }
 
