@@ -6,7 +6,10 @@
  * The table uses direct sums throughout; then [run] summation = fast against direct (issue 14):
  * 2000 fibers x 32 nodes with 6000 wall nodes, fully implicit, same steps, seconds per step
  * and how far the two trajectories drift apart (fiber nodes, tips).
- * usage: bench_sim [max_fibers] [steps] [threads] [fast-case fibers (0: skip)] */
+ * Times: wall seconds per step and process CPU seconds per step (all threads; the ratio that
+ * stays honest on a shared machine).
+ * usage: bench_sim [max_fibers] [steps] [threads] [fast-case fibers (0: skip; negative: the
+ * fast run alone, for sizes where the direct step would take too long)] [summation_tol] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <math.h>
@@ -35,6 +38,16 @@ static double peak_mb(void)
 }
 
 static int summation = SKEIN_SUM_DIRECT;
+static double summation_tol = 1e-7;
+
+/* Process CPU seconds, all threads (the machine is shared: wall seconds swing with the load). */
+static double cpu_s(void)
+{
+    struct rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return (double)u.ru_utime.tv_sec + 1e-6 * (double)u.ru_utime.tv_usec +
+           (double)u.ru_stime.tv_sec + 1e-6 * (double)u.ru_stime.tv_usec;
+}
 
 static int setup(int n, int hydro, double R)
 {
@@ -50,6 +63,7 @@ static int setup(int n, int hydro, double R)
     p.stepper.adaptive = 0;
     p.stepper.length_tol = 1e-2;
     p.summation = summation;
+    p.summation_tol = summation_tol;
     if (skein_surface_ellipsoid(&surf, R, R, R) != SKEIN_OK ||
         skein_anchor_fibonacci(&surf, (size_t)n, 0.0, &anchors, &awork) != SKEIN_OK)
         return -1;
@@ -87,9 +101,10 @@ static size_t all_nodes(double *x)
     return 3 * n * (size_t)sim.set.count;
 }
 
-static double run_steps(int steps, double *iters)
+/* Seconds per step (wall); *cpu: CPU seconds per step. */
+static double run_steps(int steps, double *iters, double *cpu)
 {
-    double t0 = now();
+    double t0 = now(), c0 = cpu_s();
     int s;
     *iters = 0;
     for (s = 0; s < steps; s++) {
@@ -98,16 +113,54 @@ static double run_steps(int steps, double *iters)
         *iters += sim.gmres_iters;
     }
     *iters /= steps;
+    *cpu = (cpu_s() - c0) / steps;
     return (now() - t0) / steps;
 }
 
-static void fast_vs_direct(int n, long wall_nodes, int steps, double R)
+/* Elastic energy and the largest node speed over the run (displacement / elapsed time). */
+static void summary(const double *x0, const double *x1, size_t m, double elapsed, double *energy,
+                    double *vmax)
 {
-    static double xd[3 * SKEIN_SIM_SOURCES], xf[3 * SKEIN_SIM_SOURCES];
-    double td, tf, id, itf, dmax = 0, moved = 0;
+    size_t k;
+    *energy = skein_analysis_energy_spectral(&sim.set.disc, sim.set.fiber, (size_t)sim.set.count,
+                                             sim.set.params.bending_rigidity);
+    *vmax = 0.0;
+    for (k = 0; k + 2 < m; k += 3) {
+        double dx = x1[k] - x0[k], dy = x1[k + 1] - x0[k + 1], dz = x1[k + 2] - x0[k + 2];
+        *vmax = fmax(*vmax, sqrt(dx * dx + dy * dy + dz * dz) / elapsed);
+    }
+}
+
+/* One implicit run of `steps` steps with the given summation; nodes at the end into x. */
+static int timed_run(int mode, double tol, int n, int steps, double R, double *x0, double *x,
+                     double *wall, double *cpu, double *iters, double *energy, double *vmax)
+{
+    size_t m;
+    double t0;
+    summation = mode;
+    summation_tol = tol;
+    if (setup(n, SKEIN_HYDRO_IMPLICIT, R) != 0)
+        return -1;
+    m = all_nodes(x0);
+    t0 = sim.set.t;
+    *wall = run_steps(steps, iters, cpu);
+    all_nodes(x);
+    summary(x0, x, m, sim.set.t - t0, energy, vmax);
+    summation = SKEIN_SUM_DIRECT;
+    summation_tol = 1e-7;
+    return 0;
+}
+
+static void fast_vs_direct(int n, long wall_nodes, int steps, double R, double tol)
+{
+    static double x0[3 * SKEIN_SIM_SOURCES], xd[3 * SKEIN_SIM_SOURCES], xf[3 * SKEIN_SIM_SOURCES];
+    double td, tf, cd, cf, id, itf, ed, ef, vd, vf, dmax = 0, moved = 0;
     size_t k, m;
     int nr, na;
-    if (n <= 0)
+    int fast_only = n < 0;
+    if (fast_only)
+        n = -n;
+    if (n == 0)
         return;
     if (n > SKEIN_MAX_FIBERS || skein_wall_ring_grid(wall_nodes, &nr, &na) != SKEIN_OK ||
         skein_wall_geom_sphere(&geom, 1.04 * R, nr, na) != SKEIN_OK ||
@@ -115,29 +168,36 @@ static void fast_vs_direct(int n, long wall_nodes, int steps, double R)
         printf("fast vs direct: %d fibers / %ld wall nodes do not fit this build\n", n, wall_nodes);
         return;
     }
-    printf("\n[run] summation = fast vs direct: %d fibers x 32, wall %d nodes, implicit, %d steps each\n",
-           n, (int)geom.n, steps);
-    summation = SKEIN_SUM_DIRECT;
-    if (setup(n, SKEIN_HYDRO_IMPLICIT, R) != 0)
+    printf("\n[run] summation = fast (summation_tol %.0e) vs direct: %d fibers x 32, wall %d nodes, "
+           "implicit, %d steps each\n", tol, n, (int)geom.n, steps);
+    fflush(stdout);
+    if (fast_only) {
+        if (timed_run(SKEIN_SUM_FAST, tol, n, steps, R, x0, xf, &tf, &cf, &itf, &ef, &vf) != 0) {
+            printf("  setup failed\n");
+            return;
+        }
+        printf("  fast only: %.2f s/step, %.2f CPU s/step (%.1f GMRES); peak %.0f MB\n", tf, cf,
+               itf, peak_mb());
         return;
+    }
+    if (timed_run(SKEIN_SUM_DIRECT, 1e-7, n, steps, R, x0, xd, &td, &cd, &id, &ed, &vd) != 0 ||
+        timed_run(SKEIN_SUM_FAST, tol, n, steps, R, x0, xf, &tf, &cf, &itf, &ef, &vf) != 0) {
+        printf("  setup failed\n");
+        return;
+    }
     m = all_nodes(xf);
-    td = run_steps(steps, &id);
-    all_nodes(xd);
-    for (k = 0; k < m; k++)
-        moved = fmax(moved, fabs(xd[k] - xf[k]));
-    summation = SKEIN_SUM_FAST;
-    if (setup(n, SKEIN_HYDRO_IMPLICIT, R) != 0)
-        return;
-    tf = run_steps(steps, &itf);
-    all_nodes(xf);
-    summation = SKEIN_SUM_DIRECT;
-    for (k = 0; k < m; k++)
+    for (k = 0; k < m; k++) {
+        moved = fmax(moved, fabs(xd[k] - x0[k]));
         dmax = fmax(dmax, fabs(xd[k] - xf[k]));
-    printf("  direct %.2f s/step (%.1f GMRES), fast %.2f s/step (%.1f GMRES): %.2fx; peak %.0f MB\n",
-           td, id, tf, itf, td / tf, peak_mb());
-    printf("  max node displacement over the run %.3e; max |fast - direct| node position %.3e\n"
-           "  (relative %.2e; target: >= 5x and agreement to 1e-6)\n",
-           moved, dmax, dmax / moved);
+    }
+    printf("  direct %.2f s/step, %.2f CPU s/step (%.1f GMRES); fast %.2f s/step, %.2f CPU s/step "
+           "(%.1f GMRES): %.2fx in CPU time (%.2fx wall); peak %.0f MB\n",
+           td, cd, id, tf, cf, itf, cd / cf, td / tf, peak_mb());
+    printf("  max node displacement over the run %.3e; max |fast - direct| node position %.3e "
+           "(relative %.2e)\n", moved, dmax, dmax / moved);
+    printf("  energy direct %.12e fast %.12e (relative %.2e); max speed direct %.10e fast %.10e "
+           "(relative %.2e); target: >= 5x and agreement to 1e-6\n",
+           ed, ef, fabs(ef - ed) / fabs(ed), vd, vf, fabs(vf - vd) / vd);
 }
 
 int main(int argc, char **argv)
@@ -183,7 +243,8 @@ int main(int argc, char **argv)
     }
     printf("wall factor storage: %.1f MB (no precompute file)\n",
            skein_wall_factor_bytes(&geom, wsolver.method) / 1048576.0);
-    fast_vs_direct(argc > 4 ? atoi(argv[4]) : 2000, 6000, steps, R);
+    fast_vs_direct(argc > 4 ? atoi(argv[4]) : 2000, 6000, steps, R,
+                   argc > 5 ? atof(argv[5]) : 1e-7);
     skein_port_shutdown();
     return 0;
 }
