@@ -11,9 +11,12 @@
  * Trees: k-d trees split at the median along the longest side of each cluster's tight
  * bounding box, built serially and deterministically on every call (sources into clusters
  * of <= leaf points, targets into batches of <= batch points).
- * Threads: the proxy charges are computed in parallel over clusters and the targets in
- * parallel over batches; each value is one sequential sum fixed by the tree, so results are
- * bit-identical for any thread count.
+ * Passes: upward (each source interpolated once, into its lowest cluster with proxies; a
+ * parent's charges from its children's proxies by exact tensor-product transfers), the dual
+ * traversal, downward (the transpose transfers; each target interpolated once).
+ * Threads: the upward and downward passes run one tree level at a time in parallel over its
+ * clusters, the traversal in parallel over target nodes; each value is one sequential sum
+ * fixed by the tree, so results are bit-identical for any thread count.
  * Memory: none of its own; the caller passes `mem` of at least skein_tree_bytes(nt, ns, p)
  * bytes (aligned for double), or SKEIN_TREE_BYTES_MAX(nt, ns) for any parameters derived by
  * skein_tree_params_from_tol (a compile-time bound for static storage).
@@ -47,10 +50,11 @@ size_t skein_tree_bytes(size_t nt, size_t ns, const skein_tree_params *p);
 /* Compile-time bound on skein_tree_bytes for every p from skein_tree_params_from_tol
  * (leaf and batch >= 64 there): per source 10 doubles (index, coordinates, data) and at most
  * 3 proxy points of 15 doubles (the median split keeps the clusters with more points than
- * proxies below 3 ns proxies in all), per target 10 doubles, 16 per tree node. */
+ * proxies below 3 ns proxies in all), per target 10 doubles and at most 3 blocks of 6, per
+ * tree node 17 words and 2 list entries (leaves of 33..64 points: at most n / 16 + 8 nodes). */
 #define SKEIN_TREE_BYTES_MAX(nt, ns)                                                       \
     (sizeof(double) * ((size_t)(ns) * 55 + (size_t)(nt) * 28 +                          \
-                       ((size_t)(ns) / 16 + (size_t)(nt) / 16 + 8) * 17 + 64))
+                       ((size_t)(ns) / 16 + (size_t)(nt) / 16 + 8) * 20 + 64))
 
 /* Treecode Stokeslet sum (skein_stokeslet_sum's arguments, plus p and the memory). */
 skein_status skein_tree_stokeslet_sum(const skein_tree_params *p, void *mem, size_t bytes,

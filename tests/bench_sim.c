@@ -9,7 +9,8 @@
  * Times: wall seconds per step and process CPU seconds per step (all threads; the ratio that
  * stays honest on a shared machine).
  * usage: bench_sim [max_fibers] [steps] [threads] [fast-case fibers (0: skip; negative: the
- * fast run alone, for sizes where the direct step would take too long)] [summation_tol] */
+ * fast run alone, for sizes where the direct step would take too long, in a sphere grown to
+ * keep the areal density of 2000 fibers at R = 5)] [summation_tol] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <math.h>
@@ -168,8 +169,9 @@ static void fast_vs_direct(int n, long wall_nodes, int steps, double R, double t
         printf("fast vs direct: %d fibers / %ld wall nodes do not fit this build\n", n, wall_nodes);
         return;
     }
-    printf("\n[run] summation = fast (summation_tol %.0e) vs direct: %d fibers x 32, wall %d nodes, "
-           "implicit, %d steps each\n", tol, n, (int)geom.n, steps);
+    printf("\n[run] summation = fast (summation_tol %.0e)%s: %d fibers x 32, sphere R = %.2f, wall "
+           "%d nodes, implicit, %d steps each\n", tol, fast_only ? "" : " vs direct", n, R,
+           (int)geom.n, steps);
     fflush(stdout);
     if (fast_only) {
         if (timed_run(SKEIN_SUM_FAST, tol, n, steps, R, x0, xf, &tf, &cf, &itf, &ef, &vf) != 0) {
@@ -243,8 +245,15 @@ int main(int argc, char **argv)
     }
     printf("wall factor storage: %.1f MB (no precompute file)\n",
            skein_wall_factor_bytes(&geom, wsolver.method) / 1048576.0);
-    fast_vs_direct(argc > 4 ? atoi(argv[4]) : 2000, 6000, steps, R,
-                   argc > 5 ? atof(argv[5]) : 1e-7);
+    {
+        /* fast alone (negative count): the sphere and wall grown with the fibers so that the
+           areal density stays that of 2000 fibers at R = 5 with 6000 wall nodes */
+        int nf = argc > 4 ? atoi(argv[4]) : 2000;
+        double scale = nf < 0 ? -nf / 2000.0 : 1.0, wn = 6000.0 * scale;
+        if (wn > SKEIN_MAX_WALL_NODES)
+            wn = SKEIN_MAX_WALL_NODES;
+        fast_vs_direct(nf, (long)wn, steps, R * sqrt(scale), argc > 5 ? atof(argv[5]) : 1e-7);
+    }
     skein_port_shutdown();
     return 0;
 }

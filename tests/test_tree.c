@@ -208,6 +208,20 @@ static void sizes_and_errors(void **state)
         SKEIN_ASSERT_OK(skein_tree_params_from_tol(tols[k], &q));
         assert_true(skein_tree_bytes(NT, N, &q) <= SKEIN_TREE_BYTES_MAX(NT, N));
     }
+    /* the compile-time bound at every degree the tolerance can pick, for sizes just above
+       a leaf size times a power of two (the most nodes and proxies per point) */
+    for (k = 1; k <= 14; k++) {
+        static const size_t sizes[7] = {1, 65, 130, 1001, 4161, 66560, 320001};
+        skein_tree_params q;
+        int j;
+        SKEIN_ASSERT_OK(skein_tree_params_from_tol(pow(10.0, -k), &q));
+        for (j = 0; j < 7; j++) {
+            const size_t n = sizes[j];
+            assert_true(skein_tree_bytes(n, n, &q) <= SKEIN_TREE_BYTES_MAX(n, n));
+            assert_true(skein_tree_bytes(n, 7, &q) <= SKEIN_TREE_BYTES_MAX(n, 7));
+            assert_true(skein_tree_bytes(7, n, &q) <= SKEIN_TREE_BYTES_MAX(7, n));
+        }
+    }
     assert_int_equal(skein_tree_stokeslet_sum(&p, mem, need - 1, NT, tx, ty, tz, N, sx, sy, sz,
                                               fx, fy, fz, 1.0, ux, uy, uz),
                      SKEIN_ERR_LIMIT);
