@@ -354,10 +354,11 @@ static void transfer(double s[3][P1MAX], double w[3][P1MAX], double x[3][P1MAX],
             lagrange(s[d], w[d], p1, x[d][i], A[d] + i * p1);
 }
 
-/* out[i0 i1 i2] += sum_j A0[j0][i0] A1[j1][i1] A2[j2][i2] in[j0 j1 j2] with M[d] given as
- * M[d][j * p1 + i] (trans = 1: the transposed tensor product, M[d][i * p1 + j]); three
- * passes of p1^4 each, x slowest. Every loop innermost is elementwise over a contiguous
- * row, every sum runs in increasing j. */
+/* out[i0 i1 i2] += sum_j W0(j0, i0) W1(j1, i1) W2(j2, i2) in[j0 j1 j2] on p1^3 grids (x
+ * slowest), W_d(j, i) = A[d][j * p1 + i] (trans = 0: upward, input = child grid) or
+ * A[d][i * p1 + j] (trans = 1: downward, input = parent grid): the weight of input index j on
+ * output index i. Three passes of p1^4 each; every innermost loop is elementwise over a
+ * contiguous row and every sum runs in increasing j. */
 static void tensor_apply(double A[3][P1MAX * P1MAX], int trans, int p1, const double *in,
                          double *out)
 {
