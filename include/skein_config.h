@@ -229,6 +229,15 @@
 #define SKEIN_WALL_NEAR_SPACINGS 4
 #endif
 
+/* Chebyshev points per fiber of the fiber-clustered Blake image sum
+ * (skein_wall_image_velocity_fibers): the images of a fiber far from a target fiber act
+ * through this many proxy images, and their field is sampled at this many points along the
+ * target fiber. Range 2..32. Default 8 (one AVX-512 vector of targets; accuracy in
+ * docs/validation.md, near-wall section). */
+#ifndef SKEIN_WALL_IMAGE_PROXIES
+#define SKEIN_WALL_IMAGE_PROXIES 8
+#endif
+
 /* Maximum samples of a surface-of-revolution profile ([periphery] profile). Range 4..65536.
  * Default 1024. Changes struct layout. */
 #ifndef SKEIN_WALL_MAX_PROFILE
@@ -374,6 +383,9 @@
 #endif
 #if SKEIN_WALL_UPSAMPLE < 1 || SKEIN_WALL_UPSAMPLE > 8
 #error "skein: SKEIN_WALL_UPSAMPLE must be in 1..8"
+#endif
+#if SKEIN_WALL_IMAGE_PROXIES < 2 || SKEIN_WALL_IMAGE_PROXIES > 32
+#error "skein: SKEIN_WALL_IMAGE_PROXIES must be in 2..32"
 #endif
 #if SKEIN_WALL_NEAR_SPACINGS < 0 || SKEIN_WALL_NEAR_SPACINGS > 64
 #error "skein: SKEIN_WALL_NEAR_SPACINGS must be in 0..64"

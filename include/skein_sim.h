@@ -127,6 +127,7 @@ typedef struct skein_sim_near {
     skein_wall_fine work, flow;
     size_t nimg, flow_nimg;
     skein_wall_image img[SKEIN_SIM_SOURCES], flow_img[SKEIN_SIM_SOURCES];
+    skein_wall_fiber_proxies proxies; /* scratch of the image sum at the fiber nodes */
 } skein_sim_near;
 
 typedef struct skein_sim {

@@ -327,6 +327,32 @@ skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, d
                                        size_t nt, const double *tx, const double *ty,
                                        const double *tz, double *ux, double *uy, double *uz);
 
+/* The same sum when the images are the nodes of nfib fibers of n nodes each, in fiber order
+ * (img[i n + j] = node j of fiber i, ni = nfib n: every node imaged, as skein_wall_images
+ * gives for a bed below SKEIN_WALL_IMAGE_FULL h), and the targets are those nodes:
+ * u[k] += the field of every image at img[k].x. tn[0..n) are the nodes' parameters along
+ * a fiber (increasing in [-1, 1]; the fiber is the degree n-1 polynomial through its nodes).
+ * A fiber pair whose node bounding balls (centre c, radius r) satisfy
+ * |c_a - c_b| theta >= r_a + r_b with theta = 0.7 is far: the images of fiber b act through
+ * SKEIN_WALL_IMAGE_PROXIES proxy images at Chebyshev points of its curve (forces = the
+ * Lagrange transfer of its forces), and their field is evaluated at as many Chebyshev points
+ * of fiber a and interpolated to its nodes; near pairs are summed directly. Each target's
+ * sum runs over the source fibers in index order: bit-identical for any thread count.
+ * px: caller scratch (nfib <= SKEIN_MAX_FIBERS). g locates the proxies' feet. SKEIN_ERR_ARG
+ * for NULL, mu <= 0, ni != nfib n, nfib > SKEIN_MAX_FIBERS or n <= SKEIN_WALL_IMAGE_PROXIES
+ * or n > SKEIN_FIBER_NODES (use skein_wall_image_velocity then). */
+typedef struct skein_wall_fiber_proxies {
+    skein_wall_image img[SKEIN_MAX_FIBERS * SKEIN_WALL_IMAGE_PROXIES];
+    double ball[4 * SKEIN_MAX_FIBERS]; /* centre and radius of each fiber's nodes */
+    int ok[SKEIN_MAX_FIBERS];          /* 0: a proxy fell outside the wall, always near */
+} skein_wall_fiber_proxies;
+
+skein_status skein_wall_image_velocity_fibers(const skein_wall_geom *g, size_t nfib, int n,
+                                              const double *tn, size_t ni,
+                                              const skein_wall_image *img, double mu,
+                                              skein_wall_fiber_proxies *px, double *ux,
+                                              double *uy, double *uz);
+
 /* The wall's response to ns Stokeslets (positions sx.., forces fx.., viscosity mu > 0) plus
  * optional extra wall data u_other (uox.., length n, may be NULL), accurate near the wall:
  * each Stokeslet within SKEIN_WALL_NEAR_SPACINGS wall spacings of the wall gets its Blake

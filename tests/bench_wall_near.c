@@ -9,7 +9,8 @@
  * Then the cost of both paths for 800 fibers x 32 nodes in R = 5 (2000 wall nodes, the
  * coupled-solver benchmark's geometry) next to one fiber-fiber Stokeslet sum, the part of a
  * GMRES iteration that does not change.
- * usage: bench_wall_near [threads [grid index 0..2: accuracy on that grid only]] */
+ * usage: bench_wall_near [threads [0..2: accuracy on that grid only | 3: cost only |
+ *                                 4: cost without the coupled steps | 5: one near-wall step]] */
 #include <stdio.h>
 #include <stdlib.h>
 #include <math.h>
@@ -17,6 +18,7 @@
 #include "skein.h"
 #include "skein_anchor.h"
 #include "skein_port.h"
+#include "skein_sim.h"
 
 #define NMAX (800 * 32)
 
@@ -30,7 +32,15 @@ static skein_wall_image img[NMAX];
 static double sx[NMAX], sy[NMAX], sz[NMAX], fx[NMAX], fy[NMAX], fz[NMAX];
 static double ux[NMAX], uy[NMAX], uz[NMAX], rx[NMAX], ry[NMAX], rz[NMAX];
 static double vx[NMAX], vy[NMAX], vz[NMAX];
+static double wx[NMAX], wy[NMAX], wz[NMAX], cx_[NMAX], cy_[NMAX], cz_[NMAX];
+static skein_wall_fiber_proxies proxies;
+static int bed_nf, bed_nn; /* the last bed() */
 static double qx[SKEIN_MAX_WALL_NODES], qy[SKEIN_MAX_WALL_NODES], qz[SKEIN_MAX_WALL_NODES];
+
+static skein_sim sim;
+static skein_sim_work swork;
+static skein_sim_near snear;
+static double an[3 * 800], dr[3 * 800];
 
 /* CPU seconds of the process (all threads): the machine is shared, so wall-clock ratios
  * between the paths mean little; run with 1 thread for per-path work. */
@@ -43,6 +53,8 @@ static int bed(double R, int nf, int nn)
     skein_surface surf;
     unsigned long s = 12345;
     int i, j, k = 0;
+    bed_nf = nf;
+    bed_nn = nn;
     if (skein_surface_ellipsoid(&surf, R, R, R) != SKEIN_OK ||
         skein_anchor_fibonacci(&surf, (size_t)nf, 0.0, &anchors, &awork) != SKEIN_OK)
         return -1;
@@ -96,8 +108,10 @@ static skein_status plain(size_t N, double *ox, double *oy, double *oz)
     return st;
 }
 
-/* seconds of the last near(): response (images, solve, fine density), fine sums, images */
-static double t_resp, t_sum, t_img;
+/* seconds of the last near(): response (images, solve, fine density), fine sums, images
+ * (every image at every node), the same images clustered by fiber; and the largest
+ * difference of the clustered image sum from the full one over max |full| */
+static double t_resp, t_sum, t_img, t_imgf, e_imgf;
 static size_t n_img; /* images of the last near() */
 
 static skein_status near(size_t N, double *ox, double *oy, double *oz)
@@ -115,9 +129,34 @@ static skein_status near(size_t N, double *ox, double *oy, double *oz)
         st = skein_wall_velocity_near(&geom, &fine, qx, qy, qz, N, sx, sy, sz, ox, oy, oz);
     t_sum = now() - t0;
     t0 = now();
+    zero(N, wx, wy, wz);
     if (st == SKEIN_OK)
-        st = skein_wall_image_velocity(ni, img, 1.0, N, sx, sy, sz, ox, oy, oz);
+        st = skein_wall_image_velocity(ni, img, 1.0, N, sx, sy, sz, wx, wy, wz);
     t_img = now() - t0;
+    e_imgf = -1.0;
+    if (st == SKEIN_OK && ni == N) { /* clustered: the fibers of bed(), Lobatto nodes */
+        double tn[64], m = 0.0, e = 0.0;
+        size_t k;
+        int j;
+        for (j = 0; j < bed_nn; j++)
+            tn[j] = -cos(3.14159265358979 * j / (bed_nn - 1));
+        zero(N, cx_, cy_, cz_);
+        t0 = now();
+        st = skein_wall_image_velocity_fibers(&geom, (size_t)bed_nf, bed_nn, tn, ni, img, 1.0,
+                                              &proxies, cx_, cy_, cz_);
+        t_imgf = now() - t0;
+        for (k = 0; k < N; k++) {
+            double dx = cx_[k] - wx[k], dy = cy_[k] - wy[k], dz = cz_[k] - wz[k];
+            m = fmax(m, sqrt(wx[k] * wx[k] + wy[k] * wy[k] + wz[k] * wz[k]));
+            e = fmax(e, sqrt(dx * dx + dy * dy + dz * dz));
+        }
+        e_imgf = e / m;
+    }
+    for (ni = 0; ni < N; ni++) {
+        ox[ni] += wx[ni];
+        oy[ni] += wy[ni];
+        oz[ni] += wz[ni];
+    }
     return st;
 }
 
@@ -140,13 +179,61 @@ static void errors(size_t N, int nn, const double *ax, const double *ay, const d
     *base = eb / m;
 }
 
+/* CPU seconds of one implicit coupled step (GMRES tolerance 1e-8, fixed dt, direct sums) of
+ * 800 fibers x 32 nodes in the sphere of the cost section (anchors of bed()), plain or
+ * near-wall, after one warm-up step; the GMRES iterations of that step in *iters. */
+static double coupled_step(int near_wall, int *iters)
+{
+    skein_sim_def def;
+    double t0;
+    int i;
+    skein_sim_def_default(&def);
+    def.params.fiber.nodes = 32;
+    def.params.fiber.motor_force = 0.05;
+    def.params.gmres_tol = 1e-8;
+    def.params.stepper.adaptive = 0;
+    def.params.time_tol = 0.0;
+    def.params.summation = SKEIN_SUM_DIRECT;
+    def.count = 800;
+    for (i = 0; i < 800; i++) {
+        an[3 * i] = anchors.x[i];
+        an[3 * i + 1] = anchors.y[i];
+        an[3 * i + 2] = anchors.z[i];
+        dr[3 * i] = anchors.nx[i];
+        dr[3 * i + 1] = anchors.ny[i];
+        dr[3 * i + 2] = anchors.nz[i];
+    }
+    def.anchors = an;
+    def.dirs = dr;
+    def.wall = &geom;
+    def.wsolver = &solver;
+    if (skein_sim_init(&sim, &swork, &def) != SKEIN_OK)
+        return -1.0;
+    for (i = 0; i < 800; i++) {
+        double e[3] = {cos(1.3 * i), sin(1.3 * i), cos(0.7 * i)};
+        skein_fiber_add_mode(&sim.set.fiber[i], &sim.set.disc, 1, 0.01, e);
+    }
+    if ((near_wall ? skein_sim_set_near_wall(&sim, &swork, &snear)
+                   : skein_sim_refresh_flow(&sim, &swork)) != SKEIN_OK ||
+        skein_sim_step(&sim, &swork, 1e9, 0) != SKEIN_OK)
+        return -1.0;
+    t0 = now();
+    if (skein_sim_step(&sim, &swork, 1e9, 0) != SKEIN_OK)
+        return -1.0;
+    *iters = sim.gmres_iters;
+    return now() - t0;
+}
+
 int main(int argc, char **argv)
 {
     const double R = 3.0;
     const int nf = 400, nn = 16;
     const size_t N = (size_t)nf * nn;
     double e_plain, b_plain, e_near, b_near, t0, tp, tn, tff;
+    int only = argc > 2 ? atoi(argv[2]) : -1; /* 0..2: accuracy on that grid only; 3: cost only */
     skein_port_set_threads(argc > 1 ? atoi(argv[1]) : 0);
+    if (only >= 3)
+        goto cost;
     if (bed(R, nf, nn) != 0 || wall(1.04 * R, 6272) != 0 || near(N, rx, ry, rz) != SKEIN_OK) {
         fprintf(stderr, "bench_wall_near: reference failed\n");
         return 1;
@@ -158,7 +245,7 @@ int main(int argc, char **argv)
            "near all", "near base");
     {
         static const long grids[3] = {600, 1200, 2400};
-        int g, only = argc > 2 ? atoi(argv[2]) : -1; /* [grid index]: that grid, no timing */
+        int g;
         for (g = 0; g < 3; g++) {
             if (only >= 0 && g != only)
                 continue;
@@ -169,15 +256,21 @@ int main(int argc, char **argv)
             }
             errors(N, nn, ux, uy, uz, &e_plain, &b_plain);
             errors(N, nn, vx, vy, vz, &e_near, &b_near);
-            printf("%8zu %8.3f %10.2f %14.2e %14.2e %14.2e %14.2e\n", geom.n, geom.spacing,
-                   0.04 * R / geom.spacing, e_plain, b_plain, e_near, b_near);
+            printf("%8zu %8.3f %10.2f %14.2e %14.2e %14.2e %14.2e   (images clustered by fiber: "
+                   "%.2e of max |images|)\n", geom.n, geom.spacing,
+                   0.04 * R / geom.spacing, e_plain, b_plain, e_near, b_near, e_imgf);
         }
     }
-    if (argc > 2)
+    if (only >= 0 && only < 3)
         return 0;
-    /* cost at 800 x 32 in R = 5 */
+cost: /* at 800 x 32 in R = 5 */
     if (bed(5.0, 800, 32) != 0 || wall(5.2, 2000) != 0)
         return 1;
+    if (only == 5) { /* one near-wall coupled step (for profiling) */
+        int it = 0;
+        printf("near-wall coupled step %.3f s\n", coupled_step(1, &it));
+        return 0;
+    }
     t0 = now();
     plain(NMAX, ux, uy, uz);
     tp = now() - t0;
@@ -195,6 +288,18 @@ int main(int argc, char **argv)
            "%.3f s, wall sums with target patches %.3f s, Blake images at the targets %.3f s\n",
            t_resp, t_sum, t_img);
     printf("imaged point forces: %zu of %d\n", n_img, NMAX);
+    printf("Blake images clustered by fiber (%d proxies): %.3f s against %.3f s (%.1fx), "
+           "max difference %.2e of max |images|\n", SKEIN_WALL_IMAGE_PROXIES, t_imgf, t_img,
+           t_img / t_imgf, e_imgf);
+    if (only == 4) /* cost without the coupled steps */
+        return 0;
+    {
+        int ip = 0, in = 0;
+        double sp = coupled_step(0, &ip), sn = coupled_step(1, &in);
+        printf("one implicit coupled step, 800 x 32, 2000-node wall (CPU s, direct sums, "
+               "GMRES 1e-8): plain %.3f s (%d GMRES), near-wall %.3f s (%d GMRES): "
+               "near / plain = %.2f\n", sp, ip, sn, in, sn / sp);
+    }
     skein_port_shutdown();
     return 0;
 }

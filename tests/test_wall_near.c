@@ -8,7 +8,8 @@
  *  - no slip just inside the wall (0.995 R), centred and off-centre forces, with the order;
  *  - near-wall targets on a spheroid, an egg (surface of revolution) and a triaxial
  *    ellipsoid, from exterior-Stokeslet exact solutions, and point forces near their walls
- *    against the same method on a much finer wall.
+ *    against the same method on a much finer wall;
+ *  - the Blake image sum clustered by fiber against the full sum.
  * Measured numbers are printed and recorded in docs/validation.md (near-wall section). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -578,6 +579,85 @@ static void point_force_near_other_shapes(void **state)
     }
 }
 
+/* The image sum clustered by fiber (skein_wall_image_velocity_fibers) against the full sum
+ * of skein_wall_image_velocity: a bed of 300 curved fibers x 16 nodes (first-kind Chebyshev
+ * parameters, as the fiber discretisation) on the demo's sphere, every node imaged; and the
+ * same bits on 1 and 2 threads. */
+#define CL_NF 300
+#define CL_N 16
+static skein_wall_image cl_img[CL_NF * CL_N];
+static skein_wall_fiber_proxies cl_px;
+static double cl_u[3][CL_NF * CL_N], cl_v[3][CL_NF * CL_N], cl_w[3][CL_NF * CL_N];
+static double cl_t[3][CL_NF * CL_N];
+
+static void images_clustered_by_fiber(void **state)
+{
+    const double R = 3.0, ga = PI * (3.0 - sqrt(5.0));
+    double tn[CL_N], m = 0.0, e = 0.0;
+    size_t k, N = (size_t)CL_NF * CL_N, ni = 0;
+    int i, j, a;
+    (void)state;
+    sphere_grid(1.04 * R, 1200);
+    for (j = 0; j < CL_N; j++)
+        tn[j] = -cos(PI * (j + 0.5) / CL_N);
+    for (i = 0; i < CL_NF; i++) {
+        /* Fibonacci anchor, a bend of 0.3 L toward a tangent that turns with i */
+        double z = 1.0 - (2.0 * i + 1.0) / CL_NF, r = sqrt(1.0 - z * z), ph = ga * i;
+        double n0[3] = {r * cos(ph), r * sin(ph), z}, t0[3] = {-sin(ph), cos(ph), 0.0};
+        double c = cos(0.7 * i), sn = sin(0.7 * i), b0[3], tv[3];
+        b0[0] = n0[1] * t0[2] - n0[2] * t0[1];
+        b0[1] = n0[2] * t0[0] - n0[0] * t0[2];
+        b0[2] = n0[0] * t0[1] - n0[1] * t0[0];
+        for (a = 0; a < 3; a++)
+            tv[a] = c * t0[a] + sn * b0[a];
+        for (j = 0; j < CL_N; j++) {
+            double sj = 0.5 * (1.0 + tn[j]), x[3], f[3];
+            k = (size_t)i * CL_N + (size_t)j;
+            for (a = 0; a < 3; a++) {
+                x[a] = R * n0[a] - sj * n0[a] + 0.3 * sj * sj * tv[a];
+                f[a] = cos(1.0 + 0.37 * k + a) / CL_N;
+                cl_t[a][k] = x[a];
+            }
+            SKEIN_ASSERT_OK(skein_wall_image_make(&geom, x, f, &cl_img[ni]));
+            ni++;
+        }
+    }
+    memset(cl_u, 0, sizeof cl_u);
+    memset(cl_v, 0, sizeof cl_v);
+    memset(cl_w, 0, sizeof cl_w);
+    SKEIN_ASSERT_OK(skein_wall_image_velocity(ni, cl_img, 1.0, N, cl_t[0], cl_t[1], cl_t[2],
+                                              cl_u[0], cl_u[1], cl_u[2]));
+    SKEIN_ASSERT_OK(skein_wall_image_velocity_fibers(&geom, CL_NF, CL_N, tn, ni, cl_img, 1.0,
+                                                     &cl_px, cl_v[0], cl_v[1], cl_v[2]));
+    skein_port_set_threads(1);
+    SKEIN_ASSERT_OK(skein_wall_image_velocity_fibers(&geom, CL_NF, CL_N, tn, ni, cl_img, 1.0,
+                                                     &cl_px, cl_w[0], cl_w[1], cl_w[2]));
+    skein_port_set_threads(2);
+    assert_memory_equal(cl_v, cl_w, sizeof cl_v);
+    for (k = 0; k < N; k++) {
+        double du[3], uu[3];
+        for (a = 0; a < 3; a++) {
+            du[a] = cl_v[a][k] - cl_u[a][k];
+            uu[a] = cl_u[a][k];
+        }
+        m = fmax(m, norm3(uu));
+        e = fmax(e, norm3(du));
+    }
+    print_message("images clustered by fiber (%d proxies), 300 x 16 curved fibers: max "
+                  "difference %.2e of max |images| %.3e\n", SKEIN_WALL_IMAGE_PROXIES, e / m, m);
+    assert_true(m > 0.0);
+    assert_true(e / m < 1e-6);
+    /* not clustered when n <= proxies, or the count does not match */
+    assert_int_equal(skein_wall_image_velocity_fibers(&geom, CL_NF, SKEIN_WALL_IMAGE_PROXIES, tn,
+                                                      (size_t)CL_NF * SKEIN_WALL_IMAGE_PROXIES,
+                                                      cl_img, 1.0, &cl_px, cl_w[0], cl_w[1],
+                                                      cl_w[2]),
+                     SKEIN_ERR_ARG);
+    assert_int_equal(skein_wall_image_velocity_fibers(&geom, CL_NF, CL_N, tn, ni - 1, cl_img,
+                                                      1.0, &cl_px, cl_w[0], cl_w[1], cl_w[2]),
+                     SKEIN_ERR_ARG);
+}
+
 static int setup_threads(void **state)
 {
     (void)state;
@@ -595,6 +675,7 @@ int main(void)
         cmocka_unit_test(no_slip_just_inside),
         cmocka_unit_test(near_wall_other_shapes),
         cmocka_unit_test(point_force_near_other_shapes),
+        cmocka_unit_test(images_clustered_by_fiber),
     };
     return cmocka_run_group_tests_name("wall_near", tests, setup_threads, 0);
 }

@@ -235,13 +235,27 @@ static skein_status wall_field(const skein_sim *s, const skein_wall_fine *f, siz
     return st;
 }
 
-/* u += the field of the wall response in w at the frozen fiber nodes */
-static skein_status wall_at_nodes(const skein_sim *s, skein_sim_work *w, double *ux, double *uy,
+/* u += the field of the wall response in w at the frozen fiber nodes. Near-wall with every
+ * node imaged: the images are the nodes themselves, summed fiber by fiber (skein_wall.h). */
+static skein_status wall_at_nodes(skein_sim *s, skein_sim_work *w, double *ux, double *uy,
                                   double *uz)
 {
-    size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
-    return wall_field(s, s->near ? &s->near->work : 0, s->near ? s->near->nimg : 0,
-                      s->near ? s->near->img : 0, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy, uz);
+    int n = nodes_of(s), j;
+    size_t N = (size_t)s->set.count * (size_t)n;
+    double tn[SKEIN_FIBER_NODES];
+    skein_status st;
+    if (!s->near || s->near->nimg != N || n <= SKEIN_WALL_IMAGE_PROXIES)
+        return wall_field(s, s->near ? &s->near->work : 0, s->near ? s->near->nimg : 0,
+                          s->near ? s->near->img : 0, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy,
+                          uz);
+    for (j = 0; j < n; j++)
+        tn[j] = 2.0 * s->set.disc.s[j + 1] / s->set.disc.length - 1.0;
+    st = skein_wall_velocity_near(s->wall, &s->near->work, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy,
+                                  uz);
+    if (st == SKEIN_OK)
+        st = skein_wall_image_velocity_fibers(s->wall, (size_t)s->set.count, n, tn, N, s->near->img,
+                                              s->set.params.viscosity, &s->near->proxies, ux, uy, uz);
+    return st;
 }
 
 /* Velocity at the fiber nodes (w->ux..) linear in the weighted forces w->fx..: other

@@ -31,6 +31,15 @@
 #define SKEIN_WALL_KNOWN_OUTER SKEIN_WALL_PATCH_OUTER
 #endif
 
+/* Which imaged forces also keep their known flat-wall density (K above): those below
+ * KNOWN_HEIGHT h. A higher force's density peak is wider than the wall spacing, so the wall
+ * grid's spectral interpolation carries most of it. Measured (bench_wall_near, demo bed at
+ * 1152 nodes vs 6272): every imaged force 5.25e-4, below 2 h 6.39e-4, below 1 h 1.67e-3;
+ * below 2 h the response costs ~0.6x (the known density was its largest part). */
+#ifndef SKEIN_WALL_KNOWN_HEIGHT
+#define SKEIN_WALL_KNOWN_HEIGHT 2.0
+#endif
+
 /* Which point forces carry a Blake image: weight 1 for a height below IMAGE_FULL h above the
  * wall, 0 above IMAGE_NONE h, the C3 window between (skein_wall_images scales the imaged
  * force by it). The split u = S f + w B f + D[q], wall data -(S f + w B f), is exact for any

@@ -37,12 +37,15 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
     const double r1 = SKEIN_WALL_KNOWN_INNER * c->g->spacing;
     const double r2 = SKEIN_WALL_KNOWN_OUTER * c->g->spacing, rr = r2 * r2, ispan = 1.0 / (r2 - r1);
     const double pre = 1.0 / (8.0 * 3.14159265358979323846 * c->mu);
+    const double hmax = SKEIN_WALL_KNOWN_HEIGHT * c->g->spacing;
     double ax[KNOWN_CHUNK], ay[KNOWN_CHUNK], az[KNOWN_CHUNK];
     size_t s;
     (void)worker;
     for (s = 0; s < c->ni; s++) {
         const skein_wall_image *im = &c->img[s];
         skein_wall_blake bl;
+        if (im->h >= hmax)
+            continue;
         nrun = skein_wall_ball_runs(gr, im->foot, r2, ring, m0, cnt);
         skein_wall_blake_init(im, c->mu, &bl);
         for (k = 0; k < nrun; k++) {
