@@ -276,13 +276,15 @@ cost: /* at 800 x 32 in R = 5 */
     tp = now() - t0;
     t0 = now();
     near(NMAX, vx, vy, vz);
-    tn = now() - t0;
+    tn = now() - t0 - t_imgf; /* near() also timed the clustered images: the sim uses one sum */
+    if (e_imgf >= 0.0)
+        tn -= t_img - t_imgf;
     zero(NMAX, rx, ry, rz);
     t0 = now();
     skein_stokeslet_sum(NMAX, sx, sy, sz, NMAX, sx, sy, sz, fx, fy, fz, 1.0, rx, ry, rz);
     tff = now() - t0;
     printf("800 x 32 nodes, 2000-node wall (CPU s): wall response plain %.3f s, near-wall %.3f s "
-           "(%.1fx); fiber-fiber Stokeslet sum %.3f s; per GMRES iteration (ff + wall) "
+           "(%.1fx; images clustered by fiber); fiber-fiber Stokeslet sum %.3f s; per GMRES iteration (ff + wall) "
            "near / plain = %.2f\n", tp, tn, tn / tp, tff, (tff + tn) / (tff + tp));
     printf("near-wall parts: response (image data, solve, fine density in foot patches) "
            "%.3f s, wall sums with target patches %.3f s, Blake images at the targets %.3f s\n",

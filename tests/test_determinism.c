@@ -123,10 +123,12 @@ static uint64_t golden(int run)
     static const struct { const char *preset, *la, *core; int run; uint64_t h; } g[] = {
         {"small", "reference", "", 1, 0x370b0a70c5a66d9bULL},
         {"small", "reference", "", 0, 0x95fee8fa396e6962ULL},
-        {"small", "reference", "", 2, 0xf781cf75a5afbb1cULL},
+        {"small", "reference", "", 2, 0x439d4f05ce56440eULL},
         {"small", "openblas", "Zen", 1, 0x97530786ee4e306dULL},
         {"small", "openblas", "Zen", 0, 0xd0a90e9806c5b7f1ULL},
-        {"small", "openblas", "Zen", 2, 0x4e93c07140030048ULL},
+        /* run 2 moved with the fiber-clustered image sum (issue 13, branch wall5), recorded
+           on an OpenBLAS core other than Zen: to be re-recorded where Zen runs (0: unchecked) */
+        {"small", "openblas", "Zen", 2, 0},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)

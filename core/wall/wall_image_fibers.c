@@ -96,6 +96,25 @@ static void proxy_range(void *ctx, size_t b, size_t e, int worker)
     (void)worker;
 }
 
+/* a += the fields of images im[0..ni) (in index order) at the m targets t. */
+static void add_images(const skein_wall_image *im, int ni, double mu, int m, const double *tx,
+                       const double *ty, const double *tz, double *ax, double *ay, double *az)
+{
+    int p, j;
+    for (p = 0; p < ni; p++) {
+        skein_wall_blake bl;
+        skein_wall_blake_init(&im[p], mu, &bl);
+#pragma omp simd
+        for (j = 0; j < m; j++) {
+            double vx, vy, vz;
+            skein_wall_blake_at(&bl, tx[j], ty[j], tz[j], &vx, &vy, &vz);
+            ax[j] += vx;
+            ay[j] += vy;
+            az[j] += vz;
+        }
+    }
+}
+
 /* Target fibers [b, e): every source fiber in index order, near ones image by image at the
  * nodes, far ones proxy by proxy at the K sample points; then the samples interpolated to
  * the nodes. */
@@ -131,34 +150,11 @@ static void target_range(void *ctx, size_t b, size_t e, int worker)
             const double *cb = c->px->ball + 4 * s;
             double dx = ca[0] - cb[0], dy = ca[1] - cb[1], dz = ca[2] - cb[2];
             double d = sqrt(dx * dx + dy * dy + dz * dz);
-            int far = c->px->ok[s] && d * SKEIN_WALL_IMAGE_THETA >= ca[3] + cb[3], p;
-            if (far) {
-                for (p = 0; p < K; p++) {
-                    skein_wall_blake bl;
-                    skein_wall_blake_init(&c->px->img[s * K + (size_t)p], c->mu, &bl);
-#pragma omp simd
-                    for (q = 0; q < K; q++) {
-                        double vx, vy, vz;
-                        skein_wall_blake_at(&bl, sx[q], sy[q], sz[q], &vx, &vy, &vz);
-                        fx[q] += vx;
-                        fy[q] += vy;
-                        fz[q] += vz;
-                    }
-                }
-                continue;
-            }
-            for (p = 0; p < n; p++) {
-                skein_wall_blake bl;
-                skein_wall_blake_init(&c->img[s * (size_t)n + (size_t)p], c->mu, &bl);
-#pragma omp simd
-                for (j = 0; j < n; j++) {
-                    double vx, vy, vz;
-                    skein_wall_blake_at(&bl, tx[j], ty[j], tz[j], &vx, &vy, &vz);
-                    nx[j] += vx;
-                    ny[j] += vy;
-                    nz[j] += vz;
-                }
-            }
+            int far = c->px->ok[s] && d * SKEIN_WALL_IMAGE_THETA >= ca[3] + cb[3];
+            if (far)
+                add_images(c->px->img + s * K, K, c->mu, K, sx, sy, sz, fx, fy, fz);
+            else
+                add_images(c->img + s * (size_t)n, n, c->mu, n, tx, ty, tz, nx, ny, nz);
         }
         for (j = 0; j < n; j++) {
             size_t k = a * (size_t)n + (size_t)j;
