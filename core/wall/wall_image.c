@@ -197,6 +197,25 @@ void skein_wall_blake_add(const skein_wall_image *im, double mu, const double t[
     u[2] += vz;
 }
 
+void skein_wall_images_add(const skein_wall_image *im, size_t ni, double mu, size_t m,
+                           const double *tx, const double *ty, const double *tz, double *ax,
+                           double *ay, double *az)
+{
+    size_t p, j;
+    for (p = 0; p < ni; p++) {
+        skein_wall_blake bl;
+        skein_wall_blake_init(&im[p], mu, &bl);
+#pragma omp simd
+        for (j = 0; j < m; j++) {
+            double vx, vy, vz;
+            skein_wall_blake_at(&bl, tx[j], ty[j], tz[j], &vx, &vy, &vz);
+            ax[j] += vx;
+            ay[j] += vy;
+            az[j] += vz;
+        }
+    }
+}
+
 typedef struct image_ctx {
     size_t ni;
     const skein_wall_image *img;
@@ -215,25 +234,14 @@ static void image_range(void *ctx, size_t b, size_t e, int worker)
 {
     const image_ctx *c = (const image_ctx *)ctx;
     double ax[IMAGE_BLOCK], ay[IMAGE_BLOCK], az[IMAGE_BLOCK];
-    size_t j0, s;
+    size_t j0;
     (void)worker;
     for (j0 = b; j0 < e; j0 += IMAGE_BLOCK) {
         size_t m = e - j0 < IMAGE_BLOCK ? e - j0 : IMAGE_BLOCK, j;
         const double *tx = c->tx + j0, *ty = c->ty + j0, *tz = c->tz + j0;
         for (j = 0; j < m; j++)
             ax[j] = ay[j] = az[j] = 0.0;
-        for (s = 0; s < c->ni; s++) {
-            skein_wall_blake bl;
-            skein_wall_blake_init(&c->img[s], c->mu, &bl);
-#pragma omp simd
-            for (j = 0; j < m; j++) {
-                double vx, vy, vz;
-                skein_wall_blake_at(&bl, tx[j], ty[j], tz[j], &vx, &vy, &vz);
-                ax[j] += vx;
-                ay[j] += vy;
-                az[j] += vz;
-            }
-        }
+        skein_wall_images_add(c->img, c->ni, c->mu, m, tx, ty, tz, ax, ay, az);
         for (j = 0; j < m; j++) {
             c->ux[j0 + j] += ax[j];
             c->uy[j0 + j] += ay[j];

@@ -96,25 +96,6 @@ static void proxy_range(void *ctx, size_t b, size_t e, int worker)
     (void)worker;
 }
 
-/* a += the fields of images im[0..ni) (in index order) at the m targets t. */
-static void add_images(const skein_wall_image *im, int ni, double mu, int m, const double *tx,
-                       const double *ty, const double *tz, double *ax, double *ay, double *az)
-{
-    int p, j;
-    for (p = 0; p < ni; p++) {
-        skein_wall_blake bl;
-        skein_wall_blake_init(&im[p], mu, &bl);
-#pragma omp simd
-        for (j = 0; j < m; j++) {
-            double vx, vy, vz;
-            skein_wall_blake_at(&bl, tx[j], ty[j], tz[j], &vx, &vy, &vz);
-            ax[j] += vx;
-            ay[j] += vy;
-            az[j] += vz;
-        }
-    }
-}
-
 /* Target fibers [b, e): every source fiber in index order, near ones image by image at the
  * nodes, far ones proxy by proxy at the K sample points; then the samples interpolated to
  * the nodes. */
@@ -152,9 +133,10 @@ static void target_range(void *ctx, size_t b, size_t e, int worker)
             double d = sqrt(dx * dx + dy * dy + dz * dz);
             int far = c->px->ok[s] && d * SKEIN_WALL_IMAGE_THETA >= ca[3] + cb[3];
             if (far)
-                add_images(c->px->img + s * K, K, c->mu, K, sx, sy, sz, fx, fy, fz);
+                skein_wall_images_add(c->px->img + s * K, K, c->mu, K, sx, sy, sz, fx, fy, fz);
             else
-                add_images(c->img + s * (size_t)n, n, c->mu, n, tx, ty, tz, nx, ny, nz);
+                skein_wall_images_add(c->img + s * (size_t)n, (size_t)n, c->mu, (size_t)n, tx,
+                                      ty, tz, nx, ny, nz);
         }
         for (j = 0; j < n; j++) {
             size_t k = a * (size_t)n + (size_t)j;

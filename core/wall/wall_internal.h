@@ -99,6 +99,12 @@ typedef struct skein_wall_blake {
 
 void skein_wall_blake_init(const skein_wall_image *im, double mu, skein_wall_blake *b);
 
+/* a += the Blake fields of images im[0..ni) (in index order) at the m targets t; the target
+ * loop is vectorised (wall_image.c). */
+void skein_wall_images_add(const skein_wall_image *im, size_t ni, double mu, size_t m,
+                           const double *tx, const double *ty, const double *tz, double *ax,
+                           double *ay, double *az);
+
 /* The Blake image field of b at (tx, ty, tz), written to u (not added); inlined into the
  * callers' simd loops. */
 static inline void skein_wall_blake_at(const skein_wall_blake *b, double tx, double ty,
