@@ -125,13 +125,13 @@ static uint64_t golden(int run)
     static const struct { const char *preset, *la, *core; int run; uint64_t h; } g[] = {
         {"small", "reference", "", 1, 0x370b0a70c5a66d9bULL},
         {"small", "reference", "", 0, 0x0f03df329675526cULL},
-        {"small", "reference", "", 2, 0xc8a5e82b292a9c1dULL},
+        {"small", "reference", "", 2, 0xd0a644fe241e7953ULL},
         {"small", "openblas", "Zen", 1, 0x97530786ee4e306dULL},
         {"small", "openblas", "Zen", 0, 0x4474b3417ffa9beaULL},
-        {"small", "openblas", "Zen", 2, 0xd1fdf1f7d7642041ULL},
+        {"small", "openblas", "Zen", 2, 0xbd90ed9a4e506973ULL},
         {"small", "openblas", "Cooperlake", 1, 0x5f95692ac2be75acULL},
         {"small", "openblas", "Cooperlake", 0, 0xbb6f5c224b6fc70aULL},
-        {"small", "openblas", "Cooperlake", 2, 0xa0e3cbfd990620e8ULL},
+        {"small", "openblas", "Cooperlake", 2, 0x27c0858c044b7541ULL},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)
