@@ -98,6 +98,7 @@ typedef struct skein_cfg_output {
     int frames;
     long flow_slices;     /* planes of flow samples per frame (0 = none) */
     long flow_resolution; /* samples per side of each plane */
+    long meridian;        /* carpet: meridian grid points along x (0 = no meridian output) */
     int vtk_binary;
 } skein_cfg_output;
 

@@ -18,6 +18,7 @@
 #include "skein_tools.h"
 #include "fileio.h"
 #include "vtk.h"
+#include "carpet_meridian.h"
 
 typedef struct carpet_model {
     skein_carpet *c;
@@ -27,6 +28,7 @@ typedef struct carpet_model {
     double dt;
     int vtk_binary;
     long flow_slices, flow_res;
+    long meridian; /* meridian grid points along x (0 none) */
     double defect[2][3];
     char header[512];
 } carpet_model;
@@ -187,6 +189,12 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
     m->vtk_binary = cfg->output.vtk_binary;
     m->flow_slices = cfg->output.flow_slices > 3 ? 3 : cfg->output.flow_slices;
     m->flow_res = cfg->output.flow_resolution > 1 ? cfg->output.flow_resolution : 32;
+    m->meridian = cfg->output.meridian;
+    if (m->meridian > 0 && m->c->par.axes[1] != m->c->par.axes[2]) {
+        snprintf(err, errlen, "%s: [output] meridian needs a cell of revolution about x (semi-axes b = c)", cfg->path);
+        cm_destroy(m);
+        return 2;
+    }
     snprintf(m->header, sizeof m->header, "kinetic_energy,%s,rigid_fraction,mean_tilt,fixed_point_iters,defect1_x,defect1_y,"
              "defect1_z,defect2_x,defect2_y,defect2_z,nucleus_fx,nucleus_fy,nucleus_fz,nucleus_tx,nucleus_ty,"
              "nucleus_tz", SKEIN_SERIES_FLOW);
@@ -464,6 +472,9 @@ static int cm_frame(void *self, const char *frames_dir, long index, char *err, s
             skein_vtk_write(path, &poly, m->vtk_binary, err, errlen) != 0)
             goto done;
     }
+    if (m->meridian > 0 &&
+        skein_tool_carpet_meridian_write(c, m->meridian, frames_dir, index, m->vtk_binary, err, errlen) != 0)
+        goto done;
     if (m->flow_slices > 0) {
         if (frame_path(path, sizeof path, frames_dir, "flow", index, err, errlen) != 0 ||
             write_flow(m, path, err, errlen) != 0)
