@@ -1,7 +1,8 @@
 #!/bin/sh
 # skein run with [carpet]: a tiny sphere with a nucleus runs, series.csv has the carpet
 # columns and a step-0 row, the swirl_z start turns the fluid about +z, frames are written,
-# a resume continues (bit-exact with the chi fixed point), and bad carpet input exits 2 with a message naming the file.
+# a resume continues (bit-exact with the chi fixed point), bad carpet input exits 2 with a message naming the file,
+# and the meridian output finds no cell in a rigid swirl and two once the bed tilts.
 set -u
 S=${SKEIN:?SKEIN must name the skein driver}
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
@@ -86,4 +87,22 @@ sed 's/t_final = 0.2/t_final = 0.3/' "$d/bie.ini" > "$d/bie2.ini"
 cmp -s "$d/bs/series.csv" "$d/bo/series.csv" || { diff "$d/bs/series.csv" "$d/bo/series.csv" | head -5; fail "bie: resumed series differs"; }
 oz=$(sed -n 2p "$d/bo/series.csv" | cut -d, -f7)
 awk -v v="$oz" 'BEGIN { exit !(v > 0) }' || fail "bie: swirl_z should turn the fluid about +z (omega_z = $oz)"
+# [output] meridian: a swirl about the long axis x starts as a pure rotation (no meridional
+# flow: no cell); the restoring torque tilts the bed toward the normal and drives a meridional
+# flow of two counter-rotating cells, one on each side of the equator, with psi ~ 0 at the wall
+sed -e 's/initial = swirl_z/initial = swirl_x/' -e 's/flow_slices = 1/flow_slices = 0\nmeridian = 21/' "$d/bie.ini" > "$d/mer.ini"
+"$S" run "$d/mer.ini" -o "$d/mo" --quiet > "$d/l8" 2>&1 || { cat "$d/l8"; fail "meridian run"; }
+for f in meridian_000000.vtp meridian_000002.csv meridian_cells_000000.csv meridian_cells_000002.csv; do
+    [ -s "$d/mo/frames/$f" ] || fail "missing frames/$f"
+done
+for a in psi velocity meridional_velocity fluid cell asymmetry; do
+    grep -q "Name=\"$a\"" "$d/mo/frames/meridian_000002.vtp" || fail "meridian vtp lacks array $a"
+done
+[ "$(sed -n 2p "$d/mo/frames/meridian_cells_000000.csv" | cut -d, -f1)" = 0 ] || fail "rigid swirl: cells at t = 0: $(cat "$d/mo/frames/meridian_cells_000000.csv")"
+awk -F, 'NR == 2 { n = $1; cl = $4; s0 = $7; x0 = $8 } NR == 3 { s1 = $7; x1 = $8 }
+    END { exit !(n == 2 && cl < 0.02 && s0 * s1 < 0 && x0 * x1 < 0) }' "$d/mo/frames/meridian_cells_000002.csv" ||
+    fail "meridian cells at t = 0.2: $(cat "$d/mo/frames/meridian_cells_000002.csv")"
+sed 's/shape = sphere/shape = ellipsoid\naxes = 1.2 1 0.9/' "$d/mer.ini" | sed 's/solver = bie/solver = mfs/' > "$d/bad4.ini"
+"$S" run "$d/bad4.ini" -o "$d/b4" --quiet > "$d/e5" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "meridian needs a cell of revolution" "$d/e5" || fail "meridian on an ellipsoid: exit $rc: $(cat "$d/e5")"
 echo "ok"

@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""Picture of the carpet's meridian output (standard library only).
+
+    tools/meridian_plot.py MERIDIAN.csv [-o OUT.svg] [--title TEXT]
+
+MERIDIAN.csv: frames/meridian_NNNNNN.csv of `skein run` with `[output] meridian = N`
+(columns x, rho, fluid, psi; x fastest), or a copy in docs/data. The picture is the meridian
+plane mirrored to -rho: psi of the azimuthally averaged flow in colour (blue-white-red),
+contours of psi at +-1/5 .. 4/5 of its maximum (the streamlines of the meridional flow, grey),
+the separatrix psi = 0 between cells (black), the cell centres (the extrema of psi, +) and the
+solid (wall beyond, nucleus) in grey. In the lower half (rho < 0, azimuth pi) the same cells turn
+the other way on the page.
+"""
+import argparse
+import csv
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+from svgplot import colorbar, colour_of, esc  # noqa: E402
+
+
+def read_grid(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    xs = sorted({float(r["x"]) for r in rows})
+    rs = sorted({float(r["rho"]) for r in rows})
+    nx, nr = len(xs), len(rs)
+    if nx * nr != len(rows):
+        raise SystemExit("meridian_plot.py: %s: not a full grid (%d x %d points, %d rows)" % (path, nx, nr, len(rows)))
+    psi = [[0.0] * nx for _ in range(nr)]
+    fluid = [[False] * nx for _ in range(nr)]
+    for k, r in enumerate(rows):
+        i, j = k % nx, k // nx
+        psi[j][i] = float(r["psi"])
+        fluid[j][i] = r["fluid"] == "1"
+    return xs, rs, psi, fluid
+
+
+def contour(xs, rs, psi, fluid, level):
+    """Segments of psi = level by marching squares over squares whose corners are all fluid."""
+    segs = []
+    for j in range(len(rs) - 1):
+        for i in range(len(xs) - 1):
+            cs = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)]
+            if not all(fluid[b][a] for a, b in cs):
+                continue
+            pts = []
+            for e in range(4):
+                (a0, b0), (a1, b1) = cs[e], cs[(e + 1) % 4]
+                v0, v1 = psi[b0][a0] - level, psi[b1][a1] - level
+                if (v0 < 0) != (v1 < 0):
+                    t = v0 / (v0 - v1)
+                    pts.append((xs[a0] + t * (xs[a1] - xs[a0]), rs[b0] + t * (rs[b1] - rs[b0])))
+            for q in range(0, len(pts) - 1, 2):
+                segs.append((pts[q], pts[q + 1]))
+    return segs
+
+
+def extrema(xs, rs, psi, fluid, frac=0.02):
+    """Local extrema of psi among fluid points, |psi| above frac of the maximum."""
+    pm = max(abs(psi[j][i]) for j in range(len(rs)) for i in range(len(xs)) if fluid[j][i]) or 1.0
+    out = []
+    for j in range(len(rs)):
+        for i in range(len(xs)):
+            v = psi[j][i]
+            if not fluid[j][i] or abs(v) < frac * pm:
+                continue
+            nb = [psi[b][a] for a, b in ((i - 1, j), (i + 1, j), (i, j - 1), (i, j + 1))
+                  if 0 <= a < len(xs) and 0 <= b < len(rs) and fluid[b][a]]
+            if all(abs(v) >= abs(w) and v * w >= 0 for w in nb):
+                out.append((xs[i], rs[j], v))
+    return out, pm
+
+
+def meridian_svg(path, csv_path, title):
+    xs, rs, psi, fluid = read_grid(csv_path)
+    cells, pm = extrema(xs, rs, psi, fluid)
+    a, b = max(abs(xs[0]), abs(xs[-1])), rs[-1]
+    S = 300.0 / a
+    ML, MT = 30, 50
+    W, H = int(2 * a * S + 2 * ML), int(2 * b * S + MT + 90)
+    X = lambda x: ML + (x + a) * S
+    Y = lambda r: MT + (b - r) * S
+    hx, hr = xs[1] - xs[0], rs[1] - rs[0]
+    o = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif">' % (W, H),
+         '<rect width="100%" height="100%" fill="white"/>',
+         '<text x="%d" y="24" font-size="14">%s</text>' % (ML, esc(title))]
+    for j, r in enumerate(rs):
+        for i, x in enumerate(xs):
+            col = colour_of(psi[j][i], pm, True) if fluid[j][i] else "#c8c8c8"
+            for sgn in (1, -1):
+                o.append('<rect x="%.1f" y="%.1f" width="%.2f" height="%.2f" fill="%s"/>' %
+                         (X(x - hx / 2), Y(sgn * r + hr / 2), hx * S + 0.4, hr * S + 0.4, col))
+    for k in (-4, -3, -2, -1, 1, 2, 3, 4):
+        for (p, q) in contour(xs, rs, psi, fluid, 0.2 * k * pm):
+            for sgn in (1, -1):
+                o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="#555" stroke-width="0.7"/>' %
+                         (X(p[0]), Y(sgn * p[1]), X(q[0]), Y(sgn * q[1])))
+    for (p, q) in contour(xs, rs, psi, fluid, 0.0):
+        for sgn in (1, -1):
+            o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="black" stroke-width="1.8"/>' %
+                     (X(p[0]), Y(sgn * p[1]), X(q[0]), Y(sgn * q[1])))
+    o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="#888" stroke-dasharray="4 3"/>' % (X(-a), Y(0), X(a), Y(0)))
+    for (x, r, v) in cells:
+        for sgn in (1, -1):
+            o.append('<path d="M%.1f %.1fh10M%.1f %.1fv10" stroke="black" stroke-width="1.5"/>' %
+                     (X(x) - 5, Y(sgn * r), X(x), Y(sgn * r) - 5))
+        o.append('<text x="%.1f" y="%.1f" font-size="11">psi = %.3g</text>' % (X(x) + 7, Y(r) - 7, v))
+    o += colorbar(ML, H - 40, 240, 12, pm, True, "psi (stream function of the axisymmetric flow)")
+    o.append('<text x="%d" y="%d" font-size="11">x: long axis (horizontal); %d cells; black: psi = 0</text>' %
+             (ML + 270, H - 22, len(cells)))
+    o.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(o) + "\n")
+    return len(cells)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("csv")
+    ap.add_argument("-o", "--output", default=None)
+    ap.add_argument("--title", default="meridional stream function")
+    a = ap.parse_args()
+    out = a.output or os.path.splitext(a.csv)[0] + ".svg"
+    n = meridian_svg(out, a.csv, a.title)
+    print("meridian_plot: %s: %d cells" % (out, n))
+
+
+if __name__ == "__main__":
+    main()
