@@ -1,6 +1,6 @@
 /* The meridional stream function of an axisymmetric flow and its recirculating cells
- * (docs/carpet.md section 2.6). On a meridian grid x_i (along the axis of revolution) by
- * rho_j >= 0 (distance from it), with the azimuthal averages u_x, u_rho of the flow, the
+ * (docs/carpet.md section 2, "Meridian output"). On a meridian grid x_i (along the axis of
+ * revolution) by rho_j >= 0 (distance from it), with the azimuthal averages u_x, u_rho of the flow, the
  * Stokes stream function  u_x = (1/rho) dpsi/drho, u_rho = -(1/rho) dpsi/dx  is
  *     psi(x, rho) = int_0^rho u_x(x, r) r dr     (psi = 0 on the axis),
  * by the trapezoid rule (second order). 2 pi psi is the volume flux through the disc of

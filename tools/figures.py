@@ -15,6 +15,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 from svgplot import line_plot  # noqa: E402
+from meridian_plot import meridian_svg  # noqa: E402
 
 # docs/img files the repository holds but cannot rebuild: their runs' outputs were not kept
 NO_DATA = ["analysis_aspect_phi_vs_t.svg", "analysis_aspect_energy_vs_t.svg", "analysis_small_aspect_phi_vs_t.svg",
@@ -115,6 +116,15 @@ def main():
                                          [(fr[i] - lo[i], hi[i] - fr[i])]) for i, r in enumerate(rows)] +
               [("50/50", [0.8, 2.2], [0.5, 0.5], None)], note="bars: the 95% Wilson score interval of each fraction")
     made.append("handedness.svg")
+    # section 7: the meridional stream function of the carpet's axisymmetric flow (Figure 6 B)
+    for case, title in (("no_nucleus", "no nucleus"), ("center", "central nucleus (Figure 6 B)"),
+                        ("posterior", "posterior nucleus on the axis")):
+        name = "carpet_meridian_%s" % case
+        path = os.path.join(a.data, name + ".csv")
+        if not os.path.isfile(path):
+            raise SystemExit("figures.py: %s: missing (docs/data/README.md lists the files)" % path)
+        meridian_svg(out(name + ".svg"), path, "Carpet, t = 30, 2738 + 882 nodes (bie): %s" % title)
+        made.append(name + ".svg")
     print("figures: wrote %d SVGs in %s: %s" % (len(made), a.output, ", ".join(made)))
     print("figures: no data in the repository (kept as committed): %s" % ", ".join(NO_DATA))
 
