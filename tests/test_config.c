@@ -197,7 +197,18 @@ static void carpet_ini_defaults_are_the_kernels(void **state)
     assert_int_equal(a.carpet.nodes, 2L * k.wall_rings * k.wall_rings);
     assert_int_equal(h.initial, k.initial);
     assert_true(h.perturbation == k.perturbation);
-    assert_int_equal(h.solver, k.solver);
+    /* the one host default that differs: solver = auto picks bie for this sphere (the kernel's
+     * default is mfs); an off-axis nucleus gives mfs, and an explicit mfs stays mfs */
+    assert_int_equal(k.solver, SKEIN_CARPET_SOLVER_MFS);
+    assert_int_equal(h.solver, SKEIN_CARPET_SOLVER_BIE);
+    assert_int_equal(skein_cfg_load_string("c.ini", "[periphery]\nshape = sphere\n[carpet]\n[nucleus]\ncenter = 0 0.1 0\n"
+                                           "radius = 0.2\nnodes = 72\n", &a, err, sizeof err), 0);
+    assert_int_equal(skein_tool_carpet_params(&a, &h, err, sizeof err), 0);
+    assert_int_equal(h.solver, SKEIN_CARPET_SOLVER_MFS);
+    assert_int_equal(skein_cfg_load_string("c.ini", "[periphery]\nshape = sphere\n[carpet]\nsolver = mfs\n", &a, err,
+                                           sizeof err), 0);
+    assert_int_equal(skein_tool_carpet_params(&a, &h, err, sizeof err), 0);
+    assert_int_equal(h.solver, SKEIN_CARPET_SOLVER_MFS);
     assert_true(h.dt == k.dt);
     assert_true(h.seed == k.seed);
     assert_true(h.viscosity == k.viscosity);

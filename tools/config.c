@@ -113,7 +113,7 @@ static const key keys[] = {
     {S_CARPET, "offset", K_REAL, OFF(skein_cfg_carpet, offset), "0.1", 0, 1e9, 1, 0, 0, 0, "MT length: forcing surface S this far inside the wall"},
     {S_CARPET, "nodes", K_INT, OFF(skein_cfg_carpet, nodes), "1152", 1, 1e9, 0, 0, 0, 0, "wall quadrature nodes of the carpet (the nearest ring grid of 2 r^2 nodes, at most SKEIN_MAX_CARPET_NODES)"},
     {S_CARPET, "initial", K_ENUM, OFF(skein_cfg_carpet, initial), "normal", 0, 0, 0, 0, "normal|random|swirl_x|swirl_y|swirl_z", 0, "initial polarity field"},
-    {S_CARPET, "solver", K_ENUM, OFF(skein_cfg_carpet, solver), "mfs", 0, 0, 0, 0, "mfs|bie", 0, "flow solver: mfs (displaced Stokeslets, dense LU: any ellipsoid and nucleus) or bie (boundary integral in azimuthal modes: cells of revolution about x with the nucleus on the axis; docs/carpet.md)"},
+    {S_CARPET, "solver", K_ENUM, OFF(skein_cfg_carpet, solver), "auto", 0, 0, 0, 0, "mfs|bie|auto", 0, "flow solver: auto (bie for a cell of revolution about x with the nucleus, if any, on the axis; else mfs), mfs (displaced Stokeslets, dense LU: any ellipsoid and nucleus) or bie (boundary integral in azimuthal modes: cells of revolution about x with the nucleus on the axis; docs/carpet.md)"},
     {S_CARPET, "perturbation", K_REAL, OFF(skein_cfg_carpet, perturbation), "0.01", 0, 1, 0, 0, 0, 0, "amplitude of the initial perturbation of P"},
     /* [output] */
     {S_OUTPUT, "frames", K_BOOL, OFF(skein_cfg_output, frames), "true", 0, 0, 0, 0, 0, 0, "write frames/*.vtp every output interval"},

@@ -90,7 +90,7 @@ typedef struct skein_cfg_carpet {
     double density, activity, restoring, chi, offset;
     long nodes;
     int initial;          /* enum skein_cfg_carpet_init */
-    int solver;           /* enum skein_carpet_solver: 0 mfs, 1 bie (same order) */
+    int solver;           /* 0 mfs, 1 bie (enum skein_carpet_solver's order), 2 auto (the host picks) */
     double perturbation;
 } skein_cfg_carpet;
 

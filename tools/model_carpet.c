@@ -111,6 +111,13 @@ int skein_tool_carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char 
             return 2;
         }
     }
+    /* solver = auto: the boundary integral wherever it applies (a cell of revolution about x,
+     * the nucleus on the axis), the displaced Stokeslets elsewhere */
+    if (cfg->carpet.solver == 2)
+        p->solver = p->axes[1] == p->axes[2] &&
+                            (!p->has_nucleus || (p->nucleus_center[1] == 0.0 && p->nucleus_center[2] == 0.0))
+                        ? SKEIN_CARPET_SOLVER_BIE
+                        : SKEIN_CARPET_SOLVER_MFS;
     return 0;
 }
 
