@@ -113,12 +113,13 @@ static const key keys[] = {
     {S_CARPET, "offset", K_REAL, OFF(skein_cfg_carpet, offset), "0.1", 0, 1e9, 1, 0, 0, 0, "MT length: forcing surface S this far inside the wall"},
     {S_CARPET, "nodes", K_INT, OFF(skein_cfg_carpet, nodes), "1152", 1, 1e9, 0, 0, 0, 0, "wall quadrature nodes of the carpet (the nearest ring grid of 2 r^2 nodes, at most SKEIN_MAX_CARPET_NODES)"},
     {S_CARPET, "initial", K_ENUM, OFF(skein_cfg_carpet, initial), "normal", 0, 0, 0, 0, "normal|random|swirl_x|swirl_y|swirl_z", 0, "initial polarity field"},
-    {S_CARPET, "solver", K_ENUM, OFF(skein_cfg_carpet, solver), "mfs", 0, 0, 0, 0, "mfs|bie", 0, "flow solver: mfs (displaced Stokeslets, dense LU: any ellipsoid and nucleus) or bie (boundary integral in azimuthal modes: cells of revolution about x with the nucleus on the axis; docs/carpet.md)"},
+    {S_CARPET, "solver", K_ENUM, OFF(skein_cfg_carpet, solver), "auto", 0, 0, 0, 0, "mfs|bie|auto", 0, "flow solver: auto (bie for a cell of revolution about x with the nucleus, if any, on the axis; else mfs), mfs (displaced Stokeslets, dense LU: any ellipsoid and nucleus) or bie (boundary integral in azimuthal modes: cells of revolution about x with the nucleus on the axis; docs/carpet.md)"},
     {S_CARPET, "perturbation", K_REAL, OFF(skein_cfg_carpet, perturbation), "0.01", 0, 1, 0, 0, 0, 0, "amplitude of the initial perturbation of P"},
     /* [output] */
     {S_OUTPUT, "frames", K_BOOL, OFF(skein_cfg_output, frames), "true", 0, 0, 0, 0, 0, 0, "write frames/*.vtp every output interval"},
     {S_OUTPUT, "flow_slices", K_INT, OFF(skein_cfg_output, flow_slices), "0", 0, 3, 0, 0, 0, 0, "flow frames: carpet: planes of samples (0 none, 1 z=0, 2 +y=0, 3 +x=0); fibers: > 0 writes a 3-D lattice inside the cell"},
     {S_OUTPUT, "flow_resolution", K_INT, OFF(skein_cfg_output, flow_resolution), "24", 2, 400, 0, 0, 0, 0, "samples per side of each flow plane"},
+    {S_OUTPUT, "meridian", K_INT, OFF(skein_cfg_output, meridian), "0", 0, 400, 0, 0, 0, 0, "carpet, cell of revolution about x: meridian grid of the axisymmetric flow with this many points along x (0 none): frames/meridian_NNNNNN.vtp/.csv, stream function psi and its recirculating cells (docs/carpet.md section 2, Meridian output)"},
     {S_OUTPUT, "vtk_binary", K_BOOL, OFF(skein_cfg_output, vtk_binary), "false", 0, 0, 0, 0, 0, 0, "base64 binary VTK arrays instead of ASCII"},
 };
 #define NKEYS (sizeof keys / sizeof keys[0])
