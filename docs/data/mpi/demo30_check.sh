@@ -10,8 +10,8 @@ d=$(mktemp -d)
 sed -e 's/^t_final = .*/t_final = 30/' docs/examples/demo.ini > "$d/demo30.ini"
 MR="mpirun --oversubscribe --allow-run-as-root --bind-to none"
 t0=$(date +%s); build/skein run "$d/demo30.ini" -o "$d/posix" -t 2 --quiet; t1=$(date +%s)
-$MR -np 1 build/obj/oocyte-mpi-openblas/skein run "$d/demo30.ini" -o "$d/np1" -t 2 --quiet; t2=$(date +%s)
-$MR -np 2 build/obj/oocyte-mpi-openblas/skein run "$d/demo30.ini" -o "$d/np2" -t 2 --quiet; t3=$(date +%s)
+$MR -np 1 build/mpi/obj/oocyte-mpi-openblas/skein run "$d/demo30.ini" -o "$d/np1" -t 2 --quiet; t2=$(date +%s)
+$MR -np 2 build/mpi/obj/oocyte-mpi-openblas/skein run "$d/demo30.ini" -o "$d/np2" -t 2 --quiet; t3=$(date +%s)
 {
     echo "demo30 (t = 30), 2 threads per process; wall s: posix $((t1 - t0)), np1 $((t2 - t1)), np2 $((t3 - t2))"
     echo "steps: $(tail -n 1 "$d/posix/series.csv" | cut -d, -f1), series sha256 $(sha256sum < "$d/posix/series.csv" | cut -c1-16)"
