@@ -37,9 +37,10 @@ static void grid_free(meridian_grid *g)
 static int grid_sample(const skein_carpet *c, meridian_grid *g, char *err, size_t errlen)
 {
     const long n = g->nx * g->nr, na = MERIDIAN_AZIMUTHS, np = n * na;
-    double *x = malloc(sizeof(double) * (size_t)np), *y = malloc(sizeof(double) * (size_t)np),
-           *z = malloc(sizeof(double) * (size_t)np), *vx = malloc(sizeof(double) * (size_t)np),
-           *vy = malloc(sizeof(double) * (size_t)np), *vz = malloc(sizeof(double) * (size_t)np);
+    /* calloc: gcc -O1 (the sanitizer build) cannot see that only the first cnt points are read */
+    double *x = calloc((size_t)np, sizeof(double)), *y = calloc((size_t)np, sizeof(double)),
+           *z = calloc((size_t)np, sizeof(double)), *vx = calloc((size_t)np, sizeof(double)),
+           *vy = calloc((size_t)np, sizeof(double)), *vz = calloc((size_t)np, sizeof(double));
     long k, q, cnt = 0;
     int rc = -1;
     skein_status st;
