@@ -24,8 +24,9 @@
  * or matrix-free GMRES (SKEIN_WALL_GMRES). No method forms an inverse.
  *
  * Accuracy: smooth quadrature of D is spectrally accurate for targets farther than ~2
- * node spacings from the wall; closer, the nearest-node subtraction used by
- * skein_wall_velocity keeps errors O(spacing) (docs/validation.md (stokes section) gives numbers).
+ * node spacings from the wall; closer, skein_wall_velocity subtracts the density interpolated
+ * at the target's foot point (continuous in the target: a nearest-node value made the field
+ * jump between cells) and keeps errors O(spacing) (docs/validation.md, stokes section).
  * Point forces and targets within a spacing of the wall need the near-wall path at the end
  * of this header (skein_wall_stokeslet_response, skein_wall_velocity_near): 1e-4-level
  * errors down to gaps of 0.04 R at 2000 nodes (docs/validation.md, near-wall section).
@@ -73,6 +74,9 @@ typedef struct skein_wall_geom {
     /* per ring (axisymmetric shapes): axial position, distance from the axis, normal
        components along x and radially outward, per-node weight */
     double ring_x[SKEIN_WALL_MAX_RINGS], ring_rho[SKEIN_WALL_MAX_RINGS];
+    /* per ring (every shape): the Gauss-Legendre meridian parameter t in [-1, 1] that
+       skein_wall_foot_param returns for points on that ring */
+    double ring_t[SKEIN_WALL_MAX_RINGS];
     double ring_nx[SKEIN_WALL_MAX_RINGS], ring_nrho[SKEIN_WALL_MAX_RINGS];
     double ring_w[SKEIN_WALL_MAX_RINGS];
     /* nodes: position, outward unit normal, quadrature weight (area) */

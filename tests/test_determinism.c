@@ -116,21 +116,25 @@ static const char *openblas_core(void)
  * on aarch64 (gcc, run under qemu-user in CI). An OpenBLAS build's bits also depend on the
  * kernel OpenBLAS picked for the CPU, so its value is checked where it was recorded (cores
  * "Zen": AMD Zen 3, AVX2; "Cooperlake": AMD Zen 4, AVX-512; OPENBLAS_CORETYPE=Zen selects the
- * Zen kernels on the latter, which reproduces the Zen values). Runs: 1 legacy stepping, 0
+ * Zen kernels on the latter, which reproduces the Zen values; "Haswell", which the CI machine's
+ * environment selects on an AVX-512 EPYC, gives the Zen bits, as SkylakeX gives Cooperlake's). Runs: 1 legacy stepping, 0
  * default, 2 default with the near-wall evaluation.
  * Update deliberately (the test prints the new value). */
 static uint64_t golden(int run)
 {
     const char *la = skein_build_info()->linalg, *preset = skein_build_info()->preset;
     static const struct { const char *preset, *la, *core; int run; uint64_t h; } g[] = {
-        {"small", "reference", "", 1, 0x370b0a70c5a66d9bULL},
-        {"small", "reference", "", 0, 0x0f03df329675526cULL},
+        {"small", "reference", "", 1, 0x851af864963eb7d9ULL},
+        {"small", "reference", "", 0, 0xd40bda467abc8ef0ULL},
         {"small", "reference", "", 2, 0xd0a644fe241e7953ULL},
-        {"small", "openblas", "Zen", 1, 0x97530786ee4e306dULL},
-        {"small", "openblas", "Zen", 0, 0x4474b3417ffa9beaULL},
+        {"small", "openblas", "Zen", 1, 0xd0a95a0d51ef2720ULL},
+        {"small", "openblas", "Zen", 0, 0x03bb939c508ac189ULL},
         {"small", "openblas", "Zen", 2, 0xbd90ed9a4e506973ULL},
-        {"small", "openblas", "Cooperlake", 1, 0x5f95692ac2be75acULL},
-        {"small", "openblas", "Cooperlake", 0, 0xbb6f5c224b6fc70aULL},
+        {"small", "openblas", "Haswell", 1, 0xd0a95a0d51ef2720ULL},
+        {"small", "openblas", "Haswell", 0, 0x03bb939c508ac189ULL},
+        {"small", "openblas", "Haswell", 2, 0xbd90ed9a4e506973ULL},
+        {"small", "openblas", "Cooperlake", 1, 0xc48cf56995ac1d19ULL},
+        {"small", "openblas", "Cooperlake", 0, 0xb5357b57d97b4cd5ULL},
         {"small", "openblas", "Cooperlake", 2, 0x27c0858c044b7541ULL},
     };
     size_t i;

@@ -403,6 +403,58 @@ static void near_wall_accuracy(void **state)
     assert_true(e[0] > e[1] && e[1] > e[2]);
 }
 
+/* The plain field's singularity subtraction D[q - q_c] + q_c must be continuous in the
+ * target: on the grid it moves by (1 - D_h[1]) dq_c, O(1) within a spacing of the wall, so a
+ * q_c taken from the nearest node jumped each time a target crossed into another node's cell
+ * (a jump of the fibers' right-hand side that stalled the time-error controller). Targets at
+ * 0.3 spacings from the wall, either side of the azimuthal cell boundaries of a ring. */
+static void plain_field_continuous_near_wall(void **state)
+{
+    const double ys[3] = {1.6, 0.3, 0.2}, F[3] = {1.0, 0.5, -0.3}, eps = 1e-9;
+    double tx[4], ty[4], tz[4], vx[4], vy[4], vz[4], jump = 0.0, slope = 0.0, umax = 0.0;
+    size_t i, n;
+    int m, k;
+    (void)state;
+    SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 1.0, 16, 32));
+    SKEIN_ASSERT_OK(skein_wall_setup(&solver, &geom, SKEIN_WALL_AXI, NULL, &work));
+    n = geom.n;
+    memset(wx, 0, n * sizeof *wx); memset(wy, 0, n * sizeof *wy); memset(wz, 0, n * sizeof *wz);
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(n, geom.x, geom.y, geom.z, 1, &ys[0], &ys[1], &ys[2], &F[0], &F[1],
+                                        &F[2], 1.0, wx, wy, wz));
+    for (i = 0; i < n; i++) {
+        wx[i] = -wx[i]; wy[i] = -wy[i]; wz[i] = -wz[i];
+    }
+    SKEIN_ASSERT_OK(skein_wall_solve(&solver, wx, wy, wz, qx, qy, qz, &work));
+    for (m = 0; m < 8; m++) {
+        /* on the ring nearest the target's polar angle, the cell boundary between azimuths m
+           and m + 1; points at boundary -+ eps and -+ 1e-3 of the azimuth step */
+        const double r = 1.0 - 0.3 * geom.spacing, ct = geom.ring_x[5], st = sqrt(1.0 - ct * ct);
+        const double dph = 2.0 * PI / geom.n_az, pb = (m + 0.5) * dph;
+        const double off[4] = {-eps, eps, -1e-3 * dph, 1e-3 * dph};
+        double du, dv;
+        for (k = 0; k < 4; k++) {
+            double ph = pb + off[k];
+            tx[k] = r * ct;
+            ty[k] = r * st * cos(ph);
+            tz[k] = r * st * sin(ph);
+            vx[k] = vy[k] = vz[k] = 0.0;
+        }
+        SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, 4, tx, ty, tz, vx, vy, vz));
+        du = sqrt((vx[1] - vx[0]) * (vx[1] - vx[0]) + (vy[1] - vy[0]) * (vy[1] - vy[0]) +
+                  (vz[1] - vz[0]) * (vz[1] - vz[0]));
+        dv = sqrt((vx[3] - vx[2]) * (vx[3] - vx[2]) + (vy[3] - vy[2]) * (vy[3] - vy[2]) +
+                  (vz[3] - vz[2]) * (vz[3] - vz[2]));
+        jump = fmax(jump, du);
+        slope = fmax(slope, dv / (2e-3 * dph));
+        umax = fmax(umax, sqrt(vx[0] * vx[0] + vy[0] * vy[0] + vz[0] * vz[0]));
+    }
+    print_message("plain wall field at 0.3 h: largest change across a node-cell boundary %.2e "
+                  "(|u| %.2e, |du/dphi| %.2e)\n", jump, umax, slope);
+    /* continuous: the change over 2 eps is what the slope gives, not an O(1) fraction of |u| */
+    assert_true(jump < 1e-6 * umax);
+    assert_true(jump < 10.0 * slope * 2.0 * eps + 1e-14 * umax);
+}
+
 /* ---- off-centre point force: convergence to a fine-grid answer ---------------------- */
 
 static void offcentre_force_convergence(void **state)
@@ -644,7 +696,9 @@ static void triaxial_ellipsoid_exact(void **state)
     eg = exterior_error(0.7, 100);
     print_message("triaxial ellipsoid 2:1.3:1 exterior-Stokeslet exact: dense %.2e (200 nodes), "
                   "%.2e (648 nodes); GMRES %.2e (%d its)\n", e1, e2, eg, solver.last.iterations);
-    assert_true(e2 < 0.1 * e1);
+    /* order in the spacing h ~ n^-1/2: 3.9 (5.4e-2 -> 3.2e-3 with the nearest-node subtraction,
+       3.2e-2 -> 3.2e-3 with the interpolated one: the coarse grid gained, the fine is unchanged) */
+    assert_true(log(e1 / e2) / log(sqrt(648.0 / 200.0)) > 3.5);
     assert_true(e2 < 1e-2);
     assert_true(fabs(eg - e2) < 1e-8);
 }
@@ -699,6 +753,7 @@ int main(void)
         cmocka_unit_test(rotlet_centre),
         cmocka_unit_test(exterior_stokeslet_convergence),
         cmocka_unit_test(near_wall_accuracy),
+        cmocka_unit_test(plain_field_continuous_near_wall),
         cmocka_unit_test(offcentre_force_convergence),
         cmocka_unit_test(reciprocity),
         cmocka_unit_test(zero_flux_and_no_slip),

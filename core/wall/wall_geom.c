@@ -138,6 +138,7 @@ skein_status skein_wall_geom_spheroid(skein_wall_geom *g, double a, double b, in
         double s = sqrt(1.0 - t[i] * t[i]), nxr = t[i] / a, nrr = s / b,
                nn = sqrt(nxr * nxr + nrr * nrr);
         g->ring_x[i] = a * t[i];
+        g->ring_t[i] = t[i];
         g->ring_rho[i] = b * s;
         g->ring_nx[i] = nxr / nn;
         g->ring_nrho[i] = nrr / nn;
@@ -198,6 +199,7 @@ skein_status skein_wall_geom_ellipsoid(skein_wall_geom *g, double a, double b, d
             g->w[k] = wt[i] * vn * 2.0 * SK_PI / n_az;
         }
         g->ring_x[i] = a * t[i];
+        g->ring_t[i] = t[i];
         g->ring_rho[i] = g->ring_nx[i] = g->ring_nrho[i] = g->ring_w[i] = 0.0;
     }
     g->n = (size_t)n_rings * n_az;
@@ -364,6 +366,7 @@ skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const dou
             return SKEIN_ERR_GEOMETRY;
         tn = skein_hypot(dx, dr);
         g->ring_x[i] = x;
+        g->ring_t[i] = t[i];
         g->ring_rho[i] = r;
         /* outward normal: rotate the tangent by -90 degrees when the upper half runs
            towards +x, by +90 degrees otherwise */

@@ -242,46 +242,56 @@ static skein_status block_sum(size_t m, const double *bx, const double *by, cons
     return st;
 }
 
-/* Cubic Lagrange weights at v of the 4 abscissae a[0..3]. */
-static void lagrange4(const double *a, double v, double *l)
+/* Lagrange weights at v of the np abscissae a[0..np-1]. */
+static void lagrange(const double *a, int np, double v, double *l)
 {
     int i, k;
-    for (i = 0; i < 4; i++) {
+    for (i = 0; i < np; i++) {
         l[i] = 1.0;
-        for (k = 0; k < 4; k++)
+        for (k = 0; k < np; k++)
             if (k != i)
                 l[i] *= (v - a[k]) / (a[i] - a[k]);
     }
 }
 
-/* Density on the fine grid at grid parameters (t, phi): 4 x 4 Lagrange stencil. */
-static void fine_point_density(const skein_wall_fine *f, double t, double phi, double q[3])
+/* Density of a ring grid (n_rings GL rings at parameters ring_t, n_az azimuths) at the grid
+ * parameters (t, phi): 4 x 4 Lagrange stencil. The stencil moves only where t or phi crosses
+ * a node line, where the old and the new stencil agree, so the value is continuous in (t, phi). */
+static void grid_point_density(int n_rings, int n_az, const double *ring_t, const double *qx,
+                               const double *qy, const double *qz, double t, double phi,
+                               double q[3])
 {
-    const double dph = 2.0 * SK_PI / f->n_az;
-    double lt[4], lp[4], ap[4];
+    const double dph = 2.0 * SK_PI / n_az;
+    const int nt = n_rings < 4 ? n_rings : 4; /* coarse grids may have 2 or 3 rings */
+    double lt[4] = {1.0, 0.0, 0.0, 0.0}, lp[4], ap[4];
     int j0 = 0, m0, a, b;
-    while (j0 + 1 < f->n_rings && f->ring_t[j0 + 1] <= t)
+    while (j0 + 1 < n_rings && ring_t[j0 + 1] <= t)
         j0++;
     j0 -= 1;
+    if (j0 > n_rings - nt)
+        j0 = n_rings - nt;
     if (j0 < 0)
         j0 = 0;
-    if (j0 > f->n_rings - 4)
-        j0 = f->n_rings - 4;
     m0 = (int)floor(phi / dph) - 1;
     for (b = 0; b < 4; b++)
         ap[b] = (m0 + b) * dph;
-    lagrange4(f->ring_t + j0, t, lt);
-    lagrange4(ap, phi, lp);
+    lagrange(ring_t + j0, nt, t, lt);
+    lagrange(ap, 4, phi, lp);
     q[0] = q[1] = q[2] = 0.0;
-    for (a = 0; a < 4; a++)
+    for (a = 0; a < nt; a++)
         for (b = 0; b < 4; b++) {
-            int m = ((m0 + b) % f->n_az + f->n_az) % f->n_az;
-            size_t k = (size_t)(j0 + a) * f->n_az + (size_t)m;
+            int m = ((m0 + b) % n_az + n_az) % n_az;
+            size_t k = (size_t)(j0 + a) * n_az + (size_t)m;
             double w = lt[a] * lp[b];
-            q[0] += w * f->qx[k];
-            q[1] += w * f->qy[k];
-            q[2] += w * f->qz[k];
+            q[0] += w * qx[k];
+            q[1] += w * qy[k];
+            q[2] += w * qz[k];
         }
+}
+
+static void fine_point_density(const skein_wall_fine *f, double t, double phi, double q[3])
+{
+    grid_point_density(f->n_rings, f->n_az, f->ring_t, f->qx, f->qy, f->qz, t, phi, q);
 }
 
 /* Contiguous node runs of a patch are cut into chunks of this many nodes: the kernel values of a
@@ -497,8 +507,13 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
     }
 }
 
-/* Wall grid only: D[q - q_k] + q_k with q_k the density at the node next to each target
- * (the singularity subtraction: D[1] = 1 inside), summed straight into u. */
+/* Wall grid only: D[q - q_c] + q_c with q_c the density interpolated at each target's foot
+ * (the singularity subtraction: D[1] = 1 inside), summed straight into u. Exact in the
+ * continuum for any constant q_c, but on the grid the result moves by (1 - D_h[1]) dq_c, which
+ * is O(1) within a spacing of the wall: q_c must be continuous in the target's position. The
+ * density at the nearest node (used before) jumped whenever a fiber node near the wall changed
+ * its nearest wall node, a jump of the right-hand side that stalled the time-error controller
+ * at dt_min (docs/fibers.md, time control). */
 static void plain_range(void *ctx, size_t b, size_t e, int worker)
 {
     near_ctx *c = (near_ctx *)ctx;
@@ -509,12 +524,16 @@ static void plain_range(void *ctx, size_t b, size_t e, int worker)
         size_t m = e - i0 < NEAR_BLOCK ? e - i0 : NEAR_BLOCK;
         skein_status st;
         for (i = 0; i < m; i++) {
-            double p[3] = {c->tx[i0 + i], c->ty[i0 + i], c->tz[i0 + i]};
-            size_t k = grid_nearest(g->axisymmetric, g->n_rings, g->n_az, g->n, g->ring_x,
-                                    g->ring_rho, g->x, g->y, g->z, p);
-            cx[i] = c->qx[k];
-            cy[i] = c->qy[k];
-            cz[i] = c->qz[k];
+            double p[3] = {c->tx[i0 + i], c->ty[i0 + i], c->tz[i0 + i]}, foot[3], nrm[3], d, t, ph, q[3];
+            st = skein_wall_foot_param(g, p, foot, nrm, &d, &t, &ph);
+            if (st != SKEIN_OK) {
+                c->st[worker] = st;
+                return;
+            }
+            grid_point_density(g->n_rings, g->n_az, g->ring_t, c->qx, c->qy, c->qz, t, ph, q);
+            cx[i] = q[0];
+            cy[i] = q[1];
+            cz[i] = q[2];
         }
         /* nested inside parallel_for: runs serially on this worker */
         st = skein_stresslet_sum(m, c->tx + i0, c->ty + i0, c->tz + i0, g->n, g->x, g->y,
