@@ -597,6 +597,27 @@ static skein_status solve_blocks(skein_sim *s, skein_sim_work *w, rhs_ctx *r)
     return SKEIN_OK;
 }
 
+static double extrapolation(double h, double h1, double h2, int quad, double l[3]);
+
+/* The implicit solve's initial guess for W: the extrapolation of the accepted levels to
+ * t^n + dt (quadratic under BDF2 with two levels, linear with one, W^n without history),
+ * O(dt^3) from the solution instead of O(dt) for W^n: fewer GMRES iterations at the large
+ * steps the time_tol controller takes (docs/validation.md, time control). Q keeps Q^n. */
+static void predict_guess(const skein_sim *s, double dt, double *zz)
+{
+    int n = nodes_of(s), i, j;
+    for (i = 0; i < s->set.count; i++) {
+        const skein_fiber *f = &s->set.fiber[i];
+        double l[3], *z = zz + (size_t)i * (size_t)(4 * n);
+        if (!(f->dt_prev > 0))
+            continue;
+        int quad = s->set.params.time_order == 2 && s->dt_prev2[i] > 0;
+        extrapolation(dt, f->dt_prev, s->dt_prev2[i], quad, l);
+        for (j = 0; j < 3 * n; j++)
+            z[j] = l[0] * f->w[j] + l[1] * f->w_prev[j] + (quad ? l[2] * s->w_prev2[i][j] : 0.0);
+    }
+}
+
 /* Solve one trial step of size dt into w->trial; returns the solver status. */
 static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
 {
@@ -653,6 +674,7 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
         if (st != SKEIN_OK)
             return st;
     } else {
+        predict_guess(s, dt, w->zz);
         skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
         a.s = s;
         a.w = w;
@@ -721,6 +743,23 @@ static double filtered_max(const skein_fiber_disc *d, const skein_fiber_block *b
     return points_max(d, z, zero);
 }
 
+/* Lagrange extrapolation to t^n + h through t^n, t^{n-1} (h1 back) and, when quad, t^{n-2}
+ * (h2 further): W_pred = l[0] W^n + l[1] W^{n-1} + l[2] W^{n-2}; returns the span t^{n+1} -
+ * (oldest level's t). */
+static double extrapolation(double h, double h1, double h2, int quad, double l[3])
+{
+    if (quad) {
+        l[0] = (h + h1) * (h + h1 + h2) / (h1 * (h1 + h2));
+        l[1] = -h * (h + h1 + h2) / (h1 * h2);
+        l[2] = h * (h + h1) / ((h1 + h2) * h2);
+        return h + h1 + h2;
+    }
+    l[0] = (h + h1) / h1;
+    l[1] = -h / h1;
+    l[2] = 0.0;
+    return h + h1;
+}
+
 /* Milne estimate of the step h from s->set.fiber (t^n) to w->trial (t^{n+1}); NaN when no
  * fiber has the history it needs. *order: 2 if the step was BDF2, else 1. */
 static double time_error(const skein_sim *s, const skein_sim_work *w, double h, int *order)
@@ -731,7 +770,7 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
     *order = 1;
     for (i = 0; i < s->set.count; i++) {
         const skein_fiber *f = &s->set.fiber[i], *g = &w->trial[i];
-        double h1 = f->dt_prev, h2 = s->dt_prev2[i], l0, l1, l2 = 0, a0 = 1, span, fac, e;
+        double h1 = f->dt_prev, h2 = s->dt_prev2[i], l[3], a0 = 1, span, fac, e;
         double dw[3 * SKEIN_FIBER_NODES], dc[3];
         int bdf2 = s->set.params.time_order == 2 && h1 > 0;
         for (j = 0; j < 3 * n; j++)
@@ -745,23 +784,16 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
             *order = 2;
         if (!(h1 > 0) || (bdf2 && !(h2 > 0)))
             continue;
-        if (bdf2) { /* quadratic Lagrange extrapolation through t^n, t^{n-1}, t^{n-2} */
+        if (bdf2) { /* quadratic through t^n, t^{n-1}, t^{n-2}; else linear through two */
             double r = h / h1;
             a0 = (1.0 + 2.0 * r) / (1.0 + r);
-            l0 = (h + h1) * (h + h1 + h2) / (h1 * (h1 + h2));
-            l1 = -h * (h + h1 + h2) / (h1 * h2);
-            l2 = h * (h + h1) / ((h1 + h2) * h2);
-            span = h + h1 + h2;
-        } else { /* linear extrapolation through t^n, t^{n-1} */
-            l0 = (h + h1) / h1;
-            l1 = -h / h1;
-            span = h + h1;
         }
+        span = extrapolation(h, h1, h2, bdf2, l);
         fac = (h / a0) / (h / a0 + span);
         for (j = 0; j < 3 * n; j++)
-            dw[j] = g->w[j] - l0 * f->w[j] - l1 * f->w_prev[j] - l2 * s->w_prev2[i][j];
+            dw[j] = g->w[j] - l[0] * f->w[j] - l[1] * f->w_prev[j] - l[2] * s->w_prev2[i][j];
         for (j = 0; j < 3; j++)
-            dc[j] = g->tip_c[j] - l0 * f->tip_c[j] - l1 * f->tip_c_prev[j] - l2 * s->tip_c_prev2[i][j];
+            dc[j] = g->tip_c[j] - l[0] * f->tip_c[j] - l[1] * f->tip_c_prev[j] - l[2] * s->tip_c_prev2[i][j];
         e = fac * filtered_max(d, &w->block[i], h, dw, dc);
         any = 1;
         if (!(e <= lte))
