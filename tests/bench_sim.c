@@ -16,6 +16,7 @@
 #include <math.h>
 #include <sys/resource.h>
 #include "skein.h"
+#include "anchor_arrays.h"
 #include "skein_sim.h"
 #include "skein_anchor.h"
 #include "skein_port.h"
@@ -68,14 +69,7 @@ static int setup(int n, int hydro, double R)
     if (skein_surface_ellipsoid(&surf, R, R, R) != SKEIN_OK ||
         skein_anchor_fibonacci(&surf, (size_t)n, 0.0, &anchors, &awork) != SKEIN_OK)
         return -1;
-    for (i = 0; i < n; i++) {
-        an[3 * i] = anchors.x[i];
-        an[3 * i + 1] = anchors.y[i];
-        an[3 * i + 2] = anchors.z[i];
-        dr[3 * i] = anchors.nx[i];
-        dr[3 * i + 1] = anchors.ny[i];
-        dr[3 * i + 2] = anchors.nz[i];
-    }
+    anchor_arrays(&anchors, (size_t)n, an, dr);
     skein_sim_def_default(&def);
     def.params = p;
     def.count = n;

@@ -16,6 +16,7 @@
 #include <math.h>
 #include <time.h>
 #include "skein.h"
+#include "anchor_arrays.h"
 #include "skein_anchor.h"
 #include "skein_port.h"
 #include "skein_sim.h"
@@ -195,14 +196,7 @@ static double coupled_step(int near_wall, int *iters)
     def.params.time_tol = 0.0;
     def.params.summation = SKEIN_SUM_DIRECT;
     def.count = 800;
-    for (i = 0; i < 800; i++) {
-        an[3 * i] = anchors.x[i];
-        an[3 * i + 1] = anchors.y[i];
-        an[3 * i + 2] = anchors.z[i];
-        dr[3 * i] = anchors.nx[i];
-        dr[3 * i + 1] = anchors.ny[i];
-        dr[3 * i + 2] = anchors.nz[i];
-    }
+    anchor_arrays(&anchors, (size_t)800, an, dr);
     def.anchors = an;
     def.dirs = dr;
     def.wall = &geom;
