@@ -374,18 +374,11 @@ static double shell_error(double r)
     return emax / umax;
 }
 
-static void near_wall_accuracy(void **state)
+/* The wall density q whose interior field is minus the flow of an exterior Stokeslet F at ys
+ * (so wall + Stokeslet = 0 inside: the exterior-Stokeslet exact solution). */
+static void exterior_density(const double ys[3], const double F[3])
 {
-    const double ys[3] = {1.6, 0.3, 0.2}, F[3] = {1.0, 0.5, -0.3};
-    double h, e[4];
-    static const double dist[4] = {0.5, 1.0, 2.0, 3.0};
-    size_t i, n;
-    int k;
-    (void)state;
-    SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 1.0, 32, 64));
-    SKEIN_ASSERT_OK(skein_wall_setup(&solver, &geom, SKEIN_WALL_AXI, NULL, &work));
-    n = geom.n;
-    h = geom.spacing;
+    size_t i, n = geom.n;
     memset(wx, 0, n * sizeof *wx); memset(wy, 0, n * sizeof *wy); memset(wz, 0, n * sizeof *wz);
     SKEIN_ASSERT_OK(skein_stokeslet_sum(n, geom.x, geom.y, geom.z, 1, &ys[0], &ys[1], &ys[2], &F[0], &F[1],
                                         &F[2], 1.0, wx, wy, wz));
@@ -393,6 +386,19 @@ static void near_wall_accuracy(void **state)
         wx[i] = -wx[i]; wy[i] = -wy[i]; wz[i] = -wz[i];
     }
     SKEIN_ASSERT_OK(skein_wall_solve(&solver, wx, wy, wz, qx, qy, qz, &work));
+}
+
+static void near_wall_accuracy(void **state)
+{
+    const double ys[3] = {1.6, 0.3, 0.2}, F[3] = {1.0, 0.5, -0.3};
+    double h, e[4];
+    static const double dist[4] = {0.5, 1.0, 2.0, 3.0};
+    int k;
+    (void)state;
+    SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 1.0, 32, 64));
+    SKEIN_ASSERT_OK(skein_wall_setup(&solver, &geom, SKEIN_WALL_AXI, NULL, &work));
+    h = geom.spacing;
+    exterior_density(ys, F);
     for (k = 0; k < 4; k++)
         e[k] = shell_error(1.0 - dist[k] * h);
     print_message("error vs distance from the wall (2048 nodes, h = %.3f): 0.5h %.2e, 1h %.2e, 2h %.2e, 3h %.2e\n",
@@ -412,19 +418,11 @@ static void plain_field_continuous_near_wall(void **state)
 {
     const double ys[3] = {1.6, 0.3, 0.2}, F[3] = {1.0, 0.5, -0.3}, eps = 1e-9;
     double tx[4], ty[4], tz[4], vx[4], vy[4], vz[4], jump = 0.0, slope = 0.0, umax = 0.0;
-    size_t i, n;
     int m, k;
     (void)state;
     SKEIN_ASSERT_OK(skein_wall_geom_sphere(&geom, 1.0, 16, 32));
     SKEIN_ASSERT_OK(skein_wall_setup(&solver, &geom, SKEIN_WALL_AXI, NULL, &work));
-    n = geom.n;
-    memset(wx, 0, n * sizeof *wx); memset(wy, 0, n * sizeof *wy); memset(wz, 0, n * sizeof *wz);
-    SKEIN_ASSERT_OK(skein_stokeslet_sum(n, geom.x, geom.y, geom.z, 1, &ys[0], &ys[1], &ys[2], &F[0], &F[1],
-                                        &F[2], 1.0, wx, wy, wz));
-    for (i = 0; i < n; i++) {
-        wx[i] = -wx[i]; wy[i] = -wy[i]; wz[i] = -wz[i];
-    }
-    SKEIN_ASSERT_OK(skein_wall_solve(&solver, wx, wy, wz, qx, qy, qz, &work));
+    exterior_density(ys, F);
     for (m = 0; m < 8; m++) {
         /* on the ring nearest the target's polar angle, the cell boundary between azimuths m
            and m + 1; points at boundary -+ eps and -+ 1e-3 of the azimuth step */
