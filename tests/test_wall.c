@@ -446,6 +446,24 @@ static void plain_field_continuous_near_wall(void **state)
         slope = fmax(slope, dv / (2e-3 * dph));
         umax = fmax(umax, sqrt(vx[0] * vx[0] + vy[0] * vy[0] + vz[0] * vz[0]));
     }
+    {
+        /* across the axis in the polar cap (beyond the first ring, where phi is singular):
+           (x, +-eps, 0) and (x, 0, +-eps) at 0.3 spacings from the wall */
+        const double r = 1.0 - 0.3 * geom.spacing, ct = 0.5 * (geom.ring_x[0] + (geom.ring_x[0] < 0 ? -1.0 : 1.0));
+        double cap = 0.0;
+        for (k = 0; k < 4; k++) {
+            tx[k] = r * ct;
+            ty[k] = k == 0 ? eps : k == 1 ? -eps : 0.0;
+            tz[k] = k == 2 ? eps : k == 3 ? -eps : 0.0;
+            vx[k] = vy[k] = vz[k] = 0.0;
+        }
+        SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, 4, tx, ty, tz, vx, vy, vz));
+        for (k = 1; k < 4; k++)
+            cap = fmax(cap, sqrt((vx[k] - vx[0]) * (vx[k] - vx[0]) + (vy[k] - vy[0]) * (vy[k] - vy[0]) +
+                                 (vz[k] - vz[0]) * (vz[k] - vz[0])));
+        print_message("plain wall field across the axis in the polar cap: largest change %.2e\n", cap);
+        assert_true(cap < 1e-6 * umax);
+    }
     print_message("plain wall field at 0.3 h: largest change across a node-cell boundary %.2e "
                   "(|u| %.2e, |du/dphi| %.2e)\n", jump, umax, slope);
     /* continuous: the change over 2 eps is what the slope gives, not an O(1) fraction of |u| */

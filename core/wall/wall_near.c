@@ -256,7 +256,11 @@ static void lagrange(const double *a, int np, double v, double *l)
 
 /* Density of a ring grid (n_rings GL rings at parameters ring_t, n_az azimuths) at the grid
  * parameters (t, phi): 4 x 4 Lagrange stencil. The stencil moves only where t or phi crosses
- * a node line, where the old and the new stencil agree, so the value is continuous in (t, phi). */
+ * a node line, where the old and the new stencil agree, so the value is continuous in (t, phi).
+ * Beyond the first or last ring (the polar caps) phi is not a smooth coordinate: there the
+ * value goes from the edge ring's (interpolated in phi) to the ring's mean at the pole,
+ * linearly in sqrt(1 - t^2) (the distance from the axis on a spheroid), so it is continuous
+ * across the axis too (a fiber at a pole stalled the time_tol controller otherwise). */
 static void grid_point_density(int n_rings, int n_az, const double *ring_t, const double *qx,
                                const double *qy, const double *qz, double t, double phi,
                                double q[3])
@@ -278,6 +282,28 @@ static void grid_point_density(int n_rings, int n_az, const double *ring_t, cons
     lagrange(ring_t + j0, nt, t, lt);
     lagrange(ap, 4, phi, lp);
     q[0] = q[1] = q[2] = 0.0;
+    if (t < ring_t[0] || t > ring_t[n_rings - 1]) {
+        const int e = t < ring_t[0] ? 0 : n_rings - 1;
+        const double te = ring_t[e], r0 = sqrt((1.0 - te) * (1.0 + te));
+        double mean[3] = {0.0, 0.0, 0.0}, f = r0 > 0.0 ? sqrt(fmax(0.0, (1.0 - t) * (1.0 + t))) / r0 : 0.0;
+        int m;
+        for (m = 0; m < n_az; m++) {
+            size_t k = (size_t)e * n_az + (size_t)m;
+            mean[0] += qx[k];
+            mean[1] += qy[k];
+            mean[2] += qz[k];
+        }
+        for (b = 0; b < 4; b++) {
+            size_t k = (size_t)e * n_az + (size_t)(((m0 + b) % n_az + n_az) % n_az);
+            q[0] += lp[b] * qx[k];
+            q[1] += lp[b] * qy[k];
+            q[2] += lp[b] * qz[k];
+        }
+        f = f > 1.0 ? 1.0 : f;
+        for (a = 0; a < 3; a++)
+            q[a] = mean[a] / n_az + f * (q[a] - mean[a] / n_az);
+        return;
+    }
     for (a = 0; a < nt; a++)
         for (b = 0; b < 4; b++) {
             int m = ((m0 + b) % n_az + n_az) % n_az;
