@@ -345,6 +345,10 @@ typedef struct skein_wall_fiber_proxies {
     skein_wall_image img[SKEIN_MAX_FIBERS * SKEIN_WALL_IMAGE_PROXIES];
     double ball[4 * SKEIN_MAX_FIBERS]; /* centre and radius of each fiber's nodes */
     int ok[SKEIN_MAX_FIBERS];          /* 0: a proxy fell outside the wall, always near */
+    size_t nfib;                       /* fibers of the last skein_wall_fiber_proxies_make */
+    int n;                             /* nodes per fiber */
+    double node_at_proxy[SKEIN_WALL_IMAGE_PROXIES][SKEIN_FIBER_NODES]; /* l_j(sigma_p) */
+    double proxy_at_node[SKEIN_FIBER_NODES][SKEIN_WALL_IMAGE_PROXIES]; /* L_p(t_j) */
 } skein_wall_fiber_proxies;
 
 skein_status skein_wall_image_velocity_fibers(const skein_wall_geom *g, size_t nfib, int n,
@@ -352,6 +356,28 @@ skein_status skein_wall_image_velocity_fibers(const skein_wall_geom *g, size_t n
                                               const skein_wall_image *img, double mu,
                                               skein_wall_fiber_proxies *px, double *ux,
                                               double *uy, double *uz);
+
+/* The two halves of skein_wall_image_velocity_fibers, so that one set of proxies serves
+ * several target sets: _make builds px for the images img (same arguments and errors as
+ * skein_wall_image_velocity_fibers); _proxied adds their field at the fiber nodes (the
+ * second half, same bits); _points adds it at nt arbitrary targets t (e.g. the wall nodes).
+ * _points groups the targets in blocks of 8 consecutive indices (fixed by the index, not by
+ * the thread split); a source fiber is far from a block when |c - c_b| theta >= r + r_b
+ * (c, r: the block's bounding ball) and then acts through its proxies. img must be the
+ * array px was made from. SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE when
+ * px->nfib px->n != ni (px not made for these images). */
+skein_status skein_wall_fiber_proxies_make(const skein_wall_geom *g, size_t nfib, int n,
+                                           const double *tn, size_t ni,
+                                           const skein_wall_image *img,
+                                           skein_wall_fiber_proxies *px);
+skein_status skein_wall_image_velocity_proxied(const skein_wall_fiber_proxies *px, size_t ni,
+                                               const skein_wall_image *img, double mu,
+                                               double *ux, double *uy, double *uz);
+skein_status skein_wall_image_velocity_points(const skein_wall_fiber_proxies *px, size_t ni,
+                                              const skein_wall_image *img, double mu,
+                                              size_t nt, const double *tx, const double *ty,
+                                              const double *tz, double *ux, double *uy,
+                                              double *uz);
 
 /* The wall's response to ns Stokeslets (positions sx.., forces fx.., viscosity mu > 0) plus
  * optional extra wall data u_other (uox.., length n, may be NULL), accurate near the wall:
@@ -370,6 +396,24 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
                                            const double *uoy, const double *uoz, double *qx,
                                            double *qy, double *qz, skein_wall_image *img,
                                            size_t *nimg);
+
+/* skein_wall_stokeslet_response for the nodes of a bed of nfib fibers x n nodes (sources in
+ * fiber order, tn as in skein_wall_image_velocity_fibers): when every node is imaged (and
+ * SKEIN_WALL_IMAGE_PROXIES < n <= SKEIN_FIBER_NODES), the images' field at the wall nodes is
+ * summed through the fiber proxies (skein_wall_image_velocity_points) and px is left made
+ * for img (px->nfib = nfib; for skein_wall_image_velocity_proxied at the nodes); otherwise
+ * the plain image sum and px->nfib = 0. Errors as skein_wall_stokeslet_response; also
+ * SKEIN_ERR_ARG for NULL tn or px, or n < 1. */
+skein_status skein_wall_stokeslet_response_fibers(skein_wall_solver *s, skein_wall_fine *f,
+                                                  skein_wall_work *ws, size_t nfib, int n,
+                                                  const double *tn, const double *sx,
+                                                  const double *sy, const double *sz,
+                                                  const double *fx, const double *fy,
+                                                  const double *fz, double mu,
+                                                  const double *uox, const double *uoy,
+                                                  const double *uoz, double *qx, double *qy,
+                                                  double *qz, skein_wall_image *img,
+                                                  size_t *nimg, skein_wall_fiber_proxies *px);
 
 /* The Blake images of the ns Stokeslets closer to the wall than SKEIN_WALL_NEAR_SPACINGS
  * wall spacings, in source order (img capacity ns, count *nimg). Each image's force is the

@@ -108,19 +108,27 @@ static skein_status plain(size_t N, double *ox, double *oy, double *oz)
     return st;
 }
 
-/* seconds of the last near(): response (images, solve, fine density), fine sums, images
- * (every image at every node), the same images clustered by fiber; and the largest
- * difference of the clustered image sum from the full one over max |full| */
+/* seconds of the last near(): response (images, proxies, wall data, solve, fine density),
+ * fine sums, images (every image at every node), the same images clustered by fiber (the
+ * sim's sum; near() returns that one when every node is imaged); and the largest difference
+ * of the clustered image sum from the full one over max |full| */
 static double t_resp, t_sum, t_img, t_imgf, e_imgf;
 static size_t n_img; /* images of the last near() */
 
 static skein_status near(size_t N, double *ox, double *oy, double *oz)
 {
-    size_t ni;
-    double t0 = now();
-    skein_status st = skein_wall_stokeslet_response(&solver, &fine, &work, N, sx, sy, sz, fx,
-                                                    fy, fz, 1.0, NULL, NULL, NULL, qx, qy,
-                                                    qz, img, &ni);
+    size_t ni, k;
+    double tn[64], t0;
+    int j;
+    skein_status st;
+    /* the fibers of bed(), Lobatto nodes: the sim's path (images at the wall nodes and at the
+       fiber nodes through the fiber proxies when every node is imaged) */
+    for (j = 0; j < bed_nn; j++)
+        tn[j] = -cos(3.14159265358979 * j / (bed_nn - 1));
+    t0 = now();
+    st = skein_wall_stokeslet_response_fibers(&solver, &fine, &work, (size_t)bed_nf, bed_nn, tn,
+                                              sx, sy, sz, fx, fy, fz, 1.0, NULL, NULL, NULL, qx,
+                                              qy, qz, img, &ni, &proxies);
     t_resp = now() - t0;
     n_img = ni;
     zero(N, ox, oy, oz);
@@ -134,16 +142,11 @@ static skein_status near(size_t N, double *ox, double *oy, double *oz)
         st = skein_wall_image_velocity(ni, img, 1.0, N, sx, sy, sz, wx, wy, wz);
     t_img = now() - t0;
     e_imgf = -1.0;
-    if (st == SKEIN_OK && ni == N) { /* clustered: the fibers of bed(), Lobatto nodes */
-        double tn[64], m = 0.0, e = 0.0;
-        size_t k;
-        int j;
-        for (j = 0; j < bed_nn; j++)
-            tn[j] = -cos(3.14159265358979 * j / (bed_nn - 1));
+    if (st == SKEIN_OK && proxies.nfib == (size_t)bed_nf) { /* clustered */
+        double m = 0.0, e = 0.0;
         zero(N, cx_, cy_, cz_);
         t0 = now();
-        st = skein_wall_image_velocity_fibers(&geom, (size_t)bed_nf, bed_nn, tn, ni, img, 1.0,
-                                              &proxies, cx_, cy_, cz_);
+        st = skein_wall_image_velocity_proxied(&proxies, ni, img, 1.0, cx_, cy_, cz_);
         t_imgf = now() - t0;
         for (k = 0; k < N; k++) {
             double dx = cx_[k] - wx[k], dy = cy_[k] - wy[k], dz = cz_[k] - wz[k];
@@ -152,10 +155,10 @@ static skein_status near(size_t N, double *ox, double *oy, double *oz)
         }
         e_imgf = e / m;
     }
-    for (ni = 0; ni < N; ni++) {
-        ox[ni] += wx[ni];
-        oy[ni] += wy[ni];
-        oz[ni] += wz[ni];
+    for (k = 0; k < N; k++) {
+        ox[k] += e_imgf >= 0.0 ? cx_[k] : wx[k];
+        oy[k] += e_imgf >= 0.0 ? cy_[k] : wy[k];
+        oz[k] += e_imgf >= 0.0 ? cz_[k] : wz[k];
     }
     return st;
 }

@@ -656,6 +656,46 @@ static void images_clustered_by_fiber(void **state)
     assert_int_equal(skein_wall_image_velocity_fibers(&geom, CL_NF, CL_N, tn, ni - 1, cl_img,
                                                       1.0, &cl_px, cl_w[0], cl_w[1], cl_w[2]),
                      SKEIN_ERR_ARG);
+    /* the same images at the wall nodes through the proxies (skein_wall_image_velocity_points,
+       as the wall data of the response): against the full sum, 1 and 2 threads */
+    {
+        static double wu[3][SKEIN_MAX_WALL_NODES], wv[3][SKEIN_MAX_WALL_NODES];
+        static double ww[3][SKEIN_MAX_WALL_NODES];
+        size_t n = geom.n;
+        double mw = 0.0, ew = 0.0;
+        memset(wu, 0, sizeof wu);
+        memset(wv, 0, sizeof wv);
+        memset(ww, 0, sizeof ww);
+        SKEIN_ASSERT_OK(skein_wall_fiber_proxies_make(&geom, CL_NF, CL_N, tn, ni, cl_img, &cl_px));
+        SKEIN_ASSERT_OK(skein_wall_image_velocity(ni, cl_img, 1.0, n, geom.x, geom.y, geom.z,
+                                                  wu[0], wu[1], wu[2]));
+        SKEIN_ASSERT_OK(skein_wall_image_velocity_points(&cl_px, ni, cl_img, 1.0, n, geom.x,
+                                                         geom.y, geom.z, wv[0], wv[1], wv[2]));
+        skein_port_set_threads(1);
+        SKEIN_ASSERT_OK(skein_wall_image_velocity_points(&cl_px, ni, cl_img, 1.0, n, geom.x,
+                                                         geom.y, geom.z, ww[0], ww[1], ww[2]));
+        skein_port_set_threads(2);
+        assert_memory_equal(wv, ww, sizeof wv);
+        for (k = 0; k < n; k++) {
+            double du[3], uu[3];
+            for (a = 0; a < 3; a++) {
+                du[a] = wv[a][k] - wu[a][k];
+                uu[a] = wu[a][k];
+            }
+            mw = fmax(mw, norm3(uu));
+            ew = fmax(ew, norm3(du));
+        }
+        print_message("the same images at the %zu wall nodes through the proxies: max difference "
+                      "%.2e of max |images| %.3e\n", n, ew / mw, mw);
+        assert_true(mw > 0.0);
+        /* measured 1.3e-6: the targets are not interpolated, the block balls are larger */
+        assert_true(ew / mw < 2e-6);
+        /* proxies made for other images */
+        assert_int_equal(skein_wall_image_velocity_points(&cl_px, ni - CL_N, cl_img, 1.0, n,
+                                                          geom.x, geom.y, geom.z, wv[0], wv[1],
+                                                          wv[2]),
+                         SKEIN_ERR_STATE);
+    }
 }
 
 static int setup_threads(void **state)

@@ -211,10 +211,22 @@ static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibe
     if (st == SKEIN_OK && with_pf && s->npf)
         st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y, s->wall->z,
                                         w->wux, w->wuy, w->wuz);
+    if (st == SKEIN_OK && s->near && with_fibers) {
+        /* the images at the wall nodes through fiber proxies, which wall_at_nodes reuses */
+        int n = nodes_of(s), j;
+        double tn[SKEIN_FIBER_NODES];
+        for (j = 0; j < n; j++)
+            tn[j] = 2.0 * s->set.disc.s[j + 1] / s->set.disc.length - 1.0;
+        return skein_wall_stokeslet_response_fibers(s->wsolver, &s->near->work, &w->wallw,
+                                                    (size_t)s->set.count, n, tn, w->x, w->y, w->z,
+                                                    w->fx, w->fy, w->fz, mu, w->wux, w->wuy, w->wuz,
+                                                    w->wqx, w->wqy, w->wqz, s->near->img,
+                                                    &s->near->nimg, &s->near->proxies);
+    }
     if (st == SKEIN_OK && s->near)
-        return skein_wall_stokeslet_response(s->wsolver, &s->near->work, &w->wallw, with_fibers ? N : 0,
-                                             w->x, w->y, w->z, w->fx, w->fy, w->fz, mu, w->wux, w->wuy,
-                                             w->wuz, w->wqx, w->wqy, w->wqz, s->near->img, &s->near->nimg);
+        return skein_wall_stokeslet_response(s->wsolver, &s->near->work, &w->wallw, 0, w->x, w->y,
+                                             w->z, w->fx, w->fy, w->fz, mu, w->wux, w->wuy, w->wuz,
+                                             w->wqx, w->wqy, w->wqz, s->near->img, &s->near->nimg);
     if (st == SKEIN_OK)
         st = skein_wall_solve(s->wsolver, w->wux, w->wuy, w->wuz, w->wqx, w->wqy, w->wqz, &w->wallw);
     return st;
@@ -237,25 +249,22 @@ static skein_status wall_field(const skein_sim *s, const skein_wall_fine *f, siz
 }
 
 /* u += the field of the wall response in w at the frozen fiber nodes. Near-wall with every
- * node imaged: the images are the nodes themselves, summed fiber by fiber (skein_wall.h). */
+ * node imaged: the images are the nodes themselves, summed fiber by fiber through the proxies
+ * wall_response made (skein_wall.h). */
 static skein_status wall_at_nodes(skein_sim *s, skein_sim_work *w, double *ux, double *uy,
                                   double *uz)
 {
-    int n = nodes_of(s), j;
-    size_t N = (size_t)s->set.count * (size_t)n;
-    double tn[SKEIN_FIBER_NODES];
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
     skein_status st;
-    if (!s->near || s->near->nimg != N || n <= SKEIN_WALL_IMAGE_PROXIES)
+    if (!s->near || s->near->nimg != N || s->near->proxies.nfib != (size_t)s->set.count)
         return wall_field(s, s->near ? &s->near->work : 0, s->near ? s->near->nimg : 0,
                           s->near ? s->near->img : 0, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy,
                           uz);
-    for (j = 0; j < n; j++)
-        tn[j] = 2.0 * s->set.disc.s[j + 1] / s->set.disc.length - 1.0;
     st = skein_wall_velocity_near(s->wall, &s->near->work, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy,
                                   uz);
     if (st == SKEIN_OK)
-        st = skein_wall_image_velocity_fibers(s->wall, (size_t)s->set.count, n, tn, N, s->near->img,
-                                              s->set.params.viscosity, &s->near->proxies, ux, uy, uz);
+        st = skein_wall_image_velocity_proxied(&s->near->proxies, N, s->near->img, s->set.params.viscosity,
+                                               ux, uy, uz);
     return st;
 }
 

@@ -29,6 +29,18 @@ void skein_wall_grid_fine(const skein_wall_geom *g, const skein_wall_fine *f,
     gr->nwx = f->nwx; gr->nwy = f->nwy; gr->nwz = f->nwz;
 }
 
+/* An upper bound of acos(x), |x| <= 1, within 2e-4 of it: Abramowitz & Stegun 4.4.45
+ * (sqrt(1 - x) times a cubic, |error| <= 6.7e-5 on [0, 1], reflected for x < 0) plus 1e-4.
+ * ball_runs only needs a run that contains every node within r (the callers test the
+ * distance, a node outside adds an exact zero), and skein_acos at every ring of every patch
+ * was ~5% of a near-wall step. */
+static double acos_above(double x)
+{
+    double a = fabs(x), v = sqrt(1.0 - a) * (1.5707288 - a * (0.2121144 - a * (0.0742610 -
+                                                                     a * 0.0187293)));
+    return (x < 0.0 ? SK_PI - v : v) + 1e-4;
+}
+
 /* Ring i at (x_i, rho_i): |y - c|^2 = dx^2 + rho_c^2 + rho_i^2 - 2 rho_c rho_i cos(phi - phi_c),
  * so the nodes within r have cos(phi - phi_c) >= C, an azimuth interval about phi_c. */
 int skein_wall_ball_runs(const skein_wall_grid *gr, const double c[3], double r, int *ring,
@@ -58,7 +70,7 @@ int skein_wall_ball_runs(const skein_wall_grid *gr, const double c[3], double r,
             cnt[k++] = na;
             continue;
         }
-        half = skein_acos(C > 1.0 ? 1.0 : C);
+        half = acos_above(C > 1.0 ? 1.0 : C);
         lo = (long)ceil((phc - half) / dph - 1e-9);
         hi = (long)floor((phc + half) / dph + 1e-9);
         if (hi < lo)

@@ -179,18 +179,25 @@ skein_status skein_wall_fine_response(const skein_wall_geom *g, skein_wall_fine 
     return add_known(g, &gf, ni, img, mu, f->qx, f->qy, f->qz);
 }
 
-skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
-                                           skein_wall_work *ws, size_t ns, const double *sx,
-                                           const double *sy, const double *sz,
-                                           const double *fx, const double *fy,
-                                           const double *fz, double mu, const double *uox,
-                                           const double *uoy, const double *uoz, double *qx,
-                                           double *qy, double *qz, skein_wall_image *img,
-                                           size_t *nimg)
+/* The fibers of skein_wall_stokeslet_response_fibers (NULL: unstructured sources). */
+typedef struct fiber_bed {
+    size_t nfib;
+    int n;
+    const double *tn;
+    skein_wall_fiber_proxies *px;
+} fiber_bed;
+
+static skein_status response(skein_wall_solver *s, skein_wall_fine *f, skein_wall_work *ws,
+                             size_t ns, const double *sx, const double *sy, const double *sz,
+                             const double *fx, const double *fy, const double *fz, double mu,
+                             const double *uox, const double *uoy, const double *uoz,
+                             double *qx, double *qy, double *qz, skein_wall_image *img,
+                             size_t *nimg, const fiber_bed *bed)
 {
     const skein_wall_geom *g;
     size_t n, i;
     skein_status st;
+    int proxied = 0;
     if (!s || !f || !ws || !qx || !qy || !qz || !nimg || !(mu > 0.0))
         return SKEIN_ERR_ARG;
     if (!s->ready || !s->geom)
@@ -200,6 +207,19 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
     st = skein_wall_images(g, ns, sx, sy, sz, fx, fy, fz, img, nimg);
     if (st != SKEIN_OK)
         return st;
+    if (bed) {
+        bed->px->nfib = 0;
+        /* every node imaged: the images at the wall nodes go through the fiber proxies */
+        if (*nimg > 0 && *nimg == ns && ns == bed->nfib * (size_t)bed->n &&
+            bed->n > SKEIN_WALL_IMAGE_PROXIES && bed->n <= SKEIN_FIBER_NODES &&
+            bed->nfib <= SKEIN_MAX_FIBERS) {
+            st = skein_wall_fiber_proxies_make(g, bed->nfib, bed->n, bed->tn, *nimg, img,
+                                               bed->px);
+            if (st != SKEIN_OK)
+                return st;
+            proxied = 1;
+        }
+    }
     /* wall data: every Stokeslet plus the images of the near ones (in qx.. as scratch) */
     for (i = 0; i < n; i++) {
         qx[i] = uox ? uox[i] : 0.0;
@@ -208,7 +228,9 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
     }
     st = skein_stokeslet_sum(n, g->x, g->y, g->z, ns, sx, sy, sz, fx, fy, fz, mu, qx, qy, qz);
     if (st == SKEIN_OK)
-        st = skein_wall_image_velocity(*nimg, img, mu, n, g->x, g->y, g->z, qx, qy, qz);
+        st = proxied ? skein_wall_image_velocity_points(bed->px, *nimg, img, mu, n, g->x, g->y,
+                                                        g->z, qx, qy, qz)
+                     : skein_wall_image_velocity(*nimg, img, mu, n, g->x, g->y, g->z, qx, qy, qz);
     if (st != SKEIN_OK)
         return st;
     /* in place: every solver path copies its data into the work struct before writing q */
@@ -217,4 +239,39 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
         return st;
     /* density on the fine grid: interp(q - K) + K with K known on both grids */
     return skein_wall_fine_response(g, f, ws, *nimg, img, mu, qx, qy, qz);
+}
+
+skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine *f,
+                                           skein_wall_work *ws, size_t ns, const double *sx,
+                                           const double *sy, const double *sz,
+                                           const double *fx, const double *fy,
+                                           const double *fz, double mu, const double *uox,
+                                           const double *uoy, const double *uoz, double *qx,
+                                           double *qy, double *qz, skein_wall_image *img,
+                                           size_t *nimg)
+{
+    return response(s, f, ws, ns, sx, sy, sz, fx, fy, fz, mu, uox, uoy, uoz, qx, qy, qz, img,
+                    nimg, NULL);
+}
+
+skein_status skein_wall_stokeslet_response_fibers(skein_wall_solver *s, skein_wall_fine *f,
+                                                  skein_wall_work *ws, size_t nfib, int n,
+                                                  const double *tn, const double *sx,
+                                                  const double *sy, const double *sz,
+                                                  const double *fx, const double *fy,
+                                                  const double *fz, double mu,
+                                                  const double *uox, const double *uoy,
+                                                  const double *uoz, double *qx, double *qy,
+                                                  double *qz, skein_wall_image *img,
+                                                  size_t *nimg, skein_wall_fiber_proxies *px)
+{
+    fiber_bed bed;
+    if (!tn || !px || n < 1)
+        return SKEIN_ERR_ARG;
+    bed.nfib = nfib;
+    bed.n = n;
+    bed.tn = tn;
+    bed.px = px;
+    return response(s, f, ws, nfib * (size_t)n, sx, sy, sz, fx, fy, fz, mu, uox, uoy, uoz, qx,
+                    qy, qz, img, nimg, &bed);
 }
