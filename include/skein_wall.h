@@ -341,8 +341,20 @@ skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, d
  * px: caller scratch (nfib <= SKEIN_MAX_FIBERS). g locates the proxies' feet. SKEIN_ERR_ARG
  * for NULL, mu <= 0, ni != nfib n, nfib > SKEIN_MAX_FIBERS or n <= SKEIN_WALL_IMAGE_PROXIES
  * or n > SKEIN_FIBER_NODES (use skein_wall_image_velocity then). */
+/* One image's constants for the vectorised Blake loops (filled by the library): height h, 2h,
+ * direction e into the cell, force F, mirrored force g = (I - 2ee) F, g.e, mirror point m,
+ * prefactor 1 / (8 pi mu). */
+typedef struct skein_wall_blake {
+    double h, h2, ex, ey, ez, Fx, Fy, Fz, gx, gy, gz, ge, mx, my, mz, pre;
+} skein_wall_blake;
+
 typedef struct skein_wall_fiber_proxies {
     skein_wall_image img[SKEIN_MAX_FIBERS * SKEIN_WALL_IMAGE_PROXIES];
+    /* the proxies and the node images in Blake form, made once per set of images: each
+       far pair of a sum then reuses them (their set-up was ~1/3 of a far pair's cost) */
+    skein_wall_blake bl[SKEIN_MAX_FIBERS * SKEIN_WALL_IMAGE_PROXIES];
+    skein_wall_blake bn[SKEIN_MAX_FIBERS * SKEIN_FIBER_NODES];
+    double mu;                         /* viscosity of bl, bn */
     double ball[4 * SKEIN_MAX_FIBERS]; /* centre and radius of each fiber's nodes */
     int ok[SKEIN_MAX_FIBERS];          /* 0: a proxy fell outside the wall, always near */
     size_t nfib;                       /* fibers of the last skein_wall_fiber_proxies_make */
@@ -358,24 +370,24 @@ skein_status skein_wall_image_velocity_fibers(const skein_wall_geom *g, size_t n
                                               double *uy, double *uz);
 
 /* The two halves of skein_wall_image_velocity_fibers, so that one set of proxies serves
- * several target sets: _make builds px for the images img (same arguments and errors as
- * skein_wall_image_velocity_fibers); _proxied adds their field at the fiber nodes (the
+ * several target sets: _make builds px for the images img and viscosity mu (same arguments
+ * and errors as skein_wall_image_velocity_fibers); _proxied adds their field at the fiber nodes (the
  * second half, same bits); _points adds it at nt arbitrary targets t (e.g. the wall nodes).
  * _points groups the targets in blocks of 8 consecutive indices (fixed by the index, not by
  * the thread split); a source fiber is far from a block when |c - c_b| theta >= r + r_b
  * (c, r: the block's bounding ball) and then acts through its proxies. img must be the
- * array px was made from. SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE when
+ * array px was made from. SKEIN_ERR_ARG for NULL (and mu <= 0 in _make); SKEIN_ERR_STATE when
  * px->nfib px->n != ni (px not made for these images). */
 skein_status skein_wall_fiber_proxies_make(const skein_wall_geom *g, size_t nfib, int n,
                                            const double *tn, size_t ni,
-                                           const skein_wall_image *img,
+                                           const skein_wall_image *img, double mu,
                                            skein_wall_fiber_proxies *px);
 skein_status skein_wall_image_velocity_proxied(const skein_wall_fiber_proxies *px, size_t ni,
-                                               const skein_wall_image *img, double mu,
-                                               double *ux, double *uy, double *uz);
+                                               const skein_wall_image *img, double *ux,
+                                               double *uy, double *uz);
 skein_status skein_wall_image_velocity_points(const skein_wall_fiber_proxies *px, size_t ni,
-                                              const skein_wall_image *img, double mu,
-                                              size_t nt, const double *tx, const double *ty,
+                                              const skein_wall_image *img, size_t nt,
+                                              const double *tx, const double *ty,
                                               const double *tz, double *ux, double *uy,
                                               double *uz);
 

@@ -146,7 +146,7 @@ static skein_status near(size_t N, double *ox, double *oy, double *oz)
         double m = 0.0, e = 0.0;
         zero(N, cx_, cy_, cz_);
         t0 = now();
-        st = skein_wall_image_velocity_proxied(&proxies, ni, img, 1.0, cx_, cy_, cz_);
+        st = skein_wall_image_velocity_proxied(&proxies, ni, img, cx_, cy_, cz_);
         t_imgf = now() - t0;
         for (k = 0; k < N; k++) {
             double dx = cx_[k] - wx[k], dy = cy_[k] - wy[k], dz = cz_[k] - wz[k];

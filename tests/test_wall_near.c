@@ -666,13 +666,13 @@ static void images_clustered_by_fiber(void **state)
         memset(wu, 0, sizeof wu);
         memset(wv, 0, sizeof wv);
         memset(ww, 0, sizeof ww);
-        SKEIN_ASSERT_OK(skein_wall_fiber_proxies_make(&geom, CL_NF, CL_N, tn, ni, cl_img, &cl_px));
+        SKEIN_ASSERT_OK(skein_wall_fiber_proxies_make(&geom, CL_NF, CL_N, tn, ni, cl_img, 1.0, &cl_px));
         SKEIN_ASSERT_OK(skein_wall_image_velocity(ni, cl_img, 1.0, n, geom.x, geom.y, geom.z,
                                                   wu[0], wu[1], wu[2]));
-        SKEIN_ASSERT_OK(skein_wall_image_velocity_points(&cl_px, ni, cl_img, 1.0, n, geom.x,
+        SKEIN_ASSERT_OK(skein_wall_image_velocity_points(&cl_px, ni, cl_img, n, geom.x,
                                                          geom.y, geom.z, wv[0], wv[1], wv[2]));
         skein_port_set_threads(1);
-        SKEIN_ASSERT_OK(skein_wall_image_velocity_points(&cl_px, ni, cl_img, 1.0, n, geom.x,
+        SKEIN_ASSERT_OK(skein_wall_image_velocity_points(&cl_px, ni, cl_img, n, geom.x,
                                                          geom.y, geom.z, ww[0], ww[1], ww[2]));
         skein_port_set_threads(2);
         assert_memory_equal(wv, ww, sizeof wv);
@@ -691,7 +691,7 @@ static void images_clustered_by_fiber(void **state)
         /* measured 1.3e-6: the targets are not interpolated, the block balls are larger */
         assert_true(ew / mw < 2e-6);
         /* proxies made for other images */
-        assert_int_equal(skein_wall_image_velocity_points(&cl_px, ni - CL_N, cl_img, 1.0, n,
+        assert_int_equal(skein_wall_image_velocity_points(&cl_px, ni - CL_N, cl_img, n,
                                                           geom.x, geom.y, geom.z, wv[0], wv[1],
                                                           wv[2]),
                          SKEIN_ERR_STATE);

@@ -263,8 +263,7 @@ static skein_status wall_at_nodes(skein_sim *s, skein_sim_work *w, double *ux, d
     st = skein_wall_velocity_near(s->wall, &s->near->work, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy,
                                   uz);
     if (st == SKEIN_OK)
-        st = skein_wall_image_velocity_proxied(&s->near->proxies, N, s->near->img, s->set.params.viscosity,
-                                               ux, uy, uz);
+        st = skein_wall_image_velocity_proxied(&s->near->proxies, N, s->near->img, ux, uy, uz);
     return st;
 }
 

@@ -216,6 +216,24 @@ void skein_wall_images_add(const skein_wall_image *im, size_t ni, double mu, siz
     }
 }
 
+void skein_wall_blakes_add(const skein_wall_blake *bl, size_t ni, size_t m, const double *tx,
+                           const double *ty, const double *tz, double *ax, double *ay,
+                           double *az)
+{
+    size_t p, j;
+    for (p = 0; p < ni; p++) {
+        const skein_wall_blake *b = &bl[p];
+#pragma omp simd
+        for (j = 0; j < m; j++) {
+            double vx, vy, vz;
+            skein_wall_blake_at(b, tx[j], ty[j], tz[j], &vx, &vy, &vz);
+            ax[j] += vx;
+            ay[j] += vy;
+            az[j] += vz;
+        }
+    }
+}
+
 typedef struct image_ctx {
     size_t ni;
     const skein_wall_image *img;

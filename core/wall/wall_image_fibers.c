@@ -84,6 +84,8 @@ static void proxy_range(void *ctx, size_t b, size_t e, int worker)
                     f[a] += c->px->proxy_at_node[j][p] * c->img[i * (size_t)n + (size_t)j].f[a];
             if (skein_wall_image_make(c->g, y, f, &pi[p]) != SKEIN_OK)
                 c->pw->ok[i] = 0;
+            else
+                skein_wall_blake_init(&pi[p], c->mu, &c->pw->bl[i * K + (size_t)p]);
             d2 = (y[0] - ball[0]) * (y[0] - ball[0]) + (y[1] - ball[1]) * (y[1] - ball[1]) +
                  (y[2] - ball[2]) * (y[2] - ball[2]);
             r2 = d2 > r2 ? d2 : r2;
@@ -95,6 +97,9 @@ static void proxy_range(void *ctx, size_t b, size_t e, int worker)
             r2 = d2 > r2 ? d2 : r2;
         }
         ball[3] = sqrt(r2);
+        for (j = 0; j < n; j++)
+            skein_wall_blake_init(&c->img[i * (size_t)n + (size_t)j], c->mu,
+                                  &c->pw->bn[i * (size_t)n + (size_t)j]);
     }
     (void)worker;
 }
@@ -136,10 +141,10 @@ static void target_range(void *ctx, size_t b, size_t e, int worker)
             double d = sqrt(dx * dx + dy * dy + dz * dz);
             int far = c->px->ok[s] && d * SKEIN_WALL_IMAGE_THETA >= ca[3] + cb[3];
             if (far)
-                skein_wall_images_add(c->px->img + s * K, K, c->mu, K, sx, sy, sz, fx, fy, fz);
+                skein_wall_blakes_add(c->px->bl + s * K, K, K, sx, sy, sz, fx, fy, fz);
             else
-                skein_wall_images_add(c->img + s * (size_t)n, (size_t)n, c->mu, (size_t)n, tx,
-                                      ty, tz, nx, ny, nz);
+                skein_wall_blakes_add(c->px->bn + s * (size_t)n, (size_t)n, (size_t)n, tx, ty, tz,
+                                      nx, ny, nz);
         }
         for (j = 0; j < n; j++) {
             size_t k = a * (size_t)n + (size_t)j;
@@ -194,10 +199,10 @@ static void point_range(void *ctx, size_t b, size_t e, int worker)
             double dx = ca[0] - cb[0], dy = ca[1] - cb[1], dz = ca[2] - cb[2];
             double d = sqrt(dx * dx + dy * dy + dz * dz);
             if (c->px->ok[s] && d * SKEIN_WALL_IMAGE_THETA >= ra + cb[3])
-                skein_wall_images_add(c->px->img + s * K, K, c->mu, m, tx, ty, tz, ax, ay, az);
+                skein_wall_blakes_add(c->px->bl + s * K, K, m, tx, ty, tz, ax, ay, az);
             else
-                skein_wall_images_add(c->img + s * (size_t)n, (size_t)n, c->mu, m, tx, ty, tz,
-                                      ax, ay, az);
+                skein_wall_blakes_add(c->px->bn + s * (size_t)n, (size_t)n, m, tx, ty, tz, ax, ay,
+                                      az);
         }
         for (j = 0; j < m; j++) {
             c->ux[j0 + j] += ax[j];
@@ -209,18 +214,19 @@ static void point_range(void *ctx, size_t b, size_t e, int worker)
 
 skein_status skein_wall_fiber_proxies_make(const skein_wall_geom *g, size_t nfib, int n,
                                            const double *tn, size_t ni,
-                                           const skein_wall_image *img,
+                                           const skein_wall_image *img, double mu,
                                            skein_wall_fiber_proxies *px)
 {
     fibers_ctx c;
     double sig[K];
     skein_status st;
     int p, j;
-    if (!g || !tn || !img || !px || n <= K || n > SKEIN_FIBER_NODES ||
+    if (!g || !tn || !img || !px || !(mu > 0.0) || n <= K || n > SKEIN_FIBER_NODES ||
         nfib > SKEIN_MAX_FIBERS || ni != nfib * (size_t)n)
         return SKEIN_ERR_ARG;
     px->nfib = 0;
     px->n = n;
+    px->mu = mu;
     for (p = 0; p < K; p++)
         sig[p] = -skein_cos(SK_PI * (p + 0.5) / K);
     for (p = 0; p < K; p++)
@@ -231,7 +237,7 @@ skein_status skein_wall_fiber_proxies_make(const skein_wall_geom *g, size_t nfib
     c.nfib = nfib;
     c.n = n;
     c.img = img;
-    c.mu = 1.0;
+    c.mu = mu;
     c.px = px;
     c.pw = px;
     st = skein_port_parallel_for(nfib, proxy_range, &c);
@@ -242,10 +248,10 @@ skein_status skein_wall_fiber_proxies_make(const skein_wall_geom *g, size_t nfib
 
 /* The context of the two sums over made proxies. */
 static skein_status sum_ctx(const skein_wall_fiber_proxies *px, size_t ni,
-                            const skein_wall_image *img, double mu, double *ux, double *uy,
-                            double *uz, fibers_ctx *c)
+                            const skein_wall_image *img, double *ux, double *uy, double *uz,
+                            fibers_ctx *c)
 {
-    if (!px || !img || !ux || !uy || !uz || !(mu > 0.0))
+    if (!px || !img || !ux || !uy || !uz)
         return SKEIN_ERR_ARG;
     if (px->nfib == 0 || px->nfib * (size_t)px->n != ni)
         return SKEIN_ERR_STATE;
@@ -253,7 +259,7 @@ static skein_status sum_ctx(const skein_wall_fiber_proxies *px, size_t ni,
     c->nfib = px->nfib;
     c->n = px->n;
     c->img = img;
-    c->mu = mu;
+    c->mu = px->mu;
     c->px = px;
     c->pw = 0;
     c->ux = ux; c->uy = uy; c->uz = uz;
@@ -261,20 +267,20 @@ static skein_status sum_ctx(const skein_wall_fiber_proxies *px, size_t ni,
 }
 
 skein_status skein_wall_image_velocity_proxied(const skein_wall_fiber_proxies *px, size_t ni,
-                                               const skein_wall_image *img, double mu,
-                                               double *ux, double *uy, double *uz)
+                                               const skein_wall_image *img, double *ux,
+                                               double *uy, double *uz)
 {
     fibers_ctx c;
     skein_status st;
     if (ni == 0)
         return SKEIN_OK;
-    st = sum_ctx(px, ni, img, mu, ux, uy, uz, &c);
+    st = sum_ctx(px, ni, img, ux, uy, uz, &c);
     return st != SKEIN_OK ? st : skein_port_parallel_for(c.nfib, target_range, &c);
 }
 
 skein_status skein_wall_image_velocity_points(const skein_wall_fiber_proxies *px, size_t ni,
-                                              const skein_wall_image *img, double mu,
-                                              size_t nt, const double *tx, const double *ty,
+                                              const skein_wall_image *img, size_t nt,
+                                              const double *tx, const double *ty,
                                               const double *tz, double *ux, double *uy,
                                               double *uz)
 {
@@ -284,7 +290,7 @@ skein_status skein_wall_image_velocity_points(const skein_wall_fiber_proxies *px
         return SKEIN_OK;
     if (!tx || !ty || !tz)
         return SKEIN_ERR_ARG;
-    st = sum_ctx(px, ni, img, mu, ux, uy, uz, &c);
+    st = sum_ctx(px, ni, img, ux, uy, uz, &c);
     if (st != SKEIN_OK)
         return st;
     c.nt = nt;
@@ -303,6 +309,6 @@ skein_status skein_wall_image_velocity_fibers(const skein_wall_geom *g, size_t n
         return SKEIN_OK;
     if (!ux || !uy || !uz || !(mu > 0.0))
         return SKEIN_ERR_ARG;
-    st = skein_wall_fiber_proxies_make(g, nfib, n, tn, ni, img, px);
-    return st != SKEIN_OK ? st : skein_wall_image_velocity_proxied(px, ni, img, mu, ux, uy, uz);
+    st = skein_wall_fiber_proxies_make(g, nfib, n, tn, ni, img, mu, px);
+    return st != SKEIN_OK ? st : skein_wall_image_velocity_proxied(px, ni, img, ux, uy, uz);
 }

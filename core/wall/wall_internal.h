@@ -12,7 +12,12 @@
 /* Window radii in wall spacings h: weight 1 inside PATCH_INNER h, smooth (C3 polynomial) fall to
  * 0 at PATCH_OUTER h. The inner radius is the distance beyond which the plain wall-grid sum
  * is already accurate (SKEIN_WALL_NEAR_SPACINGS); the fall takes 3 h so that the windowed
- * remainder is smooth on the wall grid's own scale. */
+ * remainder is smooth on the wall grid's own scale. Shorter falls were measured and not
+ * taken (bench_wall_near, demo bed vs 6272 nodes, 578 / 1152 / 2450 nodes; the outer radius
+ * also ends the known density's window): fall 3 h 1.84e-3 6.39e-4 4.07e-4; 2 h 1.89e-3
+ * 6.37e-4 4.15e-4 (patches 0.73x the area) but test_wall_near's no slip at 0.995 R, 2000
+ * nodes, 1.9e-4 -> 7.4e-4 and the egg 3.7e-4 -> 1.3e-3 (over its 1e-3 bar); 1.5 h 2.04e-3
+ * 1.14e-3 9.0e-4; inner 3 h, outer 5 h 2.03e-3 7.9e-4 6.0e-4. */
 #ifndef SKEIN_WALL_PATCH_INNER
 #define SKEIN_WALL_PATCH_INNER ((double)SKEIN_WALL_NEAR_SPACINGS)
 #endif
@@ -20,15 +25,19 @@
 #define SKEIN_WALL_PATCH_OUTER (SKEIN_WALL_PATCH_INNER + 3.0)
 #endif
 /* Window of the known flat-wall density around a foot point: 1 within 1 h (the peak of a
- * force at height d < h sits there), falling over 6 h so that the windowed remainder is
- * smooth on the wall grid. Measured on the demo bed at 1152 nodes (bench_wall_near, fiber
- * nodes vs a 6272-node wall, exp(-1/s) window): fall over 4..7 h 1.7e-3, 4..10 h 7.1e-4,
- * 1..7 h 5.9e-4; with the polynomial window of wall_patch.c, 1..7 h 5.3e-4. */
+ * force at height d < h sits there), falling to 0 at PATCH_OUTER - 1 (6) h so that the windowed
+ * remainder is smooth on the wall grid. Measured on the demo bed at 1152 nodes (bench_wall_near,
+ * fiber nodes vs a 6272-node wall, exp(-1/s) window): fall over 4..7 h 1.7e-3, 4..10 h 7.1e-4,
+ * 1..7 h 5.9e-4; with the polynomial window of wall_patch.c, 1..7 h 5.3e-4. With the known
+ * density below 2 h only (KNOWN_HEIGHT), at 578 / 1152 / 2450 nodes: 1..7 h 1.84e-3 6.39e-4
+ * 4.07e-4, 1..6 h 1.84e-3 6.34e-4 4.08e-4 (0.73x the fine nodes per foot; test_wall_near:
+ * every check inside its bound, the force at the fiber gap radial 7.3e-6 -> 1.2e-5, tangential
+ * 2.10e-4 -> 2.25e-4), 1..5 h 7.9e-4 at 1152 (not taken). */
 #ifndef SKEIN_WALL_KNOWN_INNER
 #define SKEIN_WALL_KNOWN_INNER 1.0
 #endif
 #ifndef SKEIN_WALL_KNOWN_OUTER
-#define SKEIN_WALL_KNOWN_OUTER SKEIN_WALL_PATCH_OUTER
+#define SKEIN_WALL_KNOWN_OUTER (SKEIN_WALL_PATCH_OUTER - 1.0)
 #endif
 
 /* Which imaged forces also keep their known flat-wall density (K above): those below
@@ -91,12 +100,7 @@ double skein_wall_window(double d, double r1, double r2);
 void skein_wall_blake_add(const skein_wall_image *im, double mu, const double t[3],
                           double u[3]);
 
-/* One image's constants for the vectorised Blake loops: height h, 2h, normal e, force F, mirrored force g = (I - 2ee) F,
- * g.e, mirror point m, prefactor 1 / (8 pi mu). */
-typedef struct skein_wall_blake {
-    double h, h2, ex, ey, ez, Fx, Fy, Fz, gx, gy, gz, ge, mx, my, mz, pre;
-} skein_wall_blake;
-
+/* skein_wall_blake (skein_wall.h): one image's constants for the vectorised Blake loops. */
 void skein_wall_blake_init(const skein_wall_image *im, double mu, skein_wall_blake *b);
 
 /* a += the Blake fields of images im[0..ni) (in index order) at the m targets t; the target
@@ -104,6 +108,11 @@ void skein_wall_blake_init(const skein_wall_image *im, double mu, skein_wall_bla
 void skein_wall_images_add(const skein_wall_image *im, size_t ni, double mu, size_t m,
                            const double *tx, const double *ty, const double *tz, double *ax,
                            double *ay, double *az);
+
+/* The same from images already in skein_wall_blake form (bl[0..ni), same bits). */
+void skein_wall_blakes_add(const skein_wall_blake *bl, size_t ni, size_t m, const double *tx,
+                           const double *ty, const double *tz, double *ax, double *ay,
+                           double *az);
 
 /* The Blake image field of b at (tx, ty, tz), written to u (not added); inlined into the
  * callers' simd loops. */

@@ -11,7 +11,7 @@
 /* v += K = sum over the imaged Stokeslets of window(|y - foot|) k(y), k = -2 (u_S + u_B):
  * the density a locally flat wall carries for each of them (the half-space double layer of
  * density 2 g has boundary value g, here g = -(u_S + u_B)), kept only within
- * SKEIN_WALL_PATCH_OUTER h of the foot. k is peaked on the scale of the height d < 4 h of
+ * SKEIN_WALL_KNOWN_OUTER h of the foot. k is peaked on the scale of the height d < 4 h of
  * the force; beyond PATCH_INNER h it is smooth on the wall grid, so q - K interpolates
  * spectrally and only the nodes of a patch around each foot are touched. */
 typedef struct known_ctx {
@@ -213,7 +213,7 @@ static skein_status response(skein_wall_solver *s, skein_wall_fine *f, skein_wal
         if (*nimg > 0 && *nimg == ns && ns == bed->nfib * (size_t)bed->n &&
             bed->n > SKEIN_WALL_IMAGE_PROXIES && bed->n <= SKEIN_FIBER_NODES &&
             bed->nfib <= SKEIN_MAX_FIBERS) {
-            st = skein_wall_fiber_proxies_make(g, bed->nfib, bed->n, bed->tn, *nimg, img,
+            st = skein_wall_fiber_proxies_make(g, bed->nfib, bed->n, bed->tn, *nimg, img, mu,
                                                bed->px);
             if (st != SKEIN_OK)
                 return st;
@@ -228,8 +228,8 @@ static skein_status response(skein_wall_solver *s, skein_wall_fine *f, skein_wal
     }
     st = skein_stokeslet_sum(n, g->x, g->y, g->z, ns, sx, sy, sz, fx, fy, fz, mu, qx, qy, qz);
     if (st == SKEIN_OK)
-        st = proxied ? skein_wall_image_velocity_points(bed->px, *nimg, img, mu, n, g->x, g->y,
-                                                        g->z, qx, qy, qz)
+        st = proxied ? skein_wall_image_velocity_points(bed->px, *nimg, img, n, g->x, g->y, g->z,
+                                                        qx, qy, qz)
                      : skein_wall_image_velocity(*nimg, img, mu, n, g->x, g->y, g->z, qx, qy, qz);
     if (st != SKEIN_OK)
         return st;
