@@ -371,13 +371,14 @@ skein_status skein_wall_image_velocity_fibers(const skein_wall_geom *g, size_t n
 
 /* The two halves of skein_wall_image_velocity_fibers, so that one set of proxies serves
  * several target sets: _make builds px for the images img and viscosity mu (same arguments
- * and errors as skein_wall_image_velocity_fibers); _proxied adds their field at the fiber nodes (the
- * second half, same bits); _points adds it at nt arbitrary targets t (e.g. the wall nodes).
- * _points groups the targets in blocks of 8 consecutive indices (fixed by the index, not by
- * the thread split); a source fiber is far from a block when |c - c_b| theta >= r + r_b
- * (c, r: the block's bounding ball) and then acts through its proxies. img must be the
- * array px was made from. SKEIN_ERR_ARG for NULL (and mu <= 0 in _make); SKEIN_ERR_STATE when
- * px->nfib px->n != ni (px not made for these images). */
+ * and errors as skein_wall_image_velocity_fibers); _proxied adds their field at the fiber
+ * nodes (the second half, same bits); _points adds it at nt arbitrary targets t (e.g. the
+ * wall nodes). _points groups the targets in blocks of 8 consecutive indices (fixed by the
+ * index, not by the thread split); a source fiber is far from a block when
+ * |c - c_b| theta >= r + r_b (c, r: the block's bounding ball) and then acts through its
+ * proxies (1.3e-6 of the full sum at a sphere's wall nodes, docs/validation.md N18). img must
+ * be the array px was made from. SKEIN_ERR_ARG for NULL (and mu <= 0 in _make);
+ * SKEIN_ERR_STATE when px->nfib px->n != ni (px not made for these images). */
 skein_status skein_wall_fiber_proxies_make(const skein_wall_geom *g, size_t nfib, int n,
                                            const double *tn, size_t ni,
                                            const skein_wall_image *img, double mu,

@@ -666,7 +666,8 @@ static void images_clustered_by_fiber(void **state)
         memset(wu, 0, sizeof wu);
         memset(wv, 0, sizeof wv);
         memset(ww, 0, sizeof ww);
-        SKEIN_ASSERT_OK(skein_wall_fiber_proxies_make(&geom, CL_NF, CL_N, tn, ni, cl_img, 1.0, &cl_px));
+        SKEIN_ASSERT_OK(skein_wall_fiber_proxies_make(&geom, CL_NF, CL_N, tn, ni, cl_img, 1.0,
+                                                      &cl_px));
         SKEIN_ASSERT_OK(skein_wall_image_velocity(ni, cl_img, 1.0, n, geom.x, geom.y, geom.z,
                                                   wu[0], wu[1], wu[2]));
         SKEIN_ASSERT_OK(skein_wall_image_velocity_points(&cl_px, ni, cl_img, n, geom.x,
