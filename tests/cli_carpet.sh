@@ -2,7 +2,8 @@
 # skein run with [carpet]: a tiny sphere with a nucleus runs, series.csv has the carpet
 # columns and a step-0 row, the swirl_z start turns the fluid about +z, frames are written,
 # a resume continues (bit-exact with the chi fixed point), bad carpet input exits 2 with a message naming the file,
-# and the meridian output finds no cell in a rigid swirl and two once the bed tilts.
+# and the meridian output finds no cell in a rigid swirl and two once the bed tilts, and
+# measures the non-axisymmetric flow of an off-axis nucleus (none with the nucleus on the axis).
 set -u
 S=${SKEIN:?SKEIN must name the skein driver}
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
@@ -102,6 +103,22 @@ done
 awk -F, 'NR == 2 { n = $1; cl = $4; s0 = $7; x0 = $8 } NR == 3 { s1 = $7; x1 = $8 }
     END { exit !(n == 2 && cl < 0.02 && s0 * s1 < 0 && x0 * x1 < 0) }' "$d/mo/frames/meridian_cells_000002.csv" ||
     fail "meridian cells at t = 0.2: $(cat "$d/mo/frames/meridian_cells_000002.csv")"
+# the axisymmetric run: no non-axisymmetric part, both sectors (half-planes phi = 0, pi) equal
+for f in meridian_sectors_000002.csv meridian_sector_cells_000002.csv meridian_summary_000002.csv; do
+    [ -s "$d/mo/frames/$f" ] || fail "missing frames/$f"
+done
+awk -F, 'NR == 2 { exit !($1 == 8 && $3 < 1e-12 && $5 == $6 && $7 == 0) }' "$d/mo/frames/meridian_summary_000002.csv" ||
+    fail "on-axis nucleus: summary $(cat "$d/mo/frames/meridian_summary_000002.csv")"
+awk -F, 'NR > 1 && $1 == 0 { p[$7] = $11 } NR > 1 && $1 == 1 { q[$7] = $11 }
+    END { for (k in p) if (!(k in q) || (p[k] - q[k])^2 > 1e-24) exit 1 }' "$d/mo/frames/meridian_sector_cells_000002.csv" ||
+    fail "on-axis nucleus: sectors differ: $(cat "$d/mo/frames/meridian_sector_cells_000002.csv")"
+# an off-axis nucleus (mfs): 32 azimuths from the nucleus's, a non-axisymmetric flow, slower
+# on the shell around the nucleus than on its mirror image x -> -x
+sed -e 's/solver = bie/solver = mfs/' -e 's/center = 0.1 0 0/center = 0.2 0 0.3/' "$d/mer.ini" > "$d/moff.ini"
+"$S" run "$d/moff.ini" -o "$d/mf" --quiet > "$d/l9" 2>&1 || { cat "$d/l9"; fail "meridian run, off-axis nucleus"; }
+awk -F, 'NR == 2 { exit !($1 == 32 && ($2 - 1.5707963)^2 < 1e-12 && $3 > 1e-4 && $4 > 0.05 && $9 > 0 && $12 < 1) }' \
+    "$d/mf/frames/meridian_summary_000002.csv" ||
+    fail "off-axis nucleus: summary $(cat "$d/mf/frames/meridian_summary_000002.csv")"
 sed 's/shape = sphere/shape = ellipsoid\naxes = 1.2 1 0.9/' "$d/mer.ini" | sed 's/solver = bie/solver = mfs/' > "$d/bad4.ini"
 "$S" run "$d/bad4.ini" -o "$d/b4" --quiet > "$d/e5" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "meridian needs a cell of revolution" "$d/e5" || fail "meridian on an ellipsoid: exit $rc: $(cat "$d/e5")"

@@ -123,12 +123,59 @@ static void rigid_rotation_has_no_cell(void **state)
     assert_true(cs.dropped > 0);
 }
 
+/* skein_meridian_ring_mean on u = Omega e_x x r + f e_x + U e_y (a rotation, an axial flow and
+ * a uniform cross flow, the m = 1 mode an off-axis nucleus adds): the mean is (f, 0, Omega rho)
+ * exactly, the non-axisymmetric part is U^2, the swirl ranges over Omega rho -+ U; held
+ * (solid) azimuths count as u = 0 in the mean and not in the swirl range. */
+static void ring_mean_separates_modes(void **state)
+{
+    const double om = 0.7, f = -0.3, U = 0.2, rho = 0.8;
+    double vx[32], vy[32], vz[32], mean[3], dev2, lo, hi, v2 = 0.0;
+    unsigned char solid[32];
+    int q, na;
+    (void)state;
+    for (na = 8; na <= 32; na += 24) {
+        const double phi0 = na == 32 ? 1.1 : 0.0;
+        for (q = 0; q < na; q++) {
+            const double ph = phi0 + 2.0 * PI * q / na;
+            vx[q] = f;
+            vy[q] = -om * rho * sin(ph) + U;
+            vz[q] = om * rho * cos(ph);
+            solid[q] = 0;
+        }
+        skein_meridian_ring_mean(na, phi0, vx, vy, vz, solid, mean, &dev2, &lo, &hi);
+        SKEIN_ASSERT_NEAR(mean[0], f, 1e-15);
+        SKEIN_ASSERT_NEAR(mean[1], 0.0, 1e-15);
+        SKEIN_ASSERT_NEAR(mean[2], om * rho, 1e-15);
+        SKEIN_ASSERT_NEAR(dev2, U * U, 1e-15);
+        /* u_phi = Omega rho - U sin(phi): the extremes are reached at the azimuths nearest -+ pi/2 */
+        assert_true(hi <= om * rho + U + 1e-15 && hi > om * rho + U * cos(PI / na) - 1e-15);
+        assert_true(lo >= om * rho - U - 1e-15 && lo < om * rho - U * cos(PI / na) + 1e-15);
+    }
+    /* two held azimuths (q = 0, 1 of 8): zero velocity in the mean; Pythagoras still holds */
+    for (q = 0; q < 8; q++) {
+        const double ph = 2.0 * PI * q / 8;
+        solid[q] = q < 2;
+        vx[q] = solid[q] ? 0.0 : f;
+        vy[q] = solid[q] ? 0.0 : -om * rho * sin(ph) + U;
+        vz[q] = solid[q] ? 0.0 : om * rho * cos(ph);
+        v2 += vx[q] * vx[q] + vy[q] * vy[q] + vz[q] * vz[q];
+    }
+    skein_meridian_ring_mean(8, 0.0, vx, vy, vz, solid, mean, &dev2, &lo, &hi);
+    SKEIN_ASSERT_NEAR(mean[0], 0.75 * f, 1e-15);
+    SKEIN_ASSERT_NEAR(v2 / 8, mean[0] * mean[0] + mean[1] * mean[1] + mean[2] * mean[2] + dev2, 1e-14);
+    /* the solid q = 1 (phi = pi/4) would have u_phi = Omega rho - U sin(pi/4): not in the range */
+    SKEIN_ASSERT_NEAR(hi, om * rho + U, 1e-15);
+    SKEIN_ASSERT_NEAR(lo, om * rho - U, 1e-15);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(hill_vortex_one_cell),
         cmocka_unit_test(two_cells),
         cmocka_unit_test(rigid_rotation_has_no_cell),
+        cmocka_unit_test(ring_mean_separates_modes),
     };
     return cmocka_run_group_tests_name("meridian", tests, 0, 0);
 }

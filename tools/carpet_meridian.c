@@ -3,6 +3,8 @@
 #include <string.h>
 #include "carpet_meridian.h"
 
+#define MERIDIAN_PI_ 3.14159265358979323846
+
 void skein_meridian_psi(long nx, long nr, double rmax, const double *ux, double *psi)
 {
     const double h = rmax / (double)(nr - 1);
@@ -14,6 +16,38 @@ void skein_meridian_psi(long nx, long nr, double rmax, const double *ux, double 
             psi[j * nx + i] = psi[(j - 1) * nx + i] + 0.5 * h * (r0 * ux[(j - 1) * nx + i] + r1 * ux[j * nx + i]);
         }
     }
+}
+
+void skein_meridian_ring_mean(int na, double phi0, const double *vx, const double *vy, const double *vz,
+                              const unsigned char *solid, double mean[3], double *dev2, double *swirl_lo,
+                              double *swirl_hi)
+{
+    double sx = 0.0, sr = 0.0, sp = 0.0, dev = 0.0, lo = 0.0, hi = 0.0;
+    int q, any = 0;
+    for (q = 0; q < na; q++) {
+        const double ph = phi0 + 2.0 * MERIDIAN_PI_ * (double)q / (double)na, cp = cos(ph), sn = sin(ph);
+        const double up = -vy[q] * sn + vz[q] * cp;
+        sx += vx[q];
+        sr += vy[q] * cp + vz[q] * sn;
+        sp += up;
+        if (!solid || !solid[q]) {
+            lo = any && lo < up ? lo : up;
+            hi = any && hi > up ? hi : up;
+            any = 1;
+        }
+    }
+    mean[0] = sx / (double)na;
+    mean[1] = sr / (double)na;
+    mean[2] = sp / (double)na;
+    for (q = 0; q < na; q++) {
+        const double ph = phi0 + 2.0 * MERIDIAN_PI_ * (double)q / (double)na, cp = cos(ph), sn = sin(ph);
+        const double ex = vx[q] - mean[0], ey = vy[q] - (mean[1] * cp - mean[2] * sn),
+                     ez = vz[q] - (mean[1] * sn + mean[2] * cp);
+        dev += ex * ex + ey * ey + ez * ez;
+    }
+    *dev2 = dev / (double)na;
+    *swirl_lo = lo;
+    *swirl_hi = hi;
 }
 
 /* d f / d(index) along a grid line by central differences, one-sided where a neighbour is

@@ -45,6 +45,19 @@ int skein_meridian_find_cells(long nx, long nr, double x0, double x1, double rma
                               const double *ux, const double *ur, const double *psi, double min_fraction,
                               double psi_floor, int *label, long *stack, skein_meridian_cells *out);
 
+/* Azimuthal decomposition on one ring about x (the non-axisymmetric flow of an off-axis
+ * nucleus): v at na >= 1 azimuths phi_q = phi0 + 2 pi q / na, points (x, rho cos phi_q,
+ * rho sin phi_q), Cartesian components; inside a held nucleus the caller passes v = 0 and
+ * solid[q] = 1 (the flow extended by the nucleus's zero velocity is continuous and
+ * divergence-free, so its azimuthal mean is an exact axisymmetric incompressible flow).
+ * mean[3] = (u_x, u_rho, u_phi) averaged over all na azimuths (the m = 0 mode, exact for
+ * |m| < na); *dev2 = mean over q of |v_q - the mean rotated to phi_q|^2 (the non-axisymmetric
+ * part, so that mean |v|^2 = |mean|^2 + dev2 exactly); *swirl_lo, *swirl_hi = the extremes of
+ * u_phi over the azimuths not solid (both 0 if all are). solid may be NULL (none). */
+void skein_meridian_ring_mean(int na, double phi0, const double *vx, const double *vy, const double *vz,
+                              const unsigned char *solid, double mean[3], double *dev2, double *swirl_lo,
+                              double *swirl_hi);
+
 /* The carpet's meridian output (tools/carpet_meridian_out.c): the flow of the last solution
  * of c (a cell of revolution about x) averaged over MERIDIAN_AZIMUTHS azimuths at nx points
  * along x in [-a, a] by about nx b / a points of rho in [0, b], its psi and cells, written to
