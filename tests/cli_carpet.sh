@@ -119,6 +119,17 @@ sed -e 's/solver = bie/solver = mfs/' -e 's/center = 0.1 0 0/center = 0.2 0 0.3/
 awk -F, 'NR == 2 { exit !($1 == 32 && ($2 - 1.5707963)^2 < 1e-12 && $3 > 1e-4 && $4 > 0.05 && $9 > 0 && $12 < 1) }' \
     "$d/mf/frames/meridian_summary_000002.csv" ||
     fail "off-axis nucleus: summary $(cat "$d/mf/frames/meridian_summary_000002.csv")"
+# tools/carpet_splay.py: the polarity of the off-axis run against the axisymmetric one, node by
+# node: equal at t = 0 (same start), apart once the flows differ; bad input exits 2
+SPLAY="$(dirname "$0")/../tools/carpet_splay.py"
+python3 "$SPLAY" "$d/mf" "$d/mo" --frame 0 --near 0.45 > "$d/sp0" || fail "splay t = 0: $(cat "$d/sp0")"
+grep -q "^near (d < 0.45): 12 nodes, angle of P mean 0.000 max 0.000" "$d/sp0" || fail "splay t = 0: $(cat "$d/sp0")"
+python3 "$SPLAY" "$d/mf" "$d/mo" -o "$d/sp.csv" > "$d/sp2" || fail "splay: $(cat "$d/sp2")"
+awk -F, 'NR > 1 && $7 > m { m = $7 } END { exit !(NR == 289 && m > 0.01) }' "$d/sp.csv" || fail "splay at t = 0.2: $(cat "$d/sp2")"
+sed -e 's/nodes = 288/nodes = 200/' -e 's/t_final = 0.2/t_final = 0.05/' "$d/mer.ini" > "$d/m200.ini"
+"$S" run "$d/m200.ini" -o "$d/m2" --quiet > "$d/l10" 2>&1 || { cat "$d/l10"; fail "200-node run"; }
+python3 "$SPLAY" "$d/mf" "$d/m2" > "$d/sp4" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "different wall grids" "$d/sp4" || fail "splay on different grids: exit $rc: $(cat "$d/sp4")"
 sed 's/shape = sphere/shape = ellipsoid\naxes = 1.2 1 0.9/' "$d/mer.ini" | sed 's/solver = bie/solver = mfs/' > "$d/bad4.ini"
 "$S" run "$d/bad4.ini" -o "$d/b4" --quiet > "$d/e5" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "meridian needs a cell of revolution" "$d/e5" || fail "meridian on an ellipsoid: exit $rc: $(cat "$d/e5")"
