@@ -119,7 +119,7 @@ static const key keys[] = {
     {S_OUTPUT, "frames", K_BOOL, OFF(skein_cfg_output, frames), "true", 0, 0, 0, 0, 0, 0, "write frames/*.vtp every output interval"},
     {S_OUTPUT, "flow_slices", K_INT, OFF(skein_cfg_output, flow_slices), "0", 0, 3, 0, 0, 0, 0, "flow frames: carpet: planes of samples (0 none, 1 z=0, 2 +y=0, 3 +x=0); fibers: > 0 writes a 3-D lattice inside the cell"},
     {S_OUTPUT, "flow_resolution", K_INT, OFF(skein_cfg_output, flow_resolution), "24", 2, 400, 0, 0, 0, 0, "samples per side of each flow plane"},
-    {S_OUTPUT, "meridian", K_INT, OFF(skein_cfg_output, meridian), "0", 0, 400, 0, 0, 0, 0, "carpet, cell of revolution about x: meridian grid of the axisymmetric flow with this many points along x (0 none): frames/meridian_NNNNNN.vtp/.csv, stream function psi and its recirculating cells (docs/carpet.md section 2, Meridian output)"},
+    {S_OUTPUT, "meridian", K_INT, OFF(skein_cfg_output, meridian), "0", 0, 400, 0, 0, 0, 0, "carpet, cell of revolution about x: meridian grid of the axisymmetric flow with this many points along x (0 none): frames/meridian_NNNNNN.vtp/.csv, stream function psi and its recirculating cells; meridian_sectors/_sector_cells/_summary: the half-planes through the nucleus and the non-axisymmetric part (any nucleus position; docs/carpet.md section 2, Meridian output)"},
     {S_OUTPUT, "vtk_binary", K_BOOL, OFF(skein_cfg_output, vtk_binary), "false", 0, 0, 0, 0, 0, 0, "base64 binary VTK arrays instead of ASCII"},
 };
 #define NKEYS (sizeof keys / sizeof keys[0])

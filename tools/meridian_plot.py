@@ -13,6 +13,7 @@ the other way on the page.
 """
 import argparse
 import csv
+import math
 import os
 import sys
 
@@ -114,6 +115,125 @@ def meridian_svg(path, csv_path, title):
     with open(path, "w") as f:
         f.write("\n".join(o) + "\n")
     return len(cells)
+
+
+def read_sectors(path):
+    """A meridian_sectors_NNNNNN.csv as a signed-rho grid: sector 0 (the half-plane through the
+    nucleus centre) at rho >= 0, sector 1 (the opposite half-plane) at -rho."""
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    xs = sorted({float(r["x"]) for r in rows})
+    rr = sorted({float(r["rho"]) for r in rows})
+    rs = [-r for r in reversed(rr[1:])] + rr
+    nx, nr = len(xs), len(rr)
+    if 2 * nx * nr != len(rows):
+        raise SystemExit("meridian_plot.py: %s: not two full sector grids" % path)
+    g = {k: [[0.0] * nx for _ in rs] for k in ("psi", "u_x", "u_rho", "u_phi")}
+    fluid = [[False] * nx for _ in rs]
+    for k, r in enumerate(rows):
+        sec, i, j = int(r["sector"]), k % nx, (k % (nx * nr)) // nx
+        if sec == 1 and j == 0:
+            continue  # the axis row belongs to sector 0
+        jj = nr - 1 + j if sec == 0 else nr - 1 - j
+        for key in g:
+            g[key][jj][i] = float(r[key]) * (-1.0 if sec == 1 and key == "u_rho" else 1.0)
+        fluid[jj][i] = r["fluid"] == "1"
+    return xs, rs, g, fluid, float(rows[0]["phi"])
+
+
+def sectors_svg(path, csv_path, title, nucleus=None):
+    """The plane through the long axis and the nucleus centre: each half-plane's own psi
+    (int_0^rho u_x r dr at that azimuth) in colour with its contours and the line psi = 0,
+    arrows of the in-plane flow (u_x, u_rho), the solid in grey, the nucleus outlined
+    (nucleus = (x, rho, radius) in the plane)."""
+    xs, rs, g, fluid, phi0 = read_sectors(csv_path)
+    psi = g["psi"]
+    pm = max(abs(psi[j][i]) for j in range(len(rs)) for i in range(len(xs)) if fluid[j][i]) or 1.0
+    a, b = max(abs(xs[0]), abs(xs[-1])), rs[-1]
+    S = 300.0 / a
+    ML, MT = 30, 50
+    W, H = int(2 * a * S + 2 * ML), int(2 * b * S + MT + 90)
+    X = lambda x: ML + (x + a) * S
+    Y = lambda r: MT + (b - r) * S
+    hx, hr = xs[1] - xs[0], rs[1] - rs[0]
+    o = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif">' % (W, H),
+         '<rect width="100%" height="100%" fill="white"/>',
+         '<text x="%d" y="24" font-size="14">%s</text>' % (ML, esc(title))]
+    for j, r in enumerate(rs):
+        for i, x in enumerate(xs):
+            col = colour_of(psi[j][i], pm, True) if fluid[j][i] else "#c8c8c8"
+            o.append('<rect x="%.1f" y="%.1f" width="%.2f" height="%.2f" fill="%s"/>' %
+                     (X(x - hx / 2), Y(r + hr / 2), hx * S + 0.4, hr * S + 0.4, col))
+    for k in (-4, -3, -2, -1, 1, 2, 3, 4):
+        for (p, q) in contour(xs, rs, psi, fluid, 0.2 * k * pm):
+            o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="#555" stroke-width="0.7"/>' %
+                     (X(p[0]), Y(p[1]), X(q[0]), Y(q[1])))
+    for (p, q) in contour(xs, rs, psi, fluid, 0.0):
+        o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="black" stroke-width="1.8"/>' %
+                 (X(p[0]), Y(p[1]), X(q[0]), Y(q[1])))
+    um = max(math.hypot(g["u_x"][j][i], g["u_rho"][j][i]) for j in range(len(rs)) for i in range(len(xs))) or 1.0
+    step = max(1, len(xs) // 20)
+    for j in range(0, len(rs), step):
+        for i in range(0, len(xs), step):
+            if not fluid[j][i]:
+                continue
+            ux, ur = g["u_x"][j][i], g["u_rho"][j][i]
+            L = 1.6 * step * hx * S / um
+            x0, y0, dx, dy = X(xs[i]), Y(rs[j]), ux * L, -ur * L
+            o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="#222" stroke-width="0.9"/>' %
+                     (x0, y0, x0 + dx, y0 + dy))
+            o.append('<circle cx="%.1f" cy="%.1f" r="1.1" fill="#222"/>' % (x0 + dx, y0 + dy))
+    o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="#888" stroke-dasharray="4 3"/>' % (X(-a), Y(0), X(a), Y(0)))
+    if nucleus:
+        o.append('<circle cx="%.1f" cy="%.1f" r="%.1f" fill="none" stroke="black" stroke-width="1.2"/>' %
+                 (X(nucleus[0]), Y(nucleus[1]), nucleus[2] * S))
+    o += colorbar(ML, H - 40, 240, 12, pm, True, "psi of each half-plane (int u_x rho drho)")
+    o.append('<text x="%d" y="%d" font-size="11">top: azimuth %.0f deg (through the nucleus), bottom: %.0f deg; '
+             'arrows: in-plane flow (max %.3g); black: psi = 0</text>' %
+             (ML + 250, H - 22, math.degrees(phi0), math.degrees(phi0) + 180.0, um))
+    o.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(o) + "\n")
+
+
+def splay_svg(path, csv_path, title, near=None):
+    """Map of a tools/carpet_splay.py NODES.csv over (azimuth about x, polar angle from +x):
+    colour = angle between the run's polarity and the reference's (deg); the nodes within
+    `near` of the nucleus surface outlined."""
+    with open(csv_path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    vals = [float(r["angle_deg"]) for r in rows]
+    vm = max(vals) or 1.0
+    ML, MT, W0, H0 = 50, 50, 720, 360
+    W, H = W0 + 2 * ML, H0 + MT + 90
+    X = lambda az: ML + (az + 180.0) / 360.0 * W0
+    Y = lambda pol: MT + pol / 180.0 * H0
+    pols = sorted({round(float(r["polar_deg"]), 6) for r in rows})
+    nring = len(pols)
+    nper = len(rows) // max(1, nring)
+    dw, dh = W0 / max(1, nper), H0 / max(1, nring)
+    o = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif">' % (W, H),
+         '<rect width="100%" height="100%" fill="white"/>',
+         '<text x="%d" y="24" font-size="14">%s</text>' % (ML, esc(title))]
+    for r, v in zip(rows, vals):
+        x, y = X(float(r["azimuth_deg"])), Y(float(r["polar_deg"]))
+        o.append('<rect x="%.1f" y="%.1f" width="%.2f" height="%.2f" fill="%s"/>' %
+                 (x - dw / 2, y - dh / 2, dw + 0.3, dh + 0.3, colour_of(v, vm, False)))
+        if near is not None and float(r["d_nucleus"]) < near:
+            o.append('<rect x="%.1f" y="%.1f" width="%.2f" height="%.2f" fill="none" stroke="black" '
+                     'stroke-width="0.6"/>' % (x - dw / 2, y - dh / 2, dw, dh))
+    o.append('<rect x="%d" y="%d" width="%d" height="%d" fill="none" stroke="black"/>' % (ML, MT, W0, H0))
+    for az in (-180, -90, 0, 90, 180):
+        o.append('<text x="%.1f" y="%d" font-size="11" text-anchor="middle">%d</text>' % (X(az), MT + H0 + 14, az))
+    for pol in (0, 90, 180):
+        o.append('<text x="%d" y="%.1f" font-size="11" text-anchor="end">%d</text>' % (ML - 4, Y(pol) + 4, pol))
+    o += colorbar(ML, H - 36, 240, 12, vm, False, "angle between P and the reference P (deg)")
+    o.append('<text x="%d" y="%d" font-size="11">horizontal: azimuth about x, atan2(z, y) (deg); vertical: '
+             'polar angle from +x (posterior, top; deg)%s</text>' %
+             (ML + 260, H - 20, "; outlined: within %.3g of the nucleus" % near if near is not None else ""))
+    o.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(o) + "\n")
 
 
 def main():
