@@ -15,12 +15,12 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 from svgplot import line_plot  # noqa: E402
-from meridian_plot import meridian_svg  # noqa: E402
+from meridian_plot import meridian_svg, sectors_svg, splay_svg  # noqa: E402
 
 # docs/img files the repository holds but cannot rebuild: their runs' outputs were not kept
 NO_DATA = ["analysis_aspect_phi_vs_t.svg", "analysis_aspect_energy_vs_t.svg", "analysis_small_aspect_phi_vs_t.svg",
            "analysis_sphere_energy.svg", "analysis_sphere_phi.svg", "carpet_emergent.svg", "carpet_no_nucleus.svg",
-           "carpet_nucleus_center.svg", "carpet_nucleus_offaxis.svg", "carpet_nucleus_posterior.svg",
+           "carpet_nucleus_center.svg", "carpet_nucleus_offaxis.svg", "carpet_nucleus_panel_a.svg", "carpet_nucleus_posterior.svg",
            "demo_twister_axis_view.svg", "demo_twister_z_view.svg", "spheroid_ar1.5_end_x_view.svg",
            "spheroid_ar1.5_end_z_view.svg"]
 
@@ -125,6 +125,23 @@ def main():
             raise SystemExit("figures.py: %s: missing (docs/data/README.md lists the files)" % path)
         meridian_svg(out(name + ".svg"), path, "Carpet, t = 30, 2738 + 882 nodes (bie): %s" % title)
         made.append(name + ".svg")
+    # section 7, Figure 6 A: the nucleus near the posterior cortex, off the axis (mfs, 2738 + 882)
+    for f in ("carpet_panel_a_sectors.csv", "carpet_panel_a_splay.csv", "carpet_panel_a_series.csv"):
+        if not os.path.isfile(os.path.join(a.data, f)):
+            raise SystemExit("figures.py: %s: missing (docs/data/README.md lists the files)" % os.path.join(a.data, f))
+    sectors_svg(out("carpet_panel_a_sectors.svg"), os.path.join(a.data, "carpet_panel_a_sectors.csv"),
+                "Carpet, Figure 6 A, t = 30: the plane through the long axis and the nucleus", nucleus=(0.6, 0.22, 0.35))
+    made.append("carpet_panel_a_sectors.svg")
+    splay_svg(out("carpet_panel_a_splay.svg"), os.path.join(a.data, "carpet_panel_a_splay.csv"),
+              "Carpet, Figure 6 A, t = 30: polarity against the central-nucleus state (panel B)", near=0.35)
+    made.append("carpet_panel_a_splay.svg")
+    rows, c = table(a.data, "carpet_panel_a_series.csv")
+    line_plot(out("carpet_panel_a_asymmetry.svg"), "Carpet, Figure 6 A: the flow leaves axisymmetry", "time (1/k)",
+              "(1)", [("non-axisymmetric energy fraction", c("t"), c("nonaxisymmetric_energy"), None),
+                      ("swirl variation over azimuth / max swirl", c("t"), c("swirl_variation"), None),
+                      ("phi / 90 deg (rotation axis to the long axis)", c("t"), [v / 90.0 for v in c("phi_deg")], None)],
+              markers=True, note="meridian summary of every other frame (docs/outputs.md)")
+    made.append("carpet_panel_a_asymmetry.svg")
     print("figures: wrote %d SVGs in %s: %s" % (len(made), a.output, ", ".join(made)))
     print("figures: no data in the repository (kept as committed): %s" % ", ".join(NO_DATA))
 
