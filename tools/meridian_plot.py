@@ -211,17 +211,21 @@ def splay_svg(path, csv_path, title, near=None):
     pols = sorted({round(float(r["polar_deg"]), 6) for r in rows})
     nring = len(pols)
     nper = len(rows) // max(1, nring)
-    dw, dh = W0 / max(1, nper), H0 / max(1, nring)
+    dw = W0 / max(1, nper)
+    # each ring's band reaches half way to its neighbours (the rings are not equispaced in angle)
+    edges = [0.0] + [0.5 * (pols[k] + pols[k + 1]) for k in range(nring - 1)] + [180.0]
+    band = {p: (edges[k], edges[k + 1]) for k, p in enumerate(pols)}
     o = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif">' % (W, H),
          '<rect width="100%" height="100%" fill="white"/>',
          '<text x="%d" y="24" font-size="14">%s</text>' % (ML, esc(title))]
     for r, v in zip(rows, vals):
-        x, y = X(float(r["azimuth_deg"])), Y(float(r["polar_deg"]))
+        lo, hi = band[round(float(r["polar_deg"]), 6)]
+        x, y0, dh = X(float(r["azimuth_deg"])), Y(lo), Y(hi) - Y(lo)
         o.append('<rect x="%.1f" y="%.1f" width="%.2f" height="%.2f" fill="%s"/>' %
-                 (x - dw / 2, y - dh / 2, dw + 0.3, dh + 0.3, colour_of(v, vm, False)))
+                 (x - dw / 2, y0, dw + 0.3, dh + 0.3, colour_of(v, vm, False)))
         if near is not None and float(r["d_nucleus"]) < near:
             o.append('<rect x="%.1f" y="%.1f" width="%.2f" height="%.2f" fill="none" stroke="black" '
-                     'stroke-width="0.6"/>' % (x - dw / 2, y - dh / 2, dw, dh))
+                     'stroke-width="0.6"/>' % (x - dw / 2, y0, dw, dh))
     o.append('<rect x="%d" y="%d" width="%d" height="%d" fill="none" stroke="black"/>' % (ML, MT, W0, H0))
     for az in (-180, -90, 0, 90, 180):
         o.append('<text x="%.1f" y="%d" font-size="11" text-anchor="middle">%d</text>' % (X(az), MT + H0 + 14, az))
