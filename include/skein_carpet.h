@@ -102,6 +102,9 @@ typedef struct skein_carpet_params {
     double filter;          /* keep degrees <= filter (rings - 1) of fbar and of the wall shear
                              * (0 < filter <= 1; default 2/3; docs/carpet.md: removes the
                              * node-scale modes the wall grid cannot resolve) */
+    int defect_quadrature;  /* 1: project fbar with the correction for +1 point defects of P
+                             * (singularity subtraction about each defect; docs/carpet.md
+                             * section 2); 0 (default): the plain ring rule */
     double fixed_point_tol; /* relative tolerance of the chi-term fixed point (default 1e-10) */
     int fixed_point_max;    /* its iteration limit (default 50) */
     double fixed_point_floor; /* accept a fixed point that stopped contracting (change > half the
@@ -202,6 +205,8 @@ typedef struct skein_carpet_work {
     double fscr[SKEIN_MAX_CARPET_NODES + 2 * SKEIN_CARPET_RINGS_CAP + 2]; /* filter scratch */
     double dpos[3 * SKEIN_MAX_CARPET_NODES], dpv[3 * SKEIN_MAX_CARPET_NODES]; /* defects: nodes, tangential P */
     skein_analysis_grid grid;             /* defects: the analysis grid on the wall */
+    double dqc[6 * SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP]; /* defect_quadrature: projections */
+    double dqp[SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP];     /* and Legendre table */
 } skein_carpet_work;
 
 /* Defaults: unit sphere, 24 rings (1152 nodes), mu = rho = k = 1, sigma0 = 1, chi = 0,

@@ -39,8 +39,9 @@ static double cs_amplitude_exact(const cs_exact *e, double r)
     return r < e->a ? e->A1 * (r - e->c * e->c * e->c / (r * r)) : e->A2 * (r - e->R * e->R * e->R / (r * r));
 }
 
-/* A(r) = int u.(z x rhat) dOmega / (8 pi / 3) of the solution of c on the sphere r */
-static skein_status cs_amplitude(const skein_carpet *c, double r, double *a_out)
+/* A(r) = int u.(e_k x rhat) dOmega / (8 pi / 3) of the solution of c on the sphere r (k = 0, 1, 2:
+ * about x, y, z) */
+static skein_status cs_amplitude_about(const skein_carpet *c, double r, int ax, double *a_out)
 {
     static double x[CS_T * CS_P], y[CS_T * CS_P], z[CS_T * CS_P], w[CS_T * CS_P];
     static double ux[CS_T * CS_P], uy[CS_T * CS_P], uz[CS_T * CS_P];
@@ -61,25 +62,37 @@ static skein_status cs_amplitude(const skein_carpet *c, double r, double *a_out)
     st = skein_carpet_velocity(c, (size_t)k, x, y, z, ux, uy, uz);
     if (st != SKEIN_OK)
         return st;
-    for (k = 0; k < CS_T * CS_P; k++)
-        s += w[k] * (uy[k] * x[k] - ux[k] * y[k]) / r; /* u . (z x rhat) */
+    for (k = 0; k < CS_T * CS_P; k++) {
+        const double ex[3] = {x[k], y[k], z[k]}, eu[3] = {ux[k], uy[k], uz[k]};
+        const int a1 = (ax + 1) % 3, a2 = (ax + 2) % 3;
+        s += w[k] * (eu[a2] * ex[a1] - eu[a1] * ex[a2]) / r; /* u . (e_ax x rhat) */
+    }
     *a_out = s / (8.0 * CS_PI / 3.0);
     return SKEIN_OK;
 }
 
+static skein_status cs_amplitude(const skein_carpet *c, double r, double *a_out)
+{
+    return cs_amplitude_about(c, r, 2, a_out);
+}
+
 /* The grid's own l = 1 content of the unit swirl relative to the exact 3 pi / 8: the ring
  * quadrature int sin(theta_z) dA over S / (pi^2 a^2) (the swirl's defects sit at the z poles,
- * which are not grid poles, so this converges only algebraically). */
-static double cs_grid_content(const skein_carpet *c, double a)
+ * which are not grid poles, so this converges only algebraically; about x, the grid's own
+ * axis, the defects sit on the grid poles, where the kink is the endpoint singularity
+ * sqrt(1 - x^2) of the Gauss rule in cos t: algebraic too). */
+static double cs_grid_content_about(const skein_carpet *c, double a, int ax)
 {
     double q = 0.0;
     int i;
     for (i = 0; i < c->nw; i++) {
-        const double r = sqrt(c->sx[i] * c->sx[i] + c->sy[i] * c->sy[i] + c->sz[i] * c->sz[i]);
-        q += c->sw[i] * sqrt(c->sx[i] * c->sx[i] + c->sy[i] * c->sy[i]) / r;
+        const double v[3] = {c->sx[i], c->sy[i], c->sz[i]};
+        const double r = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        q += c->sw[i] * sqrt(r * r - v[ax] * v[ax]) / r;
     }
     return q / (CS_PI * CS_PI * a * a);
 }
+
 
 /* Solve the smooth l = 1 forcing fbar = z x rhat (the swirl's l = 1 part with coefficient 1:
  * the closed form is cs_closed_form with tau = 8 / (3 pi)); fb: 3 nw doubles of scratch. */

@@ -704,7 +704,7 @@ static void bie_swirl_matches_its_discrete_l1_content(void **state)
     bie_params(&p, 20, 11);
     SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
     SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
-    g = cs_grid_content(&C, e.a);
+    g = cs_grid_content_about(&C, e.a, 2);
     for (k = 0; k < 4; k++) {
         double num = 0.0, ex = cs_amplitude_exact(&e, rs[k]);
         SKEIN_ASSERT_OK(cs_amplitude(&C, rs[k], &num));
@@ -716,6 +716,55 @@ static void bie_swirl_matches_its_discrete_l1_content(void **state)
                   "torque %.2e\n", raw, g - 1.0, corr, et);
     assert_true(corr < 1e-7 && et < 1e-7);
     assert_true(fabs(raw - fabs(g - 1.0)) < 1e-7);
+}
+
+/* defect_quadrature = 1 (issue 15's 1e-6 bar): the projection of fbar corrected about the
+ * swirl's two +1 defects gives the closed form of the unit swirl itself, not of the grid's
+ * l = 1 content (3e-6 at 37 rings without it): < 1e-6 at every shell and for the torque
+ * (measured 1e-8 at 20 + 11; bench_carpet_swirl: 8e-11 at 24 rings). A bed without defects
+ * takes the plain filter (the same bits). */
+static void bie_defect_quadrature_meets_swirl_closed_form(void **state)
+{
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    const cs_exact e = cs_closed_form(1.0, 0.1, 0.3, 1.0, 1.0);
+    const double rs[4] = {1.02 * 0.3, 0.6, 0.95, 0.99};
+    double emax = 0.0, eplain = 0.0, et, om[3];
+    int k;
+    (void)state;
+    bie_params(&p, 20, 11);
+    p.defect_quadrature = 1;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    for (k = 0; k < 4; k++) {
+        double num = 0.0;
+        SKEIN_ASSERT_OK(cs_amplitude(&C, rs[k], &num));
+        emax = fmax(emax, fabs(num / cs_amplitude_exact(&e, rs[k]) - 1.0));
+    }
+    et = fabs(o.nucleus_torque[2] / e.torque - 1.0);
+    p.defect_quadrature = 0;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_solve(&C, &W));
+    {
+        double num = 0.0;
+        SKEIN_ASSERT_OK(cs_amplitude(&C, 0.6, &num));
+        eplain = fabs(num / cs_amplitude_exact(&e, 0.6) - 1.0);
+    }
+    print_message("bie unit swirl with defect_quadrature, rings 20+11: A err %.2e (4 shells), torque %.2e; "
+                  "plain rule %.2e\n", emax, et, eplain);
+    assert_true(emax < 1e-6 && et < 1e-6);
+    assert_true(eplain > 1e-5); /* the correction is what meets the bar */
+    /* no defects (a normal bed tilted by 1e-4: the finder reports none): the plain filter */
+    sphere_params(&p, 12);
+    p.activity = 3.0;
+    p.perturbation = 1e-4;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    memcpy(om, o.omega, sizeof om);
+    p.defect_quadrature = 1;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    assert_memory_equal(om, o.omega, sizeof om);
 }
 
 /* Happel & Brenner's concentric spheres: torque of a turning and drag of a translating
@@ -851,6 +900,7 @@ int main(void)
         cmocka_unit_test(fixed_point_stops_at_its_round_off_floor),
         cmocka_unit_test(bie_l1_forcing_matches_closed_form),
         cmocka_unit_test(bie_swirl_matches_its_discrete_l1_content),
+        cmocka_unit_test(bie_defect_quadrature_meets_swirl_closed_form),
         cmocka_unit_test(bie_concentric_torque_and_drag),
         cmocka_unit_test(bie_agrees_with_mfs_in_a_prolate_cell),
         cmocka_unit_test(bie_geometry_and_threads),

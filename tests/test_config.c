@@ -184,7 +184,8 @@ static void carpet_ini_defaults_are_the_kernels(void **state)
     char err[SKEIN_CFG_ERR_MAX];
     skein_carpet_params k, h;
     (void)state;
-    assert_int_equal(sizeof(skein_cfg_carpet), 8 * sizeof(double)); /* 5 reals, nodes, initial + solver, perturbation */
+    /* 5 reals, nodes, initial + solver, perturbation, defect_quadrature (+ padding) */
+    assert_int_equal(sizeof(skein_cfg_carpet), 9 * sizeof(double));
     assert_int_equal(skein_cfg_load_string("c.ini", "[periphery]\nshape = sphere\n[carpet]\n", &a, err, sizeof err), 0);
     skein_carpet_params_default(&k);
     assert_int_equal(skein_tool_carpet_params(&a, &h, err, sizeof err), 0);
@@ -197,6 +198,7 @@ static void carpet_ini_defaults_are_the_kernels(void **state)
     assert_int_equal(a.carpet.nodes, 2L * k.wall_rings * k.wall_rings);
     assert_int_equal(h.initial, k.initial);
     assert_true(h.perturbation == k.perturbation);
+    assert_int_equal(h.defect_quadrature, k.defect_quadrature);
     /* the one host default that differs: solver = auto picks bie for this sphere (the kernel's
      * default is mfs); an off-axis nucleus gives mfs, and an explicit mfs stays mfs */
     assert_int_equal(k.solver, SKEIN_CARPET_SOLVER_MFS);

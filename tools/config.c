@@ -115,6 +115,7 @@ static const key keys[] = {
     {S_CARPET, "initial", K_ENUM, OFF(skein_cfg_carpet, initial), "normal", 0, 0, 0, 0, "normal|random|swirl_x|swirl_y|swirl_z", 0, "initial polarity field"},
     {S_CARPET, "solver", K_ENUM, OFF(skein_cfg_carpet, solver), "auto", 0, 0, 0, 0, "mfs|bie|auto", 0, "flow solver: auto (bie for a cell of revolution about x with the nucleus, if any, on the axis; else mfs), mfs (displaced Stokeslets, dense LU: any ellipsoid and nucleus) or bie (boundary integral in azimuthal modes: cells of revolution about x with the nucleus on the axis; docs/carpet.md)"},
     {S_CARPET, "perturbation", K_REAL, OFF(skein_cfg_carpet, perturbation), "0.01", 0, 1, 0, 0, 0, 0, "amplitude of the initial perturbation of P"},
+    {S_CARPET, "defect_quadrature", K_BOOL, OFF(skein_cfg_carpet, defect_quadrature), "false", 0, 0, 0, 0, 0, 0, "project the stress jump with the correction for +1 point defects of P (singularity subtraction about each defect found; for unit tangential fields such as the swirl starts, whose kinks the plain ring rule integrates only to ~h^2; docs/carpet.md section 2)"},
     /* [output] */
     {S_OUTPUT, "frames", K_BOOL, OFF(skein_cfg_output, frames), "true", 0, 0, 0, 0, 0, 0, "write frames/*.vtp every output interval"},
     {S_OUTPUT, "flow_slices", K_INT, OFF(skein_cfg_output, flow_slices), "0", 0, 3, 0, 0, 0, 0, "flow frames: carpet: planes of samples (0 none, 1 z=0, 2 +y=0, 3 +x=0); fibers: > 0 writes a 3-D lattice inside the cell"},

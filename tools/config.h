@@ -92,6 +92,7 @@ typedef struct skein_cfg_carpet {
     int initial;          /* enum skein_cfg_carpet_init */
     int solver;           /* 0 mfs, 1 bie (enum skein_carpet_solver's order), 2 auto (the host picks) */
     double perturbation;
+    int defect_quadrature; /* skein_carpet_params.defect_quadrature */
 } skein_cfg_carpet;
 
 typedef struct skein_cfg_output {

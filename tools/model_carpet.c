@@ -91,6 +91,7 @@ int skein_tool_carpet_params(const skein_cfg *cfg, skein_carpet_params *p, char 
     p->offset = cfg->carpet.offset;
     p->initial = carpet_init_kind(cfg->carpet.initial);
     p->perturbation = cfg->carpet.perturbation;
+    p->defect_quadrature = cfg->carpet.defect_quadrature;
     p->solver = cfg->carpet.solver == 1 ? SKEIN_CARPET_SOLVER_BIE : SKEIN_CARPET_SOLVER_MFS;
     p->seed = (unsigned long)cfg->run.seed;
     p->dt = cfg->run.dt;

@@ -9,6 +9,7 @@
 #include "skein_port.h"
 #include "skein_stokes.h"
 #include "carpet_bie.h"
+#include "carpet_defectq.h"
 
 #define PI_ 3.14159265358979323846
 
@@ -244,11 +245,16 @@ skein_status skein_carpet_solve_forcing(skein_carpet *c, skein_carpet_work *ws, 
             ws->fsub[1][i] = c->fby[i] - cn * c->wny[i];
             ws->fsub[2][i] = c->fbz[i] - cn * c->wnz[i];
         }
-        for (i = 0; i < 3; i++) {
-            st = skein_quad_ring_filter(c->nt, c->np, filter_degree(c), ws->fsub[i], ws->fscr);
+        if (c->par.defect_quadrature) {
+            st = skein_carpet_defect_filter(c, ws, filter_degree(c));
             if (st != SKEIN_OK)
                 return st;
-        }
+        } else
+            for (i = 0; i < 3; i++) {
+                st = skein_quad_ring_filter(c->nt, c->np, filter_degree(c), ws->fsub[i], ws->fscr);
+                if (st != SKEIN_OK)
+                    return st;
+            }
     }
     if (c->par.solver == SKEIN_CARPET_SOLVER_BIE) {
         skein_port_trace("carpet_bie_solve", 1);

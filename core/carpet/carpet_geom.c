@@ -36,6 +36,7 @@ void skein_carpet_params_default(skein_carpet_params *p)
     p->fixed_point_tol = 1e-10;
     p->fixed_point_max = 50;
     p->fixed_point_floor = 1e-7;
+    p->defect_quadrature = 0;
     p->dt = 0.01;
     p->initial = SKEIN_CARPET_INIT_NORMAL;
     p->perturbation = 0.01;
@@ -298,7 +299,7 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, do
     if (!(p->viscosity > 0) || !(p->offset > 0) || !(p->density >= 0) || !(p->restoring >= 0) ||
         !(p->axes[0] > 0 && p->axes[1] > 0 && p->axes[2] > 0) || p->wall_rings < 4 ||
         p->upsample < 1 || p->upsample > SKEIN_CARPET_MAX_UPSAMPLE || !(p->source_distance > 0) ||
-        !isfinite(p->activity) || !isfinite(p->chi) || !(p->filter > 0 && p->filter <= 1) || !(p->fixed_point_tol > 0) || p->fixed_point_max < 1 || !(p->fixed_point_floor >= 0) ||
+        !isfinite(p->activity) || !isfinite(p->chi) || !(p->filter > 0 && p->filter <= 1) || !(p->fixed_point_tol > 0) || p->fixed_point_max < 1 || !(p->fixed_point_floor >= 0) || (p->defect_quadrature != 0 && p->defect_quadrature != 1) ||
         p->shape < SKEIN_CARPET_SPHERE || p->shape > SKEIN_CARPET_ELLIPSOID ||
         p->solver < SKEIN_CARPET_SOLVER_MFS || p->solver > SKEIN_CARPET_SOLVER_BIE)
         return SKEIN_ERR_ARG;
