@@ -206,7 +206,8 @@ typedef struct skein_carpet_work {
     double dpos[3 * SKEIN_MAX_CARPET_NODES], dpv[3 * SKEIN_MAX_CARPET_NODES]; /* defects: nodes, tangential P */
     skein_analysis_grid grid;             /* defects: the analysis grid on the wall */
     double dqc[6 * SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP]; /* defect_quadrature: projections */
-    double dqp[SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP];     /* and Legendre table */
+    double dqp[SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP];     /* and Legendre values, */
+    double dqr[2 * SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP + SKEIN_CARPET_RINGS_CAP]; /* recurrence */
 } skein_carpet_work;
 
 /* Defaults: unit sphere, 24 rings (1152 nodes), mu = rho = k = 1, sigma0 = 1, chi = 0,

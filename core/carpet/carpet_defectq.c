@@ -29,7 +29,8 @@
 #define DQ_R0 1.2        /* cut-off chi = exp(-(r / R0)^6) (r: radians on the parameter sphere): */
                          /* 1 - chi ~ r^6 at d, chi(pi) = e^-322; measured best of (R0, power) */
 #define DQ_FIT 3.5       /* fit radius in node spacings pi / rings */
-#define DQ_NR 48         /* polar rule: Gauss points in r on [0, pi] */
+#define DQ_NR 48         /* polar rule: Gauss points in r on [0, DQ_RMAX] */
+#define DQ_RMAX 2.5      /* chi(2.5) = e^-81 */
 #define DQ_ITER 4        /* centre refinements */
 #define DQ_MAX 8         /* defects corrected at most (more: none, the field is rough) */
 
@@ -300,28 +301,41 @@ static int fit_singular(const skein_carpet *c, double *const f[3], const double 
     return 1;
 }
 
-/* Normalised associated Legendre functions of the filter (skein_quad_ring_filter) at x for
- * m = 0..m_end, l = m..lmax: P[m (lmax + 1) + l]. */
-static void plm_all(double x, int lmax, double *P)
+/* Recurrence coefficients of the normalised associated Legendre functions of the filter
+ * (skein_quad_ring_filter), m, l <= lmax: rec[m L1 + l] = a_lm, rec[L1^2 + m L1 + l] = b_lm,
+ * rec[2 L1^2 + m] = the factor of the step m - 1 -> m (without sin t). */
+static void plm_table(int lmax, double *rec)
 {
-    const double sn = sqrt(fmax(0.0, 1.0 - x * x));
-    double pm = sqrt(0.5);
+    const int L1 = lmax + 1;
     int m, l;
     for (m = 0; m <= lmax; m++) {
-        double p = pm, q = 0.0;
-        if (m > 0) {
-            pm *= sqrt((2.0 * m + 1.0) / (2.0 * m)) * sn;
-            p = pm;
+        rec[2 * L1 * L1 + m] = m > 0 ? sqrt((2.0 * m + 1.0) / (2.0 * m)) : sqrt(0.5);
+        for (l = m + 1; l <= lmax; l++) {
+            rec[m * L1 + l] = sqrt((4.0 * l * l - 1.0) / ((double)l * l - (double)m * m));
+            rec[L1 * L1 + m * L1 + l] =
+                sqrt((((double)l - 1) * (l - 1) - (double)m * m) / (4.0 * (l - 1.0) * (l - 1.0) - 1.0));
         }
-        for (l = m; l <= lmax; l++) {
-            if (l > m) {
-                const double al = sqrt((4.0 * l * l - 1.0) / ((double)l * l - (double)m * m));
-                const double bl = sqrt((((double)l - 1) * (l - 1) - (double)m * m) / (4.0 * (l - 1.0) * (l - 1.0) - 1.0));
-                const double pn = al * (x * p - bl * q);
-                q = p;
-                p = pn;
-            }
-            P[m * (lmax + 1) + l] = p;
+    }
+}
+
+/* The functions at x for m = 0..lmax, l = m..lmax: P[m (lmax + 1) + l]. */
+static void plm_all(double x, int lmax, const double *rec, double *P)
+{
+    const int L1 = lmax + 1;
+    const double sn = sqrt(fmax(0.0, 1.0 - x * x));
+    double pm = rec[2 * L1 * L1];
+    int m, l;
+    for (m = 0; m <= lmax; m++) {
+        double p, q = 0.0;
+        if (m > 0)
+            pm *= rec[2 * L1 * L1 + m] * sn;
+        p = pm;
+        P[m * L1 + m] = p;
+        for (l = m + 1; l <= lmax; l++) {
+            const double pn = rec[m * L1 + l] * (x * p - rec[L1 * L1 + m * L1 + l] * q);
+            q = p;
+            p = pn;
+            P[m * L1 + l] = p;
         }
     }
 }
@@ -334,7 +348,7 @@ static void project_point(skein_carpet_work *ws, int lmax, const double u[3], co
     const double ph = skein_atan2(u[2], u[1]), c1 = skein_cos(ph), s1 = skein_sin(ph);
     double cmr = 1.0, smr = 0.0; /* cos, sin (m ph) by rotation */
     int m, l, comp;
-    plm_all(u[0], lmax, ws->dqp);
+    plm_all(u[0], lmax, ws->dqr, ws->dqp);
     for (m = 0; m <= lmax; m++) {
         const double fm = (m == 0 ? 1.0 : 2.0) / (2.0 * PI_), cm = cmr * fm, sm = smr * fm;
         const double cn = cmr * c1 - smr * s1;
@@ -404,9 +418,12 @@ skein_status skein_carpet_defect_filter(const skein_carpet *c, skein_carpet_work
         return SKEIN_OK;
     /* the models' projections from the polar rules, then their synthesis on the rings */
     memset(ws->dqc, 0, sizeof(double) * 6 * (size_t)L1 * L1);
+    plm_table(lmax, ws->dqr);
     {
+        /* s times a field of degree <= lmax is band-limited to lmax + 1 in the angle about d:
+         * the trapezoid with lmax + 4 points is exact; in r, chi < 1e-35 beyond DQ_RMAX */
         double xr[DQ_NR], wr[DQ_NR];
-        const int na = 2 * lmax + 8;
+        const int na = lmax + 4;
         st = skein_quad_gauss_legendre(DQ_NR, xr, wr);
         if (st != SKEIN_OK)
             return st;
@@ -414,10 +431,8 @@ skein_status skein_carpet_defect_filter(const skein_carpet *c, skein_carpet_work
             double e1[3], e2[3];
             frame_of(d[k], e1, e2);
             for (i = 0; i < DQ_NR; i++) {
-                const double r = 0.5 * PI_ * (xr[i] + 1.0), chi = cutoff(r);
-                const double dA = 0.5 * PI_ * wr[i] * skein_sin(r) * 2.0 * PI_ / na;
-                if (chi < 1e-30)
-                    continue;
+                const double r = 0.5 * DQ_RMAX * (xr[i] + 1.0), chi = cutoff(r);
+                const double dA = 0.5 * DQ_RMAX * wr[i] * skein_sin(r) * 2.0 * PI_ / na;
                 for (j = 0; j < na; j++) {
                     const double al = 2.0 * PI_ * j / na;
                     double u[3], er[3], ea[3], s[3];
@@ -443,7 +458,7 @@ skein_status skein_carpet_defect_filter(const skein_carpet *c, skein_carpet_work
             stab[j] = skein_sin(2.0 * PI_ * j / np);
         }
         for (i = 0; i < nt; i++) {
-            plm_all(xg[i], lmax, ws->dqp);
+            plm_all(xg[i], lmax, ws->dqr, ws->dqp);
             for (comp = 0; comp < 3; comp++) {
                 const double *cre = ws->dqc + (2 * comp) * L1 * L1, *cim = cre + L1 * L1;
                 for (m = 0; m <= lmax; m++) {
