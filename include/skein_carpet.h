@@ -205,9 +205,11 @@ typedef struct skein_carpet_work {
     double fscr[SKEIN_MAX_CARPET_NODES + 2 * SKEIN_CARPET_RINGS_CAP + 2]; /* filter scratch */
     double dpos[3 * SKEIN_MAX_CARPET_NODES], dpv[3 * SKEIN_MAX_CARPET_NODES]; /* defects: nodes, tangential P */
     skein_analysis_grid grid;             /* defects: the analysis grid on the wall */
-    double dqc[6 * SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP]; /* defect_quadrature: projections */
-    double dqp[SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP];     /* and Legendre values, */
-    double dqr[2 * SKEIN_CARPET_RINGS_CAP * SKEIN_CARPET_RINGS_CAP + SKEIN_CARPET_RINGS_CAP]; /* recurrence */
+    /* defect_quadrature: projections (6 (L + 1)^2), Legendre values ((L + 1)^2) and recurrence
+     * (2 (L + 1)^2 + L + 1) of the filter degree L < rings, 2 rings^2 <= SKEIN_MAX_CARPET_NODES */
+    double dqc[3 * SKEIN_MAX_CARPET_NODES];
+    double dqp[SKEIN_MAX_CARPET_NODES / 2 + 1];
+    double dqr[SKEIN_MAX_CARPET_NODES + SKEIN_CARPET_RINGS_CAP];
 } skein_carpet_work;
 
 /* Defaults: unit sphere, 24 rings (1152 nodes), mu = rho = k = 1, sigma0 = 1, chi = 0,

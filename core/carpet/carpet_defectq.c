@@ -374,8 +374,8 @@ skein_status skein_carpet_defect_filter(const skein_carpet *c, skein_carpet_work
     f[0] = ws->fsub[0];
     f[1] = ws->fsub[1];
     f[2] = ws->fsub[2];
-    if (lmax < 0 || lmax >= SKEIN_CARPET_RINGS_CAP)
-        return SKEIN_ERR_ARG;
+    if (lmax < 0 || lmax >= nt || 2 * L1 * L1 > SKEIN_MAX_CARPET_NODES)
+        return SKEIN_ERR_ARG; /* the ws->dq* sizes */
     {
         /* a normal bed (mean tangential |P| <= 1e-3, skein_carpet_defects' rule) has no defects */
         double tilt = 0.0;
