@@ -102,6 +102,9 @@ typedef struct skein_carpet_params {
     double filter;          /* keep degrees <= filter (rings - 1) of fbar and of the wall shear
                              * (0 < filter <= 1; default 2/3; docs/carpet.md: removes the
                              * node-scale modes the wall grid cannot resolve) */
+    int defect_quadrature;  /* 1: project fbar with the correction for +1 point defects of P
+                             * (singularity subtraction about each defect; docs/carpet.md
+                             * section 2); 0 (default): the plain ring rule */
     double fixed_point_tol; /* relative tolerance of the chi-term fixed point (default 1e-10) */
     int fixed_point_max;    /* its iteration limit (default 50) */
     double fixed_point_floor; /* accept a fixed point that stopped contracting (change > half the
@@ -202,6 +205,11 @@ typedef struct skein_carpet_work {
     double fscr[SKEIN_MAX_CARPET_NODES + 2 * SKEIN_CARPET_RINGS_CAP + 2]; /* filter scratch */
     double dpos[3 * SKEIN_MAX_CARPET_NODES], dpv[3 * SKEIN_MAX_CARPET_NODES]; /* defects: nodes, tangential P */
     skein_analysis_grid grid;             /* defects: the analysis grid on the wall */
+    /* defect_quadrature: projections (6 (L + 1)^2), Legendre values ((L + 1)^2) and recurrence
+     * (2 (L + 1)^2 + L + 1) of the filter degree L < rings, 2 rings^2 <= SKEIN_MAX_CARPET_NODES */
+    double dqc[3 * SKEIN_MAX_CARPET_NODES];
+    double dqp[SKEIN_MAX_CARPET_NODES / 2 + 1];
+    double dqr[SKEIN_MAX_CARPET_NODES + SKEIN_CARPET_RINGS_CAP];
 } skein_carpet_work;
 
 /* Defaults: unit sphere, 24 rings (1152 nodes), mu = rho = k = 1, sigma0 = 1, chi = 0,
