@@ -124,18 +124,18 @@ static uint64_t golden(int run)
 {
     const char *la = skein_build_info()->linalg, *preset = skein_build_info()->preset;
     static const struct { const char *preset, *la, *core; int run; uint64_t h; } g[] = {
-        {"small", "reference", "", 1, 0x36801cc4a32343b9ULL},
-        {"small", "reference", "", 0, 0xf92116086edbeac0ULL},
-        {"small", "reference", "", 2, 0xe02bab0f7a8de128ULL},
-        {"small", "openblas", "Zen", 1, 0x4bd7cd723804825cULL},
-        {"small", "openblas", "Zen", 0, 0x10a16ed395d53771ULL},
-        {"small", "openblas", "Zen", 2, 0x931a7be6a939e5c9ULL},
-        {"small", "openblas", "Haswell", 1, 0x4bd7cd723804825cULL},
-        {"small", "openblas", "Haswell", 0, 0x10a16ed395d53771ULL},
-        {"small", "openblas", "Haswell", 2, 0x931a7be6a939e5c9ULL},
-        {"small", "openblas", "Cooperlake", 1, 0x3e80f0cc630837e0ULL},
-        {"small", "openblas", "Cooperlake", 0, 0x461638940e0a6dbbULL},
-        {"small", "openblas", "Cooperlake", 2, 0x7a0f1cc6aa54603fULL},
+        {"small", "reference", "", 1, 0x851af864963eb7d9ULL},
+        {"small", "reference", "", 0, 0xd40bda467abc8ef0ULL},
+        {"small", "reference", "", 2, 0xb38e495a5fa87ab6ULL},
+        {"small", "openblas", "Zen", 1, 0xd0a95a0d51ef2720ULL},
+        {"small", "openblas", "Zen", 0, 0x03bb939c508ac189ULL},
+        {"small", "openblas", "Zen", 2, 0x75cb41c6b95684fcULL},
+        {"small", "openblas", "Haswell", 1, 0xd0a95a0d51ef2720ULL},
+        {"small", "openblas", "Haswell", 0, 0x03bb939c508ac189ULL},
+        {"small", "openblas", "Haswell", 2, 0x75cb41c6b95684fcULL},
+        {"small", "openblas", "Cooperlake", 1, 0xc48cf56995ac1d19ULL},
+        {"small", "openblas", "Cooperlake", 0, 0xb5357b57d97b4cd5ULL},
+        {"small", "openblas", "Cooperlake", 2, 0x026aed75fb27ff07ULL},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)

@@ -605,27 +605,6 @@ static skein_status solve_blocks(skein_sim *s, skein_sim_work *w, rhs_ctx *r)
     return SKEIN_OK;
 }
 
-static double extrapolation(double h, double h1, double h2, int quad, double l[3]);
-
-/* The implicit solve's initial guess for W: the extrapolation of the accepted levels to
- * t^n + dt (quadratic under BDF2 with two levels, linear with one, W^n without history),
- * O(dt^3) from the solution instead of O(dt) for W^n: fewer GMRES iterations at the large
- * steps the time_tol controller takes (docs/validation.md, time control). Q keeps Q^n. */
-static void predict_guess(const skein_sim *s, double dt, double *zz)
-{
-    int n = nodes_of(s), i, j;
-    for (i = 0; i < s->set.count; i++) {
-        const skein_fiber *f = &s->set.fiber[i];
-        double l[3], *z = zz + (size_t)i * (size_t)(4 * n);
-        if (!(f->dt_prev > 0))
-            continue;
-        int quad = s->set.params.time_order == 2 && s->dt_prev2[i] > 0;
-        extrapolation(dt, f->dt_prev, s->dt_prev2[i], quad, l);
-        for (j = 0; j < 3 * n; j++)
-            z[j] = l[0] * f->w[j] + l[1] * f->w_prev[j] + (quad ? l[2] * s->w_prev2[i][j] : 0.0);
-    }
-}
-
 /* Solve one trial step of size dt into w->trial; returns the solver status. */
 static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
 {
@@ -682,7 +661,6 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
         if (st != SKEIN_OK)
             return st;
     } else {
-        predict_guess(s, dt, w->zz);
         skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
         a.s = s;
         a.w = w;
