@@ -15,6 +15,7 @@
 #include "skein_tree.h"
 #include "skein_gmres.h"
 #include "skein_wall.h"
+#include "skein_nucleus.h"
 #include "skein_fiber.h"
 #include "skein_sim.h"
 #include "skein_cell.h"
