@@ -203,6 +203,25 @@ static void point_force_in_cell(void **state)
     assert_memory_equal(q1, qn, 3 * n * sizeof *qn);
     /* the nucleus shares the force, in its direction (it lies in the Stokeslet's path) */
     assert_true(f1[0] > 0 && f1[0] < F[0]);
+    /* no slip: total velocity at points 0.1 off each surface, against the free field there */
+    {
+        double px[4] = {1.0 + 1.3, 1.0, 3.9, -3.9}, py[4] = {0.3, 0.3 + 1.3, 0, 0}, pz[4] = {0, 0, 0, 0};
+        double vx[4] = {0}, vy[4] = {0}, vz[4] = {0}, fx[4] = {0}, fy[4] = {0}, fz[4] = {0};
+        for (k = 0; k < 4; k++)
+            SKEIN_ASSERT_OK(skein_stokeslet_sum(1, &px[k], &py[k], &pz[k], 1, &s[0], &s[1], &s[2], &F[0], &F[1],
+                                                &F[2], mu, &fx[k], &fy[k], &fz[k]));
+        memcpy(vx, fx, sizeof vx);
+        memcpy(vy, fy, sizeof vy);
+        memcpy(vz, fz, sizeof vz);
+        SKEIN_ASSERT_OK(skein_nucleus_velocity(&nuc, qn, 4, px, py, pz, vx, vy, vz));
+        SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, 4, px, py, pz, vx, vy, vz));
+        for (k = 0; k < 4; k++) {
+            double u = sqrt(vx[k] * vx[k] + vy[k] * vy[k] + vz[k] * vz[k]);
+            double u0 = sqrt(fx[k] * fx[k] + fy[k] * fy[k] + fz[k] * fz[k]);
+            print_message("nucleus: 0.1 off a surface: |u| = %.3g, free field %.3g\n", u, u0);
+            assert_true(u < 0.25 * u0);
+        }
+    }
     /* Lorentz reciprocity: the fluid's force on the held nucleus in the point force's flow is
        F_N . e = F . u_e(s), u_e the flow of the nucleus translating at e in the held cell
        (and T_N . e = F . u_e(s) for rotation at e): an independent solve */
@@ -236,25 +255,6 @@ static void point_force_in_cell(void **state)
         /* discretisation error, falling with the nucleus grid (docs/validation.md: 7.3e-5 at
            800 nodes, 2.2e-5 at 1800); the bar is this grid's (measured 3.6e-4) */
         assert_true(worst < 5e-4);
-    }
-    /* no slip: total velocity at points 0.1 off each surface, against the free field there */
-    {
-        double px[4] = {1.0 + 1.3, 1.0, 3.9, -3.9}, py[4] = {0.3, 0.3 + 1.3, 0, 0}, pz[4] = {0, 0, 0, 0};
-        double vx[4] = {0}, vy[4] = {0}, vz[4] = {0}, fx[4] = {0}, fy[4] = {0}, fz[4] = {0};
-        for (k = 0; k < 4; k++)
-            SKEIN_ASSERT_OK(skein_stokeslet_sum(1, &px[k], &py[k], &pz[k], 1, &s[0], &s[1], &s[2], &F[0], &F[1],
-                                                &F[2], mu, &fx[k], &fy[k], &fz[k]));
-        memcpy(vx, fx, sizeof vx);
-        memcpy(vy, fy, sizeof vy);
-        memcpy(vz, fz, sizeof vz);
-        SKEIN_ASSERT_OK(skein_nucleus_velocity(&nuc, qn, 4, px, py, pz, vx, vy, vz));
-        SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, 4, px, py, pz, vx, vy, vz));
-        for (k = 0; k < 4; k++) {
-            double u = sqrt(vx[k] * vx[k] + vy[k] * vy[k] + vz[k] * vz[k]);
-            double u0 = sqrt(fx[k] * fx[k] + fy[k] * fy[k] + fz[k] * fz[k]);
-            print_message("nucleus: 0.1 off a surface: |u| = %.3g, free field %.3g\n", u, u0);
-            assert_true(u < 0.25 * u0);
-        }
     }
 }
 
