@@ -72,7 +72,12 @@ enum skein_cell_fault {
     SKEIN_CELL_FAULT_INITIAL,        /* n_initial does not match the fiber count */
     SKEIN_CELL_FAULT_FLOW,           /* the initial flow failed */
     SKEIN_CELL_FAULT_SAMPLES,        /* more lattice points than SKEIN_CELL_MAX_SAMPLES */
-    SKEIN_CELL_FAULT_NEAR_WALL       /* skein_sim_set_near_wall failed */
+    SKEIN_CELL_FAULT_NEAR_WALL,      /* skein_sim_set_near_wall failed */
+    SKEIN_CELL_FAULT_NUCLEUS_GRID,   /* nucleus_nodes gives a grid above SKEIN_MAX_NUCLEUS_NODES,
+                                        or a bad centre / radius */
+    SKEIN_CELL_FAULT_NUCLEUS_OUTSIDE,/* a nucleus node is not inside the wall (or no wall) */
+    SKEIN_CELL_FAULT_NUCLEUS_FIBER,  /* fiber `index` starts within one nucleus spacing of it */
+    SKEIN_CELL_FAULT_NUCLEUS_SETUP   /* skein_sim_set_nucleus failed (near-wall on: unsupported) */
 };
 
 typedef struct skein_cell_diag {
@@ -112,6 +117,12 @@ typedef struct skein_cell_params {
                                  give the anchors, else n_initial must be count + n_fixed; their
                                  time history is dropped (the first step is backward Euler) */
     const skein_fiber *initial;
+    /* a held no-slip nucleus (skein_nucleus.h; default off): a sphere of centre and radius on
+       a ring grid of about nucleus_nodes nodes (default 0 0 0, 1, 400), inside the wall; every
+       fiber must start at least one nucleus node spacing away from it */
+    int has_nucleus;
+    double nucleus_center[3], nucleus_radius;
+    long nucleus_nodes;
     /* point forces and torques */
     size_t npf;
     skein_point_force pf[SKEIN_MAX_POINT_FORCES > 0 ? SKEIN_MAX_POINT_FORCES : 1];
@@ -124,6 +135,8 @@ typedef struct skein_cell {
     skein_wall_geom wall;     /* wall quadrature surface */
     skein_wall_geom attach;   /* REVOLUTION: the attachment surface (anchors' map) */
     skein_wall_solver solver;
+    int has_nucleus;
+    skein_nucleus nucleus;    /* has_nucleus: its grid (the sim keeps a pointer to it) */
     size_t ns;                /* flow samples of the observables */
     double sx[SKEIN_CELL_MAX_SAMPLES], sy[SKEIN_CELL_MAX_SAMPLES], sz[SKEIN_CELL_MAX_SAMPLES];
     double center[3];         /* their centroid */
@@ -162,6 +175,8 @@ typedef struct skein_cell_observables {
     double time_error;        /* the step controller's error estimate of the last accepted step
                                  (skein_sim.h; NaN when not estimated) */
     long time_rejected;       /* steps rejected by time_tol so far */
+    double nucleus_force[3];  /* force of the flow on the nucleus (NaN without one) */
+    double nucleus_torque[3]; /* its torque about the nucleus centre */
 } skein_cell_observables;
 
 /* Defaults (the INI defaults of `skein run`, tools/config.c): sim defaults of skein_sim.h,

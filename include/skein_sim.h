@@ -98,6 +98,7 @@
 #include "skein_stokes.h"
 #include "skein_tree.h"
 #include "skein_wall.h"
+#include "skein_nucleus.h"
 
 enum skein_sim_hydro { SKEIN_HYDRO_IMPLICIT = 0, SKEIN_HYDRO_LAGGED = 1, SKEIN_HYDRO_NONE = 2 };
 
@@ -146,6 +147,7 @@ typedef struct skein_sim {
     const skein_wall_geom *wall;         /* NULL: free space */
     skein_wall_solver *wsolver;          /* set up by the caller for `wall` */
     skein_sim_near *near;                /* NULL (set by init): plain wall evaluation */
+    const skein_nucleus *nuc;            /* NULL (set by init): no nucleus (skein_sim_set_nucleus) */
     size_t npf;
     skein_point_force pf[SKEIN_MAX_POINT_FORCES > 0 ? SKEIN_MAX_POINT_FORCES : 1];
     /* the flow of the last step */
@@ -153,6 +155,8 @@ typedef struct skein_sim {
     double sx[SKEIN_SIM_SOURCES], sy[SKEIN_SIM_SOURCES], sz[SKEIN_SIM_SOURCES];
     double fx[SKEIN_SIM_SOURCES], fy[SKEIN_SIM_SOURCES], fz[SKEIN_SIM_SOURCES];
     double qx[SKEIN_MAX_WALL_NODES], qy[SKEIN_MAX_WALL_NODES], qz[SKEIN_MAX_WALL_NODES];
+    double nq[3 * SKEIN_MAX_NUCLEUS_NODES]; /* nucleus density (skein_nucleus.h; derived: not
+                                               saved, skein_sim_sync_near rebuilds it) */
     double flow_t;                       /* time at which the point forces of that flow act */
     /* history of the error estimate: each fiber two accepted steps back */
     double w_prev2[SKEIN_MAX_FIBERS][3 * SKEIN_FIBER_NODES]; /* W at t^{n-2} */
@@ -177,6 +181,10 @@ typedef struct skein_sim_work {
     double pfx[SKEIN_SIM_SOURCES], pfy[SKEIN_SIM_SOURCES], pfz[SKEIN_SIM_SOURCES]; /* u^pf */
     double wux[SKEIN_MAX_WALL_NODES], wuy[SKEIN_MAX_WALL_NODES], wuz[SKEIN_MAX_WALL_NODES];
     double wqx[SKEIN_MAX_WALL_NODES], wqy[SKEIN_MAX_WALL_NODES], wqz[SKEIN_MAX_WALL_NODES];
+    /* the nucleus: other sources' velocity at its nodes, its density, the Schur solve */
+    double nux[SKEIN_MAX_NUCLEUS_NODES], nuy[SKEIN_MAX_NUCLEUS_NODES], nuz[SKEIN_MAX_NUCLEUS_NODES];
+    double nq[3 * SKEIN_MAX_NUCLEUS_NODES];
+    skein_nucleus_work nucw;
     double zz[SKEIN_SIM_UNKNOWNS], rhs[SKEIN_SIM_UNKNOWNS];
     double gmres[SKEIN_GMRES_WORK_DOUBLES(SKEIN_SIM_UNKNOWNS)];
     skein_wall_work wallw;
@@ -234,11 +242,26 @@ skein_status skein_sim_refresh_flow(skein_sim *s, skein_sim_work *w);
  * SKEIN_ERR_ARG for NULL s/w; SKEIN_ERR_STATE for nw without a wall; statuses of
  * skein_wall_fine_setup and of the flow evaluation. */
 skein_status skein_sim_set_near_wall(skein_sim *s, skein_sim_work *w, skein_sim_near *nw);
+/* (near-wall: SKEIN_ERR_UNSUPPORTED while a nucleus is set) */
 
-/* Rebuild the near-wall part of the stored flow (fine density, images) from the stored
- * sources, forces and wall density, after a host wrote those directly (loading a saved
- * state); bit-identical to what the step stored. No-op when near-wall is off. SKEIN_ERR_ARG
- * for NULL; wall statuses. */
+/* A held no-slip nucleus (skein_nucleus.h; the caller's, set up, kept until deinit or the
+ * next call; NULL: none) in the wall: every wall solve becomes the coupled wall + nucleus
+ * solve, and every wall field evaluation adds the nucleus's field; recomputes the stored
+ * flow. Call after skein_sim_init. The fibers' nodes must stay outside the nucleus (the host
+ * checks the start; the field inside the sphere is meaningless). SKEIN_ERR_ARG for NULL s/w;
+ * SKEIN_ERR_STATE without a wall; SKEIN_ERR_UNSUPPORTED with the near-wall evaluation on
+ * (its images and fine grid do not see the nucleus yet); statuses of the flow. */
+skein_status skein_sim_set_nucleus(skein_sim *s, skein_sim_work *w, const skein_nucleus *nuc);
+
+/* Force and torque (about its centre) of the stored flow on the nucleus (skein_nucleus_force);
+ * NaN without a nucleus. */
+void skein_sim_nucleus_force(const skein_sim *s, double force[3], double torque[3]);
+
+/* Rebuild the derived parts of the stored flow from the stored sources, forces and wall
+ * density, after a host wrote those directly (loading a saved state); bit-identical to what
+ * the step stored: the near-wall fine density and images, and the nucleus density (the
+ * coupled solve redone from the stored sources). No-op when neither is on. SKEIN_ERR_ARG
+ * for NULL; wall and nucleus statuses. */
 skein_status skein_sim_sync_near(skein_sim *s, skein_sim_work *w);
 
 /* Velocity of the stored flow at nt targets (overwritten): Stokeslets of the stored fiber

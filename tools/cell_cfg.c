@@ -54,6 +54,12 @@ void skein_tool_cell_params_of(const skein_cfg *cfg, skein_cell_params *p)
                                                                             : SKEIN_CELL_PLACE_FIBONACCI;
     p->min_spacing = cfg->fibers.min_spacing;
     p->perturbation = cfg->fibers.perturbation;
+    if (cfg->has_nucleus) {
+        p->has_nucleus = 1;
+        memcpy(p->nucleus_center, cfg->nucleus.center, sizeof p->nucleus_center);
+        p->nucleus_radius = cfg->nucleus.radius;
+        p->nucleus_nodes = cfg->nucleus.nodes;
+    }
     p->npf = (size_t)cfg->n_point_force;
     for (i = 0; i < cfg->n_point_force; i++) {
         const skein_cfg_point_force *c = &cfg->point_force[i];
@@ -204,6 +210,28 @@ int skein_tool_cell_init_message(const skein_cfg *cfg, const skein_cell *c, skei
     case SKEIN_CELL_FAULT_NEAR_WALL:
         snprintf(err, errlen, "%s: near-wall setup failed: %s", cfg->path, why);
         return 1;
+    case SKEIN_CELL_FAULT_NUCLEUS_GRID:
+        snprintf(err, errlen, "%s:%d: [nucleus] nodes = %ld, radius = %g: %s (at most SKEIN_MAX_NUCLEUS_NODES = %d "
+                 "nodes in this build)", cfg->path, skein_cfg_line(cfg, SKEIN_CFG_SEC_NUCLEUS, "nodes"),
+                 cfg->nucleus.nodes, cfg->nucleus.radius, why, SKEIN_MAX_NUCLEUS_NODES);
+        return 2;
+    case SKEIN_CELL_FAULT_NUCLEUS_OUTSIDE:
+        snprintf(err, errlen, "%s:%d: [nucleus] center = %g %g %g, radius = %g: the nucleus reaches outside the cell "
+                 "wall; it must lie inside it", cfg->path, skein_cfg_line(cfg, SKEIN_CFG_SEC_NUCLEUS, "center"),
+                 cfg->nucleus.center[0], cfg->nucleus.center[1], cfg->nucleus.center[2], cfg->nucleus.radius);
+        return 2;
+    case SKEIN_CELL_FAULT_NUCLEUS_FIBER: {
+        const skein_fiber *f = &c->sim.set.fiber[k];
+        snprintf(err, errlen, "%s:%d: [nucleus] center = %g %g %g, radius = %g: fiber %ld (anchor %.4g %.4g %.4g) "
+                 "comes within one nucleus node spacing (%.3g) of the nucleus at the start; move or shrink the "
+                 "nucleus, or shorten the fibers", cfg->path, skein_cfg_line(cfg, SKEIN_CFG_SEC_NUCLEUS, "center"),
+                 cfg->nucleus.center[0], cfg->nucleus.center[1], cfg->nucleus.center[2], cfg->nucleus.radius, k,
+                 f->anchor[0], f->anchor[1], f->anchor[2], c->nucleus.spacing);
+        return 2;
+    }
+    case SKEIN_CELL_FAULT_NUCLEUS_SETUP:
+        snprintf(err, errlen, "%s: nucleus setup failed: %s", cfg->path, why);
+        return st == SKEIN_ERR_UNSUPPORTED ? 2 : 1;
     case SKEIN_CELL_FAULT_SAMPLES:
         snprintf(err, errlen, "%s: more flow samples than SKEIN_CELL_MAX_SAMPLES = %d: %s", cfg->path,
                  SKEIN_CELL_MAX_SAMPLES, why);

@@ -103,7 +103,8 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
         goto fail;
     }
     snprintf(m->header, sizeof m->header, "%s,tip_x,tip_y,tip_z,rigid_fraction,flow_max_speed,kinetic_energy,"
-             "net_force_x,net_force_y,net_force_z,rejected_steps,time_error,time_rejected", SKEIN_SERIES_COMMON);
+             "net_force_x,net_force_y,net_force_z,rejected_steps,time_error,time_rejected%s", SKEIN_SERIES_COMMON,
+             p.has_nucleus ? ",nucleus_fx,nucleus_fy,nucleus_fz,nucleus_tx,nucleus_ty,nucleus_tz" : "");
     skein_tool_cell_inputs_free(&in);
     *self = m;
     return 0;
@@ -145,6 +146,12 @@ static int cm_row(void *self, char *buf, size_t len)
                  o.energy, o.omega[0], o.omega[1], o.omega[2], o.phi_deg, o.max_speed, o.length_error,
                  o.gmres_iters, o.tip[0], o.tip[1], o.tip[2], o.rigid_fraction, o.flow_max_speed, o.kinetic,
                  o.net_force[0], o.net_force[1], o.net_force[2], o.rejected, o.time_error, o.time_rejected);
+    if (k >= 0 && (size_t)k < len && m->cell->has_nucleus) {
+        int k2 = snprintf(buf + k, len - (size_t)k, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", o.nucleus_force[0],
+                          o.nucleus_force[1], o.nucleus_force[2], o.nucleus_torque[0], o.nucleus_torque[1],
+                          o.nucleus_torque[2]);
+        k = k2 < 0 ? -1 : k + k2;
+    }
     return (k < 0 || (size_t)k >= len) ? -1 : 0;
 }
 

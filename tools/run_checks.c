@@ -33,7 +33,6 @@ static const struct {
     int section;
     const char *why;
 } unused_sections[] = {
-    {"fibers", SKEIN_CFG_SEC_NUCLEUS, "the fiber model has no nucleus (only the active carpet, selected by [carpet], has one)"},
     {"carpet", SKEIN_CFG_SEC_FIBERS, "the active carpet has no discrete fibers"},
     {"carpet", SKEIN_CFG_SEC_FIBER, "the active carpet has no discrete fibers"},
     {"carpet", SKEIN_CFG_SEC_POINT_FORCE, "the active carpet takes no point forces"},
@@ -314,6 +313,18 @@ int skein_tool_run_checks(const skein_cfg *cfg, const char *model, char *err, si
                                                   SKEIN_MAX_NUCLEUS_NODES, "SKEIN_MAX_NUCLEUS_NODES", err, errlen)) != 0))
             return rc;
         return check_nucleus(cfg, err, errlen);
+    }
+    if (cfg->has_nucleus) {
+        if ((rc = check_grid(cfg, SKEIN_CFG_SEC_NUCLEUS, cfg->nucleus.nodes, SKEIN_MAX_NUCLEUS_NODES,
+                             "SKEIN_MAX_NUCLEUS_NODES", err, errlen)) != 0 || (rc = check_nucleus(cfg, err, errlen)) != 0)
+            return rc;
+        if (cfg->periphery.near_wall)
+            return refuse(cfg, skein_cfg_line(cfg, SKEIN_CFG_SEC_PERIPHERY, "near_wall"), err, errlen,
+                          "[periphery] near_wall = on with a [nucleus]: the near-wall images and fine grid do not "
+                          "see the nucleus yet; use near_wall = off (docs/fibers.md)");
+        if (cfg->periphery.shape == SKEIN_CFG_SHAPE_NONE)
+            return refuse(cfg, cfg->lines.section[SKEIN_CFG_SEC_NUCLEUS], err, errlen,
+                          "[nucleus] needs a cell wall ([periphery] shape = none)");
     }
     return check_fibers(cfg, err, errlen);
 }

@@ -21,6 +21,8 @@ void skein_cell_params_default(skein_cell_params *p)
     p->placement = SKEIN_CELL_PLACE_FIBONACCI;
     p->min_spacing = 0.1;
     p->perturbation = 1e-4;
+    p->nucleus_radius = 1.0;
+    p->nucleus_nodes = 400;
     for (k = 0; k < sizeof p->pf / sizeof p->pf[0]; k++)
         p->pf[k].t_end = 1e300; /* a point force acts from t = 0 on (the [point_force] default) */
 }
@@ -98,6 +100,48 @@ static skein_status init_sim(skein_cell *c, skein_cell_work *w, const skein_cell
     return skein_sim_init(&c->sim, &w->sim, &d);
 }
 
+/* The nucleus's grid, inside the wall (every node). */
+static skein_status setup_nucleus(skein_cell *c, const skein_cell_params *p)
+{
+    skein_status st = skein_nucleus_setup(&c->nucleus, p->nucleus_center, p->nucleus_radius, p->nucleus_nodes);
+    size_t k;
+    if (st != SKEIN_OK)
+        return skein_cell_record_fault(c, SKEIN_CELL_FAULT_NUCLEUS_GRID, st, -1);
+    for (k = 0; k < c->nucleus.n; k++)
+        if (!c->has_wall || !skein_wall_contains(&c->wall, c->nucleus.x[k], c->nucleus.y[k], c->nucleus.z[k]))
+            return skein_cell_record_fault(c, SKEIN_CELL_FAULT_NUCLEUS_OUTSIDE, SKEIN_ERR_GEOMETRY, -1);
+    c->has_nucleus = 1;
+    return SKEIN_OK;
+}
+
+/* Every fiber's nodes and plus end at least one nucleus spacing outside the sphere (closer,
+ * the nucleus's smooth quadrature is O(1) wrong), then the nucleus into the sim. */
+static skein_status attach_nucleus(skein_cell *c, skein_cell_work *w)
+{
+    const skein_fiber_set *s = &c->sim.set;
+    double *x3 = w->sim.nodes3[0], gap = c->nucleus.spacing;
+    int i, j, n = s->disc.n;
+    skein_status st;
+    for (i = 0; i < s->count; i++) {
+        double tip[3];
+        skein_fiber_nodes(&s->disc, &s->fiber[i], x3);
+        skein_fiber_tip(&s->disc, &s->fiber[i], tip);
+        if (skein_nucleus_gap(&c->nucleus, tip) < gap || skein_nucleus_gap(&c->nucleus, s->fiber[i].anchor) < gap)
+            return skein_cell_record_fault(c, SKEIN_CELL_FAULT_NUCLEUS_FIBER, SKEIN_ERR_GEOMETRY, i);
+        for (j = 0; j < n; j++) {
+            double x[3];
+            x[0] = x3[3 * j];
+            x[1] = x3[3 * j + 1];
+            x[2] = x3[3 * j + 2];
+            if (skein_nucleus_gap(&c->nucleus, x) < gap)
+                return skein_cell_record_fault(c, SKEIN_CELL_FAULT_NUCLEUS_FIBER, SKEIN_ERR_GEOMETRY, i);
+        }
+    }
+    if ((st = skein_sim_set_nucleus(&c->sim, &w->sim, &c->nucleus)) != SKEIN_OK)
+        return skein_cell_record_fault(c, SKEIN_CELL_FAULT_NUCLEUS_SETUP, st, -1);
+    return SKEIN_OK;
+}
+
 skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell_params *p)
 {
     skein_status st;
@@ -112,9 +156,10 @@ skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell
     c->p.initial = 0;
     c->p.n_profile = 0;
     c->has_wall = 0;
+    c->has_nucleus = 0;
     c->ns = 0;
     if ((st = check_params(c, p)) != SKEIN_OK || (st = skein_cell_setup_wall(c, w, p)) != SKEIN_OK ||
-        (st = anchors_of(c, w, p, &count)) != SKEIN_OK)
+        (p->has_nucleus && (st = setup_nucleus(c, p)) != SKEIN_OK) || (st = anchors_of(c, w, p, &count)) != SKEIN_OK)
         return st;
     if ((st = init_sim(c, w, p, count)) != SKEIN_OK)
         return skein_cell_record_fault(c, SKEIN_CELL_FAULT_FIBERS, st, -1);
@@ -129,8 +174,12 @@ skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell
             c->sim.set.fiber[i].dt_prev = 0;
     } else
         skein_cell_perturb_straight(c);
-    if ((st = skein_sim_refresh_flow(&c->sim, &w->sim)) != SKEIN_OK)
+    if (c->has_nucleus)
+        st = attach_nucleus(c, w); /* computes the flow with the nucleus */
+    else if ((st = skein_sim_refresh_flow(&c->sim, &w->sim)) != SKEIN_OK)
         return skein_cell_record_fault(c, SKEIN_CELL_FAULT_FLOW, st, -1);
+    if (st != SKEIN_OK)
+        return st;
     return skein_cell_make_samples(c);
 }
 
@@ -193,6 +242,7 @@ skein_status skein_cell_observe(const skein_cell *c, skein_cell_work *w, skein_c
     o->rejected = s->set.rejected;
     o->time_error = s->time_error;
     o->time_rejected = s->time_rejected;
+    skein_sim_nucleus_force(s, o->nucleus_force, o->nucleus_torque);
     return SKEIN_OK;
 }
 
@@ -225,5 +275,6 @@ void skein_cell_deinit(skein_cell *c)
         return;
     skein_sim_deinit(&c->sim);
     c->has_wall = 0;
+    c->has_nucleus = 0;
     c->ns = 0;
 }

@@ -193,6 +193,30 @@ static skein_status run_pass(skein_sim *s, skein_sim_work *w, skein_port_range_f
     return st != SKEIN_OK ? st : first_error(&p);
 }
 
+/* With a nucleus: the velocity of the same sources at its nodes, then the coupled solve
+ * (skein_nucleus.h) for the wall density w->wq* and the nucleus density w->nq, given the
+ * sources' velocity at the wall nodes in w->wu*. */
+static skein_status nucleus_response(skein_sim *s, skein_sim_work *w, int with_fibers, int with_pf, double t)
+{
+    const skein_nucleus *nuc = s->nuc;
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), n = nuc->n, k;
+    double mu = s->set.params.viscosity;
+    skein_status st = SKEIN_OK;
+    for (k = 0; k < n; k++)
+        w->nux[k] = w->nuy[k] = w->nuz[k] = 0.0;
+    if (with_fibers) {
+        skein_sum_opts o = sum_opts(s, w);
+        st = skein_sum_stokeslet(&o, n, nuc->x, nuc->y, nuc->z, N, w->x, w->y, w->z, w->fx, w->fy, w->fz, mu,
+                                 w->nux, w->nuy, w->nuz);
+    }
+    if (st == SKEIN_OK && with_pf && s->npf)
+        st = skein_point_force_velocity(s->npf, s->pf, t, mu, n, nuc->x, nuc->y, nuc->z, w->nux, w->nuy, w->nuz);
+    if (st == SKEIN_OK)
+        st = skein_nucleus_solve(nuc, s->wsolver, &w->wallw, w->wux, w->wuy, w->wuz, w->nux, w->nuy, w->nuz,
+                                 w->wqx, w->wqy, w->wqz, w->nq, &w->nucw);
+    return st;
+}
+
 /* The wall density that cancels, at the wall nodes, the flow of the fibers' weighted forces
  * w->fx.. (with_fibers) plus the point forces at time t (with_pf); left in w->wq*. Near-wall
  * (s->near): the fiber nodes close to the wall carry Blake images (skein_wall.h). */
@@ -211,6 +235,8 @@ static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibe
     if (st == SKEIN_OK && with_pf && s->npf)
         st = skein_point_force_velocity(s->npf, s->pf, t, mu, nw, s->wall->x, s->wall->y, s->wall->z,
                                         w->wux, w->wuy, w->wuz);
+    if (st == SKEIN_OK && s->nuc)
+        return nucleus_response(s, w, with_fibers, with_pf, t);
     if (st == SKEIN_OK && s->near)
         return skein_wall_stokeslet_response(s->wsolver, &s->near->work, &w->wallw, with_fibers ? N : 0,
                                              w->x, w->y, w->z, w->fx, w->fy, w->fz, mu, w->wux, w->wuy,
@@ -224,10 +250,15 @@ static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibe
  * density and images in f, img) */
 static skein_status wall_field(const skein_sim *s, const skein_wall_fine *f, size_t nimg,
                                const skein_wall_image *img, const double *qx, const double *qy,
-                               const double *qz, size_t nt, const double *tx, const double *ty,
-                               const double *tz, double *ux, double *uy, double *uz)
+                               const double *qz, const double *nq, size_t nt, const double *tx,
+                               const double *ty, const double *tz, double *ux, double *uy, double *uz)
 {
     skein_status st;
+    if (s->nuc) {
+        st = skein_nucleus_velocity(s->nuc, nq, nt, tx, ty, tz, ux, uy, uz);
+        if (st != SKEIN_OK)
+            return st;
+    }
     if (!s->near)
         return skein_wall_velocity(s->wall, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
     st = skein_wall_velocity_near(s->wall, f, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
@@ -247,8 +278,8 @@ static skein_status wall_at_nodes(skein_sim *s, skein_sim_work *w, double *ux, d
     skein_status st;
     if (!s->near || s->near->nimg != N || n <= SKEIN_WALL_IMAGE_PROXIES)
         return wall_field(s, s->near ? &s->near->work : 0, s->near ? s->near->nimg : 0,
-                          s->near ? s->near->img : 0, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy,
-                          uz);
+                          s->near ? s->near->img : 0, w->wqx, w->wqy, w->wqz, w->nq, N, w->x, w->y, w->z, ux,
+                          uy, uz);
     for (j = 0; j < n; j++)
         tn[j] = 2.0 * s->set.disc.s[j + 1] / s->set.disc.length - 1.0;
     st = skein_wall_velocity_near(s->wall, &s->near->work, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy,
@@ -424,6 +455,8 @@ static void store_flow(skein_sim *s, const skein_sim_work *w, double t)
     memcpy(s->qx, w->wqx, nw * sizeof(double));
     memcpy(s->qy, w->wqy, nw * sizeof(double));
     memcpy(s->qz, w->wqz, nw * sizeof(double));
+    if (s->nuc)
+        memcpy(s->nq, w->nq, 3 * s->nuc->n * sizeof(double));
     if (s->near) {
         size_t nf = s->near->work.n;
         memcpy(s->near->flow.qx, s->near->work.qx, nf * sizeof(double));
@@ -456,6 +489,7 @@ void skein_sim_deinit(skein_sim *s)
     s->wall = 0;
     s->wsolver = 0;
     s->near = 0;
+    s->nuc = 0;
     s->set.count = 0;
     s->nsrc = 0;
 }
@@ -510,6 +544,7 @@ static skein_status init_with(skein_sim *s, skein_sim_work *w, const skein_sim_p
     s->wall = wall;
     s->wsolver = wsolver;
     s->near = 0;
+    s->nuc = 0;
     s->npf = npf;
     if (npf)
         memcpy(s->pf, pf, npf * sizeof *pf);
@@ -952,7 +987,29 @@ skein_status skein_sim_flow(const skein_sim *s, size_t nt, const double *tx, con
         st = skein_point_force_velocity(s->npf, s->pf, s->flow_t, mu, nt, tx, ty, tz, ux, uy, uz);
     if (st == SKEIN_OK && s->wall)
         st = wall_field(s, s->near ? &s->near->flow : 0, s->near ? s->near->flow_nimg : 0,
-                        s->near ? s->near->flow_img : 0, s->qx, s->qy, s->qz, nt, tx, ty, tz, ux, uy, uz);
+                        s->near ? s->near->flow_img : 0, s->qx, s->qy, s->qz, s->nq, nt, tx, ty, tz, ux, uy,
+                        uz);
+    return st;
+}
+
+/* The nucleus density of the stored flow, redone from the stored sources and forces with
+ * the calls of finish_flow (so the same bits); the wall density it also gives equals the
+ * stored one and is left in the work struct. */
+static skein_status sync_nucleus(skein_sim *s, skein_sim_work *w)
+{
+    size_t N = s->nsrc;
+    skein_status st;
+    if ((size_t)s->set.count * (size_t)nodes_of(s) != N)
+        return SKEIN_ERR_STATE;
+    memcpy(w->x, s->sx, N * sizeof(double));
+    memcpy(w->y, s->sy, N * sizeof(double));
+    memcpy(w->z, s->sz, N * sizeof(double));
+    memcpy(w->fx, s->fx, N * sizeof(double));
+    memcpy(w->fy, s->fy, N * sizeof(double));
+    memcpy(w->fz, s->fz, N * sizeof(double));
+    st = wall_response(s, w, 1, 1, s->flow_t);
+    if (st == SKEIN_OK)
+        memcpy(s->nq, w->nq, 3 * s->nuc->n * sizeof(double));
     return st;
 }
 
@@ -961,6 +1018,8 @@ skein_status skein_sim_sync_near(skein_sim *s, skein_sim_work *w)
     skein_status st;
     if (!s || !w)
         return SKEIN_ERR_ARG;
+    if (s->nuc)
+        return sync_nucleus(s, w); /* near-wall is off with a nucleus */
     if (!s->near)
         return SKEIN_OK;
     st = skein_wall_images(s->wall, s->nsrc, s->sx, s->sy, s->sz, s->fx, s->fy, s->fz, s->near->flow_img,
@@ -978,6 +1037,8 @@ skein_status skein_sim_set_near_wall(skein_sim *s, skein_sim_work *w, skein_sim_
         return SKEIN_ERR_ARG;
     if (nw && !s->wall)
         return SKEIN_ERR_STATE;
+    if (nw && s->nuc)
+        return SKEIN_ERR_UNSUPPORTED;
     s->near = 0;
     if (nw) {
         st = skein_wall_fine_setup(s->wall, &nw->work);
@@ -989,6 +1050,27 @@ skein_status skein_sim_set_near_wall(skein_sim *s, skein_sim_work *w, skein_sim_
         s->near = nw;
     }
     return skein_sim_refresh_flow(s, w);
+}
+
+skein_status skein_sim_set_nucleus(skein_sim *s, skein_sim_work *w, const skein_nucleus *nuc)
+{
+    if (!s || !w)
+        return SKEIN_ERR_ARG;
+    if (nuc && !s->wall)
+        return SKEIN_ERR_STATE;
+    if (nuc && s->near)
+        return SKEIN_ERR_UNSUPPORTED;
+    s->nuc = nuc;
+    return skein_sim_refresh_flow(s, w);
+}
+
+void skein_sim_nucleus_force(const skein_sim *s, double force[3], double torque[3])
+{
+    int k;
+    if (s && s->nuc && skein_nucleus_force(s->nuc, s->nq, s->set.params.viscosity, force, torque) == SKEIN_OK)
+        return;
+    for (k = 0; k < 3; k++)
+        force[k] = torque[k] = NAN;
 }
 
 void skein_sim_net_force(const skein_sim *s, double f[3])
