@@ -11,13 +11,16 @@
  *    the force and torque on the nucleus against Lorentz's reciprocal theorem (F_N . e =
  *    F . u_e(s), u_e the flow of the nucleus moving rigidly at e in the held cell; Happel &
  *    Brenner 1965, 3-5): six independent solves;
- *  - 1 vs 2 threads bit-identical.
+ *  - 1 vs 2 threads bit-identical, for the solve and for the coupled cell with fibers, and a
+ *    save / load / skein_sim_sync_near resume equal to the straight run (state and nucleus
+ *    density); the kernel's refusals (nucleus outside, fibers reaching it, near-wall on).
  * Measured errors are printed and recorded in docs/validation.md (nucleus section). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <string.h>
 #include <math.h>
+#include <stdint.h>
 #include <cmocka.h>
 #include "skein.h"
 #include "skein_nucleus.h"
@@ -258,12 +261,150 @@ static void point_force_in_cell(void **state)
     }
 }
 
+/* ---- the nucleus in the coupled cell model ------------------------------------------------- */
+
+static skein_cell cell, copy;
+static skein_cell_work cwork;
+static unsigned char state_buf[sizeof(skein_cell) + 4096];
+
+/* 30 bent fibers (L = 1) in a sphere of radius 2 around an off-centre nucleus of radius 0.6 */
+static void cell_setup(skein_cell *c)
+{
+    skein_cell_params p;
+    int i;
+    skein_cell_params_default(&p);
+    p.sim.fiber.nodes = 12;
+    p.sim.fiber.motor_force = 0.05;
+    p.sim.gmres_tol = 1e-9;
+    p.sim.stepper.length_tol = 1e-3;
+    p.sim.stepper.dt_max = 2.0;
+    p.dt = 0.5;
+    p.radius = 2;
+    p.wall_nodes = 600;
+    p.count = 30;
+    p.min_spacing = 0.0;
+    p.perturbation = 0.0;
+    p.has_nucleus = 1;
+    p.nucleus_center[0] = 0.15;
+    p.nucleus_center[1] = 0.05;
+    p.nucleus_radius = 0.6;
+    p.nucleus_nodes = 128;
+    SKEIN_ASSERT_OK(skein_cell_init(c, &cwork, &p));
+    for (i = 0; i < 30; i++) {
+        double e[3];
+        e[0] = cos(2.1 * i);
+        e[1] = sin(2.1 * i);
+        e[2] = cos(0.9 * i);
+        SKEIN_ASSERT_OK(skein_fiber_add_mode(&c->sim.set.fiber[i], &c->sim.set.disc, 1, 0.02, e));
+    }
+    SKEIN_ASSERT_OK(skein_sim_refresh_flow(&c->sim, &cwork.sim));
+}
+
+static void cell_steps(skein_cell *c, int n)
+{
+    int k, bad;
+    for (k = 0; k < n; k++) {
+        skein_status st = skein_cell_step(c, &cwork, 1e9, &bad);
+        if (st != SKEIN_OK)
+            fail_msg("step %d: %s (fiber %d)", k, skein_status_name(st), bad);
+    }
+}
+
+/* FNV-1a of the saved state and of the nucleus density (derived, not saved) */
+static uint64_t cell_hash(const skein_cell *c)
+{
+    size_t n = skein_cell_state_size(c), i;
+    const unsigned char *q = (const unsigned char *)c->sim.nq;
+    uint64_t h = 1469598103934665603ULL;
+    assert_true(n <= sizeof state_buf);
+    SKEIN_ASSERT_OK(skein_cell_save(c, state_buf, n));
+    for (i = 0; i < n; i++) {
+        h ^= state_buf[i];
+        h *= 1099511628211ULL;
+    }
+    for (i = 0; i < 3 * c->nucleus.n * sizeof(double); i++) {
+        h ^= q[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+/* 1 vs 2 threads bit-identical; 3 steps + save / load / sync + 3 steps = 6 steps */
+static void cell_deterministic(void **state)
+{
+    uint64_t h1, h2, h3;
+    skein_cell_observables o;
+    size_t n;
+    (void)state;
+    skein_port_set_threads(1);
+    cell_setup(&cell);
+    cell_steps(&cell, 6);
+    h1 = cell_hash(&cell);
+    SKEIN_ASSERT_OK(skein_cell_observe(&cell, &cwork, &o));
+    print_message("nucleus: cell, 30 fibers, 6 steps to t = %.4g: F_N = %.4g %.4g %.4g, T_N = %.4g %.4g %.4g, "
+                  "Schur GMRES %d iterations, hash %016llx\n", skein_cell_time(&cell), o.nucleus_force[0],
+                  o.nucleus_force[1], o.nucleus_force[2], o.nucleus_torque[0], o.nucleus_torque[1],
+                  o.nucleus_torque[2], cwork.sim.nucw.last.iterations, (unsigned long long)h1);
+    assert_true(isfinite(o.nucleus_force[0]) && isfinite(o.nucleus_torque[2]));
+    assert_true(fabs(o.nucleus_force[0]) + fabs(o.nucleus_force[1]) + fabs(o.nucleus_force[2]) > 0);
+    skein_port_set_threads(2);
+    cell_setup(&cell);
+    cell_steps(&cell, 6);
+    h2 = cell_hash(&cell);
+    assert_true(h1 == h2);
+    cell_setup(&cell);
+    cell_steps(&cell, 3);
+    n = skein_cell_state_size(&cell);
+    SKEIN_ASSERT_OK(skein_cell_save(&cell, state_buf, n));
+    cell_setup(&copy);
+    SKEIN_ASSERT_OK(skein_cell_load(&copy, state_buf, n));
+    SKEIN_ASSERT_OK(skein_sim_sync_near(&copy.sim, &cwork.sim));
+    assert_memory_equal(copy.sim.nq, cell.sim.nq, 3 * cell.nucleus.n * sizeof(double));
+    cell_steps(&copy, 3);
+    h3 = cell_hash(&copy);
+    assert_true(h1 == h3);
+}
+
+/* the kernel refuses a nucleus outside the wall, fibers reaching into it, and near-wall */
+static void cell_refuses(void **state)
+{
+    skein_cell_params p;
+    static skein_sim_near nearw;
+    (void)state;
+    skein_cell_params_default(&p);
+    p.sim.fiber.nodes = 12;
+    p.radius = 2;
+    p.wall_nodes = 600;
+    p.count = 30;
+    p.min_spacing = 0.0;
+    p.has_nucleus = 1;
+    p.nucleus_radius = 0.6;
+    p.nucleus_nodes = 128;
+    p.nucleus_center[0] = 1.6;
+    assert_int_equal(skein_cell_init(&cell, &cwork, &p), SKEIN_ERR_GEOMETRY);
+    assert_int_equal(cell.diag.fault, SKEIN_CELL_FAULT_NUCLEUS_OUTSIDE);
+    p.nucleus_center[0] = 0;
+    p.nucleus_radius = 0.95; /* the plus ends at r = 1: closer than one spacing */
+    assert_int_equal(skein_cell_init(&cell, &cwork, &p), SKEIN_ERR_GEOMETRY);
+    assert_int_equal(cell.diag.fault, SKEIN_CELL_FAULT_NUCLEUS_FIBER);
+    p.nucleus_radius = 0.6;
+    p.nucleus_nodes = 100000;
+    assert_int_equal(skein_cell_init(&cell, &cwork, &p), SKEIN_ERR_LIMIT);
+    assert_int_equal(cell.diag.fault, SKEIN_CELL_FAULT_NUCLEUS_GRID);
+    p.nucleus_nodes = 128;
+    p.near = &nearw;
+    assert_int_equal(skein_cell_init(&cell, &cwork, &p), SKEIN_ERR_UNSUPPORTED);
+    assert_int_equal(cell.diag.fault, SKEIN_CELL_FAULT_NUCLEUS_SETUP);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(faxen_free_space),
         cmocka_unit_test(concentric_drag),
         cmocka_unit_test(point_force_in_cell),
+        cmocka_unit_test(cell_deterministic),
+        cmocka_unit_test(cell_refuses),
     };
     return cmocka_run_group_tests_name("nucleus", tests, 0, 0);
 }
