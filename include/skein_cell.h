@@ -25,7 +25,8 @@
  * flow on a fixed lattice of about SKEIN_CELL_SAMPLE_TARGET points inside the attachment
  * surface (spacing cbrt(V / target) with V the volume of the ellipsoid of the wall's axes /
  * offset, unit weights, centre = the points' centroid), phi = angle of Omega to x, the
- * rigid-rotation energy fraction, kinetic energy per sample; the flow is the one of the last
+ * rigid-rotation energy fraction, kinetic energy per sample (with a nucleus, the lattice points
+ * inside it are dropped); the flow is the one of the last
  * step (skein_sim.h). Without a wall there is no lattice and those values are NaN.
  *
  * Units: those of the inputs (the config's um, pN, s). Memory: skein_cell (state and

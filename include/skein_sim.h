@@ -265,8 +265,9 @@ void skein_sim_nucleus_force(const skein_sim *s, double force[3], double torque[
 skein_status skein_sim_sync_near(skein_sim *s, skein_sim_work *w);
 
 /* Velocity of the stored flow at nt targets (overwritten): Stokeslets of the stored fiber
- * forces + wall double layer + point forces active at flow_t. Targets at a source node
- * get no self contribution from it. */
+ * forces + wall double layer (+ the nucleus's field) + point forces active at flow_t.
+ * Targets at a source node get no self contribution from it; targets inside or on the
+ * nucleus get its rigid motion (0: held). */
 skein_status skein_sim_flow(const skein_sim *s, size_t nt, const double *tx, const double *ty,
                             const double *tz, double *ux, double *uy, double *uz);
 

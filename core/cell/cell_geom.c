@@ -152,6 +152,22 @@ skein_status skein_cell_make_samples(skein_cell *c)
         c->ns = 0;
         return skein_cell_record_fault(c, SKEIN_CELL_FAULT_SAMPLES, st, -1);
     }
+    if (c->has_nucleus) { /* the samples are fluid: drop those inside the nucleus */
+        size_t kept = 0;
+        for (k = 0; k < c->ns; k++) {
+            double x[3];
+            x[0] = c->sx[k];
+            x[1] = c->sy[k];
+            x[2] = c->sz[k];
+            if (skein_nucleus_gap(&c->nucleus, x) > 0) {
+                c->sx[kept] = x[0];
+                c->sy[kept] = x[1];
+                c->sz[kept] = x[2];
+                kept++;
+            }
+        }
+        c->ns = kept;
+    }
     for (k = 0; k < c->ns; k++) {
         c->center[0] += c->sx[k];
         c->center[1] += c->sy[k];

@@ -989,6 +989,22 @@ skein_status skein_sim_flow(const skein_sim *s, size_t nt, const double *tx, con
         st = wall_field(s, s->near ? &s->near->flow : 0, s->near ? s->near->flow_nimg : 0,
                         s->near ? s->near->flow_img : 0, s->qx, s->qy, s->qz, s->nq, nt, tx, ty, tz, ux, uy,
                         uz);
+    for (k = 0; st == SKEIN_OK && s->nuc && k < nt; k++) {
+        /* inside the nucleus the velocity is its rigid motion (the sums are meaningless there) */
+        const skein_nucleus *nu = s->nuc;
+        double p[3], r[3];
+        p[0] = tx[k];
+        p[1] = ty[k];
+        p[2] = tz[k];
+        if (skein_nucleus_gap(nu, p) > 0)
+            continue;
+        r[0] = p[0] - nu->center[0];
+        r[1] = p[1] - nu->center[1];
+        r[2] = p[2] - nu->center[2];
+        ux[k] = nu->velocity[0] + nu->omega[1] * r[2] - nu->omega[2] * r[1];
+        uy[k] = nu->velocity[1] + nu->omega[2] * r[0] - nu->omega[0] * r[2];
+        uz[k] = nu->velocity[2] + nu->omega[0] * r[1] - nu->omega[1] * r[0];
+    }
     return st;
 }
 
