@@ -102,9 +102,9 @@ static const key keys[] = {
     {S_POINT_FORCE, "t_start", K_REAL, OFF(skein_cfg_point_force, t_start), "0", -1e12, 1e12, 0, 0, 0, 0, "active from this time"},
     {S_POINT_FORCE, "t_end", K_REAL, OFF(skein_cfg_point_force, t_end), "1e300", -1e12, 1e300, 0, 0, 0, 0, "active until this time"},
     /* [nucleus] */
-    {S_NUCLEUS, "center", K_VEC3, OFF(skein_cfg_nucleus, center), "0 0 0", -1e9, 1e9, 0, 0, 0, 0, "centre of the no-slip nucleus sphere"},
+    {S_NUCLEUS, "center", K_VEC3, OFF(skein_cfg_nucleus, center), "0 0 0", -1e9, 1e9, 0, 0, 0, 0, "centre of the held no-slip nucleus sphere (both models; inside the wall; fiber model: every fiber must start >= one nucleus node spacing from it)"},
     {S_NUCLEUS, "radius", K_REAL, OFF(skein_cfg_nucleus, radius), "1", 0, 1e9, 1, 0, 0, 0, "nucleus radius"},
-    {S_NUCLEUS, "nodes", K_INT, OFF(skein_cfg_nucleus, nodes), "400", 1, 1e9, 0, 0, 0, 0, "nucleus quadrature nodes (the nearest ring grid of 2 r^2 nodes, at most SKEIN_MAX_NUCLEUS_NODES)"},
+    {S_NUCLEUS, "nodes", K_INT, OFF(skein_cfg_nucleus, nodes), "400", 1, 1e9, 0, 0, 0, 0, "nucleus quadrature nodes (the nearest ring grid of 2 r^2 nodes, at most SKEIN_MAX_NUCLEUS_NODES; fiber model: docs/fibers.md, needs near_wall = off)"},
     /* [carpet]: defaults are skein_carpet_params_default's (tests/test_config.c checks each) */
     {S_CARPET, "density", K_REAL, OFF(skein_cfg_carpet, density), "1", 0, 1e12, 1, 0, 0, 0, "areal MT density rho"},
     {S_CARPET, "activity", K_REAL, OFF(skein_cfg_carpet, activity), "1", -1e12, 1e12, 0, 0, 0, 0, "motor forcing sigma0"},
@@ -716,7 +716,7 @@ void skein_cfg_print_keys(FILE *to)
     size_t i;
     int last = -1;
     fputs("Configuration keys (INI). [fiber] and [point_force] may repeat; [carpet] selects the\n"
-          "active-carpet model; [nucleus] adds a no-slip sphere. Comments start with ; or #.\n", to);
+          "active-carpet model; [nucleus] adds a held no-slip sphere (either model). Comments start with ; or #.\n", to);
     for (i = 0; i < NKEYS; i++) {
         const key *k = &keys[i];
         char range[160];
