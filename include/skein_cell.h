@@ -195,7 +195,9 @@ skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell
 
 /* One accepted step, never past t_stop (skein_sim_step). Without fibers (point forces only)
  * nothing moves: time advances by min(dt, t_stop - t) and the flow time follows. *bad_fiber
- * (may be NULL) names a fiber responsible for a failure. SKEIN_ERR_ARG for t_stop <= t. */
+ * (may be NULL) names a fiber responsible for a failure. SKEIN_ERR_ARG for t_stop <= t;
+ * with a nucleus SKEIN_ERR_GEOMETRY when the step took a node or plus end of fiber
+ * *bad_fiber into it (the step is kept: the run cannot go on meaningfully). */
 skein_status skein_cell_step(skein_cell *c, skein_cell_work *w, double t_stop, int *bad_fiber);
 
 /* The observables of the current state (uses w's flow buffers). SKEIN_ERR_ARG for NULL. */

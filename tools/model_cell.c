@@ -125,7 +125,7 @@ static skein_status cm_step(void *self, double t_stop, char *err, size_t errlen)
         snprintf(err, errlen, "step %ld, t = %.9g, dt = %.3g, fiber %d: %s (%s); state kept at the last accepted "
                  "step", skein_cell_steps(m->cell), skein_cell_time(m->cell), skein_cell_dt(m->cell), bad,
                  skein_status_str(st), st == SKEIN_ERR_DT_MIN ? "length error above length_tol or GMRES failure at "
-                 "every dt down to dt_min" : "see the status");
+                 "every dt down to dt_min" : st == SKEIN_ERR_GEOMETRY ? "the fiber entered the nucleus" : "see the status");
     return st;
 }
 

@@ -183,14 +183,41 @@ skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell
     return skein_cell_make_samples(c);
 }
 
+/* After a step: no fiber node or plus end inside the nucleus (the flow there is meaningless
+ * and nothing pushes a fiber out: no contact force). */
+static skein_status fibers_outside_nucleus(const skein_cell *c, skein_cell_work *w, int *bad_fiber)
+{
+    const skein_fiber_set *s = &c->sim.set;
+    double *x3 = w->sim.nodes3[0];
+    int i, j, n = s->disc.n;
+    for (i = 0; i < s->count; i++) {
+        double tip[3];
+        skein_fiber_nodes(&s->disc, &s->fiber[i], x3);
+        skein_fiber_tip(&s->disc, &s->fiber[i], tip);
+        for (j = 0; j <= n; j++) {
+            const double *x = j < n ? x3 + 3 * j : tip;
+            if (skein_nucleus_gap(&c->nucleus, x) <= 0) {
+                if (bad_fiber)
+                    *bad_fiber = i;
+                return SKEIN_ERR_GEOMETRY;
+            }
+        }
+    }
+    return SKEIN_OK;
+}
+
 skein_status skein_cell_step(skein_cell *c, skein_cell_work *w, double t_stop, int *bad_fiber)
 {
     skein_fiber_set *s;
     if (!c || !w)
         return SKEIN_ERR_ARG;
     s = &c->sim.set;
-    if (s->count > 0)
-        return skein_sim_step(&c->sim, &w->sim, t_stop, bad_fiber);
+    if (s->count > 0) {
+        skein_status st = skein_sim_step(&c->sim, &w->sim, t_stop, bad_fiber);
+        if (st == SKEIN_OK && c->has_nucleus)
+            st = fibers_outside_nucleus(c, w, bad_fiber);
+        return st;
+    }
     /* nothing moves (point forces only): time advances in steps of dt */
     if (bad_fiber)
         *bad_fiber = -1;
