@@ -39,7 +39,8 @@ f = [[float(r[k]) for k in ('nucleus_fx', 'nucleus_fy', 'nucleus_fz', 'nucleus_t
 assert all(math.isfinite(v) for r in f for v in r)
 assert any(abs(v) > 0 for v in f[-1])
 EOP
-echo "ok  series.csv has finite nucleus_fx .. nucleus_tz"
+[ -s "$d/a/nucleus.vtp" ] || fail "no nucleus.vtp"
+echo "ok  series.csv has finite nucleus_fx .. nucleus_tz; nucleus.vtp written"
 "$SKEIN" run "$d/n0.4_2.ini" -o "$d/b" --quiet || fail "2-thread run failed"
 cmp -s "$d/a/series.csv" "$d/b/series.csv" || fail "1 and 2 threads differ"
 echo "ok  1 and 2 threads byte-identical"

@@ -330,9 +330,66 @@ static int wall_write(cell_model *m, const char *dir, long index, char *err, siz
     return rc;
 }
 
+/* nucleus.vtp: the nucleus's ring grid as quads (plus a polygon cap at each pole), outward
+ * (into the fluid) normals and quadrature weights. */
+static int nucleus_write(cell_model *m, const char *dir, char *err, size_t errlen)
+{
+    const skein_nucleus *g = &m->cell->nucleus;
+    size_t n = g->n, k;
+    long nr = g->n_rings, na = g->n_az, nq = (nr - 1) * na + 2, r, a, c = 0, o = 0, *conn, *off;
+    double *pts, *nrm;
+    skein_vtk_poly poly;
+    int rc;
+    pts = malloc(3 * n * sizeof(double));
+    nrm = malloc(3 * n * sizeof(double));
+    conn = malloc((size_t)(4 * nq + 2 * na) * sizeof(long));
+    off = malloc((size_t)nq * sizeof(long));
+    if (!pts || !nrm || !conn || !off) {
+        free(pts); free(nrm); free(conn); free(off);
+        snprintf(err, errlen, "out of memory for nucleus.vtp");
+        return -1;
+    }
+    skein_vtk_interleave(n, g->x, g->y, g->z, pts);
+    for (k = 0; k < n; k++) {
+        nrm[3 * k] = (g->x[k] - g->center[0]) / g->radius;
+        nrm[3 * k + 1] = (g->y[k] - g->center[1]) / g->radius;
+        nrm[3 * k + 2] = (g->z[k] - g->center[2]) / g->radius;
+    }
+    for (r = 0; r + 1 < nr; r++)
+        for (a = 0; a < na; a++) {
+            long a1 = (a + 1) % na;
+            conn[c++] = r * na + a;
+            conn[c++] = r * na + a1;
+            conn[c++] = (r + 1) * na + a1;
+            conn[c++] = (r + 1) * na + a;
+            off[o++] = c;
+        }
+    for (a = 0; a < na; a++)
+        conn[c++] = a;
+    off[o++] = c;
+    for (a = na - 1; a >= 0; a--)
+        conn[c++] = (nr - 1) * na + a;
+    off[o++] = c;
+    skein_vtk_poly_init(&poly);
+    poly.n_points = (long)n;
+    poly.points = pts;
+    poly.n_polys = o;
+    poly.poly_conn = conn;
+    poly.poly_offsets = off;
+    skein_vtk_add_point_data(&poly, "normal", 3, nrm);
+    skein_vtk_add_point_data(&poly, "weight", 1, g->w);
+    rc = write_poly(dir, "nucleus", -1, &poly, m->vtk_binary, err, errlen);
+    free(pts); free(nrm); free(conn); free(off);
+    return rc;
+}
+
 static int cm_static(void *self, const char *dir, char *err, size_t errlen)
 {
-    return wall_write(self, dir, -1, err, errlen);
+    cell_model *m = self;
+    int rc = wall_write(m, dir, -1, err, errlen);
+    if (rc == 0 && m->cell->has_nucleus)
+        rc = nucleus_write(m, dir, err, errlen);
+    return rc;
 }
 
 /* ---- state: the kernel's serialization is the checkpoint payload -------------------------- */

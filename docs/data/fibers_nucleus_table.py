@@ -3,7 +3,7 @@
 "Fiber model with a nucleus"). usage: fibers_nucleus_table.py T NAME=RUN_DIR[:cx,cy,cz,a] ...
 For each run: the series row at time T (|Omega|, phi, rigid fraction, elastic energy, nucleus
 force and torque) and, from the flow frame at T (the 3-D lattice of [output] flow_slices),
-the mean flow speed over the fluid points, over the +x and -x halves, and in the shell of
+the angle of Omega to the first run's Omega, the mean flow speed over the fluid points, over the +x and -x halves, and in the shell of
 fluid within 0.6 of the nucleus sphere given after the colon (the same region is measured in
 a run without a nucleus). Prints CSV."""
 import csv, math, os, re, sys
@@ -29,9 +29,10 @@ def flow_frame(d, k):
 def main():
     t = float(sys.argv[1])
     w = csv.writer(sys.stdout, lineterminator="\n")
-    w.writerow(["run", "t", "omega_abs", "phi_deg", "rigid_fraction", "energy", "mean_speed", "mean_speed_xpos",
+    w.writerow(["run", "t", "omega_abs", "axis_to_first_deg", "phi_deg", "rigid_fraction", "energy", "mean_speed", "mean_speed_xpos",
                 "mean_speed_xneg", "mean_speed_shell", "shell_points", "nucleus_fx", "nucleus_fy", "nucleus_fz",
                 "nucleus_tx", "nucleus_ty", "nucleus_tz"])
+    first = None
     for arg in sys.argv[2:]:
         name, rest = arg.split("=", 1)
         d, _, geo = rest.partition(":")
@@ -49,10 +50,14 @@ def main():
             if c[3] > 0 and g < 0.6:
                 s_sh.append(s)
         mean = lambda a: sum(a) / len(a) if a else float("nan")
-        om = math.sqrt(sum(float(r[q]) ** 2 for q in ("omega_x", "omega_y", "omega_z")))
+        o3 = [float(r[q]) for q in ("omega_x", "omega_y", "omega_z")]
+        om = math.sqrt(sum(q * q for q in o3))
+        first = first or o3
+        ang = math.degrees(math.acos(max(-1.0, min(1.0, sum(a * b for a, b in zip(o3, first)) /
+                                                      (om * math.sqrt(sum(q * q for q in first)))))))
         nf = [r.get(q, "nan") for q in ("nucleus_fx", "nucleus_fy", "nucleus_fz", "nucleus_tx", "nucleus_ty",
                                          "nucleus_tz")]
-        w.writerow([name, t, "%.6g" % om, "%.4g" % float(r["phi_deg"]), "%.4g" % float(r["rigid_fraction"]),
+        w.writerow([name, t, "%.6g" % om, "%.3g" % ang, "%.4g" % float(r["phi_deg"]), "%.4g" % float(r["rigid_fraction"]),
                     "%.6g" % float(r["energy"]), "%.5g" % mean(s_all), "%.5g" % mean(s_pos), "%.5g" % mean(s_neg),
                     "%.5g" % mean(s_sh), len(s_sh)] + ["%.4g" % float(q) for q in nf])
 
