@@ -17,14 +17,14 @@ shape = sphere
 radius = 2
 nodes = 200
 [fibers]
-count = 24
+count = 12
 nodes = 12
 motor_force = 0.2
 perturbation = 0.05
 [nucleus]
 center = 0.1 0 0.05
 radius = 0.6
-nodes = 128
+nodes = 72
 EOC
 }
 mk 0.4 1; mk 0.4 2; mk 0.2 1
