@@ -13,7 +13,9 @@
  *    Brenner 1965, 3-5): six independent solves;
  *  - 1 vs 2 threads bit-identical, for the solve and for the coupled cell with fibers, and a
  *    save / load / skein_sim_sync_near resume equal to the straight run (state and nucleus
- *    density); the kernel's refusals (nucleus outside, fibers reaching it, near-wall on).
+ *    density); the kernel's refusals (nucleus outside, fibers reaching it, near-wall on);
+ *  - the cell model with a point force and no fibers reports the direct solve's nucleus force
+ *    (1e-9) and zero flow inside the nucleus.
  * Measured errors are printed and recorded in docs/validation.md (nucleus section). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -397,6 +399,57 @@ static void cell_refuses(void **state)
     assert_int_equal(cell.diag.fault, SKEIN_CELL_FAULT_NUCLEUS_SETUP);
 }
 
+/* The cell model's wiring (point forces -> coupled solve -> stored flow -> observables) gives
+ * the direct solve's nucleus force, and its flow is zero inside the nucleus. */
+static void cell_point_force_matches_solve(void **state)
+{
+    const double c[3] = {1.0, 0.3, 0}, s[3] = {-1.0, 0.2, 0.4}, F[3] = {1.0, 0.5, -0.2}, mu = 1.0;
+    double f1[3], t1[3], px = 1.1, py = 0.3, pz = 0.1, vx = 1, vy = 1, vz = 1;
+    skein_cell_params p;
+    skein_cell_observables o;
+    size_t n;
+    int k;
+    (void)state;
+    container(4.0, 30);
+    SKEIN_ASSERT_OK(skein_nucleus_setup(&nuc, c, 1.2, 288));
+    n = nuc.n;
+    memset(wx, 0, sizeof wx);
+    memset(wy, 0, sizeof wy);
+    memset(wz, 0, sizeof wz);
+    memset(ux, 0, sizeof ux);
+    memset(uy, 0, sizeof uy);
+    memset(uz, 0, sizeof uz);
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(geom.n, geom.x, geom.y, geom.z, 1, &s[0], &s[1], &s[2], &F[0], &F[1],
+                                        &F[2], mu, wx, wy, wz));
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(n, nuc.x, nuc.y, nuc.z, 1, &s[0], &s[1], &s[2], &F[0], &F[1], &F[2], mu,
+                                        ux, uy, uz));
+    SKEIN_ASSERT_OK(skein_nucleus_solve(&nuc, &solver, &work, wx, wy, wz, ux, uy, uz, qx, qy, qz, qn, &nwork));
+    SKEIN_ASSERT_OK(skein_nucleus_force(&nuc, qn, mu, f1, t1));
+    skein_cell_params_default(&p);
+    p.radius = 4;
+    p.offset = 1;
+    p.wall_nodes = 1800;
+    p.count = 0;
+    p.has_nucleus = 1;
+    memcpy(p.nucleus_center, c, sizeof c);
+    p.nucleus_radius = 1.2;
+    p.nucleus_nodes = 288;
+    p.npf = 1;
+    memcpy(p.pf[0].position, s, sizeof s);
+    memcpy(p.pf[0].force, F, sizeof F);
+    SKEIN_ASSERT_OK(skein_cell_init(&cell, &cwork, &p));
+    assert_int_equal(cell.wall.n_rings, 30);
+    SKEIN_ASSERT_OK(skein_cell_observe(&cell, &cwork, &o));
+    for (k = 0; k < 3; k++) {
+        assert_true(fabs(o.nucleus_force[k] - f1[k]) < 1e-9);
+        assert_true(fabs(o.nucleus_torque[k] - t1[k]) < 1e-9);
+    }
+    print_message("nucleus: cell with the point force: F_N = %.9f %.9f %.9f (direct solve %.9f %.9f %.9f)\n",
+                  o.nucleus_force[0], o.nucleus_force[1], o.nucleus_force[2], f1[0], f1[1], f1[2]);
+    SKEIN_ASSERT_OK(skein_cell_flow(&cell, 1, &px, &py, &pz, &vx, &vy, &vz, 0));
+    assert_true(vx == 0 && vy == 0 && vz == 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -405,6 +458,7 @@ int main(void)
         cmocka_unit_test(point_force_in_cell),
         cmocka_unit_test(cell_deterministic),
         cmocka_unit_test(cell_refuses),
+        cmocka_unit_test(cell_point_force_matches_solve),
     };
     return cmocka_run_group_tests_name("nucleus", tests, 0, 0);
 }
