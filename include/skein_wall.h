@@ -24,8 +24,9 @@
  * or matrix-free GMRES (SKEIN_WALL_GMRES). No method forms an inverse.
  *
  * Accuracy: smooth quadrature of D is spectrally accurate for targets farther than ~2
- * node spacings from the wall; closer, the nearest-node subtraction used by
- * skein_wall_velocity keeps errors O(spacing) (docs/validation.md (stokes section) gives numbers).
+ * node spacings from the wall; closer, skein_wall_velocity subtracts the density interpolated
+ * at the target's foot point (continuous in the target: a nearest-node value made the field
+ * jump between cells) and keeps errors O(spacing) (docs/validation.md, stokes section).
  * Point forces and targets within a spacing of the wall need the near-wall path at the end
  * of this header (skein_wall_stokeslet_response, skein_wall_velocity_near): 1e-4-level
  * errors down to gaps of 0.04 R at 2000 nodes (docs/validation.md, near-wall section).
@@ -73,6 +74,9 @@ typedef struct skein_wall_geom {
     /* per ring (axisymmetric shapes): axial position, distance from the axis, normal
        components along x and radially outward, per-node weight */
     double ring_x[SKEIN_WALL_MAX_RINGS], ring_rho[SKEIN_WALL_MAX_RINGS];
+    /* per ring (every shape): the Gauss-Legendre meridian parameter t in [-1, 1] that
+       skein_wall_foot_param returns for points on that ring */
+    double ring_t[SKEIN_WALL_MAX_RINGS];
     double ring_nx[SKEIN_WALL_MAX_RINGS], ring_nrho[SKEIN_WALL_MAX_RINGS];
     double ring_w[SKEIN_WALL_MAX_RINGS];
     /* nodes: position, outward unit normal, quadrature weight (area) */
@@ -341,10 +345,26 @@ skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, d
  * px: caller scratch (nfib <= SKEIN_MAX_FIBERS). g locates the proxies' feet. SKEIN_ERR_ARG
  * for NULL, mu <= 0, ni != nfib n, nfib > SKEIN_MAX_FIBERS or n <= SKEIN_WALL_IMAGE_PROXIES
  * or n > SKEIN_FIBER_NODES (use skein_wall_image_velocity then). */
+/* One image's constants for the vectorised Blake loops (filled by the library): height h, 2h,
+ * direction e into the cell, force F, mirrored force g = (I - 2ee) F, g.e, mirror point m,
+ * prefactor 1 / (8 pi mu). */
+typedef struct skein_wall_blake {
+    double h, h2, ex, ey, ez, Fx, Fy, Fz, gx, gy, gz, ge, mx, my, mz, pre;
+} skein_wall_blake;
+
 typedef struct skein_wall_fiber_proxies {
     skein_wall_image img[SKEIN_MAX_FIBERS * SKEIN_WALL_IMAGE_PROXIES];
+    /* the proxies and the node images in Blake form, made once per set of images: each
+       far pair of a sum then reuses them (their set-up was ~1/3 of a far pair's cost) */
+    skein_wall_blake bl[SKEIN_MAX_FIBERS * SKEIN_WALL_IMAGE_PROXIES];
+    skein_wall_blake bn[SKEIN_MAX_FIBERS * SKEIN_FIBER_NODES];
+    double mu;                         /* viscosity of bl, bn */
     double ball[4 * SKEIN_MAX_FIBERS]; /* centre and radius of each fiber's nodes */
     int ok[SKEIN_MAX_FIBERS];          /* 0: a proxy fell outside the wall, always near */
+    size_t nfib;                       /* fibers of the last skein_wall_fiber_proxies_make */
+    int n;                             /* nodes per fiber */
+    double node_at_proxy[SKEIN_WALL_IMAGE_PROXIES][SKEIN_FIBER_NODES]; /* l_j(sigma_p) */
+    double proxy_at_node[SKEIN_FIBER_NODES][SKEIN_WALL_IMAGE_PROXIES]; /* L_p(t_j) */
 } skein_wall_fiber_proxies;
 
 skein_status skein_wall_image_velocity_fibers(const skein_wall_geom *g, size_t nfib, int n,
@@ -352,6 +372,29 @@ skein_status skein_wall_image_velocity_fibers(const skein_wall_geom *g, size_t n
                                               const skein_wall_image *img, double mu,
                                               skein_wall_fiber_proxies *px, double *ux,
                                               double *uy, double *uz);
+
+/* The two halves of skein_wall_image_velocity_fibers, so that one set of proxies serves
+ * several target sets: _make builds px for the images img and viscosity mu (same arguments
+ * and errors as skein_wall_image_velocity_fibers); _proxied adds their field at the fiber
+ * nodes (the second half, same bits); _points adds it at nt arbitrary targets t (e.g. the
+ * wall nodes). _points groups the targets in blocks of 8 consecutive indices (fixed by the
+ * index, not by the thread split); a source fiber is far from a block when
+ * |c - c_b| theta >= r + r_b (c, r: the block's bounding ball) and then acts through its
+ * proxies (1.3e-6 of the full sum at a sphere's wall nodes, docs/validation.md N18). img must
+ * be the array px was made from. SKEIN_ERR_ARG for NULL (and mu <= 0 in _make);
+ * SKEIN_ERR_STATE when px->nfib px->n != ni (px not made for these images). */
+skein_status skein_wall_fiber_proxies_make(const skein_wall_geom *g, size_t nfib, int n,
+                                           const double *tn, size_t ni,
+                                           const skein_wall_image *img, double mu,
+                                           skein_wall_fiber_proxies *px);
+skein_status skein_wall_image_velocity_proxied(const skein_wall_fiber_proxies *px, size_t ni,
+                                               const skein_wall_image *img, double *ux,
+                                               double *uy, double *uz);
+skein_status skein_wall_image_velocity_points(const skein_wall_fiber_proxies *px, size_t ni,
+                                              const skein_wall_image *img, size_t nt,
+                                              const double *tx, const double *ty,
+                                              const double *tz, double *ux, double *uy,
+                                              double *uz);
 
 /* The wall's response to ns Stokeslets (positions sx.., forces fx.., viscosity mu > 0) plus
  * optional extra wall data u_other (uox.., length n, may be NULL), accurate near the wall:
@@ -370,6 +413,24 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
                                            const double *uoy, const double *uoz, double *qx,
                                            double *qy, double *qz, skein_wall_image *img,
                                            size_t *nimg);
+
+/* skein_wall_stokeslet_response for the nodes of a bed of nfib fibers x n nodes (sources in
+ * fiber order, tn as in skein_wall_image_velocity_fibers): when every node is imaged (and
+ * SKEIN_WALL_IMAGE_PROXIES < n <= SKEIN_FIBER_NODES), the images' field at the wall nodes is
+ * summed through the fiber proxies (skein_wall_image_velocity_points) and px is left made
+ * for img (px->nfib = nfib; for skein_wall_image_velocity_proxied at the nodes); otherwise
+ * the plain image sum and px->nfib = 0. Errors as skein_wall_stokeslet_response; also
+ * SKEIN_ERR_ARG for NULL tn or px, or n < 1. */
+skein_status skein_wall_stokeslet_response_fibers(skein_wall_solver *s, skein_wall_fine *f,
+                                                  skein_wall_work *ws, size_t nfib, int n,
+                                                  const double *tn, const double *sx,
+                                                  const double *sy, const double *sz,
+                                                  const double *fx, const double *fy,
+                                                  const double *fz, double mu,
+                                                  const double *uox, const double *uoy,
+                                                  const double *uoz, double *qx, double *qy,
+                                                  double *qz, skein_wall_image *img,
+                                                  size_t *nimg, skein_wall_fiber_proxies *px);
 
 /* The Blake images of the ns Stokeslets closer to the wall than SKEIN_WALL_NEAR_SPACINGS
  * wall spacings, in source order (img capacity ns, count *nimg). Each image's force is the

@@ -2,7 +2,8 @@
 # skein run with [carpet]: a tiny sphere with a nucleus runs, series.csv has the carpet
 # columns and a step-0 row, the swirl_z start turns the fluid about +z, frames are written,
 # a resume continues (bit-exact with the chi fixed point), bad carpet input exits 2 with a message naming the file,
-# and the meridian output finds no cell in a rigid swirl and two once the bed tilts.
+# and the meridian output finds no cell in a rigid swirl and two once the bed tilts, and
+# measures the non-axisymmetric flow of an off-axis nucleus (none with the nucleus on the axis).
 set -u
 S=${SKEIN:?SKEIN must name the skein driver}
 d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
@@ -102,6 +103,33 @@ done
 awk -F, 'NR == 2 { n = $1; cl = $4; s0 = $7; x0 = $8 } NR == 3 { s1 = $7; x1 = $8 }
     END { exit !(n == 2 && cl < 0.02 && s0 * s1 < 0 && x0 * x1 < 0) }' "$d/mo/frames/meridian_cells_000002.csv" ||
     fail "meridian cells at t = 0.2: $(cat "$d/mo/frames/meridian_cells_000002.csv")"
+# the axisymmetric run: no non-axisymmetric part, both sectors (half-planes phi = 0, pi) equal
+for f in meridian_sectors_000002.csv meridian_sector_cells_000002.csv meridian_summary_000002.csv; do
+    [ -s "$d/mo/frames/$f" ] || fail "missing frames/$f"
+done
+awk -F, 'NR == 2 { exit !($1 == 8 && $3 < 1e-12 && $5 == $6 && $7 == 0) }' "$d/mo/frames/meridian_summary_000002.csv" ||
+    fail "on-axis nucleus: summary $(cat "$d/mo/frames/meridian_summary_000002.csv")"
+awk -F, 'NR > 1 && $1 == 0 { p[$7] = $11 } NR > 1 && $1 == 1 { q[$7] = $11 }
+    END { for (k in p) if (!(k in q) || (p[k] - q[k])^2 > 1e-24) exit 1 }' "$d/mo/frames/meridian_sector_cells_000002.csv" ||
+    fail "on-axis nucleus: sectors differ: $(cat "$d/mo/frames/meridian_sector_cells_000002.csv")"
+# an off-axis nucleus (mfs): 32 azimuths from the nucleus's, a non-axisymmetric flow, slower
+# on the shell around the nucleus than on its mirror image x -> -x
+sed -e 's/solver = bie/solver = mfs/' -e 's/center = 0.1 0 0/center = 0.2 0 0.3/' "$d/mer.ini" > "$d/moff.ini"
+"$S" run "$d/moff.ini" -o "$d/mf" --quiet > "$d/l9" 2>&1 || { cat "$d/l9"; fail "meridian run, off-axis nucleus"; }
+awk -F, 'NR == 2 { exit !($1 == 32 && ($2 - 1.5707963)^2 < 1e-12 && $3 > 1e-4 && $4 > 0.05 && $9 > 0 && $12 < 1) }' \
+    "$d/mf/frames/meridian_summary_000002.csv" ||
+    fail "off-axis nucleus: summary $(cat "$d/mf/frames/meridian_summary_000002.csv")"
+# tools/carpet_splay.py: the polarity of the off-axis run against the axisymmetric one, node by
+# node: equal at t = 0 (same start), apart once the flows differ; bad input exits 2
+SPLAY="$(dirname "$0")/../tools/carpet_splay.py"
+python3 "$SPLAY" "$d/mf" "$d/mo" --frame 0 --near 0.45 > "$d/sp0" || fail "splay t = 0: $(cat "$d/sp0")"
+grep -q "^near (d < 0.45): 12 nodes, angle of P mean 0.000 max 0.000" "$d/sp0" || fail "splay t = 0: $(cat "$d/sp0")"
+python3 "$SPLAY" "$d/mf" "$d/mo" -o "$d/sp.csv" > "$d/sp2" || fail "splay: $(cat "$d/sp2")"
+awk -F, 'NR > 1 && $7 > m { m = $7 } END { exit !(NR == 289 && m > 0.01) }' "$d/sp.csv" || fail "splay at t = 0.2: $(cat "$d/sp2")"
+sed -e 's/nodes = 288/nodes = 200/' -e 's/t_final = 0.2/t_final = 0.05/' "$d/mer.ini" > "$d/m200.ini"
+"$S" run "$d/m200.ini" -o "$d/m2" --quiet > "$d/l10" 2>&1 || { cat "$d/l10"; fail "200-node run"; }
+python3 "$SPLAY" "$d/mf" "$d/m2" > "$d/sp4" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "different wall grids" "$d/sp4" || fail "splay on different grids: exit $rc: $(cat "$d/sp4")"
 sed 's/shape = sphere/shape = ellipsoid\naxes = 1.2 1 0.9/' "$d/mer.ini" | sed 's/solver = bie/solver = mfs/' > "$d/bad4.ini"
 "$S" run "$d/bad4.ini" -o "$d/b4" --quiet > "$d/e5" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "meridian needs a cell of revolution" "$d/e5" || fail "meridian on an ellipsoid: exit $rc: $(cat "$d/e5")"
