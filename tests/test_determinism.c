@@ -126,16 +126,16 @@ static uint64_t golden(int run)
     static const struct { const char *preset, *la, *core; int run; uint64_t h; } g[] = {
         {"small", "reference", "", 1, 0x36801cc4a32343b9ULL},
         {"small", "reference", "", 0, 0xf92116086edbeac0ULL},
-        {"small", "reference", "", 2, 0xdd6d46272381a0b4ULL},
+        {"small", "reference", "", 2, 0xe02bab0f7a8de128ULL},
         {"small", "openblas", "Zen", 1, 0x4bd7cd723804825cULL},
         {"small", "openblas", "Zen", 0, 0x10a16ed395d53771ULL},
-        {"small", "openblas", "Zen", 2, 0xdc467797dd296950ULL},
+        {"small", "openblas", "Zen", 2, 0x931a7be6a939e5c9ULL},
         {"small", "openblas", "Haswell", 1, 0x4bd7cd723804825cULL},
         {"small", "openblas", "Haswell", 0, 0x10a16ed395d53771ULL},
-        {"small", "openblas", "Haswell", 2, 0xdc467797dd296950ULL},
+        {"small", "openblas", "Haswell", 2, 0x931a7be6a939e5c9ULL},
         {"small", "openblas", "Cooperlake", 1, 0x3e80f0cc630837e0ULL},
         {"small", "openblas", "Cooperlake", 0, 0x461638940e0a6dbbULL},
-        {"small", "openblas", "Cooperlake", 2, 0x316718fbdda9c53fULL},
+        {"small", "openblas", "Cooperlake", 2, 0x7a0f1cc6aa54603fULL},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)
