@@ -25,7 +25,8 @@
  * flow on a fixed lattice of about SKEIN_CELL_SAMPLE_TARGET points inside the attachment
  * surface (spacing cbrt(V / target) with V the volume of the ellipsoid of the wall's axes /
  * offset, unit weights, centre = the points' centroid), phi = angle of Omega to x, the
- * rigid-rotation energy fraction, kinetic energy per sample; the flow is the one of the last
+ * rigid-rotation energy fraction, kinetic energy per sample (with a nucleus, the lattice points
+ * inside it are dropped); the flow is the one of the last
  * step (skein_sim.h). Without a wall there is no lattice and those values are NaN.
  *
  * Units: those of the inputs (the config's um, pN, s). Memory: skein_cell (state and
@@ -72,7 +73,12 @@ enum skein_cell_fault {
     SKEIN_CELL_FAULT_INITIAL,        /* n_initial does not match the fiber count */
     SKEIN_CELL_FAULT_FLOW,           /* the initial flow failed */
     SKEIN_CELL_FAULT_SAMPLES,        /* more lattice points than SKEIN_CELL_MAX_SAMPLES */
-    SKEIN_CELL_FAULT_NEAR_WALL       /* skein_sim_set_near_wall failed */
+    SKEIN_CELL_FAULT_NEAR_WALL,      /* skein_sim_set_near_wall failed */
+    SKEIN_CELL_FAULT_NUCLEUS_GRID,   /* nucleus_nodes gives a grid above SKEIN_MAX_NUCLEUS_NODES,
+                                        or a bad centre / radius */
+    SKEIN_CELL_FAULT_NUCLEUS_OUTSIDE,/* a nucleus node is not inside the wall (or no wall) */
+    SKEIN_CELL_FAULT_NUCLEUS_FIBER,  /* fiber `index` starts within one nucleus spacing of it */
+    SKEIN_CELL_FAULT_NUCLEUS_SETUP   /* skein_sim_set_nucleus failed (near-wall on: unsupported) */
 };
 
 typedef struct skein_cell_diag {
@@ -112,6 +118,12 @@ typedef struct skein_cell_params {
                                  give the anchors, else n_initial must be count + n_fixed; their
                                  time history is dropped (the first step is backward Euler) */
     const skein_fiber *initial;
+    /* a held no-slip nucleus (skein_nucleus.h; default off): a sphere of centre and radius on
+       a ring grid of about nucleus_nodes nodes (default 0 0 0, 1, 400), inside the wall; every
+       fiber must start at least one nucleus node spacing away from it */
+    int has_nucleus;
+    double nucleus_center[3], nucleus_radius;
+    long nucleus_nodes;
     /* point forces and torques */
     size_t npf;
     skein_point_force pf[SKEIN_MAX_POINT_FORCES > 0 ? SKEIN_MAX_POINT_FORCES : 1];
@@ -124,6 +136,8 @@ typedef struct skein_cell {
     skein_wall_geom wall;     /* wall quadrature surface */
     skein_wall_geom attach;   /* REVOLUTION: the attachment surface (anchors' map) */
     skein_wall_solver solver;
+    int has_nucleus;
+    skein_nucleus nucleus;    /* has_nucleus: its grid (the sim keeps a pointer to it) */
     size_t ns;                /* flow samples of the observables */
     double sx[SKEIN_CELL_MAX_SAMPLES], sy[SKEIN_CELL_MAX_SAMPLES], sz[SKEIN_CELL_MAX_SAMPLES];
     double center[3];         /* their centroid */
@@ -162,6 +176,8 @@ typedef struct skein_cell_observables {
     double time_error;        /* the step controller's error estimate of the last accepted step
                                  (skein_sim.h; NaN when not estimated) */
     long time_rejected;       /* steps rejected by time_tol so far */
+    double nucleus_force[3];  /* force of the flow on the nucleus (NaN without one) */
+    double nucleus_torque[3]; /* its torque about the nucleus centre */
 } skein_cell_observables;
 
 /* Defaults (the INI defaults of `skein run`, tools/config.c): sim defaults of skein_sim.h,
@@ -179,7 +195,9 @@ skein_status skein_cell_init(skein_cell *c, skein_cell_work *w, const skein_cell
 
 /* One accepted step, never past t_stop (skein_sim_step). Without fibers (point forces only)
  * nothing moves: time advances by min(dt, t_stop - t) and the flow time follows. *bad_fiber
- * (may be NULL) names a fiber responsible for a failure. SKEIN_ERR_ARG for t_stop <= t. */
+ * (may be NULL) names a fiber responsible for a failure. SKEIN_ERR_ARG for t_stop <= t;
+ * with a nucleus SKEIN_ERR_GEOMETRY when the step took a node or plus end of fiber
+ * *bad_fiber into it (the step is kept: the run cannot go on meaningfully). */
 skein_status skein_cell_step(skein_cell *c, skein_cell_work *w, double t_stop, int *bad_fiber);
 
 /* The observables of the current state (uses w's flow buffers). SKEIN_ERR_ARG for NULL. */
