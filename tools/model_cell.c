@@ -277,7 +277,7 @@ static int wall_write(cell_model *m, const char *dir, long index, char *err, siz
 {
     const skein_wall_geom *g = skein_cell_wall(m->cell);
     size_t n;
-    long nq, r, a, c = 0, o = 0, *conn, *off;
+    long nq, o, *conn, *off;
     int nr, na, rc;
     double *pts, *nrm, *q;
     skein_vtk_poly poly;
@@ -300,21 +300,7 @@ static int wall_write(cell_model *m, const char *dir, long index, char *err, siz
     skein_vtk_interleave(n, g->x, g->y, g->z, pts);
     skein_vtk_interleave(n, g->nx, g->ny, g->nz, nrm);
     skein_vtk_interleave(n, m->cell->sim.qx, m->cell->sim.qy, m->cell->sim.qz, q);
-    for (r = 0; r + 1 < nr; r++)
-        for (a = 0; a < na; a++) {
-            long a1 = (a + 1) % na;
-            conn[c++] = r * na + a;
-            conn[c++] = r * na + a1;
-            conn[c++] = (r + 1) * na + a1;
-            conn[c++] = (r + 1) * na + a;
-            off[o++] = c;
-        }
-    for (a = 0; a < na; a++)
-        conn[c++] = a;
-    off[o++] = c;
-    for (a = na - 1; a >= 0; a--)
-        conn[c++] = (long)(nr - 1) * na + a;
-    off[o++] = c;
+    o = skein_vtk_ring_polys(nr, na, conn, off);
     skein_vtk_poly_init(&poly);
     poly.n_points = (long)n;
     poly.points = pts;
@@ -336,7 +322,7 @@ static int nucleus_write(cell_model *m, const char *dir, char *err, size_t errle
 {
     const skein_nucleus *g = &m->cell->nucleus;
     size_t n = g->n, k;
-    long nr = g->n_rings, na = g->n_az, nq = (nr - 1) * na + 2, r, a, c = 0, o = 0, *conn, *off;
+    long nr = g->n_rings, na = g->n_az, nq = (nr - 1) * na + 2, o, *conn, *off;
     double *pts, *nrm;
     skein_vtk_poly poly;
     int rc;
@@ -355,21 +341,7 @@ static int nucleus_write(cell_model *m, const char *dir, char *err, size_t errle
         nrm[3 * k + 1] = (g->y[k] - g->center[1]) / g->radius;
         nrm[3 * k + 2] = (g->z[k] - g->center[2]) / g->radius;
     }
-    for (r = 0; r + 1 < nr; r++)
-        for (a = 0; a < na; a++) {
-            long a1 = (a + 1) % na;
-            conn[c++] = r * na + a;
-            conn[c++] = r * na + a1;
-            conn[c++] = (r + 1) * na + a1;
-            conn[c++] = (r + 1) * na + a;
-            off[o++] = c;
-        }
-    for (a = 0; a < na; a++)
-        conn[c++] = a;
-    off[o++] = c;
-    for (a = na - 1; a >= 0; a--)
-        conn[c++] = (nr - 1) * na + a;
-    off[o++] = c;
+    o = skein_vtk_ring_polys(nr, na, conn, off);
     skein_vtk_poly_init(&poly);
     poly.n_points = (long)n;
     poly.points = pts;

@@ -18,6 +18,27 @@ void skein_vtk_interleave(size_t n, const double *x, const double *y, const doub
     }
 }
 
+long skein_vtk_ring_polys(long nr, long na, long *conn, long *off)
+{
+    long r, a, c = 0, o = 0;
+    for (r = 0; r + 1 < nr; r++)
+        for (a = 0; a < na; a++) {
+            long a1 = (a + 1) % na;
+            conn[c++] = r * na + a;
+            conn[c++] = r * na + a1;
+            conn[c++] = (r + 1) * na + a1;
+            conn[c++] = (r + 1) * na + a;
+            off[o++] = c;
+        }
+    for (a = 0; a < na; a++)
+        conn[c++] = a;
+    off[o++] = c;
+    for (a = na - 1; a >= 0; a--)
+        conn[c++] = (nr - 1) * na + a;
+    off[o++] = c;
+    return o;
+}
+
 static double frame_time = NAN; /* see skein_vtk_set_frame_time */
 
 void skein_vtk_set_frame_time(double t)

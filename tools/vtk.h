@@ -53,6 +53,12 @@ typedef struct skein_vtk_poly {
  * interleaved triples VTK arrays take. */
 void skein_vtk_interleave(size_t n, const double *x, const double *y, const double *z, double *out);
 
+/* Polygons of a closed ring grid (nr rings of na nodes, node index ring * na + azimuth): a quad
+ * between each pair of neighbouring rings and azimuths, then one polygon cap at each pole (the
+ * first ring's nodes, the last ring's in reverse order, so both face outward with the quads).
+ * conn takes 4 (nr - 1) na + 2 na entries, off (nr - 1) na + 2; returns the polygon count. */
+long skein_vtk_ring_polys(long nr, long na, long *conn, long *off);
+
 /* Zero a description (no points, no cells, no arrays). */
 void skein_vtk_poly_init(skein_vtk_poly *p);
 
