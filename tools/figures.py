@@ -116,6 +116,35 @@ def main():
                                          [(fr[i] - lo[i], hi[i] - fr[i])]) for i, r in enumerate(rows)] +
               [("50/50", [0.8, 2.2], [0.5, 0.5], None)], note="bars: the 95% Wilson score interval of each fraction")
     made.append("handedness.svg")
+    # section 6, issue 21 item 2: theta of the spheroid twisters through synth + track (histograms)
+    rows, c = table(a.data, "theta_sim.csv")
+
+    def hist(vals, width=10.0):
+        # a step outline over 0..90 deg, counts per bin of `width`
+        n = int(round(90.0 / width))
+        cnt = [0] * n
+        for v in vals:
+            if math.isfinite(v):
+                cnt[min(n - 1, max(0, int(v // width)))] += 1
+        xs, ys = [0.0], [0.0]
+        for i, k in enumerate(cnt):
+            xs += [i * width, (i + 1) * width]
+            ys += [k, k]
+        return xs + [90.0], ys + [0.0]
+
+    curves = []
+    for pl in ("random", "spiral_random"):
+        v = [float(r["theta_track"]) for r in rows if r["placement"] == pl]
+        xs, ys = hist(v)
+        curves.append(("tracked (synth + track), %s (%d runs)" % (pl, len(v)), xs, ys, None))
+    xs, ys = hist(c("theta_track"))
+    curves.append(("tracked, both placements (%d runs)" % len(rows), xs, ys, None))
+    xs, ys = hist(c("theta_flow"))
+    curves.append(("sampled flow (ground truth), both", xs, [y + 0.15 for y in ys], None))
+    line_plot(out("theta_sim.svg"), "Flow angle theta in the cortical slab, AR 1.5 spheroid, t = 400", "theta (deg)",
+              "runs per 10 deg bin", curves,
+              note="experiment: peak near 90 deg; ground truth drawn 0.15 up (its bins equal the tracked ones)")
+    made.append("theta_sim.svg")
     # section 7: the meridional stream function of the carpet's axisymmetric flow (Figure 6 B)
     for case, title in (("no_nucleus", "no nucleus"), ("center", "central nucleus (Figure 6 B)"),
                         ("posterior", "posterior nucleus on the axis")):
