@@ -136,14 +136,17 @@ def main():
     for pl in ("random", "spiral_random"):
         v = [float(r["theta_track"]) for r in rows if r["placement"] == pl]
         xs, ys = hist(v)
-        curves.append(("tracked (synth + track), %s (%d runs)" % (pl, len(v)), xs, ys, None))
+        curves.append(("tracked (synth + track), %s, t = 400 (%d runs)" % (pl, len(v)), xs, ys, None))
     xs, ys = hist(c("theta_track"))
-    curves.append(("tracked, both placements (%d runs)" % len(rows), xs, ys, None))
+    curves.append(("tracked, both placements, t = 400 (%d runs)" % len(rows), xs, ys, None))
     xs, ys = hist(c("theta_flow"))
-    curves.append(("sampled flow (ground truth), both", xs, [y + 0.15 for y in ys], None))
-    line_plot(out("theta_sim.svg"), "Flow angle theta in the cortical slab, AR 1.5 spheroid, t = 400", "theta (deg)",
+    curves.append(("sampled flow (ground truth), both, t = 400", xs, [y + 0.15 for y in ys], None))
+    rows_l, c_l = table(a.data, "theta_sim_t1200.csv")
+    xs, ys = hist(c_l("theta_track"))
+    curves.append(("tracked, random continued to t = 1200 (%d runs)" % len(rows_l), xs, ys, None))
+    line_plot(out("theta_sim.svg"), "Flow angle theta in the cortical slab, AR 1.5 spheroid", "theta (deg)",
               "runs per 10 deg bin", curves,
-              note="experiment: peak near 90 deg; ground truth drawn 0.15 up (its bins equal the tracked ones)")
+              note="experiment: peak near 90 deg; ground truth drawn 0.15 up so that it shows beside the tracked curve")
     made.append("theta_sim.svg")
     # section 7: the meridional stream function of the carpet's axisymmetric flow (Figure 6 B)
     for case, title in (("no_nucleus", "no nucleus"), ("center", "central nucleus (Figure 6 B)"),

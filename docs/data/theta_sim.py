@@ -1,17 +1,18 @@
 #!/usr/bin/env python3
 """Issue 21 item 2: the flow angle theta of the AR 1.5 spheroid twisters as the microscope sees it.
 
-Per seed and placement: the handedness cell (docs/data/handedness_spheroid.ini, t = 400) is run,
-its flow at t = 400 is sampled with `skein sample` on a lattice filling a cortical slab at the +z
-side (the coverslip side: z from c - depth to the wall), the cell and the flow are scaled to
-microns of an experiment-sized cell (--scale um per model unit, model time = seconds), and
+Per seed and placement: the handedness cell (docs/data/handedness_spheroid.ini) is run to t = 400
+(--t-final), its flow at the end is sampled with `skein sample` on a lattice filling a cortical
+slab at the +z side (the coverslip side: z from c - depth to the wall), the cell and the flow
+are scaled to microns of an experiment-sized cell (--scale um per model unit, model time =
+seconds), and
 `skein synth --flow csv:` makes a confocal movie of tracers advected in that slab, which
 `skein track` tracks into theta (track summary.txt). Beside it:
   theta_flow:  the same vector-mean angle from the sampled flow itself (lattice points inside the
                0.75 window of the slab floor's cross-section, the window track uses), the ground
                truth of what tracking adds;
   theta_rigid: atan(|omega_x| / |omega_y|), the mean slab angle of a rigid rotation with the run's
-               Omega (series.csv at t = 400): the in-plane flow of v = Omega x r at height h is
+               Omega (series.csv at the end): the in-plane flow of v = Omega x r at height h is
                (omega_y h, -omega_x h) plus terms odd in x, y;
   phi:         the rotation axis to the long axis x (series.csv phi_deg), elev: the axis out of the
                slab plane, asin(|omega_z| / |Omega|);
@@ -20,9 +21,10 @@ microns of an experiment-sized cell (--scale um per model unit, model time = sec
 Writes docs/data/theta_sim.csv (one row per run).
 
 Usage: python3 docs/data/theta_sim.py --skein build/skein --work DIR [--seeds 1-10]
-       [--placements random,spiral_random] [-o docs/data/theta_sim.csv]
+       [--placements random,spiral_random] [--t-final 400] [-o docs/data/theta_sim.csv]
        python3 docs/data/theta_sim.py --table docs/data/theta_sim.csv   (the results.md table)
-Runs are kept in DIR (a run already at t = 400 is not rerun). One run at a time, one thread.
+Runs are kept in DIR (a run already at t_final is not rerun, one that stopped earlier is
+resumed). One run at a time, one thread.
 """
 import argparse, csv, math, os, re, subprocess, sys
 
@@ -84,6 +86,8 @@ def main():
     ap.add_argument("--spacing", type=float, default=0.06, help="sample lattice spacing (model um)")
     ap.add_argument("--tracers", type=int, default=300)
     ap.add_argument("--frames", type=int, default=30)
+    ap.add_argument("--t-final", type=float, default=400.0,
+                    help="run to this t (a run in DIR that stopped earlier is continued with --resume)")
     ap.add_argument("-o", "--output", default=os.path.join(HERE, "theta_sim.csv"))
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
@@ -116,9 +120,13 @@ def main():
             ini = d + ".ini"
             text = re.sub(r"(?m)^seed = .*$", "seed = %d" % s, base)
             text = text.replace("[fibers]\n", "[fibers]\nplacement = %s\n" % pl)
+            text = re.sub(r"(?m)^t_final = .*$", "t_final = %g" % a.t_final, text)
             open(ini, "w").write(text)
             series = os.path.join(d, "series.csv")
-            if not (os.path.exists(series) and abs(float(last_row(series)["t"]) - 400) < 1e-9):
+            t_have = float(last_row(series)["t"]) if os.path.exists(series) else -1.0
+            if 0 < t_have < a.t_final - 1e-9 and os.path.exists(os.path.join(d, "checkpoint.skc")):
+                run([a.skein, "run", ini, "-o", d, "--resume", "--quiet"], log)
+            elif abs(t_have - a.t_final) > 1e-9:
                 run([a.skein, "run", ini, "-o", d, "--force", "--quiet"], log)
             r = last_row(series)
             wx, wy, wz = float(r["omega_x"]), float(r["omega_y"]), float(r["omega_z"])
