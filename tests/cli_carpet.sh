@@ -126,6 +126,25 @@ python3 "$SPLAY" "$d/mf" "$d/mo" --frame 0 --near 0.45 > "$d/sp0" || fail "splay
 grep -q "^near (d < 0.45): 12 nodes, angle of P mean 0.000 max 0.000" "$d/sp0" || fail "splay t = 0: $(cat "$d/sp0")"
 python3 "$SPLAY" "$d/mf" "$d/mo" -o "$d/sp.csv" > "$d/sp2" || fail "splay: $(cat "$d/sp2")"
 awk -F, 'NR > 1 && $7 > m { m = $7 } END { exit !(NR == 289 && m > 0.01) }' "$d/sp.csv" || fail "splay at t = 0.2: $(cat "$d/sp2")"
+# tools/carpet_axis_cells.py: the closed-form two-cell flow about a tilted axis (--selftest);
+# on the off-axis run its frame about x is the meridian output's (same integrals on another
+# grid: energy fraction, max psi, cell count), its axis is the series' phi, --axis 1,0,0 makes
+# the two frames equal; bad input exits 2
+AXC="$(dirname "$0")/../tools/carpet_axis_cells.py"
+python3 "$AXC" --selftest > "$d/ax0" || fail "axis cells selftest: $(cat "$d/ax0")"
+python3 "$AXC" "$d/mf" --skein "$S" --ns 21 --nr 14 --naz 16 > "$d/ax1" || fail "axis cells: $(cat "$d/ax1")"
+val() { sed -n "s/^$1 = //p" "$2"; }
+awk -F, -v e="$(val x.nonaxisym_energy "$d/ax1")" 'NR == 2 { exit !((e - $3)^2 < (0.05 * $3)^2) }' \
+    "$d/mf/frames/meridian_summary_000002.csv" || fail "axis cells about x: energy $(val x.nonaxisym_energy "$d/ax1")"
+awk -F, -v p="$(val x.max_abs_psi "$d/ax1")" -v n="$(val x.cells "$d/ax1")" \
+    'NR == 2 { exit !((p - $3)^2 < (0.05 * $3)^2 && n == $1) }' "$d/mf/frames/meridian_cells_000002.csv" ||
+    fail "axis cells about x: psi $(val x.max_abs_psi "$d/ax1"), cells $(val x.cells "$d/ax1")"
+awk -F, -v a="$(val axis_to_x_deg "$d/ax1")" 'NR == 4 { exit !((a - $8)^2 < 1e-6) }' "$d/mf/series.csv" ||
+    fail "axis cells: axis at $(val axis_to_x_deg "$d/ax1") deg from x"
+python3 "$AXC" "$d/mf" --skein "$S" --ns 21 --nr 14 --naz 16 --axis 1,0,0 > "$d/ax2" || fail "axis cells --axis"
+[ "$(sed -n 's/^omega\.//p' "$d/ax2")" = "$(sed -n 's/^x\.//p' "$d/ax2")" ] || fail "axis cells: --axis 1,0,0 differs from x"
+python3 "$AXC" "$d/none" --skein "$S" > "$d/ax3" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "run.ini" "$d/ax3" || fail "axis cells on a missing run: exit $rc: $(cat "$d/ax3")"
 sed -e 's/nodes = 288/nodes = 200/' -e 's/t_final = 0.2/t_final = 0.05/' "$d/mer.ini" > "$d/m200.ini"
 "$S" run "$d/m200.ini" -o "$d/m2" --quiet > "$d/l10" 2>&1 || { cat "$d/l10"; fail "200-node run"; }
 python3 "$SPLAY" "$d/mf" "$d/m2" > "$d/sp4" 2>&1; rc=$?
