@@ -305,6 +305,17 @@ def omega_at(run, t):
     return best[1]
 
 
+def sample(skein, run, pts, out):
+    try:
+        p = subprocess.run([skein, "sample", run, "--points", pts, "-o", out],
+                           capture_output=True, text=True)
+    except OSError as e:
+        die("%s: %s (--skein names the driver)" % (skein, e.strerror))
+    if p.returncode != 0:
+        die("skein sample: %s" % p.stderr.strip())
+    return p.stderr
+
+
 def run_tool(a):
     semi, nucleus = geometry(a.run)
     d = tempfile.mkdtemp()
@@ -317,13 +328,10 @@ def run_tool(a):
         if a.axis:
             axis = [float(v) for v in a.axis.split(",")]
         else:
-            p = subprocess.run([a.skein, "sample", a.run, "--points", os.path.join(d, "p0.csv"),
-                                "-o", os.path.join(d, "o0.csv")], capture_output=True, text=True)
-            if p.returncode != 0:
-                die("skein sample: %s" % p.stderr.strip())
-            m = re.search(r"at t = ([-0-9.eE+]+)", p.stderr)
+            err = sample(a.skein, a.run, os.path.join(d, "p0.csv"), os.path.join(d, "o0.csv"))
+            m = re.search(r"at t = ([-0-9.eE+]+)", err)
             if not m:
-                die("skein sample did not say the checkpoint's time: %s" % p.stderr.strip())
+                die("skein sample did not say the checkpoint's time: %s" % err.strip())
             t = float(m.group(1))
             axis = omega_at(a.run, t)
         toward = nucleus[0] if nucleus else [1.0, 0.0, 0.0]
@@ -352,10 +360,7 @@ def run_tool(a):
                     if fluid[n]:
                         f.write("%.17g,%.17g,%.17g\n" % tuple(x))
                         order.append((name, n))
-        p = subprocess.run([a.skein, "sample", a.run, "--points", os.path.join(d, "p.csv"),
-                            "-o", os.path.join(d, "o.csv")], capture_output=True, text=True)
-        if p.returncode != 0:
-            die("skein sample: %s" % p.stderr.strip())
+        sample(a.skein, a.run, os.path.join(d, "p.csv"), os.path.join(d, "o.csv"))
         vals = open(os.path.join(d, "o.csv")).read().split("\n")[1:]
         vel = {"omega": {}, "x": {}}
         for (name, n), ln in zip(order, vals):

@@ -142,6 +142,25 @@ def main():
                       ("phi / 90 deg (rotation axis to the long axis)", c("t"), [v / 90.0 for v in c("phi_deg")], None)],
               markers=True, note="meridian summary of every other frame (docs/outputs.md)")
     made.append("carpet_panel_a_asymmetry.svg")
+    # Figure 6 A continued to t = 150 (800 + 200) and the cells about the rotation axis Omega
+    for f in ("carpet_panel_a_long_series.csv", "carpet_panel_a_axis_t31.csv", "carpet_panel_a_axis_t150.csv"):
+        if not os.path.isfile(os.path.join(a.data, f)):
+            raise SystemExit("figures.py: %s: missing (docs/data/README.md lists the files)" % os.path.join(a.data, f))
+    rows, c = table(a.data, "carpet_panel_a_long_series.csv")
+    line_plot(out("carpet_panel_a_long.svg"), "Carpet, Figure 6 A to t = 150 (800 + 200 nodes): the axis settles",
+              "time (1/k)", "(1)",
+              [("phi / 30 deg (rotation axis to the long axis)", c("t"), [v / 30.0 for v in c("phi_deg")], None),
+               ("|Omega| / 0.5", c("t"), [math.sqrt(x * x + y * y + z * z) / 0.5 for x, y, z in
+                                          zip(c("omega_x"), c("omega_y"), c("omega_z"))], None),
+               ("non-axisymmetric energy fraction about x", c("t"), c("nonaxisymmetric_energy"), None)],
+              markers=False, note="series.csv joined with the meridian summary, every other frame")
+    made.append("carpet_panel_a_long.svg")
+    for tt, res in (("31", "2738 + 882 nodes"), ("150", "800 + 200 nodes")):
+        name = "carpet_panel_a_axis_t%s" % tt
+        meridian_svg(out(name + ".svg"), os.path.join(a.data, name + ".csv"),
+                     "Carpet, Figure 6 A, t = %s (%s): flow averaged about the rotation axis Omega" % (tt, res),
+                     axis_label="s: along Omega through the centre, nucleus at s = 0.64, 0.05 off it")
+        made.append(name + ".svg")
     print("figures: wrote %d SVGs in %s: %s" % (len(made), a.output, ", ".join(made)))
     print("figures: no data in the repository (kept as committed): %s" % ", ".join(NO_DATA))
 

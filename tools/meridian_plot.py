@@ -74,7 +74,7 @@ def extrema(xs, rs, psi, fluid, frac=0.02):
     return out, pm
 
 
-def meridian_svg(path, csv_path, title):
+def meridian_svg(path, csv_path, title, axis_label="x: long axis"):
     xs, rs, psi, fluid = read_grid(csv_path)
     cells, pm = extrema(xs, rs, psi, fluid)
     a, b = max(abs(xs[0]), abs(xs[-1])), rs[-1]
@@ -109,8 +109,8 @@ def meridian_svg(path, csv_path, title):
                      (X(x) - 5, Y(sgn * r), X(x), Y(sgn * r) - 5))
         o.append('<text x="%.1f" y="%.1f" font-size="11">psi = %.3g</text>' % (X(x) + 7, Y(r) - 7, v))
     o += colorbar(ML, H - 40, 240, 12, pm, True, "psi (stream function of the axisymmetric flow)")
-    o.append('<text x="%d" y="%d" font-size="11">x: long axis (horizontal); %d cells; black: psi = 0</text>' %
-             (ML + 270, H - 22, len(cells)))
+    o.append('<text x="%d" y="%d" font-size="11">%s (horizontal); %d cells; black: psi = 0</text>' %
+             (ML + 270, H - 22, esc(axis_label), len(cells)))
     o.append("</svg>")
     with open(path, "w") as f:
         f.write("\n".join(o) + "\n")
