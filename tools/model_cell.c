@@ -103,7 +103,8 @@ static int cm_create(const skein_cfg *cfg, void **self, char *err, size_t errlen
         goto fail;
     }
     snprintf(m->header, sizeof m->header, "%s,tip_x,tip_y,tip_z,rigid_fraction,flow_max_speed,kinetic_energy,"
-             "net_force_x,net_force_y,net_force_z,rejected_steps,time_error,time_rejected", SKEIN_SERIES_COMMON);
+             "net_force_x,net_force_y,net_force_z,rejected_steps,time_error,time_rejected%s", SKEIN_SERIES_COMMON,
+             p.has_nucleus ? ",nucleus_fx,nucleus_fy,nucleus_fz,nucleus_tx,nucleus_ty,nucleus_tz" : "");
     skein_tool_cell_inputs_free(&in);
     *self = m;
     return 0;
@@ -124,7 +125,7 @@ static skein_status cm_step(void *self, double t_stop, char *err, size_t errlen)
         snprintf(err, errlen, "step %ld, t = %.9g, dt = %.3g, fiber %d: %s (%s); state kept at the last accepted "
                  "step", skein_cell_steps(m->cell), skein_cell_time(m->cell), skein_cell_dt(m->cell), bad,
                  skein_status_str(st), st == SKEIN_ERR_DT_MIN ? "length error above length_tol or GMRES failure at "
-                 "every dt down to dt_min" : "see the status");
+                 "every dt down to dt_min" : st == SKEIN_ERR_GEOMETRY ? "the fiber entered the nucleus" : "see the status");
     return st;
 }
 
@@ -145,6 +146,12 @@ static int cm_row(void *self, char *buf, size_t len)
                  o.energy, o.omega[0], o.omega[1], o.omega[2], o.phi_deg, o.max_speed, o.length_error,
                  o.gmres_iters, o.tip[0], o.tip[1], o.tip[2], o.rigid_fraction, o.flow_max_speed, o.kinetic,
                  o.net_force[0], o.net_force[1], o.net_force[2], o.rejected, o.time_error, o.time_rejected);
+    if (k >= 0 && (size_t)k < len && m->cell->has_nucleus) {
+        int k2 = snprintf(buf + k, len - (size_t)k, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", o.nucleus_force[0],
+                          o.nucleus_force[1], o.nucleus_force[2], o.nucleus_torque[0], o.nucleus_torque[1],
+                          o.nucleus_torque[2]);
+        k = k2 < 0 ? -1 : k + k2;
+    }
     return (k < 0 || (size_t)k >= len) ? -1 : 0;
 }
 
@@ -270,7 +277,7 @@ static int wall_write(cell_model *m, const char *dir, long index, char *err, siz
 {
     const skein_wall_geom *g = skein_cell_wall(m->cell);
     size_t n;
-    long nq, r, a, c = 0, o = 0, *conn, *off;
+    long nq, o, *conn, *off;
     int nr, na, rc;
     double *pts, *nrm, *q;
     skein_vtk_poly poly;
@@ -293,21 +300,7 @@ static int wall_write(cell_model *m, const char *dir, long index, char *err, siz
     skein_vtk_interleave(n, g->x, g->y, g->z, pts);
     skein_vtk_interleave(n, g->nx, g->ny, g->nz, nrm);
     skein_vtk_interleave(n, m->cell->sim.qx, m->cell->sim.qy, m->cell->sim.qz, q);
-    for (r = 0; r + 1 < nr; r++)
-        for (a = 0; a < na; a++) {
-            long a1 = (a + 1) % na;
-            conn[c++] = r * na + a;
-            conn[c++] = r * na + a1;
-            conn[c++] = (r + 1) * na + a1;
-            conn[c++] = (r + 1) * na + a;
-            off[o++] = c;
-        }
-    for (a = 0; a < na; a++)
-        conn[c++] = a;
-    off[o++] = c;
-    for (a = na - 1; a >= 0; a--)
-        conn[c++] = (long)(nr - 1) * na + a;
-    off[o++] = c;
+    o = skein_vtk_ring_polys(nr, na, conn, off);
     skein_vtk_poly_init(&poly);
     poly.n_points = (long)n;
     poly.points = pts;
@@ -323,9 +316,52 @@ static int wall_write(cell_model *m, const char *dir, long index, char *err, siz
     return rc;
 }
 
+/* nucleus.vtp: the nucleus's ring grid as quads (plus a polygon cap at each pole), outward
+ * (into the fluid) normals and quadrature weights. */
+static int nucleus_write(cell_model *m, const char *dir, char *err, size_t errlen)
+{
+    const skein_nucleus *g = &m->cell->nucleus;
+    size_t n = g->n, k;
+    long nr = g->n_rings, na = g->n_az, nq = (nr - 1) * na + 2, o, *conn, *off;
+    double *pts, *nrm;
+    skein_vtk_poly poly;
+    int rc;
+    pts = malloc(3 * n * sizeof(double));
+    nrm = malloc(3 * n * sizeof(double));
+    conn = malloc((size_t)(4 * nq + 2 * na) * sizeof(long));
+    off = malloc((size_t)nq * sizeof(long));
+    if (!pts || !nrm || !conn || !off) {
+        free(pts); free(nrm); free(conn); free(off);
+        snprintf(err, errlen, "out of memory for nucleus.vtp");
+        return -1;
+    }
+    skein_vtk_interleave(n, g->x, g->y, g->z, pts);
+    for (k = 0; k < n; k++) {
+        nrm[3 * k] = (g->x[k] - g->center[0]) / g->radius;
+        nrm[3 * k + 1] = (g->y[k] - g->center[1]) / g->radius;
+        nrm[3 * k + 2] = (g->z[k] - g->center[2]) / g->radius;
+    }
+    o = skein_vtk_ring_polys(nr, na, conn, off);
+    skein_vtk_poly_init(&poly);
+    poly.n_points = (long)n;
+    poly.points = pts;
+    poly.n_polys = o;
+    poly.poly_conn = conn;
+    poly.poly_offsets = off;
+    skein_vtk_add_point_data(&poly, "normal", 3, nrm);
+    skein_vtk_add_point_data(&poly, "weight", 1, g->w);
+    rc = write_poly(dir, "nucleus", -1, &poly, m->vtk_binary, err, errlen);
+    free(pts); free(nrm); free(conn); free(off);
+    return rc;
+}
+
 static int cm_static(void *self, const char *dir, char *err, size_t errlen)
 {
-    return wall_write(self, dir, -1, err, errlen);
+    cell_model *m = self;
+    int rc = wall_write(m, dir, -1, err, errlen);
+    if (rc == 0 && m->cell->has_nucleus)
+        rc = nucleus_write(m, dir, err, errlen);
+    return rc;
 }
 
 /* ---- state: the kernel's serialization is the checkpoint payload -------------------------- */
