@@ -130,6 +130,19 @@ PY
 [ -s "$d/p15.skc" ] || fail "no p15.skc"
 grep -q "^shape = spheroid" "$d/p15.ini" || fail "p15.ini is not a spheroid"
 grep -q "^initial_state = p15.skc" "$d/p15.ini" || fail "p15.ini does not start from p15.skc"
+# an output path that is not a regular file (a FIFO here; /dev/null in practice) is written in
+# place: the crash-safe rename over it would replace the special file with a plain one
+mkfifo "$d/pipe.ini"
+cat "$d/pipe.ini" > "$d/pipe.txt" &
+reader=$!
+"$SKEIN" perturb "$d/tiny.out" --aspect 1.5 -o "$d/pipe.ini" > /dev/null || { kill $reader 2>/dev/null; fail "perturb to a FIFO exited $?"; }
+if [ ! -p "$d/pipe.ini" ]; then
+    kill $reader 2>/dev/null # still blocked on the FIFO the rename unlinked
+    fail "perturb replaced the FIFO it wrote to by a regular file"
+fi
+wait $reader
+grep -q "^shape = spheroid" "$d/pipe.txt" || fail "the FIFO did not carry the perturbed config"
+echo "ok  an output path that is a FIFO stays one and carries the file"
 "$SKEIN" run "$d/p15.ini" -o "$d/p15.out" --quiet > /dev/null 2>&1 || fail "run from the perturbed state exited $?"
 python3 - "$d/tiny.out/series.csv" "$d/p15.out/series.csv" <<'PY' || fail "perturbed run did not start from the moved fibers"
 import csv, sys

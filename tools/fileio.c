@@ -16,7 +16,14 @@ FILE *skein_tool_afile_open(skein_tool_afile *af, const char *path)
         errno = ENAMETOOLONG;
         return 0;
     }
+    struct stat st;
     memcpy(af->path, path, n + 1);
+    af->direct = stat(path, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+    if (af->direct) {
+        af->tmp[0] = 0;
+        af->f = fopen(path, "wb");
+        return af->f;
+    }
     snprintf(af->tmp, sizeof af->tmp, "%s.tmp.%ld", path, (long)getpid());
     af->f = fopen(af->tmp, "wb");
     return af->f;
@@ -52,11 +59,13 @@ int skein_tool_afile_commit(skein_tool_afile *af)
         return -1;
     if (fflush(af->f) != 0 || ferror(af->f))
         bad = 1;
-    if (!bad && fsync(fileno(af->f)) != 0)
+    if (!bad && !af->direct && fsync(fileno(af->f)) != 0)
         bad = 1;
     if (fclose(af->f) != 0)
         bad = 1;
     af->f = 0;
+    if (af->direct)
+        return bad ? -1 : 0;
     if (bad || rename(af->tmp, af->path) != 0) {
         int e = errno;
         remove(af->tmp);
@@ -73,7 +82,8 @@ void skein_tool_afile_abort(skein_tool_afile *af)
         fclose(af->f);
         af->f = 0;
     }
-    remove(af->tmp);
+    if (!af->direct)
+        remove(af->tmp);
 }
 
 int skein_tool_mkdirs(const char *dir)

@@ -1,6 +1,8 @@
 /* Crash-safe output files: every file skein writes goes to "PATH.tmp.PID", is flushed and
  * fsync'd, then renamed over PATH, so a reader never sees a torn file whatever instant the
- * process dies at (rename is atomic on POSIX file systems). */
+ * process dies at (rename is atomic on POSIX file systems). A PATH that exists and is not a
+ * regular file (/dev/null, /dev/stdout, a FIFO) is written in place: renaming over it would
+ * replace the device with a plain file (as root, /dev/null itself). */
 #ifndef SKEIN_TOOLS_FILEIO_H
 #define SKEIN_TOOLS_FILEIO_H
 
@@ -10,6 +12,7 @@ typedef struct skein_tool_afile {
     FILE *f;            /* write through this */
     char path[1200];    /* final name */
     char tmp[1240];     /* temporary name */
+    int direct;         /* 1: PATH is written in place (not a regular file) */
 } skein_tool_afile;
 
 /* Open PATH's temporary for writing ("wb"). Returns the FILE or NULL (errno set). */
