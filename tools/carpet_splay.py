@@ -26,6 +26,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+from skein_ini import read_config  # noqa: E402 (shared run.ini reader)
+
 
 def die(msg):
     sys.stderr.write("carpet_splay.py: %s\n" % msg)
@@ -54,22 +57,10 @@ def read_vtp(path):
 
 
 def read_ini(path):
-    sec, out = None, {}
     try:
-        lines = open(path).readlines()
+        return read_config(path)
     except OSError as e:
         die("%s: %s" % (path, e.strerror))
-    for line in lines:
-        line = line.split(';')[0].split('#')[0].strip()
-        if not line:
-            continue
-        m = re.match(r'\[(\w+)\]$', line)
-        if m:
-            sec = out.setdefault(m.group(1), {})
-        elif '=' in line and sec is not None:
-            k, v = line.split('=', 1)
-            sec[k.strip()] = v.strip()
-    return out
 
 
 def frame(run, index):

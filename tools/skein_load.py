@@ -25,6 +25,9 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+from skein_ini import read_config  # noqa: E402 (run.ini reader shared with the stdlib tools)
+
 
 def read_series(path):
     """series.csv as {column: float array} ('nan' allowed)."""
@@ -35,30 +38,6 @@ def read_series(path):
         rows = [line.strip().split(",") for line in f if line.strip()]
     data = np.array([[float(v) for v in r] for r in rows], dtype=float).reshape(len(rows), len(header))
     return {name: data[:, i] for i, name in enumerate(header)}
-
-
-def read_config(path):
-    """run.ini as {section: {key: value string}}; repeated sections ([fiber]) become lists."""
-    out, sec = {}, None
-    with open(path) as f:
-        for line in f:
-            line = line.split(";")[0].split("#")[0].strip()
-            if not line:
-                continue
-            m = re.match(r"\[(\w+)\]$", line)
-            if m:
-                sec = {}
-                name = m.group(1)
-                if name in out:
-                    if not isinstance(out[name], list):
-                        out[name] = [out[name]]
-                    out[name].append(sec)
-                else:
-                    out[name] = sec
-            elif "=" in line and sec is not None:
-                k, v = [s.strip() for s in line.split("=", 1)]
-                sec[k] = v
-    return out
 
 
 def load_run(run_dir, series=None):
