@@ -270,68 +270,76 @@ static int cm_frame(void *self, const char *frames_dir, long index, char *err, s
     return m->flow_frames && m->nf ? flow_frame(m, frames_dir, index, err, errlen) : 0;
 }
 
-/* wall.vtp (index < 0) and frames/wall_NNNNNN.vtp: the wall quadrature surface as quads of
- * its ring grid (plus a polygon cap at each pole), with outward normals and quadrature
- * weights; a frame adds the wall's double-layer density q of the frame's flow (um/s). */
+/* NAME.vtp (index < 0) or frames/NAME_NNNNNN.vtp: a closed ring grid of n = nr x na nodes as
+ * quads (plus a polygon cap at each pole) with interleaved points and normals, node weights w
+ * and, when q is given, a "density" array. */
+static int ring_surface_write(cell_model *m, const char *dir, const char *name, long index, size_t n,
+                              long nr, long na, const double *pts, const double *nrm, const double *w,
+                              const double *q, char *err, size_t errlen)
+{
+    long nq = (nr - 1) * na + 2, *conn = malloc((size_t)(4 * nq + 2 * na) * sizeof(long));
+    long *off = malloc((size_t)nq * sizeof(long));
+    skein_vtk_poly poly;
+    int rc;
+    if (!conn || !off) {
+        free(conn); free(off);
+        snprintf(err, errlen, "out of memory for %s.vtp", name);
+        return -1;
+    }
+    skein_vtk_poly_init(&poly);
+    poly.n_points = (long)n;
+    poly.points = pts;
+    poly.n_polys = skein_vtk_ring_polys(nr, na, conn, off);
+    poly.poly_conn = conn;
+    poly.poly_offsets = off;
+    skein_vtk_add_point_data(&poly, "normal", 3, nrm);
+    skein_vtk_add_point_data(&poly, "weight", 1, w);
+    if (q)
+        skein_vtk_add_point_data(&poly, "density", 3, q);
+    rc = write_poly(dir, name, index, &poly, m->vtk_binary, err, errlen);
+    free(conn); free(off);
+    return rc;
+}
+
+/* wall.vtp (index < 0) and frames/wall_NNNNNN.vtp: the wall quadrature surface with outward
+ * normals and quadrature weights; a frame adds the wall's double-layer density q of the
+ * frame's flow (um/s). */
 static int wall_write(cell_model *m, const char *dir, long index, char *err, size_t errlen)
 {
     const skein_wall_geom *g = skein_cell_wall(m->cell);
     size_t n;
-    long nq, o, *conn, *off;
-    int nr, na, rc;
+    int rc;
     double *pts, *nrm, *q;
-    skein_vtk_poly poly;
     if (!g)
         return 0;
     n = g->n;
-    nr = g->n_rings;
-    na = g->n_az;
-    nq = (long)(nr - 1) * na + 2;
     pts = malloc(3 * n * sizeof(double));
     nrm = malloc(3 * n * sizeof(double));
     q = malloc(3 * n * sizeof(double));
-    conn = malloc((size_t)(4 * nq + 2 * na) * sizeof(long));
-    off = malloc((size_t)nq * sizeof(long));
-    if (!pts || !nrm || !q || !conn || !off) {
-        free(pts); free(nrm); free(q); free(conn); free(off);
+    if (!pts || !nrm || !q) {
+        free(pts); free(nrm); free(q);
         snprintf(err, errlen, "out of memory for wall.vtp");
         return -1;
     }
     skein_vtk_interleave(n, g->x, g->y, g->z, pts);
     skein_vtk_interleave(n, g->nx, g->ny, g->nz, nrm);
     skein_vtk_interleave(n, m->cell->sim.qx, m->cell->sim.qy, m->cell->sim.qz, q);
-    o = skein_vtk_ring_polys(nr, na, conn, off);
-    skein_vtk_poly_init(&poly);
-    poly.n_points = (long)n;
-    poly.points = pts;
-    poly.n_polys = o;
-    poly.poly_conn = conn;
-    poly.poly_offsets = off;
-    skein_vtk_add_point_data(&poly, "normal", 3, nrm);
-    skein_vtk_add_point_data(&poly, "weight", 1, g->w);
-    if (index >= 0)
-        skein_vtk_add_point_data(&poly, "density", 3, q);
-    rc = write_poly(dir, "wall", index, &poly, m->vtk_binary, err, errlen);
-    free(pts); free(nrm); free(q); free(conn); free(off);
+    rc = ring_surface_write(m, dir, "wall", index, n, g->n_rings, g->n_az, pts, nrm, g->w, index >= 0 ? q : 0,
+                            err, errlen);
+    free(pts); free(nrm); free(q);
     return rc;
 }
 
-/* nucleus.vtp: the nucleus's ring grid as quads (plus a polygon cap at each pole), outward
- * (into the fluid) normals and quadrature weights. */
+/* nucleus.vtp: the nucleus's ring grid with outward (into the fluid) normals and quadrature
+ * weights. */
 static int nucleus_write(cell_model *m, const char *dir, char *err, size_t errlen)
 {
     const skein_nucleus *g = &m->cell->nucleus;
     size_t n = g->n, k;
-    long nr = g->n_rings, na = g->n_az, nq = (nr - 1) * na + 2, o, *conn, *off;
-    double *pts, *nrm;
-    skein_vtk_poly poly;
+    double *pts = malloc(3 * n * sizeof(double)), *nrm = malloc(3 * n * sizeof(double));
     int rc;
-    pts = malloc(3 * n * sizeof(double));
-    nrm = malloc(3 * n * sizeof(double));
-    conn = malloc((size_t)(4 * nq + 2 * na) * sizeof(long));
-    off = malloc((size_t)nq * sizeof(long));
-    if (!pts || !nrm || !conn || !off) {
-        free(pts); free(nrm); free(conn); free(off);
+    if (!pts || !nrm) {
+        free(pts); free(nrm);
         snprintf(err, errlen, "out of memory for nucleus.vtp");
         return -1;
     }
@@ -341,17 +349,8 @@ static int nucleus_write(cell_model *m, const char *dir, char *err, size_t errle
         nrm[3 * k + 1] = (g->y[k] - g->center[1]) / g->radius;
         nrm[3 * k + 2] = (g->z[k] - g->center[2]) / g->radius;
     }
-    o = skein_vtk_ring_polys(nr, na, conn, off);
-    skein_vtk_poly_init(&poly);
-    poly.n_points = (long)n;
-    poly.points = pts;
-    poly.n_polys = o;
-    poly.poly_conn = conn;
-    poly.poly_offsets = off;
-    skein_vtk_add_point_data(&poly, "normal", 3, nrm);
-    skein_vtk_add_point_data(&poly, "weight", 1, g->w);
-    rc = write_poly(dir, "nucleus", -1, &poly, m->vtk_binary, err, errlen);
-    free(pts); free(nrm); free(conn); free(off);
+    rc = ring_surface_write(m, dir, "nucleus", -1, n, g->n_rings, g->n_az, pts, nrm, g->w, 0, err, errlen);
+    free(pts); free(nrm);
     return rc;
 }
 
