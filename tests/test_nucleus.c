@@ -132,6 +132,24 @@ static void container(double R, int rings)
     SKEIN_ASSERT_OK(skein_wall_setup(&solver, &geom, SKEIN_WALL_AXI, 0, &work));
 }
 
+/* The solve's data: the flow of a point force F at s (viscosity mu) at the wall nodes (w*) and
+ * at the nucleus nodes (u*); s = NULL: zero data. */
+static void point_force_data(const double *s, const double *F, double mu)
+{
+    memset(wx, 0, sizeof wx);
+    memset(wy, 0, sizeof wy);
+    memset(wz, 0, sizeof wz);
+    memset(ux, 0, sizeof ux);
+    memset(uy, 0, sizeof uy);
+    memset(uz, 0, sizeof uz);
+    if (!s)
+        return;
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(geom.n, geom.x, geom.y, geom.z, 1, &s[0], &s[1], &s[2], &F[0], &F[1],
+                                        &F[2], mu, wx, wy, wz));
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(nuc.n, nuc.x, nuc.y, nuc.z, 1, &s[0], &s[1], &s[2], &F[0], &F[1], &F[2],
+                                        mu, ux, uy, uz));
+}
+
 /* concentric spheres a = 1, R = 2.5: rotation and translation of the inner one */
 static void concentric_drag(void **state)
 {
@@ -140,12 +158,7 @@ static void concentric_drag(void **state)
     (void)state;
     container(R, SKEIN_NUC_TEST_RINGS);
     SKEIN_ASSERT_OK(skein_nucleus_setup(&nuc, c, a, SKEIN_NUC_TEST_NODES));
-    memset(wx, 0, sizeof wx);
-    memset(wy, 0, sizeof wy);
-    memset(wz, 0, sizeof wz);
-    memset(ux, 0, sizeof ux);
-    memset(uy, 0, sizeof uy);
-    memset(uz, 0, sizeof uz);
+    point_force_data(NULL, NULL, 0.0);
     /* rotation about an oblique axis (not the grids' x axis) */
     nuc.omega[0] = 0.3;
     nuc.omega[1] = 0.4;
@@ -186,16 +199,7 @@ static void point_force_in_cell(void **state)
     container(4.0, SKEIN_NUC_TEST_RINGS);
     SKEIN_ASSERT_OK(skein_nucleus_setup(&nuc, c, 1.2, SKEIN_NUC_TEST_NODES));
     n = nuc.n;
-    memset(wx, 0, sizeof wx);
-    memset(wy, 0, sizeof wy);
-    memset(wz, 0, sizeof wz);
-    memset(ux, 0, sizeof ux);
-    memset(uy, 0, sizeof uy);
-    memset(uz, 0, sizeof uz);
-    SKEIN_ASSERT_OK(skein_stokeslet_sum(geom.n, geom.x, geom.y, geom.z, 1, &s[0], &s[1], &s[2], &F[0], &F[1],
-                                        &F[2], mu, wx, wy, wz));
-    SKEIN_ASSERT_OK(skein_stokeslet_sum(n, nuc.x, nuc.y, nuc.z, 1, &s[0], &s[1], &s[2], &F[0], &F[1], &F[2], mu,
-                                        ux, uy, uz));
+    point_force_data(s, F, mu);
     skein_port_set_threads(1);
     SKEIN_ASSERT_OK(skein_nucleus_solve(&nuc, &solver, &work, wx, wy, wz, ux, uy, uz, qx, qy, qz, qn, &nwork));
     memcpy(q1, qn, 3 * n * sizeof *qn);
@@ -407,22 +411,11 @@ static void cell_point_force_matches_solve(void **state)
     double f1[3], t1[3], px = 1.1, py = 0.3, pz = 0.1, vx = 1, vy = 1, vz = 1;
     skein_cell_params p;
     skein_cell_observables o;
-    size_t n;
     int k;
     (void)state;
     container(4.0, 30);
     SKEIN_ASSERT_OK(skein_nucleus_setup(&nuc, c, 1.2, 288));
-    n = nuc.n;
-    memset(wx, 0, sizeof wx);
-    memset(wy, 0, sizeof wy);
-    memset(wz, 0, sizeof wz);
-    memset(ux, 0, sizeof ux);
-    memset(uy, 0, sizeof uy);
-    memset(uz, 0, sizeof uz);
-    SKEIN_ASSERT_OK(skein_stokeslet_sum(geom.n, geom.x, geom.y, geom.z, 1, &s[0], &s[1], &s[2], &F[0], &F[1],
-                                        &F[2], mu, wx, wy, wz));
-    SKEIN_ASSERT_OK(skein_stokeslet_sum(n, nuc.x, nuc.y, nuc.z, 1, &s[0], &s[1], &s[2], &F[0], &F[1], &F[2], mu,
-                                        ux, uy, uz));
+    point_force_data(s, F, mu);
     SKEIN_ASSERT_OK(skein_nucleus_solve(&nuc, &solver, &work, wx, wy, wz, ux, uy, uz, qx, qy, qz, qn, &nwork));
     SKEIN_ASSERT_OK(skein_nucleus_force(&nuc, qn, mu, f1, t1));
     skein_cell_params_default(&p);
