@@ -4,6 +4,7 @@
 #include <stdint.h>
 #include <string.h>
 #include <cmocka.h>
+#include "skein.h"
 #include "skein_test.h"
 
 void *__real_malloc(size_t n);
@@ -82,4 +83,20 @@ void skein_test_interleave(size_t n, const double *x, const double *y, const dou
         xyz[3 * k + 1] = y[k];
         xyz[3 * k + 2] = z[k];
     }
+}
+
+void skein_test_bed30_params(skein_cell_params *p)
+{
+    skein_cell_params_default(p);
+    p->sim.fiber.nodes = 12;
+    p->sim.fiber.motor_force = 0.05;
+    p->sim.gmres_tol = 1e-9;
+    p->sim.stepper.length_tol = 1e-3;
+    p->sim.stepper.dt_max = 2.0;
+    p->dt = 0.5;
+    p->radius = 2;
+    p->wall_nodes = 600;
+    p->count = 30;
+    p->min_spacing = 0.0;
+    p->perturbation = 0.0;
 }

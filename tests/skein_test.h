@@ -23,6 +23,12 @@ unsigned long skein_test_alloc_violations(void);
 /* xyz[3k..3k+2] = (x[k], y[k], z[k]) for k < n: SoA (anchors, normals) to interleaved. */
 void skein_test_interleave(size_t n, const double *x, const double *y, const double *z, double *xyz);
 
+/* The small coupled test bed of test_determinism and test_nucleus: 30 fibers x 12 nodes on the
+ * Fibonacci lattice of a sphere of radius 2, wall 600 nodes, sigma 0.05, GMRES 1e-9, dt 0.5 up
+ * to 2, no perturbation: skein_cell_params_default, then these. */
+struct skein_cell_params;
+void skein_test_bed30_params(struct skein_cell_params *p);
+
 /* Relative error |a-b| / max(|b|, floor). */
 double skein_test_relerr(double a, double b, double floor_);
 

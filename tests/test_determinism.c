@@ -38,18 +38,7 @@ static void setup(skein_cell *c)
 {
     skein_cell_params p;
     int i;
-    skein_cell_params_default(&p);
-    p.sim.fiber.nodes = 12;
-    p.sim.fiber.motor_force = 0.05;
-    p.sim.gmres_tol = 1e-9;
-    p.sim.stepper.length_tol = 1e-3;
-    p.sim.stepper.dt_max = 2.0;
-    p.dt = 0.5;
-    p.radius = 2;
-    p.wall_nodes = 600;
-    p.count = 30;
-    p.min_spacing = 0.0;
-    p.perturbation = 0.0;
+    skein_test_bed30_params(&p);
     p.near = use_near ? &nearw : 0;
     if (legacy) {
         p.sim.fiber.time_order = 1;
