@@ -442,12 +442,22 @@ static int write_sectors(const skein_carpet *c, const meridian_grid *g, const sk
     return 0;
 }
 
+#define PATH_LEN 1200
+
+/* out (PATH_LEN bytes) = dir/printf(fmt, index); nonzero when it does not fit. */
+static int frame_path(char *out, const char *dir, const char *fmt, long index)
+{
+    char name[64];
+    snprintf(name, sizeof name, fmt, index);
+    return skein_tool_path_join(out, PATH_LEN, dir, name) != 0;
+}
+
 int skein_tool_carpet_meridian_write(const skein_carpet *c, long nx, const char *dir, long index, int binary,
                                      char *err, size_t errlen)
 {
     meridian_grid g;
     skein_meridian_cells cs, scs[2];
-    char name[64], path[1200], gpath[1200], cpath[1200], sgpath[1200], scpath[1200], spath[1200];
+    char path[PATH_LEN], gpath[PATH_LEN], cpath[PATH_LEN], sgpath[PATH_LEN], scpath[PATH_LEN], spath[PATH_LEN];
     const double *cn = c->par.nucleus_center;
     long n, k;
     double umax = 0.0;
@@ -518,23 +528,11 @@ int skein_tool_carpet_meridian_write(const skein_carpet *c, long nx, const char 
             fprintf(stderr, "skein run: note: meridian frame %ld, sector %d: more than %d cells; the first %d are "
                     "listed\n", index, s, SKEIN_MERIDIAN_MAX_CELLS, SKEIN_MERIDIAN_MAX_CELLS);
     }
-    snprintf(name, sizeof name, "meridian_%06ld.vtp", index);
-    if (skein_tool_path_join(path, sizeof path, dir, name) != 0)
-        goto toolong;
-    snprintf(name, sizeof name, "meridian_%06ld.csv", index);
-    if (skein_tool_path_join(gpath, sizeof gpath, dir, name) != 0)
-        goto toolong;
-    snprintf(name, sizeof name, "meridian_cells_%06ld.csv", index);
-    if (skein_tool_path_join(cpath, sizeof cpath, dir, name) != 0)
-        goto toolong;
-    snprintf(name, sizeof name, "meridian_sectors_%06ld.csv", index);
-    if (skein_tool_path_join(sgpath, sizeof sgpath, dir, name) != 0)
-        goto toolong;
-    snprintf(name, sizeof name, "meridian_sector_cells_%06ld.csv", index);
-    if (skein_tool_path_join(scpath, sizeof scpath, dir, name) != 0)
-        goto toolong;
-    snprintf(name, sizeof name, "meridian_summary_%06ld.csv", index);
-    if (skein_tool_path_join(spath, sizeof spath, dir, name) != 0)
+    if (frame_path(path, dir, "meridian_%06ld.vtp", index) || frame_path(gpath, dir, "meridian_%06ld.csv", index) ||
+        frame_path(cpath, dir, "meridian_cells_%06ld.csv", index) ||
+        frame_path(sgpath, dir, "meridian_sectors_%06ld.csv", index) ||
+        frame_path(scpath, dir, "meridian_sector_cells_%06ld.csv", index) ||
+        frame_path(spath, dir, "meridian_summary_%06ld.csv", index))
         goto toolong;
     if (write_vtp(&g, path, binary, err, errlen) != 0 || write_csvs(&g, &cs, gpath, cpath, err, errlen) != 0 ||
         write_sectors(c, &g, scs, sgpath, scpath, spath, err, errlen) != 0)
