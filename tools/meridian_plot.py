@@ -74,9 +74,10 @@ def extrema(xs, rs, psi, fluid, frac=0.02):
     return out, pm
 
 
-def meridian_svg(path, csv_path, title, axis_label="x: long axis"):
-    xs, rs, psi, fluid = read_grid(csv_path)
-    cells, pm = extrema(xs, rs, psi, fluid)
+def canvas(xs, rs, title):
+    """The meridian plane's SVG frame: x in [-a, a] across, rho in [-b, b] up (b = rs[-1]),
+    300 px per a; returns a, the scale S, left margin ML, height H, the maps X(x), Y(rho), the
+    grid steps hx, hr and the SVG lines so far (header, background, title)."""
     a, b = max(abs(xs[0]), abs(xs[-1])), rs[-1]
     S = 300.0 / a
     ML, MT = 30, 50
@@ -87,6 +88,13 @@ def meridian_svg(path, csv_path, title, axis_label="x: long axis"):
     o = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif">' % (W, H),
          '<rect width="100%" height="100%" fill="white"/>',
          '<text x="%d" y="24" font-size="14">%s</text>' % (ML, esc(title))]
+    return a, S, ML, H, X, Y, hx, hr, o
+
+
+def meridian_svg(path, csv_path, title, axis_label="x: long axis"):
+    xs, rs, psi, fluid = read_grid(csv_path)
+    cells, pm = extrema(xs, rs, psi, fluid)
+    a, S, ML, H, X, Y, hx, hr, o = canvas(xs, rs, title)
     for j, r in enumerate(rs):
         for i, x in enumerate(xs):
             col = colour_of(psi[j][i], pm, True) if fluid[j][i] else "#c8c8c8"
@@ -149,16 +157,7 @@ def sectors_svg(path, csv_path, title, nucleus=None):
     xs, rs, g, fluid, phi0 = read_sectors(csv_path)
     psi = g["psi"]
     pm = max(abs(psi[j][i]) for j in range(len(rs)) for i in range(len(xs)) if fluid[j][i]) or 1.0
-    a, b = max(abs(xs[0]), abs(xs[-1])), rs[-1]
-    S = 300.0 / a
-    ML, MT = 30, 50
-    W, H = int(2 * a * S + 2 * ML), int(2 * b * S + MT + 90)
-    X = lambda x: ML + (x + a) * S
-    Y = lambda r: MT + (b - r) * S
-    hx, hr = xs[1] - xs[0], rs[1] - rs[0]
-    o = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif">' % (W, H),
-         '<rect width="100%" height="100%" fill="white"/>',
-         '<text x="%d" y="24" font-size="14">%s</text>' % (ML, esc(title))]
+    a, S, ML, H, X, Y, hx, hr, o = canvas(xs, rs, title)
     for j, r in enumerate(rs):
         for i, x in enumerate(xs):
             col = colour_of(psi[j][i], pm, True) if fluid[j][i] else "#c8c8c8"
