@@ -47,6 +47,21 @@ skein_status skein_gmres_solve(size_t n, skein_gmres_op op, void *op_ctx, skein_
  * solve; info->residual is then the estimate, equal to the true residual up to rounding). */
 #define SKEIN_GMRES_TRUST_ESTIMATE 1u
 
+/* CORRECTION: x on entry is a prediction whose error the caller controls (a time-step
+ * controller reading x - x_in as its local error estimate): the solve only has to resolve
+ * the correction x - x_in, so it stops at SKEIN_GMRES_CORRECTION_REDUCTION ||r_0||
+ * (r_0 = b - A x_in), its error a small part of the prediction's, or at the floor
+ * SKEIN_GMRES_CORRECTION_FLOOR rtol ||b||, whichever is larger (rtol then sets only that
+ * floor), after at least one iteration (a prediction returned as it came would carry its
+ * constraint violations on: a bed at rest drifted in length, step after step, until the
+ * length test stopped it). The inexact linear solve of implicit integrators (SUNDIALS
+ * CVODE ties its Krylov tolerance to the local error test the same way, factor 0.05). */
+#define SKEIN_GMRES_CORRECTION 2u
+#ifndef SKEIN_GMRES_CORRECTION_REDUCTION
+#define SKEIN_GMRES_CORRECTION_REDUCTION 0.05
+#endif
+#define SKEIN_GMRES_CORRECTION_FLOOR 1e-3
+
 /* skein_gmres_solve with flags (0 gives skein_gmres_solve exactly). */
 skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, skein_gmres_op prec,
                                      void *prec_ctx, const double *b, double *x, double rtol,

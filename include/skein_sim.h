@@ -34,7 +34,7 @@
  * <= length_tol and the local truncation error estimate is <= time_tol:
  *   time_error = max_{fibers, points} |LTE| / max_{fibers, points} |X^{n+1} - X^n|,
  * the largest position error of the step relative to the largest displacement of the step
- * (points: the n nodes and the plus end; 0 when nothing moves). Controlling the error per
+ * (points: the n nodes and the plus end; 0 when nothing moves; noise floor below). Controlling the error per
  * unit of motion bounds the global error by time_tol times the distance travelled and
  * makes time_tol dimensionless (measured with the PI controller below: halving time_tol
  * cuts the error by 0.59 and 0.50 on the test bed, by 0.63 on the demo to t = 60 from 3e-3
@@ -53,6 +53,17 @@
  * motion passes unchanged.
  * Steps without enough history (the first one, the first BDF2 step, after a shape change
  * that cleared a fiber's history) are not estimated (time_error = NaN) and do not grow dt.
+ * Inexact solve (estimated steps of the implicit coupling): GMRES starts from X_pred and
+ * stops when the correction X^{n+1} - X_pred, which the estimate reads, is resolved to
+ * SKEIN_GMRES_CORRECTION_REDUCTION (5%) of its residual (skein_gmres.h), so the solve's
+ * error is a small part of the step's local error (SUNDIALS CVODE ties its Krylov tolerance
+ * to the error test alike); gmres_tol then only sets a floor, 1e-3 gmres_tol ||b||. Measured
+ * on the demo to t = 60: 2-3 instead of 3-5 iterations a step, the same steps and energy to
+ * 0.15% (docs/validation.md). Unestimated steps solve to gmres_tol from X^n. Noise floor:
+ * an estimate below nu = L max(1e-3 gmres_tol, 1e-12) is accepted whatever the motion, i.e.
+ * the test is |LTE| <= time_tol |X^{n+1} - X^n| + nu (time_error reports
+ * |LTE| / (|X^{n+1} - X^n| + nu / time_tol)): a bed at rest, whose motion per step decays
+ * to the solver's noise, stalled the controller at DT_MIN without it.
  * A step above time_tol is rejected and redone with h * max(0.2, 0.9 (time_tol/err)^(1/p))
  * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted BDF2 step whose predecessor was
  * estimated too proposes the PI factor 0.9 (time_tol/err)^0.35 (err_prev/time_tol)^0.2

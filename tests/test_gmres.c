@@ -125,6 +125,63 @@ static void trusting_the_estimate_saves_one_application(void **state)
     assert_true(true_residual() <= 1.01e-10);
 }
 
+/* |x - xr| / |xr - x0|: the error of a solve from the guess x0 relative to its correction. */
+static double correction_error(const double *x0)
+{
+    double e = 0, c = 0;
+    int i;
+    for (i = 0; i < N; i++) {
+        e += (x[i] - xr[i]) * (x[i] - xr[i]);
+        c += (xr[i] - x0[i]) * (xr[i] - x0[i]);
+    }
+    return sqrt(e / c);
+}
+
+/* CORRECTION: from a guess already within rtol ||b|| of the solution the plain solve
+ * returns the guess untouched, while CORRECTION resolves the correction to about its
+ * reduction factor; a guess within the floor gets exactly one iteration. The LU solve is
+ * the reference. */
+static void correction_is_resolved_from_a_close_guess(void **state)
+{
+    static double x0[N];
+    skein_gmres_info info;
+    double r0;
+    int i;
+    (void)state;
+    build(3.0);
+    memcpy(xr, b, sizeof b);
+    memcpy(LU, A, sizeof A);
+    SKEIN_ASSERT_OK(skein_la_dgetrf(N, LU, N, ipiv));
+    SKEIN_ASSERT_OK(skein_la_dgetrs(N, 1, LU, N, ipiv, xr, N));
+    for (i = 0; i < N; i++)
+        x0[i] = xr[i] * (1.0 + 2e-9 * urand()); /* residual ~ 1e-9 ||b||, below rtol */
+    memcpy(x, x0, sizeof x);
+    r0 = true_residual();
+    assert_true(r0 < 1e-8);
+    SKEIN_ASSERT_OK(skein_gmres_solve_flags(N, apply_a, NULL, jacobi, NULL, b, x, 1e-8, 1000, work,
+                                            sizeof work / sizeof work[0], SKEIN_GMRES_TRUST_ESTIMATE, &info));
+    assert_int_equal(info.iterations, 0);
+    assert_true(correction_error(x0) == 1.0);
+    memcpy(x, x0, sizeof x);
+    SKEIN_ASSERT_OK(skein_gmres_solve_flags(N, apply_a, NULL, jacobi, NULL, b, x, 1e-8, 1000, work,
+                                            sizeof work / sizeof work[0],
+                                            SKEIN_GMRES_TRUST_ESTIMATE | SKEIN_GMRES_CORRECTION, &info));
+    print_message("CORRECTION from a guess at %.2e: %d iterations to %.2e, correction error %.3g (reduction "
+                  "%g)\n", r0, info.iterations, true_residual(), correction_error(x0), SKEIN_GMRES_CORRECTION_REDUCTION);
+    assert_true(info.iterations >= 1);
+    assert_true(correction_error(x0) < 2.0 * SKEIN_GMRES_CORRECTION_REDUCTION);
+    /* below the floor (1e-3 rtol ||b||): one iteration, not more */
+    for (i = 0; i < N; i++)
+        x0[i] = xr[i] * (1.0 + 1e-14 * urand());
+    memcpy(x, x0, sizeof x);
+    r0 = true_residual();
+    SKEIN_ASSERT_OK(skein_gmres_solve_flags(N, apply_a, NULL, jacobi, NULL, b, x, 1e-8, 1000, work,
+                                            sizeof work / sizeof work[0],
+                                            SKEIN_GMRES_TRUST_ESTIMATE | SKEIN_GMRES_CORRECTION, &info));
+    assert_int_equal(info.iterations, 1);
+    assert_true(true_residual() < r0);
+}
+
 static void restarts_and_preconditioning(void **state)
 {
     skein_gmres_info plain, prec;
@@ -195,6 +252,7 @@ int main(void)
         cmocka_unit_test(solves_to_tolerance),
         cmocka_unit_test(restarts_and_preconditioning),
         cmocka_unit_test(trusting_the_estimate_saves_one_application),
+        cmocka_unit_test(correction_is_resolved_from_a_close_guess),
         cmocka_unit_test(reports_failures),
         cmocka_unit_test(bit_reproducible),
     };

@@ -29,6 +29,8 @@ static skein_wall_work wwork;
 static skein_anchor_work awork;
 static skein_anchors anchors;
 static const skein_point_force *bed_pf; /* one point force of the next bed(), or none */
+static double bed_sigma = 30.0;          /* motor force density of the next bed() */
+static double bed_gmres_tol = 1e-11;     /* and its GMRES tolerance */
 
 /* sigma L^3 / E = 30 on E = 1: buckling within t ~ 0.3; time_tol = 0 gives fixed-rule
  * stepping (with adaptive = 0: fixed dt). */
@@ -42,8 +44,8 @@ static void bed(double dt0, int adaptive, double time_tol)
     skein_sim_params_default(&p);
     p.fiber.nodes = 12;
     p.fiber.bending_rigidity = 1.0;
-    p.fiber.motor_force = 30.0;
-    p.gmres_tol = 1e-11;
+    p.fiber.motor_force = bed_sigma;
+    p.gmres_tol = bed_gmres_tol;
     p.stepper.adaptive = adaptive;
     p.stepper.length_tol = 1e-3;
     p.stepper.dt_max = 0.1;
@@ -291,6 +293,39 @@ static void forcing_switch_restarts_history(void **state)
     assert_true(sim.set.steps < 2 * steps_free);
 }
 
+/* A bed at rest: below the motor threshold (sigma L^3/E = 2 here) the perturbed bed settles
+ * into a static state held by its own flow, so the right-hand side stays finite while the
+ * motion per step decays through the solver's resolution to rounding, and the error per
+ * unit motion would then read the solver's noise. The controller must not stall there (it
+ * did, with SKEIN_ERR_DT_MIN: a sigma L^3/E = 4 bed at t = 1370, docs/results.md), nor
+ * drift in length when the prediction is within the solver's floor (it did, at t = 1480,
+ * while GMRES returned such predictions after 0 iterations): the run reaches t = 40 and dt
+ * grows to dt_max. */
+static void bed_at_rest_does_not_stall(void **state)
+{
+    int bad;
+    double vmax = 0;
+    (void)state;
+    bed_sigma = 2.0;
+    bed_gmres_tol = 1e-6; /* the demo's: a prediction within the floor came up there */
+    bed(0.001, 1, 1e-2);
+    bed_sigma = 30.0;
+    bed_gmres_tol = 1e-11;
+    while (sim.set.t < 40.0 && sim.set.steps + sim.set.rejected < 2000) {
+        skein_status st = skein_sim_step(&sim, &work, 40.0, &bad);
+        if (st != SKEIN_OK)
+            fail_msg("step at t = %g failed: %s (fiber %d)", sim.set.t, skein_status_name(st), bad);
+    }
+    vmax = skein_fiber_set_max_speed(&sim.set);
+    printf("bed at rest: %ld steps to t = %g (%ld rejected by time_tol), last dt %.3g, last time_error %.3g, "
+           "speed %.3g, GMRES iterations %d\n", sim.set.steps, sim.set.t, sim.time_rejected, sim.set.dt, sim.time_error, vmax,
+           sim.gmres_iters);
+    assert_true(sim.set.t == 40.0);
+    assert_true(vmax < 1e-12); /* at rest */
+    assert_true(sim.set.dt == sim.set.stepper.dt_max);
+    assert_true(sim.set.steps < 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -299,6 +334,7 @@ int main(void)
         cmocka_unit_test(error_falls_with_time_tol),
         cmocka_unit_test(rejections_and_resume_are_exact),
         cmocka_unit_test(forcing_switch_restarts_history),
+        cmocka_unit_test(bed_at_rest_does_not_stall),
     };
     return cmocka_run_group_tests_name("sim_time", tests, 0, 0);
 }

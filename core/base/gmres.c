@@ -61,7 +61,7 @@ skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, 
                                      skein_gmres_info *info)
 {
     double *V, *w, *z, *H, *cs, *sn, *g, *y;
-    double bnorm, beta = 0.0;
+    double bnorm, beta = 0.0, stop = 0.0;
     skein_gmres_info loc = {0, 0, 0.0};
     skein_status st = SKEIN_OK;
     size_t i;
@@ -102,7 +102,12 @@ skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, 
             break;
         }
         loc.residual = beta / bnorm;
-        if (beta <= rtol * bnorm)
+        if (stop == 0.0) { /* the first residual, that of the guess, sets the threshold */
+            stop = rtol * bnorm;
+            if (flags & SKEIN_GMRES_CORRECTION)
+                stop = fmax(SKEIN_GMRES_CORRECTION_REDUCTION * beta, SKEIN_GMRES_CORRECTION_FLOOR * stop);
+        }
+        if (beta == 0.0 || (beta <= stop && !((flags & SKEIN_GMRES_CORRECTION) && loc.iterations == 0)))
             break;
         if (loc.iterations >= max_iter) {
             st = SKEIN_ERR_NO_CONVERGENCE;
@@ -154,7 +159,7 @@ skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, 
             g[k] = cs[k] * g[k];
             k++;
             loc.iterations++;
-            done = fabs(g[k]) <= rtol * bnorm || loc.iterations >= max_iter || hn == 0.0;
+            done = fabs(g[k]) <= stop || loc.iterations >= max_iter || hn == 0.0;
             if (done)
                 break;
         }
@@ -181,7 +186,7 @@ skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, 
         for (i = 0; i < n; i++)
             x[i] += z[i];
         loc.restarts++;
-        if ((flags & SKEIN_GMRES_TRUST_ESTIMATE) && fabs(g[k]) <= rtol * bnorm) {
+        if ((flags & SKEIN_GMRES_TRUST_ESTIMATE) && fabs(g[k]) <= stop) {
             /* the Givens estimate equals the true residual in exact arithmetic: skip the
                operator application that would only confirm it */
             loc.residual = fabs(g[k]) / bnorm;

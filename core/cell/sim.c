@@ -640,6 +640,58 @@ static skein_status solve_blocks(skein_sim *s, skein_sim_work *w, rhs_ctx *r)
     return SKEIN_OK;
 }
 
+/* Lagrange extrapolation to t^n + h through t^n, t^{n-1} (h1 back) and, when quad, t^{n-2}
+ * (h2 further): W_pred = l[0] W^n + l[1] W^{n-1} + l[2] W^{n-2}; returns the span t^{n+1} -
+ * (oldest level's t). */
+static double extrapolation(double h, double h1, double h2, int quad, double l[3])
+{
+    if (quad) {
+        l[0] = (h + h1) * (h + h1 + h2) / (h1 * (h1 + h2));
+        l[1] = -h * (h + h1 + h2) / (h1 * h2);
+        l[2] = h * (h + h1) / ((h1 + h2) * h2);
+        return h + h1 + h2;
+    }
+    l[0] = (h + h1) / h1;
+    l[1] = -h / h1;
+    l[2] = 0.0;
+    return h + h1;
+}
+
+/* The predictor of fiber i for a step h: *bdf2 set when the step is BDF2; returns 0 when the
+ * fiber lacks the history it needs (then neither guess nor estimate uses it), else fills l
+ * and *span (extrapolation above). */
+static int fiber_predictor(const skein_sim *s, int i, double h, int *bdf2, double l[3], double *span)
+{
+    double h1 = s->set.fiber[i].dt_prev, h2 = s->dt_prev2[i];
+    *bdf2 = s->set.params.time_order == 2 && h1 > 0;
+    if (!(h1 > 0) || (*bdf2 && !(h2 > 0)))
+        return 0;
+    *span = extrapolation(h, h1, h2, *bdf2, l);
+    return 1;
+}
+
+/* GMRES's initial guess under time_tol when every fiber has the history its estimate needs:
+ * each fiber's W from its predictor (Q as at t^n), so the solve computes the correction the
+ * estimate reads, to a fraction of it (SKEIN_GMRES_CORRECTION), in fewer iterations than from
+ * W^n to gmres_tol. Returns 0 (zz untouched) otherwise: the first steps, which are not
+ * estimated, are solved to gmres_tol from W^n. */
+static int predictor_to_z(const skein_sim *s, double h, double *zz)
+{
+    int n = nodes_of(s), i, j, bdf2;
+    double l[3], span;
+    for (i = 0; i < s->set.count; i++)
+        if (!fiber_predictor(s, i, h, &bdf2, l, &span))
+            return 0;
+    for (i = 0; i < s->set.count; i++) {
+        const skein_fiber *f = &s->set.fiber[i];
+        double *z = zz + (size_t)i * (size_t)(4 * n);
+        fiber_predictor(s, i, h, &bdf2, l, &span);
+        for (j = 0; j < 3 * n; j++)
+            z[j] = l[0] * f->w[j] + l[1] * f->w_prev[j] + l[2] * s->w_prev2[i][j];
+    }
+    return s->set.count > 0;
+}
+
 /* Solve one trial step of size dt into w->trial; returns the solver status. */
 static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
 {
@@ -696,13 +748,16 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
         if (st != SKEIN_OK)
             return st;
     } else {
+        unsigned flags = SKEIN_GMRES_TRUST_ESTIMATE;
         skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
+        if (s->set.stepper.adaptive && s->p.time_tol > 0 && predictor_to_z(s, dt, w->zz))
+            flags |= SKEIN_GMRES_CORRECTION;
         a.s = s;
         a.w = w;
         skein_port_trace("gmres", 1);
         st = skein_gmres_solve_flags(nz, op_coupled, &a, op_precond, &a, w->rhs, w->zz, s->p.gmres_tol,
                                      s->p.gmres_max_iter, w->gmres, sizeof w->gmres / sizeof w->gmres[0],
-                                     SKEIN_GMRES_TRUST_ESTIMATE, &info);
+                                     flags, &info);
         skein_port_trace("gmres", 0);
         s->gmres_iters = info.iterations;
         s->gmres_residual = info.residual;
@@ -764,21 +819,13 @@ static double filtered_max(const skein_fiber_disc *d, const skein_fiber_block *b
     return points_max(d, z, zero);
 }
 
-/* Lagrange extrapolation to t^n + h through t^n, t^{n-1} (h1 back) and, when quad, t^{n-2}
- * (h2 further): W_pred = l[0] W^n + l[1] W^{n-1} + l[2] W^{n-2}; returns the span t^{n+1} -
- * (oldest level's t). */
-static double extrapolation(double h, double h1, double h2, int quad, double l[3])
+/* The smallest position error a step resolves: the solve stops at
+ * SKEIN_GMRES_CORRECTION_FLOOR gmres_tol (skein_gmres.h), and rounding leaves ~10 eps |X| in
+ * the estimate (5e-15 measured on tests/test_sim_time.c's bed at rest, R = 3); 1e-12 L keeps
+ * that two orders below the floor, so dt can grow on a bed at rest. */
+static double noise_floor(const skein_sim *s)
 {
-    if (quad) {
-        l[0] = (h + h1) * (h + h1 + h2) / (h1 * (h1 + h2));
-        l[1] = -h * (h + h1 + h2) / (h1 * h2);
-        l[2] = h * (h + h1) / ((h1 + h2) * h2);
-        return h + h1 + h2;
-    }
-    l[0] = (h + h1) / h1;
-    l[1] = -h / h1;
-    l[2] = 0.0;
-    return h + h1;
+    return s->set.disc.length * fmax(SKEIN_GMRES_CORRECTION_FLOOR * s->p.gmres_tol, 1e-12);
 }
 
 /* Milne estimate of the step h from s->set.fiber (t^n) to w->trial (t^{n+1}); NaN when no
@@ -787,13 +834,13 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
 {
     const skein_fiber_disc *d = &s->set.disc;
     int n = d->n, i, j, any = 0;
-    double lte = 0, moved = 0;
+    double lte = 0, moved = 0, floor;
     *order = 1;
     for (i = 0; i < s->set.count; i++) {
         const skein_fiber *f = &s->set.fiber[i], *g = &w->trial[i];
-        double h1 = f->dt_prev, h2 = s->dt_prev2[i], l[3], a0 = 1, span, fac, e;
+        double l[3] = {0, 0, 0}, a0 = 1, span = 0, fac, e;
         double dw[3 * SKEIN_FIBER_NODES], dc[3];
-        int bdf2 = s->set.params.time_order == 2 && h1 > 0;
+        int bdf2, have = fiber_predictor(s, i, h, &bdf2, l, &span);
         for (j = 0; j < 3 * n; j++)
             dw[j] = g->w[j] - f->w[j];
         for (j = 0; j < 3; j++)
@@ -803,13 +850,12 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
             moved = e;
         if (bdf2)
             *order = 2;
-        if (!(h1 > 0) || (bdf2 && !(h2 > 0)))
+        if (!have)
             continue;
         if (bdf2) { /* quadratic through t^n, t^{n-1}, t^{n-2}; else linear through two */
-            double r = h / h1;
+            double r = h / f->dt_prev;
             a0 = (1.0 + 2.0 * r) / (1.0 + r);
         }
-        span = extrapolation(h, h1, h2, bdf2, l);
         fac = (h / a0) / (h / a0 + span);
         for (j = 0; j < 3 * n; j++)
             dw[j] = g->w[j] - l[0] * f->w[j] - l[1] * f->w_prev[j] - l[2] * s->w_prev2[i][j];
@@ -822,7 +868,10 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
     }
     if (!any || isnan(lte))
         return NAN;
-    return lte > 0 ? lte / moved : 0.0; /* moved >= |X^{n+1} - X^n| > 0 whenever lte > 0 */
+    /* an error below NOISE_FLOOR is accepted whatever the motion: a bed at rest, whose motion
+       per step falls to the solver's noise, stalled the controller (DT_MIN) */
+    floor = s->p.time_tol > 0 ? noise_floor(s) / s->p.time_tol : 0.0;
+    return lte > 0 ? lte / (moved + floor) : 0.0;
 }
 
 /* (tol / err)^(1 / order), the step factor that puts the error at tol: the local error of
