@@ -50,16 +50,19 @@ skein_status skein_gmres_solve(size_t n, skein_gmres_op op, void *op_ctx, skein_
 /* CORRECTION: x on entry is a prediction whose error the caller controls (a time-step
  * controller reading x - x_in as its local error estimate): the solve only has to resolve
  * the correction x - x_in, so it stops at SKEIN_GMRES_CORRECTION_REDUCTION ||r_0||
- * (r_0 = b - A x_in), its error a small part of the prediction's, or at the floor
- * SKEIN_GMRES_CORRECTION_FLOOR rtol ||b||, whichever is larger (rtol then sets only that
- * floor), after at least one iteration (a prediction returned as it came would carry its
- * constraint violations on: a bed at rest drifted in length, step after step, until the
- * length test stopped it). The inexact linear solve of implicit integrators (SUNDIALS
- * CVODE ties its Krylov tolerance to the local error test the same way, factor 0.05). */
+ * (r_0 = b - A x_in), or at the floor SKEIN_GMRES_CORRECTION_FLOOR rtol ||b||, whichever is
+ * larger (rtol then sets only that floor), after at least one iteration (a prediction
+ * returned as it came would carry its constraint violations on: a bed at rest drifted in
+ * length, step after step, until the length test stopped it). A residual reduction is not
+ * an error reduction: measured on tests/test_sim_time.c's beds against a solve to 1e-13 from
+ * the same prediction, the correction's error (displacement norm) relative to the correction
+ * was <= 0.068 at every trial of the moving beds for factor 0.01 and 0.02 (the bed at rest,
+ * whose corrections sit at the noise floor, excepted), but reached 0.32-0.38 at 0.03 and
+ * 1.8 at 0.05 (single iterations after a restart or on a large rejected trial). The idea is
+ * CVODE's (its Krylov tolerance a fraction, 0.05, of its error-test tolerance); the fraction
+ * here is of the prediction's residual. */
 #define SKEIN_GMRES_CORRECTION 2u
-#ifndef SKEIN_GMRES_CORRECTION_REDUCTION
-#define SKEIN_GMRES_CORRECTION_REDUCTION 0.05
-#endif
+#define SKEIN_GMRES_CORRECTION_REDUCTION 0.01
 #define SKEIN_GMRES_CORRECTION_FLOOR 1e-3
 
 /* skein_gmres_solve with flags (0 gives skein_gmres_solve exactly). */

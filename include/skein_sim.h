@@ -53,16 +53,18 @@
  * motion passes unchanged.
  * Steps without enough history (the first one, the first BDF2 step, after a shape change
  * that cleared a fiber's history) are not estimated (time_error = NaN) and do not grow dt.
- * Inexact solve (estimated steps of the implicit coupling): GMRES starts from X_pred and
- * stops when the correction X^{n+1} - X_pred, which the estimate reads, is resolved to
- * SKEIN_GMRES_CORRECTION_REDUCTION (5%) of its residual (skein_gmres.h), so the solve's
- * error is a small part of the step's local error (SUNDIALS CVODE ties its Krylov tolerance
- * to the error test alike); gmres_tol then only sets a floor, 1e-3 gmres_tol ||b||. Measured
- * on the demo to t = 60: 2-3 instead of 3-5 iterations a step, the same steps and energy to
- * 0.15% (docs/validation.md). Unestimated steps solve to gmres_tol from X^n. Noise floor:
- * an estimate below nu = L max(1e-3 gmres_tol, 1e-12) is accepted whatever the motion, i.e.
- * the test is |LTE| <= time_tol |X^{n+1} - X^n| + nu (time_error reports
- * |LTE| / (|X^{n+1} - X^n| + nu / time_tol)): a bed at rest, whose motion per step decays
+ * Inexact solve (implicit coupling under time_tol, every fiber with the history its
+ * estimate needs): GMRES starts from X_pred and stops when the residual has fallen to
+ * SKEIN_GMRES_CORRECTION_REDUCTION (1%) of the prediction's (skein_gmres.h), after at least
+ * one iteration, so the correction X^{n+1} - X_pred that the estimate reads is resolved
+ * (measured: its error <= 7% of it at every trial of tests/test_sim_time.c's moving beds);
+ * gmres_tol then only sets a floor, 1e-3 gmres_tol ||b||. Measured on the demo to t = 60:
+ * 3 instead of 3-5 iterations a step, the same steps and energy to 0.01% (docs/validation.md
+ * "Session 7"). Other steps (a fiber without that history, other couplings) solve to
+ * gmres_tol from X^n. Noise floor: the error test is
+ * |LTE| <= time_tol |X^{n+1} - X^n| + nu (time_error reports
+ * |LTE| / (|X^{n+1} - X^n| + nu / time_tol)), nu = L max(1e-3 min(gmres_tol, 1e-6), 1e-12)
+ * after a corrected solve, 1e-12 L otherwise: a bed at rest, whose motion per step decays
  * to the solver's noise, stalled the controller at DT_MIN without it.
  * A step above time_tol is rejected and redone with h * max(0.2, 0.9 (time_tol/err)^(1/p))
  * (p = 2 for BDF2, 1 for BE: err is O(h^p)); an accepted BDF2 step whose predecessor was

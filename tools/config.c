@@ -63,7 +63,7 @@ static const key keys[] = {
     {S_RUN, "dt_min", K_REAL, OFF(skein_cfg_run, dt_min), "1e-6", 0, 1e6, 1, 0, 0, 0, "smallest dt before the run stops (SKEIN_ERR_DT_MIN)"},
     {S_RUN, "dt_max", K_REAL, OFF(skein_cfg_run, dt_max), "0.1", 0, 1e6, 1, 0, 0, 0, "largest dt"},
     {S_RUN, "length_tol", K_REAL, OFF(skein_cfg_run, length_tol), "1e-3", 0, 1, 1, 0, 0, 0, "accepted max | |X_s| - 1 | (relative length error)"},
-    {S_RUN, "gmres_tol", K_REAL, OFF(skein_cfg_run, gmres_tol), "1e-8", 0, 1, 1, 1, 0, 0, "relative residual of the coupled GMRES solve (under time_tol: only its floor, x 1e-3; the solve then stops when the correction to the predictor is resolved to 5%)"},
+    {S_RUN, "gmres_tol", K_REAL, OFF(skein_cfg_run, gmres_tol), "1e-8", 0, 1, 1, 1, 0, 0, "relative residual of the coupled GMRES solve (with time_tol > 0, adaptive and implicit hydro, estimated steps stop when the correction to the predictor is resolved, at 1% of its residual; gmres_tol x 1e-3 is then only the floor)"},
     {S_RUN, "time_order", K_INT, OFF(skein_cfg_run, time_order), "2", 1, 2, 0, 0, 0, 0, "1: linearly implicit backward Euler; 2: variable-step BDF2"},
     {S_RUN, "time_tol", K_REAL, OFF(skein_cfg_run, time_tol), STR(SKEIN_SIM_TIME_TOL_DEFAULT), 0, 1, 0, 0, 0, 0, "accepted local time error per unit displacement (0 = length_tol alone)"},
     {S_RUN, "implicit_hydro", K_ENUM, OFF(skein_cfg_run, implicit_hydro), "true", 0, 0, 0, 0, "true|lagged", 0, "fiber-fiber hydrodynamics implicit (true) or lagged"},

@@ -670,18 +670,31 @@ static int fiber_predictor(const skein_sim *s, int i, double h, int *bdf2, doubl
     return 1;
 }
 
-/* GMRES's initial guess under time_tol when every fiber has the history its estimate needs:
- * each fiber's W from its predictor (Q as at t^n), so the solve computes the correction the
- * estimate reads, to a fraction of it (SKEIN_GMRES_CORRECTION), in fewer iterations than from
- * W^n to gmres_tol. Returns 0 (zz untouched) otherwise: the first steps, which are not
- * estimated, are solved to gmres_tol from W^n. */
-static int predictor_to_z(const skein_sim *s, double h, double *zz)
+/* Whether a trial step of size h solves for the correction to the predictor: implicit
+ * coupling under time_tol, every fiber with the history its estimate needs. Otherwise (the
+ * first steps, after a history was cleared, other couplings) the solve goes to gmres_tol
+ * from W^n as without time_tol. */
+static int corrected_solve(const skein_sim *s, double h)
 {
-    int n = nodes_of(s), i, j, bdf2;
+    int i, bdf2;
     double l[3], span;
+    if (s->p.hydro != SKEIN_HYDRO_IMPLICIT || !s->set.stepper.adaptive || !(s->p.time_tol > 0) ||
+        s->set.count < 1)
+        return 0;
     for (i = 0; i < s->set.count; i++)
         if (!fiber_predictor(s, i, h, &bdf2, l, &span))
             return 0;
+    return 1;
+}
+
+/* GMRES's initial guess of a corrected solve: each fiber's W from its predictor (Q as at
+ * t^n: its rows of the first residual measured 10-1000x below the W rows), so the solve
+ * computes the correction the estimate reads, to SKEIN_GMRES_CORRECTION_REDUCTION of the
+ * prediction's residual, in fewer iterations than from W^n to gmres_tol. */
+static void predictor_to_z(const skein_sim *s, double h, double *zz)
+{
+    int n = nodes_of(s), i, j, bdf2;
+    double l[3] = {0, 0, 0}, span;
     for (i = 0; i < s->set.count; i++) {
         const skein_fiber *f = &s->set.fiber[i];
         double *z = zz + (size_t)i * (size_t)(4 * n);
@@ -689,7 +702,6 @@ static int predictor_to_z(const skein_sim *s, double h, double *zz)
         for (j = 0; j < 3 * n; j++)
             z[j] = l[0] * f->w[j] + l[1] * f->w_prev[j] + l[2] * s->w_prev2[i][j];
     }
-    return s->set.count > 0;
 }
 
 /* Solve one trial step of size dt into w->trial; returns the solver status. */
@@ -750,8 +762,10 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
     } else {
         unsigned flags = SKEIN_GMRES_TRUST_ESTIMATE;
         skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
-        if (s->set.stepper.adaptive && s->p.time_tol > 0 && predictor_to_z(s, dt, w->zz))
+        if (corrected_solve(s, dt)) {
+            predictor_to_z(s, dt, w->zz);
             flags |= SKEIN_GMRES_CORRECTION;
+        }
         a.s = s;
         a.w = w;
         skein_port_trace("gmres", 1);
@@ -819,13 +833,16 @@ static double filtered_max(const skein_fiber_disc *d, const skein_fiber_block *b
     return points_max(d, z, zero);
 }
 
-/* The smallest position error a step resolves: the solve stops at
- * SKEIN_GMRES_CORRECTION_FLOOR gmres_tol (skein_gmres.h), and rounding leaves ~10 eps |X| in
- * the estimate (5e-15 measured on tests/test_sim_time.c's bed at rest, R = 3); 1e-12 L keeps
- * that two orders below the floor, so dt can grow on a bed at rest. */
-static double noise_floor(const skein_sim *s)
+/* The smallest position error a step of size h resolves, nu: a corrected solve stops at
+ * SKEIN_GMRES_CORRECTION_FLOOR gmres_tol (skein_gmres.h; gmres_tol taken at most 1e-6 here, so
+ * a loose solve cannot loosen the error test beyond 1e-9 L), and rounding leaves ~10 eps |X|
+ * in the estimate (5e-15 measured on tests/test_sim_time.c's bed at rest, R = 3); 1e-12 L
+ * keeps that two orders below nu, so dt can grow on a bed at rest. Other solves (block
+ * solves, or GMRES to gmres_tol from W^n) take the rounding part only. */
+static double noise_floor(const skein_sim *s, double h)
 {
-    return s->set.disc.length * fmax(SKEIN_GMRES_CORRECTION_FLOOR * s->p.gmres_tol, 1e-12);
+    double solve = corrected_solve(s, h) ? SKEIN_GMRES_CORRECTION_FLOOR * fmin(s->p.gmres_tol, 1e-6) : 0.0;
+    return s->set.disc.length * fmax(solve, 1e-12);
 }
 
 /* Milne estimate of the step h from s->set.fiber (t^n) to w->trial (t^{n+1}); NaN when no
@@ -868,9 +885,9 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
     }
     if (!any || isnan(lte))
         return NAN;
-    /* an error below NOISE_FLOOR is accepted whatever the motion: a bed at rest, whose motion
-       per step falls to the solver's noise, stalled the controller (DT_MIN) */
-    floor = s->p.time_tol > 0 ? noise_floor(s) / s->p.time_tol : 0.0;
+    /* an error below noise_floor() is accepted whatever the motion: a bed at rest, whose
+       motion per step falls to the solver's noise, stalled the controller (DT_MIN) */
+    floor = s->p.time_tol > 0 ? noise_floor(s, h) / s->p.time_tol : 0.0;
     return lte > 0 ? lte / (moved + floor) : 0.0;
 }
 
