@@ -2,6 +2,7 @@
 # Issue 21 item 3: lambda(AR) over three seeds in the large cell (R = 3, 400 fibers; the base
 # config of docs/results.md "Parameters", sphere_r3.ini here), at the default stepping.
 # Run from a scratch directory: sh /path/to/run.sh /path/to/skein-checkout
+# (session 7: run with the binary of commit 9da8b57, 1 thread per run, ~30 min of CPU in all)
 set -eu
 repo=$1
 cp "$repo/docs/data/aspect_seeds/sphere_r3.ini" .
