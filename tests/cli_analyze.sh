@@ -126,8 +126,17 @@ for r in csv.DictReader(open(sys.argv[1])):
     a, b = float(r["energy_spectral"]), float(r["energy_series"])
     if abs(a - b) > 1e-9 * abs(b): print("frame", r["frame"], a, b); sys.exit(1)
 PY
-"$SKEIN" perturb "$d/tiny.out" --aspect 1.5 -o "$d/p15.ini" > "$d/perturb.txt" || fail "perturb exited $?"
+"$SKEIN" perturb "$d/tiny.out" --aspect 1.5 -o "$d/p15.ini" > "$d/perturb.txt" 2> "$d/perturb.err" || fail "perturb exited $?"
 [ -s "$d/p15.skc" ] || fail "no p15.skc"
+grep -q "overlap" "$d/perturb.err" && fail "perturb warned of overlapping fibers on a sparse bed"
+# a crowded bed (300 fibers of radius 0.08 on R = 2): the map to AR 2 squeezes them into overlap,
+# which perturb must report (the error-controlled stepper stalled on such states)
+tiny_sphere_ini 0.01 0.01 | sed -e 's/^count = 24/count = 300/' -e 's/^t_final = 0.5/t_final = 0.01/' \
+    -e '/^\[fibers\]/a radius = 0.08' > "$d/crowd.ini"
+"$SKEIN" run "$d/crowd.ini" -o "$d/crowd.out" --quiet > /dev/null 2>&1 || fail "crowded run exited $?"
+"$SKEIN" perturb "$d/crowd.out" --aspect 2 -o "$d/crowd2.ini" > "$d/crowd.txt" 2> "$d/crowd.err" || fail "perturb (crowded) exited $?"
+grep -q "warning: fibers overlap in the moved state" "$d/crowd.err" || fail "perturb did not report the overlap: $(cat "$d/crowd.err")"
+grep -q "^closest approach of two fibers" "$d/crowd.txt" || fail "perturb did not print the closest approach"
 grep -q "^shape = spheroid" "$d/p15.ini" || fail "p15.ini is not a spheroid"
 grep -q "^initial_state = p15.skc" "$d/p15.ini" || fail "p15.ini does not start from p15.skc"
 # an output path that is not a regular file (a FIFO here; /dev/null in practice) is written in

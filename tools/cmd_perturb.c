@@ -179,6 +179,56 @@ static int compute(const perturb_args *a, perturb_result *r)
     return SKEIN_EXIT_OK;
 }
 
+typedef struct node_key {
+    double x;
+    int k; /* node index: fiber k / nodes */
+} node_key;
+
+static int by_x(const void *a, const void *b)
+{
+    double d = ((const node_key *)a)->x - ((const node_key *)b)->x;
+    return d < 0 ? -1 : d > 0;
+}
+
+/* Closest approach of two different fibers of the moved state (node to node; sort-and-sweep in
+ * x within `cut`): *dmin stays `cut` when no pair comes closer. The map to the spheroid squeezes
+ * the bed near the poles, and fibers that overlap there (the model has no steric repulsion)
+ * stopped the error-controlled stepper (docs/results.md, section 4). Returns nonzero when out of
+ * memory. */
+static int closest_approach(const perturb_result *r, double length, double cut, double *dmin, double where[3])
+{
+    skein_fiber_disc disc;
+    int n = r->h.nodes, nf = r->h.count, i, j;
+    size_t N = (size_t)n * (size_t)nf;
+    double *x = malloc(3 * N * sizeof *x);
+    node_key *key = malloc(N * sizeof *key);
+    *dmin = cut;
+    if (!x || !key || skein_fiber_disc_init(&disc, n, length) != SKEIN_OK) {
+        free(x);
+        free(key);
+        return 1;
+    }
+    for (i = 0; i < nf; i++)
+        skein_fiber_nodes(&disc, &r->fibers[i], x + 3 * (size_t)n * (size_t)i);
+    for (i = 0; i < (int)N; i++) {
+        key[i].x = x[3 * (size_t)i];
+        key[i].k = i;
+    }
+    qsort(key, N, sizeof *key, by_x);
+    for (i = 0; i < (int)N; i++)
+        for (j = i + 1; j < (int)N && key[j].x - key[i].x < *dmin; j++) {
+            const double *p = x + 3 * (size_t)key[i].k, *q = x + 3 * (size_t)key[j].k;
+            double d = sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+            if (key[i].k / n != key[j].k / n && d < *dmin) {
+                *dmin = d;
+                memcpy(where, p, 3 * sizeof *where);
+            }
+        }
+    free(x);
+    free(key);
+    return 0;
+}
+
 /* NEW.skc (the moved fibers) and NEW.ini, each written atomically. */
 static int write_outputs(const perturb_args *a, const perturb_result *r)
 {
@@ -204,6 +254,21 @@ static int write_outputs(const perturb_args *a, const perturb_result *r)
     printf("spheroid a = %.15g b = c = %.15g (area %.15g = sphere's %.15g); %d fibers -> %s, %s\n", r->ab[0], r->ab[1],
            skein_analysis_spheroid_area(r->ab[0], r->ab[1]),
            4 * 3.14159265358979323846 * cfg->periphery.radius * cfg->periphery.radius, r->h.count, a->out, a->skc);
+    {
+        double dmin, where[3] = {0, 0, 0}, contact = 2.0 * cfg->fibers.radius;
+        if (closest_approach(r, cfg->fibers.length, 4.0 * contact, &dmin, where) != 0) {
+            fprintf(stderr, "skein perturb: out of memory\n");
+            return SKEIN_EXIT_RUNTIME;
+        }
+        if (dmin < 4.0 * contact)
+            printf("closest approach of two fibers %.4g (2 x fiber radius %.4g) near %.3g %.3g %.3g\n", dmin, contact,
+                   where[0], where[1], where[2]);
+        if (dmin < contact)
+            fprintf(stderr, "skein perturb: warning: fibers overlap in the moved state (closest approach %.4g < 2 x fiber "
+                            "radius %.4g, near %.3g %.3g %.3g): the model has no steric repulsion, and the error-controlled "
+                            "stepper may stop there with SKEIN_ERR_DT_MIN (time_tol = 0 steps through it; docs/results.md "
+                            "section 4)\n", dmin, contact, where[0], where[1], where[2]);
+    }
     return SKEIN_EXIT_OK;
 }
 

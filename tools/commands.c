@@ -109,7 +109,10 @@ static const char perturb_usage[] =
     "  moved by the equal-area map, every fiber rotated rigidly so it is clamped along the new\n"
     "  inward normal, everything in the frame where x is the long axis and the rotation axis\n"
     "  is z (phi = 90 deg). Writes NEW.ini (the run's config with [periphery] shape = spheroid,\n"
-    "  axes, [fibers] count = 0 and initial_state) and NEW.skc next to it. See docs/analysis.md.\n"
+    "  axes, [fibers] count = 0 and initial_state) and NEW.skc next to it. Prints the closest\n"
+    "  approach of two fibers when below 4 fiber diameters, and warns when they overlap (below\n"
+    "  one diameter: the model has no steric repulsion and the time_tol stepper may stop there).\n"
+    "  See docs/analysis.md.\n"
     "  Exit: 0 ok, 1 write failure, 2 bad arguments or run directory.\n";
 
 const skein_cmd skein_tool_commands[] = {
