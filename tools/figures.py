@@ -108,6 +108,21 @@ def main():
               "time (s)", curves, markers=True,
               note="points of one aspect ratio drawn side by side; seed 1 did not decay at 1.4 and 1.8")
     made.append("analysis_small_aspect_lambda.svg")
+    # section 4, issue 21 item 3: the large cell, three seeds at converged stepping
+    rows, c = table(a.data, "aspect_seeds/aspect_seeds.csv")
+    _, m = table(a.data, "aspect_seeds/aspect_seeds_summary.csv")
+    curves = []
+    for s in ("1", "2", "3"):
+        pts = [(float(r["aspect"]), float(r["lambda"]), float(r["se_lambda"])) for r in rows
+               if r["seed"] == s and r["status"] == "ok" and float(r["phi_end"]) < 60]
+        dx = 0.025 * (int(s) - 2) - 0.04
+        curves.append(("seed %s: lambda +- s.e." % s, [p[0] + dx for p in pts], [p[1] for p in pts], [p[2] for p in pts]))
+    curves.append(("mean lambda +- s.e.m.", [x + 0.04 for x in m("aspect")], m("lambda_mean"), m("lambda_sem")))
+    curves.append(("mean t(phi = 45 deg)", m("aspect"), m("t_phi45_mean"), None))
+    line_plot(out("analysis_aspect_seeds_lambda.svg"), "Large cell (R = 3, 400 fibers), three seeds: relaxation time",
+              "aspect ratio a/b (1)", "time (s)", curves, markers=True,
+              note="converged stepping; AR 1.2 run to t = 4500; seeds that did not reach phi < 60 or failed are left out")
+    made.append("analysis_aspect_seeds_lambda.svg")
     # section 6: handedness fractions with their 95% Wilson intervals
     rows, c = table(a.data, "handedness.csv")
     lo, hi, fr = c("wilson95_lo"), c("wilson95_hi"), c("fraction")
