@@ -53,7 +53,7 @@
  * motion passes unchanged.
  * Steps without enough history (the first one, the first BDF2 step, after a shape change
  * that cleared a fiber's history) are not estimated (time_error = NaN) and do not grow dt.
- * Inexact solve (implicit coupling under time_tol, every fiber with the history its
+ * Inexact solve (implicit coupling, adaptive stepping under time_tol, every fiber with the history its
  * estimate needs): GMRES starts from X_pred and stops when the residual has fallen to
  * SKEIN_GMRES_CORRECTION_REDUCTION (1%) of the prediction's (skein_gmres.h), after at least
  * one iteration, so the correction X^{n+1} - X_pred that the estimate reads is resolved

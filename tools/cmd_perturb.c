@@ -186,15 +186,16 @@ typedef struct node_key {
 
 static int by_x(const void *a, const void *b)
 {
-    double d = ((const node_key *)a)->x - ((const node_key *)b)->x;
-    return d < 0 ? -1 : d > 0;
+    double xa = ((const node_key *)a)->x, xb = ((const node_key *)b)->x;
+    return (xa > xb) - (xa < xb); /* a total order: positions are checked finite first */
 }
 
-/* Closest approach of two different fibers of the moved state (node to node; sort-and-sweep in
- * x within `cut`): *dmin stays `cut` when no pair comes closer. The map to the spheroid squeezes
- * the bed near the poles, and fibers that overlap there (the model has no steric repulsion)
- * stopped the error-controlled stepper (docs/results.md, section 4). Returns nonzero when out of
- * memory. */
+/* Closest approach of two different fibers of the moved state (node to node, so two fibers
+ * crossing between their nodes can be missed by up to about half the node spacing;
+ * sort-and-sweep in x within `cut`): *dmin stays `cut` when no pair comes closer. The map to the
+ * spheroid squeezes the bed near the poles, and fibers that overlap there (the model has no
+ * steric repulsion) stopped the error-controlled stepper (docs/results.md, section 4). Returns 1
+ * when out of memory, 2 when a position is not finite. */
 static int closest_approach(const perturb_result *r, double length, double cut, double *dmin, double where[3])
 {
     skein_fiber_disc disc;
@@ -210,6 +211,12 @@ static int closest_approach(const perturb_result *r, double length, double cut, 
     }
     for (i = 0; i < nf; i++)
         skein_fiber_nodes(&disc, &r->fibers[i], x + 3 * (size_t)n * (size_t)i);
+    for (i = 0; i < 3 * (int)N; i++)
+        if (!isfinite(x[i])) {
+            free(x);
+            free(key);
+            return 2;
+        }
     for (i = 0; i < (int)N; i++) {
         key[i].x = x[3 * (size_t)i];
         key[i].k = i;
@@ -256,18 +263,21 @@ static int write_outputs(const perturb_args *a, const perturb_result *r)
            4 * 3.14159265358979323846 * cfg->periphery.radius * cfg->periphery.radius, r->h.count, a->out, a->skc);
     {
         double dmin, where[3] = {0, 0, 0}, contact = 2.0 * cfg->fibers.radius;
-        if (closest_approach(r, cfg->fibers.length, 4.0 * contact, &dmin, where) != 0) {
-            fprintf(stderr, "skein perturb: out of memory\n");
+        int rc = closest_approach(r, cfg->fibers.length, 4.0 * contact, &dmin, where);
+        if (rc != 0) {
+            fprintf(stderr, "skein perturb: %s\n", rc == 2 ? "the moved fibers have non-finite node positions"
+                                                          : "out of memory (closest approach of the fibers)");
             return SKEIN_EXIT_RUNTIME;
         }
         if (dmin < 4.0 * contact)
-            printf("closest approach of two fibers %.4g (2 x fiber radius %.4g) near %.3g %.3g %.3g\n", dmin, contact,
-                   where[0], where[1], where[2]);
+            printf("closest approach of two fibers %.4g (node to node; 2 x fiber radius %.4g) near %.3g %.3g %.3g\n",
+                   dmin, contact, where[0], where[1], where[2]);
         if (dmin < contact)
-            fprintf(stderr, "skein perturb: warning: fibers overlap in the moved state (closest approach %.4g < 2 x fiber "
-                            "radius %.4g, near %.3g %.3g %.3g): the model has no steric repulsion, and the error-controlled "
-                            "stepper may stop there with SKEIN_ERR_DT_MIN (time_tol = 0 steps through it; docs/results.md "
-                            "section 4)\n", dmin, contact, where[0], where[1], where[2]);
+            fprintf(stderr, "skein perturb: warning: fibers overlap in the moved state (closest approach node to "
+                            "node %.4g < 2 x fiber radius %.4g, near %.3g %.3g %.3g): the model has no steric "
+                            "repulsion, and the error-controlled stepper may stop there with SKEIN_ERR_DT_MIN "
+                            "(time_tol = 0 steps through it; docs/results.md section 4)\n",
+                    dmin, contact, where[0], where[1], where[2]);
     }
     return SKEIN_EXIT_OK;
 }

@@ -110,7 +110,8 @@ static const char perturb_usage[] =
     "  inward normal, everything in the frame where x is the long axis and the rotation axis\n"
     "  is z (phi = 90 deg). Writes NEW.ini (the run's config with [periphery] shape = spheroid,\n"
     "  axes, [fibers] count = 0 and initial_state) and NEW.skc next to it. Prints the closest\n"
-    "  approach of two fibers when below 4 fiber diameters, and warns when they overlap (below\n"
+    "  approach of two fibers (node to node: a crossing between nodes can be missed by up to\n"
+    "  half the node spacing) when below 4 fiber diameters, and warns when they overlap (below\n"
     "  one diameter: the model has no steric repulsion and the time_tol stepper may stop there).\n"
     "  See docs/analysis.md.\n"
     "  Exit: 0 ok, 1 write failure, 2 bad arguments or run directory.\n";
