@@ -42,6 +42,21 @@ def table(data, name):
     return rows, col
 
 
+def seed_lambda_plot(data, stem, in_decay, path, title, note):
+    """lambda +- s.e. of each of seeds 1-3 (rows of STEM.csv where in_decay(row)), the mean +- s.e.m.
+    and the mean t(phi = 45) of STEM_summary.csv, against the aspect ratio."""
+    rows, _ = table(data, stem + ".csv")
+    _, m = table(data, stem + "_summary.csv")
+    curves = []
+    for s in ("1", "2", "3"):
+        pts = [(float(r["aspect"]), float(r["lambda"]), float(r["se_lambda"])) for r in rows if r["seed"] == s and in_decay(r)]
+        dx = 0.025 * (int(s) - 2) - 0.04  # side by side, so no marker hides another
+        curves.append(("seed %s: lambda +- s.e." % s, [p[0] + dx for p in pts], [p[1] for p in pts], [p[2] for p in pts]))
+    curves.append(("mean lambda +- s.e.m.", [x + 0.04 for x in m("aspect")], m("lambda_mean"), m("lambda_sem")))
+    curves.append(("mean t(phi = 45 deg)", m("aspect"), m("t_phi45_mean"), None))
+    line_plot(path, title, "aspect ratio a/b (1)", "time (s)", curves, markers=True, note=note)
+
+
 def main():
     here = os.path.dirname(os.path.realpath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -95,33 +110,14 @@ def main():
               markers=True, note="sphere (a/b = 1): E = 1.353 pN um")
     made += ["analysis_aspect_lambda_vs_aspect.svg", "analysis_aspect_energy_vs_aspect.svg"]
     # seed scatter: per-seed lambda and the mean +- s.e.m.
-    rows, c = table(a.data, "small_aspect.csv")
-    _, m = table(a.data, "small_aspect_summary.csv")
-    curves = []
-    for s in ("1", "2", "3"):
-        pts = [(float(r["aspect"]), float(r["lambda"]), float(r["se_lambda"])) for r in rows if r["seed"] == s and r["in_decay"] == "1"]
-        dx = 0.025 * (int(s) - 2) - 0.04  # side by side, so no marker hides another
-        curves.append(("seed %s: lambda +- s.e." % s, [p[0] + dx for p in pts], [p[1] for p in pts], [p[2] for p in pts]))
-    curves.append(("mean lambda +- s.e.m.", [x + 0.04 for x in m("aspect")], m("lambda_mean"), m("lambda_sem")))
-    curves.append(("mean t(phi = 45 deg)", m("aspect"), m("t_phi45_mean"), None))
-    line_plot(out("analysis_small_aspect_lambda.svg"), "Small sphere, three seeds: relaxation time", "aspect ratio a/b (1)",
-              "time (s)", curves, markers=True,
-              note="points of one aspect ratio drawn side by side; seed 1 did not decay at 1.4 and 1.8")
+    seed_lambda_plot(a.data, "small_aspect", lambda r: r["in_decay"] == "1", out("analysis_small_aspect_lambda.svg"),
+                     "Small sphere, three seeds: relaxation time",
+                     "points of one aspect ratio drawn side by side; seed 1 did not decay at 1.4 and 1.8")
     made.append("analysis_small_aspect_lambda.svg")
     # section 4, issue 21 item 3: the large cell, three seeds at converged stepping
-    rows, c = table(a.data, "aspect_seeds/aspect_seeds.csv")
-    _, m = table(a.data, "aspect_seeds/aspect_seeds_summary.csv")
-    curves = []
-    for s in ("1", "2", "3"):
-        pts = [(float(r["aspect"]), float(r["lambda"]), float(r["se_lambda"])) for r in rows
-               if r["seed"] == s and r["status"] == "ok" and float(r["phi_end"]) < 60]
-        dx = 0.025 * (int(s) - 2) - 0.04
-        curves.append(("seed %s: lambda +- s.e." % s, [p[0] + dx for p in pts], [p[1] for p in pts], [p[2] for p in pts]))
-    curves.append(("mean lambda +- s.e.m.", [x + 0.04 for x in m("aspect")], m("lambda_mean"), m("lambda_sem")))
-    curves.append(("mean t(phi = 45 deg)", m("aspect"), m("t_phi45_mean"), None))
-    line_plot(out("analysis_aspect_seeds_lambda.svg"), "Large cell (R = 3, 400 fibers), three seeds: relaxation time",
-              "aspect ratio a/b (1)", "time (s)", curves, markers=True,
-              note="converged stepping; AR 1.2 run to t = 4500; seeds that did not reach phi < 60 or failed are left out")
+    seed_lambda_plot(a.data, "aspect_seeds/aspect_seeds", lambda r: r["status"] == "ok" and float(r["phi_end"]) < 60,
+                     out("analysis_aspect_seeds_lambda.svg"), "Large cell (R = 3, 400 fibers), three seeds: relaxation time",
+                     "converged stepping; AR 1.2 run to t = 4500; seeds that did not reach phi < 60 or failed are left out")
     made.append("analysis_aspect_seeds_lambda.svg")
     # section 6: handedness fractions with their 95% Wilson intervals
     rows, c = table(a.data, "handedness.csv")
