@@ -102,7 +102,7 @@ skein_status skein_gmres_solve_flags(size_t n, skein_gmres_op op, void *op_ctx, 
             break;
         }
         loc.residual = beta / bnorm;
-        if (stop == 0.0) { /* the first residual, that of the guess, sets the threshold */
+        if (loc.restarts == 0) { /* the first residual, that of the guess, sets the threshold */
             stop = rtol * bnorm;
             if (flags & SKEIN_GMRES_CORRECTION)
                 stop = fmax(SKEIN_GMRES_CORRECTION_REDUCTION * beta, SKEIN_GMRES_CORRECTION_FLOOR * stop);
