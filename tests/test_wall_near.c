@@ -230,6 +230,51 @@ static void blake_and_foot(void **state)
     assert_true(eb < 1e-13);
 }
 
+/* Points on a plane of the smallest axis near the centre (the centre, a spheroid's long axis
+ * inside its evolute): the closest point leaves that plane. Against a dense scan of the
+ * spheroid's meridian; the foot must lie on the surface with p - foot along the normal, and
+ * move continuously as the point leaves the axis. */
+static void foot_near_the_centre(void **state)
+{
+    const double a = 2.0, b = 1.0, xs[6] = {0.0, 0.3, -0.9, 1.4, 1.6, -1.9};
+    double emax = 0.0;
+    int k, shape;
+    (void)state;
+    for (shape = 0; shape < 2; shape++) {
+        if (shape == 0)
+            SKEIN_ASSERT_OK(skein_wall_geom_spheroid(&geom, a, b, 16, 32));
+        else
+            SKEIN_ASSERT_OK(skein_wall_geom_ellipsoid(&geom, a, 1.3 * b, b, 16, 32));
+        for (k = 0; k < 6; k++) {
+            double p[3] = {xs[k], 0.0, 0.0}, q[3] = {xs[k], 0.0, 1e-9}, foot[3], nrm[3], d;
+            double fq[3], nq[3], dq, dscan = HUGE_VAL, on = 0.0, cr[3];
+            int i;
+            SKEIN_ASSERT_OK(skein_wall_foot(&geom, p, foot, nrm, &d));
+            SKEIN_ASSERT_OK(skein_wall_foot(&geom, q, fq, nq, &dq));
+            for (i = 0; i < 3; i++) {
+                assert_true(isfinite(foot[i]) && isfinite(nrm[i]));
+                on += foot[i] * foot[i] / (geom.axes[i] * geom.axes[i]);
+            }
+            /* the closest point of the ellipse (a, axes[2]) in the x-z plane: both shapes
+             * have their smallest axis along z */
+            for (i = 0; i <= 200000; i++) {
+                double th = PI * i / 200000.0, ex = a * cos(th) - xs[k], ez = b * sin(th);
+                dscan = fmin(dscan, sqrt(ex * ex + ez * ez));
+            }
+            cr[0] = (p[1] - foot[1]) * nrm[2] - (p[2] - foot[2]) * nrm[1];
+            cr[1] = (p[2] - foot[2]) * nrm[0] - (p[0] - foot[0]) * nrm[2];
+            cr[2] = (p[0] - foot[0]) * nrm[1] - (p[1] - foot[1]) * nrm[0];
+            emax = fmax(emax, fabs(d - dscan) / b);
+            assert_true(fabs(on - 1.0) < 1e-12);
+            assert_true(norm3(cr) < 1e-9 * b);
+            assert_true(fabs(d - dscan) < 1e-8 * b);
+            assert_true(fabs(dq - d) < 1e-7 * b);
+        }
+    }
+    print_message("foot near the centre (spheroid 2:1, triaxial 2:1.3:1): distance vs a dense "
+                  "scan %.1e\n", emax);
+}
+
 /* ---- point forces at the fiber bases' gap -------------------------------------------- */
 
 /* Source at (1 - gap) R along d; radial (k = 0) and tangential (k = 1) unit forces. */
@@ -424,7 +469,7 @@ static void near_wall_other_shapes(void **state)
     int shape, k;
     (void)state;
     for (shape = 0; shape < 3; shape++) {
-        double ys[3], ep[4] = {0, 0, 0, 0}, en[4] = {0, 0, 0, 0};
+        double ys[3], ep[4] = {0, 0, 0, 0}, en[4] = {0, 0, 0, 0}, ec = 0.0;
         size_t i, n;
         int nr, na;
         if (shape == 0) {
@@ -480,9 +525,30 @@ static void near_wall_other_shapes(void **state)
             ep[k] /= umax;
             en[k] /= umax;
         }
+        /* far targets on the long axis and at the centre, where the closest wall point leaves
+           the axis (foot_near_the_centre): the near path gave NaN at the centre once */
+        for (k = 0; k < 3; k++) {
+            double t[3] = {0.5 * (k - 1) * geom.axes[0], 0.0, 0.0}, u[3] = {0, 0, 0};
+            double v[3] = {0, 0, 0}, ex[3] = {0, 0, 0};
+            int b;
+            SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, 1, &t[0], &t[1], &t[2], &u[0], &u[1], &u[2]));
+            SKEIN_ASSERT_OK(skein_wall_velocity_near(&geom, &fine, qx, qy, qz, 1, &t[0], &t[1], &t[2], &v[0], &v[1], &v[2]));
+            stokeslet(ys, Fs, t, ex);
+            for (b = 0; b < 3; b++) {
+                u[b] -= ex[b];
+                v[b] -= ex[b];
+            }
+            for (b = 0; b < 2; b++) { /* not fmax, which drops a NaN */
+                double e = norm3(b ? v : u) / norm3(ex);
+                if (!(e <= ec))
+                    ec = e;
+            }
+        }
         print_message("%s (%zu nodes), exterior-Stokeslet exact, targets 0.1 / 0.25 / 0.5 / 1 h "
-                      "from the wall: near %.1e %.1e %.1e %.1e (plain %.1e %.1e %.1e %.1e)\n",
-                      names[shape], n, en[0], en[1], en[2], en[3], ep[0], ep[1], ep[2], ep[3]);
+                      "from the wall: near %.1e %.1e %.1e %.1e (plain %.1e %.1e %.1e %.1e); "
+                      "centre and long axis %.1e\n",
+                      names[shape], n, en[0], en[1], en[2], en[3], ep[0], ep[1], ep[2], ep[3], ec);
+        assert_true(ec < 1e-3);
         /* the triaxial 648-node dense solve is itself accurate to ~1e-3 only
            (triaxial_ellipsoid_exact in test_wall.c); near-wall targets must not add to it */
         for (k = 0; k < 4; k++)
@@ -711,6 +777,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sphere_image_reference),
         cmocka_unit_test(blake_and_foot),
+        cmocka_unit_test(foot_near_the_centre),
         cmocka_unit_test(point_force_at_fiber_gap),
         cmocka_unit_test(partial_image_weight),
         cmocka_unit_test(no_slip_just_inside),

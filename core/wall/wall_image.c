@@ -10,42 +10,65 @@
 #include "../base/elem.h"
 
 #define SK_PI 3.14159265358979323846
-#define FOOT_ITER 60
+#define FOOT_ITER 200
 
-/* Ellipsoid (a, b, c) and its special cases: closest point y_i = p_i a_i^2 / (a_i^2 + lam)
- * with lam the root in (-min a_i^2, 0] of F(lam) = sum p_i^2 a_i^2 / (a_i^2 + lam)^2 - 1,
- * which is convex and decreasing there: Newton safeguarded by bisection. */
+/* Ellipsoid (a, b, c) and its special cases: closest point y_i = p_i a_i^2 / (a_i^2 - m + s),
+ * m = min a_i^2, with s the root in (0, m] of F(s) = sum p_i^2 a_i^2 / (a_i^2 - m + s)^2 - 1,
+ * which is convex and decreasing there: Newton safeguarded by bisection. Working in s (not in
+ * the usual lam = s - m) keeps a_i^2 - m + s exact for the smallest axes when the root is
+ * close to 0 (a point just off a plane of the smallest axis). */
 static void foot_ellipsoid(const double ax[3], const double p[3], double y[3], double nrm[3])
 {
-    double lo, hi = 0.0, lam = 0.0, amin = ax[0], nn;
-    int it, i;
+    double amin = ax[0], nn, g = -1.0;
+    int it, i, flat = 1;
     for (i = 1; i < 3; i++)
         if (ax[i] < amin)
             amin = ax[i];
-    lo = -amin * amin;
-    for (it = 0; it < FOOT_ITER; it++) {
-        double F = -1.0, dF = 0.0, step;
-        for (i = 0; i < 3; i++) {
-            double a2 = ax[i] * ax[i], d = a2 + lam, v = p[i] * ax[i] / d;
-            F += v * v;
-            dF -= 2.0 * v * v / d;
-        }
-        if (F > 0.0)
-            lo = lam;
-        else
-            hi = lam;
-        step = dF < 0.0 ? lam - F / dF : 0.5 * (lo + hi);
-        if (!(step > lo && step < hi))
-            step = 0.5 * (lo + hi);
-        if (fabs(step - lam) <= 1e-15 * amin * amin)
-            break;
-        lam = step;
-    }
+    /* A point on the plane(s) of the smallest axis close to the centre (the centre itself, or
+     * a spheroid's long axis inside its evolute) has no root s > 0: F stays negative as
+     * s -> 0 and the closest point leaves that plane, y_min = amin sqrt(-F(0)). The Newton
+     * formula would divide 0 by 0 there (a NaN normal at the centre, a foot inside the wall on
+     * the axis). Of a circle of closest points (equal smallest axes) the first axis is taken. */
     for (i = 0; i < 3; i++) {
-        double a2 = ax[i] * ax[i];
-        y[i] = p[i] * a2 / (a2 + lam);
-        nrm[i] = y[i] / a2;
+        if (ax[i] == amin) {
+            flat = flat && p[i] == 0.0;
+        } else {
+            double v = p[i] * ax[i] / (ax[i] * ax[i] - amin * amin);
+            g += v * v;
+        }
     }
+    if (flat && g <= 0.0) {
+        int first = 1;
+        for (i = 0; i < 3; i++) {
+            y[i] = ax[i] != amin ? p[i] * ax[i] * ax[i] / (ax[i] * ax[i] - amin * amin)
+                                 : first ? amin * sqrt(-g) : 0.0;
+            first = first && ax[i] != amin;
+        }
+    } else {
+        double lo = 0.0, hi = amin * amin, s = hi;
+        for (it = 0; it < FOOT_ITER; it++) {
+            double F = -1.0, dF = 0.0, step;
+            for (i = 0; i < 3; i++) {
+                double d = (ax[i] * ax[i] - amin * amin) + s, v = p[i] * ax[i] / d;
+                F += v * v;
+                dF -= 2.0 * v * v / d;
+            }
+            if (F > 0.0)
+                lo = s;
+            else
+                hi = s;
+            step = dF < 0.0 ? s - F / dF : 0.5 * (lo + hi);
+            if (!(step > lo && step < hi))
+                step = 0.5 * (lo + hi);
+            if (fabs(step - s) <= 1e-15 * s || hi - lo <= 1e-15 * hi)
+                break;
+            s = step;
+        }
+        for (i = 0; i < 3; i++)
+            y[i] = p[i] * ax[i] * ax[i] / ((ax[i] * ax[i] - amin * amin) + s);
+    }
+    for (i = 0; i < 3; i++)
+        nrm[i] = y[i] / (ax[i] * ax[i]);
     nn = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
     for (i = 0; i < 3; i++)
         nrm[i] /= nn;
