@@ -524,7 +524,8 @@ static void point_force_near_other_shapes(void **state)
     (void)state;
     for (shape = 0; shape < 3; shape++) {
         double t[2][3 * 7], u[3 * 7], v[3 * 7], ep = 0.0, en = 0.0, gap = 0.0;
-        int pass;
+        double worst[2] = {0.0, 0.0}, worst_d[2] = {0.0, 0.0};
+        int pass, n_moved = 0;
         for (pass = 0; pass < 2; pass++) {
             shape_grid(shape, pass == 0 ? 6000 : 2000);
             for (c = 0; c < 2; c++) {
@@ -539,11 +540,32 @@ static void point_force_near_other_shapes(void **state)
                     x0[k] = foot[k] - 0.04 * nrm[k];
                 for (k = 0; k < 7; k++) {
                     int a;
-                    double off[3] = {0.0, 0.0, 0.0};
+                    double off[3] = {0.0, 0.0, 0.0}, *tk = &t[c][3 * k];
                     if (k > 0)
                         off[(k - 1) % 3] = (k > 3 ? -0.1 : 0.1);
                     for (a = 0; a < 3; a++)
-                        t[c][3 * k + a] = x0[a] + off[a] - (k > 0 ? 0.05 * nrm[a] : 0.0);
+                        tk[a] = x0[a] + off[a] - (k > 0 ? 0.05 * nrm[a] : 0.0);
+                    /* an offset along the outward normal can put a target outside the cell
+                       (at the equator spot of the spheroid and the ellipsoid, by ~3e-4 and
+                       ~1e-3), where the wall field is not part of the problem and the foot
+                       point is not defined: move it back in along the source's normal by
+                       twice its depth outside (bisection), so it stays a target at the wall */
+                    if (!skein_wall_contains(&geom, tk[0], tk[1], tk[2])) {
+                        /* (the same target of both passes; counted once) */
+                        double lo = 0.0, hi = 0.05;
+                        int it;
+                        for (it = 0; it < 60; it++) {
+                            double mid = 0.5 * (lo + hi);
+                            if (skein_wall_contains(&geom, tk[0] - mid * nrm[0], tk[1] - mid * nrm[1],
+                                                    tk[2] - mid * nrm[2]))
+                                hi = mid;
+                            else
+                                lo = mid;
+                        }
+                        for (a = 0; a < 3; a++)
+                            tk[a] -= 2.0 * hi * nrm[a];
+                        n_moved += pass;
+                    }
                 }
                 if (pass == 0) {
                     near_response(x0, F, 7, t[c], ref[c]);
@@ -559,20 +581,33 @@ static void point_force_near_other_shapes(void **state)
                     v[k] -= ref[c][k];
                 }
                 for (k = 0; k < 7; k++) {
+                    double fk[3], nk[3], dk;
                     ep = fmax(ep, norm3(&u[3 * k]) / umax);
                     en = fmax(en, norm3(&v[3 * k]) / umax);
+                    SKEIN_ASSERT_OK(skein_wall_foot(&geom, &t[c][3 * k], fk, nk, &dk));
+                    /* where the error sits: the worst target of each spot, its depth */
+                    if (norm3(&v[3 * k]) / umax > worst[c]) {
+                        worst[c] = norm3(&v[3 * k]) / umax;
+                        worst_d[c] = dk / geom.spacing;
+                    }
                 }
             }
         }
         print_message("%s: forces 0.04 from the wall (%zu nodes, gap %.2f h), source + 6 targets, "
-                      "vs the near-wall path on ~6000 nodes: near %.2e, plain %.2e\n",
-                      names[shape], geom.n, gap, en, ep);
+                      "vs the near-wall path on ~6000 nodes: near %.2e, plain %.2e; worst target "
+                      "near the tip %.2e at %.2f h from the wall, near the equator %.2e at %.2f h "
+                      "(%d of the 14 targets moved back into the cell)\n",
+                      names[shape], geom.n, gap, en, ep, worst[0], worst_d[0], worst[1],
+                      worst_d[1], n_moved);
         e_near[shape] = en;
         e_plain[shape] = ep;
     }
-    /* 1e-3 holds on the sphere (point_force_at_fiber_gap); on these curved shapes the
-       Blake remainder is larger (gap / radius of curvature up to ~0.08) and 2000 nodes give
-       a few 1e-3: asserted at what is measured, with the gain over the plain path */
+    /* 1e-3 holds on the sphere (point_force_at_fiber_gap, whose targets are all >= 0.5 h
+       from the wall); here the worst targets sit 0.2-0.4 h from the wall beside the source,
+       below two fine spacings, where the value is interpolated along the normal from sums at
+       2..5 fine spacings (0.5..1.25 h): that interpolation, not the fine grid's resolution,
+       sets the few 1e-3 (docs/validation.md, N16, sixth step). Asserted at what is
+       measured (max 3.78e-3), with the gain over the plain path */
     for (shape = 0; shape < 3; shape++) {
         assert_true(e_near[shape] < 5e-3);
         assert_true(e_near[shape] < 0.05 * e_plain[shape]);
