@@ -323,6 +323,29 @@ typedef struct skein_wall_image {
 skein_status skein_wall_image_make(const skein_wall_geom *g, const double x[3],
                                    const double f[3], skein_wall_image *img);
 
+/* skein_wall_velocity_near for a fine density built by skein_wall_fine_response (or
+ * skein_wall_stokeslet_response) with the ni images img and viscosity mu (> 0): pass the same
+ * img[0..ni) (and mu) here, unchanged since. Targets closer to the wall than
+ * SKEIN_WALL_SUB_BLEND (3) fine spacings get a sub-patch around their foot, SKEIN_WALL_SUB_REFINE
+ * (2) x finer than the fine grid over ~1.5 h, whose density is the fine density without the
+ * known flat-wall density of the images whose foot is within ~1 h (6 x 6 Lagrange
+ * interpolation) plus that known density exactly (core/wall/wall_internal.h, SKEIN_WALL_SUB_*):
+ * the near-wall sums then hold to 2 sub spacings, and only targets closer than that are
+ * interpolated along the normal (through the interior limit at the foot and corrected sums at
+ * 2..5 sub spacings). With ni = 0 (a smooth density, skein_wall_velocity_near) the sub-patch
+ * interpolates the fine density. A foot whose sub-patch would reach a pole of the grid
+ * parameters keeps the rule of skein_wall_velocity_near. Cost: ~ the fine-grid rule's for a
+ * target below two fine spacings (one corrected sum instead of five when it is deeper than
+ * two sub spacings), plus one sub-patch (~500 nodes) per target 2..3 fine spacings deep.
+ * SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE as skein_wall_velocity_near. */
+skein_status skein_wall_velocity_near_images(const skein_wall_geom *g,
+                                             const skein_wall_fine *f, size_t ni,
+                                             const skein_wall_image *img, double mu,
+                                             const double *qx, const double *qy,
+                                             const double *qz, size_t nt, const double *tx,
+                                             const double *ty, const double *tz, double *ux,
+                                             double *uy, double *uz);
+
 /* u += the Blake image field (Stokeslet, Stokes doublet and source doublet at the mirror
  * point; the source's own Stokeslet NOT included) of ni images at nt targets, viscosity mu
  * (> 0). With the Stokeslet added, the sum vanishes on each image's tangent plane.

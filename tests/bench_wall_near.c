@@ -135,7 +135,8 @@ static skein_status near(size_t N, double *ox, double *oy, double *oz)
     zero(N, ox, oy, oz);
     t0 = now();
     if (st == SKEIN_OK)
-        st = skein_wall_velocity_near(&geom, &fine, qx, qy, qz, N, sx, sy, sz, ox, oy, oz);
+        st = skein_wall_velocity_near_images(&geom, &fine, ni, img, 1.0, qx, qy, qz, N, sx, sy,
+                                             sz, ox, oy, oz);
     t_sum = now() - t0;
     t0 = now();
     zero(N, wx, wy, wz);

@@ -83,7 +83,7 @@ static void near_response(const double x0[3], const double F[3], size_t nt, cons
     for (i = 0; i < nt; i++) {
         double *v = u + 3 * i;
         v[0] = v[1] = v[2] = 0.0;
-        SKEIN_ASSERT_OK(skein_wall_velocity_near(&geom, &fine, qx, qy, qz, 1, &t[3 * i],
+        SKEIN_ASSERT_OK(skein_wall_velocity_near_images(&geom, &fine, ni, im, 1.0, qx, qy, qz, 1, &t[3 * i],
                                                  &t[3 * i + 1], &t[3 * i + 2], &v[0], &v[1],
                                                  &v[2]));
         SKEIN_ASSERT_OK(skein_wall_image_velocity(ni, im, 1.0, 1, &t[3 * i], &t[3 * i + 1],
@@ -668,14 +668,13 @@ static void point_force_near_other_shapes(void **state)
         e_near[shape] = en;
         e_plain[shape] = ep;
     }
-    /* 1e-3 holds on the sphere (point_force_at_fiber_gap, whose targets are all >= 0.5 h
-       from the wall); here the worst targets sit 0.2-0.4 h from the wall beside the source,
-       below two fine spacings, where the value is interpolated along the normal from sums at
-       2..5 fine spacings (0.5..1.25 h): that interpolation, not the fine grid's resolution,
-       sets the few 1e-3 (docs/validation.md, N16, sixth step). Asserted at what is
-       measured (max 3.78e-3), with the gain over the plain path */
+    /* the worst targets sit 0.2-0.4 h from the wall beside the source, below two fine
+       spacings: they are summed on a sub-patch 2x finer than the fine grid around their foot,
+       carrying the known flat-wall density of the source exactly (skein_wall_velocity_near_images;
+       before, the normal-line interpolation over 0..1.25 h left 3.78e-3 / 2.41e-3 / 2.02e-3).
+       Measured 5.1e-4 / 8.9e-4 / 6.3e-4 (docs/validation.md, N16, seventh step) */
     for (shape = 0; shape < 3; shape++) {
-        assert_true(e_near[shape] < 5e-3);
+        assert_true(e_near[shape] < 1e-3);
         assert_true(e_near[shape] < 0.05 * e_plain[shape]);
     }
 }

@@ -273,7 +273,8 @@ static skein_status wall_field(const skein_sim *s, const skein_wall_fine *f, siz
     }
     if (!s->near)
         return skein_wall_velocity(s->wall, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
-    st = skein_wall_velocity_near(s->wall, f, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+    st = skein_wall_velocity_near_images(s->wall, f, nimg, img, s->set.params.viscosity, qx, qy, qz,
+                                         nt, tx, ty, tz, ux, uy, uz);
     if (st == SKEIN_OK)
         st = skein_wall_image_velocity(nimg, img, s->set.params.viscosity, nt, tx, ty, tz, ux, uy, uz);
     return st;
@@ -291,8 +292,9 @@ static skein_status wall_at_nodes(skein_sim *s, skein_sim_work *w, double *ux, d
         return wall_field(s, s->near ? &s->near->work : 0, s->near ? s->near->nimg : 0,
                           s->near ? s->near->img : 0, w->wqx, w->wqy, w->wqz, w->nq, N, w->x, w->y, w->z, ux,
                           uy, uz);
-    st = skein_wall_velocity_near(s->wall, &s->near->work, w->wqx, w->wqy, w->wqz, N, w->x, w->y, w->z, ux, uy,
-                                  uz);
+    st = skein_wall_velocity_near_images(s->wall, &s->near->work, s->near->nimg, s->near->img,
+                                         s->set.params.viscosity, w->wqx, w->wqy, w->wqz, N, w->x,
+                                         w->y, w->z, ux, uy, uz);
     if (st == SKEIN_OK)
         st = skein_wall_image_velocity_proxied(&s->near->proxies, N, s->near->img, ux, uy, uz);
     return st;

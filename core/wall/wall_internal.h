@@ -64,6 +64,45 @@
 #define SKEIN_WALL_IMAGE_NONE ((double)SKEIN_WALL_NEAR_SPACINGS)
 #endif
 
+/* Sub-patch of a very-near target (wall_near.c, docs/validation.md N16 seventh step): a
+ * target closer than SUB_BLEND fine spacings hf = h / SKEIN_WALL_UPSAMPLE to the wall also
+ * gets D_sub[w_s (q_s - c)] - D_fine[w_s (q_fine - c)], w_s the window of the patch windows
+ * (1 within SUB_INNER hf of the target, 0 beyond SUB_OUTER hf), D_sub summed on a local
+ * grid SUB_REFINE x finer than the fine grid anchored at the target's foot (trapezoid in the
+ * grid parameters t, phi), q_s = L[q_fine - K_loc] + K_loc: 6 x 6 Lagrange on the fine grid
+ * of the density without the known flat-wall density K_loc of the imaged forces whose foot
+ * is within SUB_IMAGE_RADIUS h of the target's foot (at most SUB_MAX_IMAGES, in index
+ * order), K_loc added back exactly. The sums are then accurate from 2 sub spacings on, so a
+ * target deeper than 2 hf / SUB_REFINE is summed directly; the correction's weight falls
+ * from 1 at 2 hf to 0 at SUB_BLEND hf (C3), so the field stays continuous in the target.
+ * SUB_MAX_HALF bounds the sub grid's half width in nodes (stack arrays); a foot whose
+ * sub-patch would exceed it, or reach a pole of the grid parameters, keeps the fine-grid
+ * rule. */
+#ifndef SKEIN_WALL_SUB_REFINE
+#define SKEIN_WALL_SUB_REFINE 2
+#endif
+#ifndef SKEIN_WALL_SUB_INNER
+#define SKEIN_WALL_SUB_INNER 3.0
+#endif
+#ifndef SKEIN_WALL_SUB_OUTER
+#define SKEIN_WALL_SUB_OUTER 6.0
+#endif
+#ifndef SKEIN_WALL_SUB_BLEND
+#define SKEIN_WALL_SUB_BLEND 3.0
+#endif
+#ifndef SKEIN_WALL_SUB_IMAGE_RADIUS
+#define SKEIN_WALL_SUB_IMAGE_RADIUS 1.0
+#endif
+#ifndef SKEIN_WALL_SUB_MAX_IMAGES
+#define SKEIN_WALL_SUB_MAX_IMAGES 32
+#endif
+#ifndef SKEIN_WALL_SUB_MAX_HALF
+#define SKEIN_WALL_SUB_MAX_HALF 40
+#endif
+#if SKEIN_WALL_SUB_REFINE < 1 || SKEIN_WALL_SUB_MAX_HALF < 4 || SKEIN_WALL_SUB_MAX_IMAGES < 0
+#error "skein: bad SKEIN_WALL_SUB_* sizes"
+#endif
+
 /* A ring grid as arrays (the wall grid or its fine grid); node index = ring * n_az + m. */
 typedef struct skein_wall_grid {
     int axi, n_rings, n_az;

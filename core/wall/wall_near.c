@@ -181,6 +181,9 @@ skein_status skein_wall_fine_density(const skein_wall_geom *g, skein_wall_fine *
 typedef struct near_ctx {
     const skein_wall_geom *g;
     const skein_wall_fine *f;  /* NULL: every target on the wall grid */
+    size_t ni;                 /* the images f's known density was built with (sub-patches) */
+    const skein_wall_image *img;
+    double mu;
     const double *qx, *qy, *qz, *tx, *ty, *tz;
     double *ux, *uy, *uz;
     skein_status st[SKEIN_MAX_THREADS];
@@ -407,6 +410,381 @@ static skein_status near_block(const skein_wall_geom *g, const skein_wall_fine *
     return st;
 }
 
+/* ---- sub-patch of very-near targets (wall_internal.h, SKEIN_WALL_SUB_*) ------------------ */
+
+#define SUB_SIDE (2 * SKEIN_WALL_SUB_MAX_HALF + 1)
+/* fine block: the fine rings and azimuths under a sub-patch plus the interpolation stencils */
+#define SUB_FB (2 * SKEIN_WALL_SUB_MAX_HALF / SKEIN_WALL_SUB_REFINE + 12)
+#define SUB_NP 6 /* Lagrange points per direction of the density interpolation */
+
+typedef struct sub_patch {
+    double tc, pc, dt, dp, orient;  /* foot parameters, sub steps, profile orientation */
+    int I, J;                       /* half widths in sub nodes */
+    int nimg;                       /* the imaged forces whose known density is kept exact */
+    skein_wall_blake bl[SKEIN_WALL_SUB_MAX_IMAGES];
+    const skein_wall_image *im[SKEIN_WALL_SUB_MAX_IMAGES];
+    double pre;                     /* 1 / (8 pi mu) */
+    int fj0, fnr, fm0, fnc;         /* fine block: rings fj0.., azimuths fm0.. (mod n_az) */
+    double Q[3][SUB_FB * SUB_FB];   /* q_fine - K_loc on the block, ring-major */
+    /* per sub column: cos, sin of its azimuth, first block column of its stencil, weights */
+    double cph[SUB_SIDE], sph[SUB_SIDE], lp[SUB_SIDE][SUB_NP];
+    int cb[SUB_SIDE];
+} sub_patch;
+
+/* One sub ring at parameter t: what the nodes of that ring share. */
+typedef struct sub_ring {
+    double t, s, x, rho, ax, ar; /* axisymmetric: normal x area element per dt dphi, (x, rho) */
+} sub_ring;
+
+static void sub_ring_at(const skein_wall_geom *g, double orient, double t, sub_ring *r)
+{
+    const double a = g->axes[0], b = g->axes[1];
+    r->t = t;
+    r->s = sqrt((1.0 - t) * (1.0 + t));
+    if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION) {
+        /* as fine_ring: meridian fraction (1 + t) / 2, df = dt / 2 */
+        double x = 0.0, rho = 0.0, dx = 1.0, dr = 0.0, tn;
+        (void)skein_wall_meridian(g, 0.5 * (1.0 + t), &x, &rho, &dx, &dr);
+        tn = skein_hypot(dx, dr);
+        r->x = x;
+        r->rho = rho;
+        r->ax = 0.5 * rho * tn * (orient > 0 ? -dr : dr) / tn;
+        r->ar = 0.5 * rho * tn * (orient > 0 ? dx : -dx) / tn;
+    } else if (g->axisymmetric) {
+        double nxr = t / a, nrr = r->s / b, nn = sqrt(nxr * nxr + nrr * nrr);
+        double A = b * sqrt(a * a * r->s * r->s + b * b * t * t);
+        r->x = a * t;
+        r->rho = b * r->s;
+        r->ax = A * nxr / nn;
+        r->ar = A * nrr / nn;
+    }
+}
+
+/* Node of ring r at azimuth (cos, sin): position X, outward normal x area per dt dphi N. */
+static void sub_node(const skein_wall_geom *g, const sub_ring *r, double cp, double sp,
+                     double X[3], double N[3])
+{
+    if (g->axisymmetric) {
+        X[0] = r->x;
+        X[1] = r->rho * cp;
+        X[2] = r->rho * sp;
+        N[0] = r->ax;
+        N[1] = r->ar * cp;
+        N[2] = r->ar * sp;
+    } else {
+        const double a = g->axes[0], b = g->axes[1], c = g->axes[2];
+        X[0] = a * r->t;
+        X[1] = b * r->s * cp;
+        X[2] = c * r->s * sp;
+        N[0] = b * c * r->t;
+        N[1] = a * c * r->s * cp;
+        N[2] = a * b * r->s * sp;
+    }
+}
+
+/* K_loc at y: the known flat-wall density of the sub-patch's images, the same function
+ * skein_wall_fine_response adds at the fine nodes (wall_response.c, known_range). */
+static void sub_known(const sub_patch *sp, double hw, const double y[3], double k[3])
+{
+    const double r1 = SKEIN_WALL_KNOWN_INNER * hw, r2 = SKEIN_WALL_KNOWN_OUTER * hw;
+    int s;
+    k[0] = k[1] = k[2] = 0.0;
+    for (s = 0; s < sp->nimg; s++) {
+        const skein_wall_image *im = sp->im[s];
+        double dx = y[0] - im->foot[0], dy = y[1] - im->foot[1], dz = y[2] - im->foot[2];
+        double d = sqrt(dx * dx + dy * dy + dz * dz), w, rx, ry, rz, ri, fr, bx, by, bz;
+        if (d >= r2)
+            continue;
+        w = -2.0 * skein_wall_window(d, r1, r2);
+        rx = y[0] - im->x[0];
+        ry = y[1] - im->x[1];
+        rz = y[2] - im->x[2];
+        ri = 1.0 / sqrt(rx * rx + ry * ry + rz * rz);
+        fr = (im->f[0] * rx + im->f[1] * ry + im->f[2] * rz) * (ri * ri * ri);
+        skein_wall_blake_at(&sp->bl[s], y[0], y[1], y[2], &bx, &by, &bz);
+        k[0] += w * (sp->pre * (im->f[0] * ri + rx * fr) + bx);
+        k[1] += w * (sp->pre * (im->f[1] * ri + ry * fr) + by);
+        k[2] += w * (sp->pre * (im->f[2] * ri + rz * fr) + bz);
+    }
+}
+
+/* First fine ring of the SUB_NP-point stencil at t (ascending Gauss-Legendre rings). */
+static int sub_ring_start(const skein_wall_fine *f, double t)
+{
+    int j = 0;
+    while (j + 1 < f->n_rings && f->ring_t[j + 1] <= t)
+        j++;
+    j -= SUB_NP / 2 - 1;
+    if (j > f->n_rings - SUB_NP)
+        j = f->n_rings - SUB_NP;
+    return j < 0 ? 0 : j;
+}
+
+/* The density interpolated along sub ring t: R[a][cbk] = sum over the stencil's fine rings
+ * of their Lagrange weight x Q at block column cbk (the azimuth interpolation follows). */
+static void sub_ring_interp(const sub_patch *sp, const skein_wall_fine *f, double t,
+                            double R[3][SUB_FB])
+{
+    double lt[SUB_NP];
+    int j0 = sub_ring_start(f, t), a, c, k;
+    lagrange(f->ring_t + j0, SUB_NP, t, lt);
+    j0 -= sp->fj0;
+    for (k = 0; k < 3; k++)
+        for (c = 0; c < sp->fnc; c++) {
+            double v = 0.0;
+            for (a = 0; a < SUB_NP; a++)
+                v += lt[a] * sp->Q[k][(size_t)(j0 + a) * sp->fnc + c];
+            R[k][c] = v;
+        }
+}
+
+/* Build the sub-patch around the foot (parameters t, phi). 0 if it does not fit (a pole of
+ * the parameters within reach, a grid wider than SKEIN_WALL_SUB_MAX_HALF): the caller then
+ * keeps the fine-grid rule. */
+static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_fine *f,
+                     size_t ni, const skein_wall_image *img, double mu, const double foot[3],
+                     double t, double phi)
+{
+    const double hw = g->spacing, hf = hw / SKEIN_WALL_UPSAMPLE;
+    const double r2 = SKEIN_WALL_SUB_OUTER * hf, dpf = 2.0 * SK_PI / f->n_az;
+    const double hmax = SKEIN_WALL_KNOWN_HEIGHT * hw, rimg = SKEIN_WALL_SUB_IMAGE_RADIUS * hw;
+    const double eps = 1e-6;
+    double Xa[3], Xb[3], N[3], mt, mp, e2;
+    sub_ring ra, rb;
+    int j, i, jb1, mlo, mhi, c;
+    size_t s, k;
+    sp->orient = 0.0;
+    if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION)
+        for (k = 1; k < g->n_profile; k++)
+            sp->orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
+    if (!(t > f->ring_t[1] && t < f->ring_t[f->n_rings - 2]) || f->n_rings < 2 * SUB_NP)
+        return 0;
+    j = 0;
+    while (j + 1 < f->n_rings && f->ring_t[j + 1] <= t)
+        j++;
+    sp->tc = t;
+    sp->pc = phi;
+    sp->dt = (f->ring_t[j + 1] - f->ring_t[j]) / SKEIN_WALL_SUB_REFINE;
+    sp->dp = dpf / SKEIN_WALL_SUB_REFINE;
+    /* metric at the foot (central differences), for the half widths */
+    sub_ring_at(g, sp->orient, t + eps, &ra);
+    sub_ring_at(g, sp->orient, t - eps, &rb);
+    sub_node(g, &ra, skein_cos(phi), skein_sin(phi), Xa, N);
+    sub_node(g, &rb, skein_cos(phi), skein_sin(phi), Xb, N);
+    mt = sqrt((Xa[0] - Xb[0]) * (Xa[0] - Xb[0]) + (Xa[1] - Xb[1]) * (Xa[1] - Xb[1]) +
+              (Xa[2] - Xb[2]) * (Xa[2] - Xb[2])) / (2.0 * eps);
+    sub_ring_at(g, sp->orient, t, &ra);
+    sub_node(g, &ra, skein_cos(phi + eps), skein_sin(phi + eps), Xa, N);
+    sub_node(g, &ra, skein_cos(phi - eps), skein_sin(phi - eps), Xb, N);
+    mp = sqrt((Xa[0] - Xb[0]) * (Xa[0] - Xb[0]) + (Xa[1] - Xb[1]) * (Xa[1] - Xb[1]) +
+              (Xa[2] - Xb[2]) * (Xa[2] - Xb[2])) / (2.0 * eps);
+    if (!(mt > 0.0 && mp > 0.0))
+        return 0;
+    e2 = 1.3 * r2 / (mt * sp->dt);
+    if (!(e2 < SKEIN_WALL_SUB_MAX_HALF - 1))
+        return 0;
+    sp->I = (int)ceil(e2) + 1;
+    e2 = 1.3 * r2 / (mp * sp->dp);
+    if (!(e2 < SKEIN_WALL_SUB_MAX_HALF - 1))
+        return 0;
+    sp->J = (int)ceil(e2) + 1;
+    if (sp->J * sp->dp > 0.4 * SK_PI)
+        return 0;
+    if (!(t - sp->I * sp->dt > f->ring_t[1] && t + sp->I * sp->dt < f->ring_t[f->n_rings - 2]))
+        return 0;
+    /* the window must vanish before the patch's edge: check the edge nodes */
+    for (i = -sp->I; i <= sp->I; i++) {
+        int edge = i == -sp->I || i == sp->I;
+        sub_ring_at(g, sp->orient, t + i * sp->dt, &ra);
+        for (c = -sp->J; c <= sp->J; c += (edge ? 1 : 2 * sp->J)) {
+            double ph = phi + c * sp->dp, dd;
+            sub_node(g, &ra, skein_cos(ph), skein_sin(ph), Xa, N);
+            dd = (Xa[0] - foot[0]) * (Xa[0] - foot[0]) + (Xa[1] - foot[1]) * (Xa[1] - foot[1]) +
+                 (Xa[2] - foot[2]) * (Xa[2] - foot[2]);
+            if (dd < 1.1 * 1.1 * r2 * r2)
+                return 0;
+        }
+    }
+    /* fine block under the patch */
+    sp->fj0 = sub_ring_start(f, t - sp->I * sp->dt);
+    jb1 = sub_ring_start(f, t + sp->I * sp->dt) + SUB_NP - 1;
+    sp->fnr = jb1 - sp->fj0 + 1;
+    mlo = (int)floor((phi - sp->J * sp->dp) / dpf) - (SUB_NP / 2 - 1);
+    mhi = (int)floor((phi + sp->J * sp->dp) / dpf) + SUB_NP / 2;
+    sp->fm0 = mlo;
+    sp->fnc = mhi - mlo + 1;
+    if (sp->fnr > SUB_FB || sp->fnc > SUB_FB || sp->fnc >= f->n_az)
+        return 0;
+    /* the imaged forces near the foot whose known density the fine grid carries */
+    sp->pre = 1.0 / (8.0 * SK_PI * mu);
+    sp->nimg = 0;
+    for (s = 0; s < ni && sp->nimg < SKEIN_WALL_SUB_MAX_IMAGES; s++) {
+        const skein_wall_image *im = &img[s];
+        double dx = im->foot[0] - foot[0], dy = im->foot[1] - foot[1], dz = im->foot[2] - foot[2];
+        if (im->h >= hmax || dx * dx + dy * dy + dz * dz >= rimg * rimg)
+            continue;
+        sp->im[sp->nimg] = im;
+        skein_wall_blake_init(im, mu, &sp->bl[sp->nimg]);
+        sp->nimg++;
+    }
+    /* Q = q_fine - K_loc on the block */
+    for (i = 0; i < sp->fnr; i++)
+        for (c = 0; c < sp->fnc; c++) {
+            int m = ((mlo + c) % f->n_az + f->n_az) % f->n_az;
+            size_t n = (size_t)(sp->fj0 + i) * f->n_az + (size_t)m, b = (size_t)i * sp->fnc + c;
+            double y[3] = {f->x[n], f->y[n], f->z[n]}, kk[3];
+            sub_known(sp, hw, y, kk);
+            sp->Q[0][b] = f->qx[n] - kk[0];
+            sp->Q[1][b] = f->qy[n] - kk[1];
+            sp->Q[2][b] = f->qz[n] - kk[2];
+        }
+    /* the sub columns: azimuth, stencil, weights */
+    for (c = -sp->J; c <= sp->J; c++) {
+        double ph = phi + c * sp->dp, u = ph / dpf, ab[SUB_NP];
+        int m0 = (int)floor(u) - (SUB_NP / 2 - 1), b;
+        for (b = 0; b < SUB_NP; b++)
+            ab[b] = m0 + b;
+        lagrange(ab, SUB_NP, u, sp->lp[c + sp->J]);
+        sp->cb[c + sp->J] = m0 - mlo;
+        sp->cph[c + sp->J] = skein_cos(ph);
+        sp->sph[c + sp->J] = skein_sin(ph);
+    }
+    return 1;
+}
+
+/* Density of the sub-patch at sub column c from the ring values R, plus K_loc at y. */
+static void sub_density(const sub_patch *sp, double hw, const double R[3][SUB_FB], int c,
+                        const double y[3], double q[3])
+{
+    const double *l = sp->lp[c];
+    int b, k, c0 = sp->cb[c];
+    sub_known(sp, hw, y, q);
+    for (k = 0; k < 3; k++)
+        for (b = 0; b < SUB_NP; b++)
+            q[k] += l[b] * R[k][c0 + b];
+}
+
+/* The density of the sub-patch at its foot. */
+static void sub_foot_density(const sub_patch *sp, const skein_wall_geom *g,
+                             const skein_wall_fine *f, const double foot[3], double q[3])
+{
+    double R[3][SUB_FB];
+    sub_ring_interp(sp, f, sp->tc, R);
+    sub_density(sp, g->spacing, (const double(*)[SUB_FB])R, sp->J, foot, q);
+}
+
+/* u[k] += sum over the sub nodes of w_s(|p_k - y|) T(p_k - y) : (q_s(y) - c) (n w)_y
+ * - the same windowed sum on the fine grid, for ns points p_k (the sub-patch correction). */
+static void sub_correct(const sub_patch *sp, const skein_wall_geom *g, const skein_wall_fine *f,
+                        int ns, const double *px, const double *py, const double *pz,
+                        const double c[3], double (*u)[3])
+{
+    const double hf = g->spacing / SKEIN_WALL_UPSAMPLE;
+    const double r1 = SKEIN_WALL_SUB_INNER * hf, r2 = SKEIN_WALL_SUB_OUTER * hf;
+    const double rr = r2 * r2, ispan = 1.0 / (r2 - r1), pre = -3.0 / (4.0 * SK_PI);
+    const double wdt = sp->dt * sp->dp;
+    /* the node at the foot, for the sample at the foot: its position is the foot's up to
+       rounding, so it is left out by distance (its bounded limit term is O(hs^2)) */
+    const double dmin = 1e-12 * hf * hf;
+    double R[3][SUB_FB];
+    skein_wall_grid gf;
+    int i, j, k;
+    for (i = -sp->I; i <= sp->I; i++) {
+        sub_ring ring;
+        sub_ring_at(g, sp->orient, sp->tc + i * sp->dt, &ring);
+        sub_ring_interp(sp, f, ring.t, R);
+        for (j = 0; j <= 2 * sp->J; j++) {
+            double X[3], N[3], q[3], d2[5];
+            int any = 0;
+            sub_node(g, &ring, sp->cph[j], sp->sph[j], X, N);
+            for (k = 0; k < ns; k++) {
+                double rx = px[k] - X[0], ry = py[k] - X[1], rz = pz[k] - X[2];
+                d2[k] = rx * rx + ry * ry + rz * rz;
+                any |= d2[k] < rr && d2[k] > dmin;
+            }
+            if (!any)
+                continue;
+            sub_density(sp, g->spacing, (const double(*)[SUB_FB])R, j, X, q);
+            for (k = 0; k < ns; k++) {
+                double rx = px[k] - X[0], ry = py[k] - X[1], rz = pz[k] - X[2], d, s, s4, w, a;
+                if (!(d2[k] < rr && d2[k] > dmin))
+                    continue;
+                d = sqrt(d2[k]);
+                s = (d - r1) * ispan;
+                s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
+                s4 = s * s * s * s;
+                w = 1.0 - s4 * (35.0 - s * (84.0 - s * (70.0 - 20.0 * s)));
+                a = pre * w * wdt *
+                    (rx * (q[0] - c[0]) + ry * (q[1] - c[1]) + rz * (q[2] - c[2])) *
+                    (rx * N[0] + ry * N[1] + rz * N[2]) / (d2[k] * d2[k] * d);
+                u[k][0] += a * rx;
+                u[k][1] += a * ry;
+                u[k][2] += a * rz;
+            }
+        }
+    }
+    skein_wall_grid_fine(g, f, &gf);
+    for (k = 0; k < ns; k++) {
+        double p[3] = {px[k], py[k], pz[k]};
+        windowed_sum(&gf, f->qx, f->qy, f->qz, p, c, r1, r2, -1.0, u[k]);
+    }
+}
+
+/* A target closer than SKEIN_WALL_SUB_BLEND fine spacings, through its sub-patch: deeper than
+ * two sub spacings hs, the near-target value (subtraction density: the sub-patch's at the foot)
+ * plus the sub-patch correction weighted from 1 at two fine spacings to 0 at SUB_BLEND; closer,
+ * the degree-4 interpolation along the normal through the interior limit at the foot and
+ * corrected sums at 2..5 hs. *done = 0 when the sub-patch does not fit (nothing added). */
+static skein_status very_near_sub(const skein_wall_geom *g, const skein_wall_fine *f, size_t ni,
+                                  const skein_wall_image *img, double mu, const double *qx,
+                                  const double *qy, const double *qz, const double foot[3],
+                                  const double nrm[3], double d, double t, double phi,
+                                  double u[3], int *done)
+{
+    const double hf = g->spacing / SKEIN_WALL_UPSAMPLE, hs = hf / SKEIN_WALL_SUB_REFINE;
+    sub_patch sp;
+    double px[5], py[5], pz[5], cx[5], cy[5], cz[5], vx[5], vy[5], vz[5], dk[5], q0[3];
+    double corr[5][3];
+    int k, i, ns;
+    skein_status st;
+    *done = 0;
+    if (!sub_setup(&sp, g, f, ni, img, mu, foot, t, phi))
+        return SKEIN_OK;
+    sub_foot_density(&sp, g, f, foot, q0);
+    ns = d < 2.0 * hs ? 5 : 1;
+    for (k = 0; k < ns; k++) {
+        dk[k] = ns == 1 ? d : k == 0 ? 0.0 : (k + 1.0) * hs;
+        px[k] = foot[0] - dk[k] * nrm[0];
+        py[k] = foot[1] - dk[k] * nrm[1];
+        pz[k] = foot[2] - dk[k] * nrm[2];
+        cx[k] = q0[0];
+        cy[k] = q0[1];
+        cz[k] = q0[2];
+        corr[k][0] = corr[k][1] = corr[k][2] = 0.0;
+    }
+    st = near_block(g, f, qx, qy, qz, (size_t)ns, px, py, pz, cx, cy, cz, vx, vy, vz);
+    if (st != SKEIN_OK)
+        return st;
+    sub_correct(&sp, g, f, ns, px, py, pz, q0, corr);
+    if (ns == 1) {
+        double b = skein_wall_window(d, 2.0 * hf, SKEIN_WALL_SUB_BLEND * hf);
+        u[0] += vx[0] + b * corr[0][0];
+        u[1] += vy[0] + b * corr[0][1];
+        u[2] += vz[0] + b * corr[0][2];
+    } else
+        for (k = 0; k < 5; k++) {
+            double l = 1.0;
+            for (i = 0; i < 5; i++)
+                if (i != k)
+                    l *= (d - dk[i]) / (dk[k] - dk[i]);
+            u[0] += l * (vx[k] + corr[k][0]);
+            u[1] += l * (vy[k] + corr[k][1]);
+            u[2] += l * (vz[k] + corr[k][2]);
+        }
+    *done = 1;
+    return SKEIN_OK;
+}
+
 /* A target at distance d below two fine spacings: the interior limit at the foot
  * (q(foot) + the weakly singular surface sum of D[q - q(foot)]) and sums at 2..5 fine
  * spacings along the inward normal (each with its local fine correction), interpolated at d
@@ -463,6 +841,7 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
     const skein_wall_fine *f = c->f;
     const double lim = SKEIN_WALL_NEAR_SPACINGS * g->spacing;
     const double vlim = 2.0 * g->spacing / SKEIN_WALL_UPSAMPLE;
+    const double vsub = SKEIN_WALL_SUB_BLEND * g->spacing / SKEIN_WALL_UPSAMPLE;
     double bx[2][NEAR_BLOCK], by[2][NEAR_BLOCK], bz[2][NEAR_BLOCK];
     double cx[2][NEAR_BLOCK], cy[2][NEAR_BLOCK], cz[2][NEAR_BLOCK];
     double vx[NEAR_BLOCK], vy[NEAR_BLOCK], vz[NEAR_BLOCK];
@@ -473,16 +852,21 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
         for (i = 0; i < m; i++) {
             double p[3] = {c->tx[i0 + i], c->ty[i0 + i], c->tz[i0 + i]}, foot[3], nrm[3], d;
             double tp, php, u[3] = {0.0, 0.0, 0.0};
-            int fine;
+            int fine, done = 0;
             size_t k, slot;
             skein_status st = skein_wall_foot_param(g, p, foot, nrm, &d, &tp, &php);
-            if (st == SKEIN_OK && d < vlim)
+            if (st == SKEIN_OK && d < vsub)
+                st = very_near_sub(g, f, c->ni, c->img, c->mu, c->qx, c->qy, c->qz, foot, nrm,
+                                   d, tp, php, u, &done);
+            if (st == SKEIN_OK && !done && d < vlim) {
                 st = very_near_one(g, f, c->qx, c->qy, c->qz, foot, nrm, d, tp, php, u);
+                done = 1;
+            }
             if (st != SKEIN_OK) {
                 c->st[worker] = st;
                 return;
             }
-            if (d < vlim) {
+            if (done) {
                 c->ux[i0 + i] += u[0];
                 c->uy[i0 + i] += u[1];
                 c->uz[i0 + i] += u[2];
@@ -579,6 +963,7 @@ static void plain_range(void *ctx, size_t b, size_t e, int worker)
 
 /* Both public entries: check, fill the context, run over the targets in parallel. */
 static skein_status run_targets(const skein_wall_geom *g, const skein_wall_fine *f,
+                                size_t ni, const skein_wall_image *img, double mu,
                                 const double *qx, const double *qy, const double *qz,
                                 size_t nt, const double *tx, const double *ty,
                                 const double *tz, double *ux, double *uy, double *uz)
@@ -595,6 +980,9 @@ static skein_status run_targets(const skein_wall_geom *g, const skein_wall_fine 
         return SKEIN_OK;
     c.g = g;
     c.f = f;
+    c.ni = ni;
+    c.img = img;
+    c.mu = mu;
     c.qx = qx; c.qy = qy; c.qz = qz;
     c.tx = tx; c.ty = ty; c.tz = tz;
     c.ux = ux; c.uy = uy; c.uz = uz;
@@ -616,7 +1004,7 @@ skein_status skein_wall_velocity(const skein_wall_geom *g, const double *qx, con
                                  const double *ty, const double *tz, double *ux, double *uy,
                                  double *uz)
 {
-    return run_targets(g, NULL, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+    return run_targets(g, NULL, 0, NULL, 1.0, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
 }
 
 skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall_fine *f,
@@ -624,9 +1012,21 @@ skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall
                                       size_t nt, const double *tx, const double *ty,
                                       const double *tz, double *ux, double *uy, double *uz)
 {
-    if (nt > 0 && (!g || !f))
+    return skein_wall_velocity_near_images(g, f, 0, NULL, 1.0, qx, qy, qz, nt, tx, ty, tz, ux,
+                                           uy, uz);
+}
+
+skein_status skein_wall_velocity_near_images(const skein_wall_geom *g,
+                                             const skein_wall_fine *f, size_t ni,
+                                             const skein_wall_image *img, double mu,
+                                             const double *qx, const double *qy,
+                                             const double *qz, size_t nt, const double *tx,
+                                             const double *ty, const double *tz, double *ux,
+                                             double *uy, double *uz)
+{
+    if (nt > 0 && (!g || !f || (ni > 0 && !img) || !(mu > 0.0)))
         return SKEIN_ERR_ARG;
     if (nt > 0 && f->n_rings != SKEIN_WALL_UPSAMPLE * g->n_rings)
         return SKEIN_ERR_STATE;
-    return run_targets(g, f, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+    return run_targets(g, f, ni, img, mu, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
 }
