@@ -285,7 +285,10 @@ skein_status skein_wall_fine_density(const skein_wall_geom *g, skein_wall_fine *
  * density skein_wall_fine_density must have set from the same q (a caller may then add a
  * known part of the density at the fine nodes, f->qx.., having removed it at the wall nodes
  * before the interpolation: q = interp(q - k) + k keeps a sharply peaked known k exact).
- * Targets closer than two fine spacings h / SKEIN_WALL_UPSAMPLE are interpolated along the
+ * Targets closer than three fine spacings h / SKEIN_WALL_UPSAMPLE are summed on a local
+ * sub-patch around their foot (skein_wall_velocity_near_images below, here with no images).
+ * Where a sub-patch does not fit (a foot near a pole of the grid parameters), targets closer
+ * than two fine spacings are interpolated along the
  * wall normal through the wall's interior limit at the foot point (density at the foot by
  * local 4 x 4 Lagrange interpolation on the fine grid, weakly singular surface sum) and
  * fine-grid sums at 2, 3, 4, 5 fine spacings. The fine grid enters only locally: a near
@@ -326,9 +329,9 @@ skein_status skein_wall_image_make(const skein_wall_geom *g, const double x[3],
 /* skein_wall_velocity_near for a fine density built by skein_wall_fine_response (or
  * skein_wall_stokeslet_response) with the ni images img and viscosity mu (> 0): pass the same
  * img[0..ni) (and mu) here, unchanged since. Targets closer to the wall than
- * SKEIN_WALL_SUB_BLEND (3) fine spacings get a sub-patch around their foot, SKEIN_WALL_SUB_REFINE
+ * SKEIN_WALL_SUB_BLEND (2.5) fine spacings get a sub-patch around their foot, SKEIN_WALL_SUB_REFINE
  * (2) x finer than the fine grid over ~1.5 h, whose density is the fine density without the
- * known flat-wall density of the images whose foot is within ~1 h (6 x 6 Lagrange
+ * known flat-wall density of the images lower than h / 2 whose foot is within ~1 h (6 x 6 Lagrange
  * interpolation) plus that known density exactly (core/wall/wall_internal.h, SKEIN_WALL_SUB_*):
  * the near-wall sums then hold to 2 sub spacings, and only targets closer than that are
  * interpolated along the normal (through the interior limit at the foot and corrected sums at

@@ -672,7 +672,7 @@ static void point_force_near_other_shapes(void **state)
        spacings: they are summed on a sub-patch 2x finer than the fine grid around their foot,
        carrying the known flat-wall density of the source exactly (skein_wall_velocity_near_images;
        before, the normal-line interpolation over 0..1.25 h left 3.78e-3 / 2.41e-3 / 2.02e-3).
-       Measured 5.1e-4 / 8.9e-4 / 6.3e-4 (docs/validation.md, N16, seventh step) */
+       Measured 5.1e-4 / 8.9e-4 / 6.2e-4 (docs/validation.md, N16, seventh step) */
     for (shape = 0; shape < 3; shape++) {
         assert_true(e_near[shape] < 1e-3);
         assert_true(e_near[shape] < 0.05 * e_plain[shape]);

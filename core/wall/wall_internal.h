@@ -88,7 +88,14 @@
 #define SKEIN_WALL_SUB_OUTER 6.0
 #endif
 #ifndef SKEIN_WALL_SUB_BLEND
-#define SKEIN_WALL_SUB_BLEND 3.0
+#define SKEIN_WALL_SUB_BLEND 2.5
+#endif
+/* Only images lower than SUB_IMAGE_HEIGHT h get K_loc: a higher one's peak is wider than two
+ * fine spacings, and the fine grid's interpolation carries it (each K_loc image costs a
+ * Stokeslet and a Blake image at every sub node; in a fiber bed every clustered base node of a
+ * fiber shares the same foot). */
+#ifndef SKEIN_WALL_SUB_IMAGE_HEIGHT
+#define SKEIN_WALL_SUB_IMAGE_HEIGHT 0.5
 #endif
 #ifndef SKEIN_WALL_SUB_IMAGE_RADIUS
 #define SKEIN_WALL_SUB_IMAGE_RADIUS 1.0

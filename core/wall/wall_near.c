@@ -547,7 +547,9 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
 {
     const double hw = g->spacing, hf = hw / SKEIN_WALL_UPSAMPLE;
     const double r2 = SKEIN_WALL_SUB_OUTER * hf, dpf = 2.0 * SK_PI / f->n_az;
-    const double hmax = SKEIN_WALL_KNOWN_HEIGHT * hw, rimg = SKEIN_WALL_SUB_IMAGE_RADIUS * hw;
+    const double hmax = fmin(SKEIN_WALL_KNOWN_HEIGHT, SKEIN_WALL_SUB_IMAGE_HEIGHT) * hw;
+    const double rimg = SKEIN_WALL_SUB_IMAGE_RADIUS * hw;
+    double rblk;
     const double eps = 1e-6;
     double Xa[3], Xb[3], N[3], mt, mp, e2;
     sub_ring ra, rb;
@@ -627,13 +629,17 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
         skein_wall_blake_init(im, mu, &sp->bl[sp->nimg]);
         sp->nimg++;
     }
-    /* Q = q_fine - K_loc on the block */
+    /* Q = q_fine - K_loc on the block; K_loc only where a stencil of a sub node inside the
+       ball reaches (within SUB_NP / 2 local fine steps of it; Q elsewhere is never used) */
+    rblk = r2 + 5.0 * hf / SKEIN_WALL_SUB_REFINE + (SUB_NP / 2 + 0.5) * SKEIN_WALL_SUB_REFINE * fmax(mt * sp->dt, mp * sp->dp);
     for (i = 0; i < sp->fnr; i++)
         for (c = 0; c < sp->fnc; c++) {
             int m = ((mlo + c) % f->n_az + f->n_az) % f->n_az;
             size_t n = (size_t)(sp->fj0 + i) * f->n_az + (size_t)m, b = (size_t)i * sp->fnc + c;
-            double y[3] = {f->x[n], f->y[n], f->z[n]}, kk[3];
-            sub_known(sp, hw, y, kk);
+            double y[3] = {f->x[n], f->y[n], f->z[n]}, kk[3] = {0.0, 0.0, 0.0};
+            double dx = y[0] - foot[0], dy = y[1] - foot[1], dz = y[2] - foot[2];
+            if (sp->nimg > 0 && dx * dx + dy * dy + dz * dz < rblk * rblk)
+                sub_known(sp, hw, y, kk);
             sp->Q[0][b] = f->qx[n] - kk[0];
             sp->Q[1][b] = f->qy[n] - kk[1];
             sp->Q[2][b] = f->qz[n] - kk[2];
