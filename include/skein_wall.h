@@ -345,11 +345,12 @@ skein_status skein_wall_image_velocity(size_t ni, const skein_wall_image *img, d
  * px: caller scratch (nfib <= SKEIN_MAX_FIBERS). g locates the proxies' feet. SKEIN_ERR_ARG
  * for NULL, mu <= 0, ni != nfib n, nfib > SKEIN_MAX_FIBERS or n <= SKEIN_WALL_IMAGE_PROXIES
  * or n > SKEIN_FIBER_NODES (use skein_wall_image_velocity then). */
-/* One image's constants for the vectorised Blake loops (filled by the library): height h, 2h,
- * direction e into the cell, force F, mirrored force g = (I - 2ee) F, g.e, mirror point m,
- * prefactor 1 / (8 pi mu). */
+/* One image's constants for the vectorised Blake loops (filled by the library): height h,
+ * direction e into the cell, mirror point m, and with pre = 1 / (8 pi mu) and the mirrored
+ * force g = (I - 2ee) F: pF = pre F, pg = pre 2h g, pge = pre 2h g.e (the prefactors folded
+ * into the constants, so a target costs ~55 operations instead of ~90). */
 typedef struct skein_wall_blake {
-    double h, h2, ex, ey, ez, Fx, Fy, Fz, gx, gy, gz, ge, mx, my, mz, pre;
+    double h, ex, ey, ez, mx, my, mz, pFx, pFy, pFz, pgx, pgy, pgz, pge;
 } skein_wall_blake;
 
 typedef struct skein_wall_fiber_proxies {

@@ -171,18 +171,19 @@ skein_status skein_wall_image_make(const skein_wall_geom *g, const double x[3],
 void skein_wall_blake_init(const skein_wall_image *im, double mu, skein_wall_blake *b)
 {
     const double fe = im->f[0] * im->e[0] + im->f[1] * im->e[1] + im->f[2] * im->e[2];
+    const double pre = 1.0 / (8.0 * SK_PI * mu), h2 = 2.0 * im->h, ph = pre * h2;
+    double gx, gy, gz;
     b->h = im->h;
-    b->h2 = 2.0 * im->h;
     b->ex = im->e[0]; b->ey = im->e[1]; b->ez = im->e[2];
-    b->Fx = im->f[0]; b->Fy = im->f[1]; b->Fz = im->f[2];
-    b->gx = b->Fx - 2.0 * fe * b->ex;
-    b->gy = b->Fy - 2.0 * fe * b->ey;
-    b->gz = b->Fz - 2.0 * fe * b->ez;
-    b->ge = b->gx * b->ex + b->gy * b->ey + b->gz * b->ez;
-    b->mx = im->x[0] - b->h2 * b->ex;
-    b->my = im->x[1] - b->h2 * b->ey;
-    b->mz = im->x[2] - b->h2 * b->ez;
-    b->pre = 1.0 / (8.0 * SK_PI * mu);
+    gx = im->f[0] - 2.0 * fe * b->ex;
+    gy = im->f[1] - 2.0 * fe * b->ey;
+    gz = im->f[2] - 2.0 * fe * b->ez;
+    b->mx = im->x[0] - h2 * b->ex;
+    b->my = im->x[1] - h2 * b->ey;
+    b->mz = im->x[2] - h2 * b->ez;
+    b->pFx = pre * im->f[0]; b->pFy = pre * im->f[1]; b->pFz = pre * im->f[2];
+    b->pgx = ph * gx; b->pgy = ph * gy; b->pgz = ph * gz;
+    b->pge = ph * (gx * b->ex + gy * b->ey + gz * b->ez);
 }
 
 void skein_wall_blake_add(const skein_wall_image *im, double mu, const double t[3],

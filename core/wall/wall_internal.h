@@ -24,6 +24,11 @@
 #ifndef SKEIN_WALL_PATCH_OUTER
 #define SKEIN_WALL_PATCH_OUTER (SKEIN_WALL_PATCH_INNER + 3.0)
 #endif
+/* Targets below PATCH_HEIGHT h from the wall get the local fine-grid correction. */
+#ifndef SKEIN_WALL_PATCH_HEIGHT
+#define SKEIN_WALL_PATCH_HEIGHT ((double)SKEIN_WALL_NEAR_SPACINGS)
+#endif
+
 /* Window of the known flat-wall density around a foot point: 1 within 1 h (the peak of a
  * force at height d < h sits there), falling to 0 at PATCH_OUTER - 1 (6) h so that the windowed
  * remainder is smooth on the wall grid. Measured on the demo bed at 1152 nodes (bench_wall_near,
@@ -115,7 +120,9 @@ void skein_wall_blakes_add(const skein_wall_blake *bl, size_t ni, size_t m, cons
                            double *az);
 
 /* The Blake image field of b at (tx, ty, tz), written to u (not added); inlined into the
- * callers' simd loops. */
+ * callers' simd loops. With R = t - m, H = h - R.e and G = pg.R, the expansion of
+ * skein_wall_blake_init's formula collects to
+ *   u = -pF / |R| + (pg H + e G) / |R|^3 - R [(pF.R + pge) / |R|^3 + 3 G H / |R|^5]. */
 static inline void skein_wall_blake_at(const skein_wall_blake *b, double tx, double ty,
                                        double tz, double *ux, double *uy, double *uz)
 {
@@ -124,19 +131,13 @@ static inline void skein_wall_blake_at(const skein_wall_blake *b, double tx, dou
        is bound by them */
     double R2 = Rx * Rx + Ry * Ry + Rz * Rz, Rn = sqrt(R2);
     double R3i = 1.0 / (R2 * Rn), R1i = R2 * R3i, R5i = R3i * (Rn * R3i);
-    double R3 = Rx * b->ex + Ry * b->ey + Rz * b->ez;
-    double fR = b->Fx * Rx + b->Fy * Ry + b->Fz * Rz, gR = b->gx * Rx + b->gy * Ry + b->gz * Rz;
-    double sx = b->Fx * R1i + Rx * fR * R3i, sy = b->Fy * R1i + Ry * fR * R3i;
-    double sz = b->Fz * R1i + Rz * fR * R3i;
-    double px = b->h * (b->gx * R3i - 3.0 * Rx * gR * R5i);
-    double py = b->h * (b->gy * R3i - 3.0 * Ry * gR * R5i);
-    double pz = b->h * (b->gz * R3i - 3.0 * Rz * gR * R5i);
-    double qx = -b->ex * gR * R3i + (b->gx * R3 + Rx * b->ge) * R3i - 3.0 * Rx * R3 * gR * R5i;
-    double qy = -b->ey * gR * R3i + (b->gy * R3 + Ry * b->ge) * R3i - 3.0 * Ry * R3 * gR * R5i;
-    double qz = -b->ez * gR * R3i + (b->gz * R3 + Rz * b->ge) * R3i - 3.0 * Rz * R3 * gR * R5i;
-    *ux = b->pre * (-sx + b->h2 * (px - qx));
-    *uy = b->pre * (-sy + b->h2 * (py - qy));
-    *uz = b->pre * (-sz + b->h2 * (pz - qz));
+    double H = b->h - (Rx * b->ex + Ry * b->ey + Rz * b->ez);
+    double G = b->pgx * Rx + b->pgy * Ry + b->pgz * Rz;
+    double A = H * R3i, B = G * R3i;
+    double D = (b->pFx * Rx + b->pFy * Ry + b->pFz * Rz + b->pge) * R3i + 3.0 * G * H * R5i;
+    *ux = b->pgx * A + b->ex * B - b->pFx * R1i - Rx * D;
+    *uy = b->pgy * A + b->ey * B - b->pFy * R1i - Ry * D;
+    *uz = b->pgz * A + b->ez * B - b->pFz * R1i - Rz * D;
 }
 
 #endif

@@ -461,7 +461,7 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
     near_ctx *c = (near_ctx *)ctx;
     const skein_wall_geom *g = c->g;
     const skein_wall_fine *f = c->f;
-    const double lim = SKEIN_WALL_NEAR_SPACINGS * g->spacing;
+    const double lim = SKEIN_WALL_PATCH_HEIGHT * g->spacing;
     const double vlim = 2.0 * g->spacing / SKEIN_WALL_UPSAMPLE;
     double bx[2][NEAR_BLOCK], by[2][NEAR_BLOCK], bz[2][NEAR_BLOCK];
     double cx[2][NEAR_BLOCK], cy[2][NEAR_BLOCK], cz[2][NEAR_BLOCK];

@@ -36,7 +36,6 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
     int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k;
     const double r1 = SKEIN_WALL_KNOWN_INNER * c->g->spacing;
     const double r2 = SKEIN_WALL_KNOWN_OUTER * c->g->spacing, rr = r2 * r2, ispan = 1.0 / (r2 - r1);
-    const double pre = 1.0 / (8.0 * 3.14159265358979323846 * c->mu);
     const double hmax = SKEIN_WALL_KNOWN_HEIGHT * c->g->spacing;
     double ax[KNOWN_CHUNK], ay[KNOWN_CHUNK], az[KNOWN_CHUNK];
     size_t s;
@@ -44,10 +43,13 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
     for (s = 0; s < c->ni; s++) {
         const skein_wall_image *im = &c->img[s];
         skein_wall_blake bl;
+        double sx = im->x[0], sy = im->x[1], sz = im->x[2], h2, h3;
         if (im->h >= hmax)
             continue;
         nrun = skein_wall_ball_runs(gr, im->foot, r2, ring, m0, cnt);
         skein_wall_blake_init(im, c->mu, &bl);
+        h2 = 2.0 * im->h;
+        h3 = 3.0 * im->h * im->h;
         for (k = 0; k < nrun; k++) {
             int done = 0;
             if ((size_t)ring[k] < b || (size_t)ring[k] >= e)
@@ -59,26 +61,29 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
                 for (j = 0; j < len; j++) {
                     size_t i = i0 + (size_t)j;
                     double yx = gr->x[i], yy = gr->y[i], yz = gr->z[i];
-                    double dx = yx - im->foot[0], dy = yy - im->foot[1], dz = yz - im->foot[2];
-                    double d2 = dx * dx + dy * dy + dz * dz, in = d2 < rr;
-                    double d = sqrt(d2), t = (d - r1) * ispan, t4, w, rx, ry, rz, rn, ri, fr;
-                    double ux, uy, uz, bx, by, bz;
+                    double rx = yx - sx, ry = yy - sy, rz = yz - sz;
+                    double Rx = yx - bl.mx, Ry = yy - bl.my, Rz = yz - bl.mz;
+                    double q2 = rx * rx + ry * ry + rz * rz, R2 = Rx * Rx + Ry * Ry + Rz * Rz;
+                    double Rn = sqrt(R2), rc = q2 * sqrt(q2), Rc = R2 * Rn;
+                    /* one division for both kernels: 1/|r|^3 and 1/|R|^3 from 1/(|r|^3 |R|^3) */
+                    double inv = 1.0 / (rc * Rc), ri3 = Rc * inv, R3i = rc * inv;
+                    double ri = q2 * ri3, R1i = R2 * R3i, R5i = R3i * (Rn * R3i);
+                    double Re = Rx * bl.ex + Ry * bl.ey + Rz * bl.ez, H = bl.h - Re;
+                    /* |y - foot|^2 with foot = x - h e and R = r + 2h e */
+                    double d2 = q2 + h2 * Re - h3, in = d2 < rr, d, t, t4, w;
+                    double G = bl.pgx * Rx + bl.pgy * Ry + bl.pgz * Rz;
+                    double A = H * R3i, B = G * R3i, fr = (bl.pFx * rx + bl.pFy * ry + bl.pFz * rz) * ri3;
+                    double D = (bl.pFx * Rx + bl.pFy * Ry + bl.pFz * Rz + bl.pge) * R3i +
+                               3.0 * G * H * R5i;
+                    d = sqrt(d2 > 0.0 ? d2 : 0.0);
+                    t = (d - r1) * ispan;
                     t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
                     t4 = t * t * t * t;
                     w = in * (-2.0 * (1.0 - t4 * (35.0 - t * (84.0 - t * (70.0 - 20.0 * t)))));
-                    rx = yx - im->x[0];
-                    ry = yy - im->x[1];
-                    rz = yz - im->x[2];
-                    rn = sqrt(rx * rx + ry * ry + rz * rz);
-                    ri = 1.0 / rn;
-                    fr = (im->f[0] * rx + im->f[1] * ry + im->f[2] * rz) * (ri * ri * ri);
-                    ux = pre * (im->f[0] * ri + rx * fr);
-                    uy = pre * (im->f[1] * ri + ry * fr);
-                    uz = pre * (im->f[2] * ri + rz * fr);
-                    skein_wall_blake_at(&bl, yx, yy, yz, &bx, &by, &bz);
-                    ax[j] = w * (ux + bx);
-                    ay[j] = w * (uy + by);
-                    az[j] = w * (uz + bz);
+                    /* Stokeslet pF/|r| + r (pF.r)/|r|^3 plus skein_wall_blake_at's image */
+                    ax[j] = w * (bl.pFx * (ri - R1i) + rx * fr + bl.pgx * A + bl.ex * B - Rx * D);
+                    ay[j] = w * (bl.pFy * (ri - R1i) + ry * fr + bl.pgy * A + bl.ey * B - Ry * D);
+                    az[j] = w * (bl.pFz * (ri - R1i) + rz * fr + bl.pgz * A + bl.ez * B - Rz * D);
                 }
                 for (j = 0; j < len; j++) {
                     size_t i = i0 + (size_t)j;
