@@ -44,6 +44,19 @@ static inline double skein_lanes_inv_r(double r2)
     return out;
 }
 
+/* p[k] += a[j] for j = k, k + SKEIN_LANES, .. < n (j in increasing order per partial):
+ * a run of terms into the partials, elementwise per block so any vector width gives the
+ * same bits. Each run starts again at partial 0. */
+static inline void skein_lanes_add(int n, const double *a, double *p)
+{
+    int j = 0, k;
+    for (; j + SKEIN_LANES <= n; j += SKEIN_LANES)
+        for (k = 0; k < SKEIN_LANES; k++)
+            p[k] += a[j + k];
+    for (k = 0; j + k < n; k++)
+        p[k] += a[j + k];
+}
+
 static inline void skein_lanes_zero(double *p)
 {
     int k;

@@ -29,6 +29,13 @@
 #define SKEIN_WALL_PATCH_HEIGHT ((double)SKEIN_WALL_NEAR_SPACINGS)
 #endif
 
+#ifndef SKEIN_WALL_PATCH_SHRINK
+#define SKEIN_WALL_PATCH_SHRINK 0.0
+#endif
+#ifndef SKEIN_WALL_SHRINK_FROM
+#define SKEIN_WALL_SHRINK_FROM 1.0
+#endif
+
 /* Window of the known flat-wall density around a foot point: 1 within 1 h (the peak of a
  * force at height d < h sits there), falling to 0 at PATCH_OUTER - 1 (6) h so that the windowed
  * remainder is smooth on the wall grid. Measured on the demo bed at 1152 nodes (bench_wall_near,
@@ -128,16 +135,18 @@ static inline void skein_wall_blake_at(const skein_wall_blake *b, double tx, dou
 {
     double Rx = tx - b->mx, Ry = ty - b->my, Rz = tz - b->mz;
     /* one division and one square root per target (1/R = R^2 R3i, 1/R^2 = R R3i): the loop
-       is bound by them */
-    double R2 = Rx * Rx + Ry * Ry + Rz * Rz, Rn = sqrt(R2);
+       is bound by them; the dot products and sums in fused form (fma is exact, so the bits
+       are the same on every build) */
+    double R2 = fma(Rz, Rz, fma(Ry, Ry, Rx * Rx)), Rn = sqrt(R2);
     double R3i = 1.0 / (R2 * Rn), R1i = R2 * R3i, R5i = R3i * (Rn * R3i);
-    double H = b->h - (Rx * b->ex + Ry * b->ey + Rz * b->ez);
-    double G = b->pgx * Rx + b->pgy * Ry + b->pgz * Rz;
+    double H = b->h - fma(Rz, b->ez, fma(Ry, b->ey, Rx * b->ex));
+    double G = fma(b->pgz, Rz, fma(b->pgy, Ry, b->pgx * Rx));
     double A = H * R3i, B = G * R3i;
-    double D = (b->pFx * Rx + b->pFy * Ry + b->pFz * Rz + b->pge) * R3i + 3.0 * G * H * R5i;
-    *ux = b->pgx * A + b->ex * B - b->pFx * R1i - Rx * D;
-    *uy = b->pgy * A + b->ey * B - b->pFy * R1i - Ry * D;
-    *uz = b->pgz * A + b->ez * B - b->pFz * R1i - Rz * D;
+    double D = fma(fma(b->pFz, Rz, fma(b->pFy, Ry, fma(b->pFx, Rx, b->pge))), R3i,
+                   3.0 * G * H * R5i);
+    *ux = fma(b->pgx, A, fma(b->ex, B, -fma(Rx, D, b->pFx * R1i)));
+    *uy = fma(b->pgy, A, fma(b->ey, B, -fma(Ry, D, b->pFy * R1i)));
+    *uz = fma(b->pgz, A, fma(b->ez, B, -fma(Rz, D, b->pFz * R1i)));
 }
 
 #endif

@@ -9,6 +9,7 @@
 #include "skein_quad.h"
 #include "wall_internal.h"
 #include "../base/elem.h"
+#include "../base/lanes.h"
 
 #define SK_PI 3.14159265358979323846
 #define NEAR_BLOCK 64
@@ -326,8 +327,10 @@ static void fine_point_density(const skein_wall_fine *f, double t, double phi, d
 
 /* u += sign * sum over the nodes of grid gr within r2 of p of
  * window(|p - y|) T(p - y) : (q_y - c) (n w)_y  (the stresslet kernel of skein_stokes.h).
- * Nodes are visited run by run in azimuth order, so the sum's order and bits do not depend on
- * the vector width; a node outside the ball (or at p itself) adds an exact zero. */
+ * Nodes are visited run by run in azimuth order into SKEIN_LANES partial sums
+ * (skein_lanes_add), so the sum's order and bits do not depend on the vector width (one
+ * serial sum in node order was a chain of dependent additions: ~40% of the patch's time); a
+ * node outside the ball (or at p itself) adds an exact zero. */
 static void windowed_sum(const skein_wall_grid *gr, const double *qx, const double *qy,
                          const double *qz, const double p[3], const double c[3], double r1,
                          double r2, double sign, double u[3])
@@ -335,7 +338,9 @@ static void windowed_sum(const skein_wall_grid *gr, const double *qx, const doub
     int ring[SKEIN_WALL_FINE_MAX_RINGS], m0[SKEIN_WALL_FINE_MAX_RINGS];
     int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k;
     const double pre = -3.0 / (4.0 * SK_PI) * sign, rr = r2 * r2, ispan = 1.0 / (r2 - r1);
+    const double px = p[0], py = p[1], pz = p[2], cx = c[0], cy = c[1], cz = c[2];
     double ax[PATCH_CHUNK], ay[PATCH_CHUNK], az[PATCH_CHUNK];
+    double lx[SKEIN_LANES] = {0}, ly[SKEIN_LANES] = {0}, lz[SKEIN_LANES] = {0};
     nrun = skein_wall_ball_runs(gr, p, r2, ring, m0, cnt);
     for (k = 0; k < nrun; k++) {
         int done = 0;
@@ -345,27 +350,30 @@ static void windowed_sum(const skein_wall_grid *gr, const double *qx, const doub
 #pragma omp simd
             for (j = 0; j < len; j++) {
                 size_t i = i0 + (size_t)j;
-                double rx = p[0] - gr->x[i], ry = p[1] - gr->y[i], rz = p[2] - gr->z[i];
-                double d2 = rx * rx + ry * ry + rz * rz, in = d2 < rr && d2 > 0.0;
+                double rx = px - gr->x[i], ry = py - gr->y[i], rz = pz - gr->z[i];
+                double d2 = fma(rz, rz, fma(ry, ry, rx * rx)), in = d2 < rr && d2 > 0.0;
                 double d2s = in ? d2 : 1.0, d = sqrt(d2s), s = (d - r1) * ispan, s4, w, rq, rn, a;
                 s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
-                s4 = s * s * s * s;
-                w = 1.0 - s4 * (35.0 - s * (84.0 - s * (70.0 - 20.0 * s)));
-                rq = rx * (qx[i] - c[0]) + ry * (qy[i] - c[1]) + rz * (qz[i] - c[2]);
-                rn = rx * gr->nwx[i] + ry * gr->nwy[i] + rz * gr->nwz[i];
-                a = in * (pre * w * rq * rn / (d2s * d2s * d));
+                s4 = (s * s) * (s * s);
+                /* pre (1 - the septic smoothstep), Horner in fused form */
+                w = fma(-s4, fma(-s, fma(-s, fma(-20.0 * pre, s, 70.0 * pre), 84.0 * pre),
+                                 35.0 * pre), pre);
+                rq = fma(rz, qz[i] - cz, fma(ry, qy[i] - cy, rx * (qx[i] - cx)));
+                rn = fma(rz, gr->nwz[i], fma(ry, gr->nwy[i], rx * gr->nwx[i]));
+                a = in * (w * rq * rn / (d2s * d2s * d));
                 ax[j] = a * rx;
                 ay[j] = a * ry;
                 az[j] = a * rz;
             }
-            for (j = 0; j < len; j++) {
-                u[0] += ax[j];
-                u[1] += ay[j];
-                u[2] += az[j];
-            }
+            skein_lanes_add(len, ax, lx);
+            skein_lanes_add(len, ay, ly);
+            skein_lanes_add(len, az, lz);
             done += len;
         }
     }
+    u[0] += skein_lanes_total(lx);
+    u[1] += skein_lanes_total(ly);
+    u[2] += skein_lanes_total(lz);
 }
 
 /* The local fine-grid correction at p (subtraction density c): the windowed part of the
@@ -374,11 +382,14 @@ static void windowed_sum(const skein_wall_grid *gr, const double *qx, const doub
  * only sees an integrand that vanishes within PATCH_INNER h of p. */
 static void patch_add(const skein_wall_geom *g, const skein_wall_fine *f, const double *qx,
                       const double *qy, const double *qz, const double p[3], const double c[3],
-                      double u[3])
+                      double dist, double u[3])
 {
     skein_wall_grid gc, gf;
     const double r1 = SKEIN_WALL_PATCH_INNER * g->spacing;
-    const double r2 = SKEIN_WALL_PATCH_OUTER * g->spacing;
+    double sh = dist / g->spacing - SKEIN_WALL_SHRINK_FROM;
+    double r2;
+    sh = sh < 0.0 ? 0.0 : sh > 1.0 ? 1.0 : sh;
+    r2 = (SKEIN_WALL_PATCH_OUTER - SKEIN_WALL_PATCH_SHRINK * sh) * g->spacing;
     skein_wall_grid_coarse(g, &gc);
     skein_wall_grid_fine(g, f, &gf);
     windowed_sum(&gf, f->qx, f->qy, f->qz, p, c, r1, r2, 1.0, u);
@@ -390,8 +401,8 @@ static void patch_add(const skein_wall_geom *g, const skein_wall_fine *f, const 
 static skein_status near_block(const skein_wall_geom *g, const skein_wall_fine *f,
                                const double *qx, const double *qy, const double *qz, size_t m,
                                const double *bx, const double *by, const double *bz,
-                               double *cx, double *cy, double *cz, double *vx, double *vy,
-                               double *vz)
+                               const double *bd, double *cx, double *cy, double *cz, double *vx,
+                               double *vy, double *vz)
 {
     size_t i;
     skein_status st = block_sum(m, bx, by, bz, g->n, g->x, g->y, g->z, g->nwx, g->nwy, g->nwz,
@@ -399,7 +410,7 @@ static skein_status near_block(const skein_wall_geom *g, const skein_wall_fine *
     for (i = 0; i < m && st == SKEIN_OK; i++) {
         double p[3] = {bx[i], by[i], bz[i]}, c[3] = {cx[i], cy[i], cz[i]};
         double u[3] = {vx[i], vy[i], vz[i]};
-        patch_add(g, f, qx, qy, qz, p, c, u);
+        patch_add(g, f, qx, qy, qz, p, c, bd[i], u);
         vx[i] = u[0];
         vy[i] = u[1];
         vz[i] = u[2];
@@ -439,7 +450,7 @@ static skein_status very_near_one(const skein_wall_geom *g, const skein_wall_fin
             cz[k] = f->qz[j];
         }
     }
-    st = near_block(g, f, qx, qy, qz, 5, px, py, pz, cx, cy, cz, vx, vy, vz);
+    st = near_block(g, f, qx, qy, qz, 5, px, py, pz, dk, cx, cy, cz, vx, vy, vz);
     for (k = 0; k < 5; k++) {
         double l = 1.0;
         for (i = 0; i < 5; i++)
@@ -465,7 +476,7 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
     const double vlim = 2.0 * g->spacing / SKEIN_WALL_UPSAMPLE;
     double bx[2][NEAR_BLOCK], by[2][NEAR_BLOCK], bz[2][NEAR_BLOCK];
     double cx[2][NEAR_BLOCK], cy[2][NEAR_BLOCK], cz[2][NEAR_BLOCK];
-    double vx[NEAR_BLOCK], vy[NEAR_BLOCK], vz[NEAR_BLOCK];
+    double vx[NEAR_BLOCK], vy[NEAR_BLOCK], vz[NEAR_BLOCK], bd[NEAR_BLOCK];
     size_t idx[2][NEAR_BLOCK], i0, i;
     for (i0 = b; i0 < e; i0 += NEAR_BLOCK) {
         size_t m = e - i0 < NEAR_BLOCK ? e - i0 : NEAR_BLOCK, cnt[2] = {0, 0};
@@ -495,6 +506,7 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
             by[fine][slot] = p[1];
             bz[fine][slot] = p[2];
             if (fine) {
+                bd[slot] = d;
                 k = grid_nearest(g->axisymmetric, f->n_rings, f->n_az, f->n, f->ring_x,
                                  f->ring_rho, f->x, f->y, f->z, p);
                 cx[1][slot] = f->qx[k];
@@ -514,8 +526,8 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
                 continue;
             /* nested inside parallel_for: the kernel runs serially on this worker */
             if (s)
-                st = near_block(g, f, c->qx, c->qy, c->qz, cnt[s], bx[s], by[s], bz[s], cx[s],
-                                cy[s], cz[s], vx, vy, vz);
+                st = near_block(g, f, c->qx, c->qy, c->qz, cnt[s], bx[s], by[s], bz[s], bd,
+                                cx[s], cy[s], cz[s], vx, vy, vz);
             else
                 st = block_sum(cnt[s], bx[s], by[s], bz[s], g->n, g->x, g->y, g->z, g->nwx,
                                g->nwy, g->nwz, c->qx, c->qy, c->qz, cx[s], cy[s], cz[s], vx,

@@ -63,27 +63,31 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
                     double yx = gr->x[i], yy = gr->y[i], yz = gr->z[i];
                     double rx = yx - sx, ry = yy - sy, rz = yz - sz;
                     double Rx = yx - bl.mx, Ry = yy - bl.my, Rz = yz - bl.mz;
-                    double q2 = rx * rx + ry * ry + rz * rz, R2 = Rx * Rx + Ry * Ry + Rz * Rz;
+                    double q2 = fma(rz, rz, fma(ry, ry, rx * rx));
+                    double R2 = fma(Rz, Rz, fma(Ry, Ry, Rx * Rx));
                     double Rn = sqrt(R2), rc = q2 * sqrt(q2), Rc = R2 * Rn;
                     /* one division for both kernels: 1/|r|^3 and 1/|R|^3 from 1/(|r|^3 |R|^3) */
                     double inv = 1.0 / (rc * Rc), ri3 = Rc * inv, R3i = rc * inv;
                     double ri = q2 * ri3, R1i = R2 * R3i, R5i = R3i * (Rn * R3i);
-                    double Re = Rx * bl.ex + Ry * bl.ey + Rz * bl.ez, H = bl.h - Re;
+                    double Re = fma(Rz, bl.ez, fma(Ry, bl.ey, Rx * bl.ex)), H = bl.h - Re;
                     /* |y - foot|^2 with foot = x - h e and R = r + 2h e */
-                    double d2 = q2 + h2 * Re - h3, in = d2 < rr, d, t, t4, w;
-                    double G = bl.pgx * Rx + bl.pgy * Ry + bl.pgz * Rz;
-                    double A = H * R3i, B = G * R3i, fr = (bl.pFx * rx + bl.pFy * ry + bl.pFz * rz) * ri3;
-                    double D = (bl.pFx * Rx + bl.pFy * Ry + bl.pFz * Rz + bl.pge) * R3i +
-                               3.0 * G * H * R5i;
+                    double d2 = fma(h2, Re, q2) - h3, in = d2 < rr, d, t, t4, w;
+                    double G = fma(bl.pgz, Rz, fma(bl.pgy, Ry, bl.pgx * Rx));
+                    double A = H * R3i, B = G * R3i;
+                    double fr = fma(bl.pFz, rz, fma(bl.pFy, ry, bl.pFx * rx)) * ri3;
+                    double D = fma(fma(bl.pFz, Rz, fma(bl.pFy, Ry, fma(bl.pFx, Rx, bl.pge))), R3i,
+                                   3.0 * G * H * R5i);
+                    double dr = ri - R1i;
                     d = sqrt(d2 > 0.0 ? d2 : 0.0);
                     t = (d - r1) * ispan;
                     t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
-                    t4 = t * t * t * t;
-                    w = in * (-2.0 * (1.0 - t4 * (35.0 - t * (84.0 - t * (70.0 - 20.0 * t)))));
+                    t4 = (t * t) * (t * t);
+                    /* -2 (1 - the septic smoothstep) */
+                    w = in * fma(t4, fma(-t, fma(-t, fma(-40.0, t, 140.0), 168.0), 70.0), -2.0);
                     /* Stokeslet pF/|r| + r (pF.r)/|r|^3 plus skein_wall_blake_at's image */
-                    ax[j] = w * (bl.pFx * (ri - R1i) + rx * fr + bl.pgx * A + bl.ex * B - Rx * D);
-                    ay[j] = w * (bl.pFy * (ri - R1i) + ry * fr + bl.pgy * A + bl.ey * B - Ry * D);
-                    az[j] = w * (bl.pFz * (ri - R1i) + rz * fr + bl.pgz * A + bl.ez * B - Rz * D);
+                    ax[j] = w * fma(bl.pFx, dr, fma(rx, fr, fma(bl.pgx, A, fma(bl.ex, B, -(Rx * D)))));
+                    ay[j] = w * fma(bl.pFy, dr, fma(ry, fr, fma(bl.pgy, A, fma(bl.ey, B, -(Ry * D)))));
+                    az[j] = w * fma(bl.pFz, dr, fma(rz, fr, fma(bl.pgz, A, fma(bl.ez, B, -(Rz * D)))));
                 }
                 for (j = 0; j < len; j++) {
                     size_t i = i0 + (size_t)j;
