@@ -24,9 +24,21 @@ typedef struct known_ctx {
 
 #define KNOWN_CHUNK 128
 
-/* Rings [b, e) of the grid: every image in index order adds to the nodes of these rings
- * (so each node sums in the same order for any thread count). The nodes of a ring's run are
- * evaluated in chunks by one vectorised loop (Stokeslet + Blake image + window); a node
+/* Images share one window when their feet lie within KNOWN_CLUSTER h of the first one's
+ * (consecutive images, at most KNOWN_CLUSTER_MAX): the nodes of a fiber near the wall have
+ * nearly one foot, so the window (a square root and a polynomial per node and image, a
+ * quarter of the loop) and the patch's runs are made once per cluster. The cluster's window
+ * is centred on the first foot c with both radii grown by delta = max |foot - c|, so every
+ * image's own inner disk (its density peak) stays inside the window's inner part. */
+#ifndef SKEIN_WALL_KNOWN_CLUSTER
+#define SKEIN_WALL_KNOWN_CLUSTER 0.5
+#endif
+#define KNOWN_CLUSTER_MAX 32
+
+/* Rings [b, e) of the grid: every cluster of images in index order adds to the nodes of
+ * these rings (so each node sums in the same order for any thread count). The nodes of a
+ * ring's run are evaluated in chunks: each image of the cluster in index order by one
+ * vectorised loop (Stokeslet + Blake image) into the chunk's sums, then the window; a node
  * outside the window adds an exact zero. */
 static void known_range(void *ctx, size_t b, size_t e, int worker)
 {
@@ -34,22 +46,42 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
     const skein_wall_grid *gr = c->gr;
     int ring[SKEIN_WALL_FINE_MAX_RINGS], m0[SKEIN_WALL_FINE_MAX_RINGS];
     int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k;
-    const double r1 = SKEIN_WALL_KNOWN_INNER * c->g->spacing;
-    const double r2 = SKEIN_WALL_KNOWN_OUTER * c->g->spacing, rr = r2 * r2, ispan = 1.0 / (r2 - r1);
-    const double hmax = SKEIN_WALL_KNOWN_HEIGHT * c->g->spacing;
+    const double sp = c->g->spacing, span = (SKEIN_WALL_KNOWN_OUTER - SKEIN_WALL_KNOWN_INNER) * sp;
+    const double ispan = 1.0 / span, hmax = SKEIN_WALL_KNOWN_HEIGHT * sp;
+    const double dmax = SKEIN_WALL_KNOWN_CLUSTER * sp;
     double ax[KNOWN_CHUNK], ay[KNOWN_CHUNK], az[KNOWN_CHUNK];
-    size_t s;
+    skein_wall_blake bl[KNOWN_CLUSTER_MAX];
+    double src[KNOWN_CLUSTER_MAX][3];
+    size_t s = 0;
     (void)worker;
-    for (s = 0; s < c->ni; s++) {
-        const skein_wall_image *im = &c->img[s];
-        skein_wall_blake bl;
-        double sx = im->x[0], sy = im->x[1], sz = im->x[2], h2, h3;
-        if (im->h >= hmax)
+    while (s < c->ni) {
+        const double *foot;
+        double r1, r2, rr, delta = 0.0;
+        int nc = 0, m;
+        if (c->img[s].h >= hmax) {
+            s++;
             continue;
-        nrun = skein_wall_ball_runs(gr, im->foot, r2, ring, m0, cnt);
-        skein_wall_blake_init(im, c->mu, &bl);
-        h2 = 2.0 * im->h;
-        h3 = 3.0 * im->h * im->h;
+        }
+        foot = c->img[s].foot;
+        for (; s < c->ni && nc < KNOWN_CLUSTER_MAX; s++) {
+            const skein_wall_image *im = &c->img[s];
+            double fx = im->foot[0] - foot[0], fy = im->foot[1] - foot[1];
+            double fz = im->foot[2] - foot[2], fd = sqrt(fx * fx + fy * fy + fz * fz);
+            if (im->h >= hmax)
+                continue;
+            if (fd > dmax)
+                break;
+            delta = fd > delta ? fd : delta;
+            skein_wall_blake_init(im, c->mu, &bl[nc]);
+            src[nc][0] = im->x[0];
+            src[nc][1] = im->x[1];
+            src[nc][2] = im->x[2];
+            nc++;
+        }
+        r1 = SKEIN_WALL_KNOWN_INNER * sp + delta;
+        r2 = r1 + span;
+        rr = r2 * r2;
+        nrun = skein_wall_ball_runs(gr, foot, r2, ring, m0, cnt);
         for (k = 0; k < nrun; k++) {
             int done = 0;
             if ((size_t)ring[k] < b || (size_t)ring[k] >= e)
@@ -57,43 +89,49 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
             while (done < cnt[k]) {
                 size_t i0;
                 int len = skein_wall_run_piece(gr, ring[k], m0[k], cnt[k], done, KNOWN_CHUNK, &i0), j;
+                for (j = 0; j < len; j++)
+                    ax[j] = ay[j] = az[j] = 0.0;
+                for (m = 0; m < nc; m++) {
+                    const skein_wall_blake *B_ = &bl[m];
+                    const double sx = src[m][0], sy = src[m][1], sz = src[m][2];
+#pragma omp simd
+                    for (j = 0; j < len; j++) {
+                        size_t i = i0 + (size_t)j;
+                        double yx = gr->x[i], yy = gr->y[i], yz = gr->z[i];
+                        double rx = yx - sx, ry = yy - sy, rz = yz - sz;
+                        double Rx = yx - B_->mx, Ry = yy - B_->my, Rz = yz - B_->mz;
+                        double q2 = fma(rz, rz, fma(ry, ry, rx * rx));
+                        double R2 = fma(Rz, Rz, fma(Ry, Ry, Rx * Rx));
+                        double Rn = sqrt(R2), rc = q2 * sqrt(q2), Rc = R2 * Rn;
+                        /* one division for both kernels: 1/|r|^3 and 1/|R|^3 from
+                           1/(|r|^3 |R|^3) */
+                        double inv = 1.0 / (rc * Rc), ri3 = Rc * inv, R3i = rc * inv;
+                        double ri = q2 * ri3, R1i = R2 * R3i, R5i = R3i * (Rn * R3i);
+                        double H = B_->h - fma(Rz, B_->ez, fma(Ry, B_->ey, Rx * B_->ex));
+                        double G = fma(B_->pgz, Rz, fma(B_->pgy, Ry, B_->pgx * Rx));
+                        double A = H * R3i, Bq = G * R3i, dr = ri - R1i;
+                        double fr = fma(B_->pFz, rz, fma(B_->pFy, ry, B_->pFx * rx)) * ri3;
+                        double D = fma(fma(B_->pFz, Rz, fma(B_->pFy, Ry, fma(B_->pFx, Rx, B_->pge))),
+                                       R3i, 3.0 * G * H * R5i);
+                        /* Stokeslet pF/|r| + r (pF.r)/|r|^3 plus skein_wall_blake_at's image */
+                        ax[j] += fma(B_->pFx, dr, fma(rx, fr, fma(B_->pgx, A, fma(B_->ex, Bq, -(Rx * D)))));
+                        ay[j] += fma(B_->pFy, dr, fma(ry, fr, fma(B_->pgy, A, fma(B_->ey, Bq, -(Ry * D)))));
+                        az[j] += fma(B_->pFz, dr, fma(rz, fr, fma(B_->pgz, A, fma(B_->ez, Bq, -(Rz * D)))));
+                    }
+                }
 #pragma omp simd
                 for (j = 0; j < len; j++) {
                     size_t i = i0 + (size_t)j;
-                    double yx = gr->x[i], yy = gr->y[i], yz = gr->z[i];
-                    double rx = yx - sx, ry = yy - sy, rz = yz - sz;
-                    double Rx = yx - bl.mx, Ry = yy - bl.my, Rz = yz - bl.mz;
-                    double q2 = fma(rz, rz, fma(ry, ry, rx * rx));
-                    double R2 = fma(Rz, Rz, fma(Ry, Ry, Rx * Rx));
-                    double Rn = sqrt(R2), rc = q2 * sqrt(q2), Rc = R2 * Rn;
-                    /* one division for both kernels: 1/|r|^3 and 1/|R|^3 from 1/(|r|^3 |R|^3) */
-                    double inv = 1.0 / (rc * Rc), ri3 = Rc * inv, R3i = rc * inv;
-                    double ri = q2 * ri3, R1i = R2 * R3i, R5i = R3i * (Rn * R3i);
-                    double Re = fma(Rz, bl.ez, fma(Ry, bl.ey, Rx * bl.ex)), H = bl.h - Re;
-                    /* |y - foot|^2 with foot = x - h e and R = r + 2h e */
-                    double d2 = fma(h2, Re, q2) - h3, in = d2 < rr, d, t, t4, w;
-                    double G = fma(bl.pgz, Rz, fma(bl.pgy, Ry, bl.pgx * Rx));
-                    double A = H * R3i, B = G * R3i;
-                    double fr = fma(bl.pFz, rz, fma(bl.pFy, ry, bl.pFx * rx)) * ri3;
-                    double D = fma(fma(bl.pFz, Rz, fma(bl.pFy, Ry, fma(bl.pFx, Rx, bl.pge))), R3i,
-                                   3.0 * G * H * R5i);
-                    double dr = ri - R1i;
-                    d = sqrt(d2 > 0.0 ? d2 : 0.0);
-                    t = (d - r1) * ispan;
+                    double dx = gr->x[i] - foot[0], dy = gr->y[i] - foot[1], dz = gr->z[i] - foot[2];
+                    double d2 = fma(dz, dz, fma(dy, dy, dx * dx)), in = d2 < rr;
+                    double t = (sqrt(d2) - r1) * ispan, t4, w;
                     t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
                     t4 = (t * t) * (t * t);
                     /* -2 (1 - the septic smoothstep) */
                     w = in * fma(t4, fma(-t, fma(-t, fma(-40.0, t, 140.0), 168.0), 70.0), -2.0);
-                    /* Stokeslet pF/|r| + r (pF.r)/|r|^3 plus skein_wall_blake_at's image */
-                    ax[j] = w * fma(bl.pFx, dr, fma(rx, fr, fma(bl.pgx, A, fma(bl.ex, B, -(Rx * D)))));
-                    ay[j] = w * fma(bl.pFy, dr, fma(ry, fr, fma(bl.pgy, A, fma(bl.ey, B, -(Ry * D)))));
-                    az[j] = w * fma(bl.pFz, dr, fma(rz, fr, fma(bl.pgz, A, fma(bl.ez, B, -(Rz * D)))));
-                }
-                for (j = 0; j < len; j++) {
-                    size_t i = i0 + (size_t)j;
-                    c->vx[i] += ax[j];
-                    c->vy[i] += ay[j];
-                    c->vz[i] += az[j];
+                    c->vx[i] += w * ax[j];
+                    c->vy[i] += w * ay[j];
+                    c->vz[i] += w * az[j];
                 }
                 done += len;
             }
