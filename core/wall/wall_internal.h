@@ -105,6 +105,28 @@ static inline int skein_wall_run_piece(const skein_wall_grid *gr, int ring, int 
     return len > chunk ? chunk : len;
 }
 
+/* A piece [*i0, *i0 + len) padded to a multiple of 8 nodes (one AVX-512 vector) inside the grid's
+ * arrays: *i0 moves back if the padded piece would pass the last node, *lo is where the
+ * piece starts in the padded one; returns the padded length. The caller masks the padding
+ * out by index (its terms are exact zeros), so every vector loop runs whole: the scalar
+ * remainder of each short run (a square root and a division per node) cost as much as the
+ * vector part of a patch. */
+static inline int skein_wall_pad_piece(const skein_wall_grid *gr, int len, size_t *i0, int *lo)
+{
+    const size_t n = (size_t)gr->n_rings * (size_t)gr->n_az;
+    int len8 = (len + 7) / 8 * 8;
+    size_t s0 = *i0;
+    if ((size_t)len8 > n) {
+        *lo = 0;
+        return len;
+    }
+    if (s0 + (size_t)len8 > n)
+        s0 = n - (size_t)len8;
+    *lo = (int)(*i0 - s0);
+    *i0 = s0;
+    return len8;
+}
+
 /* Smooth window: 1 for d <= r1, 0 for d >= r2, C3 between (septic smoothstep). */
 double skein_wall_window(double d, double r1, double r2);
 

@@ -347,11 +347,14 @@ static void windowed_sum(const skein_wall_grid *gr, const double *qx, const doub
         while (done < cnt[k]) {
             size_t i0;
             int len = skein_wall_run_piece(gr, ring[k], m0[k], cnt[k], done, PATCH_CHUNK, &i0), j;
+            int lo, hi, len8 = skein_wall_pad_piece(gr, len, &i0, &lo);
+            hi = lo + len;
 #pragma omp simd
-            for (j = 0; j < len; j++) {
+            for (j = 0; j < len8; j++) {
                 size_t i = i0 + (size_t)j;
                 double rx = px - gr->x[i], ry = py - gr->y[i], rz = pz - gr->z[i];
-                double d2 = fma(rz, rz, fma(ry, ry, rx * rx)), in = d2 < rr && d2 > 0.0;
+                double d2 = fma(rz, rz, fma(ry, ry, rx * rx));
+                double in = j >= lo && j < hi && d2 < rr && d2 > 0.0;
                 double d2s = in ? d2 : 1.0, d = sqrt(d2s), s = (d - r1) * ispan, s4, w, rq, rn, a;
                 s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
                 s4 = (s * s) * (s * s);
@@ -365,9 +368,9 @@ static void windowed_sum(const skein_wall_grid *gr, const double *qx, const doub
                 ay[j] = a * ry;
                 az[j] = a * rz;
             }
-            skein_lanes_add(len, ax, lx);
-            skein_lanes_add(len, ay, ly);
-            skein_lanes_add(len, az, lz);
+            skein_lanes_add(len8, ax, lx);
+            skein_lanes_add(len8, ay, ly);
+            skein_lanes_add(len8, az, lz);
             done += len;
         }
     }

@@ -49,7 +49,7 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
     const double sp = c->g->spacing, span = (SKEIN_WALL_KNOWN_OUTER - SKEIN_WALL_KNOWN_INNER) * sp;
     const double ispan = 1.0 / span, hmax = SKEIN_WALL_KNOWN_HEIGHT * sp;
     const double dmax = SKEIN_WALL_KNOWN_CLUSTER * sp;
-    double ax[KNOWN_CHUNK], ay[KNOWN_CHUNK], az[KNOWN_CHUNK];
+    double ax[KNOWN_CHUNK], ay[KNOWN_CHUNK], az[KNOWN_CHUNK], wn[KNOWN_CHUNK];
     skein_wall_blake bl[KNOWN_CLUSTER_MAX];
     double src[KNOWN_CLUSTER_MAX][3];
     size_t s = 0;
@@ -89,14 +89,16 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
             while (done < cnt[k]) {
                 size_t i0;
                 int len = skein_wall_run_piece(gr, ring[k], m0[k], cnt[k], done, KNOWN_CHUNK, &i0), j;
-                for (j = 0; j < len; j++)
+                size_t p0 = i0;
+                int lo, len8 = skein_wall_pad_piece(gr, len, &p0, &lo);
+                for (j = 0; j < len8; j++)
                     ax[j] = ay[j] = az[j] = 0.0;
                 for (m = 0; m < nc; m++) {
                     const skein_wall_blake *B_ = &bl[m];
                     const double sx = src[m][0], sy = src[m][1], sz = src[m][2];
 #pragma omp simd
-                    for (j = 0; j < len; j++) {
-                        size_t i = i0 + (size_t)j;
+                    for (j = 0; j < len8; j++) {
+                        size_t i = p0 + (size_t)j;
                         double yx = gr->x[i], yy = gr->y[i], yz = gr->z[i];
                         double rx = yx - sx, ry = yy - sy, rz = yz - sz;
                         double Rx = yx - B_->mx, Ry = yy - B_->my, Rz = yz - B_->mz;
@@ -120,18 +122,22 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
                     }
                 }
 #pragma omp simd
-                for (j = 0; j < len; j++) {
-                    size_t i = i0 + (size_t)j;
+                for (j = 0; j < len8; j++) {
+                    size_t i = p0 + (size_t)j;
                     double dx = gr->x[i] - foot[0], dy = gr->y[i] - foot[1], dz = gr->z[i] - foot[2];
                     double d2 = fma(dz, dz, fma(dy, dy, dx * dx)), in = d2 < rr;
-                    double t = (sqrt(d2) - r1) * ispan, t4, w;
+                    double t = (sqrt(d2) - r1) * ispan, t4;
                     t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
                     t4 = (t * t) * (t * t);
                     /* -2 (1 - the septic smoothstep) */
-                    w = in * fma(t4, fma(-t, fma(-t, fma(-40.0, t, 140.0), 168.0), 70.0), -2.0);
-                    c->vx[i] += w * ax[j];
-                    c->vy[i] += w * ay[j];
-                    c->vz[i] += w * az[j];
+                    wn[j] = in * fma(t4, fma(-t, fma(-t, fma(-40.0, t, 140.0), 168.0), 70.0), -2.0);
+                }
+                /* only the piece's own nodes: the padding may belong to another worker's rings */
+                for (j = 0; j < len; j++) {
+                    size_t i = i0 + (size_t)j;
+                    c->vx[i] += wn[lo + j] * ax[lo + j];
+                    c->vy[i] += wn[lo + j] * ay[lo + j];
+                    c->vz[i] += wn[lo + j] * az[lo + j];
                 }
                 done += len;
             }
