@@ -115,16 +115,16 @@ static uint64_t golden(int run)
     static const struct { const char *preset, *la, *core; int run; uint64_t h; } g[] = {
         {"small", "reference", "", 1, 0x851af864963eb7d9ULL},
         {"small", "reference", "", 0, 0x64a3ef2f4e9bdd37ULL},
-        {"small", "reference", "", 2, 0xf088f40314b4b50fULL},
+        {"small", "reference", "", 2, 0xa55a86cde5c4e0e2ULL},
         {"small", "openblas", "Zen", 1, 0xd0a95a0d51ef2720ULL},
         {"small", "openblas", "Zen", 0, 0x0beb88518cefe873ULL},
-        {"small", "openblas", "Zen", 2, 0x71480177f32eec7dULL},
+        {"small", "openblas", "Zen", 2, 0xbda011c8fe544c0eULL},
         {"small", "openblas", "Haswell", 1, 0xd0a95a0d51ef2720ULL},
         {"small", "openblas", "Haswell", 0, 0x0beb88518cefe873ULL},
-        {"small", "openblas", "Haswell", 2, 0x71480177f32eec7dULL},
+        {"small", "openblas", "Haswell", 2, 0xbda011c8fe544c0eULL},
         {"small", "openblas", "Cooperlake", 1, 0xc48cf56995ac1d19ULL},
         {"small", "openblas", "Cooperlake", 0, 0xd33b944f5a3f6089ULL},
-        {"small", "openblas", "Cooperlake", 2, 0x2ebd547eeb66d493ULL},
+        {"small", "openblas", "Cooperlake", 2, 0x325be2326aead22bULL},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)

@@ -24,11 +24,19 @@
 #ifndef SKEIN_WALL_PATCH_OUTER
 #define SKEIN_WALL_PATCH_OUTER (SKEIN_WALL_PATCH_INNER + 3.0)
 #endif
-/* Targets below PATCH_HEIGHT h from the wall get the local fine-grid correction. */
+/* Targets below PATCH_HEIGHT h from the wall get the local fine-grid correction. Measured
+ * lower (issue 13, sixth step; bench_wall_near demo bed vs 6272 nodes, test_wall_near): 3 h
+ * leaves N15 unchanged but N8 (20 targets around the force at the fiber gap) goes 4.5e-4 ->
+ * 8.1e-4; 2 h (the only one that pays on the cost bench, whose nodes are all below 2.9 h)
+ * also N15 6.34e-4 -> 6.74e-4 at 1152 nodes: not taken. */
 #ifndef SKEIN_WALL_PATCH_HEIGHT
 #define SKEIN_WALL_PATCH_HEIGHT ((double)SKEIN_WALL_NEAR_SPACINGS)
 #endif
-
+/* The patch's outer radius shrinks by PATCH_SHRINK h as the target's height goes from
+ * SHRINK_FROM to SHRINK_FROM + 1 h (continuous in the height). Measured (sixth step): 1 h
+ * from 1 h: N15 unchanged at 578 / 1152 / 2450 nodes, N8 4.5e-4 -> 4.6e-4, about 9% of the
+ * patch time, inside the run-to-run noise of the loaded machine: not taken; 1.5 h from
+ * 0.5 h: N15 1.06e-3 at 1152 nodes: no. */
 #ifndef SKEIN_WALL_PATCH_SHRINK
 #define SKEIN_WALL_PATCH_SHRINK 0.0
 #endif
