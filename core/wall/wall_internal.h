@@ -60,6 +60,24 @@
 #define SKEIN_WALL_KNOWN_OUTER (SKEIN_WALL_PATCH_OUTER - 1.0)
 #endif
 
+/* Images share one known-density window when their feet lie within KNOWN_CLUSTER h of the
+ * first one's (consecutive images, at most KNOWN_CLUSTER_MAX, wall_response.c): the nodes of
+ * a fiber near the wall have nearly one foot, so the window (a square root and a polynomial
+ * per node and image, a quarter of the loop) and its runs are made once per cluster. The
+ * cluster's window is centred on the first foot c with both radii grown by the spread
+ * max |foot - c|, so every image's own 1 h disk (its density peak) stays in the flat part.
+ * Measured (issue 13, sixth step): N15 and every test_wall_near number unchanged to the
+ * printed digits, the response 0.135 s -> 0.104 s per GMRES iteration on the cost bench. */
+#ifndef SKEIN_WALL_KNOWN_CLUSTER
+#define SKEIN_WALL_KNOWN_CLUSTER 0.5
+#endif
+#ifndef SKEIN_WALL_KNOWN_CLUSTER_MAX
+#define SKEIN_WALL_KNOWN_CLUSTER_MAX 32 /* the cluster's Blake constants live on the stack */
+#endif
+#if SKEIN_WALL_KNOWN_CLUSTER_MAX < 1 || SKEIN_WALL_KNOWN_CLUSTER_MAX > 256
+#error "skein: SKEIN_WALL_KNOWN_CLUSTER_MAX must be in 1..256"
+#endif
+
 /* Which imaged forces also keep their known flat-wall density (K above): those below
  * KNOWN_HEIGHT h. A higher force's density peak is wider than the wall spacing, so the wall
  * grid's spectral interpolation carries most of it. Measured (bench_wall_near, demo bed at

@@ -24,17 +24,6 @@ typedef struct known_ctx {
 
 #define KNOWN_CHUNK 128
 
-/* Images share one window when their feet lie within KNOWN_CLUSTER h of the first one's
- * (consecutive images, at most KNOWN_CLUSTER_MAX): the nodes of a fiber near the wall have
- * nearly one foot, so the window (a square root and a polynomial per node and image, a
- * quarter of the loop) and the patch's runs are made once per cluster. The cluster's window
- * is centred on the first foot c with both radii grown by delta = max |foot - c|, so every
- * image's own inner disk (its density peak) stays inside the window's inner part. */
-#ifndef SKEIN_WALL_KNOWN_CLUSTER
-#define SKEIN_WALL_KNOWN_CLUSTER 0.5
-#endif
-#define KNOWN_CLUSTER_MAX 32
-
 /* Rings [b, e) of the grid: every cluster of images in index order adds to the nodes of
  * these rings (so each node sums in the same order for any thread count). The nodes of a
  * ring's run are evaluated in chunks: each image of the cluster in index order by one
@@ -50,8 +39,8 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
     const double ispan = 1.0 / span, hmax = SKEIN_WALL_KNOWN_HEIGHT * sp;
     const double dmax = SKEIN_WALL_KNOWN_CLUSTER * sp;
     double ax[KNOWN_CHUNK], ay[KNOWN_CHUNK], az[KNOWN_CHUNK], wn[KNOWN_CHUNK];
-    skein_wall_blake bl[KNOWN_CLUSTER_MAX];
-    double src[KNOWN_CLUSTER_MAX][3];
+    skein_wall_blake bl[SKEIN_WALL_KNOWN_CLUSTER_MAX];
+    double src[SKEIN_WALL_KNOWN_CLUSTER_MAX][3];
     size_t s = 0;
     (void)worker;
     while (s < c->ni) {
@@ -63,7 +52,7 @@ static void known_range(void *ctx, size_t b, size_t e, int worker)
             continue;
         }
         foot = c->img[s].foot;
-        for (; s < c->ni && nc < KNOWN_CLUSTER_MAX; s++) {
+        for (; s < c->ni && nc < SKEIN_WALL_KNOWN_CLUSTER_MAX; s++) {
             const skein_wall_image *im = &c->img[s];
             double fx = im->foot[0] - foot[0], fy = im->foot[1] - foot[1];
             double fz = im->foot[2] - foot[2], fd = sqrt(fx * fx + fy * fy + fz * fz);
