@@ -24,6 +24,26 @@
 #ifndef SKEIN_WALL_PATCH_OUTER
 #define SKEIN_WALL_PATCH_OUTER (SKEIN_WALL_PATCH_INNER + 3.0)
 #endif
+/* Targets below PATCH_HEIGHT h from the wall get the local fine-grid correction. Measured
+ * lower (issue 13, sixth step; bench_wall_near demo bed vs 6272 nodes, test_wall_near): 3 h
+ * leaves N15 unchanged but N8 (20 targets around the force at the fiber gap) goes 4.5e-4 ->
+ * 8.1e-4; 2 h (the only one that pays on the cost bench, whose nodes are all below 2.9 h)
+ * also N15 6.34e-4 -> 6.74e-4 at 1152 nodes: not taken. */
+#ifndef SKEIN_WALL_PATCH_HEIGHT
+#define SKEIN_WALL_PATCH_HEIGHT ((double)SKEIN_WALL_NEAR_SPACINGS)
+#endif
+/* The patch's outer radius shrinks by PATCH_SHRINK h as the target's height goes from
+ * SHRINK_FROM to SHRINK_FROM + 1 h (continuous in the height). Measured (sixth step): 1 h
+ * from 1 h: N15 unchanged at 578 / 1152 / 2450 nodes, N8 4.5e-4 -> 4.6e-4, about 9% of the
+ * patch time, inside the run-to-run noise of the loaded machine: not taken; 1.5 h from
+ * 0.5 h: N15 1.06e-3 at 1152 nodes: no. */
+#ifndef SKEIN_WALL_PATCH_SHRINK
+#define SKEIN_WALL_PATCH_SHRINK 0.0
+#endif
+#ifndef SKEIN_WALL_SHRINK_FROM
+#define SKEIN_WALL_SHRINK_FROM 1.0
+#endif
+
 /* Window of the known flat-wall density around a foot point: 1 within 1 h (the peak of a
  * force at height d < h sits there), falling to 0 at PATCH_OUTER - 1 (6) h so that the windowed
  * remainder is smooth on the wall grid. Measured on the demo bed at 1152 nodes (bench_wall_near,
@@ -38,6 +58,24 @@
 #endif
 #ifndef SKEIN_WALL_KNOWN_OUTER
 #define SKEIN_WALL_KNOWN_OUTER (SKEIN_WALL_PATCH_OUTER - 1.0)
+#endif
+
+/* Images share one known-density window when their feet lie within KNOWN_CLUSTER h of the
+ * first one's (consecutive images, at most KNOWN_CLUSTER_MAX, wall_response.c): the nodes of
+ * a fiber near the wall have nearly one foot, so the window (a square root and a polynomial
+ * per node and image, a quarter of the loop) and its runs are made once per cluster. The
+ * cluster's window is centred on the first foot c with both radii grown by the spread
+ * max |foot - c|, so every image's own 1 h disk (its density peak) stays in the flat part.
+ * Measured (issue 13, sixth step): N15 and every test_wall_near number unchanged to the
+ * printed digits, the response 0.135 s -> 0.104 s per GMRES iteration on the cost bench. */
+#ifndef SKEIN_WALL_KNOWN_CLUSTER
+#define SKEIN_WALL_KNOWN_CLUSTER 0.5
+#endif
+#ifndef SKEIN_WALL_KNOWN_CLUSTER_MAX
+#define SKEIN_WALL_KNOWN_CLUSTER_MAX 32 /* the cluster's Blake constants live on the stack */
+#endif
+#if SKEIN_WALL_KNOWN_CLUSTER_MAX < 1 || SKEIN_WALL_KNOWN_CLUSTER_MAX > 256
+#error "skein: SKEIN_WALL_KNOWN_CLUSTER_MAX must be in 1..256"
 #endif
 
 /* Which imaged forces also keep their known flat-wall density (K above): those below
@@ -139,6 +177,28 @@ static inline int skein_wall_run_piece(const skein_wall_grid *gr, int ring, int 
     return len > chunk ? chunk : len;
 }
 
+/* A piece [*i0, *i0 + len) padded to a multiple of 8 nodes (one AVX-512 vector) inside the grid's
+ * arrays: *i0 moves back if the padded piece would pass the last node, *lo is where the
+ * piece starts in the padded one; returns the padded length. The caller masks the padding
+ * out by index (its terms are exact zeros), so every vector loop runs whole: the scalar
+ * remainder of each short run (a square root and a division per node) cost as much as the
+ * vector part of a patch. */
+static inline int skein_wall_pad_piece(const skein_wall_grid *gr, int len, size_t *i0, int *lo)
+{
+    const size_t n = (size_t)gr->n_rings * (size_t)gr->n_az;
+    int len8 = (len + 7) / 8 * 8;
+    size_t s0 = *i0;
+    if ((size_t)len8 > n) {
+        *lo = 0;
+        return len;
+    }
+    if (s0 + (size_t)len8 > n)
+        s0 = n - (size_t)len8;
+    *lo = (int)(*i0 - s0);
+    *i0 = s0;
+    return len8;
+}
+
 /* Smooth window: 1 for d <= r1, 0 for d >= r2, C3 between (septic smoothstep). */
 double skein_wall_window(double d, double r1, double r2);
 
@@ -161,28 +221,26 @@ void skein_wall_blakes_add(const skein_wall_blake *bl, size_t ni, size_t m, cons
                            double *az);
 
 /* The Blake image field of b at (tx, ty, tz), written to u (not added); inlined into the
- * callers' simd loops. */
+ * callers' simd loops. With R = t - m, H = h - R.e and G = pg.R, the expansion of
+ * skein_wall_blake_init's formula collects to
+ *   u = -pF / |R| + (pg H + e G) / |R|^3 - R [(pF.R + pge) / |R|^3 + 3 G H / |R|^5]. */
 static inline void skein_wall_blake_at(const skein_wall_blake *b, double tx, double ty,
                                        double tz, double *ux, double *uy, double *uz)
 {
     double Rx = tx - b->mx, Ry = ty - b->my, Rz = tz - b->mz;
     /* one division and one square root per target (1/R = R^2 R3i, 1/R^2 = R R3i): the loop
-       is bound by them */
-    double R2 = Rx * Rx + Ry * Ry + Rz * Rz, Rn = sqrt(R2);
+       is bound by them; the dot products and sums in fused form (fma is exact, so the bits
+       are the same on every build) */
+    double R2 = fma(Rz, Rz, fma(Ry, Ry, Rx * Rx)), Rn = sqrt(R2);
     double R3i = 1.0 / (R2 * Rn), R1i = R2 * R3i, R5i = R3i * (Rn * R3i);
-    double R3 = Rx * b->ex + Ry * b->ey + Rz * b->ez;
-    double fR = b->Fx * Rx + b->Fy * Ry + b->Fz * Rz, gR = b->gx * Rx + b->gy * Ry + b->gz * Rz;
-    double sx = b->Fx * R1i + Rx * fR * R3i, sy = b->Fy * R1i + Ry * fR * R3i;
-    double sz = b->Fz * R1i + Rz * fR * R3i;
-    double px = b->h * (b->gx * R3i - 3.0 * Rx * gR * R5i);
-    double py = b->h * (b->gy * R3i - 3.0 * Ry * gR * R5i);
-    double pz = b->h * (b->gz * R3i - 3.0 * Rz * gR * R5i);
-    double qx = -b->ex * gR * R3i + (b->gx * R3 + Rx * b->ge) * R3i - 3.0 * Rx * R3 * gR * R5i;
-    double qy = -b->ey * gR * R3i + (b->gy * R3 + Ry * b->ge) * R3i - 3.0 * Ry * R3 * gR * R5i;
-    double qz = -b->ez * gR * R3i + (b->gz * R3 + Rz * b->ge) * R3i - 3.0 * Rz * R3 * gR * R5i;
-    *ux = b->pre * (-sx + b->h2 * (px - qx));
-    *uy = b->pre * (-sy + b->h2 * (py - qy));
-    *uz = b->pre * (-sz + b->h2 * (pz - qz));
+    double H = b->h - fma(Rz, b->ez, fma(Ry, b->ey, Rx * b->ex));
+    double G = fma(b->pgz, Rz, fma(b->pgy, Ry, b->pgx * Rx));
+    double A = H * R3i, B = G * R3i;
+    double D = fma(fma(b->pFz, Rz, fma(b->pFy, Ry, fma(b->pFx, Rx, b->pge))), R3i,
+                   3.0 * G * H * R5i);
+    *ux = fma(b->pgx, A, fma(b->ex, B, -fma(Rx, D, b->pFx * R1i)));
+    *uy = fma(b->pgy, A, fma(b->ey, B, -fma(Ry, D, b->pFy * R1i)));
+    *uz = fma(b->pgz, A, fma(b->ez, B, -fma(Rz, D, b->pFz * R1i)));
 }
 
 #endif
