@@ -339,7 +339,7 @@ skein_status skein_wall_image_make(const skein_wall_geom *g, const double x[3],
  * interpolates the fine density. A foot whose sub-patch would reach a pole of the grid
  * parameters keeps the rule of skein_wall_velocity_near. Cost: ~ the fine-grid rule's for a
  * target below two fine spacings (one corrected sum instead of five when it is deeper than
- * two sub spacings), plus one sub-patch (~500 nodes) per target 2..3 fine spacings deep.
+ * two sub spacings), plus one sub-patch (~500 nodes) per target 2..2.5 fine spacings deep.
  * SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE as skein_wall_velocity_near. */
 skein_status skein_wall_velocity_near_images(const skein_wall_geom *g,
                                              const skein_wall_fine *f, size_t ni,
