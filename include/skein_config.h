@@ -271,6 +271,15 @@
 #define SKEIN_MAX_THREADS 64
 #endif
 
+/* Stack of each worker thread the posix port starts (bytes). The core's deepest frame is the
+ * near-wall evaluation of a very-near target (a ~70 KB sub-patch on the stack, ~100 KB with its
+ * callers; core/wall/wall_near.c): 1 MiB leaves room, and does not rely on the C library's
+ * default (8 MiB with glibc, 128 KiB with musl). A port that runs the core on the caller's
+ * thread (null port) needs the same ~100 KB there. Range >= 65536. */
+#ifndef SKEIN_PORT_STACK_BYTES
+#define SKEIN_PORT_STACK_BYTES (1024L * 1024L)
+#endif
+
 /* Maximum MPI ranks of the MPI port (its exchange tables, 8 bytes per rank, are static).
  * Range 1..65536. Default 1024. Results never depend on the rank count actually used. */
 #ifndef SKEIN_MAX_RANKS
@@ -405,6 +414,9 @@
 #endif
 #if SKEIN_MAX_THREADS < 1 || SKEIN_MAX_THREADS > 1024
 #error "skein: SKEIN_MAX_THREADS must be in 1..1024"
+#endif
+#if SKEIN_PORT_STACK_BYTES < 65536L
+#error "skein: SKEIN_PORT_STACK_BYTES must be at least 65536"
 #endif
 #if SKEIN_MAX_RANKS < 1 || SKEIN_MAX_RANKS > 65536
 #error "skein: SKEIN_MAX_RANKS must be in 1..65536"

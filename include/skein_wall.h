@@ -285,7 +285,7 @@ skein_status skein_wall_fine_density(const skein_wall_geom *g, skein_wall_fine *
  * density skein_wall_fine_density must have set from the same q (a caller may then add a
  * known part of the density at the fine nodes, f->qx.., having removed it at the wall nodes
  * before the interpolation: q = interp(q - k) + k keeps a sharply peaked known k exact).
- * Targets closer than three fine spacings h / SKEIN_WALL_UPSAMPLE are summed on a local
+ * Targets closer than SKEIN_WALL_SUB_BLEND (2.5) fine spacings h / SKEIN_WALL_UPSAMPLE are summed on a local
  * sub-patch around their foot (skein_wall_velocity_near_images below, here with no images).
  * Where a sub-patch does not fit (a foot near a pole of the grid parameters), targets closer
  * than two fine spacings are interpolated along the
@@ -332,14 +332,17 @@ skein_status skein_wall_image_make(const skein_wall_geom *g, const double x[3],
  * SKEIN_WALL_SUB_BLEND (2.5) fine spacings get a sub-patch around their foot, SKEIN_WALL_SUB_REFINE
  * (2) x finer than the fine grid over ~1.5 h, whose density is the fine density without the
  * known flat-wall density of the images lower than h / 2 whose foot is within ~1 h (6 x 6 Lagrange
- * interpolation) plus that known density exactly (core/wall/wall_internal.h, SKEIN_WALL_SUB_*):
- * the near-wall sums then hold to 2 sub spacings, and only targets closer than that are
- * interpolated along the normal (through the interior limit at the foot and corrected sums at
- * 2..5 sub spacings). With ni = 0 (a smooth density, skein_wall_velocity_near) the sub-patch
- * interpolates the fine density. A foot whose sub-patch would reach a pole of the grid
- * parameters keeps the rule of skein_wall_velocity_near. Cost: ~ the fine-grid rule's for a
+ * interpolation) plus that known density exactly, each image's in its own window (the fine
+ * density's clustered windows differ from these only where they are smooth, beyond 1 h of a
+ * foot; core/wall/wall_internal.h, SKEIN_WALL_SUB_*): the near-wall sums then hold to 2 sub
+ * spacings, and only targets closer than that are interpolated along the normal (through the
+ * interior limit at the foot and corrected sums at 2..5 sub spacings). With ni = 0 (a smooth
+ * density, skein_wall_velocity_near) the sub-patch interpolates the fine density. A foot whose
+ * sub-patch would reach a pole of the grid parameters or exceed SKEIN_WALL_SUB_MAX_HALF nodes a
+ * side, or with more than SKEIN_WALL_SUB_MAX_IMAGES such images, keeps the fine-grid rule of
+ * skein_wall_velocity_near. Cost: ~ the fine-grid rule's for a
  * target below two fine spacings (one corrected sum instead of five when it is deeper than
- * two sub spacings), plus one sub-patch (~500 nodes) per target 2..2.5 fine spacings deep.
+ * two sub spacings), plus one sub-patch (~500 nodes) per target closer than 2.5 fine spacings.
  * SKEIN_ERR_ARG for NULL or mu <= 0; SKEIN_ERR_STATE as skein_wall_velocity_near. */
 skein_status skein_wall_velocity_near_images(const skein_wall_geom *g,
                                              const skein_wall_fine *f, size_t ni,

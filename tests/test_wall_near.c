@@ -247,10 +247,17 @@ static void foot_near_the_centre(void **state)
             SKEIN_ASSERT_OK(skein_wall_geom_ellipsoid(&geom, a, 1.3 * b, b, 16, 32));
         for (k = 0; k < 6; k++) {
             double p[3] = {xs[k], 0.0, 0.0}, q[3] = {xs[k], 0.0, 1e-9}, foot[3], nrm[3], d;
-            double fq[3], nq[3], dq, dscan = HUGE_VAL, on = 0.0, cr[3];
+            double r[3] = {xs[k], 1e-70, 1e-70}, fq[3], nq[3], dq, fr[3], nr[3], dr;
+            double dscan = HUGE_VAL, on = 0.0, onr = 0.0, cr[3];
             int i;
             SKEIN_ASSERT_OK(skein_wall_foot(&geom, p, foot, nrm, &d));
             SKEIN_ASSERT_OK(skein_wall_foot(&geom, q, fq, nq, &dq));
+            /* a root of F next to the pole at s = 0 (a point 1e-70 off the axis) */
+            SKEIN_ASSERT_OK(skein_wall_foot(&geom, r, fr, nr, &dr));
+            for (i = 0; i < 3; i++)
+                onr += fr[i] * fr[i] / (geom.axes[i] * geom.axes[i]);
+            assert_true(fabs(onr - 1.0) < 1e-12);
+            assert_true(fabs(dr - d) < 1e-7 * b);
             for (i = 0; i < 3; i++) {
                 assert_true(isfinite(foot[i]) && isfinite(nrm[i]));
                 on += foot[i] * foot[i] / (geom.axes[i] * geom.axes[i]);

@@ -45,8 +45,26 @@ static void foot_ellipsoid(const double ax[3], const double p[3], double y[3], d
             first = first && ax[i] != amin;
         }
     } else {
-        double lo = 0.0, hi = amin * amin, s = hi;
-        for (it = 0; it < FOOT_ITER; it++) {
+        /* bracket: with P = sum over the smallest axes of p_i^2 and S = sum over the others of
+         * p_j^2 / a_j^2, F >= S + P m / s^2 - 1 and F <= g + P m / s^2, so the root lies in
+         * [sqrt(P m / (1 - S)), sqrt(P m / -g)] (the upper end when g < 0): a bounded ratio,
+         * which geometric halving closes in a few steps even when P is tiny (a point 1e-70 off
+         * the axis: plain halving from m would not reach such a root in FOOT_ITER steps) */
+        double lo = 0.0, hi = amin * amin, s, P = 0.0, S = 0.0;
+        for (i = 0; i < 3; i++) {
+            if (ax[i] == amin)
+                P += p[i] * p[i];
+            else
+                S += p[i] * p[i] / (ax[i] * ax[i]);
+        }
+        if (S < 1.0 && P > 0.0)
+            lo = fmin(sqrt(P * amin * amin / (1.0 - S)), hi);
+        if (g < 0.0 && P > 0.0)
+            hi = fmin(sqrt(P * amin * amin / -g), hi);
+        s = hi;
+        /* lo >= hi: the bracket has closed on the root (to rounding), e.g. on the axis of a
+         * spheroid near its centre */
+        for (it = 0; it < FOOT_ITER && lo < hi; it++) {
             double F = -1.0, dF = 0.0, step;
             for (i = 0; i < 3; i++) {
                 double d = (ax[i] * ax[i] - amin * amin) + s, v = p[i] * ax[i] / d;
@@ -59,7 +77,7 @@ static void foot_ellipsoid(const double ax[3], const double p[3], double y[3], d
                 hi = s;
             step = dF < 0.0 ? s - F / dF : 0.5 * (lo + hi);
             if (!(step > lo && step < hi))
-                step = 0.5 * (lo + hi);
+                step = lo > 0.0 && hi > 4.0 * lo ? sqrt(lo * hi) : 0.5 * (lo + hi);
             if (fabs(step - s) <= 1e-15 * s || hi - lo <= 1e-15 * hi)
                 break;
             s = step;

@@ -496,8 +496,11 @@ static void sub_node(const skein_wall_geom *g, const sub_ring *r, double cp, dou
     }
 }
 
-/* K_loc at y: the known flat-wall density of the sub-patch's images, the same function
- * skein_wall_fine_response adds at the fine nodes (wall_response.c, known_range). */
+/* K_loc at y: the known flat-wall density of the sub-patch's images, each in its own foot
+ * window. skein_wall_fine_response (wall_response.c, known_range) windows a cluster of images
+ * about its first foot with radii grown by the cluster's spread, so q_fine - K_loc keeps
+ * (w_cluster - w_own) k: zero within SKEIN_WALL_KNOWN_INNER h of each foot, where the peak is,
+ * and smooth beyond it, so the Lagrange interpolation still sees a smooth function. */
 static void sub_known(const sub_patch *sp, double hw, const double y[3], double k[3])
 {
     const double r1 = SKEIN_WALL_KNOWN_INNER * hw, r2 = SKEIN_WALL_KNOWN_OUTER * hw;
@@ -573,7 +576,7 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
     if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION)
         for (k = 1; k < g->n_profile; k++)
             sp->orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
-    if (!(t > f->ring_t[1] && t < f->ring_t[f->n_rings - 2]) || f->n_rings < 2 * SUB_NP)
+    if (f->n_rings < 2 * SUB_NP || !(t > f->ring_t[1] && t < f->ring_t[f->n_rings - 2]))
         return 0;
     j = 0;
     while (j + 1 < f->n_rings && f->ring_t[j + 1] <= t)
@@ -634,18 +637,21 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
     /* the imaged forces near the foot whose known density the fine grid carries */
     sp->pre = 1.0 / (8.0 * SK_PI * mu);
     sp->nimg = 0;
-    for (s = 0; s < ni && sp->nimg < SKEIN_WALL_SUB_MAX_IMAGES; s++) {
+    for (s = 0; s < ni; s++) {
         const skein_wall_image *im = &img[s];
         double dx = im->foot[0] - foot[0], dy = im->foot[1] - foot[1], dz = im->foot[2] - foot[2];
         if (im->h >= hmax || dx * dx + dy * dy + dz * dz >= rimg * rimg)
             continue;
+        /* more peaks than fit would be interpolated across: keep the fine-grid rule instead */
+        if (sp->nimg == SKEIN_WALL_SUB_MAX_IMAGES)
+            return 0;
         sp->im[sp->nimg] = im;
         skein_wall_blake_init(im, mu, &sp->bl[sp->nimg]);
         sp->nimg++;
     }
     /* Q = q_fine - K_loc on the block; K_loc only where a stencil of a sub node inside the
        ball reaches (within SUB_NP / 2 local fine steps of it; Q elsewhere is never used) */
-    rblk = r2 + 5.0 * hf / SKEIN_WALL_SUB_REFINE + (SUB_NP / 2 + 0.5) * SKEIN_WALL_SUB_REFINE * fmax(mt * sp->dt, mp * sp->dp);
+    rblk = r2 + SKEIN_WALL_SUB_BLEND * hf + (SUB_NP / 2 + 0.5) * SKEIN_WALL_SUB_REFINE * fmax(mt * sp->dt, mp * sp->dp);
     for (i = 0; i < sp->fnr; i++)
         for (c = 0; c < sp->fnc; c++) {
             int m = ((mlo + c) % f->n_az + f->n_az) % f->n_az;

@@ -5,6 +5,7 @@
 #ifndef _POSIX_C_SOURCE
 #define _POSIX_C_SOURCE 200809L
 #endif
+#include <limits.h>
 #include <pthread.h>
 #include <time.h>
 #include <unistd.h>
@@ -165,7 +166,18 @@ skein_status skein_port_set_threads(int n)
     pool.generation = 0;
     pthread_mutex_unlock(&pool.mu);
     for (i = 1; i < n; i++) {
-        if (pthread_create(&pool.tid[i], 0, worker_main, (void *)(size_t)i) != 0) {
+        pthread_attr_t attr;
+        size_t stack = SKEIN_PORT_STACK_BYTES;
+        int bad;
+        if (stack < (size_t)PTHREAD_STACK_MIN)
+            stack = (size_t)PTHREAD_STACK_MIN;
+        bad = pthread_attr_init(&attr) != 0;
+        if (!bad) {
+            bad = pthread_attr_setstacksize(&attr, stack) != 0 ||
+                  pthread_create(&pool.tid[i], &attr, worker_main, (void *)(size_t)i) != 0;
+            pthread_attr_destroy(&attr);
+        }
+        if (bad) {
             pthread_mutex_lock(&pool.mu);
             pool.nthreads = i;   /* so shutdown joins the ones that started */
             pthread_mutex_unlock(&pool.mu);
