@@ -26,7 +26,7 @@ static const char run_usage[] =
     "  -t THREADS overrides [run] threads (0 = all cores); results do not depend on it.\n"
     "  --profile writes DIR/profile.csv (region,calls,seconds,share,cycles,work,work_unit:\n"
     "  exclusive wall time of the Stokeslet sums, stresslet, wall solve, block build + LU,\n"
-    "  GMRES, I/O and the rest) and prints it as a table at the end.\n"
+    "  GMRES, the step's own fiber work, I/O and the rest) and prints it as a table at the end.\n"
     "  Exit: 0 done, 1 numerical or I/O failure, 2 bad input, 128+signal when interrupted.\n";
 
 static const char sample_usage[] =

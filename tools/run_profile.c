@@ -39,6 +39,7 @@ static const struct { const char *region, *label, *unit; } known[] = {
     {"block_build_lu", "block build + LU", "flops"},
     {"block_solve", "block solves", ""},
     {"gmres", "GMRES (Krylov, apply, precond)", ""},
+    {"step_other", "step: fiber forces, updates, time control", ""},
     {"io", "I/O (frames, series, checkpoints)", ""},
     {"mpi_gather", "MPI exchange (Allgatherv)", "bytes"},
     {0, 0, 0}

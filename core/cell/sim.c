@@ -1001,7 +1001,21 @@ static void restart_at_switch(skein_sim *s)
     s->set.dt = fmax(s->set.stepper.dt_min, CTRL_SHRINK * s->set.dt);
 }
 
+static skein_status step_body(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber);
+
+/* The step's own work (fiber forces and updates, predictor, time and length control, the
+ * block apply outside GMRES) is a profile region of its own: exclusive of the kernels and
+ * solves nested in it, so a profile shows what the step costs beyond them. */
 skein_status skein_sim_step(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber)
+{
+    skein_status st;
+    skein_port_trace("step_other", 1);
+    st = step_body(s, w, t_stop, bad_fiber);
+    skein_port_trace("step_other", 0);
+    return st;
+}
+
+static skein_status step_body(skein_sim *s, skein_sim_work *w, double t_stop, int *bad_fiber)
 {
     skein_fiber_stepper *c;
     int time_rejects;
