@@ -89,6 +89,9 @@ typedef struct skein_wall_geom {
        closed periodic cubic spline through it (chord parameter u, second derivatives) */
     size_t n_profile;
     double prof_x[SKEIN_WALL_MAX_PROFILE], prof_r[SKEIN_WALL_MAX_PROFILE];
+    /* sum over the polygon's edges of dx (r_k + r_k-1): its sign says which side of the
+       meridian is outside (the normals' orientation); set once, 0 for the other shapes */
+    double prof_orient;
     double spl_u[2 * SKEIN_WALL_MAX_PROFILE], spl_x[2 * SKEIN_WALL_MAX_PROFILE];
     double spl_r[2 * SKEIN_WALL_MAX_PROFILE], spl_x2[2 * SKEIN_WALL_MAX_PROFILE];
     double spl_r2[2 * SKEIN_WALL_MAX_PROFILE];

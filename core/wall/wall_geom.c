@@ -4,6 +4,7 @@
 #include <string.h>
 #include "skein_wall.h"
 #include "skein_quad.h"
+#include "wall_internal.h"
 #include "../base/elem.h"
 
 #define SK_PI 3.14159265358979323846
@@ -112,6 +113,7 @@ static void expand_rings(skein_wall_geom *g)
 static void clear_geom(skein_wall_geom *g)
 {
     g->n_profile = 0;
+    g->prof_orient = 0.0;
     g->axes[0] = g->axes[1] = g->axes[2] = 0.0;
 }
 
@@ -332,6 +334,7 @@ skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const dou
         if (k > 0)
             orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
     }
+    g->prof_orient = orient;
     g->axes[0] = 0.5 * (xmax - xmin);
     g->axes[1] = g->axes[2] = rmax;
     /* closed curve: the samples, then their mirror (r -> -r) back to the first pole */
@@ -368,10 +371,7 @@ skein_status skein_wall_geom_revolution(skein_wall_geom *g, size_t np, const dou
         g->ring_x[i] = x;
         g->ring_t[i] = t[i];
         g->ring_rho[i] = r;
-        /* outward normal: rotate the tangent by -90 degrees when the upper half runs
-           towards +x, by +90 degrees otherwise */
-        g->ring_nx[i] = (orient > 0 ? -dr : dr) / tn;
-        g->ring_nrho[i] = (orient > 0 ? dx : -dx) / tn;
+        skein_wall_meridian_normal(g, dx, dr, &g->ring_nx[i], &g->ring_nrho[i]);
         g->ring_w[i] = wt[i] * 0.5 * half * r * tn * 2.0 * SK_PI / n_az;
     }
     expand_rings(g);
@@ -413,4 +413,12 @@ int skein_wall_contains(const skein_wall_geom *g, double x, double y, double z)
         double a = g->axes[0], b = g->axes[1], c = g->axes[2];
         return x * x / (a * a) + y * y / (b * b) + z * z / (c * c) < 1.0;
     }
+}
+
+void skein_wall_meridian_normal(const skein_wall_geom *g, double dx, double dr, double *nx,
+                                double *nrho)
+{
+    double tn = skein_hypot(dx, dr);
+    *nx = (g->prof_orient > 0 ? -dr : dr) / tn;
+    *nrho = (g->prof_orient > 0 ? dx : -dx) / tn;
 }

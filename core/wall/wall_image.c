@@ -99,9 +99,8 @@ static double foot_revolution(const skein_wall_geom *g, const double p[3], doubl
 {
     double t[SKEIN_WALL_MAX_RINGS], wt[SKEIN_WALL_MAX_RINGS];
     double rho = sqrt(p[1] * p[1] + p[2] * p[2]), ph = skein_atan2(p[2], p[1]);
-    double bd = HUGE_VAL, f, x = 0.0, r = 0.0, dx = 1.0, dr = 0.0, orient = 0.0, tn, mx, mr;
+    double bd = HUGE_VAL, f, x = 0.0, r = 0.0, dx = 1.0, dr = 0.0, mx, mr;
     int i, it;
-    size_t k;
     skein_quad_gauss_legendre(g->n_rings, t, wt);
     f = 0.5;
     for (i = 0; i < g->n_rings; i++) {
@@ -124,12 +123,7 @@ static double foot_revolution(const skein_wall_geom *g, const double p[3], doubl
             break;
     }
     skein_wall_meridian(g, f, &x, &r, &dx, &dr);
-    for (k = 1; k < g->n_profile; k++)
-        orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
-    tn = skein_hypot(dx, dr);
-    /* outward normal in the meridian plane, as skein_wall_geom_revolution orients it */
-    mx = (orient > 0 ? -dr : dr) / tn;
-    mr = (orient > 0 ? dx : -dx) / tn;
+    skein_wall_meridian_normal(g, dx, dr, &mx, &mr);
     y[0] = x;
     y[1] = r * skein_cos(ph);
     y[2] = r * skein_sin(ph);

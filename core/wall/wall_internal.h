@@ -202,6 +202,12 @@ static inline int skein_wall_pad_piece(const skein_wall_grid *gr, int len, size_
 /* Smooth window: 1 for d <= r1, 0 for d >= r2, C3 between (septic smoothstep). */
 double skein_wall_window(double d, double r1, double r2);
 
+/* Outward unit normal (nx, nrho) in the meridian plane of a surface of revolution from the
+ * meridian tangent (dx, dr): the tangent turned by -90 degrees when the profile's upper half
+ * runs towards +x (g->prof_orient > 0), by +90 degrees otherwise (wall_geom.c). */
+void skein_wall_meridian_normal(const skein_wall_geom *g, double dx, double dr, double *nx,
+                                double *nrho);
+
 /* u += the Blake image of one imaged point force at target t (wall_image.c). */
 void skein_wall_blake_add(const skein_wall_image *im, double mu, const double t[3],
                           double u[3]);

@@ -15,8 +15,7 @@
 #define NEAR_BLOCK 64
 
 /* Fine nodes of ring j (meridian parameter t, GL weight wt) of the grid of g. */
-static void fine_ring(const skein_wall_geom *g, skein_wall_fine *f, int j, double t, double wt,
-                      double orient)
+static void fine_ring(const skein_wall_geom *g, skein_wall_fine *f, int j, double t, double wt)
 {
     const double a = g->axes[0], b = g->axes[1], c = g->axes[2];
     const double s = sqrt((1.0 - t) * (1.0 + t)), dph = 2.0 * SK_PI / f->n_az;
@@ -26,8 +25,7 @@ static void fine_ring(const skein_wall_geom *g, skein_wall_fine *f, int j, doubl
         double dx, dr, tn, half = 1.0;
         skein_wall_meridian(g, 0.5 * (1.0 + t), &x, &rho, &dx, &dr);
         tn = skein_hypot(dx, dr);
-        nx = (orient > 0 ? -dr : dr) / tn;
-        nr = (orient > 0 ? dx : -dx) / tn;
+        skein_wall_meridian_normal(g, dx, dr, &nx, &nr);
         /* df = dt / 2 */
         w = wt * 0.5 * half * rho * tn * dph;
     } else if (g->axisymmetric) {
@@ -66,7 +64,7 @@ static void fine_ring(const skein_wall_geom *g, skein_wall_fine *f, int j, doubl
 skein_status skein_wall_fine_setup(const skein_wall_geom *g, skein_wall_fine *f)
 {
     double t[SKEIN_WALL_MAX_RINGS], wt[SKEIN_WALL_MAX_RINGS], lam[SKEIN_WALL_MAX_RINGS];
-    double T[SKEIN_WALL_FINE_MAX_RINGS], W[SKEIN_WALL_FINE_MAX_RINGS], orient = 0.0;
+    double T[SKEIN_WALL_FINE_MAX_RINGS], W[SKEIN_WALL_FINE_MAX_RINGS];
     int nr, i, j, l;
     size_t k;
     if (!g || !f || g->n == 0 || g->n_rings < 2)
@@ -77,8 +75,6 @@ skein_status skein_wall_fine_setup(const skein_wall_geom *g, skein_wall_fine *f)
     f->n = (size_t)f->n_rings * f->n_az;
     f->spacing = g->spacing;
     f->parity = g->shape != SKEIN_WALL_SHAPE_REVOLUTION;
-    for (k = 1; k < g->n_profile; k++)
-        orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
     for (k = 0; k < (size_t)f->n_az; k++) {
         double ph = 2.0 * SK_PI * (double)k / f->n_az;
         f->fcos[k] = skein_cos(ph);
@@ -92,7 +88,7 @@ skein_status skein_wall_fine_setup(const skein_wall_geom *g, skein_wall_fine *f)
     skein_quad_gauss_legendre(nr, t, wt);
     skein_quad_gauss_legendre(f->n_rings, T, W);
     for (j = 0; j < f->n_rings; j++)
-        fine_ring(g, f, j, T[j], W[j], orient);
+        fine_ring(g, f, j, T[j], W[j]);
     /* barycentric weights of the coarse nodes, scaled by 2 per factor against overflow */
     for (i = 0; i < nr; i++) {
         double p = 1.0;
@@ -432,7 +428,7 @@ static skein_status near_block(const skein_wall_geom *g, const skein_wall_fine *
 #define SUB_NP 6 /* Lagrange points per direction of the density interpolation */
 
 typedef struct sub_patch {
-    double tc, pc, dt, dp, orient;  /* foot parameters, sub steps, profile orientation */
+    double tc, pc, dt, dp;          /* foot parameters, sub steps */
     int I, J;                       /* half widths in sub nodes */
     int nimg;                       /* the imaged forces whose known density is kept exact */
     skein_wall_blake bl[SKEIN_WALL_SUB_MAX_IMAGES];
@@ -450,20 +446,21 @@ typedef struct sub_ring {
     double t, s, x, rho, ax, ar; /* axisymmetric: normal x area element per dt dphi, (x, rho) */
 } sub_ring;
 
-static void sub_ring_at(const skein_wall_geom *g, double orient, double t, sub_ring *r)
+static void sub_ring_at(const skein_wall_geom *g, double t, sub_ring *r)
 {
     const double a = g->axes[0], b = g->axes[1];
     r->t = t;
     r->s = sqrt((1.0 - t) * (1.0 + t));
     if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION) {
         /* as fine_ring: meridian fraction (1 + t) / 2, df = dt / 2 */
-        double x = 0.0, rho = 0.0, dx = 1.0, dr = 0.0, tn;
+        double x = 0.0, rho = 0.0, dx = 1.0, dr = 0.0, nx, nr, A;
         (void)skein_wall_meridian(g, 0.5 * (1.0 + t), &x, &rho, &dx, &dr);
-        tn = skein_hypot(dx, dr);
+        skein_wall_meridian_normal(g, dx, dr, &nx, &nr);
+        A = 0.5 * rho * skein_hypot(dx, dr);
         r->x = x;
         r->rho = rho;
-        r->ax = 0.5 * rho * tn * (orient > 0 ? -dr : dr) / tn;
-        r->ar = 0.5 * rho * tn * (orient > 0 ? dx : -dx) / tn;
+        r->ax = A * nx;
+        r->ar = A * nr;
     } else if (g->axisymmetric) {
         double nxr = t / a, nrr = r->s / b, nn = sqrt(nxr * nxr + nrr * nrr);
         double A = b * sqrt(a * a * r->s * r->s + b * b * t * t);
@@ -525,13 +522,19 @@ static void sub_known(const sub_patch *sp, double hw, const double y[3], double 
     }
 }
 
-/* First fine ring of the SUB_NP-point stencil at t (ascending Gauss-Legendre rings). */
-static int sub_ring_start(const skein_wall_fine *f, double t)
+/* The last fine ring at or below t (ascending Gauss-Legendre rings; 0 below the first). */
+static int fine_ring_below(const skein_wall_fine *f, double t)
 {
     int j = 0;
     while (j + 1 < f->n_rings && f->ring_t[j + 1] <= t)
         j++;
-    j -= SUB_NP / 2 - 1;
+    return j;
+}
+
+/* First fine ring of the SUB_NP-point stencil at t. */
+static int sub_ring_start(const skein_wall_fine *f, double t)
+{
+    int j = fine_ring_below(f, t) - (SUB_NP / 2 - 1);
     if (j > f->n_rings - SUB_NP)
         j = f->n_rings - SUB_NP;
     return j < 0 ? 0 : j;
@@ -571,28 +574,22 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
     double Xa[3], Xb[3], N[3], mt, mp, e2;
     sub_ring ra, rb;
     int j, i, jb1, mlo, mhi, c;
-    size_t s, k;
-    sp->orient = 0.0;
-    if (g->shape == SKEIN_WALL_SHAPE_REVOLUTION)
-        for (k = 1; k < g->n_profile; k++)
-            sp->orient += (g->prof_x[k] - g->prof_x[k - 1]) * (g->prof_r[k] + g->prof_r[k - 1]);
+    size_t s;
     if (f->n_rings < 2 * SUB_NP || !(t > f->ring_t[1] && t < f->ring_t[f->n_rings - 2]))
         return 0;
-    j = 0;
-    while (j + 1 < f->n_rings && f->ring_t[j + 1] <= t)
-        j++;
+    j = fine_ring_below(f, t);
     sp->tc = t;
     sp->pc = phi;
     sp->dt = (f->ring_t[j + 1] - f->ring_t[j]) / SKEIN_WALL_SUB_REFINE;
     sp->dp = dpf / SKEIN_WALL_SUB_REFINE;
     /* metric at the foot (central differences), for the half widths */
-    sub_ring_at(g, sp->orient, t + eps, &ra);
-    sub_ring_at(g, sp->orient, t - eps, &rb);
+    sub_ring_at(g, t + eps, &ra);
+    sub_ring_at(g, t - eps, &rb);
     sub_node(g, &ra, skein_cos(phi), skein_sin(phi), Xa, N);
     sub_node(g, &rb, skein_cos(phi), skein_sin(phi), Xb, N);
     mt = sqrt((Xa[0] - Xb[0]) * (Xa[0] - Xb[0]) + (Xa[1] - Xb[1]) * (Xa[1] - Xb[1]) +
               (Xa[2] - Xb[2]) * (Xa[2] - Xb[2])) / (2.0 * eps);
-    sub_ring_at(g, sp->orient, t, &ra);
+    sub_ring_at(g, t, &ra);
     sub_node(g, &ra, skein_cos(phi + eps), skein_sin(phi + eps), Xa, N);
     sub_node(g, &ra, skein_cos(phi - eps), skein_sin(phi - eps), Xb, N);
     mp = sqrt((Xa[0] - Xb[0]) * (Xa[0] - Xb[0]) + (Xa[1] - Xb[1]) * (Xa[1] - Xb[1]) +
@@ -614,7 +611,7 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
     /* the window must vanish before the patch's edge: check the edge nodes */
     for (i = -sp->I; i <= sp->I; i++) {
         int edge = i == -sp->I || i == sp->I;
-        sub_ring_at(g, sp->orient, t + i * sp->dt, &ra);
+        sub_ring_at(g, t + i * sp->dt, &ra);
         for (c = -sp->J; c <= sp->J; c += (edge ? 1 : 2 * sp->J)) {
             double ph = phi + c * sp->dp, dd;
             sub_node(g, &ra, skein_cos(ph), skein_sin(ph), Xa, N);
@@ -717,7 +714,7 @@ static void sub_correct(const sub_patch *sp, const skein_wall_geom *g, const ske
     int i, j, k;
     for (i = -sp->I; i <= sp->I; i++) {
         sub_ring ring;
-        sub_ring_at(g, sp->orient, sp->tc + i * sp->dt, &ring);
+        sub_ring_at(g, sp->tc + i * sp->dt, &ring);
         sub_ring_interp(sp, f, ring.t, R);
         for (j = 0; j <= 2 * sp->J; j++) {
             double X[3], N[3], q[3], d2[5];
