@@ -4,7 +4,6 @@
  * scale of the wall grid (include/skein_wall.h, near-wall accuracy). */
 #include <math.h>
 #include "skein_wall.h"
-#include "skein_quad.h"
 #include "skein_port.h"
 #include "wall_internal.h"
 #include "../base/elem.h"
@@ -97,17 +96,15 @@ static void foot_ellipsoid(const double ax[3], const double p[3], double y[3], d
 static double foot_revolution(const skein_wall_geom *g, const double p[3], double y[3],
                               double nrm[3])
 {
-    double t[SKEIN_WALL_MAX_RINGS], wt[SKEIN_WALL_MAX_RINGS];
     double rho = sqrt(p[1] * p[1] + p[2] * p[2]), ph = skein_atan2(p[2], p[1]);
     double bd = HUGE_VAL, f, x = 0.0, r = 0.0, dx = 1.0, dr = 0.0, mx, mr;
     int i, it;
-    skein_quad_gauss_legendre(g->n_rings, t, wt);
     f = 0.5;
     for (i = 0; i < g->n_rings; i++) {
         double ex = p[0] - g->ring_x[i], er = rho - g->ring_rho[i], d2 = ex * ex + er * er;
         if (d2 < bd) {
             bd = d2;
-            f = 0.5 * (1.0 + t[i]);
+            f = 0.5 * (1.0 + g->ring_t[i]);
         }
     }
     for (it = 0; it < FOOT_ITER; it++) {
