@@ -272,10 +272,10 @@
 #endif
 
 /* Stack of each worker thread the posix port starts (bytes). The core's deepest frame is the
- * near-wall evaluation of a very-near target (a ~70 KB sub-patch on the stack, ~100 KB with its
- * callers; core/wall/wall_near.c): 1 MiB leaves room, and does not rely on the C library's
- * default (8 MiB with glibc, 128 KiB with musl). A port that runs the core on the caller's
- * thread (null port) needs the same ~100 KB there. Range >= 65536. */
+ * near-wall evaluation (near_range in core/wall/wall_near.c keeps the last sub-patch and its
+ * gathered nodes on the stack: ~240 KB, ~250 KB with its callers): 1 MiB leaves room, and
+ * does not rely on the C library's default (8 MiB with glibc, 128 KiB with musl). A port that
+ * runs the core on the caller's thread (null port) needs the same ~250 KB there. Range >= 524288. */
 #ifndef SKEIN_PORT_STACK_BYTES
 #define SKEIN_PORT_STACK_BYTES (1024L * 1024L)
 #endif
@@ -415,8 +415,8 @@
 #if SKEIN_MAX_THREADS < 1 || SKEIN_MAX_THREADS > 1024
 #error "skein: SKEIN_MAX_THREADS must be in 1..1024"
 #endif
-#if SKEIN_PORT_STACK_BYTES < 65536L
-#error "skein: SKEIN_PORT_STACK_BYTES must be at least 65536"
+#if SKEIN_PORT_STACK_BYTES < 524288L
+#error "skein: SKEIN_PORT_STACK_BYTES must be at least 524288 (the near-wall frame is ~250 KB)"
 #endif
 #if SKEIN_MAX_RANKS < 1 || SKEIN_MAX_RANKS > 65536
 #error "skein: SKEIN_MAX_RANKS must be in 1..65536"

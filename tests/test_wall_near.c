@@ -357,6 +357,78 @@ static void point_force_at_fiber_gap(void **state)
     assert_true(eround[0] < 1e-3 && eround[1] < 1e-3);
 }
 
+/* Very-near targets share the sub-patch of the lattice point their foot snaps to
+ * (core/wall/wall_near.c, sub_lookup): feet swept across two sub cells around a force at
+ * the fiber gap, at two depths inside the sub-patch band, must each stay within 1e-3 of
+ * Lamb's exact image wherever in its cell the foot lies, and a target's value must not depend
+ * on which patch the previous target left behind (all targets in one call, against one call
+ * per target, bit for bit). */
+#define SH_NT 34
+static void sub_patch_shared(void **state)
+{
+    const double R = 5.0, gap = 0.04;
+    double x0[3], F[2][3], e2[3], t[3 * SH_NT], ex[3 * SH_NT], all[3 * SH_NT], one[3 * SH_NT];
+    double worst = 0.0, hs;
+    skein_wall_image im[1];
+    size_t ni;
+    int k, j, i;
+    (void)state;
+    sphere_grid(R, 2000);
+    near_source(R, gap, x0, F, e2);
+    hs = geom.spacing / (SKEIN_WALL_UPSAMPLE * 2.0);
+    for (k = 0; k < SH_NT; k++) {
+        /* depths 1.2 and 1.9 fine spacings; feet from -1 to +1 sub spacing along e2 */
+        double depth = (k % 2 ? 1.9 : 1.2) * 2.0 * hs, ang = (-1.0 + 2.0 * (k / 2) / 16.0) * hs / R;
+        for (j = 0; j < 3; j++)
+            t[3 * k + j] = (R - depth) * (cos(ang) * F[0][j] + sin(ang) * e2[j]);
+    }
+    for (i = 0; i < 2; i++) {
+        sphere_image_init(&img_ref, R, 1.0, x0, F[i]);
+        SKEIN_ASSERT_OK(skein_wall_stokeslet_response(&solver, &fine, &work, 1, &x0[0], &x0[1],
+                                                      &x0[2], &F[i][0], &F[i][1], &F[i][2], 1.0,
+                                                      NULL, NULL, NULL, qx, qy, qz, im, &ni));
+        memset(all, 0, sizeof all);
+        memset(one, 0, sizeof one);
+        {
+            double ax[SH_NT] = {0}, ay[SH_NT] = {0}, az[SH_NT] = {0}, tx[SH_NT], ty[SH_NT], tz[SH_NT];
+            for (k = 0; k < SH_NT; k++) {
+                tx[k] = t[3 * k];
+                ty[k] = t[3 * k + 1];
+                tz[k] = t[3 * k + 2];
+            }
+            SKEIN_ASSERT_OK(skein_wall_velocity_near_images(&geom, &fine, ni, im, 1.0, qx, qy, qz,
+                                                            SH_NT, tx, ty, tz, ax, ay, az));
+            for (k = 0; k < SH_NT; k++) {
+                all[3 * k] = ax[k];
+                all[3 * k + 1] = ay[k];
+                all[3 * k + 2] = az[k];
+            }
+        }
+        for (k = 0; k < SH_NT; k++) {
+            double *v = one + 3 * k, e[3] = {0.0, 0.0, 0.0};
+            SKEIN_ASSERT_OK(skein_wall_velocity_near_images(&geom, &fine, ni, im, 1.0, qx, qy, qz, 1,
+                                                            &t[3 * k], &t[3 * k + 1], &t[3 * k + 2],
+                                                            &v[0], &v[1], &v[2]));
+            sphere_image_eval(&img_ref, &t[3 * k], e);
+            for (j = 0; j < 3; j++)
+                ex[3 * k + j] = e[j];
+        }
+        assert_memory_equal(all, one, sizeof all);
+        for (k = 0; k < SH_NT; k++) {
+            double v[3] = {one[3 * k], one[3 * k + 1], one[3 * k + 2]}, d[3];
+            SKEIN_ASSERT_OK(skein_wall_image_velocity(ni, im, 1.0, 1, &t[3 * k], &t[3 * k + 1],
+                                                      &t[3 * k + 2], &v[0], &v[1], &v[2]));
+            for (j = 0; j < 3; j++)
+                d[j] = v[j] - ex[3 * k + j];
+            worst = fmax(worst, norm3(d) / norm3(&ex[3 * k]));
+        }
+    }
+    print_message("very-near targets (1.2 and 1.9 fine spacings deep, %d feet across two sub "
+                  "cells about a force at the fiber gap, %zu nodes): max error %.2e of the exact "
+                  "image; one call = one call per target, bit for bit\n", SH_NT / 2, geom.n, worst);
+    assert_true(worst < 1e-3);
+}
+
 /* ---- no slip just inside the wall --------------------------------------------------- */
 
 /* Max |u - u_exact| 8 pi mu R / |F| over NS points at radius frac R, plain and near paths. */
@@ -820,6 +892,7 @@ int main(void)
         cmocka_unit_test(blake_and_foot),
         cmocka_unit_test(foot_near_the_centre),
         cmocka_unit_test(point_force_at_fiber_gap),
+        cmocka_unit_test(sub_patch_shared),
         cmocka_unit_test(partial_image_weight),
         cmocka_unit_test(no_slip_just_inside),
         cmocka_unit_test(near_wall_other_shapes),

@@ -106,13 +106,17 @@
  * target closer than SUB_BLEND fine spacings hf = h / SKEIN_WALL_UPSAMPLE to the wall also
  * gets D_sub[w_s (q_s - c)] - D_fine[w_s (q_fine - c)], w_s the window of the patch windows
  * (1 within SUB_INNER hf of the target, 0 beyond SUB_OUTER hf), D_sub summed on a local
- * grid SUB_REFINE x finer than the fine grid anchored at the target's foot (trapezoid in the
- * grid parameters t, phi), q_s = L[q_fine - K_loc] + K_loc: 6 x 6 Lagrange on the fine grid
+ * grid SUB_REFINE x finer than the fine grid (trapezoid in the grid parameters t, phi), q_s = L[q_fine - K_loc] + K_loc: 6 x 6 Lagrange on the fine grid
  * of the density without the known flat-wall density K_loc of the imaged forces whose foot
  * is within SUB_IMAGE_RADIUS h of the target's foot (at most SUB_MAX_IMAGES, in index
  * order), K_loc added back exactly. The sums are then accurate from 2 sub spacings on, so a
  * target deeper than 2 hf / SUB_REFINE is summed directly; the correction's weight falls
  * from 1 at 2 hf to 0 at SUB_BLEND hf (C3), so the field stays continuous in the target.
+ * The sub grid is anchored not at the foot itself but at the lattice point of the sub grid's
+ * parameters nearest to it (fine ring + whole sub steps in t, whole sub steps in phi): a
+ * patch is then a function of that point alone, and the very-near nodes of one fiber (the
+ * same foot to rounding) share one patch, with the same bits whichever target or thread made
+ * it (the sub-patch cost 5x less per near-wall pass on the 800 x 32 bench).
  * SUB_MAX_HALF bounds the sub grid's half width in nodes (stack arrays); a foot whose
  * sub-patch would exceed it, or reach a pole of the grid parameters, keeps the fine-grid
  * rule. */

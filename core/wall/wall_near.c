@@ -430,6 +430,9 @@ static skein_status near_block(const skein_wall_geom *g, const skein_wall_fine *
 typedef struct sub_patch {
     double tc, pc, dt, dp;          /* foot parameters, sub steps */
     int I, J;                       /* half widths in sub nodes */
+    double reach;                   /* the window r2 plus a sub cell's half diagonal (x 1.25):
+                                       the patch's nodes within it of the centre are every
+                                       window of a target whose foot snaps to the centre */
     int nimg;                       /* the imaged forces whose known density is kept exact */
     skein_wall_blake bl[SKEIN_WALL_SUB_MAX_IMAGES];
     const skein_wall_image *im[SKEIN_WALL_SUB_MAX_IMAGES];
@@ -562,8 +565,8 @@ static void sub_ring_interp(const sub_patch *sp, const skein_wall_fine *f, doubl
  * the parameters within reach, a grid wider than SKEIN_WALL_SUB_MAX_HALF): the caller then
  * keeps the fine-grid rule. */
 static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_fine *f,
-                     size_t ni, const skein_wall_image *img, double mu, const double foot[3],
-                     double t, double phi)
+                     size_t ni, const skein_wall_image *img, double mu, double t, double phi,
+                     double foot[3])
 {
     const double hw = g->spacing, hf = hw / SKEIN_WALL_UPSAMPLE;
     const double r2 = SKEIN_WALL_SUB_OUTER * hf, dpf = 2.0 * SK_PI / f->n_az;
@@ -578,6 +581,8 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
     if (f->n_rings < 2 * SUB_NP || !(t > f->ring_t[1] && t < f->ring_t[f->n_rings - 2]))
         return 0;
     j = fine_ring_below(f, t);
+    sub_ring_at(g, t, &ra);
+    sub_node(g, &ra, skein_cos(phi), skein_sin(phi), foot, N);
     sp->tc = t;
     sp->pc = phi;
     sp->dt = (f->ring_t[j + 1] - f->ring_t[j]) / SKEIN_WALL_SUB_REFINE;
@@ -596,6 +601,7 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
               (Xa[2] - Xb[2]) * (Xa[2] - Xb[2])) / (2.0 * eps);
     if (!(mt > 0.0 && mp > 0.0))
         return 0;
+    sp->reach = r2 + 0.625 * skein_hypot(mt * sp->dt, mp * sp->dp);
     e2 = 1.3 * r2 / (mt * sp->dt);
     if (!(e2 < SKEIN_WALL_SUB_MAX_HALF - 1))
         return 0;
@@ -617,7 +623,7 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
             sub_node(g, &ra, skein_cos(ph), skein_sin(ph), Xa, N);
             dd = (Xa[0] - foot[0]) * (Xa[0] - foot[0]) + (Xa[1] - foot[1]) * (Xa[1] - foot[1]) +
                  (Xa[2] - foot[2]) * (Xa[2] - foot[2]);
-            if (dd < 1.1 * 1.1 * r2 * r2)
+            if (dd < sp->reach * sp->reach)
                 return 0;
         }
     }
@@ -687,64 +693,136 @@ static void sub_density(const sub_patch *sp, double hw, const double R[3][SUB_FB
             q[k] += l[b] * R[k][c0 + b];
 }
 
-/* The density of the sub-patch at its foot. */
+/* The density of the sub-patch at a target's foot y (parameters t, phi within a sub cell of
+ * the centre). */
 static void sub_foot_density(const sub_patch *sp, const skein_wall_geom *g,
-                             const skein_wall_fine *f, const double foot[3], double q[3])
+                             const skein_wall_fine *f, double t, double phi, const double y[3],
+                             double q[3])
 {
+    const double dpf = 2.0 * SK_PI / f->n_az;
+    double R[3][SUB_FB], ab[SUB_NP], l[SUB_NP], u;
+    int b, k, m0;
+    /* phi on the centre's branch, so the stencil lies in the block */
+    phi += 2.0 * SK_PI * floor((sp->pc - phi) / (2.0 * SK_PI) + 0.5);
+    u = phi / dpf;
+    m0 = (int)floor(u) - (SUB_NP / 2 - 1);
+    for (b = 0; b < SUB_NP; b++)
+        ab[b] = m0 + b;
+    lagrange(ab, SUB_NP, u, l);
+    m0 -= sp->fm0;
+    sub_ring_interp(sp, f, t, R);
+    sub_known(sp, g->spacing, y, q);
+    for (k = 0; k < 3; k++)
+        for (b = 0; b < SUB_NP; b++)
+            q[k] += l[b] * R[k][m0 + b];
+}
+
+/* The sub nodes within reach of the patch's centre (every window of a target whose foot snaps
+ * to the centre lies inside), made once per patch and shared by the targets
+ * that snap to it: position, outward normal x area weight, density q_s. */
+#ifndef SUB_CAP
+#define SUB_CAP 2048
+#endif
+typedef struct sub_nodes {
+    int n;
+    double x[SUB_CAP], y[SUB_CAP], z[SUB_CAP], nx[SUB_CAP], ny[SUB_CAP], nz[SUB_CAP];
+    double qx[SUB_CAP], qy[SUB_CAP], qz[SUB_CAP];
+} sub_nodes;
+
+/* 0 if more than SUB_CAP nodes are within reach (the caller keeps the fine-grid rule). */
+static int sub_gather(const sub_patch *sp, const skein_wall_geom *g, const skein_wall_fine *f,
+                      const double foot[3], sub_nodes *nd)
+{
+    const double r2 = sp->reach, wdt = sp->dt * sp->dp;
     double R[3][SUB_FB];
-    sub_ring_interp(sp, f, sp->tc, R);
-    sub_density(sp, g->spacing, (const double(*)[SUB_FB])R, sp->J, foot, q);
+    int i, j, n = 0;
+    for (i = -sp->I; i <= sp->I; i++) {
+        sub_ring ring;
+        int rin = 0;
+        sub_ring_at(g, sp->tc + i * sp->dt, &ring);
+        for (j = 0; j <= 2 * sp->J; j++) {
+            double X[3], N[3], q[3];
+            sub_node(g, &ring, sp->cph[j], sp->sph[j], X, N);
+            if ((X[0] - foot[0]) * (X[0] - foot[0]) + (X[1] - foot[1]) * (X[1] - foot[1]) +
+                    (X[2] - foot[2]) * (X[2] - foot[2]) >= r2 * r2)
+                continue;
+            if (n == SUB_CAP)
+                return 0;
+            if (!rin) { /* the ring's density only where the ring reaches the ball */
+                sub_ring_interp(sp, f, ring.t, R);
+                rin = 1;
+            }
+            sub_density(sp, g->spacing, (const double(*)[SUB_FB])R, j, X, q);
+            nd->x[n] = X[0];
+            nd->y[n] = X[1];
+            nd->z[n] = X[2];
+            nd->nx[n] = wdt * N[0];
+            nd->ny[n] = wdt * N[1];
+            nd->nz[n] = wdt * N[2];
+            nd->qx[n] = q[0];
+            nd->qy[n] = q[1];
+            nd->qz[n] = q[2];
+            n++;
+        }
+    }
+    nd->n = n;
+    /* pad to whole lane blocks with far nodes (masked by index in sub_sum) */
+    for (i = n; i < SUB_CAP && i % SKEIN_LANES; i++) {
+        nd->x[i] = nd->y[i] = nd->z[i] = 0.0;
+        nd->nx[i] = nd->ny[i] = nd->nz[i] = nd->qx[i] = nd->qy[i] = nd->qz[i] = 0.0;
+    }
+    return 1;
 }
 
 /* u[k] += sum over the sub nodes of w_s(|p_k - y|) T(p_k - y) : (q_s(y) - c) (n w)_y
- * - the same windowed sum on the fine grid, for ns points p_k (the sub-patch correction). */
-static void sub_correct(const sub_patch *sp, const skein_wall_geom *g, const skein_wall_fine *f,
+ * - the same windowed sum on the fine grid, for ns points p_k (the sub-patch correction).
+ * Lane sums (skein_lanes_add), as windowed_sum. */
+static void sub_correct(const sub_nodes *nd, const skein_wall_geom *g, const skein_wall_fine *f,
                         int ns, const double *px, const double *py, const double *pz,
                         const double c[3], double (*u)[3])
 {
     const double hf = g->spacing / SKEIN_WALL_UPSAMPLE;
     const double r1 = SKEIN_WALL_SUB_INNER * hf, r2 = SKEIN_WALL_SUB_OUTER * hf;
     const double rr = r2 * r2, ispan = 1.0 / (r2 - r1), pre = -3.0 / (4.0 * SK_PI);
-    const double wdt = sp->dt * sp->dp;
-    /* the node at the foot, for the sample at the foot: its position is the foot's up to
-       rounding, so it is left out by distance (its bounded limit term is O(hs^2)) */
+    /* a node at the foot itself (the sample at the foot): left out by distance (its bounded
+       limit term is O(hs^2)) */
     const double dmin = 1e-12 * hf * hf;
-    double R[3][SUB_FB];
+    const int n8 = (nd->n + SKEIN_LANES - 1) / SKEIN_LANES * SKEIN_LANES;
+    const double cx = c[0], cy = c[1], cz = c[2];
     skein_wall_grid gf;
-    int i, j, k;
-    for (i = -sp->I; i <= sp->I; i++) {
-        sub_ring ring;
-        sub_ring_at(g, sp->tc + i * sp->dt, &ring);
-        sub_ring_interp(sp, f, ring.t, R);
-        for (j = 0; j <= 2 * sp->J; j++) {
-            double X[3], N[3], q[3], d2[5];
-            int any = 0;
-            sub_node(g, &ring, sp->cph[j], sp->sph[j], X, N);
-            for (k = 0; k < ns; k++) {
-                double rx = px[k] - X[0], ry = py[k] - X[1], rz = pz[k] - X[2];
-                d2[k] = rx * rx + ry * ry + rz * rz;
-                any |= d2[k] < rr && d2[k] > dmin;
-            }
-            if (!any)
-                continue;
-            sub_density(sp, g->spacing, (const double(*)[SUB_FB])R, j, X, q);
-            for (k = 0; k < ns; k++) {
-                double rx = px[k] - X[0], ry = py[k] - X[1], rz = pz[k] - X[2], d, s, s4, w, a;
-                if (!(d2[k] < rr && d2[k] > dmin))
-                    continue;
-                d = sqrt(d2[k]);
-                s = (d - r1) * ispan;
+    int k;
+    for (k = 0; k < ns; k++) {
+        const double x = px[k], y = py[k], z = pz[k];
+        double lx[SKEIN_LANES] = {0}, ly[SKEIN_LANES] = {0}, lz[SKEIN_LANES] = {0};
+        int j0;
+        for (j0 = 0; j0 < n8; j0 += PATCH_CHUNK) {
+            double ax[PATCH_CHUNK], ay[PATCH_CHUNK], az[PATCH_CHUNK];
+            int len = n8 - j0 < PATCH_CHUNK ? n8 - j0 : PATCH_CHUNK, j;
+#pragma omp simd
+            for (j = 0; j < len; j++) {
+                const int i = j0 + j;
+                double rx = x - nd->x[i], ry = y - nd->y[i], rz = z - nd->z[i];
+                double d2 = fma(rz, rz, fma(ry, ry, rx * rx));
+                double in = i < nd->n && d2 < rr && d2 > dmin;
+                double d2s = in ? d2 : 1.0, d = sqrt(d2s), s = (d - r1) * ispan, s4, w, rq, rn, a;
                 s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
-                s4 = s * s * s * s;
-                w = 1.0 - s4 * (35.0 - s * (84.0 - s * (70.0 - 20.0 * s)));
-                a = pre * w * wdt *
-                    (rx * (q[0] - c[0]) + ry * (q[1] - c[1]) + rz * (q[2] - c[2])) *
-                    (rx * N[0] + ry * N[1] + rz * N[2]) / (d2[k] * d2[k] * d);
-                u[k][0] += a * rx;
-                u[k][1] += a * ry;
-                u[k][2] += a * rz;
+                s4 = (s * s) * (s * s);
+                w = fma(-s4, fma(-s, fma(-s, fma(-20.0 * pre, s, 70.0 * pre), 84.0 * pre),
+                                 35.0 * pre), pre);
+                rq = fma(rz, nd->qz[i] - cz, fma(ry, nd->qy[i] - cy, rx * (nd->qx[i] - cx)));
+                rn = fma(rz, nd->nz[i], fma(ry, nd->ny[i], rx * nd->nx[i]));
+                a = in * (w * rq * rn / (d2s * d2s * d));
+                ax[j] = a * rx;
+                ay[j] = a * ry;
+                az[j] = a * rz;
             }
+            skein_lanes_add(len, ax, lx);
+            skein_lanes_add(len, ay, ly);
+            skein_lanes_add(len, az, lz);
         }
+        u[k][0] += skein_lanes_total(lx);
+        u[k][1] += skein_lanes_total(ly);
+        u[k][2] += skein_lanes_total(lz);
     }
     skein_wall_grid_fine(g, f, &gf);
     for (k = 0; k < ns; k++) {
@@ -753,27 +831,73 @@ static void sub_correct(const sub_patch *sp, const skein_wall_geom *g, const ske
     }
 }
 
+/* The sub-patch a worker made last, keyed by its centre: the foot snapped to the sub grid's
+ * lattice (fine ring kj + kt sub steps, azimuth kp sub steps), so the patch is a function of
+ * the lattice point alone and every target snapping to it (the base nodes of a fiber) shares
+ * it, with the same bits whichever worker makes it. */
+typedef struct sub_cache {
+    int valid, ok, kj, kt, kp;
+    double foot[3];
+    sub_patch sp;
+    sub_nodes nd;
+} sub_cache;
+
+/* The cache's patch for a foot at (t, phi); 0 if none fits. */
+static int sub_lookup(sub_cache *sc, const skein_wall_geom *g, const skein_wall_fine *f,
+                      size_t ni, const skein_wall_image *img, double mu, double t, double phi)
+{
+    const int naz = f->n_az * SKEIN_WALL_SUB_REFINE;
+    const double dp = 2.0 * SK_PI / naz;
+    double dt;
+    int j, kt, kp;
+    if (f->n_rings < 2)
+        return 0;
+    j = fine_ring_below(f, t);
+    if (j + 1 >= f->n_rings)
+        return 0;
+    dt = (f->ring_t[j + 1] - f->ring_t[j]) / SKEIN_WALL_SUB_REFINE;
+    kt = (int)floor((t - f->ring_t[j]) / dt + 0.5);
+    if (kt < 0)
+        kt = 0;
+    if (kt >= SKEIN_WALL_SUB_REFINE) {
+        j++;
+        kt = 0;
+    }
+    kp = (int)floor(phi / dp + 0.5) % naz;
+    kp += kp < 0 ? naz : 0;
+    if (sc->valid && sc->kj == j && sc->kt == kt && sc->kp == kp)
+        return sc->ok;
+    sc->valid = 1;
+    sc->kj = j;
+    sc->kt = kt;
+    sc->kp = kp;
+    dt = j + 1 < f->n_rings ? (f->ring_t[j + 1] - f->ring_t[j]) / SKEIN_WALL_SUB_REFINE : 0.0;
+    sc->ok = j + 1 < f->n_rings &&
+             sub_setup(&sc->sp, g, f, ni, img, mu, f->ring_t[j] + kt * dt, kp * dp, sc->foot) &&
+             sub_gather(&sc->sp, g, f, sc->foot, &sc->nd);
+    return sc->ok;
+}
+
 /* A target closer than SKEIN_WALL_SUB_BLEND fine spacings, through its sub-patch: deeper than
  * two sub spacings hs, the near-target value (subtraction density: the sub-patch's at the foot)
  * plus the sub-patch correction weighted from 1 at two fine spacings to 0 at SUB_BLEND; closer,
  * the degree-4 interpolation along the normal through the interior limit at the foot and
- * corrected sums at 2..5 hs. *done = 0 when the sub-patch does not fit (nothing added). */
-static skein_status very_near_sub(const skein_wall_geom *g, const skein_wall_fine *f, size_t ni,
-                                  const skein_wall_image *img, double mu, const double *qx,
-                                  const double *qy, const double *qz, const double foot[3],
-                                  const double nrm[3], double d, double t, double phi,
-                                  double u[3], int *done)
+ * corrected sums at 2..5 hs. *done = 0 when no sub-patch fits (nothing added). */
+static skein_status very_near_sub(const skein_wall_geom *g, const skein_wall_fine *f,
+                                  sub_cache *sc, size_t ni, const skein_wall_image *img,
+                                  double mu, const double *qx, const double *qy,
+                                  const double *qz, const double foot[3], const double nrm[3],
+                                  double d, double t, double phi, double u[3], int *done)
 {
     const double hf = g->spacing / SKEIN_WALL_UPSAMPLE, hs = hf / SKEIN_WALL_SUB_REFINE;
-    sub_patch sp;
     double px[5], py[5], pz[5], cx[5], cy[5], cz[5], vx[5], vy[5], vz[5], dk[5], q0[3];
     double corr[5][3];
     int k, i, ns;
     skein_status st;
     *done = 0;
-    if (!sub_setup(&sp, g, f, ni, img, mu, foot, t, phi))
+    if (!sub_lookup(sc, g, f, ni, img, mu, t, phi))
         return SKEIN_OK;
-    sub_foot_density(&sp, g, f, foot, q0);
+    sub_foot_density(&sc->sp, g, f, t, phi, foot, q0);
     ns = d < 2.0 * hs ? 5 : 1;
     for (k = 0; k < ns; k++) {
         dk[k] = ns == 1 ? d : k == 0 ? 0.0 : (k + 1.0) * hs;
@@ -788,7 +912,7 @@ static skein_status very_near_sub(const skein_wall_geom *g, const skein_wall_fin
     st = near_block(g, f, qx, qy, qz, (size_t)ns, px, py, pz, dk, cx, cy, cz, vx, vy, vz);
     if (st != SKEIN_OK)
         return st;
-    sub_correct(&sp, g, f, ns, px, py, pz, q0, corr);
+    sub_correct(&sc->nd, g, f, ns, px, py, pz, q0, corr);
     if (ns == 1) {
         double b = skein_wall_window(d, 2.0 * hf, SKEIN_WALL_SUB_BLEND * hf);
         u[0] += vx[0] + b * corr[0][0];
@@ -869,6 +993,8 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
     double cx[2][NEAR_BLOCK], cy[2][NEAR_BLOCK], cz[2][NEAR_BLOCK];
     double vx[NEAR_BLOCK], vy[NEAR_BLOCK], vz[NEAR_BLOCK], bd[NEAR_BLOCK];
     size_t idx[2][NEAR_BLOCK], i0, i;
+    sub_cache sc;
+    sc.valid = 0;
     for (i0 = b; i0 < e; i0 += NEAR_BLOCK) {
         size_t m = e - i0 < NEAR_BLOCK ? e - i0 : NEAR_BLOCK, cnt[2] = {0, 0};
         int s;
@@ -879,8 +1005,8 @@ static void near_range(void *ctx, size_t b, size_t e, int worker)
             size_t k, slot;
             skein_status st = skein_wall_foot_param(g, p, foot, nrm, &d, &tp, &php);
             if (st == SKEIN_OK && d < vsub)
-                st = very_near_sub(g, f, c->ni, c->img, c->mu, c->qx, c->qy, c->qz, foot, nrm,
-                                   d, tp, php, u, &done);
+                st = very_near_sub(g, f, &sc, c->ni, c->img, c->mu, c->qx, c->qy, c->qz, foot,
+                                   nrm, d, tp, php, u, &done);
             if (st == SKEIN_OK && !done && d < vlim) {
                 st = very_near_one(g, f, c->qx, c->qy, c->qz, foot, nrm, d, tp, php, u);
                 done = 1;
