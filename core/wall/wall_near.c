@@ -324,6 +324,38 @@ static void fine_point_density(const skein_wall_fine *f, double t, double phi, d
  * chunk are computed in one vectorised loop, then added in node order. */
 #define PATCH_CHUNK 128
 
+/* The windowed stresslet terms of nodes j = 0..len-1 of the arrays (x, q, normal x weight)
+ * seen from p: a[j] = window(|p - y_j|) T(p - y_j) : (q_j - c) (n w)_j for lo <= j < hi and
+ * dmin < |p - y_j|^2 < rr, else an exact zero (one vector loop: no branch on the mask). */
+static inline void windowed_terms(int len, int lo, int hi, const double *x, const double *y,
+                                  const double *z, const double *qx, const double *qy,
+                                  const double *qz, const double *nx, const double *ny,
+                                  const double *nz, const double p[3], const double c[3],
+                                  double r1, double rr, double ispan, double pre, double dmin,
+                                  double *ax, double *ay, double *az)
+{
+    const double px = p[0], py = p[1], pz = p[2], cx = c[0], cy = c[1], cz = c[2];
+    int j;
+#pragma omp simd
+    for (j = 0; j < len; j++) {
+        double rx = px - x[j], ry = py - y[j], rz = pz - z[j];
+        double d2 = fma(rz, rz, fma(ry, ry, rx * rx));
+        double in = j >= lo && j < hi && d2 < rr && d2 > dmin;
+        double d2s = in ? d2 : 1.0, d = sqrt(d2s), s = (d - r1) * ispan, s4, w, rq, rn, a;
+        s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
+        s4 = (s * s) * (s * s);
+        /* pre (1 - the septic smoothstep), Horner in fused form */
+        w = fma(-s4, fma(-s, fma(-s, fma(-20.0 * pre, s, 70.0 * pre), 84.0 * pre), 35.0 * pre),
+                pre);
+        rq = fma(rz, qz[j] - cz, fma(ry, qy[j] - cy, rx * (qx[j] - cx)));
+        rn = fma(rz, nz[j], fma(ry, ny[j], rx * nx[j]));
+        a = in * (w * rq * rn / (d2s * d2s * d));
+        ax[j] = a * rx;
+        ay[j] = a * ry;
+        az[j] = a * rz;
+    }
+}
+
 /* u += sign * sum over the nodes of grid gr within r2 of p of
  * window(|p - y|) T(p - y) : (q_y - c) (n w)_y  (the stresslet kernel of skein_stokes.h).
  * Nodes are visited run by run in azimuth order into SKEIN_LANES partial sums
@@ -337,7 +369,6 @@ static void windowed_sum(const skein_wall_grid *gr, const double *qx, const doub
     int ring[SKEIN_WALL_FINE_MAX_RINGS], m0[SKEIN_WALL_FINE_MAX_RINGS];
     int cnt[SKEIN_WALL_FINE_MAX_RINGS], nrun, k;
     const double pre = -3.0 / (4.0 * SK_PI) * sign, rr = r2 * r2, ispan = 1.0 / (r2 - r1);
-    const double px = p[0], py = p[1], pz = p[2], cx = c[0], cy = c[1], cz = c[2];
     double ax[PATCH_CHUNK], ay[PATCH_CHUNK], az[PATCH_CHUNK];
     double lx[SKEIN_LANES] = {0}, ly[SKEIN_LANES] = {0}, lz[SKEIN_LANES] = {0};
     nrun = skein_wall_ball_runs(gr, p, r2, ring, m0, cnt);
@@ -345,28 +376,12 @@ static void windowed_sum(const skein_wall_grid *gr, const double *qx, const doub
         int done = 0;
         while (done < cnt[k]) {
             size_t i0;
-            int len = skein_wall_run_piece(gr, ring[k], m0[k], cnt[k], done, PATCH_CHUNK, &i0), j;
+            int len = skein_wall_run_piece(gr, ring[k], m0[k], cnt[k], done, PATCH_CHUNK, &i0);
             int lo, hi, len8 = skein_wall_pad_piece(gr, len, &i0, &lo);
             hi = lo + len;
-#pragma omp simd
-            for (j = 0; j < len8; j++) {
-                size_t i = i0 + (size_t)j;
-                double rx = px - gr->x[i], ry = py - gr->y[i], rz = pz - gr->z[i];
-                double d2 = fma(rz, rz, fma(ry, ry, rx * rx));
-                double in = j >= lo && j < hi && d2 < rr && d2 > 0.0;
-                double d2s = in ? d2 : 1.0, d = sqrt(d2s), s = (d - r1) * ispan, s4, w, rq, rn, a;
-                s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
-                s4 = (s * s) * (s * s);
-                /* pre (1 - the septic smoothstep), Horner in fused form */
-                w = fma(-s4, fma(-s, fma(-s, fma(-20.0 * pre, s, 70.0 * pre), 84.0 * pre),
-                                 35.0 * pre), pre);
-                rq = fma(rz, qz[i] - cz, fma(ry, qy[i] - cy, rx * (qx[i] - cx)));
-                rn = fma(rz, gr->nwz[i], fma(ry, gr->nwy[i], rx * gr->nwx[i]));
-                a = in * (w * rq * rn / (d2s * d2s * d));
-                ax[j] = a * rx;
-                ay[j] = a * ry;
-                az[j] = a * rz;
-            }
+            windowed_terms(len8, lo, hi, gr->x + i0, gr->y + i0, gr->z + i0, qx + i0, qy + i0,
+                           qz + i0, gr->nwx + i0, gr->nwy + i0, gr->nwz + i0, p, c, r1, rr, ispan,
+                           pre, 0.0, ax, ay, az);
             skein_lanes_add(len8, ax, lx);
             skein_lanes_add(len8, ay, ly);
             skein_lanes_add(len8, az, lz);
@@ -788,34 +803,18 @@ static void sub_correct(const sub_nodes *nd, const skein_wall_geom *g, const ske
        limit term is O(hs^2)) */
     const double dmin = 1e-12 * hf * hf;
     const int n8 = (nd->n + SKEIN_LANES - 1) / SKEIN_LANES * SKEIN_LANES;
-    const double cx = c[0], cy = c[1], cz = c[2];
     skein_wall_grid gf;
     int k;
     for (k = 0; k < ns; k++) {
-        const double x = px[k], y = py[k], z = pz[k];
+        const double p[3] = {px[k], py[k], pz[k]};
         double lx[SKEIN_LANES] = {0}, ly[SKEIN_LANES] = {0}, lz[SKEIN_LANES] = {0};
         int j0;
         for (j0 = 0; j0 < n8; j0 += PATCH_CHUNK) {
             double ax[PATCH_CHUNK], ay[PATCH_CHUNK], az[PATCH_CHUNK];
-            int len = n8 - j0 < PATCH_CHUNK ? n8 - j0 : PATCH_CHUNK, j;
-#pragma omp simd
-            for (j = 0; j < len; j++) {
-                const int i = j0 + j;
-                double rx = x - nd->x[i], ry = y - nd->y[i], rz = z - nd->z[i];
-                double d2 = fma(rz, rz, fma(ry, ry, rx * rx));
-                double in = i < nd->n && d2 < rr && d2 > dmin;
-                double d2s = in ? d2 : 1.0, d = sqrt(d2s), s = (d - r1) * ispan, s4, w, rq, rn, a;
-                s = s < 0.0 ? 0.0 : s > 1.0 ? 1.0 : s;
-                s4 = (s * s) * (s * s);
-                w = fma(-s4, fma(-s, fma(-s, fma(-20.0 * pre, s, 70.0 * pre), 84.0 * pre),
-                                 35.0 * pre), pre);
-                rq = fma(rz, nd->qz[i] - cz, fma(ry, nd->qy[i] - cy, rx * (nd->qx[i] - cx)));
-                rn = fma(rz, nd->nz[i], fma(ry, nd->ny[i], rx * nd->nx[i]));
-                a = in * (w * rq * rn / (d2s * d2s * d));
-                ax[j] = a * rx;
-                ay[j] = a * ry;
-                az[j] = a * rz;
-            }
+            int len = n8 - j0 < PATCH_CHUNK ? n8 - j0 : PATCH_CHUNK;
+            windowed_terms(len, 0, nd->n - j0, nd->x + j0, nd->y + j0, nd->z + j0, nd->qx + j0,
+                           nd->qy + j0, nd->qz + j0, nd->nx + j0, nd->ny + j0, nd->nz + j0, p, c,
+                           r1, rr, ispan, pre, dmin, ax, ay, az);
             skein_lanes_add(len, ax, lx);
             skein_lanes_add(len, ay, ly);
             skein_lanes_add(len, az, lz);
