@@ -274,8 +274,10 @@
 /* Stack of each worker thread the posix port starts (bytes). The core's deepest frame is the
  * near-wall evaluation (near_range in core/wall/wall_near.c keeps the last sub-patch and its
  * gathered nodes on the stack: ~240 KB, ~250 KB with its callers): 1 MiB leaves room, and
- * does not rely on the C library's default (8 MiB with glibc, 128 KiB with musl). A port that
- * runs the core on the caller's thread (null port) needs the same ~250 KB there. Range >= 524288. */
+ * does not rely on the C library's default (8 MiB with glibc, 128 KiB with musl). The caller's
+ * own thread runs a share of the work too (worker 0 of the posix port; all of it with the null
+ * port), so it needs the same ~250 KB: the main thread's 8 MiB is enough, a musl or embedded
+ * thread of 128 KiB is not. Range >= 524288. */
 #ifndef SKEIN_PORT_STACK_BYTES
 #define SKEIN_PORT_STACK_BYTES (1024L * 1024L)
 #endif

@@ -115,16 +115,16 @@ static uint64_t golden(int run)
     static const struct { const char *preset, *la, *core; int run; uint64_t h; } g[] = {
         {"small", "reference", "", 1, 0x851af864963eb7d9ULL},
         {"small", "reference", "", 0, 0x64a3ef2f4e9bdd37ULL},
-        {"small", "reference", "", 2, 0x5fee55105b017049ULL},
+        {"small", "reference", "", 2, 0x9620743f32cf3507ULL},
         {"small", "openblas", "Zen", 1, 0xd0a95a0d51ef2720ULL},
         {"small", "openblas", "Zen", 0, 0x0beb88518cefe873ULL},
-        {"small", "openblas", "Zen", 2, 0x4a75ba46d9550395ULL},
+        {"small", "openblas", "Zen", 2, 0xa0b0fd029b5c19e4ULL},
         {"small", "openblas", "Haswell", 1, 0xd0a95a0d51ef2720ULL},
         {"small", "openblas", "Haswell", 0, 0x0beb88518cefe873ULL},
-        {"small", "openblas", "Haswell", 2, 0x4a75ba46d9550395ULL},
+        {"small", "openblas", "Haswell", 2, 0xa0b0fd029b5c19e4ULL},
         {"small", "openblas", "Cooperlake", 1, 0xc48cf56995ac1d19ULL},
         {"small", "openblas", "Cooperlake", 0, 0xd33b944f5a3f6089ULL},
-        {"small", "openblas", "Cooperlake", 2, 0xb98712774e6e523dULL},
+        {"small", "openblas", "Cooperlake", 2, 0x8bbe01985766c536ULL},
     };
     size_t i;
     for (i = 0; i < sizeof g / sizeof g[0]; i++)

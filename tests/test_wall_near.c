@@ -359,16 +359,18 @@ static void point_force_at_fiber_gap(void **state)
 
 /* Very-near targets share the sub-patch of the lattice point their foot snaps to
  * (core/wall/wall_near.c, sub_lookup): feet swept across two sub cells around a force at
- * the fiber gap, at two depths inside the sub-patch band, must each stay within 1e-3 of
- * Lamb's exact image wherever in its cell the foot lies, and a target's value must not depend
- * on which patch the previous target left behind (all targets in one call, against one call
- * per target, bit for bit). */
-#define SH_NT 34
+ * the fiber gap, at four depths inside the sub-patch band (each branch of very_near_sub),
+ * must stay within 1e-3 of Lamb's exact image wherever in its cell the foot lies (from 1.2
+ * fine spacings deep), and a target's value must not depend on which patch the previous
+ * target left behind (all targets in one call, against one call per target, bit for bit;
+ * also on a 2:1 spheroid near its tip, where the grid's cells are stretched). */
+#define SH_ND 4
+#define SH_NT (17 * SH_ND)
 static void sub_patch_shared(void **state)
 {
     const double R = 5.0, gap = 0.04;
     double x0[3], F[2][3], e2[3], t[3 * SH_NT], ex[3 * SH_NT], all[3 * SH_NT], one[3 * SH_NT];
-    double worst = 0.0, hs;
+    double worst = 0.0, hs, wdep[SH_ND] = {0.0, 0.0, 0.0, 0.0};
     skein_wall_image im[1];
     size_t ni;
     int k, j, i;
@@ -377,8 +379,10 @@ static void sub_patch_shared(void **state)
     near_source(R, gap, x0, F, e2);
     hs = geom.spacing / (SKEIN_WALL_UPSAMPLE * 2.0);
     for (k = 0; k < SH_NT; k++) {
-        /* depths 1.2 and 1.9 fine spacings; feet from -1 to +1 sub spacing along e2 */
-        double depth = (k % 2 ? 1.9 : 1.2) * 2.0 * hs, ang = (-1.0 + 2.0 * (k / 2) / 16.0) * hs / R;
+        /* depths 0.3 (the five-sample branch), 1.2, 1.9 (full correction) and 2.2 (the blend
+           zone) fine spacings; feet from -1 to +1 sub spacing along e2 */
+        static const double dep[SH_ND] = {0.3, 1.2, 1.9, 2.2};
+        double depth = dep[k % SH_ND] * 2.0 * hs, ang = (-1.0 + 2.0 * (k / SH_ND) / 16.0) * hs / R;
         for (j = 0; j < 3; j++)
             t[3 * k + j] = (R - depth) * (cos(ang) * F[0][j] + sin(ang) * e2[j]);
     }
@@ -421,12 +425,18 @@ static void sub_patch_shared(void **state)
             for (j = 0; j < 3; j++)
                 d[j] = v[j] - ex[3 * k + j];
             worst = fmax(worst, norm3(d) / norm3(&ex[3 * k]));
+            wdep[k % SH_ND] = fmax(wdep[k % SH_ND], norm3(d) / norm3(&ex[3 * k]));
         }
     }
-    print_message("very-near targets (1.2 and 1.9 fine spacings deep, %d feet across two sub "
-                  "cells about a force at the fiber gap, %zu nodes): max error %.2e of the exact "
-                  "image; one call = one call per target, bit for bit\n", SH_NT / 2, geom.n, worst);
-    assert_true(worst < 1e-3);
+    print_message("very-near targets (0.3 / 1.2 / 1.9 / 2.2 fine spacings deep, %d feet across two "
+                  "sub cells about a force at the fiber gap, %zu nodes): max error %.2e of the exact "
+                  "image (%.2e / %.2e / %.2e / %.2e by depth); one call = one call per target, bit for "
+                  "bit\n", SH_NT / SH_ND, geom.n, worst, wdep[0], wdep[1], wdep[2], wdep[3]);
+    /* 1e-3 from 1.2 fine spacings on (the fiber bases' range: the demo's gap is 1.5); at 0.3
+       the normal-line interpolation next to a source is at 2.1e-3 with per-target patches
+       too (the same test on the seventh step's code), kept as a guard */
+    assert_true(wdep[1] < 1e-3 && wdep[2] < 1e-3 && wdep[3] < 1e-3);
+    assert_true(wdep[0] < 3e-3);
 }
 
 /* ---- no slip just inside the wall --------------------------------------------------- */
@@ -758,6 +768,57 @@ static void point_force_near_other_shapes(void **state)
     }
 }
 
+/* The same independence of the cached patch on a 2:1 spheroid near its tip, where the grid's
+ * cells are stretched (the foot's offset from the lattice point is largest there). */
+static void sub_patch_shared_spheroid(void **state)
+{
+    const double F[3] = {0.3, -0.8, 0.5}, tt = 0.85, ph = 0.7;
+    static const double dep[SH_ND] = {0.3, 1.2, 1.9, 2.2};
+    double p[3], foot[3], nrm[3], e[3], d, x0[3], hs, en;
+    double tx[SH_NT], ty[SH_NT], tz[SH_NT], all[3][SH_NT], one[3][SH_NT];
+    skein_wall_image im[1];
+    size_t ni;
+    int k, a;
+    (void)state;
+    shape_grid(0, 2000);
+    hs = geom.spacing / (SKEIN_WALL_UPSAMPLE * 2.0);
+    p[0] = 0.9 * geom.axes[0] * tt;
+    p[1] = 0.9 * geom.axes[1] * sqrt(1.0 - tt * tt) * cos(ph);
+    p[2] = 0.9 * geom.axes[2] * sqrt(1.0 - tt * tt) * sin(ph);
+    SKEIN_ASSERT_OK(skein_wall_foot(&geom, p, foot, nrm, &d));
+    /* a tangent direction: n x (the long axis) */
+    e[0] = 0.0;
+    e[1] = nrm[2];
+    e[2] = -nrm[1];
+    en = norm3(e);
+    for (a = 0; a < 3; a++) {
+        e[a] /= en;
+        x0[a] = foot[a] - 0.04 * nrm[a];
+    }
+    for (k = 0; k < SH_NT; k++) {
+        double off = (-1.0 + 2.0 * (k / SH_ND) / 16.0) * hs, depth = dep[k % SH_ND] * 2.0 * hs;
+        tx[k] = foot[0] + off * e[0] - depth * nrm[0];
+        ty[k] = foot[1] + off * e[1] - depth * nrm[1];
+        tz[k] = foot[2] + off * e[2] - depth * nrm[2];
+    }
+    SKEIN_ASSERT_OK(skein_wall_stokeslet_response(&solver, &fine, &work, 1, &x0[0], &x0[1], &x0[2],
+                                                  &F[0], &F[1], &F[2], 1.0, NULL, NULL, NULL, qx,
+                                                  qy, qz, im, &ni));
+    memset(all, 0, sizeof all);
+    memset(one, 0, sizeof one);
+    SKEIN_ASSERT_OK(skein_wall_velocity_near_images(&geom, &fine, ni, im, 1.0, qx, qy, qz, SH_NT, tx,
+                                                    ty, tz, all[0], all[1], all[2]));
+    for (k = 0; k < SH_NT; k++)
+        SKEIN_ASSERT_OK(skein_wall_velocity_near_images(&geom, &fine, ni, im, 1.0, qx, qy, qz, 1,
+                                                        &tx[k], &ty[k], &tz[k], &one[0][k],
+                                                        &one[1][k], &one[2][k]));
+    for (k = 0; k < SH_NT; k++)
+        assert_true(isfinite(all[0][k]) && isfinite(all[1][k]) && isfinite(all[2][k]));
+    assert_memory_equal(all, one, sizeof all);
+    print_message("spheroid 2:1 near its tip (%zu nodes): %d very-near targets, one call = one "
+                  "call per target, bit for bit\n", geom.n, SH_NT);
+}
+
 /* The image sum clustered by fiber (skein_wall_image_velocity_fibers) against the full sum
  * of skein_wall_image_velocity: a bed of 300 curved fibers x 16 nodes (first-kind Chebyshev
  * parameters, as the fiber discretisation) on the demo's sphere, every node imaged; and the
@@ -897,6 +958,7 @@ int main(void)
         cmocka_unit_test(no_slip_just_inside),
         cmocka_unit_test(near_wall_other_shapes),
         cmocka_unit_test(point_force_near_other_shapes),
+        cmocka_unit_test(sub_patch_shared_spheroid),
         cmocka_unit_test(images_clustered_by_fiber),
     };
     return cmocka_run_group_tests_name("wall_near", tests, setup_threads, 0);

@@ -148,7 +148,15 @@
 #ifndef SKEIN_WALL_SUB_MAX_HALF
 #define SKEIN_WALL_SUB_MAX_HALF 40
 #endif
-#if SKEIN_WALL_SUB_REFINE < 1 || SKEIN_WALL_SUB_MAX_HALF < 4 || SKEIN_WALL_SUB_MAX_IMAGES < 0
+/* Nodes a shared sub-patch gathers within its reach (stack arrays of near_range, 72 bytes
+ * each); a patch with more keeps the fine-grid rule. The most in the tests and in a probe of
+ * 20000 feet on five shapes (sphere, 2:1 and 4:1 spheroids, egg, triaxial, 500-6000 nodes):
+ * 1419. A multiple of 8 (the lane blocks of the sum read the padding up to it). */
+#ifndef SKEIN_WALL_SUB_MAX_NODES
+#define SKEIN_WALL_SUB_MAX_NODES 2048
+#endif
+#if SKEIN_WALL_SUB_REFINE < 1 || SKEIN_WALL_SUB_MAX_HALF < 4 || SKEIN_WALL_SUB_MAX_IMAGES < 0 || \
+    SKEIN_WALL_SUB_MAX_NODES < 8 || SKEIN_WALL_SUB_MAX_NODES % 8 != 0
 #error "skein: bad SKEIN_WALL_SUB_* sizes"
 #endif
 

@@ -445,9 +445,10 @@ static skein_status near_block(const skein_wall_geom *g, const skein_wall_fine *
 typedef struct sub_patch {
     double tc, pc, dt, dp;          /* foot parameters, sub steps */
     int I, J;                       /* half widths in sub nodes */
-    double reach;                   /* the window r2 plus a sub cell's half diagonal (x 1.25):
-                                       the patch's nodes within it of the centre are every
-                                       window of a target whose foot snaps to the centre */
+    double reach;                   /* 1.1 x the window r2 plus a sub cell's half diagonal
+                                       (x 1.25): the patch's nodes within it of the centre hold
+                                       the window of every target whose foot snaps to the
+                                       centre */
     int nimg;                       /* the imaged forces whose known density is kept exact */
     skein_wall_blake bl[SKEIN_WALL_SUB_MAX_IMAGES];
     const skein_wall_image *im[SKEIN_WALL_SUB_MAX_IMAGES];
@@ -616,7 +617,10 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
               (Xa[2] - Xb[2]) * (Xa[2] - Xb[2])) / (2.0 * eps);
     if (!(mt > 0.0 && mp > 0.0))
         return 0;
-    sp->reach = r2 + 0.625 * skein_hypot(mt * sp->dt, mp * sp->dp);
+    /* the window's trace on a convex wall reaches past r2 from the foot of a target below it
+       (by ~r2 d / (2 rho)): 0.1 r2 for that, as the per-target patches had, plus the foot's
+       offset from the centre */
+    sp->reach = 1.1 * r2 + 0.625 * skein_hypot(mt * sp->dt, mp * sp->dp);
     e2 = 1.3 * r2 / (mt * sp->dt);
     if (!(e2 < SKEIN_WALL_SUB_MAX_HALF - 1))
         return 0;
@@ -735,16 +739,16 @@ static void sub_foot_density(const sub_patch *sp, const skein_wall_geom *g,
 /* The sub nodes within reach of the patch's centre (every window of a target whose foot snaps
  * to the centre lies inside), made once per patch and shared by the targets
  * that snap to it: position, outward normal x area weight, density q_s. */
-#ifndef SUB_CAP
-#define SUB_CAP 2048
-#endif
 typedef struct sub_nodes {
     int n;
-    double x[SUB_CAP], y[SUB_CAP], z[SUB_CAP], nx[SUB_CAP], ny[SUB_CAP], nz[SUB_CAP];
-    double qx[SUB_CAP], qy[SUB_CAP], qz[SUB_CAP];
+#define SUB_NN SKEIN_WALL_SUB_MAX_NODES
+    double x[SUB_NN], y[SUB_NN], z[SUB_NN], nx[SUB_NN], ny[SUB_NN], nz[SUB_NN];
+    double qx[SUB_NN], qy[SUB_NN], qz[SUB_NN];
+#undef SUB_NN
 } sub_nodes;
 
-/* 0 if more than SUB_CAP nodes are within reach (the caller keeps the fine-grid rule). */
+/* 0 if more than SKEIN_WALL_SUB_MAX_NODES nodes are within reach (the caller keeps the
+ * fine-grid rule). */
 static int sub_gather(const sub_patch *sp, const skein_wall_geom *g, const skein_wall_fine *f,
                       const double foot[3], sub_nodes *nd)
 {
@@ -761,7 +765,7 @@ static int sub_gather(const sub_patch *sp, const skein_wall_geom *g, const skein
             if ((X[0] - foot[0]) * (X[0] - foot[0]) + (X[1] - foot[1]) * (X[1] - foot[1]) +
                     (X[2] - foot[2]) * (X[2] - foot[2]) >= r2 * r2)
                 continue;
-            if (n == SUB_CAP)
+            if (n == SKEIN_WALL_SUB_MAX_NODES)
                 return 0;
             if (!rin) { /* the ring's density only where the ring reaches the ball */
                 sub_ring_interp(sp, f, ring.t, R);
@@ -782,7 +786,7 @@ static int sub_gather(const sub_patch *sp, const skein_wall_geom *g, const skein
     }
     nd->n = n;
     /* pad to whole lane blocks with far nodes (masked by index in sub_sum) */
-    for (i = n; i < SUB_CAP && i % SKEIN_LANES; i++) {
+    for (i = n; i < SKEIN_WALL_SUB_MAX_NODES && i % SKEIN_LANES; i++) {
         nd->x[i] = nd->y[i] = nd->z[i] = 0.0;
         nd->nx[i] = nd->ny[i] = nd->nz[i] = nd->qx[i] = nd->qy[i] = nd->qz[i] = 0.0;
     }
