@@ -448,8 +448,10 @@ skein_status skein_wall_stokeslet_response(skein_wall_solver *s, skein_wall_fine
                                            size_t *nimg);
 
 /* skein_wall_stokeslet_response for the nodes of a bed of nfib fibers x n nodes (sources in
- * fiber order, tn as in skein_wall_image_velocity_fibers): when every node is imaged (and
- * SKEIN_WALL_IMAGE_PROXIES < n <= SKEIN_FIBER_NODES), the images' field at the wall nodes is
+ * fiber order, tn as in skein_wall_image_velocity_fibers). Every node keeps its image, of
+ * weight 0 (a zero force, adding exact zeros) above SKEIN_WALL_IMAGE_NONE h, so *nimg = nfib n
+ * (img capacity nfib n): a bed whose tips stand above 4 h still has every node imaged. When
+ * SKEIN_WALL_IMAGE_PROXIES < n <= SKEIN_FIBER_NODES, the images' field at the wall nodes is
  * summed through the fiber proxies (skein_wall_image_velocity_points) and px is left made
  * for img (px->nfib = nfib; for skein_wall_image_velocity_proxied at the nodes); otherwise
  * the plain image sum and px->nfib = 0. Errors as skein_wall_stokeslet_response; also

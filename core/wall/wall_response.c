@@ -158,10 +158,13 @@ static skein_status add_known(const skein_wall_geom *g, const skein_wall_grid *g
     return skein_port_parallel_for((size_t)gr->n_rings, known_range, &c);
 }
 
-skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double *sx,
-                               const double *sy, const double *sz, const double *fx,
-                               const double *fy, const double *fz, skein_wall_image *img,
-                               size_t *nimg)
+/* The weighted images of skein_wall_images; keep_all also keeps the images of weight 0 (a
+ * zero force: they add exact zeros), so that a fiber bed keeps one image per node and its
+ * image sums can go through the fiber proxies even when some nodes stand above 4 h. */
+static skein_status images(const skein_wall_geom *g, size_t ns, const double *sx,
+                           const double *sy, const double *sz, const double *fx,
+                           const double *fy, const double *fz, int keep_all,
+                           skein_wall_image *img, size_t *nimg)
 {
     const double r1 = g ? SKEIN_WALL_IMAGE_FULL * g->spacing : 0.0;
     const double r2 = g ? SKEIN_WALL_IMAGE_NONE * g->spacing : 0.0;
@@ -175,8 +178,9 @@ skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double
         if (st != SKEIN_OK)
             return st;
         w = skein_wall_window(img[ni].h, r1, r2);
-        if (w <= 0.0)
+        if (w <= 0.0 && !keep_all)
             continue;
+        w = w > 0.0 ? w : 0.0;
         /* the image and its known wall density are linear in the force: weight it */
         for (a = 0; a < 3; a++)
             img[ni].f[a] *= w;
@@ -184,6 +188,14 @@ skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double
     }
     *nimg = ni;
     return SKEIN_OK;
+}
+
+skein_status skein_wall_images(const skein_wall_geom *g, size_t ns, const double *sx,
+                               const double *sy, const double *sz, const double *fx,
+                               const double *fy, const double *fz, skein_wall_image *img,
+                               size_t *nimg)
+{
+    return images(g, ns, sx, sy, sz, fx, fy, fz, 0, img, nimg);
 }
 
 skein_status skein_wall_fine_response(const skein_wall_geom *g, skein_wall_fine *f,
@@ -246,7 +258,7 @@ static skein_status response(skein_wall_solver *s, skein_wall_fine *f, skein_wal
         return SKEIN_ERR_STATE;
     g = s->geom;
     n = g->n;
-    st = skein_wall_images(g, ns, sx, sy, sz, fx, fy, fz, img, nimg);
+    st = images(g, ns, sx, sy, sz, fx, fy, fz, bed != NULL, img, nimg);
     if (st != SKEIN_OK)
         return st;
     if (bed) {
