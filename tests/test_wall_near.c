@@ -939,6 +939,73 @@ static void images_clustered_by_fiber(void **state)
     }
 }
 
+/* A fiber bed whose tips stand above 4 h (no image there) keeps one image per node, of
+ * weight 0 above, so its image sums still go through the fiber proxies: the response and the
+ * images' field at the nodes against the unstructured path (images of weight 0 left out,
+ * every image summed at every target). */
+#define TB_NF 100
+static void tall_bed_keeps_every_image(void **state)
+{
+    const double R = 3.0, L = 2.0, ga = PI * (3.0 - sqrt(5.0));
+    static double sx[TB_NF * CL_N], sy[TB_NF * CL_N], sz[TB_NF * CL_N];
+    static double fx[TB_NF * CL_N], fy[TB_NF * CL_N], fz[TB_NF * CL_N];
+    static double u1[3][TB_NF * CL_N], u2[3][TB_NF * CL_N];
+    static skein_wall_image im2[TB_NF * CL_N];
+    double tn[CL_N], eq = 0.0, mq = 0.0, eu = 0.0, mu_ = 0.0;
+    size_t N = (size_t)TB_NF * CL_N, ni = 0, ni2 = 0, k, zero = 0;
+    int i, j;
+    (void)state;
+    sphere_grid(1.04 * R, 1200);
+    for (j = 0; j < CL_N; j++)
+        tn[j] = -cos(PI * (j + 0.5) / CL_N);
+    for (i = 0; i < TB_NF; i++) {
+        double z = 1.0 - (2.0 * i + 1.0) / TB_NF, r = sqrt(1.0 - z * z), ph = ga * i;
+        double n0[3] = {r * cos(ph), r * sin(ph), z};
+        for (j = 0; j < CL_N; j++) {
+            double sj = 0.5 * L * (1.0 + tn[j]);
+            k = (size_t)i * CL_N + (size_t)j;
+            sx[k] = (R - sj) * n0[0];
+            sy[k] = (R - sj) * n0[1];
+            sz[k] = (R - sj) * n0[2];
+            fx[k] = cos(1.0 + 0.37 * k) / CL_N;
+            fy[k] = cos(2.0 + 0.37 * k) / CL_N;
+            fz[k] = cos(3.0 + 0.37 * k) / CL_N;
+        }
+    }
+    SKEIN_ASSERT_OK(skein_wall_stokeslet_response_fibers(&solver, &fine, &work, TB_NF, CL_N, tn, sx,
+                                                         sy, sz, fx, fy, fz, 1.0, NULL, NULL,
+                                                         NULL, qx, qy, qz, cl_img, &ni, &cl_px));
+    assert_int_equal(ni, N);
+    assert_int_equal(cl_px.nfib, TB_NF);
+    for (k = 0; k < ni; k++)
+        zero += cl_img[k].f[0] == 0.0 && cl_img[k].f[1] == 0.0 && cl_img[k].f[2] == 0.0;
+    assert_true(zero > 0 && zero < N);
+    SKEIN_ASSERT_OK(skein_wall_stokeslet_response(&solver, &fine, &work, N, sx, sy, sz, fx, fy, fz,
+                                                  1.0, NULL, NULL, NULL, wx, wy, wz, im2, &ni2));
+    assert_int_equal(ni2, N - zero);
+    for (k = 0; k < geom.n; k++) {
+        double d[3] = {qx[k] - wx[k], qy[k] - wy[k], qz[k] - wz[k]}, q[3] = {wx[k], wy[k], wz[k]};
+        eq = fmax(eq, norm3(d));
+        mq = fmax(mq, norm3(q));
+    }
+    memset(u1, 0, sizeof u1);
+    memset(u2, 0, sizeof u2);
+    SKEIN_ASSERT_OK(skein_wall_image_velocity_proxied(&cl_px, ni, cl_img, u1[0], u1[1], u1[2]));
+    SKEIN_ASSERT_OK(skein_wall_image_velocity(ni2, im2, 1.0, N, sx, sy, sz, u2[0], u2[1], u2[2]));
+    for (k = 0; k < N; k++) {
+        double d[3] = {u1[0][k] - u2[0][k], u1[1][k] - u2[1][k], u1[2][k] - u2[2][k]};
+        double u[3] = {u2[0][k], u2[1][k], u2[2][k]};
+        eu = fmax(eu, norm3(d));
+        mu_ = fmax(mu_, norm3(u));
+    }
+    print_message("tall bed (%d x %d nodes, L = %.0f, %zu nodes above 4 h with a zero image): "
+                  "response density vs the unstructured path %.2e, images at the nodes %.2e, of "
+                  "their max\n", TB_NF, CL_N, L, zero, eq / mq, eu / mu_);
+    assert_true(mq > 0.0 && mu_ > 0.0);
+    assert_true(eq / mq < 1e-5);
+    assert_true(eu / mu_ < 1e-6);
+}
+
 static int setup_threads(void **state)
 {
     (void)state;
@@ -960,6 +1027,7 @@ int main(void)
         cmocka_unit_test(point_force_near_other_shapes),
         cmocka_unit_test(sub_patch_shared_spheroid),
         cmocka_unit_test(images_clustered_by_fiber),
+        cmocka_unit_test(tall_bed_keeps_every_image),
     };
     return cmocka_run_group_tests_name("wall_near", tests, setup_threads, 0);
 }
