@@ -78,7 +78,7 @@ static const key keys[] = {
     {S_PERIPHERY, "profile", K_PATH, OFF(skein_cfg_periphery, profile), "", 0, 0, 0, 0, 0, 0, "revolution: CSV file of x,r samples (relative to this file)"},
     {S_PERIPHERY, "nodes", K_INT, OFF(skein_cfg_periphery, nodes), "2000", 32, SKEIN_MAX_WALL_NODES, 0, 0, 0, "SKEIN_MAX_WALL_NODES", "wall quadrature nodes (approximate for ring grids)"},
     {S_PERIPHERY, "offset", K_REAL, OFF(skein_cfg_periphery, offset), "1.04", 1, 10, 0, 0, 0, 0, "wall = offset x attachment surface (1 = wall on the given surface)"},
-    {S_PERIPHERY, "near_wall", K_ENUM, OFF(skein_cfg_periphery, near_wall), "off", 0, 0, 0, 0, "off|on", 0, "fiber model: Blake images + fine-grid patches for the wall flow within 4 wall spacings (docs/validation.md)"},
+    {S_PERIPHERY, "near_wall", K_ENUM, OFF(skein_cfg_periphery, near_wall), "off", 0, 0, 0, 0, "off|on", 0, "fiber model: Blake images + fine-grid patches for the wall flow within 4 wall spacings, accurate to 1e-3 at the fiber bases; costs ~2x (800 x 32 nodes) to ~4x (400 x 16) the plain step (docs/validation.md, docs/performance.md)"},
     /* [fibers] */
     {S_FIBERS, "count", K_INT, OFF(skein_cfg_fibers, count), "0", 0, SKEIN_MAX_FIBERS, 0, 0, 0, "SKEIN_MAX_FIBERS", "fibers placed on the attachment surface"},
     {S_FIBERS, "length", K_REAL, OFF(skein_cfg_fibers, length), "1", 0, 1e9, 1, 0, 0, 0, "fiber length L"},
