@@ -80,7 +80,18 @@ enum skein_carpet_initial {
 typedef struct skein_carpet_params {
     int shape;              /* enum skein_carpet_shape (all are ellipsoids internally) */
     int solver;             /* enum skein_carpet_solver (default MFS); BIE needs axes[1] == axes[2]
-                             * and the nucleus centre on the x axis (else SKEIN_ERR_GEOMETRY) */
+                             * (else SKEIN_ERR_GEOMETRY); a nucleus off the x axis is solved as two
+                             * coupled bodies of revolution (bie_coupled) */
+    int bie_coupled;        /* BIE with a nucleus: 0 (default) = one joint per-mode LU when the
+                             * nucleus centre is on the x axis, the coupled path otherwise; 1 = the
+                             * coupled path always (tests). Coupled: cortex and nucleus each keep
+                             * an exact per-mode LU about their own axis (the nucleus's through its
+                             * centre, parallel to x); their interaction is solved by GMRES
+                             * preconditioned by the two exact solves (docs/carpet.md section 2) */
+    double bie_near;        /* coupled path: wall nodes within this many nucleus node spacings
+                             * (pi r / nucleus_rings) of the nucleus get its flow by the
+                             * near-singular quadrature, farther ones by the plain node sum
+                             * (0 = default 6; larger = more memory, 3 N_near x 6 (M + 1) nnt) */
     double axes[3];         /* wall semi-axes a, b, c (x = long axis); sphere: a = b = c = R */
     int wall_rings;         /* rings of the wall grid: Nw = 2 rings^2 nodes (>= 4) */
     double viscosity;       /* mu > 0 */
@@ -190,6 +201,15 @@ typedef struct skein_carpet {
     double bglx[3][SKEIN_CARPET_BIE_GL_MAX], bglw[3][SKEIN_CARPET_BIE_GL_MAX]; /* Gauss rules on [0, 1] */
     double bfrc[2 * SKEIN_CARPET_SYS_MAX];   /* modes of the stress jump: [m][family][3 nt] */
     double bsol[2 * SKEIN_CARPET_SYS_MAX];   /* modes of the tractions (force on the fluid): [m][family][bn3] */
+    /* coupled bodies (bpair = 1; carpet_bie.c): the nucleus modes are about the nucleus's own
+     * axis; the cross terms, GMRES work and scratch live in the system buffer after the
+     * per-mode LUs (offsets in doubles); bnearix[k] = row block of wall node k for the
+     * nucleus's near-singular flow, -1 if the plain node sum is used (far) */
+    int bpair, bna, bnear;
+    size_t boff[8];
+    int bnearix[SKEIN_MAX_CARPET_NODES];
+    int bgm_iters;            /* GMRES iterations of the last coupled solve */
+    double bgm_res;           /* its final relative residual */
 } skein_carpet;
 
 /* Scratch of every carpet call; never read as results. */
@@ -230,7 +250,12 @@ int skein_carpet_rings_for_nodes(long nodes);
 
 /* Doubles of the system a run of these params needs: MFS (3 (Nw + Nn))^2 with Nw = 2
  * wall_rings^2 and Nn = 2 nucleus_rings^2 (0 without nucleus); BIE (M + 1) (n3^2 + 3 n3 nt)
- * with n3 = 3 (wall_rings + nucleus_rings), M the filter degree; 0 for NULL. */
+ * with n3 = 3 (wall_rings + nucleus_rings), M the filter degree, plus for the coupled path
+ * (nucleus off the axis or bie_coupled) the cross terms: 3 N_near x 6 (M + 1) nucleus_rings
+ * (nucleus flow at the N_near wall nodes within 6 nucleus spacings of it) and
+ * 2 x 3 Nc x 6 (M + 1) wall_rings (wall and S flow at the Nc = 2 (M + 1) nucleus_rings
+ * collocation points), GMRES(SKEIN_GMRES_RESTART) work for 6 (M + 1) (wall_rings +
+ * nucleus_rings) unknowns and scratch (about 290 MB at 2738 + 882 nodes); 0 for NULL. */
 size_t skein_carpet_system_doubles(const skein_carpet_params *p);
 
 /* Bytes of the struct types (for hosts that allocate them). */
@@ -247,8 +272,7 @@ size_t skein_carpet_work_bytes(void);
  * many interior points, rings > SKEIN_CARPET_RINGS_CAP), SKEIN_ERR_GEOMETRY (offset not
  * smaller than the smallest radius of curvature / 2, nucleus not inside S with a gap of
  * at least half an offset: every nucleus node inside the ellipsoid of semi-axes a_k - 1.5 offset;
- * solver = BIE with a wall not of revolution about x (axes[1] != axes[2]) or a nucleus centre
- * off the x axis), SKEIN_ERR_SINGULAR (the collocation matrix). c must not be
+ * solver = BIE with a wall not of revolution about x (axes[1] != axes[2])), SKEIN_ERR_SINGULAR (the collocation matrix). c must not be
  * moved while in use. Threads: via skein_port_parallel_for. */
 skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, double *system, size_t system_len,
                                skein_carpet_work *ws);

@@ -28,6 +28,7 @@
 #include "skein_la.h"
 #include "skein_port.h"
 #include "skein_stokes.h"
+#include "skein_gmres.h"
 #include "../base/elem.h"
 #include "carpet_bie.h"
 
@@ -61,10 +62,67 @@ int skein_carpet_bie_modes(const skein_carpet_params *p)
     return l > nt - 1 ? nt - 1 : l;
 }
 
+int skein_carpet_bie_coupled(const skein_carpet_params *p)
+{
+    return p->solver == SKEIN_CARPET_SOLVER_BIE && p->has_nucleus &&
+           (p->bie_coupled || p->nucleus_center[1] != 0.0 || p->nucleus_center[2] != 0.0);
+}
+
+/* Layout of the coupled path in the system buffer, after the per-mode LUs (doubles):
+ * [0] nucleus -> near wall node rows (3 nnear x nun), [1] wall -> nucleus collocation rows
+ * (3 nc x nuw), [2] S -> nucleus collocation rows (3 nc x nuw), [3] nucleus collocation
+ * points and weights (4 nc), [4] GMRES work, [5] vectors (b, y, z, tmp: 4 nall; compact
+ * densities nuw + nun; velocities 3 nw + 3 nc; point forces 3 nc; modes 2 (M + 1) 3 max(nt,
+ * nnt)), [6] per-worker row scratch (SKEIN_MAX_THREADS x 9 (M + 1) max(nt, nnt)), [7] end.
+ * nuw, nun: modal unknowns of one body (2 (M + 1) 3 rings), nall = nuw + nun, nc = nnt na
+ * with na = 2 (M + 1) azimuths (no aliasing of modes <= M). */
+static void pair_layout(size_t base, int nt, int nnt, int M, size_t nnear, size_t off[8])
+{
+    const size_t m2 = 2 * (size_t)(M + 1), nuw = m2 * 3 * nt, nun = m2 * 3 * nnt, nall = nuw + nun;
+    const size_t nc = (size_t)nnt * m2, nw = 2 * (size_t)nt * nt, nmax = (size_t)(nt > nnt ? nt : nnt);
+    off[0] = base;
+    off[1] = off[0] + 3 * nnear * nun;
+    off[2] = off[1] + 3 * nc * nuw;
+    off[3] = off[2] + 3 * nc * nuw;
+    off[4] = off[3] + 4 * nc;
+    off[5] = off[4] + skein_gmres_work_doubles(nall);
+    off[6] = off[5] + 4 * nall + nall + 3 * nw + 3 * nc + 3 * nc + m2 * 3 * nmax;
+    off[7] = off[6] + (size_t)SKEIN_MAX_THREADS * 9 * (size_t)(M + 1) * nmax;
+}
+
+/* Is a wall node within BIE_FAR_SPACINGS nucleus spacings of the nucleus (its flow there
+ * then needs the near-singular quadrature)? `slack` > 1 for the size query. */
+static int near_nucleus(const skein_carpet_params *p, double x, double y, double z, double slack)
+{
+    const double dx = x - p->nucleus_center[0], dy = y - p->nucleus_center[1], dz = z - p->nucleus_center[2];
+    const double h = PI_ * p->nucleus_radius / p->nucleus_rings, ns = p->bie_near > 0 ? p->bie_near : BIE_FAR_SPACINGS;
+    return sqrt(dx * dx + dy * dy + dz * dz) - p->nucleus_radius < slack * ns * h;
+}
+
 size_t skein_carpet_bie_doubles(const skein_carpet_params *p)
 {
     size_t nt = (size_t)p->wall_rings, n3 = 3 * (nt + (p->has_nucleus ? (size_t)p->nucleus_rings : 0));
-    return (size_t)(skein_carpet_bie_modes(p) + 1) * (n3 * n3 + n3 * 3 * nt);
+    const int M = skein_carpet_bie_modes(p);
+    size_t base = (size_t)(M + 1) * (n3 * n3 + n3 * 3 * nt), off[8], nnear = 0;
+    double x[SKEIN_CARPET_RINGS_CAP], w[SKEIN_CARPET_RINGS_CAP], b = p->axes[1], cc = p->axes[2];
+    int i, j, np = 2 * p->wall_rings;
+    if (!skein_carpet_bie_coupled(p))
+        return base;
+    if (p->wall_rings > SKEIN_CARPET_RINGS_CAP || p->nucleus_rings < 1 ||
+        skein_quad_gauss_legendre(p->wall_rings, x, w) != SKEIN_OK)
+        return base;
+    if (p->shape == SKEIN_CARPET_SPHERE)
+        b = cc = p->axes[0];
+    else if (p->shape == SKEIN_CARPET_SPHEROID)
+        cc = b;
+    /* the near wall nodes, counted with 2% slack over init's test (rounding of the nodes) */
+    for (i = 0; i < p->wall_rings; i++)
+        for (j = 0; j < np; j++) {
+            const double st = sqrt(1.0 - x[i] * x[i]), ph = 2.0 * PI_ * j / np;
+            nnear += (size_t)near_nucleus(p, p->axes[0] * x[i], b * st * skein_cos(ph), cc * st * skein_sin(ph), 1.02);
+        }
+    pair_layout(base, p->wall_rings, p->nucleus_rings, M, nnear, off);
+    return off[7];
 }
 
 /* ---- geometry of the generating curves --------------------------------------------------- */
@@ -418,6 +476,10 @@ static void asm_range(void *vctx, size_t b0, size_t e0, int worker)
             int self = src == tkind, k, m, a, b, j;
             if (src == CV_NUC && c->nn == 0)
                 continue;
+            /* coupled bodies: each body's own operator only (the cross terms and S on the
+             * nucleus are off the common axis: pair_setup) */
+            if (c->bpair && (tkind == CV_WALL ? src == CV_NUC : src != CV_NUC))
+                continue;
             cv = curve_of(c, src);
             if (src == CV_S && tkind == CV_WALL)
                 dmin = dist_at(&cv, ti, X0, R0); /* S(t) is the nearest point of S to D(t) */
@@ -497,6 +559,8 @@ static skein_status ring_tables(skein_carpet *c, int which, int n)
     return SKEIN_OK;
 }
 
+static skein_status pair_setup(skein_carpet *c, size_t base);
+
 skein_status skein_carpet_bie_init(skein_carpet *c)
 {
     const skein_carpet_params *p = &c->par;
@@ -504,9 +568,13 @@ skein_status skein_carpet_bie_init(skein_carpet *c)
     size_t m;
     int r, i;
     skein_status st;
-    if (p->axes[1] != p->axes[2] ||
-        (p->has_nucleus && (p->nucleus_center[1] != 0.0 || p->nucleus_center[2] != 0.0)))
+    if (p->axes[1] != p->axes[2])
         return SKEIN_ERR_GEOMETRY;
+    if ((p->bie_coupled != 0 && p->bie_coupled != 1) || !(p->bie_near >= 0))
+        return SKEIN_ERR_ARG;
+    c->bpair = skein_carpet_bie_coupled(p);
+    c->bgm_iters = 0;
+    c->bgm_res = 0.0;
     c->bm = skein_carpet_bie_modes(p);
     c->bn3 = 3 * (c->nt + c->nnt);
     if ((size_t)(c->bm + 1) * (size_t)c->bn3 > SKEIN_CARPET_SYS_MAX)
@@ -549,7 +617,7 @@ skein_status skein_carpet_bie_init(skein_carpet *c)
         c->qy[c->nw + i] = c->ny[i];
         c->qz[c->nw + i] = c->nz[i];
     }
-    return SKEIN_OK;
+    return c->bpair ? pair_setup(c, ctx.stride * (size_t)(c->bm + 1)) : SKEIN_OK;
 }
 
 /* ---- modes of ring fields ------------------------------------------------------------------ */
@@ -603,6 +671,357 @@ static void synth_point(int M, const double *v, size_t ld, double phi, double ou
     out[2] = ur * sp + uf * cp;
 }
 
+/* ---- coupled bodies: cortex and an off-axis nucleus ------------------------------------------ */
+
+/* Rows (3 x nu, row-major out[a nu + col], col = (2 m + f) 3 n + 3 j + b) of the Cartesian
+ * velocity at P of the single layer of curve `kind` for its modal density, the curve being of
+ * revolution about the axis parallel to x through (0, ay, az): the near-singular rule of the
+ * target's ring about that axis (the same rule the joint operator uses), the modes
+ * synthesised at the target's azimuth. T: 9 (M + 1) n scratch. */
+static void point_rows(const skein_carpet *c, qrule *q, int kind, const double P[3], double ay, double az,
+                       double *T, double *out)
+{
+    double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
+    const bie_curve cv = curve_of(c, kind);
+    const int M = c->bm, n = cv.n;
+    const size_t ld = (size_t)3 * n, nu = 2 * (size_t)(M + 1) * ld;
+    const double dy = P[1] - ay, dz = P[2] - az, X0 = P[0], R0 = sqrt(dy * dy + dz * dz);
+    const double phi = skein_atan2(dz, dy), cp = skein_cos(phi), sp = skein_sin(phi);
+    double tc, dmin;
+    int k, m, e, j, b;
+    dmin = curve_closest(&cv, X0, R0, &tc);
+    build_rule(c, q, &cv, X0, R0, tc, dmin, dmin <= 1e-12 * (kind == CV_NUC ? cv.r : cv.a));
+    memset(T, 0, sizeof(double) * 9 * (size_t)(M + 1) * n);
+    for (k = 0; k < q->n; k++) {
+        const double sc = rule_point(c, &cv, q, k, X0, R0, kr, Le, Lo);
+        for (m = 0; m <= M; m++)
+            for (e = 0; e < 9; e++) {
+                const double coef = sc * kr[9 * m + e], *L = parity(e % 3, m) ? Lo : Le;
+                double *t = T + (size_t)(9 * m + e) * n;
+                for (j = 0; j < n; j++)
+                    t[j] += coef * L[j];
+            }
+    }
+    for (m = 0; m <= M; m++) {
+        const double w = m == 0 ? 1.0 : 2.0, cm = w * skein_cos(m * phi), sm = w * skein_sin(m * phi);
+        double *oA = out + 2 * (size_t)m * ld, *oB = oA + ld;
+        for (j = 0; j < n; j++)
+            for (b = 0; b < 3; b++) {
+                const double tx = T[(size_t)(9 * m + b) * n + j], tr = T[(size_t)(9 * m + 3 + b) * n + j];
+                const double tf = T[(size_t)(9 * m + 6 + b) * n + j];
+                const size_t col = (size_t)3 * j + b;
+                /* family A: ux = cm tx, ur = cm tr, uf = sm tf; family B: -sm tx, -sm tr, cm tf */
+                oA[col] = cm * tx;
+                oB[col] = -sm * tx;
+                oA[nu + col] = cp * cm * tr - sp * sm * tf;
+                oB[nu + col] = -cp * sm * tr - sp * cm * tf;
+                oA[2 * nu + col] = sp * cm * tr + cp * sm * tf;
+                oB[2 * nu + col] = -sp * sm * tr + cp * cm * tf;
+            }
+    }
+}
+
+typedef struct pair_ctx {
+    skein_carpet *c;
+    const double *x;  /* compact nucleus modes of the mat-vec */
+    const double *f;  /* the nucleus collocation point forces (far sums) */
+    double *v;        /* velocities out */
+} pair_ctx;
+
+static size_t pair_nu(const skein_carpet *c, int kind)
+{
+    return 2 * (size_t)(c->bm + 1) * 3 * (size_t)(kind == CV_NUC ? c->nnt : c->nt);
+}
+
+static void pair_rows_range(void *vctx, size_t b0, size_t e0, int worker)
+{
+    const pair_ctx *ctx = (const pair_ctx *)vctx;
+    skein_carpet *c = ctx->c;
+    qrule qr; /* 64 KiB on the worker's stack, as in the assembly */
+    const int nmax = c->nt > c->nnt ? c->nt : c->nnt;
+    double *T = c->lu + c->boff[6] + (size_t)worker * 9 * (size_t)(c->bm + 1) * nmax;
+    const double *pn = c->lu + c->boff[3];
+    const size_t nun = pair_nu(c, CV_NUC), nuw = pair_nu(c, CV_WALL), nc = (size_t)c->nnt * c->bna;
+    size_t it;
+    int k;
+    for (it = b0; it < e0; it++) {
+        if (it < (size_t)c->bnear) {
+            /* the it-th near wall node: the nucleus's flow there */
+            double P[3];
+            for (k = 0; k < c->nw && c->bnearix[k] != (int)it; k++)
+                ;
+            P[0] = c->wx[k];
+            P[1] = c->wy[k];
+            P[2] = c->wz[k];
+            point_rows(c, &qr, CV_NUC, P, c->par.nucleus_center[1], c->par.nucleus_center[2], T,
+                       c->lu + c->boff[0] + 3 * it * nun);
+        } else {
+            /* a nucleus collocation point: the flow of the wall and of S there */
+            const size_t p = it - (size_t)c->bnear;
+            double P[3];
+            P[0] = pn[p];
+            P[1] = pn[nc + p];
+            P[2] = pn[2 * nc + p];
+            point_rows(c, &qr, CV_WALL, P, 0.0, 0.0, T, c->lu + c->boff[1] + 3 * p * nuw);
+            point_rows(c, &qr, CV_S, P, 0.0, 0.0, T, c->lu + c->boff[2] + 3 * p * nuw);
+        }
+    }
+}
+
+/* Cross terms of the coupled bodies: the nucleus collocation rings (nnt rings of na = 2 (M +
+ * 1) azimuths about the nucleus axis: its modes <= M without aliasing), the near wall nodes
+ * and the row blocks of both directions and of S on the nucleus (geometry only). */
+static skein_status pair_setup(skein_carpet *c, size_t base)
+{
+    const skein_carpet_params *p = &c->par;
+    const int M = c->bm;
+    size_t nc, k, off[8];
+    pair_ctx ctx;
+    double *pn;
+    int i, j, nnear = 0;
+    skein_status st;
+    for (k = 0; k < (size_t)c->nw; k++)
+        c->bnearix[k] = near_nucleus(p, c->wx[k], c->wy[k], c->wz[k], 1.0) ? nnear++ : -1;
+    c->bna = 2 * (M + 1);
+    c->bnear = nnear;
+    pair_layout(base, c->nt, c->nnt, M, (size_t)nnear, off);
+    if (off[7] > skein_carpet_bie_doubles(p))
+        return SKEIN_ERR_LIMIT; /* the size query's slack did not cover the count */
+    memcpy(c->boff, off, sizeof off);
+    nc = (size_t)c->nnt * c->bna;
+    pn = c->lu + off[3];
+    for (i = 0; i < c->nnt; i++)
+        for (j = 0; j < c->bna; j++) {
+            const size_t q = (size_t)i * c->bna + j;
+            const double ph = 2.0 * PI_ * j / c->bna, r = p->nucleus_radius;
+            pn[q] = p->nucleus_center[0] + r * c->bct[1][i];
+            pn[nc + q] = p->nucleus_center[1] + r * c->bst[1][i] * skein_cos(ph);
+            pn[2 * nc + q] = p->nucleus_center[2] + r * c->bst[1][i] * skein_sin(ph);
+            /* area weight of the point: ring area (2 pi bwt J, J = r^2 sin t) / na */
+            pn[3 * nc + q] = 2.0 * PI_ * c->bwt[1][i] * r * r * c->bst[1][i] / c->bna;
+        }
+    ctx.c = c;
+    ctx.x = ctx.f = NULL;
+    ctx.v = NULL;
+    skein_port_trace("carpet_bie_pair_assemble", 1);
+    st = skein_port_parallel_for((size_t)nnear + nc, pair_rows_range, &ctx);
+    skein_port_trace("carpet_bie_pair_assemble", 0);
+    return st;
+}
+
+/* Per-mode exact solves of both bodies in place on v (layout of bsol): the block-diagonal
+ * per-mode matrices (pair assembly leaves the cross blocks zero, so their LU is the two
+ * bodies' LUs: partial pivoting never leaves a body's block). */
+static skein_status pair_dsolve(const skein_carpet *c, double *v)
+{
+    const int n3 = c->bn3;
+    const size_t stride = (size_t)n3 * n3 + (size_t)n3 * 3 * c->nt;
+    int m;
+    for (m = 0; m <= c->bm; m++) {
+        skein_status st = skein_la_dgetrs(n3, 2, c->lu + stride * (size_t)m, n3, c->ipiv + (size_t)n3 * m,
+                                          v + 2 * (size_t)m * n3, n3);
+        if (st != SKEIN_OK)
+            return st;
+    }
+    return SKEIN_OK;
+}
+
+/* Wall nodes: the nucleus's velocity (near rows, or the plain sum of the collocation point
+ * forces for the far nodes). */
+static void pair_wall_range(void *vctx, size_t b0, size_t e0, int worker)
+{
+    const pair_ctx *ctx = (const pair_ctx *)vctx;
+    const skein_carpet *c = ctx->c;
+    const size_t nun = pair_nu(c, CV_NUC), nc = (size_t)c->nnt * c->bna, nw = (size_t)c->nw;
+    const double *pn = c->lu + c->boff[3], *fq = ctx->f;
+    size_t k, i;
+    (void)worker;
+    for (k = b0; k < e0; k++) {
+        double u[3] = {0.0, 0.0, 0.0};
+        if (c->bnearix[k] >= 0) {
+            const double *R = c->lu + c->boff[0] + 3 * (size_t)c->bnearix[k] * nun;
+            int a;
+            for (a = 0; a < 3; a++) {
+                double s = 0.0;
+                for (i = 0; i < nun; i++)
+                    s += R[a * nun + i] * ctx->x[i];
+                u[a] = s;
+            }
+        } else
+            skein_stokeslet_sum(1, c->wx + k, c->wy + k, c->wz + k, nc, pn, pn + nc, pn + 2 * nc, fq, fq + nc,
+                                fq + 2 * nc, c->par.viscosity, u, u + 1, u + 2);
+        ctx->v[k] = u[0];
+        ctx->v[nw + k] = u[1];
+        ctx->v[2 * nw + k] = u[2];
+    }
+}
+
+/* Nucleus collocation points: rows (wall or S, 3 nc x nuw) times a compact wall-frame
+ * modal density. */
+typedef struct pair_nctx {
+    const skein_carpet *c;
+    const double *rows, *x;
+    double *v;
+} pair_nctx;
+
+static void pair_nuc_range(void *vctx, size_t b0, size_t e0, int worker)
+{
+    const pair_nctx *ctx = (const pair_nctx *)vctx;
+    const skein_carpet *c = ctx->c;
+    const size_t nuw = pair_nu(c, CV_WALL), nc = (size_t)c->nnt * c->bna;
+    size_t p, i;
+    int a;
+    (void)worker;
+    for (p = b0; p < e0; p++)
+        for (a = 0; a < 3; a++) {
+            const double *R = ctx->rows + (3 * p + (size_t)a) * nuw;
+            double s = 0.0;
+            for (i = 0; i < nuw; i++)
+                s += R[i] * ctx->x[i];
+            ctx->v[(size_t)a * nc + p] = s;
+        }
+}
+
+/* Velocity modes at the nucleus collocation rings of the wall-frame modal density x (wall
+ * or S rows), added with sign sg into out (layout of bsol, nucleus part). */
+static skein_status pair_to_nucleus(skein_carpet *c, const double *rows, const double *x, double sg, double *out)
+{
+    const int M = c->bm, n3 = c->bn3, nnt = c->nnt;
+    const size_t nc = (size_t)nnt * c->bna, nw = (size_t)c->nw, nall = 2 * (size_t)(M + 1) * n3;
+    double *vn = c->lu + c->boff[5] + 5 * nall + 3 * nw, *md = vn + 6 * nc;
+    pair_nctx nx;
+    int m, f, i;
+    skein_status st;
+    nx.c = c;
+    nx.rows = rows;
+    nx.x = x;
+    nx.v = vn;
+    st = skein_port_parallel_for(nc, pair_nuc_range, &nx);
+    if (st != SKEIN_OK)
+        return st;
+    ring_analyze(nnt, c->bna, M, vn, vn + nc, vn + 2 * nc, md, (size_t)3 * nnt);
+    for (m = 0; m <= M; m++)
+        for (f = 0; f < 2; f++)
+            for (i = 0; i < 3 * nnt; i++)
+                out[(2 * (size_t)m + f) * n3 + 3 * (size_t)c->nt + i] += sg * md[(2 * (size_t)m + f) * 3 * nnt + i];
+    return SKEIN_OK;
+}
+
+/* out (wall part of the bsol layout) += the nucleus's flow at the wall rings, of the nucleus
+ * modal tractions in x (bsol layout). */
+static skein_status pair_nuc_to_wall(skein_carpet *c, const double *x, double *out)
+{
+    const int M = c->bm, n3 = c->bn3, nt = c->nt, nnt = c->nnt;
+    const size_t nall = 2 * (size_t)(M + 1) * n3;
+    const size_t nc = (size_t)nnt * c->bna, nw = (size_t)c->nw, m2 = 2 * (size_t)(M + 1);
+    double *xc = c->lu + c->boff[5] + 4 * nall, *vw = xc + nall, *fq = vw + 3 * nw + 3 * nc;
+    double *md = fq + 3 * nc;
+    const double *pn = c->lu + c->boff[3];
+    pair_ctx ctx;
+    size_t mf, q;
+    int i, j;
+    skein_status st;
+    /* compact nucleus modes (near rows), and the point forces (far sums) */
+    for (mf = 0; mf < m2; mf++)
+        memcpy(xc + mf * 3 * nnt, x + mf * n3 + 3 * (size_t)nt, sizeof(double) * 3 * nnt);
+    for (i = 0; i < nnt; i++)
+        for (j = 0; j < c->bna; j++) {
+            double qv[3];
+            q = (size_t)i * c->bna + j;
+            synth_point(M, x + 3 * ((size_t)nt + i), (size_t)n3, 2.0 * PI_ * j / c->bna, qv);
+            fq[q] = qv[0] * pn[3 * nc + q];
+            fq[nc + q] = qv[1] * pn[3 * nc + q];
+            fq[2 * nc + q] = qv[2] * pn[3 * nc + q];
+        }
+    ctx.c = c;
+    ctx.x = xc;
+    ctx.f = fq;
+    ctx.v = vw;
+    st = skein_port_parallel_for(nw, pair_wall_range, &ctx);
+    if (st != SKEIN_OK)
+        return st;
+    ring_analyze(nt, c->np, M, vw, vw + nw, vw + 2 * nw, md, (size_t)3 * nt);
+    for (mf = 0; mf < m2; mf++)
+        for (i = 0; i < 3 * nt; i++)
+            out[mf * n3 + i] += md[mf * 3 * nt + i];
+    return SKEIN_OK;
+}
+
+/* out (nucleus part) += sg times the wall's flow at the nucleus rings, of the wall modal
+ * tractions in x (bsol layout). */
+static skein_status pair_wall_to_nuc(skein_carpet *c, const double *x, double sg, double *out)
+{
+    const int n3 = c->bn3, nt = c->nt;
+    const size_t nall = 2 * (size_t)(c->bm + 1) * n3, m2 = 2 * (size_t)(c->bm + 1);
+    double *xc = c->lu + c->boff[5] + 4 * nall;
+    size_t mf;
+    for (mf = 0; mf < m2; mf++)
+        memcpy(xc + mf * 3 * nt, x + mf * n3, sizeof(double) * 3 * nt);
+    return pair_to_nucleus(c, c->lu + c->boff[1], xc, sg, out);
+}
+
+/* Block Gauss-Seidel preconditioner M = [D_w 0; C_nw D_n] (D: each body's own operator,
+ * C_nw: the wall's flow on the nucleus): x = M^-1 y, in place (v holds y on entry, x on
+ * exit). The per-mode LUs are of the block-diagonal matrices (pair assembly leaves the
+ * cross blocks zero, so their LU is the two bodies' LUs: partial pivoting never leaves a
+ * body's block); the nucleus part is solved after the wall's flow on it is removed. */
+static skein_status pair_precond(skein_carpet *c, double *v, double *tmp)
+{
+    const int n3 = c->bn3, nt = c->nt;
+    const size_t nall = 2 * (size_t)(c->bm + 1) * n3, m2 = 2 * (size_t)(c->bm + 1);
+    size_t mf;
+    skein_status st;
+    /* the wall part alone: x_w = D_w^-1 y_w */
+    memcpy(tmp, v, sizeof(double) * nall);
+    for (mf = 0; mf < m2; mf++)
+        memset(tmp + mf * n3 + 3 * (size_t)nt, 0, sizeof(double) * (size_t)(n3 - 3 * nt));
+    st = pair_dsolve(c, tmp);
+    /* y_n - C_nw x_w, then both parts at once (x_w again, the same bits) */
+    if (st == SKEIN_OK)
+        st = pair_wall_to_nuc(c, tmp, -1.0, v);
+    if (st == SKEIN_OK)
+        st = pair_dsolve(c, v);
+    return st;
+}
+
+/* The right-preconditioned operator y -> A M^-1 y = [y_w + C_wn x_n; y_n], x = M^-1 y
+ * (A = D + C; the nucleus rows of A x are y_n by construction of M). */
+static skein_status pair_op(void *vctx, const double *y, double *out)
+{
+    skein_carpet *c = (skein_carpet *)vctx;
+    const size_t nall = 2 * (size_t)(c->bm + 1) * c->bn3;
+    double *z = c->lu + c->boff[5] + 2 * nall, *tmp = c->lu + c->boff[5] + 3 * nall;
+    skein_status st;
+    memcpy(z, y, sizeof(double) * nall);
+    st = pair_precond(c, z, tmp);
+    if (st != SKEIN_OK)
+        return st;
+    memcpy(out, y, sizeof(double) * nall);
+    return pair_nuc_to_wall(c, z, out);
+}
+
+/* Coupled solve: b (layout of bsol) holds the joint path's right side (wall: -F f, nucleus:
+ * the motion modes); S's flow on the nucleus is subtracted here, then GMRES from zero. */
+static skein_status pair_solve(skein_carpet *c, double *b)
+{
+    const size_t nall = 2 * (size_t)(c->bm + 1) * c->bn3;
+    double *y = c->lu + c->boff[5] + nall;
+    skein_gmres_info info;
+    skein_status st;
+    st = pair_to_nucleus(c, c->lu + c->boff[2], c->bfrc, -1.0, b);
+    if (st != SKEIN_OK)
+        return st;
+    memset(y, 0, sizeof(double) * nall);
+    st = skein_gmres_solve(nall, pair_op, c, NULL, NULL, b, y, SKEIN_CARPET_BIE_GMRES_TOL,
+                           SKEIN_CARPET_BIE_GMRES_MAX, c->lu + c->boff[4], c->boff[5] - c->boff[4], &info);
+    c->bgm_iters = info.iterations;
+    c->bgm_res = info.residual;
+    if (st != SKEIN_OK)
+        return st;
+    memcpy(c->bsol, y, sizeof(double) * nall);
+    return pair_precond(c, c->bsol, c->lu + c->boff[5] + 3 * nall);
+}
+
 /* ---- solve ----------------------------------------------------------------------------------- */
 
 skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, const double *f0, const double *f1,
@@ -626,8 +1045,10 @@ skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, cons
     }
     for (m = 0; m <= M; m++) {
         const double *lu = c->lu + stride * (size_t)m, *F = lu + (size_t)n3 * n3;
+        /* coupled bodies: the right sides of all modes at once, for GMRES */
+        double *rhs0 = c->bpair ? c->lu + c->boff[5] + 2 * (size_t)m * n3 : ws->rhs;
         for (f = 0; f < 2; f++) {
-            double *rhs = ws->rhs + (size_t)f * n3;
+            double *rhs = rhs0 + (size_t)f * n3;
             const double *fb = c->bfrc + (2 * (size_t)m + f) * ldf;
             for (i = 0; i < n3; i++)
                 rhs[i] = 0.0;
@@ -641,10 +1062,19 @@ skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, cons
                     rhs[i] -= col[i] * fj;
             }
         }
+        if (c->bpair)
+            continue;
         st = skein_la_dgetrs(n3, 2, lu, n3, c->ipiv + (size_t)n3 * m, ws->rhs, n3);
         if (st != SKEIN_OK)
             return st;
         memcpy(c->bsol + 2 * (size_t)m * n3, ws->rhs, sizeof(double) * 2 * (size_t)n3);
+    }
+    if (c->bpair) {
+        skein_port_trace("carpet_bie_gmres", 1);
+        st = pair_solve(c, c->lu + c->boff[5]);
+        skein_port_trace("carpet_bie_gmres", 0);
+        if (st != SKEIN_OK)
+            return st;
     }
     /* tractions at the nodes: wall shear d_n u = -(q)_t / mu (sigma.n_in = -q on D, the
      * flow outside D vanishing), nucleus node forces q w (force on the fluid) */
@@ -698,8 +1128,10 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
         size_t ld;
         double tc, dmin, scale;
         int k, m, f, a, b, j;
-        if (src == CV_NUC && c->nn == 0)
+        if (src == CV_NUC && (c->nn == 0 || c->bpair)) {
+            far[src] = 0; /* coupled bodies: nucleus_velocity, point by point */
             continue;
+        }
         cv = curve_of(c, src);
         dens = src == CV_S ? c->bfrc : c->bsol + (src == CV_NUC ? 3 * nt : 0);
         ld = src == CV_S ? (size_t)3 * nt : (size_t)n3;
@@ -730,6 +1162,50 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
                 }
         }
     }
+}
+
+/* Coupled bodies: the nucleus's flow at one point, in the nucleus's frame (axis parallel to
+ * x through its centre): the modal near-singular quadrature of the point's ring about that
+ * axis within BIE_FAR_SPACINGS nucleus spacings, the plain node sum farther away. Adds to u. */
+static void nucleus_velocity(const skein_carpet *c, qrule *q, double x, double y, double z, double u[3])
+{
+    double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
+    double v[6 * BIE_MODES_MAX], w[3];
+    const bie_curve cv = curve_of(c, CV_NUC);
+    const double dy = y - c->par.nucleus_center[1], dz = z - c->par.nucleus_center[2], R0 = sqrt(dy * dy + dz * dz);
+    const int M = c->bm, n3 = c->bn3;
+    double tc, dmin;
+    int k, m, f, a, b, j;
+    dmin = curve_closest(&cv, x, R0, &tc);
+    if (dmin >= BIE_FAR_SPACINGS * spacing(c, CV_NUC)) {
+        skein_stokeslet_sum(1, &x, &y, &z, (size_t)c->nn, c->nx, c->ny, c->nz, c->fx + c->nw, c->fy + c->nw,
+                            c->fz + c->nw, c->par.viscosity, u, u + 1, u + 2);
+        return;
+    }
+    memset(v, 0, sizeof(double) * 6 * (size_t)(M + 1));
+    build_rule(c, q, &cv, x, R0, tc, dmin, dmin <= 1e-12 * cv.r);
+    for (k = 0; k < q->n; k++) {
+        const double sc = rule_point(c, &cv, q, k, x, R0, kr, Le, Lo);
+        for (m = 0; m <= M; m++)
+            for (f = 0; f < 2; f++) {
+                const double *dm = c->bsol + (2 * (size_t)m + f) * n3 + 3 * (size_t)c->nt;
+                double dq[3];
+                for (b = 0; b < 3; b++) {
+                    const double *L = parity(b, m) ? Lo : Le;
+                    double s = 0.0;
+                    for (j = 0; j < cv.n; j++)
+                        s += L[j] * dm[3 * j + b];
+                    dq[b] = s;
+                }
+                for (a = 0; a < 3; a++)
+                    v[(2 * m + f) * 3 + a] +=
+                        sc * (kr[9 * m + 3 * a] * dq[0] + kr[9 * m + 3 * a + 1] * dq[1] + kr[9 * m + 3 * a + 2] * dq[2]);
+            }
+    }
+    synth_point(M, v, 3, skein_atan2(dz, dy), w);
+    u[0] += w[0];
+    u[1] += w[1];
+    u[2] += w[2];
 }
 
 typedef struct vel_ctx {
@@ -773,6 +1249,8 @@ static void vel_range(void *vctx, size_t b, size_t e, int worker)
         if (far[CV_NUC] && c->nn > 0)
             skein_stokeslet_sum(1, v->x + i, v->y + i, v->z + i, (size_t)c->nn, c->nx, c->ny, c->nz, c->fx + c->nw,
                                 c->fy + c->nw, c->fz + c->nw, c->par.viscosity, u, u + 1, u + 2);
+        if (c->bpair)
+            nucleus_velocity(c, &q, v->x[i], v->y[i], v->z[i], u);
         v->ux[i] = u[0];
         v->uy[i] = u[1];
         v->uz[i] = u[2];

@@ -4,6 +4,18 @@
 
 #include "skein_carpet.h"
 
+/* Coupled bodies (nucleus off the axis): GMRES tolerance (relative residual of the coupled
+ * system, far below the chi fixed point's 1e-10) and iteration limit of each solve. */
+#ifndef SKEIN_CARPET_BIE_GMRES_TOL
+#define SKEIN_CARPET_BIE_GMRES_TOL 1e-12
+#endif
+#ifndef SKEIN_CARPET_BIE_GMRES_MAX
+#define SKEIN_CARPET_BIE_GMRES_MAX 400
+#endif
+
+/* 1 if these params take the coupled path (BIE, a nucleus, off the axis or bie_coupled). */
+int skein_carpet_bie_coupled(const skein_carpet_params *p);
+
 /* Highest azimuthal mode the BIE solves: the filter degree of the wall grid. */
 int skein_carpet_bie_modes(const skein_carpet_params *p);
 
