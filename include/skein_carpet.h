@@ -206,6 +206,8 @@ typedef struct skein_carpet {
      * per-mode LUs (offsets in doubles); bnearix[k] = row block of wall node k for the
      * nucleus's near-singular flow, -1 if the plain node sum is used (far) */
     int bpair, bna, bnear;
+    int bwarm;                /* 1: GMRES starts from the last solution (set by skein_carpet_solve
+                               * for its fixed-point iterations after the first) */
     size_t boff[8];
     int bnearix[SKEIN_MAX_CARPET_NODES];
     int bgm_iters;            /* GMRES iterations of the last coupled solve */

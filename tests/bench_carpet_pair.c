@@ -3,7 +3,8 @@
  * (make bench builds it; not a test). Usage:
  *   bench_carpet_pair onaxis RINGS NRINGS [NEAR]  coupled path forced on an on-axis nucleus vs the joint
  *                                              LU (NEAR: params.bie_near)
- *   bench_carpet_pair offaxis R1,R2,.. SOLVER  (bie|mfs) a panel-A-like cell at several wall rings
+ *   bench_carpet_pair offaxis R1,R2,.. SOLVER [SAVE LOAD XC ZC]  (bie|mfs) a panel-A cell at several
+ *       wall rings (SAVE/LOAD: a file for the finest result, - for none; XC ZC: nucleus centre)
  *   bench_carpet_pair time RINGS NRINGS THREADS   init and solve times of the coupled path
  * Cell: prolate 1.5 x 1 x 1, offset 0.2, nucleus r 0.35 at (0.6, 0, 0.22) (Figure 6 panel A's
  * geometry; on axis: at (0.5, 0, 0)); smooth forcing fbar = (0.3 + y z, x - 0.5 z, x y) at the
@@ -65,6 +66,8 @@ static void points(double xc, double yc, double zc, double r)
     }
 }
 
+static double cen[3] = {0.6, 0.0, 0.22};
+
 static void params(skein_carpet_params *p, int solver, int rings, int nrings, int offaxis)
 {
     skein_carpet_params_default(p);
@@ -75,8 +78,8 @@ static void params(skein_carpet_params *p, int solver, int rings, int nrings, in
     p->offset = 0.2;
     p->wall_rings = rings;
     p->has_nucleus = 1;
-    p->nucleus_center[0] = offaxis ? 0.6 : 0.5;
-    p->nucleus_center[2] = offaxis ? 0.22 : 0.0;
+    p->nucleus_center[0] = offaxis ? cen[0] : 0.5;
+    p->nucleus_center[2] = offaxis ? cen[2] : 0.0;
     p->nucleus_radius = 0.35;
     p->nucleus_rings = nrings;
 }
@@ -197,13 +200,18 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "offaxis") && argc >= 4) {
         int rings[NRMAX], nr = 0, k, solver = strcmp(argv[3], "mfs") ? SKEIN_CARPET_SOLVER_BIE : SKEIN_CARPET_SOLVER_MFS;
         char *s = argv[2];
+        if (argc >= 8) { /* another nucleus centre (x, z) */
+            cen[0] = atof(argv[6]);
+            cen[2] = atof(argv[7]);
+        }
         while (*s && nr < NRMAX) {
             rings[nr++] = (int)strtol(s, &s, 10);
             if (*s == ',')
                 s++;
         }
-        points(0.6, 0.0, 0.22, 0.35);
-        printf("# panel-A cell (prolate 1.5x1x1, offset 0.2, nucleus 0.35 at (0.6, 0, 0.22)), solver %s\n", argv[3]);
+        points(cen[0], 0.0, cen[2], 0.35);
+        printf("# panel-A cell (prolate 1.5x1x1, offset 0.2, nucleus 0.35 at (%g, 0, %g)), solver %s\n", cen[0], cen[2],
+               argv[3]);
         printf("# %5s %5s %8s %6s %9s %9s %10s %12s %12s %12s %12s %12s %12s\n", "rings", "nucl", "init_s", "iters",
                "solve_s", "gm_res", "slip/u", "Fx", "Fy", "Fz", "Tx", "Ty", "Tz");
         for (k = 0; k < nr; k++) {
@@ -225,12 +233,12 @@ int main(int argc, char **argv)
             compare(lab, &R[k], &R[nr - 1]);
         }
         {   /* the finest run's numbers for a cross-solver comparison */
-            FILE *f = argc >= 5 ? fopen(argv[4], "wb") : NULL;
+            FILE *f = argc >= 5 && strcmp(argv[4], "-") ? fopen(argv[4], "wb") : NULL;
             if (f) {
                 fwrite(&R[nr - 1], sizeof R[0], 1, f);
                 fclose(f);
             }
-            if (argc >= 6 && (f = fopen(argv[5], "rb")) != NULL) {
+            if (argc >= 6 && strcmp(argv[5], "-") && (f = fopen(argv[5], "rb")) != NULL) {
                 if (fread(&R2, sizeof R2, 1, f) == 1) {
                     printf("# finest of this run against the saved run %s:\n", argv[5]);
                     for (k = 0; k < nr; k++) {

@@ -75,11 +75,15 @@ sed 's/center = 0 0 0.1/center = 0 0 0.7/' "$d/c.ini" > "$d/bad2.ini"
 sed 's/activity = 3/activity = 3\nrestoring = 50/' "$d/c.ini" > "$d/bad3.ini"
 "$S" run "$d/bad3.ini" -o "$d/b3" --quiet > "$d/e3" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "restoring x dt < 2" "$d/e3" || fail "dt above the explicit limit: exit $rc: $(cat "$d/e3")"
-# solver = bie: refused for the nucleus off the x axis (exit 2, says why); with the nucleus on
-# the axis it runs, and a resume is bit-exact with the straight run
+# solver = bie: with the nucleus off the x axis it takes the coupled-bodies path, with the
+# nucleus on the axis the joint per-mode one; both run, and a resume is bit-exact with the
+# straight run
 sed 's/initial = swirl_z/initial = swirl_z\nsolver = bie/' "$d/c.ini" > "$d/bie0.ini"
-"$S" run "$d/bie0.ini" -o "$d/bb" --quiet > "$d/e4" 2>&1; rc=$?
-[ $rc -eq 2 ] && grep -q "solver = bie needs a cell of revolution" "$d/e4" || fail "bie with an off-axis nucleus: exit $rc: $(cat "$d/e4")"
+sed 's/t_final = 0.2/t_final = 0.3/' "$d/bie0.ini" > "$d/bie02.ini"
+"$S" run "$d/bie0.ini" -o "$d/bb" --quiet > "$d/e4" 2>&1 || { cat "$d/e4"; fail "bie with an off-axis nucleus"; }
+"$S" run "$d/bie02.ini" -o "$d/bb" --resume --quiet > "$d/e4r" 2>&1 || { cat "$d/e4r"; fail "bie off-axis resume"; }
+"$S" run "$d/bie02.ini" -o "$d/bbs" --quiet > "$d/e4s" 2>&1 || fail "bie off-axis straight run"
+cmp -s "$d/bbs/series.csv" "$d/bb/series.csv" || { diff "$d/bbs/series.csv" "$d/bb/series.csv" | head -5; fail "bie off-axis: resumed series differs"; }
 sed 's/center = 0 0 0.1/center = 0.1 0 0/' "$d/bie0.ini" > "$d/bie.ini"
 sed 's/t_final = 0.2/t_final = 0.3/' "$d/bie.ini" > "$d/bie2.ini"
 "$S" run "$d/bie.ini" -o "$d/bo" --quiet > "$d/l5" 2>&1 || { cat "$d/l5"; fail "bie run"; }

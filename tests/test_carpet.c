@@ -855,7 +855,8 @@ static void bie_agrees_with_mfs_in_a_prolate_cell(void **state)
     assert_true(dmax < 3e-3 * gmax && du < 3e-4 * umax && wall < 1e-6 * umax);
 }
 
-/* The BIE needs a cell of revolution about x; same bits for any thread count. */
+/* The BIE needs a cell of revolution about x; same bits for any thread count, also on the
+ * coupled-bodies path of an off-axis nucleus. */
 static void bie_geometry_and_threads(void **state)
 {
     skein_carpet_params p;
@@ -867,13 +868,214 @@ static void bie_geometry_and_threads(void **state)
     p.axes[2] = 0.9;
     assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_GEOMETRY);
     bie_params(&p, 12, 8);
-    p.nucleus_center[1] = 0.1;
-    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_GEOMETRY);
+    p.bie_coupled = 2;
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_ARG);
     bie_params(&p, 12, 8);
     p.chi = 0.3;
     p.restoring = 1.0;
     p.activity = 3.0;
     threads_give_same_bits(&p, 1, 5);
+    p.nucleus_center[1] = 0.1;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    assert_int_equal(C.bpair, 1);
+    threads_give_same_bits(&p, 1, 5);
+}
+
+/* ---- coupled bodies: the nucleus off the axis (solver = bie) ----------------------------- */
+
+static const double pair_motion[6] = {0.05, -0.1, 0.08, 0.2, -0.1, 0.15};
+
+/* The smooth generic forcing of the prolate tests at the tips. */
+static void pair_forcing(void)
+{
+    int i;
+    for (i = 0; i < C.nw; i++) {
+        fx[i] = 0.3 + C.sy[i] * C.sz[i];
+        fy[i] = C.sx[i] - 0.5 * C.sz[i];
+        fz[i] = C.sx[i] * C.sy[i];
+    }
+}
+
+/* Largest |a - b| over n 3-vectors relative to the largest |b|. */
+static double rel3(int n, const double *a0, const double *a1, const double *a2, const double *b0, const double *b1,
+                   const double *b2)
+{
+    double d = 0.0, m = 0.0;
+    int i;
+    for (i = 0; i < n; i++) {
+        d = fmax(d, sqrt(pow(a0[i] - b0[i], 2) + pow(a1[i] - b1[i], 2) + pow(a2[i] - b2[i], 2)));
+        m = fmax(m, sqrt(b0[i] * b0[i] + b1[i] * b1[i] + b2[i] * b2[i]));
+    }
+    return d / m;
+}
+
+/* Largest |a_k - b_k| of the nucleus force and torque relative to their largest |b_k|. */
+static double rel6(const double *a, const double *b)
+{
+    double d = 0.0, m = 0.0;
+    int k;
+    for (k = 0; k < 6; k++) {
+        d = fmax(d, fabs(a[k] - b[k]));
+        m = fmax(m, fabs(b[k]));
+    }
+    return d / m;
+}
+
+/* The coupled path forced on an on-axis nucleus against the joint per-mode LU of the same
+ * discretisation: with every wall node on the near-singular quadrature (bie_near = 100) the
+ * two differ by the GMRES tolerance; with the default (plain node sums of the nucleus's flow
+ * beyond 6 of its spacings) by that sum's error. Wall shear at the nodes, flow on a ray from
+ * 2% of r off the nucleus, nucleus force and torque, with a rigid nucleus motion. */
+static void bie_coupled_matches_joint_on_axis(void **state)
+{
+    static double g[3][SKEIN_MAX_CARPET_NODES], xs[30], ys[30], zs[30], u[3][3][30];
+    double ft[3][6], e[2][3] = {{0}};
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    int s, i;
+    (void)state;
+    prolate_params(&p, 0.5, 0.0, 0.35);
+    p.solver = SKEIN_CARPET_SOLVER_BIE;
+    p.offset = 0.15;
+    p.wall_rings = 16;
+    p.nucleus_rings = 9;
+    for (i = 0; i < 30; i++) {
+        const double r = 0.357 + (0.7 - 0.357) * i / 29.0, d = sqrt(0.36 + 0.49 + 0.39 * 0.39);
+        xs[i] = 0.5 + r * 0.6 / d;
+        ys[i] = r * 0.7 / d;
+        zs[i] = r * 0.39 / d;
+    }
+    for (s = 0; s < 3; s++) {
+        p.bie_coupled = s > 0;
+        p.bie_near = s == 1 ? 100.0 : 0.0;
+        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+        assert_int_equal(C.bpair, s > 0);
+        pair_forcing();
+        SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, pair_motion));
+        SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 30, xs, ys, zs, u[s][0], u[s][1], u[s][2]));
+        SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+        for (i = 0; i < 3; i++) {
+            ft[s][i] = o.nucleus_force[i];
+            ft[s][3 + i] = o.nucleus_torque[i];
+        }
+        if (s == 0) {
+            memcpy(g[0], C.dux, sizeof(double) * C.nw);
+            memcpy(g[1], C.duy, sizeof(double) * C.nw);
+            memcpy(g[2], C.duz, sizeof(double) * C.nw);
+            continue;
+        }
+        assert_true(C.bgm_iters > 0 && C.bgm_res < 1e-12);
+        e[s - 1][0] = rel3(C.nw, C.dux, C.duy, C.duz, g[0], g[1], g[2]);
+        e[s - 1][1] = rel3(30, u[s][0], u[s][1], u[s][2], u[0][0], u[0][1], u[0][2]);
+        e[s - 1][2] = rel6(ft[s], ft[0]);
+    }
+    print_message("coupled vs joint, on-axis 16+9 (GMRES %d its): all near: shear %.2e, flow %.2e, F/T %.2e; "
+                  "default: %.2e, %.2e, %.2e\n", C.bgm_iters, e[0][0], e[0][1], e[0][2], e[1][0], e[1][1], e[1][2]);
+    assert_true(e[0][0] < 1e-10 && e[0][1] < 1e-10 && e[0][2] < 1e-10);
+    assert_true(e[1][0] < 1e-7 && e[1][1] < 1e-7 && e[1][2] < 1e-7);
+}
+
+/* Lorentz reciprocity for the off-axis nucleus of Figure 6 A's cell: the force and torque of
+ * the flow of a stress jump f (nucleus held) on the nucleus, dotted with a rigid motion
+ * (U, W), equal the work int_S f . u_UW dS of f on the flow of that motion (no forcing):
+ * F.U + T.W = int_S f . u_UW (a property of the exact problem the discretisation does not
+ * build in). Plus the no-slip of the coupled solution on another wall grid. */
+static void bie_coupled_reciprocity_off_axis(void **state)
+{
+    static double ux[SKEIN_MAX_CARPET_NODES], uy[SKEIN_MAX_CARPET_NODES], uz[SKEIN_MAX_CARPET_NODES];
+    static double x[800], y[800], z[800], wx[800], wy[800], wz[800], f0[3][SKEIN_MAX_CARPET_NODES];
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    double lhs, rhs = 0.0, scale = 0.0, wall = 0.0, umax = 0.0;
+    int i;
+    (void)state;
+    prolate_params(&p, 0.6, 0.0, 0.35);
+    p.nucleus_center[2] = 0.22;
+    p.offset = 0.2;
+    p.solver = SKEIN_CARPET_SOLVER_BIE;
+    p.wall_rings = 20;
+    p.nucleus_rings = 11;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+    assert_int_equal(C.bpair, 1);
+    pair_forcing();
+    memcpy(f0[0], fx, sizeof(double) * C.nw);
+    memcpy(f0[1], fy, sizeof(double) * C.nw);
+    memcpy(f0[2], fz, sizeof(double) * C.nw);
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, NULL));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    lhs = 0.0;
+    for (i = 0; i < 3; i++) {
+        lhs += o.nucleus_force[i] * pair_motion[i] + o.nucleus_torque[i] * pair_motion[3 + i];
+        scale += fabs(o.nucleus_force[i] * pair_motion[i]) + fabs(o.nucleus_torque[i] * pair_motion[3 + i]);
+    }
+    SKEIN_ASSERT_OK(skein_quad_ring_ellipsoid(p.axes, NULL, 17, 34, -1.0, x, y, z, NULL, NULL, NULL, NULL, NULL, NULL));
+    SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 17 * 34, x, y, z, wx, wy, wz));
+    for (i = 0; i < 17 * 34; i++)
+        wall = fmax(wall, sqrt(wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i]));
+    SKEIN_ASSERT_OK(skein_carpet_velocity(&C, (size_t)C.nw, C.sx, C.sy, C.sz, ux, uy, uz));
+    for (i = 0; i < C.nw; i++)
+        umax = fmax(umax, sqrt(ux[i] * ux[i] + uy[i] * uy[i] + uz[i] * uz[i]));
+    memset(fx, 0, sizeof(double) * C.nw);
+    memset(fy, 0, sizeof(double) * C.nw);
+    memset(fz, 0, sizeof(double) * C.nw);
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, pair_motion));
+    SKEIN_ASSERT_OK(skein_carpet_velocity(&C, (size_t)C.nw, C.sx, C.sy, C.sz, ux, uy, uz));
+    for (i = 0; i < C.nw; i++)
+        rhs += C.sw[i] * (f0[0][i] * ux[i] + f0[1][i] * uy[i] + f0[2][i] * uz[i]);
+    print_message("coupled reciprocity, panel-A nucleus, 20+11: F.U + T.W %.10f, int f.u %.10f, rel %.2e "
+                  "(GMRES %d its); slip on a 17x34 wall grid %.2e of the flow on S\n",
+                  lhs, rhs, fabs(lhs - rhs) / scale, C.bgm_iters, wall / umax);
+    assert_true(fabs(lhs - rhs) < 1e-5 * scale);
+    assert_true(wall < 1e-4 * umax);
+}
+
+/* The off-axis nucleus: the coupled BIE and the displaced Stokeslets agree to the MFS's
+ * accuracy (the prolate test above with the nucleus moved off the axis). The MFS is the
+ * less accurate of the two here: on the panel-A cell its wall shear changes by 7e-1 (on
+ * another wall grid) between 18 and 22 rings and its slip is 2e-3 of the flow, the BIE's
+ * changes by 3e-3 and its slip is 7e-6 (docs/data/carpet_bie_pair.txt); measured at 20 + 12
+ * rings: wall shear at the nodes 1.0e-2, flow 5.6e-5, force/torque 4.8e-5. */
+static void bie_coupled_agrees_with_mfs_off_axis(void **state)
+{
+    static double g[3][SKEIN_MAX_CARPET_NODES], xs[40], ys[40], zs[40], u[2][3][40];
+    skein_carpet_params p;
+    skein_carpet_obs o;
+    double es, eu, ef, ft[2][6];
+    int s, i;
+    (void)state;
+    prolate_params(&p, 0.5, 0.0, 0.35);
+    p.nucleus_center[2] = 0.2;
+    p.offset = 0.15;
+    p.nucleus_rings = 12;
+    for (i = 0; i < 40; i++) { /* a ray from 2% of the radius off the nucleus, clear of S */
+        const double r = 0.357 + (0.6 - 0.357) * i / 39.0, d = sqrt(0.36 + 0.49 + 0.39 * 0.39);
+        xs[i] = 0.5 + r * 0.6 / d;
+        ys[i] = r * 0.7 / d;
+        zs[i] = 0.2 - r * 0.39 / d;
+    }
+    for (s = 0; s < 2; s++) {
+        p.solver = s ? SKEIN_CARPET_SOLVER_BIE : SKEIN_CARPET_SOLVER_MFS;
+        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+        pair_forcing();
+        SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, pair_motion));
+        SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 40, xs, ys, zs, u[s][0], u[s][1], u[s][2]));
+        SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+        for (i = 0; i < 3; i++) {
+            ft[s][i] = o.nucleus_force[i];
+            ft[s][3 + i] = o.nucleus_torque[i];
+        }
+        if (s == 0) {
+            memcpy(g[0], C.dux, sizeof(double) * C.nw);
+            memcpy(g[1], C.duy, sizeof(double) * C.nw);
+            memcpy(g[2], C.duz, sizeof(double) * C.nw);
+        }
+    }
+    es = rel3(C.nw, C.dux, C.duy, C.duz, g[0], g[1], g[2]);
+    eu = rel3(40, u[1][0], u[1][1], u[1][2], u[0][0], u[0][1], u[0][2]);
+    ef = rel6(ft[1], ft[0]);
+    print_message("coupled bie vs mfs, off-axis nucleus, 20+12 rings: wall shear %.2e, flow %.2e, F/T %.2e (relative)\n",
+                  es, eu, ef);
+    assert_true(es < 2e-2 && eu < 3e-4 && ef < 3e-4);
 }
 
 int main(void)
@@ -904,6 +1106,9 @@ int main(void)
         cmocka_unit_test(bie_concentric_torque_and_drag),
         cmocka_unit_test(bie_agrees_with_mfs_in_a_prolate_cell),
         cmocka_unit_test(bie_geometry_and_threads),
+        cmocka_unit_test(bie_coupled_matches_joint_on_axis),
+        cmocka_unit_test(bie_coupled_reciprocity_off_axis),
+        cmocka_unit_test(bie_coupled_agrees_with_mfs_off_axis),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

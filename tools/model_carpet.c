@@ -131,11 +131,10 @@ static int carpet_build(const skein_cfg *cfg, carpet_model *m, char *err, size_t
     int rc = skein_tool_carpet_params(cfg, &p, err, errlen);
     if (rc)
         return rc;
-    if (p.solver == SKEIN_CARPET_SOLVER_BIE &&
-        ((p.shape == SKEIN_CARPET_ELLIPSOID && p.axes[1] != p.axes[2]) ||
-         (p.has_nucleus && (p.nucleus_center[1] != 0.0 || p.nucleus_center[2] != 0.0)))) {
-        snprintf(err, errlen, "%s: [carpet] solver = bie needs a cell of revolution about x (semi-axes b = c) "
-                 "with the nucleus centre on the x axis; use solver = mfs for this cell", cfg->path);
+    /* (an off-axis nucleus is the BIE's coupled-bodies path: include/skein_carpet.h) */
+    if (p.solver == SKEIN_CARPET_SOLVER_BIE && p.shape == SKEIN_CARPET_ELLIPSOID && p.axes[1] != p.axes[2]) {
+        snprintf(err, errlen, "%s: [carpet] solver = bie needs a cell of revolution about x (semi-axes b = c); "
+                 "use solver = mfs for this cell", cfg->path);
         return 2;
     }
     nsys = skein_carpet_system_doubles(&p);

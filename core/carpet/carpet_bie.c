@@ -573,6 +573,7 @@ skein_status skein_carpet_bie_init(skein_carpet *c)
     if ((p->bie_coupled != 0 && p->bie_coupled != 1) || !(p->bie_near >= 0))
         return SKEIN_ERR_ARG;
     c->bpair = skein_carpet_bie_coupled(p);
+    c->bwarm = 0;
     c->bgm_iters = 0;
     c->bgm_res = 0.0;
     c->bm = skein_carpet_bie_modes(p);
@@ -1011,7 +1012,10 @@ static skein_status pair_solve(skein_carpet *c, double *b)
     st = pair_to_nucleus(c, c->lu + c->boff[2], c->bfrc, -1.0, b);
     if (st != SKEIN_OK)
         return st;
-    memset(y, 0, sizeof(double) * nall);
+    /* from zero, or inside one fixed point of skein_carpet_solve from the previous
+     * iterate's solution (still a function of the solve's inputs: same bits after a load) */
+    if (!c->bwarm)
+        memset(y, 0, sizeof(double) * nall);
     st = skein_gmres_solve(nall, pair_op, c, NULL, NULL, b, y, SKEIN_CARPET_BIE_GMRES_TOL,
                            SKEIN_CARPET_BIE_GMRES_MAX, c->lu + c->boff[4], c->boff[5] - c->boff[4], &info);
     c->bgm_iters = info.iterations;

@@ -62,7 +62,10 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
         double dmax = 0.0, gmax = 0.0, rel;
         memcpy(ws->eold, c->epp, sizeof(double) * c->nw);
         stress_jump(c, ws->eold);
+        /* the coupled BIE's GMRES starts from the previous iterate's solution (bwarm) */
+        c->bwarm = it > 1;
         st = skein_carpet_solve_forcing(c, ws, c->fbx, c->fby, c->fbz, NULL);
+        c->bwarm = 0;
         if (st != SKEIN_OK)
             return st;
         for (i = 0; i < c->nw; i++) {
