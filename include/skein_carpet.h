@@ -25,10 +25,12 @@
  *    fluid), with strengths F_j = -f(y_j) w_j fixed by u = 0 at every wall and nucleus node.
  *    The dense 3(Nw+Nn) system is LU-factorised once at init (geometry only). That is
  *    solver = MFS (the default). solver = BIE (core/carpet/carpet_bie.c, cells of revolution
- *    about x with the nucleus on the axis) solves the single-layer equation itself: azimuthal
- *    modes of the ring kernels along the generating curves, a high-order rule for their log
- *    singularity, near-singular quadrature for the S integral and for the flow near any
- *    surface, one small LU per mode (docs/carpet.md section 2).
+ *    about x) solves the single-layer equation itself: azimuthal modes of the ring kernels
+ *    along the generating curves, a high-order rule for their log singularity, near-singular
+ *    quadrature for the S integral and for the flow near any surface, one small LU per mode;
+ *    a nucleus off the axis is a second body of revolution about its own axis, coupled to the
+ *    cortex by GMRES preconditioned with the two exact per-mode solves (docs/carpet.md
+ *    section 2).
  *
  * Lifecycle: skein_carpet_params_default -> (edit) -> skein_carpet_init (geometry, LU, the
  * initial polarity of the params) -> skein_carpet_advance / skein_carpet_step ->
@@ -212,6 +214,7 @@ typedef struct skein_carpet {
     int bnearix[SKEIN_MAX_CARPET_NODES];
     int bgm_iters;            /* GMRES iterations of the last coupled solve */
     double bgm_res;           /* its final relative residual */
+    long bgm_total;           /* GMRES iterations since init (not saved) */
 } skein_carpet;
 
 /* Scratch of every carpet call; never read as results. */

@@ -5,7 +5,7 @@
  *                                              LU (NEAR: params.bie_near)
  *   bench_carpet_pair offaxis R1,R2,.. SOLVER [SAVE LOAD XC ZC]  (bie|mfs) a panel-A cell at several
  *       wall rings (SAVE/LOAD: a file for the finest result, - for none; XC ZC: nucleus centre)
- *   bench_carpet_pair time RINGS NRINGS THREADS   init and solve times of the coupled path
+ *   bench_carpet_pair step RINGS NRINGS STEPS [THREADS]   Figure 6 A's params: init, Heun steps, times
  * Cell: prolate 1.5 x 1 x 1, offset 0.2, nucleus r 0.35 at (0.6, 0, 0.22) (Figure 6 panel A's
  * geometry; on axis: at (0.5, 0, 0)); smooth forcing fbar = (0.3 + y z, x - 0.5 z, x y) at the
  * tips and a rigid nucleus motion. Prints the wall shear on a fixed 17 x 34 wall grid, the
@@ -166,6 +166,32 @@ static void compare(const char *label, const result *a, const result *b)
            maxdiff(a->u, b->u, 20, 40), maxdiff(a->u, b->u, 40, 60), ftdiff(a, b));
 }
 
+/* Wall time per trace region (the pair path's precond and nucleus -> wall parts). */
+#define NREG 16
+static const char *reg_name[NREG];
+static double reg_t0[NREG], reg_sum[NREG];
+static int nreg;
+
+static void trace(void *user, const char *region, int phase, double work)
+{
+    int k;
+    (void)user;
+    (void)work;
+    if (phase == 2)
+        return;
+    for (k = 0; k < nreg && strcmp(reg_name[k], region); k++)
+        ;
+    if (k == nreg) {
+        if (nreg == NREG)
+            return;
+        reg_name[nreg++] = region;
+    }
+    if (phase == 1)
+        reg_t0[k] = now();
+    else
+        reg_sum[k] += now() - reg_t0[k];
+}
+
 #define NRMAX 12
 static result R[NRMAX], R2;
 
@@ -195,6 +221,52 @@ int main(int argc, char **argv)
                R[1].iters, R[1].res, R[0].t_solve, R[1].t_solve, R[0].t_init, R[1].t_init);
         printf("  %-14s %10s %10s %10s %10s %10s\n", "", "wall_shear", "u_nucl2%", "u_wall1%", "u_bulk", "force_torq");
         compare("coupled-joint", &R[1], &R[0]);
+        return 0;
+    }
+    if (!strcmp(argv[1], "step") && argc >= 5) {
+        /* Figure 6 A's run: its params (chi 0.2, activity 4, swirl_x, dt 0.1) at these rings,
+         * init, one solve, then STEPS Heun steps, with the time per region */
+        const int rings = atoi(argv[2]), nr = atoi(argv[3]), steps = atoi(argv[4]);
+        skein_carpet_obs o;
+        size_t n;
+        double *sys, t0, t1;
+        long it0;
+        int k;
+        params(&p, SKEIN_CARPET_SOLVER_BIE, rings, nr, 1);
+        p.offset = 0.2;
+        p.density = 1.0;
+        p.activity = 4.0;
+        p.restoring = 1.0;
+        p.chi = 0.2;
+        p.dt = 0.1;
+        p.initial = SKEIN_CARPET_INIT_SWIRL_X;
+        if (argc >= 6)
+            skein_port_set_threads(atoi(argv[5]));
+        n = skein_carpet_system_doubles(&p);
+        sys = malloc(sizeof(double) * n);
+        t0 = now();
+        if (!sys || skein_carpet_init(&C, &p, sys, n, &W) != SKEIN_OK)
+            return 2;
+        t1 = now();
+        printf("# panel-A params, rings %d + %d, %d threads: system %.1f MB, init %.2f s\n", rings, nr,
+               skein_port_threads(), 8e-6 * (double)n, t1 - t0);
+        if (skein_carpet_observe(&C, &W, &o) != SKEIN_OK)
+            return 3;
+        printf("# first solve (chi fixed point %d its): %.3f s, GMRES %ld its\n", o.fixed_point_iters, now() - t1,
+               C.bgm_total);
+        skein_port_set_trace(trace, NULL);
+        for (k = 0; k < steps; k++) {
+            it0 = C.bgm_total;
+            t0 = now();
+            if (skein_carpet_step(&C, &W, 0.1) != SKEIN_OK)
+                return 4;
+            printf("  step %d: %.3f s, chi fixed point %d its (last solve), GMRES %ld its\n", k + 1, now() - t0,
+                   C.fp_iters, C.bgm_total - it0);
+            fflush(stdout);
+        }
+        skein_port_set_trace(NULL, NULL);
+        for (k = 0; k < nreg; k++)
+            printf("  region %-28s %8.3f s over %d steps\n", reg_name[k], reg_sum[k], steps);
         return 0;
     }
     if (!strcmp(argv[1], "offaxis") && argc >= 4) {

@@ -575,6 +575,7 @@ skein_status skein_carpet_bie_init(skein_carpet *c)
     c->bpair = skein_carpet_bie_coupled(p);
     c->bwarm = 0;
     c->bgm_iters = 0;
+    c->bgm_total = 0;
     c->bgm_res = 0.0;
     c->bm = skein_carpet_bie_modes(p);
     c->bn3 = 3 * (c->nt + c->nnt);
@@ -994,11 +995,16 @@ static skein_status pair_op(void *vctx, const double *y, double *out)
     double *z = c->lu + c->boff[5] + 2 * nall, *tmp = c->lu + c->boff[5] + 3 * nall;
     skein_status st;
     memcpy(z, y, sizeof(double) * nall);
+    skein_port_trace("carpet_bie_pair_precond", 1);
     st = pair_precond(c, z, tmp);
+    skein_port_trace("carpet_bie_pair_precond", 0);
     if (st != SKEIN_OK)
         return st;
     memcpy(out, y, sizeof(double) * nall);
-    return pair_nuc_to_wall(c, z, out);
+    skein_port_trace("carpet_bie_pair_nuc_to_wall", 1);
+    st = pair_nuc_to_wall(c, z, out);
+    skein_port_trace("carpet_bie_pair_nuc_to_wall", 0);
+    return st;
 }
 
 /* Coupled solve: b (layout of bsol) holds the joint path's right side (wall: -F f, nucleus:
@@ -1020,6 +1026,7 @@ static skein_status pair_solve(skein_carpet *c, double *b)
                            SKEIN_CARPET_BIE_GMRES_MAX, c->lu + c->boff[4], c->boff[5] - c->boff[4], &info);
     c->bgm_iters = info.iterations;
     c->bgm_res = info.residual;
+    c->bgm_total += info.iterations;
     if (st != SKEIN_OK)
         return st;
     memcpy(c->bsol, y, sizeof(double) * nall);
