@@ -94,6 +94,11 @@ typedef struct skein_carpet_params {
                              * (pi r / nucleus_rings) of the nucleus get its flow by the
                              * near-singular quadrature, farther ones by the plain node sum
                              * (0 = default 6; larger = more memory, 3 N_near x 6 (M + 1) nnt) */
+    double bie_inner;       /* coupled path, inexact solves inside the chi fixed point: 0 (default)
+                             * = every GMRES solve to SKEIN_CARPET_BIE_GMRES_TOL; c > 0: iteration
+                             * k solves to max(that, c r_(k-1)) with r_(k-1) the previous
+                             * iteration's relative change (r_0 = 0.01), so only the last
+                             * solves are tight (docs/validation.md, "coupled bodies") */
     double axes[3];         /* wall semi-axes a, b, c (x = long axis); sphere: a = b = c = R */
     int wall_rings;         /* rings of the wall grid: Nw = 2 rings^2 nodes (>= 4) */
     double viscosity;       /* mu > 0 */
@@ -210,6 +215,7 @@ typedef struct skein_carpet {
     int bpair, bna, bnear;
     int bwarm;                /* 1: GMRES starts from the last solution (set by skein_carpet_solve
                                * for its fixed-point iterations after the first) */
+    double brtol;             /* GMRES tolerance of the next coupled solve (skein_carpet_solve) */
     size_t boff[8];
     int bnearix[SKEIN_MAX_CARPET_NODES];
     int bgm_iters;            /* GMRES iterations of the last coupled solve */

@@ -5,7 +5,8 @@
  *                                              LU (NEAR: params.bie_near)
  *   bench_carpet_pair offaxis R1,R2,.. SOLVER [SAVE LOAD XC ZC]  (bie|mfs) a panel-A cell at several
  *       wall rings (SAVE/LOAD: a file for the finest result, - for none; XC ZC: nucleus centre)
- *   bench_carpet_pair step RINGS NRINGS STEPS [THREADS]   Figure 6 A's params: init, Heun steps, times
+ *   bench_carpet_pair step RINGS NRINGS STEPS [THREADS [INNER]]   Figure 6 A's params: init, Heun steps,
+ *       times (INNER > 0: again with bie_inner = INNER, and the polarity's difference)
  * Cell: prolate 1.5 x 1 x 1, offset 0.2, nucleus r 0.35 at (0.6, 0, 0.22) (Figure 6 panel A's
  * geometry; on axis: at (0.5, 0, 0)); smooth forcing fbar = (0.3 + y z, x - 0.5 z, x y) at the
  * tips and a rigid nucleus motion. Prints the wall shear on a fixed 17 x 34 wall grid, the
@@ -227,11 +228,12 @@ int main(int argc, char **argv)
         /* Figure 6 A's run: its params (chi 0.2, activity 4, swirl_x, dt 0.1) at these rings,
          * init, one solve, then STEPS Heun steps, with the time per region */
         const int rings = atoi(argv[2]), nr = atoi(argv[3]), steps = atoi(argv[4]);
+        static double p0[3][SKEIN_MAX_CARPET_NODES];
         skein_carpet_obs o;
         size_t n;
-        double *sys, t0, t1;
-        long it0;
-        int k;
+        double *sys, t0, t1, inner = argc >= 7 ? atof(argv[6]) : 0.0, dp = 0.0, tsum[2] = {0.0, 0.0};
+        long it0, its[2] = {0, 0};
+        int k, pass, i;
         params(&p, SKEIN_CARPET_SOLVER_BIE, rings, nr, 1);
         p.offset = 0.2;
         p.density = 1.0;
@@ -244,29 +246,52 @@ int main(int argc, char **argv)
             skein_port_set_threads(atoi(argv[5]));
         n = skein_carpet_system_doubles(&p);
         sys = malloc(sizeof(double) * n);
-        t0 = now();
-        if (!sys || skein_carpet_init(&C, &p, sys, n, &W) != SKEIN_OK)
-            return 2;
-        t1 = now();
-        printf("# panel-A params, rings %d + %d, %d threads: system %.1f MB, init %.2f s\n", rings, nr,
-               skein_port_threads(), 8e-6 * (double)n, t1 - t0);
-        if (skein_carpet_observe(&C, &W, &o) != SKEIN_OK)
-            return 3;
-        printf("# first solve (chi fixed point %d its): %.3f s, GMRES %ld its\n", o.fixed_point_iters, now() - t1,
-               C.bgm_total);
-        skein_port_set_trace(trace, NULL);
-        for (k = 0; k < steps; k++) {
-            it0 = C.bgm_total;
+        /* pass 0: every solve to the GMRES tolerance; pass 1 (INNER > 0): bie_inner = INNER */
+        for (pass = 0; pass < (inner > 0 ? 2 : 1); pass++) {
+            p.bie_inner = pass ? inner : 0.0;
             t0 = now();
-            if (skein_carpet_step(&C, &W, 0.1) != SKEIN_OK)
-                return 4;
-            printf("  step %d: %.3f s, chi fixed point %d its (last solve), GMRES %ld its\n", k + 1, now() - t0,
-                   C.fp_iters, C.bgm_total - it0);
-            fflush(stdout);
+            if (!sys || skein_carpet_init(&C, &p, sys, n, &W) != SKEIN_OK)
+                return 2;
+            t1 = now();
+            printf("# panel-A params, rings %d + %d, %d threads, bie_inner %g: system %.1f MB, init %.2f s\n", rings,
+                   nr, skein_port_threads(), p.bie_inner, 8e-6 * (double)n, t1 - t0);
+            if (skein_carpet_observe(&C, &W, &o) != SKEIN_OK)
+                return 3;
+            printf("# first solve (chi fixed point %d its): %.3f s, GMRES %ld its\n", o.fixed_point_iters,
+                   now() - t1, C.bgm_total);
+            if (pass == 0)
+                skein_port_set_trace(trace, NULL);
+            for (k = 0; k < steps; k++) {
+                it0 = C.bgm_total;
+                t0 = now();
+                if (skein_carpet_step(&C, &W, 0.1) != SKEIN_OK)
+                    return 4;
+                t1 = now() - t0;
+                printf("  step %d: %.3f s, chi fixed point %d its (last solve), GMRES %ld its\n", k + 1, t1,
+                       C.fp_iters, C.bgm_total - it0);
+                tsum[pass] += t1;
+                its[pass] += C.bgm_total - it0;
+                fflush(stdout);
+            }
+            skein_port_set_trace(NULL, NULL);
+            if (pass == 0)
+                for (k = 0; k < nreg; k++)
+                    printf("  region %-28s %8.3f s over %d steps\n", reg_name[k], reg_sum[k], steps);
+            for (i = 0; i < C.nw; i++) {
+                if (pass == 0) {
+                    p0[0][i] = C.px[i];
+                    p0[1][i] = C.py[i];
+                    p0[2][i] = C.pz[i];
+                } else
+                    dp = fmax(dp, sqrt(pow(C.px[i] - p0[0][i], 2) + pow(C.py[i] - p0[1][i], 2) +
+                                       pow(C.pz[i] - p0[2][i], 2)));
+            }
         }
-        skein_port_set_trace(NULL, NULL);
-        for (k = 0; k < nreg; k++)
-            printf("  region %-28s %8.3f s over %d steps\n", reg_name[k], reg_sum[k], steps);
+        printf("# mean per step: %.3f s, %.1f GMRES its", tsum[0] / steps, (double)its[0] / steps);
+        if (inner > 0)
+            printf("; bie_inner %g: %.3f s, %.1f its; max |P - P_exact| after %d steps %.2e", inner,
+                   tsum[1] / steps, (double)its[1] / steps, steps, dp);
+        printf("\n");
         return 0;
     }
     if (!strcmp(argv[1], "offaxis") && argc >= 4) {

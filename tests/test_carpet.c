@@ -1029,6 +1029,48 @@ static void bie_coupled_reciprocity_off_axis(void **state)
     assert_true(wall < 1e-4 * umax);
 }
 
+/* bie_inner = 0.01 (inexact GMRES solves inside the chi fixed point) follows the exact path's
+ * polarity to round-off over a few Heun steps of Figure 6 A's params, with fewer GMRES
+ * iterations (bie_inner = 0.1 does not: its fixed point stops early, 2e-4 off at 2738 + 882). */
+static void bie_coupled_inexact_inner_solves(void **state)
+{
+    static double p0[3][SKEIN_MAX_CARPET_NODES];
+    skein_carpet_params p;
+    double dp = 0.0;
+    long its[2];
+    int pass, k, i;
+    (void)state;
+    prolate_params(&p, 0.6, 0.0, 0.35);
+    p.nucleus_center[2] = 0.22;
+    p.offset = 0.2;
+    p.solver = SKEIN_CARPET_SOLVER_BIE;
+    p.wall_rings = 16;
+    p.nucleus_rings = 9;
+    p.activity = 4.0;
+    p.chi = 0.2;
+    p.dt = 0.1;
+    p.initial = SKEIN_CARPET_INIT_SWIRL_X;
+    p.bie_inner = 1.0;
+    assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_ARG);
+    for (pass = 0; pass < 2; pass++) {
+        p.bie_inner = pass ? 0.01 : 0.0;
+        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+        for (k = 0; k < 4; k++)
+            SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.1));
+        its[pass] = C.bgm_total;
+        for (i = 0; i < C.nw; i++) {
+            if (pass == 0) {
+                p0[0][i] = C.px[i];
+                p0[1][i] = C.py[i];
+                p0[2][i] = C.pz[i];
+            } else
+                dp = fmax(dp, sqrt(pow(C.px[i] - p0[0][i], 2) + pow(C.py[i] - p0[1][i], 2) + pow(C.pz[i] - p0[2][i], 2)));
+        }
+    }
+    print_message("bie_inner 0.01, 16+9 rings, 4 steps: GMRES %ld its against %ld, max |dP| %.2e\n", its[1], its[0], dp);
+    assert_true(dp < 1e-9 && its[1] < its[0]);
+}
+
 /* The off-axis nucleus: the coupled BIE and the displaced Stokeslets agree to the MFS's
  * accuracy (the prolate test above with the nucleus moved off the axis). The MFS is the
  * less accurate of the two here: on the panel-A cell its wall shear changes by 7e-1 (on
@@ -1109,6 +1151,7 @@ int main(void)
         cmocka_unit_test(bie_coupled_matches_joint_on_axis),
         cmocka_unit_test(bie_coupled_reciprocity_off_axis),
         cmocka_unit_test(bie_coupled_agrees_with_mfs_off_axis),
+        cmocka_unit_test(bie_coupled_inexact_inner_solves),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

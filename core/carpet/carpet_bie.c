@@ -570,7 +570,7 @@ skein_status skein_carpet_bie_init(skein_carpet *c)
     skein_status st;
     if (p->axes[1] != p->axes[2])
         return SKEIN_ERR_GEOMETRY;
-    if ((p->bie_coupled != 0 && p->bie_coupled != 1) || !(p->bie_near >= 0))
+    if ((p->bie_coupled != 0 && p->bie_coupled != 1) || !(p->bie_near >= 0) || !(p->bie_inner >= 0 && p->bie_inner < 1))
         return SKEIN_ERR_ARG;
     c->bpair = skein_carpet_bie_coupled(p);
     c->bwarm = 0;
@@ -1022,7 +1022,7 @@ static skein_status pair_solve(skein_carpet *c, double *b)
      * iterate's solution (still a function of the solve's inputs: same bits after a load) */
     if (!c->bwarm)
         memset(y, 0, sizeof(double) * nall);
-    st = skein_gmres_solve(nall, pair_op, c, NULL, NULL, b, y, SKEIN_CARPET_BIE_GMRES_TOL,
+    st = skein_gmres_solve(nall, pair_op, c, NULL, NULL, b, y, fmax(SKEIN_CARPET_BIE_GMRES_TOL, c->brtol),
                            SKEIN_CARPET_BIE_GMRES_MAX, c->lu + c->boff[4], c->boff[5] - c->boff[4], &info);
     c->bgm_iters = info.iterations;
     c->bgm_res = info.residual;

@@ -62,10 +62,13 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
         double dmax = 0.0, gmax = 0.0, rel;
         memcpy(ws->eold, c->epp, sizeof(double) * c->nw);
         stress_jump(c, ws->eold);
-        /* the coupled BIE's GMRES starts from the previous iterate's solution (bwarm) */
+        /* the coupled BIE's GMRES starts from the previous iterate's solution (bwarm), and
+         * with bie_inner > 0 solves only as tightly as this iteration's change needs */
         c->bwarm = it > 1;
+        c->brtol = c->par.bie_inner * (it > 1 ? c->fp_change : 0.01);
         st = skein_carpet_solve_forcing(c, ws, c->fbx, c->fby, c->fbz, NULL);
         c->bwarm = 0;
+        c->brtol = 0.0;
         if (st != SKEIN_OK)
             return st;
         for (i = 0; i < c->nw; i++) {

@@ -315,6 +315,7 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, do
     c->par = *p;
     c->lu = system;
     c->bpair = c->bwarm = 0;
+    c->brtol = 0.0;
     c->nnt = c->nnp = c->nn = 0;
     c->solved = c->fp_iters = 0;
     c->fp_change = 0.0;
