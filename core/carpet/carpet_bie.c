@@ -90,8 +90,8 @@ static void pair_layout(size_t base, int nt, int nnt, int M, size_t nnear, size_
     off[7] = off[6] + (size_t)SKEIN_MAX_THREADS * 9 * (size_t)(M + 1) * nmax;
 }
 
-/* Is a wall node within BIE_FAR_SPACINGS nucleus spacings of the nucleus (its flow there
- * then needs the near-singular quadrature)? `slack` > 1 for the size query. */
+/* Is a wall node within bie_near (default BIE_FAR_SPACINGS) nucleus spacings of the nucleus
+ * (its flow there then needs the near-singular quadrature)? `slack` > 1 for the size query. */
 static int near_nucleus(const skein_carpet_params *p, double x, double y, double z, double slack)
 {
     const double dx = x - p->nucleus_center[0], dy = y - p->nucleus_center[1], dz = z - p->nucleus_center[2];
