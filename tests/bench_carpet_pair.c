@@ -1,6 +1,7 @@
 /* The coupled-bodies boundary integral (solver = bie with the nucleus off the axis;
  * core/carpet/carpet_bie.c) against the joint per-mode solve and the displaced Stokeslets
- * (make bench builds it; not a test). Usage:
+ * (make bench runs the step mode below at 37 + 21 rings, 2 threads, bie_inner 0.01; not a
+ * test). Usage:
  *   bench_carpet_pair onaxis RINGS NRINGS [NEAR]  coupled path forced on an on-axis nucleus vs the joint
  *                                              LU (NEAR: params.bie_near)
  *   bench_carpet_pair offaxis R1,R2,.. SOLVER [SAVE LOAD XC ZC]  (bie|mfs) a panel-A cell at several
@@ -201,8 +202,13 @@ int main(int argc, char **argv)
     const double ax[3] = {1.5, 1.0, 1.0};
     skein_carpet_params p;
     int rc;
-    if (argc < 2)
-        return 1;
+    /* make bench runs it without arguments: the step cost at the paper's 2738 + 882 nodes,
+       2 threads, then with bie_inner = 0.01 (the issue's 1 s per step bar) */
+    static char *dflt[] = {"bench_carpet_pair", "step", "37", "21", "2", "2", "0.01", NULL};
+    if (argc < 2) {
+        argc = 7;
+        argv = dflt;
+    }
     skein_port_set_threads(0);
     if (skein_quad_ring_ellipsoid(ax, NULL, 17, 34, -1.0, gx, gy, gz, gnx, gny, gnz, NULL, NULL, NULL) != SKEIN_OK)
         return 1;
