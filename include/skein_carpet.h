@@ -98,7 +98,11 @@ typedef struct skein_carpet_params {
                              * = every GMRES solve to SKEIN_CARPET_BIE_GMRES_TOL; c > 0: iteration
                              * k solves to max(that, c r_(k-1)) with r_(k-1) the previous
                              * iteration's relative change (r_0 = 0.01), so only the last
-                             * solves are tight (docs/validation.md, "coupled bodies") */
+                             * solves are tight; a convergence seen through a loose solve is
+                             * accepted only after one more solve to full tolerance (a warm start
+                             * can meet a loose tolerance with no iteration at all). Library
+                             * only: `skein run` has no key for it (docs/validation.md, "coupled
+                             * bodies") */
     double axes[3];         /* wall semi-axes a, b, c (x = long axis); sphere: a = b = c = R */
     int wall_rings;         /* rings of the wall grid: Nw = 2 rings^2 nodes (>= 4) */
     double viscosity;       /* mu > 0 */

@@ -179,7 +179,9 @@ static void trace(void *user, const char *region, int phase, double work)
     int k;
     (void)user;
     (void)work;
-    if (phase == 2)
+    /* only the solver's own regions: they open and close on the calling thread, while the
+       kernels' regions (stokeslet, ...) nest on the workers and would mix their clocks */
+    if (phase == 2 || strncmp(region, "carpet_bie", 10) != 0)
         return;
     for (k = 0; k < nreg && strcmp(reg_name[k], region); k++)
         ;

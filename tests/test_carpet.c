@@ -1035,10 +1035,13 @@ static void bie_coupled_reciprocity_off_axis(void **state)
 static void bie_coupled_inexact_inner_solves(void **state)
 {
     static double p0[3][SKEIN_MAX_CARPET_NODES];
+    /* chi 0.2, and 0.02 where a warm start already met the loose tolerance (the fixed point
+       then stopped on a stale solution before a converged one was required: 1.4e-5) */
+    static const double chis[2] = {0.2, 0.02};
     skein_carpet_params p;
-    double dp = 0.0;
-    long its[2];
-    int pass, k, i;
+    double dp[2] = {0.0, 0.0};
+    long its[2][2];
+    int pass, k, i, q;
     (void)state;
     prolate_params(&p, 0.6, 0.0, 0.35);
     p.nucleus_center[2] = 0.22;
@@ -1047,28 +1050,34 @@ static void bie_coupled_inexact_inner_solves(void **state)
     p.wall_rings = 16;
     p.nucleus_rings = 9;
     p.activity = 4.0;
-    p.chi = 0.2;
     p.dt = 0.1;
     p.initial = SKEIN_CARPET_INIT_SWIRL_X;
     p.bie_inner = 1.0;
+    p.chi = chis[0];
     assert_int_equal(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W), SKEIN_ERR_ARG);
-    for (pass = 0; pass < 2; pass++) {
-        p.bie_inner = pass ? 0.01 : 0.0;
-        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
-        for (k = 0; k < 4; k++)
-            SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.1));
-        its[pass] = C.bgm_total;
-        for (i = 0; i < C.nw; i++) {
-            if (pass == 0) {
-                p0[0][i] = C.px[i];
-                p0[1][i] = C.py[i];
-                p0[2][i] = C.pz[i];
-            } else
-                dp = fmax(dp, sqrt(pow(C.px[i] - p0[0][i], 2) + pow(C.py[i] - p0[1][i], 2) + pow(C.pz[i] - p0[2][i], 2)));
+    for (q = 0; q < 2; q++) {
+        p.chi = chis[q];
+        for (pass = 0; pass < 2; pass++) {
+            p.bie_inner = pass ? 0.01 : 0.0;
+            SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+            for (k = 0; k < 4; k++)
+                SKEIN_ASSERT_OK(skein_carpet_step(&C, &W, 0.1));
+            its[q][pass] = C.bgm_total;
+            for (i = 0; i < C.nw; i++) {
+                if (pass == 0) {
+                    p0[0][i] = C.px[i];
+                    p0[1][i] = C.py[i];
+                    p0[2][i] = C.pz[i];
+                } else
+                    dp[q] = fmax(dp[q], sqrt(pow(C.px[i] - p0[0][i], 2) + pow(C.py[i] - p0[1][i], 2) +
+                                             pow(C.pz[i] - p0[2][i], 2)));
+            }
         }
     }
-    print_message("bie_inner 0.01, 16+9 rings, 4 steps: GMRES %ld its against %ld, max |dP| %.2e\n", its[1], its[0], dp);
-    assert_true(dp < 1e-9 && its[1] < its[0]);
+    print_message("bie_inner 0.01, 16+9 rings, 4 steps: chi 0.2: GMRES %ld its against %ld, max |dP| %.2e; "
+                  "chi 0.02: %ld against %ld, max |dP| %.2e\n", its[0][1], its[0][0], dp[0], its[1][1], its[1][0],
+                  dp[1]);
+    assert_true(dp[0] < 1e-9 && dp[1] < 1e-9 && its[0][1] < its[0][0]);
 }
 
 /* The off-axis nucleus: the coupled BIE and the displaced Stokeslets agree to the MFS's

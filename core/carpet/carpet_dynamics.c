@@ -35,7 +35,7 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
 {
     skein_status st;
     double scale;
-    int it, i;
+    int it, i, confirm = 0;
     if (!c || !ws)
         return SKEIN_ERR_ARG;
     if (!c->ready)
@@ -60,12 +60,17 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
     scale = c->par.density * (fabs(c->par.activity) + fabs(c->par.chi) * c->par.restoring) / c->par.viscosity;
     for (it = 1; it <= c->par.fixed_point_max; it++) {
         double dmax = 0.0, gmax = 0.0, rel;
+        int inexact;
         memcpy(ws->eold, c->epp, sizeof(double) * c->nw);
         stress_jump(c, ws->eold);
         /* the coupled BIE's GMRES starts from the previous iterate's solution (bwarm), and
-         * with bie_inner > 0 solves only as tightly as this iteration's change needs */
+         * with bie_inner > 0 solves only as tightly as this iteration's change needs; a
+         * convergence seen through such a solve is only accepted after a full-tolerance one
+         * (a warm start can already meet a loose tolerance: then GMRES does nothing, the
+         * change reads 0 and the test would pass on a stale solution) */
         c->bwarm = it > 1;
-        c->brtol = c->par.bie_inner * (it > 1 ? c->fp_change : 0.01);
+        c->brtol = confirm ? 0.0 : c->par.bie_inner * (it > 1 ? c->fp_change : 0.01);
+        inexact = c->bpair && c->brtol > 0.0;
         st = skein_carpet_solve_forcing(c, ws, c->fbx, c->fby, c->fbz, NULL);
         c->bwarm = 0;
         c->brtol = 0.0;
@@ -88,9 +93,14 @@ skein_status skein_carpet_solve(skein_carpet *c, skein_carpet_work *ws)
         /* converged; or at the round-off floor of the solve: the change stopped shrinking
          * (the contraction itself is ~1/100 per iteration) while already tiny */
         if (rel <= c->par.fixed_point_tol || (it > 1 && rel <= c->par.fixed_point_floor && rel > 0.5 * c->fp_change)) {
-            c->fp_change = rel;
-            return SKEIN_OK;
+            if (!inexact) {
+                c->fp_change = rel;
+                return SKEIN_OK;
+            }
+            confirm = 1;
+            continue; /* fp_change kept: the confirming solve's change is compared with it */
         }
+        confirm = 0;
         c->fp_change = rel;
     }
     return SKEIN_ERR_NO_CONVERGENCE;

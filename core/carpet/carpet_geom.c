@@ -300,6 +300,9 @@ skein_status skein_carpet_init(skein_carpet *c, const skein_carpet_params *p, do
         !(p->axes[0] > 0 && p->axes[1] > 0 && p->axes[2] > 0) || p->wall_rings < 4 ||
         p->upsample < 1 || p->upsample > SKEIN_CARPET_MAX_UPSAMPLE || !(p->source_distance > 0) ||
         !isfinite(p->activity) || !isfinite(p->chi) || !(p->filter > 0 && p->filter <= 1) || !(p->fixed_point_tol > 0) || p->fixed_point_max < 1 || !(p->fixed_point_floor >= 0) || (p->defect_quadrature != 0 && p->defect_quadrature != 1) ||
+        /* the coupled-bodies keys, whichever solver (so a bad value never passes silently) */
+        (p->bie_coupled != 0 && p->bie_coupled != 1) || !(p->bie_near >= 0) ||
+        !(p->bie_inner >= 0 && p->bie_inner < 1) ||
         p->shape < SKEIN_CARPET_SPHERE || p->shape > SKEIN_CARPET_ELLIPSOID ||
         p->solver < SKEIN_CARPET_SOLVER_MFS || p->solver > SKEIN_CARPET_SOLVER_BIE)
         return SKEIN_ERR_ARG;
