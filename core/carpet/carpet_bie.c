@@ -1123,12 +1123,39 @@ static double spacing(const skein_carpet *c, int kind)
     return PI_ * fmax(c->par.axes[0], c->par.axes[1]) / c->nt;
 }
 
+/* v[(2 m + f) 3 + a] += the modal velocity on the ring (X0, R0) of the curve's density modes
+ * dens (mode (m, f) at dens + (2 m + f) ld, 3 per node) through the built rule q. */
+static void rule_modes(const skein_carpet *c, qrule *q, const bie_curve *cv, double X0, double R0,
+                       const double *dens, size_t ld, double *v)
+{
+    double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
+    const int M = c->bm;
+    int k, m, f, a, b, j;
+    for (k = 0; k < q->n; k++) {
+        const double sc = rule_point(c, cv, q, k, X0, R0, kr, Le, Lo);
+        for (m = 0; m <= M; m++)
+            for (f = 0; f < 2; f++) {
+                const double *dm = dens + (2 * (size_t)m + f) * ld;
+                double dq[3];
+                for (b = 0; b < 3; b++) {
+                    const double *L = parity(b, m) ? Lo : Le;
+                    double s = 0.0;
+                    for (j = 0; j < cv->n; j++)
+                        s += L[j] * dm[3 * j + b];
+                    dq[b] = s;
+                }
+                for (a = 0; a < 3; a++)
+                    v[(2 * m + f) * 3 + a] +=
+                        sc * (kr[9 * m + 3 * a] * dq[0] + kr[9 * m + 3 * a + 1] * dq[1] + kr[9 * m + 3 * a + 2] * dq[2]);
+            }
+    }
+}
+
 /* Modes v[(2 m + f) 3 + a] of the velocity on the ring (X0, R0) from S and from the wall and
  * nucleus where nearer than BIE_FAR_SPACINGS of their spacing; far[src] = 1 for the others,
  * whose flow the plain ring-grid sum gives to round-off (spectral in distance / spacing). */
 static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0, double *v, int far[3])
 {
-    double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
     const int M = c->bm, n3 = c->bn3, nt = c->nt;
     int src;
     memset(v, 0, sizeof(double) * 6 * (size_t)(M + 1));
@@ -1138,7 +1165,6 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
         const double *dens;
         size_t ld;
         double tc, dmin, scale;
-        int k, m, f, a, b, j;
         if (src == CV_NUC && (c->nn == 0 || c->bpair)) {
             far[src] = 0; /* coupled bodies: nucleus_velocity, point by point */
             continue;
@@ -1154,24 +1180,7 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
             continue;
         scale = src == CV_NUC ? cv.r : cv.a;
         build_rule(c, q, &cv, X0, R0, tc, dmin, dmin <= 1e-12 * scale);
-        for (k = 0; k < q->n; k++) {
-            const double sc = rule_point(c, &cv, q, k, X0, R0, kr, Le, Lo);
-            for (m = 0; m <= M; m++)
-                for (f = 0; f < 2; f++) {
-                    const double *dm = dens + (2 * (size_t)m + f) * ld;
-                    double dq[3];
-                    for (b = 0; b < 3; b++) {
-                        const double *L = parity(b, m) ? Lo : Le;
-                        double s = 0.0;
-                        for (j = 0; j < cv.n; j++)
-                            s += L[j] * dm[3 * j + b];
-                        dq[b] = s;
-                    }
-                    for (a = 0; a < 3; a++)
-                        v[(2 * m + f) * 3 + a] +=
-                            sc * (kr[9 * m + 3 * a] * dq[0] + kr[9 * m + 3 * a + 1] * dq[1] + kr[9 * m + 3 * a + 2] * dq[2]);
-                }
-        }
+        rule_modes(c, q, &cv, X0, R0, dens, ld, v);
     }
 }
 
@@ -1180,13 +1189,11 @@ static void ring_velocity(const skein_carpet *c, qrule *q, double X0, double R0,
  * axis within BIE_FAR_SPACINGS nucleus spacings, the plain node sum farther away. Adds to u. */
 static void nucleus_velocity(const skein_carpet *c, qrule *q, double x, double y, double z, double u[3])
 {
-    double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
     double v[6 * BIE_MODES_MAX], w[3];
     const bie_curve cv = curve_of(c, CV_NUC);
     const double dy = y - c->par.nucleus_center[1], dz = z - c->par.nucleus_center[2], R0 = sqrt(dy * dy + dz * dz);
     const int M = c->bm, n3 = c->bn3;
     double tc, dmin;
-    int k, m, f, a, b, j;
     dmin = curve_closest(&cv, x, R0, &tc);
     if (dmin >= BIE_FAR_SPACINGS * spacing(c, CV_NUC)) {
         skein_stokeslet_sum(1, &x, &y, &z, (size_t)c->nn, c->nx, c->ny, c->nz, c->fx + c->nw, c->fy + c->nw,
@@ -1195,24 +1202,7 @@ static void nucleus_velocity(const skein_carpet *c, qrule *q, double x, double y
     }
     memset(v, 0, sizeof(double) * 6 * (size_t)(M + 1));
     build_rule(c, q, &cv, x, R0, tc, dmin, dmin <= 1e-12 * cv.r);
-    for (k = 0; k < q->n; k++) {
-        const double sc = rule_point(c, &cv, q, k, x, R0, kr, Le, Lo);
-        for (m = 0; m <= M; m++)
-            for (f = 0; f < 2; f++) {
-                const double *dm = c->bsol + (2 * (size_t)m + f) * n3 + 3 * (size_t)c->nt;
-                double dq[3];
-                for (b = 0; b < 3; b++) {
-                    const double *L = parity(b, m) ? Lo : Le;
-                    double s = 0.0;
-                    for (j = 0; j < cv.n; j++)
-                        s += L[j] * dm[3 * j + b];
-                    dq[b] = s;
-                }
-                for (a = 0; a < 3; a++)
-                    v[(2 * m + f) * 3 + a] +=
-                        sc * (kr[9 * m + 3 * a] * dq[0] + kr[9 * m + 3 * a + 1] * dq[1] + kr[9 * m + 3 * a + 2] * dq[2]);
-            }
-    }
+    rule_modes(c, q, &cv, x, R0, c->bsol + 3 * (size_t)c->nt, (size_t)n3, v);
     synth_point(M, v, 3, skein_atan2(dz, dy), w);
     u[0] += w[0];
     u[1] += w[1];
