@@ -828,6 +828,28 @@ static skein_status pair_dsolve(const skein_carpet *c, double *v)
     return SKEIN_OK;
 }
 
+/* A row of a cross-term block times a compact modal density. */
+static double row_dot(const double *R, const double *x, size_t n)
+{
+    double s = 0.0;
+    size_t i;
+    for (i = 0; i < n; i++)
+        s += R[i] * x[i];
+    return s;
+}
+
+/* out[mf n3 + off + i] += sg md[mf len + i] over the 2 (M + 1) modes: a ring_analyze of len
+ * values per mode into one body's part of the bsol layout. */
+static void add_body_modes(const skein_carpet *c, size_t off, size_t len, const double *md, double sg,
+                           double *out)
+{
+    const size_t m2 = 2 * (size_t)(c->bm + 1), n3 = (size_t)c->bn3;
+    size_t mf, i;
+    for (mf = 0; mf < m2; mf++)
+        for (i = 0; i < len; i++)
+            out[mf * n3 + off + i] += sg * md[mf * len + i];
+}
+
 /* Wall nodes: the nucleus's velocity (near rows, or the plain sum of the collocation point
  * forces for the far nodes). */
 static void pair_wall_range(void *vctx, size_t b0, size_t e0, int worker)
@@ -836,19 +858,15 @@ static void pair_wall_range(void *vctx, size_t b0, size_t e0, int worker)
     const skein_carpet *c = ctx->c;
     const size_t nun = pair_nu(c, CV_NUC), nc = (size_t)c->nnt * c->bna, nw = (size_t)c->nw;
     const double *pn = c->lu + c->boff[3], *fq = ctx->f;
-    size_t k, i;
+    size_t k;
     (void)worker;
     for (k = b0; k < e0; k++) {
         double u[3] = {0.0, 0.0, 0.0};
         if (c->bnearix[k] >= 0) {
             const double *R = c->lu + c->boff[0] + 3 * (size_t)c->bnearix[k] * nun;
             int a;
-            for (a = 0; a < 3; a++) {
-                double s = 0.0;
-                for (i = 0; i < nun; i++)
-                    s += R[a * nun + i] * ctx->x[i];
-                u[a] = s;
-            }
+            for (a = 0; a < 3; a++)
+                u[a] = row_dot(R + a * nun, ctx->x, nun);
         } else
             skein_stokeslet_sum(1, c->wx + k, c->wy + k, c->wz + k, nc, pn, pn + nc, pn + 2 * nc, fq, fq + nc,
                                 fq + 2 * nc, c->par.viscosity, u, u + 1, u + 2);
@@ -871,17 +889,12 @@ static void pair_nuc_range(void *vctx, size_t b0, size_t e0, int worker)
     const pair_nctx *ctx = (const pair_nctx *)vctx;
     const skein_carpet *c = ctx->c;
     const size_t nuw = pair_nu(c, CV_WALL), nc = (size_t)c->nnt * c->bna;
-    size_t p, i;
+    size_t p;
     int a;
     (void)worker;
     for (p = b0; p < e0; p++)
-        for (a = 0; a < 3; a++) {
-            const double *R = ctx->rows + (3 * p + (size_t)a) * nuw;
-            double s = 0.0;
-            for (i = 0; i < nuw; i++)
-                s += R[i] * ctx->x[i];
-            ctx->v[(size_t)a * nc + p] = s;
-        }
+        for (a = 0; a < 3; a++)
+            ctx->v[(size_t)a * nc + p] = row_dot(ctx->rows + (3 * p + (size_t)a) * nuw, ctx->x, nuw);
 }
 
 /* Velocity modes at the nucleus collocation rings of the wall-frame modal density x (wall
@@ -892,7 +905,6 @@ static skein_status pair_to_nucleus(skein_carpet *c, const double *rows, const d
     const size_t nc = (size_t)nnt * c->bna, nw = (size_t)c->nw, nall = 2 * (size_t)(M + 1) * n3;
     double *vn = c->lu + c->boff[5] + 5 * nall + 3 * nw, *md = vn + 6 * nc;
     pair_nctx nx;
-    int m, f, i;
     skein_status st;
     nx.c = c;
     nx.rows = rows;
@@ -902,10 +914,7 @@ static skein_status pair_to_nucleus(skein_carpet *c, const double *rows, const d
     if (st != SKEIN_OK)
         return st;
     ring_analyze(nnt, c->bna, M, vn, vn + nc, vn + 2 * nc, md, (size_t)3 * nnt);
-    for (m = 0; m <= M; m++)
-        for (f = 0; f < 2; f++)
-            for (i = 0; i < 3 * nnt; i++)
-                out[(2 * (size_t)m + f) * n3 + 3 * (size_t)c->nt + i] += sg * md[(2 * (size_t)m + f) * 3 * nnt + i];
+    add_body_modes(c, 3 * (size_t)c->nt, (size_t)3 * nnt, md, sg, out);
     return SKEIN_OK;
 }
 
@@ -943,9 +952,7 @@ static skein_status pair_nuc_to_wall(skein_carpet *c, const double *x, double *o
     if (st != SKEIN_OK)
         return st;
     ring_analyze(nt, c->np, M, vw, vw + nw, vw + 2 * nw, md, (size_t)3 * nt);
-    for (mf = 0; mf < m2; mf++)
-        for (i = 0; i < 3 * nt; i++)
-            out[mf * n3 + i] += md[mf * 3 * nt + i];
+    add_body_modes(c, 0, (size_t)3 * nt, md, 1.0, out);
     return SKEIN_OK;
 }
 
