@@ -921,6 +921,24 @@ static double rel6(const double *a, const double *b)
     return d / m;
 }
 
+/* Init with p, solve the pair forcing with the rigid nucleus motion: the flow at the n points
+ * into u and the nucleus force and torque into ft; the wall shear stays in C.dux.. */
+static void pair_solve_observe(const skein_carpet_params *p, int n, const double *xs, const double *ys,
+                               const double *zs, double u[3][40], double ft[6])
+{
+    skein_carpet_obs o;
+    int i;
+    SKEIN_ASSERT_OK(skein_carpet_init(&C, p, SYS, SYS_LEN, &W));
+    pair_forcing();
+    SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, pair_motion));
+    SKEIN_ASSERT_OK(skein_carpet_velocity(&C, (size_t)n, xs, ys, zs, u[0], u[1], u[2]));
+    SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
+    for (i = 0; i < 3; i++) {
+        ft[i] = o.nucleus_force[i];
+        ft[3 + i] = o.nucleus_torque[i];
+    }
+}
+
 /* The coupled path forced on an on-axis nucleus against the joint per-mode LU of the same
  * discretisation: with every wall node on the near-singular quadrature (bie_near = 100) the
  * two differ by the GMRES tolerance; with the default (plain node sums of the nucleus's flow
@@ -928,10 +946,9 @@ static double rel6(const double *a, const double *b)
  * 2% of r off the nucleus, nucleus force and torque, with a rigid nucleus motion. */
 static void bie_coupled_matches_joint_on_axis(void **state)
 {
-    static double g[3][SKEIN_MAX_CARPET_NODES], xs[30], ys[30], zs[30], u[3][3][30];
+    static double g[3][SKEIN_MAX_CARPET_NODES], xs[30], ys[30], zs[30], u[3][3][40];
     double ft[3][6], e[2][3] = {{0}};
     skein_carpet_params p;
-    skein_carpet_obs o;
     int s, i;
     (void)state;
     prolate_params(&p, 0.5, 0.0, 0.35);
@@ -948,16 +965,8 @@ static void bie_coupled_matches_joint_on_axis(void **state)
     for (s = 0; s < 3; s++) {
         p.bie_coupled = s > 0;
         p.bie_near = s == 1 ? 100.0 : 0.0;
-        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
+        pair_solve_observe(&p, 30, xs, ys, zs, u[s], ft[s]);
         assert_int_equal(C.bpair, s > 0);
-        pair_forcing();
-        SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, pair_motion));
-        SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 30, xs, ys, zs, u[s][0], u[s][1], u[s][2]));
-        SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
-        for (i = 0; i < 3; i++) {
-            ft[s][i] = o.nucleus_force[i];
-            ft[s][3 + i] = o.nucleus_torque[i];
-        }
         if (s == 0) {
             memcpy(g[0], C.dux, sizeof(double) * C.nw);
             memcpy(g[1], C.duy, sizeof(double) * C.nw);
@@ -1090,7 +1099,6 @@ static void bie_coupled_agrees_with_mfs_off_axis(void **state)
 {
     static double g[3][SKEIN_MAX_CARPET_NODES], xs[40], ys[40], zs[40], u[2][3][40];
     skein_carpet_params p;
-    skein_carpet_obs o;
     double es, eu, ef, ft[2][6];
     int s, i;
     (void)state;
@@ -1106,15 +1114,7 @@ static void bie_coupled_agrees_with_mfs_off_axis(void **state)
     }
     for (s = 0; s < 2; s++) {
         p.solver = s ? SKEIN_CARPET_SOLVER_BIE : SKEIN_CARPET_SOLVER_MFS;
-        SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
-        pair_forcing();
-        SKEIN_ASSERT_OK(skein_carpet_solve_forcing(&C, &W, fx, fy, fz, pair_motion));
-        SKEIN_ASSERT_OK(skein_carpet_velocity(&C, 40, xs, ys, zs, u[s][0], u[s][1], u[s][2]));
-        SKEIN_ASSERT_OK(skein_carpet_observe(&C, &W, &o));
-        for (i = 0; i < 3; i++) {
-            ft[s][i] = o.nucleus_force[i];
-            ft[s][3 + i] = o.nucleus_torque[i];
-        }
+        pair_solve_observe(&p, 40, xs, ys, zs, u[s], ft[s]);
         if (s == 0) {
             memcpy(g[0], C.dux, sizeof(double) * C.nw);
             memcpy(g[1], C.duy, sizeof(double) * C.nw);
