@@ -921,6 +921,16 @@ static double rel6(const double *a, const double *b)
     return d / m;
 }
 
+/* Figure 6 A's cell on the BIE: prolate 1.5 x 1 x 1 (prolate_params), offset 0.2, nucleus r
+ * 0.35 at (0.6, 0, 0.22), off the axis (so the coupled-bodies path). */
+static void panel_a_params(skein_carpet_params *p)
+{
+    prolate_params(p, 0.6, 0.0, 0.35);
+    p->nucleus_center[2] = 0.22;
+    p->offset = 0.2;
+    p->solver = SKEIN_CARPET_SOLVER_BIE;
+}
+
 /* Init with p, solve the pair forcing with the rigid nucleus motion: the flow at the n points
  * into u and the nucleus force and torque into ft; the wall shear stays in C.dux.. */
 static void pair_solve_observe(const skein_carpet_params *p, int n, const double *xs, const double *ys,
@@ -998,10 +1008,7 @@ static void bie_coupled_reciprocity_off_axis(void **state)
     double lhs, rhs = 0.0, scale = 0.0, wall = 0.0, umax = 0.0;
     int i;
     (void)state;
-    prolate_params(&p, 0.6, 0.0, 0.35);
-    p.nucleus_center[2] = 0.22;
-    p.offset = 0.2;
-    p.solver = SKEIN_CARPET_SOLVER_BIE;
+    panel_a_params(&p);
     p.wall_rings = 20;
     p.nucleus_rings = 11;
     SKEIN_ASSERT_OK(skein_carpet_init(&C, &p, SYS, SYS_LEN, &W));
@@ -1052,10 +1059,7 @@ static void bie_coupled_inexact_inner_solves(void **state)
     long its[2][2];
     int pass, k, i, q;
     (void)state;
-    prolate_params(&p, 0.6, 0.0, 0.35);
-    p.nucleus_center[2] = 0.22;
-    p.offset = 0.2;
-    p.solver = SKEIN_CARPET_SOLVER_BIE;
+    panel_a_params(&p);
     p.wall_rings = 16;
     p.nucleus_rings = 9;
     p.activity = 4.0;
