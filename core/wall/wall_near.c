@@ -577,6 +577,18 @@ static void sub_ring_interp(const sub_patch *sp, const skein_wall_fine *f, doubl
         }
 }
 
+/* The SUB_NP-point Lagrange stencil in azimuth at ph (fine spacing dpf): first fine column
+ * (absolute, before the mod n_az) and weights. */
+static int sub_column_stencil(double ph, double dpf, double l[SUB_NP])
+{
+    double u = ph / dpf, ab[SUB_NP];
+    int m0 = (int)floor(u) - (SUB_NP / 2 - 1), b;
+    for (b = 0; b < SUB_NP; b++)
+        ab[b] = m0 + b;
+    lagrange(ab, SUB_NP, u, l);
+    return m0;
+}
+
 /* Build the sub-patch around the foot (parameters t, phi). 0 if it does not fit (a pole of
  * the parameters within reach, a grid wider than SKEIN_WALL_SUB_MAX_HALF): the caller then
  * keeps the fine-grid rule. */
@@ -688,24 +700,20 @@ static int sub_setup(sub_patch *sp, const skein_wall_geom *g, const skein_wall_f
         }
     /* the sub columns: azimuth, stencil, weights */
     for (c = -sp->J; c <= sp->J; c++) {
-        double ph = phi + c * sp->dp, u = ph / dpf, ab[SUB_NP];
-        int m0 = (int)floor(u) - (SUB_NP / 2 - 1), b;
-        for (b = 0; b < SUB_NP; b++)
-            ab[b] = m0 + b;
-        lagrange(ab, SUB_NP, u, sp->lp[c + sp->J]);
-        sp->cb[c + sp->J] = m0 - mlo;
+        const double ph = phi + c * sp->dp;
+        sp->cb[c + sp->J] = sub_column_stencil(ph, dpf, sp->lp[c + sp->J]) - mlo;
         sp->cph[c + sp->J] = skein_cos(ph);
         sp->sph[c + sp->J] = skein_sin(ph);
     }
     return 1;
 }
 
-/* Density of the sub-patch at sub column c from the ring values R, plus K_loc at y. */
-static void sub_density(const sub_patch *sp, double hw, const double R[3][SUB_FB], int c,
-                        const double y[3], double q[3])
+/* Density of the sub-patch at y from the ring values R (azimuth stencil: weights l from block
+ * column c0), plus K_loc at y. */
+static void sub_density(const sub_patch *sp, double hw, const double R[3][SUB_FB],
+                        const double l[SUB_NP], int c0, const double y[3], double q[3])
 {
-    const double *l = sp->lp[c];
-    int b, k, c0 = sp->cb[c];
+    int b, k;
     sub_known(sp, hw, y, q);
     for (k = 0; k < 3; k++)
         for (b = 0; b < SUB_NP; b++)
@@ -718,22 +726,13 @@ static void sub_foot_density(const sub_patch *sp, const skein_wall_geom *g,
                              const skein_wall_fine *f, double t, double phi, const double y[3],
                              double q[3])
 {
-    const double dpf = 2.0 * SK_PI / f->n_az;
-    double R[3][SUB_FB], ab[SUB_NP], l[SUB_NP], u;
-    int b, k, m0;
+    double R[3][SUB_FB], l[SUB_NP];
+    int c0;
     /* phi on the centre's branch, so the stencil lies in the block */
     phi += 2.0 * SK_PI * floor((sp->pc - phi) / (2.0 * SK_PI) + 0.5);
-    u = phi / dpf;
-    m0 = (int)floor(u) - (SUB_NP / 2 - 1);
-    for (b = 0; b < SUB_NP; b++)
-        ab[b] = m0 + b;
-    lagrange(ab, SUB_NP, u, l);
-    m0 -= sp->fm0;
+    c0 = sub_column_stencil(phi, 2.0 * SK_PI / f->n_az, l) - sp->fm0;
     sub_ring_interp(sp, f, t, R);
-    sub_known(sp, g->spacing, y, q);
-    for (k = 0; k < 3; k++)
-        for (b = 0; b < SUB_NP; b++)
-            q[k] += l[b] * R[k][m0 + b];
+    sub_density(sp, g->spacing, (const double(*)[SUB_FB])R, l, c0, y, q);
 }
 
 /* The sub nodes within reach of the patch's centre (every window of a target whose foot snaps
@@ -771,7 +770,7 @@ static int sub_gather(const sub_patch *sp, const skein_wall_geom *g, const skein
                 sub_ring_interp(sp, f, ring.t, R);
                 rin = 1;
             }
-            sub_density(sp, g->spacing, (const double(*)[SUB_FB])R, j, X, q);
+            sub_density(sp, g->spacing, (const double(*)[SUB_FB])R, sp->lp[j], sp->cb[j], X, q);
             nd->x[n] = X[0];
             nd->y[n] = X[1];
             nd->z[n] = X[2];
