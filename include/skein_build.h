@@ -52,8 +52,8 @@ const skein_build_info_t *skein_build_info(void);
  * instead of running on mismatched structs. The sizes must therefore be plain decimal
  * integer literals (as every preset gives them). Compilers without GNU attributes get no
  * link-time guard; they can compare skein_build_info()->abi with SKEIN_ABI_STRING. */
-#define SKEIN_ABI_PASTE_(f, n, w, pf, g, th, rg, az, dw, pr, tu, tv, cn, nn, cu, ci, at, ap, ad, ac, cs) \
-    skein_abi_1_##f##_##n##_##w##_##pf##_##g##_##th##_##rg##_##az##_##dw##_##pr##_##tu##_##tv##_##cn##_##nn##_##cu##_##ci##_##at##_##ap##_##ad##_##ac##_##cs
+#define SKEIN_ABI_PASTE_(f, n, w, pf, g, th, rg, az, dw, pr, tu, tv, cn, nn, cu, ci, at, ap, ad, ac, cs, fo) \
+    skein_abi_1_##f##_##n##_##w##_##pf##_##g##_##th##_##rg##_##az##_##dw##_##pr##_##tu##_##tv##_##cn##_##nn##_##cu##_##ci##_##at##_##ap##_##ad##_##ac##_##cs##_##fo
 #define SKEIN_ABI_STR2_(x) #x
 #define SKEIN_ABI_STR_(x) SKEIN_ABI_STR2_(x)
 #define SKEIN_ABI_EXPAND_(...) SKEIN_ABI_PASTE_(__VA_ARGS__)
@@ -64,7 +64,7 @@ const skein_build_info_t *skein_build_info(void);
         SKEIN_ANCHOR_TABLE_V, SKEIN_MAX_CARPET_NODES, SKEIN_MAX_NUCLEUS_NODES,                 \
         SKEIN_CARPET_MAX_UPSAMPLE, SKEIN_CARPET_MAX_INTERIOR, SKEIN_ANALYSIS_MAX_THETA,        \
         SKEIN_ANALYSIS_MAX_PHI, SKEIN_ANALYSIS_MAX_DEFECTS, SKEIN_ANALYSIS_MAX_CURVE,           \
-        SKEIN_CELL_MAX_SAMPLES
+        SKEIN_CELL_MAX_SAMPLES, SKEIN_SIM_FMM_MAX_ORDER
 /* The guard object's name, e.g. skein_abi_1_3072_32_8192_16_50_64_96_192_..., and as a string. */
 #define SKEIN_ABI_SYMBOL SKEIN_ABI_EXPAND_(SKEIN_ABI_SIZES_)
 #define SKEIN_ABI_STRING SKEIN_ABI_STR_(SKEIN_ABI_SYMBOL)

@@ -65,6 +65,9 @@
 #ifndef SKEIN_MAX_THREADS
 #define SKEIN_MAX_THREADS 2
 #endif
+#ifndef SKEIN_SIM_FMM_MAX_ORDER
+#define SKEIN_SIM_FMM_MAX_ORDER 0
+#endif
 #ifndef SKEIN_MAX_CARPET_NODES
 #define SKEIN_MAX_CARPET_NODES 32
 #endif
@@ -263,6 +266,15 @@
 #define SKEIN_ANCHOR_TABLE_V 256
 #endif
 
+/* Highest FMM interpolation order (skein_fmm.h) the sim's storage holds: its fast sums use
+ * the FMM when [run] summation_tol needs at most this order (10: summation_tol >= 1e-7, the
+ * default; 12: >= 1e-8), the treecode below that, and never with 0. Range 0 or 3..12. Default
+ * 10 (0 in the tiny preset): operators ~23 MB and their build's scratch ~64 MB, inside the
+ * sim work's fast-sum memory. Changes skein_sim_work's layout. */
+#ifndef SKEIN_SIM_FMM_MAX_ORDER
+#define SKEIN_SIM_FMM_MAX_ORDER 10
+#endif
+
 /* ---- platform -------------------------------------------------------------------------- */
 
 /* Maximum worker threads the port layer may run (the calling thread included). Range 1..1024.
@@ -413,6 +425,9 @@
 #endif
 #if SKEIN_WALL_NEAR_SPACINGS < 0 || SKEIN_WALL_NEAR_SPACINGS > 64
 #error "skein: SKEIN_WALL_NEAR_SPACINGS must be in 0..64"
+#endif
+#if SKEIN_SIM_FMM_MAX_ORDER != 0 && (SKEIN_SIM_FMM_MAX_ORDER < 3 || SKEIN_SIM_FMM_MAX_ORDER > 12)
+#error "skein: SKEIN_SIM_FMM_MAX_ORDER must be 0 or in 3..12"
 #endif
 #if SKEIN_MAX_THREADS < 1 || SKEIN_MAX_THREADS > 1024
 #error "skein: SKEIN_MAX_THREADS must be in 1..1024"

@@ -117,10 +117,23 @@ enum skein_sim_hydro { SKEIN_HYDRO_IMPLICIT = 0, SKEIN_HYDRO_LAGGED = 1, SKEIN_H
 
 #define SKEIN_SIM_SOURCES (SKEIN_MAX_FIBERS * SKEIN_FIBER_NODES)
 #define SKEIN_SIM_UNKNOWNS ((size_t)SKEIN_MAX_FIBERS * SKEIN_FIBER_UNKNOWNS)
-/* treecode memory for every sum of the sim (fiber and wall nodes as targets or sources) */
+/* Memory of the fast sums, for every sum of the sim (fiber and wall nodes as targets or
+ * sources): the treecode's, or the FMM's (its per-sum memory, and the scratch of its operators'
+ * build at init) when SKEIN_SIM_FMM_MAX_ORDER > 0. */
+#define SKEIN_SIM_PTS_ (SKEIN_SIM_SOURCES + SKEIN_MAX_WALL_NODES)
+#define SKEIN_SIM_MAX_(a, b) ((a) > (b) ? (a) : (b))
+#if SKEIN_SIM_FMM_MAX_ORDER > 0
+#define SKEIN_SIM_FMM_BYTES_                                                                 \
+    SKEIN_SIM_MAX_(SKEIN_FMM_BYTES_MAX(SKEIN_SIM_PTS_, SKEIN_SIM_PTS_, SKEIN_SIM_FMM_MAX_ORDER), \
+                   SKEIN_FMM_SCRATCH_BYTES_MAX(SKEIN_SIM_FMM_MAX_ORDER))
+#define SKEIN_SIM_FMM_OPS_DOUBLES (SKEIN_FMM_OPS_BYTES_MAX(SKEIN_SIM_FMM_MAX_ORDER) / 8 + 1)
+#else
+#define SKEIN_SIM_FMM_BYTES_ 0
+#define SKEIN_SIM_FMM_OPS_DOUBLES 1
+#endif
 #define SKEIN_SIM_TREE_DOUBLES                                                               \
-    (SKEIN_TREE_BYTES_MAX(SKEIN_SIM_SOURCES + SKEIN_MAX_WALL_NODES,                            \
-                          SKEIN_SIM_SOURCES + SKEIN_MAX_WALL_NODES) / sizeof(double) + 1)
+    (SKEIN_SIM_MAX_(SKEIN_TREE_BYTES_MAX(SKEIN_SIM_PTS_, SKEIN_SIM_PTS_), SKEIN_SIM_FMM_BYTES_) / \
+         sizeof(double) + 1)
 
 typedef struct skein_sim_params {
     skein_fiber_params fiber;
@@ -132,8 +145,10 @@ typedef struct skein_sim_params {
     double time_tol;          /* local error per unit displacement (above; default
                                  SKEIN_SIM_TIME_TOL_DEFAULT), 0 = no error control */
     int summation;            /* enum skein_summation: fiber-fiber and fiber-wall Stokeslet sums
-                                 (default AUTO: treecode from SKEIN_TREE_AUTO_PAIRS pairs) */
-    double summation_tol;     /* relative error of the treecode sums (default 1e-7) */
+                                 (default AUTO: the FMM from SKEIN_FMM_AUTO_PAIRS pairs) */
+    double summation_tol;     /* relative error of the fast sums (default 1e-7): the FMM's for
+                                 SKEIN_FMM_MIN_TOL <= tol and an order within
+                                 SKEIN_SIM_FMM_MAX_ORDER, the treecode's otherwise */
 } skein_sim_params;
 
 /* Default time_tol (dimensionless; docs/validation.md: the demo to t = 60 is -1.88% in
@@ -201,7 +216,10 @@ typedef struct skein_sim_work {
     double zz[SKEIN_SIM_UNKNOWNS], rhs[SKEIN_SIM_UNKNOWNS];
     double gmres[SKEIN_GMRES_WORK_DOUBLES(SKEIN_SIM_UNKNOWNS)];
     skein_wall_work wallw;
-    double tree[SKEIN_SIM_TREE_DOUBLES]; /* treecode memory (skein_tree.h) */
+    double tree[SKEIN_SIM_TREE_DOUBLES]; /* fast-sum memory (skein_tree.h, skein_fmm.h) */
+    skein_fmm_ops fmm;                   /* built at init when the run's sums use the FMM
+                                            (fmm.n3 == 0: they use the treecode) */
+    double fmm_mem[SKEIN_SIM_FMM_OPS_DOUBLES];
     double dt;                           /* dt of the blocks being solved */
     double t_new;                        /* time of the step's end (point forces act then) */
     const skein_sim *sim;

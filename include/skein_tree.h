@@ -27,6 +27,7 @@
 
 #include <stddef.h>
 #include "skein_status.h"
+#include "skein_fmm.h"
 
 /* Highest interpolation degree the treecode accepts. */
 #define SKEIN_TREE_MAX_DEGREE 14
@@ -78,24 +79,30 @@ skein_status skein_tree_stresslet_sum(const skein_tree_params *p, void *mem, siz
 
 enum skein_summation { SKEIN_SUM_DIRECT = 0, SKEIN_SUM_FAST = 1, SKEIN_SUM_AUTO = 2 };
 
-/* AUTO uses the treecode from this many target-source pairs on (the measured crossover of
- * the 2-core benchmark, docs/performance.md); below it the direct sum is faster. */
+/* AUTO uses the fast sum from this many target-source pairs on (the measured crossovers of
+ * the 2-core benchmarks, docs/performance.md): the FMM's when the options carry its
+ * operators, the treecode's otherwise; below them the direct sum is faster. */
 #ifndef SKEIN_TREE_AUTO_PAIRS
 #define SKEIN_TREE_AUTO_PAIRS 4.0e9
+#endif
+#ifndef SKEIN_FMM_AUTO_PAIRS
+#define SKEIN_FMM_AUTO_PAIRS 6.0e8
 #endif
 
 typedef struct skein_sum_opts {
     int mode;    /* enum skein_summation */
     double tol;  /* relative error of the fast sums (skein_tree_params_from_tol) */
-    void *mem;   /* treecode memory (may be NULL with mode DIRECT) */
+    void *mem;   /* memory of the fast sums (may be NULL with mode DIRECT) */
     size_t bytes;
+    const skein_fmm_ops *fmm; /* NULL: the treecode; else the Stokeslet sums go through the
+                                 FMM with these operators (built for tol), mem its memory */
 } skein_sum_opts;
 
-/* 1 if a sum of nt targets and ns sources goes through the treecode under o. */
+/* 1 if a sum of nt targets and ns sources goes through a fast method under o. */
 int skein_sum_uses_tree(const skein_sum_opts *o, size_t nt, size_t ns);
 
-/* skein_stokeslet_sum or skein_tree_stokeslet_sum as o chooses (o NULL: direct). Status as
- * those, or SKEIN_ERR_ARG for a bad mode or tolerance. */
+/* skein_stokeslet_sum, skein_fmm_stokeslet_sum or skein_tree_stokeslet_sum as o chooses (o
+ * NULL: direct). Status as those, or SKEIN_ERR_ARG for a bad mode or tolerance. */
 skein_status skein_sum_stokeslet(const skein_sum_opts *o, size_t nt, const double *tx,
                                  const double *ty, const double *tz, size_t ns,
                                  const double *sx, const double *sy, const double *sz,

@@ -286,9 +286,9 @@ static void one_and_two_threads_give_identical_bits(void **state)
     assert_memory_equal(t1, t2, sizeof t1);
 }
 
-/* [run] summation: the treecode path (all nodes at once, own fiber taken out again) follows
- * the direct trajectory to the sum tolerance, is bit-identical for 1 and 2 threads, and a
- * loose tolerance visibly changes the result (the knob acts). 300 fibers x 24 nodes. */
+/* [run] summation: the fast path (the FMM: all nodes at once, own fiber taken out again)
+ * follows the direct trajectory to the sum tolerance, is bit-identical for 1 and 2 threads,
+ * and a loose tolerance visibly changes the result (the knob acts). 300 fibers x 24 nodes. */
 static void fast_summation_follows_direct(void **state)
 {
     static double t0[900], td[900], tf[900], tf2[900], tl[900];
@@ -321,11 +321,11 @@ static void fast_summation_follows_direct(void **state)
            moved, df, dl);
     assert_true(moved > 1e-3);
     assert_true(df <= 1e-6 * moved);
-    /* the loose tolerance (degree 4, clusters of 125) does approximate at this size, the
-       default one (degree 9, clusters of 1000 points) finds no well-separated pair here.
-       tol bounds the 2-norm error of a sum; this is a max-norm over tips after 3 steps of
-       coupled motion (measured 1.7e-2 of the motion at tol 1e-3): it stays well inside the
-       10% by which the coupling itself moves the tips (lagged vs implicit above) */
+    /* both tolerances approximate at this size (7200 nodes: FMM boxes of level 2 hold more
+       points than the skeleton). tol bounds the 2-norm error of a sum; this is a max-norm
+       over tips after 3 steps of coupled motion (measured 6.5e-2 of the motion at tol 1e-3,
+       9e-8 at 1e-7): it stays well inside the 10% by which the coupling itself moves the
+       tips (lagged vs implicit above) */
     assert_true(dl > df && dl < 0.1 * moved);
 }
 

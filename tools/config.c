@@ -67,8 +67,8 @@ static const key keys[] = {
     {S_RUN, "time_order", K_INT, OFF(skein_cfg_run, time_order), "2", 1, 2, 0, 0, 0, 0, "1: linearly implicit backward Euler; 2: variable-step BDF2"},
     {S_RUN, "time_tol", K_REAL, OFF(skein_cfg_run, time_tol), STR(SKEIN_SIM_TIME_TOL_DEFAULT), 0, 1, 0, 0, 0, 0, "accepted local time error per unit displacement (0 = length_tol alone)"},
     {S_RUN, "implicit_hydro", K_ENUM, OFF(skein_cfg_run, implicit_hydro), "true", 0, 0, 0, 0, "true|lagged", 0, "fiber-fiber hydrodynamics implicit (true) or lagged"},
-    {S_RUN, "summation", K_ENUM, OFF(skein_cfg_run, summation), "auto", 0, 0, 0, 0, "direct|fast|auto", 0, "fiber-fiber and fiber-wall Stokeslet sums: direct (exact), fast (barycentric Lagrange treecode) or auto (treecode from 4e9 target-source pairs, about 63000 fiber nodes)"},
-    {S_RUN, "summation_tol", K_REAL, OFF(skein_cfg_run, summation_tol), "1e-7", 1e-14, 1, 0, 1, 0, 0, "relative error of the treecode sums (sets its interpolation degree)"},
+    {S_RUN, "summation", K_ENUM, OFF(skein_cfg_run, summation), "auto", 0, 0, 0, 0, "direct|fast|auto", 0, "fiber-fiber and fiber-wall Stokeslet sums: direct (exact), fast (a Chebyshev-interpolation FMM with a skeletonised far field; the barycentric Lagrange treecode for summation_tol below 1e-7, or 1e-8 with SKEIN_SIM_FMM_MAX_ORDER 12) or auto (fast from 6e8 target-source pairs, about 24500 fiber nodes; direct below)"},
+    {S_RUN, "summation_tol", K_REAL, OFF(skein_cfg_run, summation_tol), "1e-7", 1e-14, 1, 0, 1, 0, 0, "relative error of the fast sums (sets the interpolation order; the FMM builds its operators at init, ~3 s at 1e-7)"},
     /* [fluid] */
     {S_FLUID, "viscosity", K_REAL, 0, "1", 0, 1e12, 1, 0, 0, 0, "dynamic viscosity mu (pN s/um^2 = Pa s)"},
     /* [periphery] */

@@ -159,7 +159,37 @@ static skein_sum_opts sum_opts(const skein_sim *s, skein_sim_work *w)
     o.tol = s->p.summation_tol;
     o.mem = w->tree;
     o.bytes = sizeof w->tree;
+    o.fmm = w->fmm.n3 ? &w->fmm : NULL;
     return o;
+}
+
+/* The FMM's operators, when this run's fast sums will use them: summation fast, or auto with
+ * a sum past the FMM's crossover, and a tolerance within this build's order (the treecode
+ * otherwise). The build's scratch is the fast-sum memory, free at init. ~3 s at the default
+ * tolerance. */
+static skein_status fmm_setup(const skein_sim *s, skein_sim_work *w)
+{
+    memset(&w->fmm, 0, sizeof w->fmm);
+#if SKEIN_SIM_FMM_MAX_ORDER > 0
+    {
+        const double N = (double)s->set.count * (double)nodes_of(s);
+        const double nw = s->wall ? (double)s->wall->n : 0.0;
+        skein_fmm_params fp;
+        if (s->p.summation == SKEIN_SUM_DIRECT || !(s->p.summation_tol >= SKEIN_FMM_MIN_TOL))
+            return SKEIN_OK;
+        if (s->p.summation == SKEIN_SUM_AUTO && N * N < SKEIN_FMM_AUTO_PAIRS &&
+            N * nw < SKEIN_FMM_AUTO_PAIRS)
+            return SKEIN_OK;
+        if (skein_fmm_params_from_tol(s->p.summation_tol, &fp) != SKEIN_OK ||
+            fp.order > SKEIN_SIM_FMM_MAX_ORDER)
+            return SKEIN_OK;
+        return skein_fmm_ops_build(&fp, w->fmm_mem, sizeof w->fmm_mem, w->tree, sizeof w->tree,
+                                   &w->fmm);
+    }
+#else
+    (void)s;
+    return SKEIN_OK;
+#endif
 }
 
 static skein_status first_error(const pass_ctx *p)
@@ -566,6 +596,9 @@ static skein_status init_with(skein_sim *s, skein_sim_work *w, const skein_sim_p
     memset(s->tip_c_prev2, 0, sizeof s->tip_c_prev2);
     memset(s->w_prev2, 0, sizeof s->w_prev2);
     w->sim = s;
+    st = fmm_setup(s, w);
+    if (st != SKEIN_OK)
+        return st;
     return skein_sim_refresh_flow(s, w);
 }
 

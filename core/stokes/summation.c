@@ -1,4 +1,5 @@
-/* Direct or treecode per sum (skein_tree.h, [run] summation): the one place that decides. */
+/* Direct, FMM or treecode per sum (skein_tree.h, [run] summation): the one place that
+ * decides. */
 #include "skein_tree.h"
 #include "skein_stokes.h"
 
@@ -8,7 +9,7 @@ int skein_sum_uses_tree(const skein_sum_opts *o, size_t nt, size_t ns)
         return 0;
     if (o->mode == SKEIN_SUM_FAST)
         return 1;
-    return (double)nt * (double)ns >= SKEIN_TREE_AUTO_PAIRS;
+    return (double)nt * (double)ns >= (o->fmm ? SKEIN_FMM_AUTO_PAIRS : SKEIN_TREE_AUTO_PAIRS);
 }
 
 static skein_status tree_params(const skein_sum_opts *o, skein_tree_params *p)
@@ -28,6 +29,9 @@ skein_status skein_sum_stokeslet(const skein_sum_opts *o, size_t nt, const doubl
     skein_status st;
     if (!skein_sum_uses_tree(o, nt, ns))
         return skein_stokeslet_sum(nt, tx, ty, tz, ns, sx, sy, sz, fx, fy, fz, mu, ux, uy, uz);
+    if (o->fmm)
+        return skein_fmm_stokeslet_sum(o->fmm, o->mem, o->bytes, nt, tx, ty, tz, ns, sx, sy, sz,
+                                       fx, fy, fz, mu, ux, uy, uz);
     st = tree_params(o, &p);
     if (st != SKEIN_OK)
         return st;
