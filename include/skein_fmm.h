@@ -87,7 +87,7 @@ typedef struct skein_fmm_ops {
 #define SKEIN_FMM_BYTES_MAX(nt, ns, o)                                                       \
     (((size_t)(nt) + (size_t)(ns)) * 76 + 1024 * 8 +                                        \
      (2 * (((size_t)(nt) + (size_t)(ns)) / SKEIN_FMM_LEAF + 1) + 72) *                        \
-         (64 + 8 * (3 * SKEIN_FMM_N3_(o) + 3 * (size_t)SKEIN_FMM_MAX_SKELETON)) +              \
+         (64 + 8 * (3 * SKEIN_FMM_N3_(o) + 6 * (size_t)SKEIN_FMM_MAX_SKELETON)) +              \
      (size_t)SKEIN_MAX_THREADS * 8 *                                                         \
          (6 * (size_t)SKEIN_FMM_GATHER_BOXES * (size_t)SKEIN_FMM_MAX_SKELETON +               \
           9 * (size_t)SKEIN_FMM_MAX_SKELETON + 2 * SKEIN_FMM_N3_(o) + 8) +                     \

@@ -27,6 +27,7 @@ static double now(void)
 }
 
 static unsigned long seed = 3;
+static int repeat = 1; /* FMM sums per case (the BENCH_FMM_REPEAT environment variable: profiles) */
 
 /* n/32 rods clamped at radius R (64000 nodes: R = 5), pointing inward within 30 degrees of
  * the normal. */
@@ -61,7 +62,7 @@ static int run_case(const char *shape, size_t n, const skein_fmm_ops *ops)
     size_t bytes = skein_fmm_bytes(ops, n, n), i, stride = n / SUB;
     void *mem = malloc(bytes);
     double *y = x + n, *z = y + n, *f = z + n, *u = f + 3 * n;
-    skein_status st;
+    skein_status st = SKEIN_OK;
     int c;
     if (!x || !v || !sub || !mem)
         return 1;
@@ -83,10 +84,13 @@ static int run_case(const char *shape, size_t n, const skein_fmm_ops *ops)
     td = (cpu() - t0) * (double)n / SUB;
     t0 = cpu();
     w0 = now();
-    st = skein_fmm_stokeslet_sum(ops, mem, bytes, n, x, y, z, n, x, y, z, f, f + n, f + 2 * n,
-                                 1.0, u, u + n, u + 2 * n);
-    tf = cpu() - t0;
-    wf = now() - w0;
+    for (c = 0; c < repeat; c++) {
+        memset(u, 0, 3 * n * sizeof *u);
+        st = skein_fmm_stokeslet_sum(ops, mem, bytes, n, x, y, z, n, x, y, z, f, f + n,
+                                     f + 2 * n, 1.0, u, u + n, u + 2 * n);
+    }
+    tf = (cpu() - t0) / repeat;
+    wf = (now() - w0) / repeat;
     if (st != SKEIN_OK) {
         printf("fmm: %s\n", skein_status_str(st));
         return 1;
@@ -114,6 +118,8 @@ int main(int argc, char **argv)
     void *om, *sc;
     int k;
     skein_port_set_threads(0);
+    if (getenv("BENCH_FMM_REPEAT"))
+        repeat = atoi(getenv("BENCH_FMM_REPEAT")) > 0 ? atoi(getenv("BENCH_FMM_REPEAT")) : 1;
     if (skein_fmm_params_from_tol(tol, &p) != SKEIN_OK)
         return 1;
     if (argc > 4) {

@@ -412,6 +412,7 @@ typedef struct fbox {
     size_t s0, s1;       /* sorted sources [s0, s1) */
     size_t t0, t1;       /* sorted targets [t0, t1) */
     size_t parent;       /* index of the parent box (level l - 1), or 0 at level 2 */
+    int spread;          /* its skeleton's far field is to be spread to its nodes */
 } fbox;
 
 typedef struct fmm_plan {
@@ -455,9 +456,11 @@ static int unspread3(uint32_t c)
     return r;
 }
 
+/* Per box: 3 n3 node values (forces, then fields), 3 k equivalent forces at the skeleton, 3 k
+ * far-field values at the skeleton (interleaved x, y, z per node). */
 static size_t per_box_doubles(const skein_fmm_ops *ops)
 {
-    return 3 * (size_t)ops->n3 + 3 * (size_t)ops->k;
+    return 3 * (size_t)ops->n3 + 6 * (size_t)ops->k;
 }
 
 /* The tree holds at most this many boxes over all levels (the depth rule below). */
@@ -725,7 +728,10 @@ static void m2m_range(void *vc, size_t b, size_t e, int worker)
     }
 }
 
-/* Node forces -> equivalent forces at the skeleton: eq = P^T w. */
+#define BLOCK 8 /* boxes per pass over P: P is read once per block, not once per box */
+
+/* Node forces -> equivalent forces at the skeleton, eq = P^T w, for the boxes with more
+ * sources than skeleton nodes (the others act through their own sources). */
 static void equiv_range(void *vc, size_t b, size_t e, int worker)
 {
     const fmm_plan *P = (const fmm_plan *)vc;
@@ -733,19 +739,47 @@ static void equiv_range(void *vc, size_t b, size_t e, int worker)
     const size_t stride = per_box_doubles(o), K = 3 * (size_t)o->k, rows = 3 * (size_t)o->n3;
     size_t i, d, j;
     (void)worker;
-    for (i = b; i < e; i++) {
-        const double *w = P->data + i * stride;
-        double *q = P->data + i * stride + rows;
-        memset(q, 0, K * sizeof *q);
-        if (P->box[i].s0 == P->box[i].s1)
-            continue;
+    for (i = b; i < e;) {
+        size_t blk[BLOCK], nb = 0, t;
+        for (; i < e && nb < BLOCK; i++)
+            if (P->box[i].s1 - P->box[i].s0 > (size_t)o->k) {
+                memset(P->data + i * stride + rows, 0, K * sizeof(double));
+                blk[nb++] = i;
+            }
         for (d = 0; d < rows; d++) {
-            const double wd = w[d];
             const double *pr = o->p + d * K;
-            if (wd == 0.0)
-                continue;
-            for (j = 0; j < K; j++)
-                q[j] = fma(pr[j], wd, q[j]);
+            for (t = 0; t < nb; t++) {
+                const double wd = P->data[blk[t] * stride + d];
+                double *q = P->data + blk[t] * stride + rows;
+                if (wd == 0.0)
+                    continue;
+                for (j = 0; j < K; j++)
+                    q[j] = fma(pr[j], wd, q[j]);
+            }
+        }
+    }
+}
+
+/* The skeleton's far field spread to the nodes, f += P u (level l boxes marked by m2l). */
+static void spread_range(void *vc, size_t b, size_t e, int worker)
+{
+    const level_ctx *lc = (const level_ctx *)vc;
+    const fmm_plan *P = lc->P;
+    const skein_fmm_ops *o = P->ops;
+    const size_t stride = per_box_doubles(o), K = 3 * (size_t)o->k, rows = 3 * (size_t)o->n3;
+    size_t i, d;
+    (void)worker;
+    for (i = P->lev[lc->l] + b; i < P->lev[lc->l] + e;) {
+        size_t blk[BLOCK], nb = 0, t;
+        for (; i < P->lev[lc->l] + e && nb < BLOCK; i++)
+            if (P->box[i].spread)
+                blk[nb++] = i;
+        for (d = 0; d < rows; d++) {
+            const double *pr = o->p + d * K;
+            for (t = 0; t < nb; t++) {
+                double *f = P->data + blk[t] * stride;
+                f[d] += dot(pr, f + rows + K, (int)K);
+            }
         }
     }
 }
@@ -783,7 +817,7 @@ static void m2l_range(void *vc, size_t b, size_t e, int worker)
     const size_t cap = (size_t)GATHER_BOXES * (size_t)k;
     double *ws = worker_scratch(P, worker);
     double *kx = ws + 6 * cap, *ky = kx + k, *kz = ky + k;
-    double *u0 = kz + k, *u1 = u0 + k, *u2 = u1 + k, *ui = u2 + k, *tmp = ui + K;
+    double *u0 = kz + k, *u1 = u0 + k, *u2 = u1 + k, *ui, *tmp = u2 + k;
     const int nmax = 1 << l, pmax = 1 << (l - 1);
     gather g;
     size_t i;
@@ -799,7 +833,7 @@ static void m2l_range(void *vc, size_t b, size_t e, int worker)
         const fbox *x = P->box + bi;
         double *f = P->data + bi * stride, c[3], w;
         const int direct = x->t1 - x->t0 <= (size_t)k;
-        size_t d, used = 0;
+        size_t used = 0;
         int dx, dy, dz, j;
         skein_status st = SKEIN_OK;
         if (x->t0 == x->t1)
@@ -905,13 +939,13 @@ static void m2l_range(void *vc, size_t b, size_t e, int worker)
             P->st[worker] = st;
         if (direct || !used)
             continue;
+        ui = f + 3 * n3 + K;
         for (j = 0; j < k; j++) {
             ui[3 * j] = u0[j];
             ui[3 * j + 1] = u1[j];
             ui[3 * j + 2] = u2[j];
         }
-        for (d = 0; d < 3 * n3; d++)
-            f[d] += dot(o->p + d * K, ui, (int)K);
+        P->box[bi].spread = 1;
     }
 }
 
@@ -1178,6 +1212,7 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
         for (l = 2; l <= P->depth; l++)
             for (i = P->lev[l]; i < P->lev[l + 1]; i++) {
                 set_coords(P->box + i);
+                P->box[i].spread = 0;
                 P->box[i].parent = l > 2 ? find_box(P, l - 1, P->box[i].code >> 3) : 0;
             }
     }
@@ -1199,6 +1234,8 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
         lc.P = P;
         lc.l = l;
         st = run(P, P->lev[l + 1] - P->lev[l], m2l_range, &lc);
+        if (st == SKEIN_OK)
+            st = run(P, P->lev[l + 1] - P->lev[l], spread_range, &lc);
     }
     if (st == SKEIN_OK)
         st = run(P, P->lev[P->depth + 1] - P->lev[P->depth], leaf_range, P);
