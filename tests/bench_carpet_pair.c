@@ -6,8 +6,9 @@
  *                                              LU (NEAR: params.bie_near)
  *   bench_carpet_pair offaxis R1,R2,.. SOLVER [SAVE LOAD XC ZC]  (bie|mfs) a panel-A cell at several
  *       wall rings (SAVE/LOAD: a file for the finest result, - for none; XC ZC: nucleus centre)
- *   bench_carpet_pair step RINGS NRINGS STEPS [THREADS [INNER]]   Figure 6 A's params: init, Heun steps,
- *       times (INNER > 0: again with bie_inner = INNER, and the polarity's difference)
+ *   bench_carpet_pair step RINGS NRINGS STEPS [THREADS [INNER [SAVE LOAD]]]   Figure 6 A's params: init,
+ *       Heun steps, wall and CPU times (INNER > 0: again with bie_inner = INNER, and the polarity's
+ *       difference; SAVE/LOAD: a file (- for none) for the polarity and wall shear after the steps)
  * Cell: prolate 1.5 x 1 x 1, offset 0.2, nucleus r 0.35 at (0.6, 0, 0.22) (Figure 6 panel A's
  * geometry; on axis: at (0.5, 0, 0)); smooth forcing fbar = (0.3 + y z, x - 0.5 z, x y) at the
  * tips and a rigid nucleus motion. Prints the wall shear on a fixed 17 x 34 wall grid, the
@@ -18,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/resource.h>
 #include "skein.h"
 #include "skein_port.h"
 
@@ -151,6 +153,14 @@ static double shdiff(const result *a, const result *b)
     return d / s;
 }
 
+/* CPU seconds of the process (user + system, every thread). */
+static double cpu_now(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_utime.tv_sec + 1e-6 * ru.ru_utime.tv_usec + ru.ru_stime.tv_sec + 1e-6 * ru.ru_stime.tv_usec;
+}
+
 static double ftdiff(const result *a, const result *b)
 {
     double d = 0.0, s = 0.0;
@@ -236,10 +246,11 @@ int main(int argc, char **argv)
         /* Figure 6 A's run: its params (chi 0.2, activity 4, swirl_x, dt 0.1) at these rings,
          * init, one solve, then STEPS Heun steps, with the time per region */
         const int rings = atoi(argv[2]), nr = atoi(argv[3]), steps = atoi(argv[4]);
-        static double p0[3][SKEIN_MAX_CARPET_NODES];
+        static double p0[3][SKEIN_MAX_CARPET_NODES], p0s[3][SKEIN_MAX_CARPET_NODES];
         skein_carpet_obs o;
         size_t n;
         double *sys, t0, t1, inner = argc >= 7 ? atof(argv[6]) : 0.0, dp = 0.0, tsum[2] = {0.0, 0.0};
+        double csum[2] = {0.0, 0.0};
         long it0, its[2] = {0, 0};
         int k, pass, i;
         params(&p, SKEIN_CARPET_SOLVER_BIE, rings, nr, 1);
@@ -270,14 +281,18 @@ int main(int argc, char **argv)
             if (pass == 0)
                 skein_port_set_trace(trace, NULL);
             for (k = 0; k < steps; k++) {
+                double c0, c1;
                 it0 = C.bgm_total;
                 t0 = now();
+                c0 = cpu_now();
                 if (skein_carpet_step(&C, &W, 0.1) != SKEIN_OK)
                     return 4;
                 t1 = now() - t0;
-                printf("  step %d: %.3f s, chi fixed point %d its (last solve), GMRES %ld its\n", k + 1, t1,
-                       C.fp_iters, C.bgm_total - it0);
+                c1 = cpu_now() - c0;
+                printf("  step %d: %.3f s (CPU %.3f s), chi fixed point %d its (last solve), GMRES %ld its\n", k + 1,
+                       t1, c1, C.fp_iters, C.bgm_total - it0);
                 tsum[pass] += t1;
+                csum[pass] += c1;
                 its[pass] += C.bgm_total - it0;
                 fflush(stdout);
             }
@@ -290,15 +305,47 @@ int main(int argc, char **argv)
                     p0[0][i] = C.px[i];
                     p0[1][i] = C.py[i];
                     p0[2][i] = C.pz[i];
+                    p0s[0][i] = C.dux[i];
+                    p0s[1][i] = C.duy[i];
+                    p0s[2][i] = C.duz[i];
                 } else
                     dp = fmax(dp, sqrt(pow(C.px[i] - p0[0][i], 2) + pow(C.py[i] - p0[1][i], 2) +
                                        pow(C.pz[i] - p0[2][i], 2)));
             }
         }
-        printf("# mean per step: %.3f s, %.1f GMRES its", tsum[0] / steps, (double)its[0] / steps);
+        /* SAVE / LOAD (args 7, 8; - for none): the polarity and wall shear after pass 0's
+           steps, to compare two builds */
+        if (argc >= 8 && strcmp(argv[7], "-")) {
+            FILE *fp = fopen(argv[7], "wb");
+            if (!fp || fwrite(C.px, sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw ||
+                fwrite(C.py, sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw ||
+                fwrite(C.pz, sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw || fwrite(p0s, sizeof p0s, 1, fp) != 1)
+                return 5;
+            fclose(fp);
+        }
+        if (argc >= 9) {
+            static double q[3][SKEIN_MAX_CARPET_NODES], q0s[3][SKEIN_MAX_CARPET_NODES];
+            FILE *fp = fopen(argv[8], "rb");
+            double dpl = 0.0, dsh = 0.0, smax = 0.0;
+            if (!fp || fread(q[0], sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw ||
+                fread(q[1], sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw ||
+                fread(q[2], sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw || fread(q0s, sizeof q0s, 1, fp) != 1)
+                return 6;
+            fclose(fp);
+            for (i = 0; i < C.nw; i++) {
+                dpl = fmax(dpl, sqrt(pow(p0[0][i] - q[0][i], 2) + pow(p0[1][i] - q[1][i], 2) + pow(p0[2][i] - q[2][i], 2)));
+                dsh = fmax(dsh, sqrt(pow(p0s[0][i] - q0s[0][i], 2) + pow(p0s[1][i] - q0s[1][i], 2) +
+                                     pow(p0s[2][i] - q0s[2][i], 2)));
+                smax = fmax(smax, sqrt(pow(q0s[0][i], 2) + pow(q0s[1][i], 2) + pow(q0s[2][i], 2)));
+            }
+            printf("# against %s after %d steps: max |P - P_saved| %.2e, max |du - du_saved| / max |du| %.2e\n",
+                   argv[8], steps, dpl, dsh / smax);
+        }
+        printf("# mean per step: %.3f s (CPU %.3f s), %.1f GMRES its", tsum[0] / steps, csum[0] / steps,
+               (double)its[0] / steps);
         if (inner > 0)
-            printf("; bie_inner %g: %.3f s, %.1f its; max |P - P_exact| after %d steps %.2e", inner,
-                   tsum[1] / steps, (double)its[1] / steps, steps, dp);
+            printf("; bie_inner %g: %.3f s (CPU %.3f s), %.1f its; max |P - P_exact| after %d steps %.2e", inner,
+                   tsum[1] / steps, csum[1] / steps, (double)its[1] / steps, steps, dp);
         printf("\n");
         return 0;
     }

@@ -30,6 +30,7 @@
 #include "skein_stokes.h"
 #include "skein_gmres.h"
 #include "../base/elem.h"
+#include "../base/lanes.h"
 #include "carpet_bie.h"
 
 #define PI_ 3.14159265358979323846
@@ -68,23 +69,53 @@ int skein_carpet_bie_coupled(const skein_carpet_params *p)
            (p->bie_coupled || p->nucleus_center[1] != 0.0 || p->nucleus_center[2] != 0.0);
 }
 
+/* Mirror of the nucleus collocation azimuths that maps the nucleus's points onto each other
+ * and keeps each point's ring about x (the cortex's axis), so that both points share the
+ * cortex-frame ring table (pair_setup): the reflection y -> -y (phi -> pi - phi) when the
+ * nucleus centre has y = 0, z -> -z (phi -> -phi) when it has z = 0, none otherwise. Returns
+ * the partner of azimuth j of na (j itself without a mirror or on the mirror plane). */
+static int mirror_az(const skein_carpet_params *p, int na, int j)
+{
+    if (p->nucleus_center[1] == 0.0)
+        return ((na / 2 - j) % na + na) % na;
+    if (p->nucleus_center[2] == 0.0)
+        return (na - j) % na;
+    return j;
+}
+
+/* The azimuths j <= mirror_az(j) in increasing order (one per pair); returns their count. */
+static int mirror_reps(const skein_carpet_params *p, int na, int *rep)
+{
+    int j, n = 0;
+    for (j = 0; j < na; j++)
+        if (j <= mirror_az(p, na, j))
+            rep[n++] = j;
+    return n;
+}
+
 /* Layout of the coupled path in the system buffer, after the per-mode LUs (doubles):
- * [0] nucleus -> near wall node rows (3 nnear x nun), [1] wall -> nucleus collocation rows
- * (3 nc x nuw), [2] S -> nucleus collocation rows (3 nc x nuw), [3] nucleus collocation
- * points and weights (4 nc), [4] GMRES work, [5] vectors (b, y, z, tmp: 4 nall; compact
- * densities nuw + nun; velocities 3 nw + 3 nc; point forces 3 nc; modes 2 (M + 1) 3 max(nt,
- * nnt)), [6] per-worker row scratch (SKEIN_MAX_THREADS x 9 (M + 1) max(nt, nnt)), [7] end.
- * nuw, nun: modal unknowns of one body (2 (M + 1) 3 rings), nall = nuw + nun, nc = nnt na
- * with na = 2 (M + 1) azimuths (no aliasing of modes <= M). */
-static void pair_layout(size_t base, int nt, int nnt, int M, size_t nnear, size_t off[8])
+ * [0] nucleus -> near wall node rows (3 nnear x nun), [1] wall -> nucleus ring tables (nuq x
+ * 9 (M + 1) nt: one per mirror pair of nucleus collocation points, pair_tables), [2] S ->
+ * nucleus ring tables (the same), [3] nucleus collocation points and weights (4 nc), then
+ * per point the cortex-frame azimuth's cos, sin and the synthesis weights w cos, w sin (m
+ * phi) of modes 0..M (nc (2 + 2 (M + 1))), [4] GMRES work, [5] vectors (b, y, z, tmp: 4
+ * nall; compact densities nuw + nun; velocities 3 nw + 3 nc; point forces 3 nc; modes 2 (M +
+ * 1) 3 max(nt, nnt)), [6] per-worker row scratch (SKEIN_MAX_THREADS x 9 (M + 1) max(nt,
+ * nnt)), [7] end. nuw, nun: modal unknowns of one body (2 (M + 1) 3 rings), nall = nuw + nun,
+ * nc = nnt na with na = 2 (M + 1) azimuths (no aliasing of modes <= M), nuq = nnt times the
+ * azimuths of mirror_reps. */
+static void pair_layout(const skein_carpet_params *p, size_t base, int nt, int nnt, int M, size_t nnear,
+                        size_t off[8])
 {
     const size_t m2 = 2 * (size_t)(M + 1), nuw = m2 * 3 * nt, nun = m2 * 3 * nnt, nall = nuw + nun;
     const size_t nc = (size_t)nnt * m2, nw = 2 * (size_t)nt * nt, nmax = (size_t)(nt > nnt ? nt : nnt);
+    int rep[2 * BIE_MODES_MAX];
+    const size_t nuq = (size_t)nnt * (size_t)mirror_reps(p, (int)m2, rep), tab = 9 * (size_t)(M + 1) * nt;
     off[0] = base;
     off[1] = off[0] + 3 * nnear * nun;
-    off[2] = off[1] + 3 * nc * nuw;
-    off[3] = off[2] + 3 * nc * nuw;
-    off[4] = off[3] + 4 * nc;
+    off[2] = off[1] + nuq * tab;
+    off[3] = off[2] + nuq * tab;
+    off[4] = off[3] + 4 * nc + nc * (2 + m2);
     off[5] = off[4] + skein_gmres_work_doubles(nall);
     off[6] = off[5] + 4 * nall + nall + 3 * nw + 3 * nc + 3 * nc + m2 * 3 * nmax;
     off[7] = off[6] + (size_t)SKEIN_MAX_THREADS * 9 * (size_t)(M + 1) * nmax;
@@ -121,7 +152,7 @@ size_t skein_carpet_bie_doubles(const skein_carpet_params *p)
             const double st = sqrt(1.0 - x[i] * x[i]), ph = 2.0 * PI_ * j / np;
             nnear += (size_t)near_nucleus(p, p->axes[0] * x[i], b * st * skein_cos(ph), cc * st * skein_sin(ph), 1.02);
         }
-    pair_layout(base, p->wall_rings, p->nucleus_rings, M, nnear, off);
+    pair_layout(p, base, p->wall_rings, p->nucleus_rings, M, nnear, off);
     return off[7];
 }
 
@@ -624,27 +655,44 @@ skein_status skein_carpet_bie_init(skein_carpet *c)
 
 /* ---- modes of ring fields ------------------------------------------------------------------ */
 
+/* cs[k] = cos, sn[k] = sin (2 pi k / np), k < np: every azimuth and mode multiple of a ring
+ * grid (the trigonometry of the ring sums is then np calls per grid, not per term). */
+static void ring_trig(int np, double *cs, double *sn)
+{
+    int k;
+    for (k = 0; k < np; k++) {
+        cs[k] = skein_cos(2.0 * PI_ * (double)k / np);
+        sn[k] = skein_sin(2.0 * PI_ * (double)k / np);
+    }
+}
+
 /* Cartesian field on nr rings x np azimuths -> families A, B of modes 0..M of its cylindrical
  * components: out[(2 m + f) ld + 3 i + comp]. */
 static void ring_analyze(int nr, int np, int M, const double *fx, const double *fy, const double *fz, double *out,
                          size_t ld)
 {
+    double cs[2 * SKEIN_CARPET_RINGS_CAP + 2], sn[2 * SKEIN_CARPET_RINGS_CAP + 2];
+    double vr[2 * SKEIN_CARPET_RINGS_CAP + 2], vp[2 * SKEIN_CARPET_RINGS_CAP + 2];
     int i, j, m;
-    for (i = 0; i < nr; i++)
+    ring_trig(np, cs, sn);
+    for (i = 0; i < nr; i++) {
+        const double *gx = fx + (size_t)i * np;
+        for (j = 0; j < np; j++) {
+            const int k = i * np + j;
+            vr[j] = fy[k] * cs[j] + fz[k] * sn[j];
+            vp[j] = -fy[k] * sn[j] + fz[k] * cs[j];
+        }
         for (m = 0; m <= M; m++) {
             double ax = 0, bx = 0, ar = 0, br = 0, ap = 0, bp = 0;
-            for (j = 0; j < np; j++) {
-                const int k = i * np + j;
-                const double ph = 2.0 * PI_ * j / np, cp = skein_cos(ph), sp = skein_sin(ph);
-                const double cm = skein_cos(2.0 * PI_ * (double)(((long)m * j) % np) / np);
-                const double sm = skein_sin(2.0 * PI_ * (double)(((long)m * j) % np) / np);
-                const double vr = fy[k] * cp + fz[k] * sp, vp = -fy[k] * sp + fz[k] * cp;
-                ax += fx[k] * cm;
-                bx -= fx[k] * sm;
-                ar += vr * cm;
-                br -= vr * sm;
-                ap += vp * sm;
-                bp += vp * cm;
+            int mj = 0; /* m j mod np */
+            for (j = 0; j < np; j++, mj = mj + m >= np ? mj + m - np : mj + m) {
+                const double cm = cs[mj], sm = sn[mj];
+                ax += gx[j] * cm;
+                bx -= gx[j] * sm;
+                ar += vr[j] * cm;
+                br -= vr[j] * sm;
+                ap += vp[j] * sm;
+                bp += vp[j] * cm;
             }
             out[(2 * (size_t)m) * ld + 3 * i + 0] = ax / np;
             out[(2 * (size_t)m) * ld + 3 * i + 1] = ar / np;
@@ -653,6 +701,7 @@ static void ring_analyze(int nr, int np, int M, const double *fx, const double *
             out[(2 * (size_t)m + 1) * ld + 3 * i + 1] = br / np;
             out[(2 * (size_t)m + 1) * ld + 3 * i + 2] = bp / np;
         }
+    }
 }
 
 /* Value at azimuth phi of the modes v[(2 m + f) ld + comp] (cylindrical) as Cartesian. */
@@ -673,24 +722,40 @@ static void synth_point(int M, const double *v, size_t ld, double phi, double ou
     out[2] = ur * sp + uf * cp;
 }
 
+/* synth_point at azimuth j of a ring grid of np (cs, sn from ring_trig): the mode multiples
+ * from the table. */
+static void synth_grid(int M, const double *v, size_t ld, int j, int np, const double *cs, const double *sn,
+                       double out[3])
+{
+    double ux = 0, ur = 0, uf = 0;
+    int m, mj = 0;
+    for (m = 0; m <= M; m++, mj = mj + j >= np ? mj + j - np : mj + j) {
+        const double w = m == 0 ? 1.0 : 2.0, cm = cs[mj], sm = sn[mj];
+        const double *A = v + 2 * (size_t)m * ld, *B = A + ld;
+        ux += w * (A[0] * cm - B[0] * sm);
+        ur += w * (A[1] * cm - B[1] * sm);
+        uf += w * (B[2] * cm + A[2] * sm);
+    }
+    out[0] = ux;
+    out[1] = ur * cs[j] - uf * sn[j];
+    out[2] = ur * sn[j] + uf * cs[j];
+}
+
 /* ---- coupled bodies: cortex and an off-axis nucleus ------------------------------------------ */
 
-/* Rows (3 x nu, row-major out[a nu + col], col = (2 m + f) 3 n + 3 j + b) of the Cartesian
- * velocity at P of the single layer of curve `kind` for its modal density, the curve being of
- * revolution about the axis parallel to x through (0, ay, az): the near-singular rule of the
- * target's ring about that axis (the same rule the joint operator uses), the modes
- * synthesised at the target's azimuth. T: 9 (M + 1) n scratch. */
-static void point_rows(const skein_carpet *c, qrule *q, int kind, const double P[3], double ay, double az,
-                       double *T, double *out)
+/* Ring table of the single layer of curve `kind` (of revolution about the axis parallel to x
+ * through the frame's origin) at the target ring (X0, R0) about that axis: T[(3 m + a) 3 n +
+ * 3 j + b] is the mode-m velocity component a (x, rho, phi) on the ring of the unit mode-m
+ * density of component b at ring j (the real-form cos or sin entries, the same for both
+ * families), by the near-singular rule of the target's ring (the one the joint operator
+ * uses). The velocity at azimuth phi of that ring follows by table_synth. */
+static void ring_table(const skein_carpet *c, qrule *q, int kind, double X0, double R0, double *T)
 {
     double kr[9 * BIE_MODES_MAX], Le[SKEIN_CARPET_RINGS_CAP], Lo[SKEIN_CARPET_RINGS_CAP];
     const bie_curve cv = curve_of(c, kind);
     const int M = c->bm, n = cv.n;
-    const size_t ld = (size_t)3 * n, nu = 2 * (size_t)(M + 1) * ld;
-    const double dy = P[1] - ay, dz = P[2] - az, X0 = P[0], R0 = sqrt(dy * dy + dz * dz);
-    const double phi = skein_atan2(dz, dy), cp = skein_cos(phi), sp = skein_sin(phi);
     double tc, dmin;
-    int k, m, e, j, b;
+    int k, m, e, j;
     dmin = curve_closest(&cv, X0, R0, &tc);
     build_rule(c, q, &cv, X0, R0, tc, dmin, dmin <= 1e-12 * (kind == CV_NUC ? cv.r : cv.a));
     memset(T, 0, sizeof(double) * 9 * (size_t)(M + 1) * n);
@@ -699,27 +764,42 @@ static void point_rows(const skein_carpet *c, qrule *q, int kind, const double P
         for (m = 0; m <= M; m++)
             for (e = 0; e < 9; e++) {
                 const double coef = sc * kr[9 * m + e], *L = parity(e % 3, m) ? Lo : Le;
-                double *t = T + (size_t)(9 * m + e) * n;
+                double *t = T + (size_t)(3 * m + e / 3) * 3 * n + e % 3;
                 for (j = 0; j < n; j++)
-                    t[j] += coef * L[j];
+                    t[3 * j] += coef * L[j];
             }
     }
+}
+
+/* Rows (3 x nu, row-major out[a nu + col], col = (2 m + f) 3 n + 3 j + b) of the Cartesian
+ * velocity at P of the single layer of curve `kind` for its modal density, the curve being of
+ * revolution about the axis parallel to x through (0, ay, az): the ring table of the target's
+ * ring about that axis, the modes synthesised at the target's azimuth. T: 9 (M + 1) n
+ * scratch. */
+static void point_rows(const skein_carpet *c, qrule *q, int kind, const double P[3], double ay, double az,
+                       double *T, double *out)
+{
+    const int M = c->bm, n = kind == CV_NUC ? c->nnt : c->nt;
+    const size_t ld = (size_t)3 * n, nu = 2 * (size_t)(M + 1) * ld;
+    const double dy = P[1] - ay, dz = P[2] - az, X0 = P[0], R0 = sqrt(dy * dy + dz * dz);
+    const double phi = skein_atan2(dz, dy), cp = skein_cos(phi), sp = skein_sin(phi);
+    int m;
+    size_t col;
+    ring_table(c, q, kind, X0, R0, T);
     for (m = 0; m <= M; m++) {
         const double w = m == 0 ? 1.0 : 2.0, cm = w * skein_cos(m * phi), sm = w * skein_sin(m * phi);
+        const double *Tx = T + 3 * (size_t)m * ld, *Tr = Tx + ld, *Tf = Tr + ld;
         double *oA = out + 2 * (size_t)m * ld, *oB = oA + ld;
-        for (j = 0; j < n; j++)
-            for (b = 0; b < 3; b++) {
-                const double tx = T[(size_t)(9 * m + b) * n + j], tr = T[(size_t)(9 * m + 3 + b) * n + j];
-                const double tf = T[(size_t)(9 * m + 6 + b) * n + j];
-                const size_t col = (size_t)3 * j + b;
-                /* family A: ux = cm tx, ur = cm tr, uf = sm tf; family B: -sm tx, -sm tr, cm tf */
-                oA[col] = cm * tx;
-                oB[col] = -sm * tx;
-                oA[nu + col] = cp * cm * tr - sp * sm * tf;
-                oB[nu + col] = -cp * sm * tr - sp * cm * tf;
-                oA[2 * nu + col] = sp * cm * tr + cp * sm * tf;
-                oB[2 * nu + col] = -sp * sm * tr + cp * cm * tf;
-            }
+        for (col = 0; col < ld; col++) {
+            const double tx = Tx[col], tr = Tr[col], tf = Tf[col];
+            /* family A: ux = cm tx, ur = cm tr, uf = sm tf; family B: -sm tx, -sm tr, cm tf */
+            oA[col] = cm * tx;
+            oB[col] = -sm * tx;
+            oA[nu + col] = cp * cm * tr - sp * sm * tf;
+            oB[nu + col] = -cp * sm * tr - sp * cm * tf;
+            oA[2 * nu + col] = sp * cm * tr + cp * sm * tf;
+            oB[2 * nu + col] = -sp * sm * tr + cp * cm * tf;
+        }
     }
 }
 
@@ -743,7 +823,7 @@ static void pair_rows_range(void *vctx, size_t b0, size_t e0, int worker)
     const int nmax = c->nt > c->nnt ? c->nt : c->nnt;
     double *T = c->lu + c->boff[6] + (size_t)worker * 9 * (size_t)(c->bm + 1) * nmax;
     const double *pn = c->lu + c->boff[3];
-    const size_t nun = pair_nu(c, CV_NUC), nuw = pair_nu(c, CV_WALL), nc = (size_t)c->nnt * c->bna;
+    const size_t nun = pair_nu(c, CV_NUC), nc = (size_t)c->nnt * c->bna;
     size_t it;
     int k;
     for (it = b0; it < e0; it++) {
@@ -758,14 +838,15 @@ static void pair_rows_range(void *vctx, size_t b0, size_t e0, int worker)
             point_rows(c, &qr, CV_NUC, P, c->par.nucleus_center[1], c->par.nucleus_center[2], T,
                        c->lu + c->boff[0] + 3 * it * nun);
         } else {
-            /* a nucleus collocation point: the flow of the wall and of S there */
-            const size_t p = it - (size_t)c->bnear;
-            double P[3];
-            P[0] = pn[p];
-            P[1] = pn[nc + p];
-            P[2] = pn[2 * nc + p];
-            point_rows(c, &qr, CV_WALL, P, 0.0, 0.0, T, c->lu + c->boff[1] + 3 * p * nuw);
-            point_rows(c, &qr, CV_S, P, 0.0, 0.0, T, c->lu + c->boff[2] + 3 * p * nuw);
+            /* a mirror pair of nucleus collocation points: the ring tables of the wall and
+             * of S at their common ring about x */
+            const size_t u = it - (size_t)c->bnear, tab = 9 * (size_t)(c->bm + 1) * c->nt;
+            int rep[2 * BIE_MODES_MAX];
+            const int nrep = mirror_reps(&c->par, c->bna, rep);
+            const size_t p = (u / (size_t)nrep) * (size_t)c->bna + (size_t)rep[u % (size_t)nrep];
+            const double X0 = pn[p], R0 = sqrt(pn[nc + p] * pn[nc + p] + pn[2 * nc + p] * pn[2 * nc + p]);
+            ring_table(c, &qr, CV_WALL, X0, R0, c->lu + c->boff[1] + u * tab);
+            ring_table(c, &qr, CV_S, X0, R0, c->lu + c->boff[2] + u * tab);
         }
     }
 }
@@ -780,13 +861,13 @@ static skein_status pair_setup(skein_carpet *c, size_t base)
     size_t nc, k, off[8];
     pair_ctx ctx;
     double *pn;
-    int i, j, nnear = 0;
+    int i, j, nnear = 0, nrep, rep[2 * BIE_MODES_MAX];
     skein_status st;
     for (k = 0; k < (size_t)c->nw; k++)
         c->bnearix[k] = near_nucleus(p, c->wx[k], c->wy[k], c->wz[k], 1.0) ? nnear++ : -1;
     c->bna = 2 * (M + 1);
     c->bnear = nnear;
-    pair_layout(base, c->nt, c->nnt, M, (size_t)nnear, off);
+    pair_layout(p, base, c->nt, c->nnt, M, (size_t)nnear, off);
     if (off[7] > skein_carpet_bie_doubles(p))
         return SKEIN_ERR_LIMIT; /* the size query's slack did not cover the count */
     memcpy(c->boff, off, sizeof off);
@@ -802,11 +883,38 @@ static skein_status pair_setup(skein_carpet *c, size_t base)
             /* area weight of the point: ring area (2 pi bwt J, J = r^2 sin t) / na */
             pn[3 * nc + q] = 2.0 * PI_ * c->bwt[1][i] * r * r * c->bst[1][i] / c->bna;
         }
+    /* a mirror partner is its representative reflected exactly (the centre's coordinate is
+     * 0 there), so both have the same ring about x to the bit */
+    for (i = 0; i < c->nnt; i++)
+        for (j = 0; j < c->bna; j++) {
+            const int jm = mirror_az(p, c->bna, j);
+            const size_t q = (size_t)i * c->bna + j, qm = (size_t)i * c->bna + jm;
+            if (jm >= j)
+                continue;
+            pn[q] = pn[qm];
+            pn[nc + q] = p->nucleus_center[1] == 0.0 ? -pn[nc + qm] : pn[nc + qm];
+            pn[2 * nc + q] = p->nucleus_center[1] == 0.0 ? pn[2 * nc + qm] : -pn[2 * nc + qm];
+        }
+    /* per point: the cortex-frame azimuth's cos and sin and the synthesis weights of
+     * point_rows (w cos, w sin (m phi), w = 1 for m = 0, else 2) */
+    for (k = 0; k < nc; k++) {
+        double *tr = pn + 4 * nc + k * (2 + 2 * (size_t)(M + 1));
+        const double phi = skein_atan2(pn[2 * nc + k], pn[nc + k]);
+        int m;
+        tr[0] = skein_cos(phi);
+        tr[1] = skein_sin(phi);
+        for (m = 0; m <= M; m++) {
+            const double w = m == 0 ? 1.0 : 2.0;
+            tr[2 + 2 * m] = w * skein_cos(m * phi);
+            tr[3 + 2 * m] = w * skein_sin(m * phi);
+        }
+    }
+    nrep = mirror_reps(p, c->bna, rep);
     ctx.c = c;
     ctx.x = ctx.f = NULL;
     ctx.v = NULL;
     skein_port_trace("carpet_bie_pair_assemble", 1);
-    st = skein_port_parallel_for((size_t)nnear + nc, pair_rows_range, &ctx);
+    st = skein_port_parallel_for((size_t)nnear + (size_t)c->nnt * nrep, pair_rows_range, &ctx);
     skein_port_trace("carpet_bie_pair_assemble", 0);
     return st;
 }
@@ -876,25 +984,77 @@ static void pair_wall_range(void *vctx, size_t b0, size_t e0, int worker)
     }
 }
 
-/* Nucleus collocation points: rows (wall or S, 3 nc x nuw) times a compact wall-frame
- * modal density. */
+/* Nucleus collocation points: ring tables (wall or S) times a compact wall-frame modal
+ * density. */
 typedef struct pair_nctx {
     const skein_carpet *c;
     const double *rows, *x;
     double *v;
 } pair_nctx;
 
+/* sa = t . xa, sb = t . xb (length n) in the fixed lane order of lanes.h. */
+static void dot2(const double *t, const double *xa, const double *xb, size_t n, double *sa, double *sb)
+{
+    double pa[SKEIN_LANES], pb[SKEIN_LANES];
+    size_t j = 0;
+    int k;
+    skein_lanes_zero(pa);
+    skein_lanes_zero(pb);
+    for (; j + SKEIN_LANES <= n; j += SKEIN_LANES)
+        for (k = 0; k < SKEIN_LANES; k++) {
+            pa[k] += t[j + k] * xa[j + k];
+            pb[k] += t[j + k] * xb[j + k];
+        }
+    for (k = 0; j + (size_t)k < n; k++) {
+        pa[k] += t[j + k] * xa[j + k];
+        pb[k] += t[j + k] * xb[j + k];
+    }
+    *sa = skein_lanes_total(pa);
+    *sb = skein_lanes_total(pb);
+}
+
+/* Cartesian velocity at collocation point q from the mode sums g[(3 m + a) 2 + f] of its
+ * ring (point_rows's synthesis, with the per-point weights of pair_setup) into v (3 x nc). */
+static void table_synth(int M, const double *tr, const double *g, size_t nc, size_t q, double *v)
+{
+    double ux = 0.0, ur = 0.0, uf = 0.0;
+    int m;
+    for (m = 0; m <= M; m++) {
+        const double cm = tr[2 + 2 * m], sm = tr[3 + 2 * m], *gm = g + 6 * m;
+        ux += cm * gm[0] - sm * gm[1];
+        ur += cm * gm[2] - sm * gm[3];
+        uf += sm * gm[4] + cm * gm[5];
+    }
+    v[q] = ux;
+    v[nc + q] = tr[0] * ur - tr[1] * uf;
+    v[2 * nc + q] = tr[1] * ur + tr[0] * uf;
+}
+
 static void pair_nuc_range(void *vctx, size_t b0, size_t e0, int worker)
 {
     const pair_nctx *ctx = (const pair_nctx *)vctx;
     const skein_carpet *c = ctx->c;
-    const size_t nuw = pair_nu(c, CV_WALL), nc = (size_t)c->nnt * c->bna;
-    size_t p;
-    int a;
+    const int M = c->bm, na = c->bna;
+    const size_t ld = (size_t)3 * c->nt, tab = 3 * (size_t)(M + 1) * ld, nc = (size_t)c->nnt * na;
+    const size_t ts = 2 + 2 * (size_t)(M + 1);
+    const double *pn = c->lu + c->boff[3];
+    double g[6 * BIE_MODES_MAX];
+    int rep[2 * BIE_MODES_MAX], m, a;
+    const int nrep = mirror_reps(&c->par, na, rep);
+    size_t u;
     (void)worker;
-    for (p = b0; p < e0; p++)
-        for (a = 0; a < 3; a++)
-            ctx->v[(size_t)a * nc + p] = row_dot(ctx->rows + (3 * p + (size_t)a) * nuw, ctx->x, nuw);
+    for (u = b0; u < e0; u++) {
+        const double *T = ctx->rows + u * tab;
+        const int j = rep[u % (size_t)nrep], jm = mirror_az(&c->par, na, j);
+        const size_t i = u / (size_t)nrep, q = i * na + (size_t)j, qm = i * na + (size_t)jm;
+        for (m = 0; m <= M; m++)
+            for (a = 0; a < 3; a++)
+                dot2(T + (3 * (size_t)m + a) * ld, ctx->x + 2 * (size_t)m * ld, ctx->x + (2 * (size_t)m + 1) * ld, ld,
+                     g + 6 * m + 2 * a, g + 6 * m + 2 * a + 1);
+        table_synth(M, pn + 4 * nc + q * ts, g, nc, q, ctx->v);
+        if (qm != q)
+            table_synth(M, pn + 4 * nc + qm * ts, g, nc, qm, ctx->v);
+    }
 }
 
 /* Velocity modes at the nucleus collocation rings of the wall-frame modal density x (wall
@@ -910,7 +1070,10 @@ static skein_status pair_to_nucleus(skein_carpet *c, const double *rows, const d
     nx.rows = rows;
     nx.x = x;
     nx.v = vn;
-    st = skein_port_parallel_for(nc, pair_nuc_range, &nx);
+    {
+        int rep[2 * BIE_MODES_MAX];
+        st = skein_port_parallel_for((size_t)nnt * (size_t)mirror_reps(&c->par, c->bna, rep), pair_nuc_range, &nx);
+    }
     if (st != SKEIN_OK)
         return st;
     ring_analyze(nnt, c->bna, M, vn, vn + nc, vn + 2 * nc, md, (size_t)3 * nnt);
@@ -928,10 +1091,12 @@ static skein_status pair_nuc_to_wall(skein_carpet *c, const double *x, double *o
     double *xc = c->lu + c->boff[5] + 4 * nall, *vw = xc + nall, *fq = vw + 3 * nw + 3 * nc;
     double *md = fq + 3 * nc;
     const double *pn = c->lu + c->boff[3];
+    double cs[2 * BIE_MODES_MAX], sn[2 * BIE_MODES_MAX];
     pair_ctx ctx;
     size_t mf, q;
     int i, j;
     skein_status st;
+    ring_trig(c->bna, cs, sn);
     /* compact nucleus modes (near rows), and the point forces (far sums) */
     for (mf = 0; mf < m2; mf++)
         memcpy(xc + mf * 3 * nnt, x + mf * n3 + 3 * (size_t)nt, sizeof(double) * 3 * nnt);
@@ -939,7 +1104,7 @@ static skein_status pair_nuc_to_wall(skein_carpet *c, const double *x, double *o
         for (j = 0; j < c->bna; j++) {
             double qv[3];
             q = (size_t)i * c->bna + j;
-            synth_point(M, x + 3 * ((size_t)nt + i), (size_t)n3, 2.0 * PI_ * j / c->bna, qv);
+            synth_grid(M, x + 3 * ((size_t)nt + i), (size_t)n3, j, c->bna, cs, sn, qv);
             fq[q] = qv[0] * pn[3 * nc + q];
             fq[nc + q] = qv[1] * pn[3 * nc + q];
             fq[2 * nc + q] = qv[2] * pn[3 * nc + q];
@@ -1046,6 +1211,7 @@ skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, cons
                                     const double *f2, const double motion[6])
 {
     double mot[2 * 2 * 3 * SKEIN_CARPET_RINGS_CAP];
+    double cs[2 * SKEIN_CARPET_RINGS_CAP + 2], sn[2 * SKEIN_CARPET_RINGS_CAP + 2];
     const int M = c->bm, n3 = c->bn3, nt = c->nt, np = c->np, nw = c->nw;
     const size_t stride = (size_t)n3 * n3 + (size_t)n3 * 3 * nt, ldf = (size_t)3 * nt;
     int m, f, i, j, k;
@@ -1096,11 +1262,12 @@ skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, cons
     }
     /* tractions at the nodes: wall shear d_n u = -(q)_t / mu (sigma.n_in = -q on D, the
      * flow outside D vanishing), nucleus node forces q w (force on the fluid) */
+    ring_trig(np, cs, sn);
     for (i = 0; i < nt; i++)
         for (j = 0; j < np; j++) {
             double q[3];
             k = i * np + j;
-            synth_point(M, c->bsol + 3 * i, (size_t)n3, 2.0 * PI_ * j / np, q);
+            synth_grid(M, c->bsol + 3 * i, (size_t)n3, j, np, cs, sn, q);
             c->dux[k] = -q[0] / c->par.viscosity;
             c->duy[k] = -q[1] / c->par.viscosity;
             c->duz[k] = -q[2] / c->par.viscosity;
@@ -1108,11 +1275,12 @@ skein_status skein_carpet_bie_solve(skein_carpet *c, skein_carpet_work *ws, cons
             c->fy[k] = q[1] * c->ww[k];
             c->fz[k] = q[2] * c->ww[k];
         }
+    ring_trig(c->nnp, cs, sn);
     for (i = 0; i < c->nnt; i++)
         for (j = 0; j < c->nnp; j++) {
             double q[3];
             k = i * c->nnp + j;
-            synth_point(M, c->bsol + 3 * (nt + i), (size_t)n3, 2.0 * PI_ * j / c->nnp, q);
+            synth_grid(M, c->bsol + 3 * (nt + i), (size_t)n3, j, c->nnp, cs, sn, q);
             c->fx[nw + k] = q[0] * c->nw_[k];
             c->fy[nw + k] = q[1] * c->nw_[k];
             c->fz[nw + k] = q[2] * c->nw_[k];
