@@ -117,7 +117,7 @@ static void pair_layout(const skein_carpet_params *p, size_t base, int nt, int n
     off[3] = off[2] + nuq * tab;
     off[4] = off[3] + 4 * nc + nc * (2 + m2);
     off[5] = off[4] + skein_gmres_work_doubles(nall);
-    off[6] = off[5] + 4 * nall + nall + 3 * nw + 3 * nc + 3 * nc + m2 * 3 * nmax;
+    off[6] = off[5] + 4 * nall + nall + 3 * nw + 3 * nc + 3 * nc + m2 * 3 * nmax + nall;
     off[7] = off[6] + (size_t)SKEIN_MAX_THREADS * 9 * (size_t)(M + 1) * nmax;
 }
 
@@ -909,6 +909,12 @@ static skein_status pair_setup(skein_carpet *c, size_t base)
             tr[3 + 2 * m] = w * skein_sin(m * phi);
         }
     }
+    /* no operator input yet: a NaN never compares equal to a solution (pair_solve) */
+    {
+        const size_t nall = 2 * (size_t)(M + 1) * c->bn3;
+        for (k = 0; k < nall; k++)
+            c->lu[off[6] - nall + k] = NAN;
+    }
     nrep = mirror_reps(p, c->bna, rep);
     ctx.c = c;
     ctx.x = ctx.f = NULL;
@@ -1165,7 +1171,20 @@ static skein_status pair_op(void *vctx, const double *y, double *out)
     skein_carpet *c = (skein_carpet *)vctx;
     const size_t nall = 2 * (size_t)(c->bm + 1) * c->bn3;
     double *z = c->lu + c->boff[5] + 2 * nall, *tmp = c->lu + c->boff[5] + 3 * nall;
+    double *yin = c->lu + c->boff[6] - nall;
+    size_t i;
     skein_status st;
+    /* GMRES from zero starts with A 0: its result is zero (up to the sign of zeros, which
+     * b - A x does not see), without the two cross-term passes */
+    for (i = 0; i < nall && y[i] == 0.0; i++)
+        ;
+    if (i == nall) {
+        memset(out, 0, sizeof(double) * nall);
+        return SKEIN_OK;
+    }
+    /* z = M^-1 y is kept with its y: the last application is GMRES's residual check at the
+     * solution, whose M^-1 pair_solve then needs (pair_solve compares the inputs) */
+    memcpy(yin, y, sizeof(double) * nall);
     memcpy(z, y, sizeof(double) * nall);
     skein_port_trace("carpet_bie_pair_precond", 1);
     st = pair_precond(c, z, tmp);
@@ -1201,6 +1220,12 @@ static skein_status pair_solve(skein_carpet *c, double *b)
     c->bgm_total += info.iterations;
     if (st != SKEIN_OK)
         return st;
+    /* x = M^-1 y: from the last operator application when its input is y to the bit (the
+     * same computation), else again */
+    if (!memcmp(c->lu + c->boff[6] - nall, y, sizeof(double) * nall)) {
+        memcpy(c->bsol, c->lu + c->boff[5] + 2 * nall, sizeof(double) * nall);
+        return SKEIN_OK;
+    }
     memcpy(c->bsol, y, sizeof(double) * nall);
     return pair_precond(c, c->bsol, c->lu + c->boff[5] + 3 * nall);
 }
