@@ -927,19 +927,37 @@ static skein_status pair_setup(skein_carpet *c, size_t base)
 
 /* Per-mode exact solves of both bodies in place on v (layout of bsol): the block-diagonal
  * per-mode matrices (pair assembly leaves the cross blocks zero, so their LU is the two
- * bodies' LUs: partial pivoting never leaves a body's block). */
-static skein_status pair_dsolve(const skein_carpet *c, double *v)
+ * bodies' LUs: partial pivoting never leaves a body's block). One mode per task (the modes
+ * are independent: the same bits for any split). */
+typedef struct dsolve_ctx {
+    const skein_carpet *c;
+    double *v;
+    skein_status st[BIE_MODES_MAX];
+} dsolve_ctx;
+
+static void dsolve_range(void *vctx, size_t b0, size_t e0, int worker)
 {
+    dsolve_ctx *ctx = (dsolve_ctx *)vctx;
+    const skein_carpet *c = ctx->c;
     const int n3 = c->bn3;
     const size_t stride = (size_t)n3 * n3 + (size_t)n3 * 3 * c->nt;
+    size_t m;
+    (void)worker;
+    for (m = b0; m < e0; m++)
+        ctx->st[m] = skein_la_dgetrs(n3, 2, c->lu + stride * m, n3, c->ipiv + (size_t)n3 * m, ctx->v + 2 * m * n3, n3);
+}
+
+static skein_status pair_dsolve(const skein_carpet *c, double *v)
+{
+    dsolve_ctx ctx;
     int m;
-    for (m = 0; m <= c->bm; m++) {
-        skein_status st = skein_la_dgetrs(n3, 2, c->lu + stride * (size_t)m, n3, c->ipiv + (size_t)n3 * m,
-                                          v + 2 * (size_t)m * n3, n3);
-        if (st != SKEIN_OK)
-            return st;
-    }
-    return SKEIN_OK;
+    skein_status st;
+    ctx.c = c;
+    ctx.v = v;
+    st = skein_port_parallel_for((size_t)(c->bm + 1), dsolve_range, &ctx);
+    for (m = 0; m <= c->bm && st == SKEIN_OK; m++)
+        st = ctx.st[m];
+    return st;
 }
 
 /* A row of a cross-term block times a compact modal density. */
