@@ -317,9 +317,7 @@ int main(int argc, char **argv)
            steps, to compare two builds */
         if (argc >= 8 && strcmp(argv[7], "-")) {
             FILE *fp = fopen(argv[7], "wb");
-            if (!fp || fwrite(C.px, sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw ||
-                fwrite(C.py, sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw ||
-                fwrite(C.pz, sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw || fwrite(p0s, sizeof p0s, 1, fp) != 1)
+            if (!fp || fwrite(p0, sizeof p0, 1, fp) != 1 || fwrite(p0s, sizeof p0s, 1, fp) != 1)
                 return 5;
             fclose(fp);
         }
@@ -327,9 +325,7 @@ int main(int argc, char **argv)
             static double q[3][SKEIN_MAX_CARPET_NODES], q0s[3][SKEIN_MAX_CARPET_NODES];
             FILE *fp = fopen(argv[8], "rb");
             double dpl = 0.0, dsh = 0.0, smax = 0.0;
-            if (!fp || fread(q[0], sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw ||
-                fread(q[1], sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw ||
-                fread(q[2], sizeof(double), (size_t)C.nw, fp) != (size_t)C.nw || fread(q0s, sizeof q0s, 1, fp) != 1)
+            if (!fp || fread(q, sizeof q, 1, fp) != 1 || fread(q0s, sizeof q0s, 1, fp) != 1)
                 return 6;
             fclose(fp);
             for (i = 0; i < C.nw; i++) {
