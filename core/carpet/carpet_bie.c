@@ -95,7 +95,7 @@ static int mirror_reps(const skein_carpet_params *p, int na, int *rep)
 
 /* Layout of the coupled path in the system buffer, after the per-mode LUs (doubles):
  * [0] nucleus -> near wall node rows (3 nnear x nun), [1] wall -> nucleus ring tables (nuq x
- * 9 (M + 1) nt: one per mirror pair of nucleus collocation points, pair_tables), [2] S ->
+ * 9 (M + 1) nt: one per mirror pair of nucleus collocation points, ring_table), [2] S ->
  * nucleus ring tables (the same), [3] nucleus collocation points and weights (4 nc), then
  * per point the cortex-frame azimuth's cos, sin and the synthesis weights w cos, w sin (m
  * phi) of modes 0..M (nc (2 + 2 (M + 1))), [4] GMRES work, [5] vectors (b, y, z, tmp: 4
@@ -684,8 +684,9 @@ static void ring_analyze(int nr, int np, int M, const double *fx, const double *
         }
         for (m = 0; m <= M; m++) {
             double ax = 0, bx = 0, ar = 0, br = 0, ap = 0, bp = 0;
+            const int ms = m % np;
             int mj = 0; /* m j mod np */
-            for (j = 0; j < np; j++, mj = mj + m >= np ? mj + m - np : mj + m) {
+            for (j = 0; j < np; j++, mj = mj + ms >= np ? mj + ms - np : mj + ms) {
                 const double cm = cs[mj], sm = sn[mj];
                 ax += gx[j] * cm;
                 bx -= gx[j] * sm;
