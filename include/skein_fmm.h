@@ -16,13 +16,14 @@
  * SIMD kernel from k source skeleton nodes to k target skeleton nodes (k^2 pairs instead of
  * n^6), and P spreads the result back to the target box's nodes. The Stokeslet is homogeneous
  * (degree -1), so one P serves every box size. Adjacent leaves are summed directly.
- * Tree: uniform depth; the leaf level is the deepest at which the non-empty leaves hold at
- * least `leaf` points (targets plus sources) on average, so its shape is a function of the
- * points alone. Points are sorted by Morton code (stable radix sort: ties keep index order).
+ * Tree: uniform depth; the leaf level is the deepest at which the boxes of all levels from 2
+ * down number at most 2 (n / leaf + 1) + 64 (n: targets plus sources; about leaf / 2 points
+ * per non-empty leaf for an even spread), so its shape is a function of the points alone. Points are sorted by Morton code (stable radix sort: ties keep index order).
  * Threads: every pass runs over boxes, each box's values are one sequential sum fixed by the
  * tree, so results are bit-identical for any thread count.
- * Memory: none of its own: the operators live in caller memory (skein_fmm_ops_bytes), a sum
- * takes caller memory of skein_fmm_bytes bytes (aligned for double). */
+ * Memory: none of its own: the operators live in caller memory (skein_fmm_ops_bytes; the
+ * struct points into it, so it may not move), a sum takes caller memory of skein_fmm_bytes
+ * bytes (aligned for double; scratch for up to SKEIN_MAX_THREADS workers). */
 #ifndef SKEIN_FMM_H
 #define SKEIN_FMM_H
 
@@ -32,11 +33,10 @@
 
 #define SKEIN_FMM_MAX_ORDER 12 /* Chebyshev nodes per axis */
 #define SKEIN_FMM_MAX_LEVEL 10 /* octree levels below the root */
-/* Most skeleton nodes the operators may hold (their storage bound); a build that needs more
- * returns SKEIN_ERR_LIMIT. 208 at the default tolerance (docs/performance.md). */
-#ifndef SKEIN_FMM_MAX_SKELETON
+/* Most skeleton nodes the operators may hold (their storage bound; fixed, not a build option:
+ * it sizes skein_sim_work); a build that needs more returns SKEIN_ERR_LIMIT. 240 at the
+ * default tolerance, ~300 at 1e-8 (docs/performance.md). */
 #define SKEIN_FMM_MAX_SKELETON 320
-#endif
 
 typedef struct skein_fmm_params {
     int order;     /* Chebyshev nodes per axis, 3 .. SKEIN_FMM_MAX_ORDER */
@@ -59,15 +59,17 @@ typedef struct skein_fmm_ops {
     skein_fmm_params par;
     int n, n3, k;                          /* nodes per axis, per box, skeleton nodes */
     double node[SKEIN_FMM_MAX_ORDER];      /* Chebyshev points of the first kind on [-1, 1] */
+    double bw[SKEIN_FMM_MAX_ORDER];        /* their barycentric weights */
     double m2m[2][SKEIN_FMM_MAX_ORDER][SKEIN_FMM_MAX_ORDER]; /* [child half][parent a][child b] */
     int *skel;     /* k node indices (of n^3, index (a n + b) n + c), in pivot order */
     double *skx;   /* 3 k: skeleton node coordinates on the unit box [-1/2, 1/2]^3 (x, y, z) */
     double *p;     /* (3 n^3) x (3 k), row-major: rows c n^3 + m, columns 3 j + c' */
 } skein_fmm_ops;
 
-/* Sample Stokeslets of the skeleton's decomposition (6 faces of 10 x 10) and the mean points
+/* Sample Stokeslets of the skeleton's decomposition (6 faces of E x E) and the mean points
  * per leaf that skein_fmm_params_from_tol sets. */
-#define SKEIN_FMM_SAMPLES 600
+#define SKEIN_FMM_SAMPLE_EDGE 10
+#define SKEIN_FMM_SAMPLES (6 * SKEIN_FMM_SAMPLE_EDGE * SKEIN_FMM_SAMPLE_EDGE)
 #define SKEIN_FMM_LEAF 512
 /* Far boxes a worker gathers per kernel call. */
 #define SKEIN_FMM_GATHER_BOXES 8
@@ -83,7 +85,8 @@ typedef struct skein_fmm_ops {
     (8 * (3 * SKEIN_FMM_N3_(o) * 3 * (size_t)SKEIN_FMM_SAMPLES +                              \
           3 * (size_t)SKEIN_FMM_MAX_SKELETON * 3 * (size_t)SKEIN_FMM_SAMPLES +                \
           9 * (size_t)SKEIN_FMM_MAX_SKELETON * (size_t)SKEIN_FMM_MAX_SKELETON +              \
-          5 * SKEIN_FMM_N3_(o) + 3 * (size_t)SKEIN_FMM_SAMPLES) + 16 * 64)
+          5 * SKEIN_FMM_N3_(o) + 3 * (size_t)SKEIN_FMM_SAMPLES +                             \
+          (size_t)SKEIN_MAX_THREADS * 3 * (size_t)SKEIN_FMM_SAMPLES) + 16 * 64)
 #define SKEIN_FMM_BYTES_MAX(nt, ns, o)                                                       \
     (((size_t)(nt) + (size_t)(ns)) * 76 + 1024 * 8 +                                        \
      (2 * (((size_t)(nt) + (size_t)(ns)) / SKEIN_FMM_LEAF + 1) + 72) *                        \
@@ -104,7 +107,7 @@ skein_status skein_fmm_ops_build(const skein_fmm_params *p, void *mem, size_t by
                                  void *scratch, size_t scratch_bytes, skein_fmm_ops *ops);
 
 /* Caller memory a sum of nt targets and ns sources needs with these operators (a bound for
- * any point positions). */
+ * any point positions and any thread count). */
 size_t skein_fmm_bytes(const skein_fmm_ops *ops, size_t nt, size_t ns);
 
 /* FMM Stokeslet sum (skein_stokeslet_sum's arguments, plus the operators and the memory).

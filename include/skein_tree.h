@@ -88,6 +88,14 @@ enum skein_summation { SKEIN_SUM_DIRECT = 0, SKEIN_SUM_FAST = 1, SKEIN_SUM_AUTO 
 #ifndef SKEIN_FMM_AUTO_PAIRS
 #define SKEIN_FMM_AUTO_PAIRS 6.0e8
 #endif
+/* ... and from this many when the sources outnumber the targets 4:1 (fibers -> wall nodes:
+ * the FMM's cost is mostly per target; 1.3x at 32000 -> 6050, 1.9x at 64000 -> 6050) */
+#ifndef SKEIN_FMM_AUTO_PAIRS_FEW
+#define SKEIN_FMM_AUTO_PAIRS_FEW 1.5e8
+#endif
+
+/* 1 if the FMM beats the direct sum for nt targets and ns sources (the rule above). */
+int skein_sum_fmm_pays(size_t nt, size_t ns);
 
 typedef struct skein_sum_opts {
     int mode;    /* enum skein_summation */
@@ -98,7 +106,8 @@ typedef struct skein_sum_opts {
                                  FMM with these operators (built for tol), mem its memory */
 } skein_sum_opts;
 
-/* 1 if a sum of nt targets and ns sources goes through a fast method under o. */
+/* 1 if a Stokeslet sum of nt targets and ns sources goes through a fast method under o (the
+ * stresslet, which only the treecode serves, switches at SKEIN_TREE_AUTO_PAIRS). */
 int skein_sum_uses_tree(const skein_sum_opts *o, size_t nt, size_t ns);
 
 /* skein_stokeslet_sum, skein_fmm_stokeslet_sum or skein_tree_stokeslet_sum as o chooses (o

@@ -108,6 +108,50 @@ static int run_case(const char *shape, size_t n, const skein_fmm_ops *ops)
     return 0;
 }
 
+/* Fibers -> wall nodes: N shell rod nodes onto NW points spread over the sphere of the rods'
+ * bases (a golden-spiral lattice), the solver's second Stokeslet sum; direct on every target. */
+static int wall_case(size_t n, size_t nw, const skein_fmm_ops *ops)
+{
+    double *x = malloc(6 * n * sizeof *x), *w = malloc(9 * nw * sizeof *w), e = 0, m = 0, t0, td,
+           tf;
+    const double R = 5.0 * sqrt((double)n / 64000.0);
+    size_t bytes = skein_fmm_bytes(ops, nw, n), i;
+    void *mem = malloc(bytes);
+    double *y = x + n, *z = y + n, *f = z + n;
+    double *wy = w + nw, *wz = wy + nw, *u = wz + nw, *v = u + 3 * nw;
+    skein_status st;
+    if (!x || !w || !mem)
+        return 1;
+    shell_rods(n, x, y, z);
+    for (i = 0; i < 3 * n; i++)
+        f[i] = rods_urand(&seed);
+    for (i = 0; i < nw; i++) {
+        const double c = 1.0 - (2.0 * (double)i + 1.0) / (double)nw, s = sqrt(1.0 - c * c);
+        const double a = 2.399963229728653 * (double)i;
+        w[i] = R * s * cos(a);
+        wy[i] = R * s * sin(a);
+        wz[i] = R * c;
+    }
+    memset(u, 0, 6 * nw * sizeof *u);
+    t0 = cpu();
+    skein_stokeslet_sum(nw, w, wy, wz, n, x, y, z, f, f + n, f + 2 * n, 1.0, v, v + nw, v + 2 * nw);
+    td = cpu() - t0;
+    t0 = cpu();
+    st = skein_fmm_stokeslet_sum(ops, mem, bytes, nw, w, wy, wz, n, x, y, z, f, f + n, f + 2 * n,
+                                 1.0, u, u + nw, u + 2 * nw);
+    tf = cpu() - t0;
+    if (st != SKEIN_OK)
+        return 1;
+    for (i = 0; i < 3 * nw; i++) {
+        e += (u[i] - v[i]) * (u[i] - v[i]);
+        m += v[i] * v[i];
+    }
+    printf("  fibers -> wall: %zu shell nodes onto %zu wall points: direct %.3f cpu s, fmm %.3f cpu s "
+           "(%.1fx), error %.1e\n", n, nw, td, tf, td / tf, sqrt(e / m));
+    free(x); free(w); free(mem);
+    return 0;
+}
+
 /* Arguments: [TOL [ORDER IDTOL LEAF] [N SHAPE]] */
 int main(int argc, char **argv)
 {
@@ -141,12 +185,16 @@ int main(int argc, char **argv)
            p.id_tol, cpu() - t0, p.leaf, skein_port_threads());
     printf("  %-6s %7s %10s %10s %9s %10s %8s %8s\n", "shape", "N", "direct cpu", "fmm cpu",
            "speed-up", "rel err", "fmm wall", "fmm MB");
-    if (argc == 7 || argc == 4) {
+    if ((argc == 7 || argc == 4) && !strcmp(argv[argc - 1], "wall")) {
+        wall_case((size_t)atol(argv[argc - 2]), 6050, &ops);
+    } else if (argc == 7 || argc == 4) {
         run_case(argv[argc - 1], (size_t)atol(argv[argc - 2]), &ops);
     } else {
         for (k = 0; k < 4; k++)
             if (run_case("ball", sizes[k], &ops) || run_case("shell", sizes[k], &ops))
                 break;
+        wall_case(64000, 6050, &ops);
+        wall_case(96000, 8000, &ops);
     }
     free(om);
     skein_port_shutdown();

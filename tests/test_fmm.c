@@ -301,6 +301,18 @@ static void sizes_and_errors(void **state)
                                              inf + 2, 1, t, t + 1, t + 2, t, t, t, 1.0, u, u + 1,
                                              u + 2),
                      SKEIN_ERR_ARG);
+    {
+        /* NaN (no comparison catches it) and an extent whose codes would overflow */
+        double nan3[3] = {0, NAN, 0}, big[3] = {-1e308, 0, 0}, big2[3] = {1e308, 0, 0};
+        assert_int_equal(skein_fmm_stokeslet_sum(&b.ops, b.work, b.work_bytes, 1, t, t + 1,
+                                                 t + 2, 1, nan3, nan3 + 1, nan3 + 2, t, t, t,
+                                                 1.0, u, u + 1, u + 2),
+                         SKEIN_ERR_ARG);
+        assert_int_equal(skein_fmm_stokeslet_sum(&b.ops, b.work, b.work_bytes, 1, big, big + 1,
+                                                 big + 2, 1, big2, big2 + 1, big2 + 2, t, t, t,
+                                                 1.0, u, u + 1, u + 2),
+                         SKEIN_ERR_ARG);
+    }
     SKEIN_ASSERT_OK(skein_fmm_stokeslet_sum(&b.ops, NULL, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
                                             NULL, NULL, NULL, NULL, 1.0, NULL, NULL, NULL));
     /* a single self pair: skipped as in the direct kernel */

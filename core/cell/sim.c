@@ -172,19 +172,27 @@ static skein_status fmm_setup(const skein_sim *s, skein_sim_work *w)
     memset(&w->fmm, 0, sizeof w->fmm);
 #if SKEIN_SIM_FMM_MAX_ORDER > 0
     {
-        const double N = (double)s->set.count * (double)nodes_of(s);
-        const double nw = s->wall ? (double)s->wall->n : 0.0;
+        const size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
+        const size_t nw = s->wall ? s->wall->n : 0;
         skein_fmm_params fp;
         if (s->p.summation == SKEIN_SUM_DIRECT || !(s->p.summation_tol >= SKEIN_FMM_MIN_TOL))
             return SKEIN_OK;
-        if (s->p.summation == SKEIN_SUM_AUTO && N * N < SKEIN_FMM_AUTO_PAIRS &&
-            N * nw < SKEIN_FMM_AUTO_PAIRS)
+        if (s->p.summation == SKEIN_SUM_AUTO && !skein_sum_fmm_pays(N, N) &&
+            !skein_sum_fmm_pays(nw, N))
             return SKEIN_OK;
         if (skein_fmm_params_from_tol(s->p.summation_tol, &fp) != SKEIN_OK ||
             fp.order > SKEIN_SIM_FMM_MAX_ORDER)
             return SKEIN_OK;
-        return skein_fmm_ops_build(&fp, w->fmm_mem, sizeof w->fmm_mem, w->tree, sizeof w->tree,
-                                   &w->fmm);
+        {
+            /* a skeleton past SKEIN_FMM_MAX_SKELETON (SKEIN_ERR_LIMIT): the treecode */
+            const skein_status st = skein_fmm_ops_build(&fp, w->fmm_mem, sizeof w->fmm_mem,
+                                                        w->tree, sizeof w->tree, &w->fmm);
+            if (st == SKEIN_ERR_LIMIT) {
+                memset(&w->fmm, 0, sizeof w->fmm);
+                return SKEIN_OK;
+            }
+            return st;
+        }
     }
 #else
     (void)s;

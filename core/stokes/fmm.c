@@ -15,7 +15,7 @@
 #include "../base/lanes.h"
 
 #define SK_PI 3.14159265358979323846
-#define SAMPLE_EDGE 10     /* sample Stokeslets per face edge: SKEIN_FMM_SAMPLES = 6 x 10^2 */
+#define SAMPLE_EDGE SKEIN_FMM_SAMPLE_EDGE /* sample Stokeslets per face edge */
 #define SAMPLE_DIST 1.5    /* |y|_inf of that surface in box widths: the nearest face of any
                             * box of the interaction list (offsets 2..3 box widths) */
 #define NSAMPLE (6 * SAMPLE_EDGE * SAMPLE_EDGE)
@@ -97,12 +97,13 @@ size_t skein_fmm_ops_scratch_bytes(const skein_fmm_params *p)
     return round_up(rows * cols * sizeof(double)) + round_up(kmax * cols * sizeof(double)) +
            round_up(kmax * kmax * sizeof(double)) + round_up(n3 * sizeof(double)) +
            round_up(n3 * sizeof(int)) + round_up(3 * n3 * sizeof(double)) +
-           round_up(3 * NSAMPLE * sizeof(double)) + 8 * ALIGN;
+           round_up(3 * NSAMPLE * sizeof(double)) +
+           round_up((size_t)SKEIN_MAX_THREADS * cols * sizeof(double)) + 8 * ALIGN;
 }
 
-/* Lagrange basis of the n first-kind Chebyshev points at x (barycentric form; exact at a
- * node). */
-static void lagrange(int n, const double *node, double x, double *l)
+/* Lagrange basis of the n first-kind Chebyshev points at x (barycentric form with the
+ * weights bw; exact at a node). */
+static void lagrange(int n, const double *node, const double *bw, double x, double *l)
 {
     double s = 0.0;
     int a;
@@ -114,8 +115,7 @@ static void lagrange(int n, const double *node, double x, double *l)
         }
     }
     for (a = 0; a < n; a++) {
-        const double w = ((a & 1) ? -1.0 : 1.0) * skein_sin(SK_PI * (2 * a + 1) / (2.0 * n));
-        l[a] = w / (x - node[a]);
+        l[a] = bw[a] / (x - node[a]);
         s += l[a];
     }
     for (a = 0; a < n; a++)
@@ -137,6 +137,7 @@ typedef struct build_ctx {
     const double *tt;      /* skeleton rows' coefficients, transposed (K x K) */
     const int *chosen;
     double *p;             /* P, rows x K */
+    double *rowbuf;        /* per worker: one sample row (cols) */
 } build_ctx;
 
 /* In SKEIN_LANES partial sums (core/base/lanes.h): vectorised, one fixed order. */
@@ -215,11 +216,11 @@ static void eliminate_range(void *vc, size_t b, size_t e, int worker)
 
 /* Rows of P = C T^-1, C = A Q^T (the rows of the sample matrix over the basis), T the
  * skeleton rows' C (lower triangular in pivot order). The sample row is recomputed into the
- * worker's slice of the residual storage, no longer needed. */
+ * worker's row buffer. */
 static void interp_range(void *vc, size_t b, size_t e, int worker)
 {
     const build_ctx *c = (const build_ctx *)vc;
-    double *row = c->res + (size_t)worker * (size_t)c->cols;
+    double *row = c->rowbuf + (size_t)worker * (size_t)c->cols;
     size_t d;
     int kk, i;
     for (d = b; d < e; d++) {
@@ -246,6 +247,7 @@ skein_status skein_fmm_ops_build(const skein_fmm_params *p, void *mem, size_t by
     int *chosen;
     build_ctx bc;
     skein_status st;
+    memset(&bc, 0, sizeof bc);
     if (!params_ok(p) || !mem || !scratch || !ops)
         return SKEIN_ERR_ARG;
     if (bytes < skein_fmm_ops_bytes(p) || scratch_bytes < skein_fmm_ops_scratch_bytes(p))
@@ -259,12 +261,14 @@ skein_status skein_fmm_ops_build(const skein_fmm_params *p, void *mem, size_t by
     kmax = n3 < SKEIN_FMM_MAX_SKELETON ? n3 : SKEIN_FMM_MAX_SKELETON;
     ops->n = n;
     ops->n3 = n3;
-    for (a = 0; a < n; a++)
+    for (a = 0; a < n; a++) {
         ops->node[a] = skein_cos(SK_PI * (2 * a + 1) / (2.0 * n));
+        ops->bw[a] = ((a & 1) ? -1.0 : 1.0) * skein_sin(SK_PI * (2 * a + 1) / (2.0 * n));
+    }
     for (h = 0; h < 2; h++)
         for (b = 0; b < n; b++) {
             double l[SKEIN_FMM_MAX_ORDER];
-            lagrange(n, ops->node, 0.5 * (ops->node[b] + (h ? 1.0 : -1.0)), l);
+            lagrange(n, ops->node, ops->bw, 0.5 * (ops->node[b] + (h ? 1.0 : -1.0)), l);
             for (a = 0; a < n; a++)
                 ops->m2m[h][a][b] = l[a];
         }
@@ -285,8 +289,9 @@ skein_status skein_fmm_ops_build(const skein_fmm_params *p, void *mem, size_t by
     chosen = (int *)take(&as, (size_t)n3 * sizeof(int));
     xn = (double *)take(&as, 3 * (size_t)n3 * sizeof(double));
     ys = (double *)take(&as, 3 * (size_t)NSAMPLE * sizeof(double));
+    bc.rowbuf = (double *)take(&as, (size_t)SKEIN_MAX_THREADS * (size_t)cols * sizeof(double));
     if (!ops->skel || !ops->skx || !ops->p || !res || !q || !tt || !norm || !chosen || !xn ||
-        !ys)
+        !ys || !bc.rowbuf)
         return SKEIN_ERR_LIMIT;
 
     /* Samples on the cube |y|_inf = SAMPLE_DIST (box widths; the unit box is [-1/2, 1/2]^3):
@@ -308,7 +313,6 @@ skein_status skein_fmm_ops_build(const skein_fmm_params *p, void *mem, size_t by
         xn[3 * a + 1] = 0.5 * ops->node[(a / n) % n];
         xn[3 * a + 2] = 0.5 * ops->node[a % n];
     }
-    memset(&bc, 0, sizeof bc);
     bc.n3 = n3;
     bc.cols = cols;
     bc.res = res;
@@ -355,8 +359,9 @@ skein_status skein_fmm_ops_build(const skein_fmm_params *p, void *mem, size_t by
         for (comp = 0; comp < 3; comp++) {
             double *r = res + ((size_t)comp * (size_t)n3 + (size_t)best) * (size_t)cols, nr;
             double *qn = q + (size_t)K * (size_t)cols;
-            /* against this node's earlier rows, then once more against the whole basis
-             * (re-orthogonalisation keeps the basis orthonormal to rounding) */
+            /* once more against the whole basis, this node's earlier rows included (the
+             * eliminations already made it orthogonal to the older rows: this pass
+             * re-orthogonalises, which keeps the basis orthonormal to rounding) */
             for (j = 0; j < K; j++) {
                 const double *qj = q + (size_t)j * (size_t)cols;
                 axpy(dot(r, qj, cols), qj, r, cols);
@@ -488,7 +493,7 @@ size_t skein_fmm_bytes(const skein_fmm_ops *ops, size_t nt, size_t ns)
         round_up(mx * (sizeof(size_t) + sizeof(uint32_t))) + round_up(1024 * sizeof(size_t));
     b += round_up(max_boxes(ops, n) * sizeof(fbox)) +
          round_up(max_boxes(ops, n) * per_box_doubles(ops) * sizeof(double));
-    b += round_up((size_t)skein_port_threads() * worker_doubles(ops) * sizeof(double));
+    b += round_up((size_t)SKEIN_MAX_THREADS * worker_doubles(ops) * sizeof(double));
     return b + 16 * ALIGN;
 }
 
@@ -528,7 +533,7 @@ static uint32_t point_code(const fmm_plan *P, double x, double y, double z)
     const double c[3] = {x, y, z};
     for (i = 0; i < 3; i++) {
         double f = floor((c[i] - P->lo[i]) * s);
-        q[i] = f < 0.0 ? 0 : f > (double)((1 << LMAX) - 1) ? (1 << LMAX) - 1 : (int)f;
+        q[i] = !(f >= 0.0) ? 0 : f > (double)((1 << LMAX) - 1) ? (1 << LMAX) - 1 : (int)f;
     }
     return morton(q[0], q[1], q[2]);
 }
@@ -638,9 +643,9 @@ static void p2m_range(void *vc, size_t b, size_t e, int worker)
         for (j = x->s0; j < x->s1; j++) {
             double lx[SKEIN_FMM_MAX_ORDER], ly[SKEIN_FMM_MAX_ORDER], lz[SKEIN_FMM_MAX_ORDER];
             int a1, a2, a3, comp;
-            lagrange(n, o->node, 2.0 * (P->sx[j] - c[0]) / wd, lx);
-            lagrange(n, o->node, 2.0 * (P->sy[j] - c[1]) / wd, ly);
-            lagrange(n, o->node, 2.0 * (P->sz[j] - c[2]) / wd, lz);
+            lagrange(n, o->node, o->bw, 2.0 * (P->sx[j] - c[0]) / wd, lx);
+            lagrange(n, o->node, o->bw, 2.0 * (P->sy[j] - c[1]) / wd, ly);
+            lagrange(n, o->node, o->bw, 2.0 * (P->sz[j] - c[2]) / wd, lz);
             for (comp = 0; comp < 3; comp++) {
                 const double f = P->sf[comp][j];
                 double *wc = w + (size_t)comp * (size_t)n3;
@@ -728,7 +733,7 @@ static void m2m_range(void *vc, size_t b, size_t e, int worker)
     }
 }
 
-#define BLOCK 8 /* boxes per pass over P: P is read once per block, not once per box */
+#define BLOCK 32/* boxes per pass over P: P is read once per block, not once per box */
 
 /* Node forces -> equivalent forces at the skeleton, eq = P^T w, for the boxes with more
  * sources than skeleton nodes (the others act through their own sources). */
@@ -969,9 +974,9 @@ static void leaf_range(void *vc, size_t b, size_t e, int worker)
         for (j = x->t0; j < x->t1; j++) {
             double lx[SKEIN_FMM_MAX_ORDER], ly[SKEIN_FMM_MAX_ORDER], lz[SKEIN_FMM_MAX_ORDER];
             int a1, a2, a3, comp;
-            lagrange(n, o->node, 2.0 * (P->tx[j] - c[0]) / w, lx);
-            lagrange(n, o->node, 2.0 * (P->ty[j] - c[1]) / w, ly);
-            lagrange(n, o->node, 2.0 * (P->tz[j] - c[2]) / w, lz);
+            lagrange(n, o->node, o->bw, 2.0 * (P->tx[j] - c[0]) / w, lx);
+            lagrange(n, o->node, o->bw, 2.0 * (P->ty[j] - c[1]) / w, ly);
+            lagrange(n, o->node, o->bw, 2.0 * (P->tz[j] - c[2]) / w, lz);
             for (comp = 0; comp < 3; comp++) {
                 const double *fc = f + (size_t)comp * (size_t)n3;
                 double s = 0.0;
@@ -1088,7 +1093,7 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
     P->box = (fbox *)take(&ar, cap * sizeof(fbox));
     P->data = (double *)take(&ar, cap * stride * sizeof(double));
     P->scratch_stride = worker_doubles(ops);
-    P->scratch = (double *)take(&ar, (size_t)skein_port_threads() * P->scratch_stride *
+    P->scratch = (double *)take(&ar, (size_t)SKEIN_MAX_THREADS * P->scratch_stride *
                                          sizeof(double));
     if (!P->sx || !P->tx || !P->sperm || !P->tperm || !skey || !tkey || !tmpp || !count ||
         !P->box || !P->data || !P->scratch)
@@ -1114,6 +1119,8 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
     for (i = 0; i < ns; i++) {
         const double c[3] = {sx[i], sy[i], sz[i]};
         for (d = 0; d < 3; d++) {
+            if (!isfinite(c[d]))
+                return SKEIN_ERR_ARG;
             mn[d] = c[d] < mn[d] ? c[d] : mn[d];
             mxc[d] = c[d] > mxc[d] ? c[d] : mxc[d];
         }
@@ -1121,17 +1128,18 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
     for (i = 0; i < nt; i++) {
         const double c[3] = {tx[i], ty[i], tz[i]};
         for (d = 0; d < 3; d++) {
+            if (!isfinite(c[d]))
+                return SKEIN_ERR_ARG;
             mn[d] = c[d] < mn[d] ? c[d] : mn[d];
             mxc[d] = c[d] > mxc[d] ? c[d] : mxc[d];
         }
     }
     half = 0.0;
-    for (d = 0; d < 3; d++) {
-        if (!isfinite(mn[d]) || !isfinite(mxc[d]))
-            return SKEIN_ERR_ARG;
+    for (d = 0; d < 3; d++)
         if (0.5 * (mxc[d] - mn[d]) > half)
             half = 0.5 * (mxc[d] - mn[d]);
-    }
+    if (!isfinite(half * (1.0 + 1e-9) * (double)(1 << LMAX)))
+        return SKEIN_ERR_ARG; /* an extent of ~1e308: the codes would overflow */
     half = half * (1.0 + 1e-9) + 1e-300;
     for (d = 0; d < 3; d++)
         P->lo[d] = 0.5 * (mn[d] + mxc[d]) - half;

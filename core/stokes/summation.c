@@ -3,13 +3,26 @@
 #include "skein_tree.h"
 #include "skein_stokes.h"
 
-int skein_sum_uses_tree(const skein_sum_opts *o, size_t nt, size_t ns)
+int skein_sum_fmm_pays(size_t nt, size_t ns)
+{
+    const double pairs = (double)nt * (double)ns;
+    return pairs >= SKEIN_FMM_AUTO_PAIRS ||
+           (pairs >= SKEIN_FMM_AUTO_PAIRS_FEW && (double)ns >= 4.0 * (double)nt);
+}
+
+/* crossover: the FMM's for the Stokeslet sums it serves, the treecode's otherwise */
+static int uses_fast(const skein_sum_opts *o, size_t nt, size_t ns, int fmm)
 {
     if (!o || o->mode == SKEIN_SUM_DIRECT)
         return 0;
     if (o->mode == SKEIN_SUM_FAST)
         return 1;
-    return (double)nt * (double)ns >= (o->fmm ? SKEIN_FMM_AUTO_PAIRS : SKEIN_TREE_AUTO_PAIRS);
+    return fmm ? skein_sum_fmm_pays(nt, ns) : (double)nt * (double)ns >= SKEIN_TREE_AUTO_PAIRS;
+}
+
+int skein_sum_uses_tree(const skein_sum_opts *o, size_t nt, size_t ns)
+{
+    return uses_fast(o, nt, ns, o && o->fmm);
 }
 
 static skein_status tree_params(const skein_sum_opts *o, skein_tree_params *p)
@@ -49,7 +62,7 @@ skein_status skein_sum_stresslet(const skein_sum_opts *o, size_t nt, const doubl
 {
     skein_tree_params p;
     skein_status st;
-    if (!skein_sum_uses_tree(o, nt, ns))
+    if (!uses_fast(o, nt, ns, 0))
         return skein_stresslet_sum(nt, tx, ty, tz, ns, sx, sy, sz, qx, qy, qz, nwx, nwy, nwz, cx,
                                    cy, cz, ux, uy, uz);
     st = tree_params(o, &p);
