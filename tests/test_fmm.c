@@ -275,6 +275,17 @@ static void sizes_and_errors(void **state)
     static unsigned char small[64];
     (void)state;
     SKEIN_ASSERT_OK(skein_fmm_params_from_tol(1e-3, &p));
+    /* the compile-time bounds hold the size queries for every order up to theirs */
+    {
+        int o;
+        for (o = 3; o <= SKEIN_FMM_MAX_ORDER; o++) {
+            skein_fmm_params q = p;
+            q.order = o;
+            q.leaf = SKEIN_FMM_LEAF;
+            assert_true(skein_fmm_ops_bytes(&q) <= SKEIN_FMM_OPS_BYTES_MAX(o));
+            assert_true(skein_fmm_ops_scratch_bytes(&q) <= SKEIN_FMM_SCRATCH_BYTES_MAX(o));
+        }
+    }
     bad = p;
     bad.order = 2;
     assert_int_equal(skein_fmm_ops_bytes(&bad), 0);
@@ -288,6 +299,18 @@ static void sizes_and_errors(void **state)
                      SKEIN_ERR_ARG);
     fill(0);
     build(&b, &p, 100, 100);
+    {
+        /* the per-sum bound at the skeleton cap, for sizes around the depth rule's steps */
+        static const size_t sizes[6] = {1, 64, 513, 4097, 65536, 320001};
+        skein_fmm_ops cap = b.ops;
+        int i, j;
+        cap.k = SKEIN_FMM_MAX_SKELETON;
+        cap.n3 = 5 * 5 * 5;
+        for (i = 0; i < 6; i++)
+            for (j = 0; j < 6; j++)
+                assert_true(skein_fmm_bytes(&cap, sizes[i], sizes[j]) <=
+                            SKEIN_FMM_BYTES_MAX(sizes[i], sizes[j], 5));
+    }
     assert_int_equal(skein_fmm_stokeslet_sum(&b.ops, b.work, b.work_bytes - 1, 100, sx, sy, sz,
                                              100, sx, sy, sz, fx, fy, fz, 1.0, ux, uy, uz),
                      SKEIN_ERR_LIMIT);
