@@ -89,6 +89,15 @@ def main():
               "abs(Omega) at the end (rad/s)", [("abs(Omega)", c("motor_strength"), c("omega_abs"), None)], markers=True,
               note="no twister at 4, twister from 6: the threshold lies in (4, 6)")
     made.append("motor_threshold.svg")
+    # performance (issue 14): the fast sums against direct, all nodes onto all nodes at 1e-7
+    _, c = table(a.data, "fast_sum_speedup.csv")
+    line_plot(out("fast_sum_speedup.svg"), "Fast Stokeslet sums against direct (tol 1e-7, 2 cores, CPU time)",
+              "fiber nodes N", "speed-up over the direct sum (log scale)",
+              [("FMM, rods in a ball", c("n"), c("fmm_ball_speedup"), None),
+               ("FMM, rods clamped in a shell", c("n"), c("fmm_shell_speedup"), None),
+               ("treecode (sessions 1-9), ball", c("n"), c("tree_ball_speedup"), None)], markers=True, logy=True,
+              note="docs/data/bench_fmm.txt and bench_tree.txt; the FMM's error 2.4e-8 to 6.0e-8")
+    made.append("fast_sum_speedup.svg")
     # section 3: AR 1.5 from a straight bed
     _, c = table(a.data, "spheroid_ar1.5.csv")
     line_plot(out("spheroid_ar1.5_phi.svg"), "Prolate spheroid AR 1.5: axis relaxes to the long axis", "t (s)",

@@ -626,6 +626,15 @@ static double *worker_scratch(const fmm_plan *P, int worker)
     return P->scratch + (size_t)worker * P->scratch_stride;
 }
 
+/* The three 1-D Lagrange weight sets of point (x, y, z) in the box of centre c and width w. */
+static void box_weights(const skein_fmm_ops *o, const double *c, double w, double x, double y,
+                        double z, double *lx, double *ly, double *lz)
+{
+    lagrange(o->n, o->node, o->bw, 2.0 * (x - c[0]) / w, lx);
+    lagrange(o->n, o->node, o->bw, 2.0 * (y - c[1]) / w, ly);
+    lagrange(o->n, o->node, o->bw, 2.0 * (z - c[2]) / w, lz);
+}
+
 /* Leaf sources -> node forces (tensor Lagrange weights). */
 static void p2m_range(void *vc, size_t b, size_t e, int worker)
 {
@@ -643,9 +652,7 @@ static void p2m_range(void *vc, size_t b, size_t e, int worker)
         for (j = x->s0; j < x->s1; j++) {
             double lx[SKEIN_FMM_MAX_ORDER], ly[SKEIN_FMM_MAX_ORDER], lz[SKEIN_FMM_MAX_ORDER];
             int a1, a2, a3, comp;
-            lagrange(n, o->node, o->bw, 2.0 * (P->sx[j] - c[0]) / wd, lx);
-            lagrange(n, o->node, o->bw, 2.0 * (P->sy[j] - c[1]) / wd, ly);
-            lagrange(n, o->node, o->bw, 2.0 * (P->sz[j] - c[2]) / wd, lz);
+            box_weights(o, c, wd, P->sx[j], P->sy[j], P->sz[j], lx, ly, lz);
             for (comp = 0; comp < 3; comp++) {
                 const double f = P->sf[comp][j];
                 double *wc = w + (size_t)comp * (size_t)n3;
@@ -974,9 +981,7 @@ static void leaf_range(void *vc, size_t b, size_t e, int worker)
         for (j = x->t0; j < x->t1; j++) {
             double lx[SKEIN_FMM_MAX_ORDER], ly[SKEIN_FMM_MAX_ORDER], lz[SKEIN_FMM_MAX_ORDER];
             int a1, a2, a3, comp;
-            lagrange(n, o->node, o->bw, 2.0 * (P->tx[j] - c[0]) / w, lx);
-            lagrange(n, o->node, o->bw, 2.0 * (P->ty[j] - c[1]) / w, ly);
-            lagrange(n, o->node, o->bw, 2.0 * (P->tz[j] - c[2]) / w, lz);
+            box_weights(o, c, w, P->tx[j], P->ty[j], P->tz[j], lx, ly, lz);
             for (comp = 0; comp < 3; comp++) {
                 const double *fc = f + (size_t)comp * (size_t)n3;
                 double s = 0.0;
