@@ -12,6 +12,7 @@
 #include "skein_status.h"
 #include "skein_build.h"
 #include "skein_stokes.h"
+#include "skein_fmm.h"
 #include "skein_tree.h"
 #include "skein_gmres.h"
 #include "skein_wall.h"

@@ -15,10 +15,13 @@
  * to equivalent forces at its skeleton nodes, so the multipole-to-local step is the direct
  * SIMD kernel from k source skeleton nodes to k target skeleton nodes (k^2 pairs instead of
  * n^6), and P spreads the result back to the target box's nodes. The Stokeslet is homogeneous
- * (degree -1), so one P serves every box size. Adjacent leaves are summed directly.
+ * (degree -1), so one P serves every box size. A far box with no more sources than skeleton
+ * nodes acts through its own sources, a box with no more targets receives at its own targets
+ * (both exact); adjacent leaves are summed directly.
  * Tree: uniform depth; the leaf level is the deepest at which the boxes of all levels from 2
  * down number at most 2 (n / leaf + 1) + 64 (n: targets plus sources; about leaf / 2 points
- * per non-empty leaf for an even spread), so its shape is a function of the points alone. Points are sorted by Morton code (stable radix sort: ties keep index order).
+ * per non-empty leaf for an even spread), so its shape is a function of the points alone.
+ * Points are sorted by Morton code (stable radix sort: ties keep index order).
  * Threads: every pass runs over boxes, each box's values are one sequential sum fixed by the
  * tree, so results are bit-identical for any thread count.
  * Memory: none of its own: the operators live in caller memory (skein_fmm_ops_bytes; the
@@ -96,7 +99,8 @@ typedef struct skein_fmm_ops {
           9 * (size_t)SKEIN_FMM_MAX_SKELETON + 2 * SKEIN_FMM_N3_(o) + 8) +                     \
      32 * 64)
 
-/* Bytes of the operators' storage (bound: k <= SKEIN_FMM_MAX_SKELETON) and of the scratch their build needs. */
+/* Bytes of the operators' storage (bound: k <= SKEIN_FMM_MAX_SKELETON) and of the scratch
+ * their build needs. */
 size_t skein_fmm_ops_bytes(const skein_fmm_params *p);
 size_t skein_fmm_ops_scratch_bytes(const skein_fmm_params *p);
 

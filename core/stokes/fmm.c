@@ -717,15 +717,15 @@ static void m2m_range(void *vc, size_t b, size_t e, int worker)
     const skein_fmm_ops *o = P->ops;
     const size_t stride = per_box_doubles(o), n3 = (size_t)o->n3;
     double *tmp = worker_scratch(P, worker);
-    size_t i, c;
+    size_t i;
     for (i = b; i < e; i++) {
         const size_t bi = P->lev[lc->l] + i;
         double *w = P->data + bi * stride;
         const uint32_t code = P->box[bi].code;
         size_t k;
         memset(w, 0, 3 * n3 * sizeof *w);
-        (void)c;
-        for (k = lower_box(P, lc->l + 1, code << 3); k < P->lev[lc->l + 2] && (P->box[k].code >> 3) == code; k++) {
+        for (k = lower_box(P, lc->l + 1, code << 3);
+             k < P->lev[lc->l + 2] && (P->box[k].code >> 3) == code; k++) {
             const fbox *ch = P->box + k;
             int h[3], comp;
             if (ch->s0 == ch->s1)
@@ -1060,7 +1060,7 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
     fmm_plan plan, *P = &plan;
     arena ar;
     uint32_t *skey, *tkey, *tmpk;
-    size_t *tmpp, *count, i, nbox, mx, cap, stride;
+    size_t *tmpp, *count, i, mx, cap, stride;
     double mn[3], mxc[3], half;
     int l, d;
     skein_status st;
@@ -1188,19 +1188,16 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
     }
     /* boxes: the leaves from the codes, each coarser level from the one below */
     {
-        size_t nl = count_boxes(skey, ns, tkey, nt, P->depth), off, nb;
         /* levels are stored coarse to fine: count them first */
-        size_t cnt[LMAX + 2];
+        size_t cnt[LMAX + 2], off, nb;
         for (l = 2; l <= P->depth; l++)
             cnt[l] = count_boxes(skey, ns, tkey, nt, l);
-        (void)nl;
         off = 0;
         for (l = 2; l <= P->depth; l++) {
             P->lev[l] = off;
             off += cnt[l];
         }
         P->lev[P->depth + 1] = off;
-        nbox = off;
         nb = make_leaves(P, skey, tkey, P->box + P->lev[P->depth]);
         if (nb != cnt[P->depth])
             return SKEIN_ERR_STATE;
@@ -1229,7 +1226,6 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
                 P->box[i].parent = l > 2 ? find_box(P, l - 1, P->box[i].code >> 3) : 0;
             }
     }
-    (void)nbox;
 
     /* upward: leaves, then each coarser level */
     st = run(P, P->lev[P->depth + 1] - P->lev[P->depth], p2m_range, P);
