@@ -321,7 +321,7 @@ int main(int argc, char **argv)
                 return 5;
             fclose(fp);
         }
-        if (argc >= 9) {
+        if (argc >= 9 && strcmp(argv[8], "-")) {
             static double q[3][SKEIN_MAX_CARPET_NODES], q0s[3][SKEIN_MAX_CARPET_NODES];
             FILE *fp = fopen(argv[8], "rb");
             double dpl = 0.0, dsh = 0.0, smax = 0.0;

@@ -1141,42 +1141,48 @@ static void bie_coupled_agrees_with_mfs_off_axis(void **state)
 static void bie_coupled_mirror_pairs_match_unpaired(void **state)
 {
     static double g[3][SKEIN_MAX_CARPET_NODES], xs[30], ys[30], zs[30], u[2][3][40];
-    double ft[2][6], e[2][3];
+    double ft[2][6], e[2][2][3];
     skein_carpet_params p;
-    int k, s, i;
+    int k, s, i, rr;
     (void)state;
-    for (k = 0; k < 2; k++) {
-        /* k = 0: centre (0.5, 0, 0.2), y-mirror; k = 1: (0.5, 0.2, 0), z-mirror */
-        for (i = 0; i < 30; i++) {
-            const double r = 0.357 + (0.6 - 0.357) * i / 29.0, d = sqrt(0.36 + 0.49 + 0.39 * 0.39);
-            xs[i] = 0.5 + r * 0.6 / d;
-            ys[i] = (k ? 0.2 : 0.0) - r * 0.7 / d;
-            zs[i] = (k ? 0.0 : 0.2) - r * 0.39 / d;
-        }
-        for (s = 0; s < 2; s++) {
-            prolate_params(&p, 0.5, 0.0, 0.35);
-            p.solver = SKEIN_CARPET_SOLVER_BIE;
-            p.offset = 0.15;
-            p.wall_rings = 16;
-            p.nucleus_rings = 9;
-            p.nucleus_center[1] = k ? 0.2 : (s ? 1e-300 : 0.0);
-            p.nucleus_center[2] = k ? (s ? 1e-300 : 0.0) : 0.2;
-            pair_solve_observe(&p, 30, xs, ys, zs, u[s], ft[s]);
-            assert_true(C.bpair && C.bgm_res < 1e-12);
-            if (s == 0) {
-                memcpy(g[0], C.dux, sizeof(double) * C.nw);
-                memcpy(g[1], C.duy, sizeof(double) * C.nw);
-                memcpy(g[2], C.duz, sizeof(double) * C.nw);
+    /* 16 wall rings (M = 10, even) and 15 (M = 9, odd: the y-mirror then has collocation
+       points on the mirror plane, which pair with themselves) */
+    for (rr = 0; rr < 2; rr++)
+        for (k = 0; k < 2; k++) {
+            /* k = 0: centre (0.5, 0, 0.2), y-mirror; k = 1: (0.5, 0.2, 0), z-mirror */
+            for (i = 0; i < 30; i++) {
+                const double r = 0.357 + (0.6 - 0.357) * i / 29.0, d = sqrt(0.36 + 0.49 + 0.39 * 0.39);
+                xs[i] = 0.5 + r * 0.6 / d;
+                ys[i] = (k ? 0.2 : 0.0) - r * 0.7 / d;
+                zs[i] = (k ? 0.0 : 0.2) - r * 0.39 / d;
             }
+            for (s = 0; s < 2; s++) {
+                prolate_params(&p, 0.5, 0.0, 0.35);
+                p.solver = SKEIN_CARPET_SOLVER_BIE;
+                p.offset = 0.15;
+                p.wall_rings = rr ? 15 : 16;
+                p.nucleus_rings = 9;
+                p.nucleus_center[1] = k ? 0.2 : (s ? 1e-300 : 0.0);
+                p.nucleus_center[2] = k ? (s ? 1e-300 : 0.0) : 0.2;
+                pair_solve_observe(&p, 30, xs, ys, zs, u[s], ft[s]);
+                assert_true(C.bpair && C.bgm_res < 1e-12);
+                if (s == 0) {
+                    memcpy(g[0], C.dux, sizeof(double) * C.nw);
+                    memcpy(g[1], C.duy, sizeof(double) * C.nw);
+                    memcpy(g[2], C.duz, sizeof(double) * C.nw);
+                }
+            }
+            e[rr][k][0] = rel3(C.nw, C.dux, C.duy, C.duz, g[0], g[1], g[2]);
+            e[rr][k][1] = rel3(30, u[1][0], u[1][1], u[1][2], u[0][0], u[0][1], u[0][2]);
+            e[rr][k][2] = rel6(ft[1], ft[0]);
         }
-        e[k][0] = rel3(C.nw, C.dux, C.duy, C.duz, g[0], g[1], g[2]);
-        e[k][1] = rel3(30, u[1][0], u[1][1], u[1][2], u[0][0], u[0][1], u[0][2]);
-        e[k][2] = rel6(ft[1], ft[0]);
+    for (rr = 0; rr < 2; rr++) {
+        print_message("coupled mirror pairs vs unpaired, %d+9: y-mirror: shear %.2e, flow %.2e, F/T %.2e; "
+                      "z-mirror: %.2e, %.2e, %.2e\n", rr ? 15 : 16, e[rr][0][0], e[rr][0][1], e[rr][0][2],
+                      e[rr][1][0], e[rr][1][1], e[rr][1][2]);
+        for (k = 0; k < 2; k++)
+            assert_true(e[rr][k][0] < 1e-10 && e[rr][k][1] < 1e-10 && e[rr][k][2] < 1e-10);
     }
-    print_message("coupled mirror pairs vs unpaired, 16+9: y-mirror: shear %.2e, flow %.2e, F/T %.2e; z-mirror: "
-                  "%.2e, %.2e, %.2e\n", e[0][0], e[0][1], e[0][2], e[1][0], e[1][1], e[1][2]);
-    for (k = 0; k < 2; k++)
-        assert_true(e[k][0] < 1e-10 && e[k][1] < 1e-10 && e[k][2] < 1e-10);
 }
 
 int main(void)
