@@ -153,6 +153,35 @@ static double dot(const double *a, const double *b, int n)
     return skein_lanes_total(p);
 }
 
+/* Four dot products of a with b0..b3, each exactly as dot() computes it (same partials, same
+ * order), a read once: the spread's inner loop. */
+static void dot4(const double *a, const double *b0, const double *b1, const double *b2,
+                 const double *b3, int n, double *r)
+{
+    double p0[SKEIN_LANES] = {0}, p1[SKEIN_LANES] = {0}, p2[SKEIN_LANES] = {0},
+           p3[SKEIN_LANES] = {0};
+    int i = 0, l;
+    for (; i + SKEIN_LANES <= n; i += SKEIN_LANES)
+        for (l = 0; l < SKEIN_LANES; l++) {
+            const double x = a[i + l];
+            p0[l] = fma(x, b0[i + l], p0[l]);
+            p1[l] = fma(x, b1[i + l], p1[l]);
+            p2[l] = fma(x, b2[i + l], p2[l]);
+            p3[l] = fma(x, b3[i + l], p3[l]);
+        }
+    for (l = 0; i + l < n; l++) {
+        const double x = a[i + l];
+        p0[l] = fma(x, b0[i + l], p0[l]);
+        p1[l] = fma(x, b1[i + l], p1[l]);
+        p2[l] = fma(x, b2[i + l], p2[l]);
+        p3[l] = fma(x, b3[i + l], p3[l]);
+    }
+    r[0] = skein_lanes_total(p0);
+    r[1] = skein_lanes_total(p1);
+    r[2] = skein_lanes_total(p2);
+    r[3] = skein_lanes_total(p3);
+}
+
 static void axpy(double t, const double *x, double *y, int n)
 {
     int i;
@@ -788,7 +817,17 @@ static void spread_range(void *vc, size_t b, size_t e, int worker)
                 blk[nb++] = i;
         for (d = 0; d < rows; d++) {
             const double *pr = o->p + d * K;
-            for (t = 0; t < nb; t++) {
+            for (t = 0; t + 4 <= nb; t += 4) {
+                double *f0 = P->data + blk[t] * stride, *f1 = P->data + blk[t + 1] * stride;
+                double *f2 = P->data + blk[t + 2] * stride, *f3 = P->data + blk[t + 3] * stride;
+                double r[4];
+                dot4(pr, f0 + rows + K, f1 + rows + K, f2 + rows + K, f3 + rows + K, (int)K, r);
+                f0[d] += r[0];
+                f1[d] += r[1];
+                f2[d] += r[2];
+                f3[d] += r[3];
+            }
+            for (; t < nb; t++) {
                 double *f = P->data + blk[t] * stride;
                 f[d] += dot(pr, f + rows + K, (int)K);
             }
