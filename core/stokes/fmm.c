@@ -640,6 +640,21 @@ static size_t find_box(const fmm_plan *P, int l, uint32_t code)
     return (i < P->lev[l + 1] && P->box[i].code == code) ? i : (size_t)-1;
 }
 
+/* The level-l box at integer coordinates (cx, cy, cz) if it exists and holds sources (its
+ * index in *index), else NULL. */
+static const fbox *source_box(const fmm_plan *P, int l, int cx, int cy, int cz, size_t *index)
+{
+    const int nmax = 1 << l;
+    size_t sb;
+    if (cx < 0 || cy < 0 || cz < 0 || cx >= nmax || cy >= nmax || cz >= nmax)
+        return NULL;
+    sb = find_box(P, l, morton(cx, cy, cz));
+    if (sb == (size_t)-1 || P->box[sb].s0 == P->box[sb].s1)
+        return NULL;
+    *index = sb;
+    return P->box + sb;
+}
+
 static void box_centre(const fmm_plan *P, int l, const fbox *x, double *c, double *w)
 {
     *w = P->width / (double)(1 << l);
@@ -869,7 +884,7 @@ static void m2l_range(void *vc, size_t b, size_t e, int worker)
     double *ws = worker_scratch(P, worker);
     double *kx = ws + 6 * cap, *ky = kx + k, *kz = ky + k;
     double *u0 = kz + k, *u1 = u0 + k, *u2 = u1 + k, *ui, *tmp = u2 + k;
-    const int nmax = 1 << l, pmax = 1 << (l - 1);
+    const int pmax = 1 << (l - 1);
     gather g;
     size_t i;
     g.x = ws;
@@ -939,19 +954,14 @@ static void m2l_range(void *vc, size_t b, size_t e, int worker)
                         const int cx = 2 * px + (ch >> 2), cy = 2 * py + ((ch >> 1) & 1),
                                   cz = 2 * pz + (ch & 1);
                         const int ax = cx - x->ix, ay = cy - x->iy, az = cz - x->iz;
-                        size_t sb, t;
+                        size_t sb = 0, t;
                         const fbox *s;
                         double sc[3], sw;
                         const double *q;
-                        if (cx >= nmax || cy >= nmax || cz >= nmax)
-                            continue;
                         if (ax >= -1 && ax <= 1 && ay >= -1 && ay <= 1 && az >= -1 && az <= 1)
                             continue;
-                        sb = find_box(P, l, morton(cx, cy, cz));
-                        if (sb == (size_t)-1)
-                            continue;
-                        s = P->box + sb;
-                        if (s->s0 == s->s1)
+                        s = source_box(P, l, cx, cy, cz, &sb);
+                        if (!s)
                             continue;
                         if (g.n + (size_t)k > g.cap) {
                             const skein_status fs = flush(&g, P->mu);
@@ -1005,7 +1015,7 @@ static void leaf_range(void *vc, size_t b, size_t e, int worker)
 {
     fmm_plan *P = (fmm_plan *)vc;
     const skein_fmm_ops *o = P->ops;
-    const int l = P->depth, n = o->n, n3 = o->n3, nmax = 1 << l;
+    const int l = P->depth, n = o->n, n3 = o->n3;
     const size_t stride = per_box_doubles(o);
     size_t i, j;
     for (i = b; i < e; i++) {
@@ -1038,17 +1048,10 @@ static void leaf_range(void *vc, size_t b, size_t e, int worker)
         for (dz = -1; dz <= 1; dz++)
             for (dy = -1; dy <= 1; dy++)
                 for (dx = -1; dx <= 1; dx++) {
-                    const int cx = x->ix + dx, cy = x->iy + dy, cz = x->iz + dz;
                     size_t sb;
-                    const fbox *s;
+                    const fbox *s = source_box(P, l, x->ix + dx, x->iy + dy, x->iz + dz, &sb);
                     skein_status st;
-                    if (cx < 0 || cy < 0 || cz < 0 || cx >= nmax || cy >= nmax || cz >= nmax)
-                        continue;
-                    sb = find_box(P, l, morton(cx, cy, cz));
-                    if (sb == (size_t)-1)
-                        continue;
-                    s = P->box + sb;
-                    if (s->s0 == s->s1)
+                    if (!s)
                         continue;
                     st = skein_stokeslet_sum(x->t1 - x->t0, P->tx + x->t0, P->ty + x->t0,
                                              P->tz + x->t0, s->s1 - s->s0, P->sx + s->s0,
@@ -1072,6 +1075,24 @@ static void scatter_range(void *vc, size_t b, size_t e, int worker)
         P->uy[t] += P->v[1][i];
         P->uz[t] += P->v[2][i];
     }
+}
+
+/* Widen the bounds [mn, mx] by the n points; 0 if a coordinate is not finite. */
+static int grow_bounds(size_t n, const double *x, const double *y, const double *z, double *mn,
+                       double *mx)
+{
+    size_t i;
+    int d;
+    for (i = 0; i < n; i++) {
+        const double c[3] = {x[i], y[i], z[i]};
+        for (d = 0; d < 3; d++) {
+            if (!isfinite(c[d]))
+                return 0;
+            mn[d] = c[d] < mn[d] ? c[d] : mn[d];
+            mx[d] = c[d] > mx[d] ? c[d] : mx[d];
+        }
+    }
+    return 1;
 }
 
 static skein_status run(fmm_plan *P, size_t n, skein_port_range_fn fn, void *ctx)
@@ -1160,24 +1181,8 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
         mn[d] = HUGE_VAL;
         mxc[d] = -HUGE_VAL;
     }
-    for (i = 0; i < ns; i++) {
-        const double c[3] = {sx[i], sy[i], sz[i]};
-        for (d = 0; d < 3; d++) {
-            if (!isfinite(c[d]))
-                return SKEIN_ERR_ARG;
-            mn[d] = c[d] < mn[d] ? c[d] : mn[d];
-            mxc[d] = c[d] > mxc[d] ? c[d] : mxc[d];
-        }
-    }
-    for (i = 0; i < nt; i++) {
-        const double c[3] = {tx[i], ty[i], tz[i]};
-        for (d = 0; d < 3; d++) {
-            if (!isfinite(c[d]))
-                return SKEIN_ERR_ARG;
-            mn[d] = c[d] < mn[d] ? c[d] : mn[d];
-            mxc[d] = c[d] > mxc[d] ? c[d] : mxc[d];
-        }
-    }
+    if (!grow_bounds(ns, sx, sy, sz, mn, mxc) || !grow_bounds(nt, tx, ty, tz, mn, mxc))
+        return SKEIN_ERR_ARG;
     half = 0.0;
     for (d = 0; d < 3; d++)
         if (0.5 * (mxc[d] - mn[d]) > half)
