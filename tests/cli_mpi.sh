@@ -6,7 +6,7 @@
 # non-zero exit, and the checkpoint it leaves resumes to the straight run's series. Before
 # that, tests/mpi_port.c: nested gathered passes from pool threads stay local on every rank
 # (2 ranks x 4 threads, 4 x 2), and ranks whose collectives differ end with "out of step", not a
-# hang.
+# hang. The same with summation = fast (the FMM).
 # Builds the MPI driver of the test preset (make PORT=mpi); skipped when Open MPI (mpirun,
 # mpicc) is absent.
 . "$(dirname "$0")/lib_cli.sh"
@@ -77,6 +77,24 @@ cmp "$d/posix/series.csv" "$d/np1/series.csv" || fail "1 rank: series.csv differ
 cmp "$d/posix/series.csv" "$d/np2/series.csv" || fail "2 ranks: series.csv differs from the posix build's"
 cmp "$d/np1/checkpoint.skc" "$d/np2/checkpoint.skc" || fail "checkpoint.skc differs between 1 and 2 ranks"
 [ ! -e "$d/np2/log.txt" ] || grep -q "threads" "$d/np2/log.txt" || fail "2 ranks: no log line from rank 0"
+
+# the fast sums (summation = fast: the FMM, whose passes run replicated on every rank): the same
+# series on the posix driver at 1 and 2 threads and on 2 ranks, the same checkpoint on 1 and 2
+# ranks, and a resume at t = 2 on 2 ranks ends as the straight run
+sed 's/^seed = 1$/seed = 1\nsummation = fast\nsummation_tol = 1e-5/' "$d/full.ini" > "$d/fast.ini"
+sed 's/^seed = 1$/seed = 1\nsummation = fast\nsummation_tol = 1e-5/' "$d/half.ini" > "$d/fast_half.ini"
+grep -q "summation = fast" "$d/fast.ini" || fail "no summation = fast in the fast config"
+"$SKEIN" run "$d/fast.ini" -o "$d/fposix" -t 1 --quiet || fail "posix fast run failed"
+"$SKEIN" run "$d/fast.ini" -o "$d/fposix2" -t 2 --quiet || fail "posix fast run (2 threads) failed"
+$MR -np 1 "$M" run "$d/fast.ini" -o "$d/fnp1" -t 2 --quiet || fail "mpirun -np 1 fast failed"
+$MR -np 2 "$M" run "$d/fast.ini" -o "$d/fnp2" -t 2 --quiet || fail "mpirun -np 2 fast failed"
+cmp "$d/fposix/series.csv" "$d/fposix2/series.csv" || fail "fast: series.csv differs between 1 and 2 threads"
+cmp "$d/fposix/series.csv" "$d/fnp2/series.csv" || fail "fast: 2 ranks' series.csv differs from the posix build's"
+cmp "$d/fnp1/checkpoint.skc" "$d/fnp2/checkpoint.skc" || fail "fast: checkpoint.skc differs between 1 and 2 ranks"
+cmp -s "$d/fposix/series.csv" "$d/posix/series.csv" && fail "fast: the FMM's series equals the direct one bit for bit (is the fast path in use?)"
+$MR -np 2 "$M" run "$d/fast_half.ini" -o "$d/fres" -t 2 --quiet || fail "fast: the 2-rank run to t = 2 failed"
+$MR -np 2 "$M" run "$d/fast.ini" -o "$d/fres" --resume -t 2 --quiet || fail "fast: the 2-rank resume failed"
+cmp "$d/fres/series.csv" "$d/fposix/series.csv" || fail "fast: the resumed series.csv differs from the straight run's"
 
 # checkpoints at t = 2 resumed to t = 4 on another rank count end as the straight run (series,
 # and checkpoint.skc against the straight run of the same driver). usage: moved NAME "LAUNCH" THREADS "LAUNCH" THREADS (the run to t = 2, then
