@@ -1,7 +1,7 @@
 /* Chebyshev-interpolation FMM for the Stokeslet sum with a skeletonised multipole-to-local
  * step (skein_fmm.h). Why this method and not the treecode (tree.c): the treecode's far field
  * costs proxies^2 kernel pairs per cluster pair (1000^2 at 1e-7), so at 64k points most of the
- * work stayed direct; here a far box pair costs k^2 pairs with k the skeleton size (~1e2),
+ * work stayed direct; here a far box pair costs k^2 pairs with k the skeleton size (240 at 1e-7),
  * and the uniform octree makes one skeleton serve every box. docs/performance.md has the
  * measurements. */
 #include <math.h>
