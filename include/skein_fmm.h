@@ -124,4 +124,18 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
                                      const double *fy, const double *fz, double mu, double *ux,
                                      double *uy, double *uz);
 
+/* The same sum onto two target sets at once (nt1 points into u, nt2 into u2; either may be
+ * empty): one tree and one upward pass for both, so the sources' work is done once (the
+ * solver's fibers onto their own nodes and onto the wall nodes). Bit for bit the sum onto the
+ * two sets concatenated; bytes from skein_fmm_bytes(ops, nt1 + nt2, ns). Status as
+ * skein_fmm_stokeslet_sum (SKEIN_ERR_ARG also for a non-empty set with a NULL array). */
+skein_status skein_fmm_stokeslet_sum2(const skein_fmm_ops *ops, void *mem, size_t bytes,
+                                      size_t nt1, const double *tx, const double *ty,
+                                      const double *tz, size_t nt2, const double *t2x,
+                                      const double *t2y, const double *t2z, size_t ns,
+                                      const double *sx, const double *sy, const double *sz,
+                                      const double *fx, const double *fy, const double *fz,
+                                      double mu, double *ux, double *uy, double *uz, double *u2x,
+                                      double *u2y, double *u2z);
+
 #endif

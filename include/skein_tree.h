@@ -118,6 +118,17 @@ skein_status skein_sum_stokeslet(const skein_sum_opts *o, size_t nt, const doubl
                                  const double *fx, const double *fy, const double *fz,
                                  double mu, double *ux, double *uy, double *uz);
 
+/* The same sources onto two target sets (nt1 into u, nt2 into u2): one FMM sum when o sends
+ * both through the FMM (skein_fmm_stokeslet_sum2, the sources' work done once), else two sums
+ * as skein_sum_stokeslet chooses. */
+skein_status skein_sum_stokeslet2(const skein_sum_opts *o, size_t nt1, const double *tx,
+                                  const double *ty, const double *tz, size_t nt2,
+                                  const double *t2x, const double *t2y, const double *t2z,
+                                  size_t ns, const double *sx, const double *sy,
+                                  const double *sz, const double *fx, const double *fy,
+                                  const double *fz, double mu, double *ux, double *uy,
+                                  double *uz, double *u2x, double *u2y, double *u2z);
+
 /* skein_stresslet_sum or skein_tree_stresslet_sum as o chooses (o NULL: direct). */
 skein_status skein_sum_stresslet(const skein_sum_opts *o, size_t nt, const double *tx,
                                  const double *ty, const double *tz, size_t ns,

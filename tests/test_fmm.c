@@ -1,8 +1,9 @@
 /* The FMM (skein_fmm.h) against the direct kernel: the skeleton reproduces far fields to its
  * tolerance, the tolerance-derived parameters meet their tolerance, the error falls with the
  * order, the sum is the direct sum to rounding when every box is smaller than the skeleton,
- * separate target sets and flat sets, bit identity for 1 and 2 threads, the size queries and
- * argument errors. The core allocates nothing: every buffer is the test's. */
+ * separate target sets and flat sets, two target sets in one sum (bit for bit the sum onto
+ * them concatenated), bit identity for 1 and 2 threads, the size queries and argument errors.
+ * The core allocates nothing: every buffer is the test's. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -233,6 +234,77 @@ static void separate_targets_and_flat(void **state)
     unbuild(&b);
 }
 
+/* skein_fmm_stokeslet_sum2: the sources onto their own first half and onto NT outside
+ * targets in one sum equals, bit for bit, the sum onto the two sets concatenated (the tree and
+ * every sum are those of the union), and both parts meet the tolerance against direct. */
+static double cx[N], cy[N], cz[N], wx[N], wy[N], wz[N];
+static double u2x[NT], u2y[NT], u2z[NT];
+
+static void two_target_sets_are_one(void **state)
+{
+    skein_fmm_params p;
+    built b;
+    const size_t n1 = N / 2, n = n1 + NT;
+    size_t i;
+    double e;
+    (void)state;
+    fill(0);
+    SKEIN_ASSERT_OK(skein_fmm_params_from_tol(1e-5, &p));
+    p.leaf = 64;
+    build(&b, &p, n, N);
+    for (i = 0; i < n; i++) {
+        cx[i] = i < n1 ? sx[i] : tx[i - n1];
+        cy[i] = i < n1 ? sy[i] : ty[i - n1];
+        cz[i] = i < n1 ? sz[i] : tz[i - n1];
+    }
+    memset(wx, 0, sizeof wx);
+    memset(wy, 0, sizeof wy);
+    memset(wz, 0, sizeof wz);
+    SKEIN_ASSERT_OK(skein_fmm_stokeslet_sum(&b.ops, b.work, b.work_bytes, n, cx, cy, cz, N, sx,
+                                            sy, sz, fx, fy, fz, 0.8, wx, wy, wz));
+    clear(N);
+    memset(u2x, 0, sizeof u2x);
+    memset(u2y, 0, sizeof u2y);
+    memset(u2z, 0, sizeof u2z);
+    SKEIN_ASSERT_OK(skein_fmm_stokeslet_sum2(&b.ops, b.work, b.work_bytes, n1, sx, sy, sz, NT, tx,
+                                             ty, tz, N, sx, sy, sz, fx, fy, fz, 0.8, ux, uy, uz,
+                                             u2x, u2y, u2z));
+    assert_memory_equal(ux, wx, n1 * sizeof *ux);
+    assert_memory_equal(uy, wy, n1 * sizeof *uy);
+    assert_memory_equal(uz, wz, n1 * sizeof *uz);
+    assert_memory_equal(u2x, wx + n1, sizeof u2x);
+    assert_memory_equal(u2y, wy + n1, sizeof u2y);
+    assert_memory_equal(u2z, wz + n1, sizeof u2z);
+    /* against direct, each set */
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(n1, sx, sy, sz, N, sx, sy, sz, fx, fy, fz, 0.8, vx, vy, vz));
+    e = relerr(n1);
+    print_message("two sets: own nodes, error %.2e\n", e);
+    assert_true(e <= 1e-5);
+    memcpy(ux, u2x, sizeof u2x);
+    memcpy(uy, u2y, sizeof u2y);
+    memcpy(uz, u2z, sizeof u2z);
+    memset(vx, 0, NT * sizeof *vx);
+    memset(vy, 0, NT * sizeof *vy);
+    memset(vz, 0, NT * sizeof *vz);
+    SKEIN_ASSERT_OK(skein_stokeslet_sum(NT, tx, ty, tz, N, sx, sy, sz, fx, fy, fz, 0.8, vx, vy, vz));
+    e = relerr(NT);
+    print_message("two sets: outside targets, error %.2e\n", e);
+    assert_true(e <= 1e-5);
+    /* an empty second set is the one-set sum; a missing one is refused */
+    clear(N);
+    SKEIN_ASSERT_OK(skein_fmm_stokeslet_sum2(&b.ops, b.work, b.work_bytes, NT, tx, ty, tz, 0, NULL,
+                                             NULL, NULL, N, sx, sy, sz, fx, fy, fz, 0.8, ux, uy, uz,
+                                             NULL, NULL, NULL));
+    SKEIN_ASSERT_OK(skein_fmm_stokeslet_sum(&b.ops, b.work, b.work_bytes, NT, tx, ty, tz, N, sx,
+                                            sy, sz, fx, fy, fz, 0.8, vx, vy, vz));
+    assert_memory_equal(ux, vx, NT * sizeof *ux);
+    assert_int_equal(skein_fmm_stokeslet_sum2(&b.ops, b.work, b.work_bytes, NT, tx, ty, tz, 4, NULL,
+                                              ty, tz, N, sx, sy, sz, fx, fy, fz, 0.8, ux, uy, uz,
+                                              u2x, u2y, u2z),
+                     SKEIN_ERR_ARG);
+    unbuild(&b);
+}
+
 static void threads_bit_identical(void **state)
 {
     skein_fmm_params p;
@@ -353,6 +425,7 @@ int main(void)
         cmocka_unit_test(from_tol_meets_tol),
         cmocka_unit_test(exact_when_boxes_small),
         cmocka_unit_test(separate_targets_and_flat),
+        cmocka_unit_test(two_target_sets_are_one),
         cmocka_unit_test(threads_bit_identical),
         cmocka_unit_test(sizes_and_errors),
     };

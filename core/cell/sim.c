@@ -255,17 +255,22 @@ static skein_status nucleus_response(skein_sim *s, skein_sim_work *w, int with_f
     return st;
 }
 
+/* with_fibers of wall_response: the fibers' flow at the wall nodes is already in w->wu* */
+#define FIBERS_AT_WALL_SUMMED 2
+
 /* The wall density that cancels, at the wall nodes, the flow of the fibers' weighted forces
- * w->fx.. (with_fibers) plus the point forces at time t (with_pf); left in w->wq*. Near-wall
+ * w->fx.. (with_fibers: 1 sums it here, FIBERS_AT_WALL_SUMMED finds it in w->wu*) plus the
+ * point forces at time t (with_pf); left in w->wq*. Near-wall
  * (s->near): the fiber nodes close to the wall carry Blake images (skein_wall.h). */
 static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibers, int with_pf, double t)
 {
     size_t N = (size_t)s->set.count * (size_t)nodes_of(s), nw = s->wall->n, k;
     double mu = s->set.params.viscosity;
     skein_status st = SKEIN_OK;
-    for (k = 0; k < nw; k++)
-        w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
-    if (with_fibers && !s->near) {
+    if (with_fibers != FIBERS_AT_WALL_SUMMED)
+        for (k = 0; k < nw; k++)
+            w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
+    if (with_fibers == 1 && !s->near) {
         skein_sum_opts o = sum_opts(s, w);
         st = skein_sum_stokeslet(&o, nw, s->wall->x, s->wall->y, s->wall->z, N, w->x, w->y, w->z,
                                  w->fx, w->fy, w->fz, mu, w->wux, w->wuy, w->wuz);
@@ -345,13 +350,25 @@ static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
     size_t n = (size_t)nodes_of(s), N = (size_t)s->set.count * n, k;
     skein_sum_opts o = sum_opts(s, w);
     skein_status st;
-    /* the pass's own sums run nested (unreported): mark the pass, N (N - n) pairs */
+    /* fibers onto the wall nodes in the same FMM sum (skein_sum_stokeslet2): the plain wall */
+    const size_t nw = s->wall && !s->near ? s->wall->n : 0;
+    int with_fibers = 1;
+    /* the pass's own sums run nested (unreported): mark the pass, N (N - n) pairs (and nw N
+     * more when the FMM sums onto the wall nodes too) */
     skein_port_trace("stokeslet", 1);
     if (skein_sum_uses_tree(&o, N, N)) {
         for (k = 0; k < N; k++)
             w->ux[k] = w->uy[k] = w->uz[k] = 0.0;
-        st = skein_sum_stokeslet(&o, N, w->x, w->y, w->z, N, w->x, w->y, w->z, w->fx, w->fy, w->fz,
-                                 s->set.params.viscosity, w->ux, w->uy, w->uz);
+        for (k = 0; k < nw; k++)
+            w->wux[k] = w->wuy[k] = w->wuz[k] = 0.0;
+        st = skein_sum_stokeslet2(&o, N, w->x, w->y, w->z, nw, nw ? s->wall->x : 0,
+                                  nw ? s->wall->y : 0, nw ? s->wall->z : 0, N, w->x, w->y, w->z,
+                                  w->fx, w->fy, w->fz, s->set.params.viscosity, w->ux, w->uy,
+                                  w->uz, w->wux, w->wuy, w->wuz);
+        if (nw)
+            with_fibers = FIBERS_AT_WALL_SUMMED;
+        if (nw && o.fmm && skein_sum_uses_tree(&o, nw, N)) /* the FMM's pass: nw N pairs more */
+            skein_port_trace_work("stokeslet", (double)nw * (double)N);
         if (st == SKEIN_OK)
             st = run_pass(s, w, own_fiber_range, 0, 0);
     } else
@@ -360,7 +377,7 @@ static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
     skein_port_trace("stokeslet", 0);
     if (st != SKEIN_OK || !s->wall)
         return st;
-    st = wall_response(s, w, 1, 0, 0.0);
+    st = wall_response(s, w, with_fibers, 0, 0.0);
     if (st == SKEIN_OK)
         st = wall_at_nodes(s, w, w->ux, w->uy, w->uz);
     return st;

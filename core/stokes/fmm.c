@@ -464,7 +464,9 @@ typedef struct fmm_plan {
     size_t *sperm, *tperm;
     double *scratch;                  /* per worker */
     size_t scratch_stride;
-    double *ux, *uy, *uz;
+    size_t nt1;                       /* targets [0, nt1) are the first set, the rest the second */
+    double *ux, *uy, *uz;             /* the first set's sums */
+    double *u2x, *u2y, *u2z;          /* the second's */
     skein_status st[SKEIN_MAX_THREADS];
 } fmm_plan;
 
@@ -1071,9 +1073,15 @@ static void scatter_range(void *vc, size_t b, size_t e, int worker)
     (void)worker;
     for (i = b; i < e; i++) {
         const size_t t = P->tperm[i];
-        P->ux[t] += P->v[0][i];
-        P->uy[t] += P->v[1][i];
-        P->uz[t] += P->v[2][i];
+        if (t < P->nt1) {
+            P->ux[t] += P->v[0][i];
+            P->uy[t] += P->v[1][i];
+            P->uz[t] += P->v[2][i];
+        } else {
+            P->u2x[t - P->nt1] += P->v[0][i];
+            P->u2y[t - P->nt1] += P->v[1][i];
+            P->u2z[t - P->nt1] += P->v[2][i];
+        }
     }
 }
 
@@ -1110,6 +1118,21 @@ static skein_status run(fmm_plan *P, size_t n, skein_port_range_fn fn, void *ctx
     return SKEIN_OK;
 }
 
+/* Target j of the two sets taken as one: [0, n1) the first, the rest the second. */
+typedef struct tsets {
+    size_t n1;
+    const double *x[2], *y[2], *z[2];
+} tsets;
+
+static void target_at(const tsets *t, size_t j, double *c)
+{
+    const int s = j >= t->n1;
+    const size_t i = s ? j - t->n1 : j;
+    c[0] = t->x[s][i];
+    c[1] = t->y[s][i];
+    c[2] = t->z[s][i];
+}
+
 skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t bytes,
                                      size_t nt, const double *tx, const double *ty,
                                      const double *tz, size_t ns, const double *sx,
@@ -1117,14 +1140,30 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
                                      const double *fy, const double *fz, double mu, double *ux,
                                      double *uy, double *uz)
 {
+    return skein_fmm_stokeslet_sum2(ops, mem, bytes, nt, tx, ty, tz, 0, NULL, NULL, NULL, ns, sx,
+                                    sy, sz, fx, fy, fz, mu, ux, uy, uz, NULL, NULL, NULL);
+}
+
+skein_status skein_fmm_stokeslet_sum2(const skein_fmm_ops *ops, void *mem, size_t bytes,
+                                      size_t nt1, const double *tx, const double *ty,
+                                      const double *tz, size_t nt2, const double *t2x,
+                                      const double *t2y, const double *t2z, size_t ns,
+                                      const double *sx, const double *sy, const double *sz,
+                                      const double *fx, const double *fy, const double *fz,
+                                      double mu, double *ux, double *uy, double *uz, double *u2x,
+                                      double *u2y, double *u2z)
+{
     fmm_plan plan, *P = &plan;
     arena ar;
+    tsets ts;
     uint32_t *skey, *tkey, *tmpk;
     size_t *tmpp, *count, i, mx, cap, stride;
+    const size_t nt = nt1 + nt2;
     double mn[3], mxc[3], half;
     int l, d;
     skein_status st;
-    if ((nt && (!tx || !ty || !tz || !ux || !uy || !uz)) ||
+    if ((nt1 && (!tx || !ty || !tz || !ux || !uy || !uz)) ||
+        (nt2 && (!t2x || !t2y || !t2z || !u2x || !u2y || !u2z)) ||
         (ns && (!sx || !sy || !sz || !fx || !fy || !fz)) || !(mu > 0.0))
         return SKEIN_ERR_ARG;
     if (nt == 0 || ns == 0)
@@ -1133,14 +1172,25 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
         return SKEIN_ERR_ARG;
     if (bytes < skein_fmm_bytes(ops, nt, ns))
         return SKEIN_ERR_LIMIT;
+    ts.n1 = nt1;
+    ts.x[0] = tx;
+    ts.y[0] = ty;
+    ts.z[0] = tz;
+    ts.x[1] = t2x;
+    ts.y[1] = t2y;
+    ts.z[1] = t2z;
     memset(P, 0, sizeof *P);
     P->ops = ops;
     P->mu = mu;
     P->nt = nt;
     P->ns = ns;
+    P->nt1 = nt1;
     P->ux = ux;
     P->uy = uy;
     P->uz = uz;
+    P->u2x = u2x;
+    P->u2y = u2y;
+    P->u2z = u2z;
     mx = nt > ns ? nt : ns;
     stride = per_box_doubles(ops);
     cap = max_boxes(ops, nt + ns);
@@ -1181,7 +1231,8 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
         mn[d] = HUGE_VAL;
         mxc[d] = -HUGE_VAL;
     }
-    if (!grow_bounds(ns, sx, sy, sz, mn, mxc) || !grow_bounds(nt, tx, ty, tz, mn, mxc))
+    if (!grow_bounds(ns, sx, sy, sz, mn, mxc) || !grow_bounds(nt1, tx, ty, tz, mn, mxc) ||
+        !grow_bounds(nt2, t2x, t2y, t2z, mn, mxc))
         return SKEIN_ERR_ARG;
     half = 0.0;
     for (d = 0; d < 3; d++)
@@ -1197,8 +1248,11 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
     /* sort both sets by Morton code */
     for (i = 0; i < ns; i++)
         skey[i] = point_code(P, sx[i], sy[i], sz[i]);
-    for (i = 0; i < nt; i++)
-        tkey[i] = point_code(P, tx[i], ty[i], tz[i]);
+    for (i = 0; i < nt; i++) {
+        double c[3];
+        target_at(&ts, i, c);
+        tkey[i] = point_code(P, c[0], c[1], c[2]);
+    }
     radix_sort(ns, skey, P->sperm, tmpk, tmpp, count);
     radix_sort(nt, tkey, P->tperm, tmpk, tmpp, count);
     for (i = 0; i < ns; i++) {
@@ -1211,10 +1265,11 @@ skein_status skein_fmm_stokeslet_sum(const skein_fmm_ops *ops, void *mem, size_t
         P->sf[2][i] = fz[j];
     }
     for (i = 0; i < nt; i++) {
-        const size_t j = P->tperm[i];
-        P->tx[i] = tx[j];
-        P->ty[i] = ty[j];
-        P->tz[i] = tz[j];
+        double c[3];
+        target_at(&ts, P->tperm[i], c);
+        P->tx[i] = c[0];
+        P->ty[i] = c[1];
+        P->tz[i] = c[2];
         P->v[0][i] = P->v[1][i] = P->v[2][i] = 0.0;
     }
 

@@ -52,6 +52,26 @@ skein_status skein_sum_stokeslet(const skein_sum_opts *o, size_t nt, const doubl
                                     fy, fz, mu, ux, uy, uz);
 }
 
+skein_status skein_sum_stokeslet2(const skein_sum_opts *o, size_t nt1, const double *tx,
+                                  const double *ty, const double *tz, size_t nt2,
+                                  const double *t2x, const double *t2y, const double *t2z,
+                                  size_t ns, const double *sx, const double *sy,
+                                  const double *sz, const double *fx, const double *fy,
+                                  const double *fz, double mu, double *ux, double *uy,
+                                  double *uz, double *u2x, double *u2y, double *u2z)
+{
+    skein_status st;
+    if (o && o->fmm && skein_sum_uses_tree(o, nt1, ns) && skein_sum_uses_tree(o, nt2, ns))
+        return skein_fmm_stokeslet_sum2(o->fmm, o->mem, o->bytes, nt1, tx, ty, tz, nt2, t2x, t2y,
+                                        t2z, ns, sx, sy, sz, fx, fy, fz, mu, ux, uy, uz, u2x,
+                                        u2y, u2z);
+    st = skein_sum_stokeslet(o, nt1, tx, ty, tz, ns, sx, sy, sz, fx, fy, fz, mu, ux, uy, uz);
+    if (st == SKEIN_OK && nt2)
+        st = skein_sum_stokeslet(o, nt2, t2x, t2y, t2z, ns, sx, sy, sz, fx, fy, fz, mu, u2x, u2y,
+                                 u2z);
+    return st;
+}
+
 skein_status skein_sum_stresslet(const skein_sum_opts *o, size_t nt, const double *tx,
                                  const double *ty, const double *tz, size_t ns,
                                  const double *sx, const double *sy, const double *sz,
