@@ -96,7 +96,7 @@ typedef struct skein_fmm_ops {
          (64 + 8 * (3 * SKEIN_FMM_N3_(o) + 6 * (size_t)SKEIN_FMM_MAX_SKELETON)) +              \
      (size_t)SKEIN_MAX_THREADS * 8 *                                                         \
          (6 * (size_t)SKEIN_FMM_GATHER_BOXES * (size_t)SKEIN_FMM_MAX_SKELETON +               \
-          9 * (size_t)SKEIN_FMM_MAX_SKELETON + 2 * SKEIN_FMM_N3_(o) + 8) +                     \
+          9 * (size_t)SKEIN_FMM_MAX_SKELETON + 3 * SKEIN_FMM_N3_(o) + 8) +                     \
      32 * 64)
 
 /* Bytes of the operators' storage (bound: k <= SKEIN_FMM_MAX_SKELETON) and of the scratch

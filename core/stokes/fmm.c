@@ -508,9 +508,10 @@ static size_t max_boxes(const skein_fmm_ops *ops, size_t n)
 static size_t worker_doubles(const skein_fmm_ops *ops)
 {
     /* gathered far sources (6 arrays of GATHER_BOXES k), skeleton targets and sums (6 k),
-     * the sums interleaved (3 k), transfer scratch (2 n3) */
+     * the sums interleaved (3 k), transfer scratch (2 n3; the leaves' transposed node forces,
+     * 3 n3, in another pass) */
     return 6 * (size_t)GATHER_BOXES * (size_t)ops->k + 9 * (size_t)ops->k +
-           2 * (size_t)ops->n3 + 8;
+           3 * (size_t)ops->n3 + 8;
 }
 
 size_t skein_fmm_bytes(const skein_fmm_ops *ops, size_t nt, size_t ns)
@@ -681,36 +682,48 @@ static void box_weights(const skein_fmm_ops *o, const double *c, double w, doubl
     lagrange(o->n, o->node, o->bw, 2.0 * (z - c[2]) / w, lz);
 }
 
-/* Leaf sources -> node forces (tensor Lagrange weights). */
+/* Leaf sources -> node forces (tensor Lagrange weights). The sums run transposed, third axis
+ * outermost (wt[a3][comp][a1 a2], in worker scratch), so each source's update is n long runs
+ * of 3 n^2 contiguous fmas instead of 3 n^2 runs of n: the same operations in the same order
+ * per node force (the same bits), vectorised. */
 static void p2m_range(void *vc, size_t b, size_t e, int worker)
 {
     const fmm_plan *P = (const fmm_plan *)vc;
     const skein_fmm_ops *o = P->ops;
-    const int n = o->n, n3 = o->n3;
+    const int n = o->n, n3 = o->n3, nn = n * n;
+    double *wt = worker_scratch(P, worker);
     size_t i, j;
-    (void)worker;
     for (i = b; i < e; i++) {
         const size_t bi = P->lev[P->depth] + i;
         const fbox *x = P->box + bi;
         double *w = P->data + bi * per_box_doubles(o), c[3], wd;
-        memset(w, 0, 3 * (size_t)n3 * sizeof *w);
+        int a1, a2, a3, comp;
+        memset(wt, 0, 3 * (size_t)n3 * sizeof *wt);
         box_centre(P, P->depth, x, c, &wd);
         for (j = x->s0; j < x->s1; j++) {
             double lx[SKEIN_FMM_MAX_ORDER], ly[SKEIN_FMM_MAX_ORDER], lz[SKEIN_FMM_MAX_ORDER];
-            int a1, a2, a3, comp;
+            double a[3 * SKEIN_FMM_MAX_ORDER * SKEIN_FMM_MAX_ORDER];
+            int r;
             box_weights(o, c, wd, P->sx[j], P->sy[j], P->sz[j], lx, ly, lz);
             for (comp = 0; comp < 3; comp++) {
                 const double f = P->sf[comp][j];
-                double *wc = w + (size_t)comp * (size_t)n3;
                 for (a1 = 0; a1 < n; a1++)
-                    for (a2 = 0; a2 < n; a2++) {
-                        const double s = lx[a1] * ly[a2] * f;
-                        double *row = wc + (a1 * n + a2) * n;
-                        for (a3 = 0; a3 < n; a3++)
-                            row[a3] = fma(s, lz[a3], row[a3]);
-                    }
+                    for (a2 = 0; a2 < n; a2++)
+                        a[comp * nn + a1 * n + a2] = lx[a1] * ly[a2] * f;
+            }
+            for (a3 = 0; a3 < n; a3++) {
+                const double z = lz[a3];
+                double *row = wt + (size_t)a3 * 3 * (size_t)nn;
+                for (r = 0; r < 3 * nn; r++)
+                    row[r] = fma(a[r], z, row[r]);
             }
         }
+        for (comp = 0; comp < 3; comp++)
+            for (a1 = 0; a1 < n; a1++)
+                for (a2 = 0; a2 < n; a2++)
+                    for (a3 = 0; a3 < n; a3++)
+                        w[(size_t)comp * (size_t)n3 + (size_t)((a1 * n + a2) * n + a3)] =
+                            wt[(size_t)a3 * 3 * (size_t)nn + (size_t)(comp * nn + a1 * n + a2)];
     }
 }
 
