@@ -508,8 +508,8 @@ static size_t max_boxes(const skein_fmm_ops *ops, size_t n)
 static size_t worker_doubles(const skein_fmm_ops *ops)
 {
     /* gathered far sources (6 arrays of GATHER_BOXES k), skeleton targets and sums (6 k),
-     * the sums interleaved (3 k), transfer scratch (2 n3; the leaves' transposed node forces,
-     * 3 n3, in another pass) */
+     * the sums interleaved (3 k), transfer scratch (2 n3; the leaves' transposed node forces
+     * or fields, 3 n3, in other passes) */
     return 6 * (size_t)GATHER_BOXES * (size_t)ops->k + 9 * (size_t)ops->k +
            3 * (size_t)ops->n3 + 8;
 }
@@ -1030,33 +1030,44 @@ static void leaf_range(void *vc, size_t b, size_t e, int worker)
 {
     fmm_plan *P = (fmm_plan *)vc;
     const skein_fmm_ops *o = P->ops;
-    const int l = P->depth, n = o->n, n3 = o->n3;
+    const int l = P->depth, n = o->n, n3 = o->n3, nn = n * n;
     const size_t stride = per_box_doubles(o);
+    double *ft = worker_scratch(P, worker);
     size_t i, j;
     for (i = b; i < e; i++) {
         const size_t bi = P->lev[l] + i;
         const fbox *x = P->box + bi;
         const double *f = P->data + bi * stride;
         double c[3], w;
-        int dx, dy, dz;
+        int dx, dy, dz, a1, a2, a3, comp;
         if (x->t0 == x->t1)
             continue;
         box_centre(P, l, x, c, &w);
+        /* the node fields transposed, ft[a3][comp][a1 a2], so that the contraction along the
+         * third axis runs over 3 n^2 contiguous values (as p2m_range; the same bits) */
+        for (comp = 0; comp < 3; comp++)
+            for (a1 = 0; a1 < n; a1++)
+                for (a2 = 0; a2 < n; a2++)
+                    for (a3 = 0; a3 < n; a3++)
+                        ft[(size_t)a3 * 3 * (size_t)nn + (size_t)(comp * nn + a1 * n + a2)] =
+                            f[(size_t)comp * (size_t)n3 + (size_t)((a1 * n + a2) * n + a3)];
         for (j = x->t0; j < x->t1; j++) {
             double lx[SKEIN_FMM_MAX_ORDER], ly[SKEIN_FMM_MAX_ORDER], lz[SKEIN_FMM_MAX_ORDER];
-            int a1, a2, a3, comp;
+            double r[3 * SKEIN_FMM_MAX_ORDER * SKEIN_FMM_MAX_ORDER];
+            int q;
             box_weights(o, c, w, P->tx[j], P->ty[j], P->tz[j], lx, ly, lz);
+            for (q = 0; q < 3 * nn; q++)
+                r[q] = 0.0;
+            for (a3 = 0; a3 < n; a3++) {
+                const double z = lz[a3], *row = ft + (size_t)a3 * 3 * (size_t)nn;
+                for (q = 0; q < 3 * nn; q++)
+                    r[q] = fma(row[q], z, r[q]);
+            }
             for (comp = 0; comp < 3; comp++) {
-                const double *fc = f + (size_t)comp * (size_t)n3;
                 double s = 0.0;
                 for (a1 = 0; a1 < n; a1++)
-                    for (a2 = 0; a2 < n; a2++) {
-                        const double *row = fc + (a1 * n + a2) * n;
-                        double r = 0.0;
-                        for (a3 = 0; a3 < n; a3++)
-                            r = fma(row[a3], lz[a3], r);
-                        s = fma(lx[a1] * ly[a2], r, s);
-                    }
+                    for (a2 = 0; a2 < n; a2++)
+                        s = fma(lx[a1] * ly[a2], r[comp * nn + a1 * n + a2], s);
                 P->v[comp][j] += s;
             }
         }
