@@ -21,7 +21,8 @@ from meridian_plot import meridian_svg, sectors_svg, splay_svg  # noqa: E402
 NO_DATA = ["analysis_aspect_phi_vs_t.svg", "analysis_aspect_energy_vs_t.svg", "analysis_small_aspect_phi_vs_t.svg",
            "analysis_sphere_energy.svg", "analysis_sphere_phi.svg", "carpet_emergent.svg", "carpet_no_nucleus.svg",
            "carpet_nucleus_center.svg", "carpet_nucleus_offaxis.svg", "carpet_nucleus_panel_a.svg", "carpet_nucleus_posterior.svg",
-           "demo_twister_axis_view.svg", "demo_twister_z_view.svg", "spheroid_ar1.5_end_x_view.svg",
+           "demo_twister_axis_view.svg", "demo_twister_z_view.svg", "egg3000_axis_view.svg", "egg3000_z_view.svg",
+           "spheroid_ar1.5_end_x_view.svg",
            "spheroid_ar1.5_end_z_view.svg"]
 
 
@@ -98,6 +99,17 @@ def main():
                ("treecode (sessions 1-9), ball", c("n"), c("tree_ball_speedup"), None)], markers=True, logy=True,
               note="docs/data/bench_fmm.txt and bench_tree.txt; the FMM's error 2.4e-8 to 6.0e-8")
     made.append("fast_sum_speedup.svg")
+    # section 1, the paper's scale (issue 14): the egg cell, 3000 fibers x 32, 8000 wall nodes
+    _, c = table(a.data, "egg3000_twister_series.csv")
+    om = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c("omega_x"), c("omega_y"), c("omega_z"))]
+    line_plot(out("egg3000_twister.svg"), "The egg cell at the paper's scale (3000 fibers x 32): the twister",
+              "t (s)", "abs(Omega) (rad/s); rigid-rotation fraction / 100",
+              [("abs(Omega)", c("t"), om, None),
+               ("rigid fraction / 100", c("t"), [v / 100.0 for v in c("rigid_fraction")], None)], markers=True)
+    line_plot(out("egg3000_energy.svg"), "The egg cell at the paper's scale: elastic energy of the bed", "t (s)",
+              "E (pN um, log scale)", [("3000 fibers x 32, 8000 wall nodes", c("t"), c("energy"), None)],
+              markers=True, logy=True)
+    made += ["egg3000_twister.svg", "egg3000_energy.svg"]
     # section 3: AR 1.5 from a straight bed
     _, c = table(a.data, "spheroid_ar1.5.csv")
     line_plot(out("spheroid_ar1.5_phi.svg"), "Prolate spheroid AR 1.5: axis relaxes to the long axis", "t (s)",

@@ -2,13 +2,14 @@
 """Render a fibers_NNNNNN.vtp frame of `skein run` to SVG (Python standard library only).
 
     tools/render_fibers.py FRAME.vtp -o OUT.svg [--view x|y|z|AX,AY,AZ] [--half front|back|all]
-                           [--title TEXT]
+                           [--title TEXT] [--every K]
 
 Orthographic projection along the view direction; each fiber is a polyline coloured by the
 azimuth of its polarity (tip minus base, projected on the view plane; the colour wheel in the
 corner is the key, 0 deg = the view's first axis), with a scale bar in um, so a swirl shows as a
 colour wheel and defects as points where all colours meet. Fibers on the far half of the cell
-are drawn faint (or omitted with --half front). Reads the ASCII and the base64-binary form
+are drawn faint (or omitted with --half front). --every K draws every K-th fiber only (large
+beds: the picture stays readable and the file small). Reads the ASCII and the base64-binary form
 that tools/vtk.c writes.
 """
 import argparse
@@ -78,11 +79,15 @@ def main():
     ap.add_argument('--half', default='all', choices=['front', 'back', 'all'])
     ap.add_argument('--title', default='')
     ap.add_argument('--size', type=int, default=600)
+    ap.add_argument('--every', type=int, default=1)
     a = ap.parse_args()
+    if a.every < 1:
+        sys.exit('render_fibers: --every must be >= 1 (got %d)' % a.every)
     try:
         fibers = load(a.frame)
     except (OSError, ValueError, IndexError, AttributeError) as e:
         sys.exit('render_fibers: %s: cannot read the frame (%s)' % (a.frame, e))
+    fibers = fibers[::a.every]
     v, e1, e2 = basis(a.view)
     dot = lambda p, e: p[0] * e[0] + p[1] * e[1] + p[2] * e[2]
     ext = max(max(abs(dot(p, e1)), abs(dot(p, e2))) for f in fibers for p in f) * 1.05
