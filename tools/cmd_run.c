@@ -636,6 +636,8 @@ static int open_run_dir(run_ctx *r, const run_opts *o)
         return say(r, SKEIN_EXIT_RUNTIME, "%s: cannot clear the old run: %s", r->dir, strerror(errno));
     skein_tool_path_join(logpath, sizeof logpath, r->dir, "log.txt");
     r->log = fopen(logpath, resume ? "a" : "w");
+    if (r->log) /* one line per output row: a killed run keeps its log up to its last row */
+        setvbuf(r->log, NULL, _IOLBF, BUFSIZ);
     rc = resume ? resume_from_checkpoint(r) : start_fresh(r);
     if (rc == 0 && write_run_ini(r) != 0)
         rc = say(r, SKEIN_EXIT_RUNTIME, "%s/run.ini: cannot write: %s", r->dir, strerror(errno));
