@@ -118,6 +118,9 @@ skein_status skein_sum_stokeslet(const skein_sum_opts *o, size_t nt, const doubl
                                  const double *fx, const double *fy, const double *fz,
                                  double mu, double *ux, double *uy, double *uz);
 
+/* 1 if skein_sum_stokeslet2 does its two sums in one FMM pass (o sends both through the FMM). */
+int skein_sum_one_fmm_pass(const skein_sum_opts *o, size_t nt1, size_t nt2, size_t ns);
+
 /* The same sources onto two target sets (nt1 into u, nt2 into u2): one FMM sum when o sends
  * both through the FMM (skein_fmm_stokeslet_sum2, the sources' work done once), else two sums
  * as skein_sum_stokeslet chooses. */

@@ -367,7 +367,7 @@ static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
                                   w->uz, w->wux, w->wuy, w->wuz);
         if (nw)
             with_fibers = FIBERS_AT_WALL_SUMMED;
-        if (nw && o.fmm && skein_sum_uses_tree(&o, nw, N)) /* the FMM's pass: nw N pairs more */
+        if (nw && skein_sum_one_fmm_pass(&o, N, nw, N)) /* the FMM's pass: nw N pairs more */
             skein_port_trace_work("stokeslet", (double)nw * (double)N);
         if (st == SKEIN_OK)
             st = run_pass(s, w, own_fiber_range, 0, 0);

@@ -52,6 +52,11 @@ skein_status skein_sum_stokeslet(const skein_sum_opts *o, size_t nt, const doubl
                                     fy, fz, mu, ux, uy, uz);
 }
 
+int skein_sum_one_fmm_pass(const skein_sum_opts *o, size_t nt1, size_t nt2, size_t ns)
+{
+    return o && o->fmm && skein_sum_uses_tree(o, nt1, ns) && skein_sum_uses_tree(o, nt2, ns);
+}
+
 skein_status skein_sum_stokeslet2(const skein_sum_opts *o, size_t nt1, const double *tx,
                                   const double *ty, const double *tz, size_t nt2,
                                   const double *t2x, const double *t2y, const double *t2z,
@@ -61,7 +66,7 @@ skein_status skein_sum_stokeslet2(const skein_sum_opts *o, size_t nt1, const dou
                                   double *uz, double *u2x, double *u2y, double *u2z)
 {
     skein_status st;
-    if (o && o->fmm && skein_sum_uses_tree(o, nt1, ns) && skein_sum_uses_tree(o, nt2, ns))
+    if (skein_sum_one_fmm_pass(o, nt1, nt2, ns))
         return skein_fmm_stokeslet_sum2(o->fmm, o->mem, o->bytes, nt1, tx, ty, tz, nt2, t2x, t2y,
                                         t2z, ns, sx, sy, sz, fx, fy, fz, mu, ux, uy, uz, u2x,
                                         u2y, u2z);
