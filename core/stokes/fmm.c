@@ -682,6 +682,16 @@ static void box_weights(const skein_fmm_ops *o, const double *c, double w, doubl
     lagrange(o->n, o->node, o->bw, 2.0 * (z - c[2]) / w, lz);
 }
 
+/* t = a^T for a rows x cols (row-major). A box's node values, index (comp n^2 + a1 n + a2) n
+ * + a3, are a (3 n^2) x n matrix; its transpose puts the third axis outermost. */
+static void transpose(const double *a, size_t rows, size_t cols, double *t)
+{
+    size_t r, c;
+    for (r = 0; r < rows; r++)
+        for (c = 0; c < cols; c++)
+            t[c * rows + r] = a[r * cols + c];
+}
+
 /* Leaf sources -> node forces (tensor Lagrange weights). The sums run transposed, third axis
  * outermost (wt[a3][comp][a1 a2], in worker scratch), so each source's update is n long runs
  * of 3 n^2 contiguous fmas instead of 3 n^2 runs of n: the same operations in the same order
@@ -718,12 +728,7 @@ static void p2m_range(void *vc, size_t b, size_t e, int worker)
                     row[r] = fma(a[r], z, row[r]);
             }
         }
-        for (comp = 0; comp < 3; comp++)
-            for (a1 = 0; a1 < n; a1++)
-                for (a2 = 0; a2 < n; a2++)
-                    for (a3 = 0; a3 < n; a3++)
-                        w[(size_t)comp * (size_t)n3 + (size_t)((a1 * n + a2) * n + a3)] =
-                            wt[(size_t)a3 * 3 * (size_t)nn + (size_t)(comp * nn + a1 * n + a2)];
+        transpose(wt, (size_t)n, 3 * (size_t)nn, w);
     }
 }
 
@@ -1030,7 +1035,7 @@ static void leaf_range(void *vc, size_t b, size_t e, int worker)
 {
     fmm_plan *P = (fmm_plan *)vc;
     const skein_fmm_ops *o = P->ops;
-    const int l = P->depth, n = o->n, n3 = o->n3, nn = n * n;
+    const int l = P->depth, n = o->n, nn = n * n;
     const size_t stride = per_box_doubles(o);
     double *ft = worker_scratch(P, worker);
     size_t i, j;
@@ -1045,12 +1050,7 @@ static void leaf_range(void *vc, size_t b, size_t e, int worker)
         box_centre(P, l, x, c, &w);
         /* the node fields transposed, ft[a3][comp][a1 a2], so that the contraction along the
          * third axis runs over 3 n^2 contiguous values (as p2m_range; the same bits) */
-        for (comp = 0; comp < 3; comp++)
-            for (a1 = 0; a1 < n; a1++)
-                for (a2 = 0; a2 < n; a2++)
-                    for (a3 = 0; a3 < n; a3++)
-                        ft[(size_t)a3 * 3 * (size_t)nn + (size_t)(comp * nn + a1 * n + a2)] =
-                            f[(size_t)comp * (size_t)n3 + (size_t)((a1 * n + a2) * n + a3)];
+        transpose(f, 3 * (size_t)nn, (size_t)n, ft);
         for (j = x->t0; j < x->t1; j++) {
             double lx[SKEIN_FMM_MAX_ORDER], ly[SKEIN_FMM_MAX_ORDER], lz[SKEIN_FMM_MAX_ORDER];
             double r[3 * SKEIN_FMM_MAX_ORDER * SKEIN_FMM_MAX_ORDER];
