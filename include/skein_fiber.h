@@ -113,6 +113,8 @@ typedef struct skein_fiber_block {
     double sigma, body[3];
     double tip_c[3], tip_tension;        /* end values of the new step (tip load) */
     int cargo_reaction;
+    int loaded;                          /* 1 once skein_fiber_block_add_load gave a load */
+    double load[3 * SKEIN_FIBER_NODES];  /* that explicit force density (valid when loaded) */
 } skein_fiber_block;
 
 /* ---- parameters and discretisation ------------------------------------------------------ */
@@ -190,12 +192,18 @@ void skein_fiber_block_rhs(const skein_fiber_block *b, const double *u, double *
 void skein_fiber_block_apply(const skein_fiber_disc *d, const skein_fiber_block *b,
                              const double *z, double *y);
 
+/* Add an explicit (known) force density g [3n] at the nodes of the frozen geometry, e.g. a
+ * steric repulsion: the velocity rows gain M_j g_j on the right side and
+ * skein_fiber_block_force gains g (it acts on the fluid like any fiber force). The operator
+ * and its LU are unchanged; skein_fiber_block_build clears the load. */
+void skein_fiber_block_add_load(skein_fiber_block *b, const double *g);
+
 /* Apply the factored inverse in place: z <- A^{-1} z (block preconditioner). */
 skein_status skein_fiber_block_inverse(const skein_fiber_block *b, double *z);
 
 /* (4) Force density the fiber exerts on the fluid at its nodes (3n) for solution z:
  * f + b = -E W + Q t + T kappa + b (cargo_reaction = 1) or f + b - sigma t (0), with T
- * including the tip-load tension. Multiply by d->w[j] for the point forces of a Stokeslet
+ * including the tip-load tension, plus the load of skein_fiber_block_add_load. Multiply by d->w[j] for the point forces of a Stokeslet
  * sum. */
 void skein_fiber_block_force(const skein_fiber_disc *d, const skein_fiber_block *b,
                              const double *z, double *force);

@@ -4,7 +4,9 @@
  * block at frozen geometry X^n) and the wall density q. The flow at fiber i's nodes is
  *   u_i = sum_{j != i} G * F_j   +   D[q]   +   u_pf,
  * F_j = w_s * (fluid force density of fiber j from z_j) the point forces of fiber j's nodes,
- * G the Stokeslet, D[q] the completed double layer of the wall whose density solves
+ * G the Stokeslet (for node pairs closer than 8 fiber radii blended to the Rotne-Prager-
+ * Yamakawa tensor, exact RPY below 2a: the plain kernel makes the coupled mobility of
+ * fibers in contact indefinite; core/cell/contact.h), D[q] the completed double layer of the wall whose density solves
  *   W q = -(sum_j G * F_j + u_pf) at the wall nodes
  * exactly (skein_wall_solve: the FFT ring-grid direct solve, or dense LU). Eliminating q
  * this way leaves one linear system in Z = (z_1..z_N):
@@ -149,6 +151,12 @@ typedef struct skein_sim_params {
     double summation_tol;     /* relative error of the fast sums (default 1e-7): the FMM's for
                                  SKEIN_FMM_MIN_TOL <= tol and an order within
                                  SKEIN_SIM_FMM_MAX_ORDER, the treecode's otherwise */
+    double steric_strength;   /* k >= 0 (force / length^2; default 0 = none): soft repulsion of
+                                 the nodes of different fibers closer than steric_range, force
+                                 density k (1 - r / r_c)^2 per unit length of the other fiber
+                                 (core/cell/steric.h); explicit at each step's frozen geometry,
+                                 and a fiber force like any other (the fluid feels it) */
+    double steric_range;      /* r_c >= 0 (length; default 0 = 4 x fiber radius, two diameters) */
 } skein_sim_params;
 
 /* Default time_tol (dimensionless; docs/validation.md: the demo to t = 60 is -1.88% in
@@ -196,7 +204,20 @@ typedef struct skein_sim {
     double time_error;                   /* its error estimate (above); NaN = not estimated */
     long time_rejected;                  /* steps rejected by time_tol so far (also counted in
                                             set.rejected) */
+    /* the last rejected trial step (kept after later accepted ones; for failure messages) */
+    int reject_reason;                   /* enum skein_sim_reject */
+    skein_status reject_status;          /* SOLVE: the failing solve's status */
+    double reject_value;                 /* LENGTH: the length error; TIME: the time error */
+    int reject_fiber;                    /* the fiber of that error (-1: none or unknown) */
 } skein_sim;
+
+/* Why a trial step was rejected. */
+enum skein_sim_reject {
+    SKEIN_SIM_REJECT_NONE = 0,
+    SKEIN_SIM_REJECT_SOLVE = 1,  /* a block LU, GMRES or a state went bad */
+    SKEIN_SIM_REJECT_LENGTH = 2, /* a length error above length_tol */
+    SKEIN_SIM_REJECT_TIME = 3    /* the time error estimate above time_tol */
+};
 
 typedef struct skein_sim_work {
     skein_fiber_block block[SKEIN_MAX_FIBERS];
@@ -220,6 +241,12 @@ typedef struct skein_sim_work {
     skein_fmm_ops fmm;                   /* built at init when the run's sums use the FMM
                                             (fmm.n3 == 0: they use the treecode) */
     double fmm_mem[SKEIN_SIM_FMM_OPS_DOUBLES];
+    /* fibers in contact (core/cell/contact.h): the frozen nodes in cells; the node pairs in
+       range of the steric repulsion at the last blocks built, and of the RPY blend at the last
+       fiber-fiber flow */
+    unsigned contact_key[SKEIN_SIM_SOURCES];
+    int contact_order[SKEIN_SIM_SOURCES], contact_start[SKEIN_SIM_SOURCES + 1];
+    size_t steric_pairs, close_pairs;
     double dt;                           /* dt of the blocks being solved */
     double t_new;                        /* time of the step's end (point forces act then) */
     const skein_sim *sim;
@@ -227,7 +254,8 @@ typedef struct skein_sim_work {
 
 /* Defaults: fiber and stepper defaults of skein_fiber.h except time_order 2 (BDF2),
  * IMPLICIT, gmres_tol 1e-8, gmres_max_iter 300, lagged_corrections 0,
- * time_tol SKEIN_SIM_TIME_TOL_DEFAULT, summation AUTO, summation_tol 1e-7. */
+ * time_tol SKEIN_SIM_TIME_TOL_DEFAULT, summation AUTO, summation_tol 1e-7, no steric
+ * repulsion (steric_strength 0, steric_range 0). */
 void skein_sim_params_default(skein_sim_params *p);
 
 /* What skein_sim_init sets up (pointers are read during init, except wall and wsolver, which

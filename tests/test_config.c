@@ -58,6 +58,33 @@ static void write_then_load_is_identity(void **state)
     assert_memory_equal(&a, &b, sizeof a);
 }
 
+/* Keys added after runs were made (steric_*) are written only off their defaults, so the
+ * physics hash of an older run's config, which hashes the written text, does not move. */
+static void late_keys_are_written_only_when_set(void **state)
+{
+    char err[SKEIN_CFG_ERR_MAX], *text = 0;
+    size_t len = 0;
+    FILE *m;
+    int set;
+    (void)state;
+    for (set = 0; set < 2; set++) {
+        skein_test_allow_heap(1);
+        assert_int_equal(skein_cfg_load_string("t.ini", set ? "[fibers]\nsteric_strength = 2.5\n" : "[fibers]\n",
+                                               &a, err, sizeof err), 0);
+        m = open_memstream(&text, &len);
+        assert_non_null(m);
+        assert_int_equal(skein_cfg_write(&a, m), 0);
+        fclose(m);
+        assert_int_equal(strstr(text, "steric_strength = 2.5\n") != 0, set);
+        assert_null(strstr(text, "steric_range")); /* at its default both times */
+        assert_int_equal(skein_cfg_load_string("t.ini", text, &b, err, sizeof err), 0);
+        assert_true(b.fibers.steric_strength == (set ? 2.5 : 0.0));
+        free(text);
+        text = 0;
+        skein_test_allow_heap(0);
+    }
+}
+
 static void defaults_parse_and_match_help(void **state)
 {
     char err[SKEIN_CFG_ERR_MAX];
@@ -127,6 +154,8 @@ static int cell_key_matches(const char *sec, const char *key)
     if (KEY("fibers", "min_spacing")) return SAME(min_spacing);
     if (KEY("fibers", "perturbation")) return SAME(perturbation);
     if (KEY("fibers", "mobility")) return hf->mobility == kf->mobility;
+    if (KEY("fibers", "steric_strength")) return SAME(sim.steric_strength);
+    if (KEY("fibers", "steric_range")) return SAME(sim.steric_range);
     if (KEY("point_force", "position")) return !memcmp(hp->position, kp->position, sizeof hp->position);
     if (KEY("point_force", "force")) return !memcmp(hp->force, kp->force, sizeof hp->force);
     if (KEY("point_force", "torque")) return !memcmp(hp->torque, kp->torque, sizeof hp->torque);
@@ -173,7 +202,7 @@ static void cell_ini_defaults_are_the_kernels(void **state)
             fail_msg("[%s] %s: neither a cell-model parameter nor listed as another's in this test", sec, key);
         matched += m > 0;
     }
-    assert_int_equal(matched, 35);
+    assert_int_equal(matched, 37);
 }
 
 /* One source of defaults: a [carpet] config that sets nothing gives the kernel's
@@ -242,6 +271,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(write_then_load_is_identity),
+        cmocka_unit_test(late_keys_are_written_only_when_set),
         cmocka_unit_test(defaults_parse_and_match_help),
         cmocka_unit_test(cell_ini_defaults_are_the_kernels),
         cmocka_unit_test(carpet_ini_defaults_are_the_kernels),

@@ -41,6 +41,8 @@ void skein_tool_cell_params_of(const skein_cfg *cfg, skein_cell_params *p)
     p->sim.time_tol = cfg->run.time_tol;
     p->sim.summation = cfg->run.summation; /* same order as enum skein_summation */
     p->sim.summation_tol = cfg->run.summation_tol;
+    p->sim.steric_strength = cfg->fibers.steric_strength;
+    p->sim.steric_range = cfg->fibers.steric_range;
     p->dt = cfg->run.dt;
     p->seed = (uint64_t)cfg->run.seed;
     p->shape = shape_of(cfg->periphery.shape);

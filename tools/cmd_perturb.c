@@ -193,8 +193,9 @@ static int by_x(const void *a, const void *b)
 /* Closest approach of two different fibers of the moved state (node to node, so two fibers
  * crossing between their nodes can be missed by up to about half the node spacing;
  * sort-and-sweep in x within `cut`): *dmin stays `cut` when no pair comes closer. The map to the
- * spheroid squeezes the bed near the poles, and fibers that overlap there (the model has no
- * steric repulsion) stopped the error-controlled stepper (docs/results.md, section 4). Returns 1
+ * spheroid squeezes the bed near the poles, and fibers that overlap there stopped the
+ * error-controlled stepper until the close pairs were RPY-regularised (docs/fibers.md,
+ * "Fibers in contact"). Returns 1
  * when out of memory, 2 when a position is not finite. */
 static int closest_approach(const perturb_result *r, double length, double cut, double *dmin, double where[3])
 {
@@ -274,9 +275,9 @@ static int write_outputs(const perturb_args *a, const perturb_result *r)
                    dmin, contact, where[0], where[1], where[2]);
         if (dmin < contact)
             fprintf(stderr, "skein perturb: warning: fibers overlap in the moved state (closest approach node to "
-                            "node %.4g < 2 x fiber radius %.4g, near %.3g %.3g %.3g): the model has no steric "
-                            "repulsion, and the error-controlled stepper may stop there with SKEIN_ERR_DT_MIN "
-                            "(time_tol = 0 steps through it; docs/results.md section 4)\n",
+                            "node %.4g < 2 x fiber radius %.4g, near %.3g %.3g %.3g): slender-body theory does not "
+                            "hold there; the flow between them is the RPY-regularised close-pair kernel, and "
+                            "[fibers] steric_strength can push them apart (docs/fibers.md, fibers in contact)\n",
                     dmin, contact, where[0], where[1], where[2]);
     }
     return SKEIN_EXIT_OK;

@@ -112,7 +112,8 @@ static const char perturb_usage[] =
     "  axes, [fibers] count = 0 and initial_state) and NEW.skc next to it. Prints the closest\n"
     "  approach of two fibers (node to node: a crossing between nodes can be missed by up to\n"
     "  half the node spacing) when below 4 fiber diameters, and warns when they overlap (below\n"
-    "  one diameter: the model has no steric repulsion and the time_tol stepper may stop there).\n"
+    "  one diameter: the flow between them is then the RPY-regularised close-pair kernel, and\n"
+    "  [fibers] steric_strength can push them apart).\n"
     "  See docs/analysis.md.\n"
     "  Exit: 0 ok, 1 write failure, 2 bad arguments or run directory.\n";
 

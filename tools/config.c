@@ -91,6 +91,8 @@ static const key keys[] = {
     {S_FIBERS, "min_spacing", K_REAL, OFF(skein_cfg_fibers, min_spacing), "0.1", 0, 1e9, 0, 0, 0, 0, "random placement: minimum anchor distance"},
     {S_FIBERS, "perturbation", K_REAL, OFF(skein_cfg_fibers, perturbation), "1e-4", 0, 1, 0, 0, 0, 0, "amplitude of the deterministic initial perturbation (fraction of L)"},
     {S_FIBERS, "mobility", K_ENUM, OFF(skein_cfg_fibers, mobility), "sbt", 0, 0, 0, 0, "sbt|leading", 0, "local slender-body mobility: full local SBT or leading order"},
+    {S_FIBERS, "steric_strength", K_REAL, OFF(skein_cfg_fibers, steric_strength), "0", 0, 1e12, 0, 0, 0, 0, "soft repulsion k between fibers: nodes of two fibers at distance r < steric_range push apart with force density k (1 - r/steric_range)^2 per unit length of the other fiber (force / length^2; 0 = none; explicit in each step)"},
+    {S_FIBERS, "steric_range", K_REAL, OFF(skein_cfg_fibers, steric_range), "0", 0, 1e9, 0, 0, 0, 0, "range of that repulsion (0 = 4 x radius, two fiber diameters)"},
     {S_FIBERS, "initial_state", K_PATH, OFF(skein_cfg_fibers, initial_state), "", 0, 0, 0, 0, 0, 0, "start from these fiber shapes (a .skc state, e.g. from skein perturb; relative to this file) instead of straight fibers"},
     /* [fiber] (repeatable) */
     {S_FIBER, "anchor", K_VEC3, OFF(skein_cfg_fiber, anchor), "0 0 0", -1e9, 1e9, 0, 0, 0, 0, "clamped minus end position"},
@@ -668,12 +670,31 @@ static void write_value(FILE *to, const key *k, const void *base)
     }
 }
 
+/* Keys added after runs were made with the builds before them: written (run.ini, the
+ * physics hash) only when they differ from their defaults, so those runs keep their physics
+ * hash and still resume. */
+static const char *const quiet_keys[] = {"steric_strength", "steric_range"};
+
+static int quiet_at_default(const key *k, const void *base)
+{
+    size_t i;
+    double v;
+    if (k->type != K_REAL)
+        return 0;
+    for (i = 0; i < sizeof quiet_keys / sizeof quiet_keys[0]; i++)
+        if (!strcmp(k->name, quiet_keys[i])) {
+            memcpy(&v, (const char *)base + k->off, sizeof v);
+            return v == strtod(k->def, 0);
+        }
+    return 0;
+}
+
 static void write_section(FILE *to, int s, const void *base)
 {
     size_t i;
     fprintf(to, "[%s]\n", section_names[s]);
     for (i = 0; i < NKEYS; i++)
-        if (keys[i].section == s) {
+        if (keys[i].section == s && !quiet_at_default(&keys[i], base)) {
             fprintf(to, "%s = ", keys[i].name);
             write_value(to, &keys[i], base);
             fputc('\n', to);

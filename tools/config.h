@@ -67,6 +67,7 @@ typedef struct skein_cfg_fibers {
     int placement;        /* enum skein_cfg_placement */
     double min_spacing, perturbation;
     int mobility;         /* enum skein_cfg_mobility */
+    double steric_strength, steric_range; /* skein_sim_params' soft repulsion between fibers */
     char initial_state[SKEIN_CFG_PATH_MAX]; /* fiber shapes to start from (skein perturb writes it) */
 } skein_cfg_fibers;
 

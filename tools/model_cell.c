@@ -116,16 +116,39 @@ fail:
 
 /* ---- stepping and observables -------------------------------------------------------------- */
 
+/* Why the stepper gave up: the last rejected trial's test, its value and its fiber. */
+static void reject_text(const skein_sim *s, char *buf, size_t len)
+{
+    switch (s->reject_reason) {
+    case SKEIN_SIM_REJECT_TIME:
+        snprintf(buf, len, "the time error estimate %.3g stayed above time_tol %.3g (worst fiber %d) at every dt down "
+                 "to dt_min", s->reject_value, s->p.time_tol, s->reject_fiber);
+        break;
+    case SKEIN_SIM_REJECT_LENGTH:
+        snprintf(buf, len, "the length error %.3g stayed above length_tol %.3g (worst fiber %d) at every dt down to "
+                 "dt_min", s->reject_value, s->set.stepper.length_tol, s->reject_fiber);
+        break;
+    case SKEIN_SIM_REJECT_SOLVE:
+        snprintf(buf, len, "the step's solve failed (%s) at every dt down to dt_min", skein_status_str(s->reject_status));
+        break;
+    default:
+        snprintf(buf, len, "length error above length_tol, time error above time_tol or a failed solve at every dt "
+                 "down to dt_min");
+    }
+}
+
 static skein_status cm_step(void *self, double t_stop, char *err, size_t errlen)
 {
     cell_model *m = self;
     int bad = -1;
+    char why[256];
     skein_status st = skein_cell_step(m->cell, m->work, t_stop, &bad);
+    if (st == SKEIN_ERR_DT_MIN)
+        reject_text(&m->cell->sim, why, sizeof why);
     if (st != SKEIN_OK)
         snprintf(err, errlen, "step %ld, t = %.9g, dt = %.3g, fiber %d: %s (%s); state kept at the last accepted "
                  "step", skein_cell_steps(m->cell), skein_cell_time(m->cell), skein_cell_dt(m->cell), bad,
-                 skein_status_str(st), st == SKEIN_ERR_DT_MIN ? "length error above length_tol or GMRES failure at "
-                 "every dt down to dt_min" : st == SKEIN_ERR_GEOMETRY ? "the fiber entered the nucleus" : "see the status");
+                 skein_status_str(st), st == SKEIN_ERR_DT_MIN ? why : st == SKEIN_ERR_GEOMETRY ? "the fiber entered the nucleus" : "see the status");
     return st;
 }
 

@@ -4,6 +4,7 @@
 #include "skein_sim.h"
 #include "skein_port.h"
 #include "../base/elem.h"
+#include "contact.h"
 
 void skein_sim_params_default(skein_sim_params *p)
 {
@@ -17,6 +18,8 @@ void skein_sim_params_default(skein_sim_params *p)
     p->time_tol = SKEIN_SIM_TIME_TOL_DEFAULT;
     p->summation = SKEIN_SUM_AUTO;
     p->summation_tol = 1e-7;
+    p->steric_strength = 0;
+    p->steric_range = 0;
 }
 
 static int nodes_of(const skein_sim *s) { return s->set.disc.n; }
@@ -99,6 +102,111 @@ static void force_range(void *c, size_t b, size_t e, int worker)
             w->fz[k] = wt * f3[3 * j + 2];
         }
     }
+}
+
+/* ---- fibers in contact (core/cell/contact.h) ---------------------------------------------- */
+
+static double steric_cutoff(const skein_sim *s)
+{
+    return s->p.steric_range > 0 ? s->p.steric_range : 4.0 * s->set.params.radius;
+}
+
+/* The contact grid of the frozen nodes (contact.h): cells as large as the longer of the two
+ * ranges, the RPY blend's 8a and the steric repulsion's r_c. */
+static skein_contact_grid contact_grid(const skein_sim *s, skein_sim_work *w)
+{
+    skein_contact_grid g;
+    double h = 8.0 * s->set.params.radius;
+    if (s->p.steric_strength > 0 && steric_cutoff(s) > h)
+        h = steric_cutoff(s);
+    g.N = (size_t)s->set.count * (size_t)nodes_of(s);
+    g.n = nodes_of(s);
+    g.h = h;
+    g.x = w->x;
+    g.y = w->y;
+    g.z = w->z;
+    g.key = w->contact_key;
+    g.order = w->contact_order;
+    g.start = w->contact_start;
+    return g;
+}
+
+typedef struct contact_ctx {
+    const skein_sim *s;
+    skein_sim_work *w;
+    skein_contact_grid g;
+    size_t pairs[SKEIN_MAX_THREADS];
+} contact_ctx;
+
+/* The repulsion on fibers [b, e) as a load on their blocks (none where no pair is in range,
+ * so those blocks stay bit for bit as built). */
+static void steric_range_fn(void *c, size_t b, size_t e, int worker)
+{
+    contact_ctx *p = c;
+    size_t i;
+    for (i = b; i < e; i++) {
+        double *f3 = p->w->force3[worker];
+        size_t np = skein_contact_steric(&p->g, (int)i, p->s->p.steric_strength, steric_cutoff(p->s),
+                                         p->s->set.disc.w, f3);
+        if (np) {
+            skein_fiber_block_add_load(&p->w->block[i], f3);
+            p->pairs[worker] += np;
+        }
+    }
+}
+
+static size_t pairs_of(const contact_ctx *c)
+{
+    size_t k, n = 0;
+    for (k = 0; k < SKEIN_MAX_THREADS; k++)
+        n += c->pairs[k];
+    return n;
+}
+
+/* After the blocks: bucket the frozen nodes, then the steric loads. */
+static skein_status contact_setup(skein_sim *s, skein_sim_work *w)
+{
+    contact_ctx c;
+    skein_status st;
+    w->steric_pairs = 0;
+    if (s->set.count < 2)
+        return SKEIN_OK;
+    c.g = contact_grid(s, w);
+    skein_contact_bucket(&c.g);
+    if (!(s->p.steric_strength > 0))
+        return SKEIN_OK;
+    c.s = s;
+    c.w = w;
+    memset(c.pairs, 0, sizeof c.pairs);
+    st = skein_port_parallel_for((size_t)s->set.count, steric_range_fn, &c);
+    w->steric_pairs = pairs_of(&c);
+    return st;
+}
+
+/* The close pairs' RPY correction to the fiber-fiber flow of fibers [b, e). */
+static void rpy_range_fn(void *c, size_t b, size_t e, int worker)
+{
+    contact_ctx *p = c;
+    skein_sim_work *w = p->w;
+    size_t i;
+    for (i = b; i < e; i++)
+        p->pairs[worker] += skein_contact_rpy(&p->g, (int)i, p->s->set.params.radius, p->s->set.params.viscosity,
+                                              w->fx, w->fy, w->fz, w->ux, w->uy, w->uz);
+}
+
+static skein_status close_pairs(skein_sim *s, skein_sim_work *w)
+{
+    contact_ctx c;
+    skein_status st;
+    if (s->set.count < 2)
+        return SKEIN_OK;
+    c.s = s;
+    c.w = w;
+    c.g = contact_grid(s, w);
+    memset(c.pairs, 0, sizeof c.pairs);
+    st = skein_port_parallel_for((size_t)s->set.count, rpy_range_fn, &c);
+    w->close_pairs = pairs_of(&c);
+    return st;
 }
 
 /* Flow at fiber i's nodes from every other fiber: two source ranges around fiber i, so the
@@ -375,6 +483,8 @@ static skein_status linear_flow(skein_sim *s, skein_sim_work *w)
         st = run_pass(s, w, fiber_fiber_range, 0, SKEIN_PORT_OUT({w->ux, n * sizeof *w->ux}, {w->uy, n * sizeof *w->uy}, {w->uz, n * sizeof *w->uz}));
     skein_port_trace_work("stokeslet", (double)N * (double)(N - n));
     skein_port_trace("stokeslet", 0);
+    if (st == SKEIN_OK)
+        st = close_pairs(s, w);
     if (st != SKEIN_OK || !s->wall)
         return st;
     st = wall_response(s, w, with_fibers, 0, 0.0);
@@ -559,8 +669,8 @@ void skein_sim_deinit(skein_sim *s)
     s->nsrc = 0;
 }
 
-/* Per-fiber implicit blocks and their LU at the frozen geometry; reports the LU's flops
- * ((2/3) (4n)^3 per fiber). */
+/* Per-fiber implicit blocks and their LU at the frozen geometry, with the steric loads;
+ * reports the LU's flops ((2/3) (4n)^3 per fiber). */
 static skein_status build_blocks(skein_sim *s, skein_sim_work *w)
 {
     double n4 = 4.0 * nodes_of(s);
@@ -569,6 +679,8 @@ static skein_status build_blocks(skein_sim *s, skein_sim_work *w)
     st = run_pass(s, w, build_range, 0, 0);
     skein_port_trace_work("block_build_lu", (double)s->set.count * n4 * n4 * n4 * (2.0 / 3.0));
     skein_port_trace("block_build_lu", 0);
+    if (st == SKEIN_OK)
+        st = contact_setup(s, w);
     return st;
 }
 
@@ -600,7 +712,9 @@ static skein_status init_with(skein_sim *s, skein_sim_work *w, const skein_sim_p
     if (p->hydro < SKEIN_HYDRO_IMPLICIT || p->hydro > SKEIN_HYDRO_NONE || !(p->gmres_tol > 0) ||
         p->gmres_max_iter < 1 || p->lagged_corrections < 0 || !(p->time_tol >= 0) || !isfinite(p->time_tol) ||
         p->summation < SKEIN_SUM_DIRECT || p->summation > SKEIN_SUM_AUTO ||
-        (p->summation != SKEIN_SUM_DIRECT && !(p->summation_tol >= 1e-14 && p->summation_tol < 1)))
+        (p->summation != SKEIN_SUM_DIRECT && !(p->summation_tol >= 1e-14 && p->summation_tol < 1)) ||
+        !(p->steric_strength >= 0) || !isfinite(p->steric_strength) || !(p->steric_range >= 0) ||
+        !isfinite(p->steric_range))
         return SKEIN_ERR_ARG;
     s->p = *p;
     st = skein_fiber_set_init(&s->set, &p->fiber, &p->stepper, count, anchors, dirs, dt0);
@@ -617,6 +731,10 @@ static skein_status init_with(skein_sim *s, skein_sim_work *w, const skein_sim_p
     s->gmres_residual = 0;
     s->time_error = NAN;
     s->time_rejected = 0;
+    s->reject_reason = SKEIN_SIM_REJECT_NONE;
+    s->reject_status = SKEIN_OK;
+    s->reject_value = NAN;
+    s->reject_fiber = -1;
     memset(s->dt_prev2, 0, sizeof s->dt_prev2);
     memset(s->tip_c_prev2, 0, sizeof s->tip_c_prev2);
     memset(s->w_prev2, 0, sizeof s->w_prev2);
@@ -907,12 +1025,13 @@ static double noise_floor(const skein_sim *s, double h)
 
 /* Milne estimate of the step h from s->set.fiber (t^n) to w->trial (t^{n+1}); NaN when no
  * fiber has the history it needs. *order: 2 if the step was BDF2, else 1. */
-static double time_error(const skein_sim *s, const skein_sim_work *w, double h, int *order)
+static double time_error(const skein_sim *s, const skein_sim_work *w, double h, int *order, int *worst)
 {
     const skein_fiber_disc *d = &s->set.disc;
     int n = d->n, i, j, any = 0;
     double lte = 0, moved = 0, floor;
     *order = 1;
+    *worst = -1;
     for (i = 0; i < s->set.count; i++) {
         const skein_fiber *f = &s->set.fiber[i], *g = &w->trial[i];
         double l[3] = {0, 0, 0}, a0 = 1, span = 0, fac, e;
@@ -940,8 +1059,10 @@ static double time_error(const skein_sim *s, const skein_sim_work *w, double h, 
             dc[j] = g->tip_c[j] - l[0] * f->tip_c[j] - l[1] * f->tip_c_prev[j] - l[2] * s->tip_c_prev2[i][j];
         e = fac * filtered_max(d, &w->block[i], h, dw, dc);
         any = 1;
-        if (!(e <= lte))
+        if (!(e <= lte)) {
             lte = e;
+            *worst = i;
+        }
     }
     if (!any || isnan(lte))
         return NAN;
@@ -1090,15 +1211,21 @@ static skein_status step_body(skein_sim *s, skein_sim_work *w, double t_stop, in
     }
     for (time_rejects = 0;; ) {
         double dt = s->set.dt, dt_try, err, terr = NAN;
-        int last, worst = -1, order = 1;
+        int last, worst = -1, worst_t = -1, order = 1;
         skein_status st;
         dt_try = trial_size(s, t_stop, &last);
         st = trial_step(s, w, dt_try);
         err = st == SKEIN_OK ? max_length_error(s, w->trial, &worst) : NAN;
         if (st == SKEIN_OK && err <= c->length_tol) {
-            terr = time_error(s, w, dt_try, &order);
+            terr = time_error(s, w, dt_try, &order, &worst_t);
             if (c->adaptive && s->p.time_tol > 0 && terr > s->p.time_tol) {
                 double f = fmax(CTRL_SHRINK, CTRL_SAFETY * error_factor(s->p.time_tol, terr, order));
+                s->reject_reason = SKEIN_SIM_REJECT_TIME;
+                s->reject_status = SKEIN_OK;
+                s->reject_value = terr;
+                s->reject_fiber = worst_t;
+                if (bad_fiber)
+                    *bad_fiber = worst_t;
                 s->set.rejected++;
                 s->time_rejected++;
                 time_rejects++;
@@ -1119,6 +1246,10 @@ static skein_status step_body(skein_sim *s, skein_sim_work *w, double t_stop, in
         }
         if (bad_fiber)
             *bad_fiber = worst;
+        s->reject_reason = st != SKEIN_OK ? SKEIN_SIM_REJECT_SOLVE : SKEIN_SIM_REJECT_LENGTH;
+        s->reject_status = st;
+        s->reject_value = err;
+        s->reject_fiber = worst;
         if (!c->adaptive)
             return st != SKEIN_OK ? st : (isnan(err) ? SKEIN_ERR_NAN : SKEIN_ERR_DT_MIN);
         s->set.rejected++;

@@ -59,6 +59,7 @@ skein_status skein_fiber_block_build(const skein_fiber_disc *d, const skein_fibe
     b->e = p->bending_rigidity;
     b->sigma = p->motor_force;
     b->cargo_reaction = p->cargo_reaction;
+    b->loaded = 0;
     for (k = 0; k < 3; k++)
         b->body[k] = p->body_force[k];
     skein_fiber_mobility_coeffs(p, &perp, &par);
@@ -180,6 +181,23 @@ void skein_fiber_block_rhs(const skein_fiber_block *b, const double *u, double *
             r[i] += u[i];
 }
 
+void skein_fiber_block_add_load(skein_fiber_block *b, const double *g)
+{
+    int n = b->n, j, k;
+    if (!b->loaded) {
+        memset(b->load, 0, sizeof(double) * 3 * (size_t)n);
+        b->loaded = 1;
+    }
+    for (j = 0; j < n; j++) {
+        double mg[3];
+        mat3_vec(b->mob + 9 * j, g + 3 * j, mg);
+        for (k = 0; k < 3; k++) {
+            b->load[3 * j + k] += g[3 * j + k];
+            b->rhs[3 * j + k] += mg[k];
+        }
+    }
+}
+
 skein_status skein_fiber_block_inverse(const skein_fiber_block *b, double *z)
 {
     int N4 = 4 * b->n;
@@ -237,6 +255,8 @@ void skein_fiber_block_force(const skein_fiber_disc *d, const skein_fiber_block 
             double fk = -b->e * w[3 * j + k] + q[j] * t + (ten[j] + b->tip_tension) * b->kappa[3 * j + k] + b->body[k];
             if (!b->cargo_reaction)
                 fk -= b->sigma * t;
+            if (b->loaded)
+                fk += b->load[3 * j + k];
             force[3 * j + k] = fk;
         }
 }

@@ -1,0 +1,60 @@
+/* Fibers in contact (kernel-internal; the sim's contract is in include/skein_sim.h): the
+ * frozen nodes bucketed in cells, and two short-range terms between nodes of different fibers.
+ *
+ * 1. Close pairs, RPY-regularised. The flow between fibers is a sum of point Stokeslets at
+ *    the nodes, G_S = (I + r^ r^) / (8 pi mu r). Nodes of two fibers closer than the fiber
+ *    diameter 2a would be closer than the fibers' own surfaces, and there G_S exceeds the
+ *    fibers' own (local) mobility: the coupled mobility loses positive definiteness and the
+ *    step can grow instead of damp (a fiber crossing another moved at ~7 L per unit time,
+ *    700 times the bed's speed, and stopped the stepper: docs/fibers.md). Below r_t = 8a the
+ *    pair's kernel is blended to the Rotne-Prager-Yamakawa tensor of two spheres of radius a,
+ *      r >= 2a: [(1 + 2a^2 / 3r^2) I + (1 - 2a^2 / r^2) r^ r^] / (8 pi mu r),
+ *      r <  2a: [(1 - 9r / 32a) I + (3r / 32a) r^ r^] / (6 pi mu a)   (Rotne & Prager 1969,
+ *               Yamakawa 1970; positive definite for any configuration, bounded at r = 0),
+ *    G = G_S + chi(r) (G_RPY - G_S), chi = 1 up to 2a, then the smooth step down to 0 at 8a
+ *    (C^1). Pairs farther than 8a are untouched, bit for bit. The blend must be that wide: over
+ *    2a..4a the grand mobility of 40 spheres packed at spacings 1.5-3a was indefinite in 191
+ *    of 200 random packings (the plain Stokeslet: 200), over 2a..8a in none of 1800 packings
+ *    at mean spacings 0.6a to 6a (tests/test_contact.c checks 20).
+ *
+ * 2. Soft steric repulsion (steric_strength k > 0): the line elements w_p (at node p) and w_q
+ *    (node q) at distance r < r_c repel with w_p w_q k (1 - r / r_c)^2 along the line between
+ *    them; the force density on p is the sum over q of w_q k (1 - r / r_c)^2 (x_p - x_q) / r.
+ *    Equal and opposite and central: no net force or torque on the fiber set; the potential
+ *    (k r_c / 3) (1 - r / r_c)^3 is C^1 at r_c. Nodes at one point exert nothing (no direction). */
+#ifndef SKEIN_CONTACT_H
+#define SKEIN_CONTACT_H
+
+#include <stddef.h>
+
+/* Nodes bucketed by a hash of their cell of side h. Caller memory: key [N], order [N],
+ * start [N + 1]; N >= 1 buckets (one per node). */
+typedef struct skein_contact_grid {
+    size_t N;                 /* nodes, fiber-major: fiber of node q = q / n */
+    int n;                    /* nodes per fiber */
+    double h;                 /* cell side > 0: the ranges below must not exceed it */
+    const double *x, *y, *z;  /* node positions (finite) */
+    unsigned *key;            /* bucket of each node */
+    int *order;               /* nodes by bucket, ascending index within a bucket */
+    int *start;               /* bucket b holds order[start[b] .. start[b + 1]) */
+} skein_contact_grid;
+
+/* Fill key, order and start (counting sort: O(N), deterministic). */
+void skein_contact_bucket(skein_contact_grid *g);
+
+/* Term 2: force density f3 [3 n] at the nodes of fiber i (strength k, range rc <= h, node
+ * weights w [n]). Returns the pairs within range. */
+size_t skein_contact_steric(const skein_contact_grid *g, int i, double k, double rc, const double *w,
+                            double *f3);
+
+/* Term 1: add to the flow (u*) at the nodes of fiber i the correction G - G_S of every node
+ * of another fiber within 8a (<= h) with point force (fx, fy, fz), fiber radius a, viscosity
+ * mu. Returns the pairs corrected. */
+size_t skein_contact_rpy(const skein_contact_grid *g, int i, double a, double mu, const double *fx,
+                         const double *fy, const double *fz, double *ux, double *uy, double *uz);
+
+/* Both read only g (and the sources), so fibers may be done in parallel; each node's sum runs
+ * in a fixed order (the 27 cells in turn, a bucket in index order), the same for any thread
+ * count. */
+
+#endif
