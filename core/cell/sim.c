@@ -155,32 +155,34 @@ static void steric_range_fn(void *c, size_t b, size_t e, int worker)
     }
 }
 
-static size_t pairs_of(const contact_ctx *c)
+/* One pass of fn over the fibers on the contact grid (bucketed by contact_setup); the pairs
+ * the workers counted go to *pairs. */
+static skein_status contact_pass(const skein_sim *s, skein_sim_work *w, skein_port_range_fn fn, size_t *pairs)
 {
-    size_t k, n = 0;
+    contact_ctx c;
+    skein_status st;
+    int k;
+    c.s = s;
+    c.w = w;
+    c.g = contact_grid(s, w);
+    memset(c.pairs, 0, sizeof c.pairs);
+    st = skein_port_parallel_for((size_t)s->set.count, fn, &c);
+    *pairs = 0;
     for (k = 0; k < SKEIN_MAX_THREADS; k++)
-        n += c->pairs[k];
-    return n;
+        *pairs += c.pairs[k];
+    return st;
 }
 
 /* After the blocks: bucket the frozen nodes, then the steric loads. */
 static skein_status contact_setup(skein_sim *s, skein_sim_work *w)
 {
-    contact_ctx c;
-    skein_status st;
+    skein_contact_grid g;
     w->steric_pairs = 0;
     if (s->set.count < 2)
         return SKEIN_OK;
-    c.g = contact_grid(s, w);
-    skein_contact_bucket(&c.g);
-    if (!(s->p.steric_strength > 0))
-        return SKEIN_OK;
-    c.s = s;
-    c.w = w;
-    memset(c.pairs, 0, sizeof c.pairs);
-    st = skein_port_parallel_for((size_t)s->set.count, steric_range_fn, &c);
-    w->steric_pairs = pairs_of(&c);
-    return st;
+    g = contact_grid(s, w);
+    skein_contact_bucket(&g);
+    return s->p.steric_strength > 0 ? contact_pass(s, w, steric_range_fn, &w->steric_pairs) : SKEIN_OK;
 }
 
 /* The close pairs' RPY correction to the fiber-fiber flow of fibers [b, e). */
@@ -196,17 +198,8 @@ static void rpy_range_fn(void *c, size_t b, size_t e, int worker)
 
 static skein_status close_pairs(skein_sim *s, skein_sim_work *w)
 {
-    contact_ctx c;
-    skein_status st;
-    if (s->set.count < 2)
-        return SKEIN_OK;
-    c.s = s;
-    c.w = w;
-    c.g = contact_grid(s, w);
-    memset(c.pairs, 0, sizeof c.pairs);
-    st = skein_port_parallel_for((size_t)s->set.count, rpy_range_fn, &c);
-    w->close_pairs = pairs_of(&c);
-    return st;
+    w->close_pairs = 0;
+    return s->set.count < 2 ? SKEIN_OK : contact_pass(s, w, rpy_range_fn, &w->close_pairs);
 }
 
 /* Flow at fiber i's nodes from every other fiber: two source ranges around fiber i, so the
