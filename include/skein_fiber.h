@@ -208,6 +208,14 @@ skein_status skein_fiber_block_inverse(const skein_fiber_block *b, double *z);
 void skein_fiber_block_force(const skein_fiber_disc *d, const skein_fiber_block *b,
                              const double *z, double *force);
 
+/* The part of that force linear in z, -E W + Q t + T(Q) kappa: what an outer Krylov solver's
+ * operator must use. The rest (b, the tip-load tension, the load, -sigma t when
+ * cargo_reaction = 0) is skein_fiber_block_force at z = 0 and belongs on its right side;
+ * skein_fiber_block_force_is_affine tells whether there is any. */
+void skein_fiber_block_force_linear(const skein_fiber_disc *d, const skein_fiber_block *b,
+                                    const double *z, double *force);
+int skein_fiber_block_force_is_affine(const skein_fiber_block *b);
+
 /* (5) Write the new state from z into out (may equal the fiber the block was built from):
  * W, Q, tension, the history (w_prev = old W, dt_prev = dt); speed = max |X^{n+1} - X^n| / dt
  * over the nodes. */

@@ -13,8 +13,12 @@
  *   A_i z_i - P u_i^lin(Z) = r_i + P u_i^pf          (i = 1..N)
  * solved by GMRES (fixed restart SKEIN_GMRES_RESTART, static workspace), right
  * preconditioned by the per-fiber LU factors A_i^-1, with the previous step's (W, Q) as the
- * initial guess. u^lin is linear in Z (fiber-fiber + wall response); u^pf is the point
- * forces' free field plus the wall's response to it.
+ * initial guess. u^lin is linear in Z (fiber-fiber + wall response of the part of the fiber
+ * forces linear in z, skein_fiber_block_force_linear); u^pf is the point forces' free field
+ * plus the wall's response to it, plus the flow of the fiber forces independent of z (body
+ * and tip loads, the steric load, -sigma t without cargo reaction; until session 12 they sat
+ * inside the operator, which made it affine and GMRES wrong: a true residual of 0.13 at a
+ * reported 1e-11, tests/test_contact.c).
  *
  * Modes (enum skein_sim_hydro):
  *  IMPLICIT  the system above (fully implicit hydrodynamics);
@@ -154,7 +158,7 @@ typedef struct skein_sim_params {
     double steric_strength;   /* k >= 0 (force / length^2; default 0 = none): soft repulsion of
                                  the nodes of different fibers closer than steric_range, force
                                  density k (1 - r / r_c)^2 per unit length of the other fiber
-                                 (core/cell/steric.h); explicit at each step's frozen geometry,
+                                 (core/cell/contact.h); explicit at each step's frozen geometry,
                                  and a fiber force like any other (the fluid feels it) */
     double steric_range;      /* r_c >= 0 (length; default 0 = 4 x fiber radius, two diameters) */
 } skein_sim_params;

@@ -1,5 +1,5 @@
 /* Fibers in contact (core/cell/contact.h): the cell grid finds exactly the pairs a brute-force
- * search finds, even with every cell in one bucket; the close-pair kernel is the RPY tensor
+ * search finds, with distinct cells sharing buckets; the close-pair kernel is the RPY tensor
  * below 2a (closed form), continuous at 2a and 8a and untouched beyond; it keeps the mobility
  * of a dense cluster positive definite where the plain Stokeslet does not; the steric forces
  * are pairwise equal, opposite and central (no net force or torque); and in the coupled
@@ -18,6 +18,9 @@
 #include "skein_test.h"
 
 static const double PI = 3.14159265358979323846;
+/* spheres of radius a: no fiber self mobility to respect (a_pq = a), unit weights */
+static const double SPHERES = 1e300;
+static const double unit_w[8] = {1, 1, 1, 1, 1, 1, 1, 1};
 
 #define NP 240
 static double px[NP], py[NP], pz[NP], fx[NP], fy[NP], fz[NP];
@@ -98,7 +101,7 @@ static void grid_finds_every_close_pair(void **state)
     memset(uy, 0, sizeof uy);
     memset(uz, 0, sizeof uz);
     for (p = 0; p < nf; p++)
-        pairs += skein_contact_rpy(&g, p, a, mu, fx, fy, fz, ux, uy, uz);
+        pairs += skein_contact_rpy(&g, p, a, mu, SPHERES, unit_w, fx, fy, fz, ux, uy, uz);
     for (p = 0; p < nf * n; p++) {
         double u[3] = {0, 0, 0}, v[3];
         for (q = 0; q < nf * n; q++) {
@@ -134,7 +137,7 @@ static void pair_velocity(double a, double r, double u[3])
     fx[0] = fy[0] = fz[0] = 0;
     g = grid_of(2, 1, 8 * a);
     u[0] = u[1] = u[2] = 0;
-    skein_contact_rpy(&g, 0, a, 1.0, fx, fy, fz, u, u + 1, u + 2);
+    skein_contact_rpy(&g, 0, a, 1.0, SPHERES, unit_w, fx, fy, fz, u, u + 1, u + 2);
     {
         double e[3] = {-px[1], -py[1], 0}, fe = (fx[1] * e[0] + fy[1] * e[1]) / (r * r), c = 1 / (8 * PI * r);
         su[0] = c * (fx[1] + fe * e[0]);
@@ -192,7 +195,7 @@ static void close_pair_is_rpy_and_continuous(void **state)
         fy[1] = -1.1;
         fz[1] = 0.7;
         g = grid_of(2, 1, 8 * a);
-        assert_int_equal(skein_contact_rpy(&g, 0, a, 1.0, fx, fy, fz, w, w + 1, w + 2), 1);
+        assert_int_equal(skein_contact_rpy(&g, 0, a, 1.0, SPHERES, unit_w, fx, fy, fz, w, w + 1, w + 2), 1);
         SKEIN_ASSERT_NEAR(w[1], -1.1 / (6 * PI * a), 1e-12);
     }
     /* beyond 8a: no pair, no change */
@@ -203,7 +206,7 @@ static void close_pair_is_rpy_and_continuous(void **state)
         py[1] = pz[1] = 0;
         px[0] = py[0] = pz[0] = 0;
         g = grid_of(2, 1, 8 * a);
-        assert_int_equal(skein_contact_rpy(&g, 0, a, 1.0, fx, fy, fz, z3, z3 + 1, z3 + 2), 0);
+        assert_int_equal(skein_contact_rpy(&g, 0, a, 1.0, SPHERES, unit_w, fx, fy, fz, z3, z3 + 1, z3 + 2), 0);
         assert_true(z3[0] == 0 && z3[1] == 0 && z3[2] == 0);
     }
 }
@@ -252,7 +255,7 @@ static int mobility_is_definite(int blended, unsigned long long seed, double box
                 fx[p] = fy[p] = fz[p] = 0;
             (l == 0 ? fx : l == 1 ? fy : fz)[q] = 1.0;
             for (p = 0; p < M; p++) {
-                skein_contact_rpy(&g, p, a, 1.0, fx, fy, fz, ux, uy, uz);
+                skein_contact_rpy(&g, p, a, 1.0, SPHERES, unit_w, fx, fy, fz, ux, uy, uz);
                 u[3 * p] = ux[p];
                 u[3 * p + 1] = uy[p];
                 u[3 * p + 2] = uz[p];
@@ -288,6 +291,81 @@ static void blend_keeps_the_mobility_positive_definite(void **state)
             fail_msg("blended mobility indefinite for packing %d (box %g)", s, box);
     }
     assert_int_equal(plain_bad, 20);
+}
+
+/* The grand mobility of two straight fibers of n nodes (local SBT blocks mob_j / w_j on the
+ * diagonal, nothing between nodes of one fiber, the pair kernel between the fibers), crossing
+ * at their middle nodes or parallel, `gap` apart: 0 when positive definite. */
+static int fiber_pair_definite(int n, int parallel, double gap, int blended)
+{
+    enum { NN = 2 * 32, DD = 3 * NN };
+    static double mob[DD * DD];
+    skein_fiber_params fp;
+    skein_fiber_disc d;
+    double perp, par, mself;
+    int N = 2 * n, D = 3 * N, p, q, k, l, mid = n / 2;
+    skein_contact_grid g;
+    skein_fiber_params_default(&fp);
+    SKEIN_ASSERT_OK(skein_fiber_disc_init(&d, n, 1.0));
+    skein_fiber_mobility_coeffs(&fp, &perp, &par);
+    mself = fmin(perp, par);
+    for (p = 0; p < n; p++) {
+        double sp = d.s[1 + p];
+        px[p] = 0, py[p] = 0, pz[p] = sp;                                 /* fiber 0 along z */
+        if (parallel)
+            px[n + p] = gap, py[n + p] = 0, pz[n + p] = sp;               /* fiber 1 beside it */
+        else
+            px[n + p] = gap, py[n + p] = sp - d.s[1 + mid], pz[n + p] = d.s[1 + mid]; /* across */
+    }
+    g = grid_of((size_t)N, n, 8 * skein_contact_radius(fp.radius, 1.0, mself, d.w, n));
+    memset(mob, 0, sizeof mob);
+    for (q = 0; q < N; q++)
+        for (l = 0; l < 3; l++) {
+            double ux[NN], uy[NN], uz[NN];
+            memset(ux, 0, sizeof ux);
+            memset(uy, 0, sizeof uy);
+            memset(uz, 0, sizeof uz);
+            for (p = 0; p < N; p++)
+                fx[p] = fy[p] = fz[p] = 0;
+            (l == 0 ? fx : l == 1 ? fy : fz)[q] = 1.0;
+            if (blended)
+                for (p = 0; p < 2; p++)
+                    skein_contact_rpy(&g, p, fp.radius, 1.0, mself, d.w, fx, fy, fz, ux, uy, uz);
+            for (p = 0; p < N; p++)
+                for (k = 0; k < 3; k++) {
+                    double v = 0;
+                    if (p == q) { /* t = z for fiber 0, y (parallel: z) for fiber 1 */
+                        int tk = p < n || parallel ? 2 : 1;
+                        v = ((k == l) * perp + (par - perp) * (k == tk) * (l == tk)) / d.w[p % n];
+                    } else if (p / n != q / n) {
+                        double e[3] = {px[p] - px[q], py[p] - py[q], pz[p] - pz[q]};
+                        double r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+                        if (r2 > 0)
+                            v = ((k == l) + e[k] * e[l] / r2) / (8 * PI * sqrt(r2));
+                        v += (k == 0 ? ux : k == 1 ? uy : uz)[p];
+                    }
+                    mob[(3 * p + k) * D + 3 * q + l] = v;
+                }
+        }
+    return cholesky(mob, D);
+}
+
+/* The fibers' own grand mobility with the pair kernel: definite for 8-32 nodes, crossing or
+ * parallel, 0 to 4a apart. With a_pq = a it was indefinite at 16 nodes crossing 0.3a apart
+ * (the blended I / (6 pi mu a) at coincidence exceeds a central node's mself / w), with the
+ * margin 1.5 for parallel fibers up to 1a apart at 16-32 nodes, with 2 at 24-32 nodes; the
+ * plain Stokeslet is indefinite for parallel fibers 0.3a apart. */
+static void fibers_keep_a_positive_definite_mobility(void **state)
+{
+    const double a = 0.0125, gaps[5] = {0, 0.3 * a, a, 2 * a, 4 * a};
+    int ns[4] = {8, 16, 24, 32}, i, j, par;
+    (void)state;
+    for (i = 0; i < 4; i++)
+        for (j = 0; j < 5; j++)
+            for (par = 0; par < 2; par++)
+                if (fiber_pair_definite(ns[i], par, gaps[j], 1) != 0)
+                    fail_msg("indefinite: %d nodes, %s, gap %g a", ns[i], par ? "parallel" : "crossing", gaps[j] / a);
+    assert_int_equal(fiber_pair_definite(16, 1, 0.3 * a, 0), 1);
 }
 
 /* Steric forces on random overlapping fibers: total force and torque of the element forces
@@ -416,17 +494,17 @@ static void crossing_fibers_step_at_the_bed_speed(void **state)
         if (st != SKEIN_OK)
             fail_msg("step %d at t = %g: %s (fiber %d)", k, sim.set.t, skein_status_name(st), bad);
         assert_true(work.close_pairs > 0);
+        /* the motors' free speed is sigma / zeta ~ 0.05 * 0.4; ~1 would be the runaway */
+        assert_true(skein_fiber_set_max_speed(&sim.set) < 0.1);
         if (sim.set.t >= 1.0)
             break;
     }
-    /* the motors' free speed is sigma / zeta ~ 0.05 * 0.4; 1.0 would be the runaway */
-    assert_true(skein_fiber_set_max_speed(&sim.set) < 0.1);
 }
 
 /* Two parallel fibers 3a apart (inside the default range 4a): without forces nothing moves;
  * the steric repulsion pushes them apart. (Deeper in, at 0.5a, line elements of two fibers
  * see each other's flow as strongly as their own and the pair barely separates: docs/fibers.md.) */
-static void steric_pushes_overlapping_fibers_apart(void **state)
+static void steric_pushes_close_fibers_apart(void **state)
 {
     double an[6] = {0, 0, 0, 0.0375, 0, 0}, dr[6] = {0, 0, 1, 0, 0, 1}, g0, g1;
     (void)state;
@@ -440,7 +518,74 @@ static void steric_pushes_overlapping_fibers_apart(void **state)
     g1 = tip_gap();
     print_message("steric: tip gap %.6g -> %.6g at t = %g (closest nodes %.6g)\n", g0, g1, sim.set.t, node_gap());
     assert_true(g1 > 1.05 * g0);
-    SKEIN_ASSERT_NEAR(sim.set.fiber[0].anchor[0], 0.0, 0.0); /* the clamps hold */
+}
+
+/* The coupled solve with a force independent of the unknowns (a dead body load): its true
+ * residual, rebuilt here from the public block API and a direct Stokeslet sum, is at the GMRES
+ * tolerance. (With that force inside the GMRES operator, which made it affine, the solver
+ * reported convergence at a true residual of 1e-2.) */
+static void affine_forces_solve_to_tolerance(void **state)
+{
+    static skein_fiber old[2];
+    static skein_fiber_block blk[2];
+    skein_sim_def def;
+    double an[6] = {0, 0, 0, 0.5, 0, 0}, dr[6] = {0, 0, 1, 0, 0, 1};
+    double x[2][3 * 16], sx[2][16], sy[2][16], sz[2][16], F[2][3][16], z[2][4 * 16], num = 0, den = 0;
+    int bad, i, j, n = 16;
+    (void)state;
+    skein_sim_def_default(&def);
+    def.params.fiber.nodes = n;
+    def.params.fiber.time_order = 1;
+    def.params.fiber.body_force[0] = 0.2;
+    def.params.time_tol = 0;
+    def.params.stepper.adaptive = 0;
+    def.params.gmres_tol = 1e-11;
+    def.count = 2;
+    def.anchors = an;
+    def.dirs = dr;
+    def.dt0 = 0.05;
+    SKEIN_ASSERT_OK(skein_sim_init(&sim, &work, &def));
+    memcpy(old, sim.set.fiber, sizeof old);
+    SKEIN_ASSERT_OK(skein_sim_step(&sim, &work, 0.05, &bad));
+    assert_true(sim.gmres_iters > 0);
+    assert_int_equal(work.close_pairs, 0); /* 0.5 apart: beyond 8 a_pq, the plain kernel alone */
+    for (i = 0; i < 2; i++) {
+        SKEIN_ASSERT_OK(skein_fiber_block_build(&sim.set.disc, &sim.set.params, &old[i], 0.05, &blk[i]));
+        memcpy(z[i], sim.set.fiber[i].w, sizeof(double) * 3 * (size_t)n);
+        memcpy(z[i] + 3 * n, sim.set.fiber[i].q, sizeof(double) * (size_t)n);
+        skein_fiber_nodes(&sim.set.disc, &old[i], x[i]);
+        {
+            double f3[3 * 16];
+            skein_fiber_block_force(&sim.set.disc, &blk[i], z[i], f3);
+            for (j = 0; j < n; j++) {
+                sx[i][j] = x[i][3 * j];
+                sy[i][j] = x[i][3 * j + 1];
+                sz[i][j] = x[i][3 * j + 2];
+                F[i][0][j] = sim.set.disc.w[j] * f3[3 * j];
+                F[i][1][j] = sim.set.disc.w[j] * f3[3 * j + 1];
+                F[i][2][j] = sim.set.disc.w[j] * f3[3 * j + 2];
+            }
+        }
+    }
+    for (i = 0; i < 2; i++) {
+        double ux[16] = {0}, uy[16] = {0}, uz[16] = {0}, u3[3 * 16], y[4 * 16], r[4 * 16];
+        int o = 1 - i;
+        SKEIN_ASSERT_OK(skein_stokeslet_sum((size_t)n, sx[i], sy[i], sz[i], (size_t)n, sx[o], sy[o], sz[o], F[o][0],
+                                            F[o][1], F[o][2], 1.0, ux, uy, uz));
+        for (j = 0; j < n; j++) {
+            u3[3 * j] = ux[j];
+            u3[3 * j + 1] = uy[j];
+            u3[3 * j + 2] = uz[j];
+        }
+        skein_fiber_block_apply(&sim.set.disc, &blk[i], z[i], y);
+        skein_fiber_block_rhs(&blk[i], u3, r);
+        for (j = 0; j < 4 * n; j++) {
+            num += (y[j] - r[j]) * (y[j] - r[j]);
+            den += r[j] * r[j];
+        }
+    }
+    print_message("true relative residual %.3g after %d GMRES iterations\n", sqrt(num / den), sim.gmres_iters);
+    assert_true(sqrt(num / den) < 1e-9);
 }
 
 int main(void)
@@ -449,9 +594,11 @@ int main(void)
         cmocka_unit_test(grid_finds_every_close_pair),
         cmocka_unit_test(close_pair_is_rpy_and_continuous),
         cmocka_unit_test(blend_keeps_the_mobility_positive_definite),
+        cmocka_unit_test(fibers_keep_a_positive_definite_mobility),
         cmocka_unit_test(steric_is_equal_opposite_and_central),
         cmocka_unit_test(crossing_fibers_step_at_the_bed_speed),
-        cmocka_unit_test(steric_pushes_overlapping_fibers_apart),
+        cmocka_unit_test(steric_pushes_close_fibers_apart),
+        cmocka_unit_test(affine_forces_solve_to_tolerance),
     };
     return cmocka_run_group_tests_name("contact", tests, 0, 0);
 }

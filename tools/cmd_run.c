@@ -152,7 +152,8 @@ static int write_run_ini(run_ctx *r)
     skein_tool_path_join(path, sizeof path, r->dir, "run.ini");
     if (!(f = skein_tool_afile_open(&af, path)))
         return -1;
-    fprintf(f, "; resolved configuration of this run (every default filled in)\n"
+    fprintf(f, "; resolved configuration of this run (every default filled in but those of keys newer than\n"
+               "; older runs, steric_*, which are written only when set)\n"
                "; from %s\n; skein %s, preset %s, port %s, algebra %s, model %s, seed %ld\n"
                "; physics hash %016llx\n\n",
             r->cfg->path, b->version, b->preset, b->port, b->linalg, r->ops->name, r->cfg->run.seed,

@@ -119,17 +119,18 @@ fail:
 /* Why the stepper gave up: the last rejected trial's test, its value and its fiber. */
 static void reject_text(const skein_sim *s, char *buf, size_t len)
 {
+    const char *at = s->set.stepper.adaptive ? "at every dt down to dt_min" : "at the fixed dt (adaptive = false)";
     switch (s->reject_reason) {
     case SKEIN_SIM_REJECT_TIME:
-        snprintf(buf, len, "the time error estimate %.3g stayed above time_tol %.3g (worst fiber %d) at every dt down "
-                 "to dt_min", s->reject_value, s->p.time_tol, s->reject_fiber);
+        snprintf(buf, len, "the time error estimate %.3g stayed above time_tol %.3g (worst fiber %d) %s",
+                 s->reject_value, s->p.time_tol, s->reject_fiber, at);
         break;
     case SKEIN_SIM_REJECT_LENGTH:
-        snprintf(buf, len, "the length error %.3g stayed above length_tol %.3g (worst fiber %d) at every dt down to "
-                 "dt_min", s->reject_value, s->set.stepper.length_tol, s->reject_fiber);
+        snprintf(buf, len, "the length error %.3g stayed above length_tol %.3g (worst fiber %d) %s",
+                 s->reject_value, s->set.stepper.length_tol, s->reject_fiber, at);
         break;
     case SKEIN_SIM_REJECT_SOLVE:
-        snprintf(buf, len, "the step's solve failed (%s) at every dt down to dt_min", skein_status_str(s->reject_status));
+        snprintf(buf, len, "the step's solve failed (%s) %s", skein_status_str(s->reject_status), at);
         break;
     default:
         snprintf(buf, len, "length error above length_tol, time error above time_tol or a failed solve at every dt "

@@ -3,6 +3,8 @@
 #include <string.h>
 #include "contact.h"
 
+#define PI_ 3.14159265358979323846
+
 /* Cell coordinate, clamped so the conversion is defined for any finite position (cells that
  * far out only share buckets: the distance test keeps the sum exact). */
 static long long cell_of(double x, double rc)
@@ -119,17 +121,17 @@ size_t skein_contact_steric(const skein_contact_grid *g, int i, double k, double
 }
 
 typedef struct rpy_acc {
-    double a, mu, u[3];
-    const double *fx, *fy, *fz;
+    double a, mu, u[3], radius_per_weight;
+    const double *fx, *fy, *fz, *w;
+    int n;
 } rpy_acc;
-
-#define PI_ 3.14159265358979323846
 
 static void rpy_pair(void *ctx, size_t p, size_t q, double ex, double ey, double ez, double r2)
 {
     rpy_acc *c = ctx;
-    double a = c->a, f[3], A, B, fe;
-    (void)p;
+    double a = c->a, f[3], A, B, fe, wp = c->w[p % (size_t)c->n], wq = c->w[q % (size_t)c->n];
+    if (c->radius_per_weight * (wp > wq ? wp : wq) > a)
+        a = c->radius_per_weight * (wp > wq ? wp : wq); /* see contact.h: the pair's radius */
     f[0] = c->fx[q];
     f[1] = c->fy[q];
     f[2] = c->fz[q];
@@ -159,21 +161,36 @@ static void rpy_pair(void *ctx, size_t p, size_t q, double ex, double ey, double
     }
 }
 
-size_t skein_contact_rpy(const skein_contact_grid *g, int i, double a, double mu, const double *fx,
-                         const double *fy, const double *fz, double *ux, double *uy, double *uz)
+double skein_contact_radius(double a, double mu, double mself, const double *w, int n)
+{
+    double wmax = 0;
+    int j;
+    for (j = 0; j < n; j++)
+        if (w[j] > wmax)
+            wmax = w[j];
+    return fmax(a, SKEIN_CONTACT_SELF_MARGIN * wmax / (6.0 * PI_ * mu * mself));
+}
+
+size_t skein_contact_rpy(const skein_contact_grid *g, int i, double a, double mu, double mself, const double *w,
+                         const double *fx, const double *fy, const double *fz, double *ux, double *uy,
+                         double *uz)
 {
     size_t pairs = 0, o = (size_t)i * (size_t)g->n;
+    double rmax = skein_contact_radius(a, mu, mself, w, g->n);
     int j;
     rpy_acc c;
     c.a = a;
     c.mu = mu;
+    c.w = w;
+    c.n = g->n;
+    c.radius_per_weight = SKEIN_CONTACT_SELF_MARGIN / (6.0 * PI_ * mu * mself);
     c.fx = fx;
     c.fy = fy;
     c.fz = fz;
     for (j = 0; j < g->n; j++) {
         size_t np;
         c.u[0] = c.u[1] = c.u[2] = 0;
-        np = near_nodes(g, o + (size_t)j, 64.0 * a * a, rpy_pair, &c);
+        np = near_nodes(g, o + (size_t)j, 64.0 * rmax * rmax, rpy_pair, &c);
         if (np) {
             ux[o + (size_t)j] += c.u[0];
             uy[o + (size_t)j] += c.u[1];

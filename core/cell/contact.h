@@ -15,7 +15,8 @@
  *    (C^1). Pairs farther than 8a are untouched, bit for bit. The blend must be that wide: over
  *    2a..4a the grand mobility of 40 spheres packed at spacings 1.5-3a was indefinite in 191
  *    of 200 random packings (the plain Stokeslet: 200), over 2a..8a in none of 1800 packings
- *    at mean spacings 0.6a to 6a (tests/test_contact.c checks 20).
+ *    at mean spacings 0.6a to 6a (tests/test_contact.c checks 20). For fibers, a is the
+ *    pair's radius a_pq below (the fibers' own mobility bounds it from below).
  *
  * 2. Soft steric repulsion (steric_strength k > 0): the line elements w_p (at node p) and w_q
  *    (node q) at distance r < r_c repel with w_p w_q k (1 - r / r_c)^2 along the line between
@@ -47,11 +48,28 @@ void skein_contact_bucket(skein_contact_grid *g);
 size_t skein_contact_steric(const skein_contact_grid *g, int i, double k, double rc, const double *w,
                             double *f3);
 
+/* The pair's sphere radius: the fiber radius a, raised for nodes of large weight so that the
+ * blended kernel of two coincident nodes, I / (6 pi mu a_pq), stays below either node's own
+ * mobility per point force, mself / w (mself: the smallest eigenvalue of the local mobility per
+ * force density, w: the node's quadrature weight):
+ *   a_pq = max(a, SKEIN_CONTACT_SELF_MARGIN max(w_p, w_q) / (6 pi mu mself)).
+ * With a alone, coincident nodes of 16-node fibers (w = 0.098 at the centre, mself / w = 3.98
+ * against 1 / (6 pi a) = 4.24 for a = 0.0125) made the fibers' grand mobility indefinite;
+ * a margin of 1.5 left two parallel fibers up to 1a apart indefinite at 16-32 nodes, 2 at
+ * 24-32 nodes; 3 keeps them definite from 8 to 32 nodes and 0 to 4a apart (tests/test_contact.c).
+ * For L = 1, a = 0.0125 that is a_pq = 0.040 at 16 nodes, 0.020 at 32: a blob about the node
+ * spacing, the scale below which point Stokeslets at the nodes resolve nothing anyway.
+ * skein_contact_radius returns the largest a_pq of fibers with weights w [n]: the grid's cells
+ * must be at least 8 times that. */
+#define SKEIN_CONTACT_SELF_MARGIN 3.0
+double skein_contact_radius(double a, double mu, double mself, const double *w, int n);
+
 /* Term 1: add to the flow (u*) at the nodes of fiber i the correction G - G_S of every node
- * of another fiber within 8a (<= h) with point force (fx, fy, fz), fiber radius a, viscosity
- * mu. Returns the pairs corrected. */
-size_t skein_contact_rpy(const skein_contact_grid *g, int i, double a, double mu, const double *fx,
-                         const double *fy, const double *fz, double *ux, double *uy, double *uz);
+ * of another fiber within 8 a_pq (<= h) with point force (fx, fy, fz); fiber radius a,
+ * viscosity mu, mself and the node weights w [n] as above. Returns the pairs corrected. */
+size_t skein_contact_rpy(const skein_contact_grid *g, int i, double a, double mu, double mself, const double *w,
+                         const double *fx, const double *fy, const double *fz, double *ux, double *uy,
+                         double *uz);
 
 /* Both read only g (and the sources), so fibers may be done in parallel; each node's sum runs
  * in a fixed order (the 27 cells in turn, a bucket in index order), the same for any thread

@@ -83,24 +83,54 @@ static void build_range(void *c, size_t b, size_t e, int worker)
     }
 }
 
-/* Weighted fluid forces of z at the frozen nodes, into w->fx.. */
+/* Weighted fluid forces f3 of fiber i at its frozen nodes, into w->fx.. */
+static void store_forces(const skein_sim *s, skein_sim_work *w, size_t i, const double *f3)
+{
+    int n = nodes_of(s), j;
+    for (j = 0; j < n; j++) {
+        size_t k = i * (size_t)n + (size_t)j;
+        double wt = s->set.disc.w[j];
+        w->fx[k] = wt * f3[3 * j];
+        w->fy[k] = wt * f3[3 * j + 1];
+        w->fz[k] = wt * f3[3 * j + 2];
+    }
+}
+
+/* The fluid forces of z (skein_fiber_block_force), for fibers [b, e). */
 static void force_range(void *c, size_t b, size_t e, int worker)
 {
     pass_ctx *p = c;
-    const skein_sim *s = p->s;
-    skein_sim_work *w = p->w;
-    int n = nodes_of(s), j;
     size_t i;
     for (i = b; i < e; i++) {
-        double *f3 = w->force3[worker];
-        skein_fiber_block_force(&s->set.disc, &w->block[i], p->z + i * (size_t)(4 * n), f3);
-        for (j = 0; j < n; j++) {
-            size_t k = i * (size_t)n + (size_t)j;
-            double wt = s->set.disc.w[j];
-            w->fx[k] = wt * f3[3 * j];
-            w->fy[k] = wt * f3[3 * j + 1];
-            w->fz[k] = wt * f3[3 * j + 2];
-        }
+        double *f3 = p->w->force3[worker];
+        skein_fiber_block_force(&p->s->set.disc, &p->w->block[i], p->z + i * (size_t)(4 * nodes_of(p->s)), f3);
+        store_forces(p->s, p->w, i, f3);
+    }
+}
+
+/* Their part linear in z (the GMRES operator's), for fibers [b, e). */
+static void linear_force_range(void *c, size_t b, size_t e, int worker)
+{
+    pass_ctx *p = c;
+    size_t i;
+    for (i = b; i < e; i++) {
+        double *f3 = p->w->force3[worker];
+        skein_fiber_block_force_linear(&p->s->set.disc, &p->w->block[i], p->z + i * (size_t)(4 * nodes_of(p->s)),
+                                       f3);
+        store_forces(p->s, p->w, i, f3);
+    }
+}
+
+/* The rest, the force at z = 0, for fibers [b, e). */
+static void constant_force_range(void *c, size_t b, size_t e, int worker)
+{
+    static const double zero[SKEIN_FIBER_UNKNOWNS];
+    pass_ctx *p = c;
+    size_t i;
+    for (i = b; i < e; i++) {
+        double *f3 = p->w->force3[worker];
+        skein_fiber_block_force(&p->s->set.disc, &p->w->block[i], zero, f3);
+        store_forces(p->s, p->w, i, f3);
     }
 }
 
@@ -111,12 +141,21 @@ static double steric_cutoff(const skein_sim *s)
     return s->p.steric_range > 0 ? s->p.steric_range : 4.0 * s->set.params.radius;
 }
 
+/* The smallest eigenvalue of the fibers' local mobility per force density (contact.h). */
+static double self_mobility(const skein_sim *s)
+{
+    double perp, par;
+    skein_fiber_mobility_coeffs(&s->set.params, &perp, &par);
+    return fmin(perp, par);
+}
+
 /* The contact grid of the frozen nodes (contact.h): cells as large as the longer of the two
- * ranges, the RPY blend's 8a and the steric repulsion's r_c. */
+ * ranges, the RPY blend's 8 a_pq and the steric repulsion's r_c. */
 static skein_contact_grid contact_grid(const skein_sim *s, skein_sim_work *w)
 {
     skein_contact_grid g;
-    double h = 8.0 * s->set.params.radius;
+    double h = 8.0 * skein_contact_radius(s->set.params.radius, s->set.params.viscosity, self_mobility(s),
+                                          s->set.disc.w, nodes_of(s));
     if (s->p.steric_strength > 0 && steric_cutoff(s) > h)
         h = steric_cutoff(s);
     g.N = (size_t)s->set.count * (size_t)nodes_of(s);
@@ -191,9 +230,10 @@ static void rpy_range_fn(void *c, size_t b, size_t e, int worker)
     contact_ctx *p = c;
     skein_sim_work *w = p->w;
     size_t i;
+    double mself = self_mobility(p->s);
     for (i = b; i < e; i++)
         p->pairs[worker] += skein_contact_rpy(&p->g, (int)i, p->s->set.params.radius, p->s->set.params.viscosity,
-                                              w->fx, w->fy, w->fz, w->ux, w->uy, w->uz);
+                                              mself, p->s->set.disc.w, w->fx, w->fy, w->fz, w->ux, w->uy, w->uz);
 }
 
 static skein_status close_pairs(skein_sim *s, skein_sim_work *w)
@@ -538,7 +578,7 @@ static void apply_range(void *c, size_t b, size_t e, int worker)
 static skein_status op_coupled(void *ctx, const double *z, double *y)
 {
     apply_ctx *a = ctx;
-    skein_status st = run_pass(a->s, a->w, force_range, z, 0);
+    skein_status st = run_pass(a->s, a->w, linear_force_range, z, 0);
     if (st == SKEIN_OK)
         st = linear_flow(a->s, a->w);
     if (st != SKEIN_OK)
@@ -876,6 +916,33 @@ static void predictor_to_z(const skein_sim *s, double h, double *zz)
 }
 
 /* Solve one trial step of size dt into w->trial; returns the solver status. */
+/* The flow of the fibers' forces independent of z (a body force, a tip load, the steric
+ * load, -sigma t without cargo reaction) joins u^pf on the right side of the implicit
+ * system, whose operator takes the linear part alone (op_coupled): an affine operator would
+ * break GMRES (its Krylov space assumes linearity; the steric load made the true residual
+ * 7e-2 at a reported 3e-9). Nothing is done when no block has such a force. Uses w->u*. */
+static skein_status constant_flow(skein_sim *s, skein_sim_work *w)
+{
+    size_t N = (size_t)s->set.count * (size_t)nodes_of(s), k;
+    int i, any = 0;
+    skein_status st;
+    for (i = 0; i < s->set.count && !any; i++)
+        any = skein_fiber_block_force_is_affine(&w->block[i]);
+    if (!any)
+        return SKEIN_OK;
+    st = run_pass(s, w, constant_force_range, 0, 0);
+    if (st == SKEIN_OK)
+        st = linear_flow(s, w);
+    if (st != SKEIN_OK)
+        return st;
+    for (k = 0; k < N; k++) {
+        w->pfx[k] += w->ux[k];
+        w->pfy[k] += w->uy[k];
+        w->pfz[k] += w->uz[k];
+    }
+    return SKEIN_OK;
+}
+
 static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
 {
     size_t nz = unknowns_of(s);
@@ -907,6 +974,8 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
             return st;
         r.with_linear = 1;
         st = solve_blocks(s, w, &r);
+        if (st == SKEIN_OK && s->p.lagged_corrections > 0)
+            st = constant_flow(s, w);
         if (st != SKEIN_OK)
             return st;
         if (s->p.lagged_corrections > 0) {
@@ -932,6 +1001,9 @@ static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
             return st;
     } else {
         unsigned flags = SKEIN_GMRES_TRUST_ESTIMATE;
+        st = constant_flow(s, w);
+        if (st != SKEIN_OK)
+            return st;
         skein_port_parallel_for((size_t)s->set.count, rhs_range, &r);
         if (corrected_solve(s, dt)) {
             predictor_to_z(s, dt, w->zz);
@@ -1217,13 +1289,14 @@ static skein_status step_body(skein_sim *s, skein_sim_work *w, double t_stop, in
                 s->reject_status = SKEIN_OK;
                 s->reject_value = terr;
                 s->reject_fiber = worst_t;
-                if (bad_fiber)
-                    *bad_fiber = worst_t;
                 s->set.rejected++;
                 s->time_rejected++;
                 time_rejects++;
-                if (f * dt_try < c->dt_min)
+                if (f * dt_try < c->dt_min) {
+                    if (bad_fiber)
+                        *bad_fiber = worst_t;
                     return SKEIN_ERR_DT_MIN;
+                }
                 s->set.dt = f * dt_try;
                 continue;
             }

@@ -261,6 +261,24 @@ void skein_fiber_block_force(const skein_fiber_disc *d, const skein_fiber_block 
         }
 }
 
+void skein_fiber_block_force_linear(const skein_fiber_disc *d, const skein_fiber_block *b,
+                                    const double *z, double *force)
+{
+    double ten[SKEIN_FIBER_NODES];
+    int n = b->n, j, k;
+    const double *w = z, *q = z + 3 * n;
+    apply_rows1(d->ten, n, q, ten);
+    for (j = 0; j < n; j++)
+        for (k = 0; k < 3; k++)
+            force[3 * j + k] = -b->e * w[3 * j + k] + q[j] * b->t[3 * j + k] + ten[j] * b->kappa[3 * j + k];
+}
+
+int skein_fiber_block_force_is_affine(const skein_fiber_block *b)
+{
+    return b->loaded || b->tip_tension != 0 || b->body[0] != 0 || b->body[1] != 0 || b->body[2] != 0 ||
+           (!b->cargo_reaction && b->sigma != 0);
+}
+
 void skein_fiber_block_update(const skein_fiber_disc *d, const skein_fiber_block *b,
                               const skein_fiber *old, const double *z, skein_fiber *out)
 {
