@@ -198,6 +198,27 @@ static void close_pair_is_rpy_and_continuous(void **state)
         assert_int_equal(skein_contact_rpy(&g, 0, a, 1.0, SPHERES, unit_w, fx, fy, fz, w, w + 1, w + 2), 1);
         SKEIN_ASSERT_NEAR(w[1], -1.1 / (6 * PI * a), 1e-12);
     }
+    /* pairs of their own radius a_pq: two light nodes 10a apart (a_pq = a) get nothing though
+       the search reaches 16a for the heavy ones (a_pq = 2a), and two heavy ones 10a apart do */
+    {
+        const double wts[2] = {0.01, 1.0};
+        double mself = 3.0 / (6 * PI * 2 * a); /* a_pq = 3 w / (6 pi mself) = 2a for w = 1 */
+        double u4[3][4];
+        skein_contact_grid g;
+        memset(u4, 0, sizeof u4);
+        px[0] = py[0] = pz[0] = 0;          /* fiber 0: node 0 light, node 1 heavy */
+        px[1] = 5, py[1] = pz[1] = 0;
+        px[2] = 10 * a, py[2] = pz[2] = 0;  /* fiber 1: node 2 light, node 3 heavy */
+        px[3] = 5 + 10 * a, py[3] = pz[3] = 0;
+        fx[2] = fx[3] = 0.3;
+        fy[2] = fy[3] = -1.1;
+        fz[2] = fz[3] = 0.7;
+        g = grid_of(4, 2, 16 * a);
+        assert_true(fabs(skein_contact_radius(a, 1.0, mself, wts, 2) - 2 * a) < 1e-15);
+        assert_int_equal(skein_contact_rpy(&g, 0, a, 1.0, mself, wts, fx, fy, fz, u4[0], u4[1], u4[2]), 1);
+        assert_true(u4[0][0] == 0 && u4[1][0] == 0 && u4[2][0] == 0);
+        assert_true(u4[1][1] != 0);
+    }
     /* beyond 8a: no pair, no change */
     {
         double z3[3] = {0, 0, 0};

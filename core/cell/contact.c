@@ -47,8 +47,9 @@ void skein_contact_bucket(skein_contact_grid *g)
 }
 
 /* The nodes of other fibers within sqrt(r2max) of node p, in the fixed order of contact.h:
- * visit(ctx, p, q, ex, ey, ez, r2) with e = x_p - x_q. */
-typedef void (*pair_fn)(void *ctx, size_t p, size_t q, double ex, double ey, double ez, double r2);
+ * visit(ctx, p, q, ex, ey, ez, r2) with e = x_p - x_q; returns the pairs visit counted (it
+ * returns 1 for a pair that acts). */
+typedef int (*pair_fn)(void *ctx, size_t p, size_t q, double ex, double ey, double ez, double r2);
 
 static size_t near_nodes(const skein_contact_grid *g, size_t p, double r2max, pair_fn visit, void *ctx)
 {
@@ -72,8 +73,7 @@ static size_t near_nodes(const skein_contact_grid *g, size_t p, double r2max, pa
                     double r2 = ex * ex + ey * ey + ez * ez;
                     if (q / n == i || !(r2 < r2max))
                         continue;
-                    visit(ctx, p, q, ex, ey, ez, r2);
-                    pairs++;
+                    pairs += (size_t)visit(ctx, p, q, ex, ey, ez, r2);
                 }
             }
     return pairs;
@@ -85,19 +85,20 @@ typedef struct steric_acc {
     int n;
 } steric_acc;
 
-static void steric_pair(void *ctx, size_t p, size_t q, double ex, double ey, double ez, double r2)
+static int steric_pair(void *ctx, size_t p, size_t q, double ex, double ey, double ez, double r2)
 {
     steric_acc *a = ctx;
     double r, c;
     (void)p;
     if (r2 == 0)
-        return;
+        return 0;
     r = sqrt(r2);
     c = 1.0 - r / a->rc;
     c = a->k * c * c * a->w[q % (size_t)a->n] / r;
     a->f[0] += c * ex;
     a->f[1] += c * ey;
     a->f[2] += c * ez;
+    return 1;
 }
 
 size_t skein_contact_steric(const skein_contact_grid *g, int i, double k, double rc, const double *w,
@@ -126,7 +127,7 @@ typedef struct rpy_acc {
     int n;
 } rpy_acc;
 
-static void rpy_pair(void *ctx, size_t p, size_t q, double ex, double ey, double ez, double r2)
+static int rpy_pair(void *ctx, size_t p, size_t q, double ex, double ey, double ez, double r2)
 {
     rpy_acc *c = ctx;
     double a = c->a, f[3], A, B, fe, wp = c->w[p % (size_t)c->n], wq = c->w[q % (size_t)c->n];
@@ -140,7 +141,7 @@ static void rpy_pair(void *ctx, size_t p, size_t q, double ex, double ey, double
         c->u[0] += A * f[0];
         c->u[1] += A * f[1];
         c->u[2] += A * f[2];
-        return;
+        return 1;
     } else {
         double r = sqrt(r2), s = 1.0 / (8.0 * PI_ * c->mu * r), chi = 1.0, ar;
         if (r < 2.0 * a) {
@@ -149,6 +150,8 @@ static void rpy_pair(void *ctx, size_t p, size_t q, double ex, double ey, double
             B = m * (3.0 * r / (32.0 * a)) - s; /* coefficient of r^ r^ */
         } else {
             double t = (r - 2.0 * a) / (6.0 * a);
+            if (!(t < 1.0))
+                return 0; /* beyond 8 a_pq (the search reaches 8 max a_pq): the plain kernel */
             ar = a * a / r2;
             A = s * (2.0 / 3.0) * ar;
             B = -s * 2.0 * ar;
@@ -159,6 +162,7 @@ static void rpy_pair(void *ctx, size_t p, size_t q, double ex, double ey, double
         c->u[1] += chi * (A * f[1] + B * fe * ey);
         c->u[2] += chi * (A * f[2] + B * fe * ez);
     }
+    return 1;
 }
 
 double skein_contact_radius(double a, double mu, double mself, const double *w, int n)
