@@ -4,9 +4,10 @@
  * block at frozen geometry X^n) and the wall density q. The flow at fiber i's nodes is
  *   u_i = sum_{j != i} G * F_j   +   D[q]   +   u_pf,
  * F_j = w_s * (fluid force density of fiber j from z_j) the point forces of fiber j's nodes,
- * G the Stokeslet (for node pairs closer than 8 fiber radii blended to the Rotne-Prager-
- * Yamakawa tensor, exact RPY below 2a: the plain kernel makes the coupled mobility of
- * fibers in contact indefinite; core/cell/contact.h), D[q] the completed double layer of the wall whose density solves
+ * G the Stokeslet (for node pairs of two fibers closer than 8 a_pq blended to the Rotne-
+ * Prager-Yamakawa tensor of radius a_pq, exact RPY below 2 a_pq; a_pq is the fiber radius,
+ * raised for heavy nodes: core/cell/contact.h; the plain kernel makes the coupled mobility
+ * of fibers in contact indefinite), D[q] the completed double layer of the wall whose density solves
  *   W q = -(sum_j G * F_j + u_pf) at the wall nodes
  * exactly (skein_wall_solve: the FFT ring-grid direct solve, or dense LU). Eliminating q
  * this way leaves one linear system in Z = (z_1..z_N):

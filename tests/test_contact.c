@@ -544,7 +544,7 @@ static void steric_pushes_close_fibers_apart(void **state)
 /* The coupled solve with a force independent of the unknowns (a dead body load): its true
  * residual, rebuilt here from the public block API and a direct Stokeslet sum, is at the GMRES
  * tolerance. (With that force inside the GMRES operator, which made it affine, the solver
- * reported convergence at a true residual of 1e-2.) */
+ * reported convergence at a true residual of 0.13.) */
 static void affine_forces_solve_to_tolerance(void **state)
 {
     static skein_fiber old[2];

@@ -12,7 +12,7 @@
  *      r <  2a: [(1 - 9r / 32a) I + (3r / 32a) r^ r^] / (6 pi mu a)   (Rotne & Prager 1969,
  *               Yamakawa 1970; positive definite for any configuration, bounded at r = 0),
  *    G = G_S + chi(r) (G_RPY - G_S), chi = 1 up to 2a, then the smooth step down to 0 at 8a
- *    (C^1). Pairs farther than 8a are untouched, bit for bit. The blend must be that wide: over
+ *    (C^1). Pairs farther than 8a (8 a_pq below) are untouched, bit for bit. The blend must be that wide: over
  *    2a..4a the grand mobility of 40 spheres packed at spacings 1.5-3a was indefinite in 191
  *    of 200 random packings (the plain Stokeslet: 200), over 2a..8a in none of 1800 packings
  *    at mean spacings 0.6a to 6a (tests/test_contact.c checks 20). For fibers, a is the
