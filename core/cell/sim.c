@@ -915,12 +915,12 @@ static void predictor_to_z(const skein_sim *s, double h, double *zz)
     }
 }
 
-/* Solve one trial step of size dt into w->trial; returns the solver status. */
 /* The flow of the fibers' forces independent of z (a body force, a tip load, the steric
  * load, -sigma t without cargo reaction) joins u^pf on the right side of the implicit
  * system, whose operator takes the linear part alone (op_coupled): an affine operator would
  * break GMRES (its Krylov space assumes linearity: two fibers under a body load had a true
- * residual of 0.13 at a reported 1e-11, tests/test_contact.c). Nothing is done when no block has such a force. Uses w->u*. */
+ * residual of 0.13 at a reported 1e-11, tests/test_contact.c). Nothing is done when no
+ * block has such a force. Uses w->u* as scratch. */
 static skein_status constant_flow(skein_sim *s, skein_sim_work *w)
 {
     size_t N = (size_t)s->set.count * (size_t)nodes_of(s), k;
@@ -943,6 +943,7 @@ static skein_status constant_flow(skein_sim *s, skein_sim_work *w)
     return SKEIN_OK;
 }
 
+/* Solve one trial step of size dt into w->trial; returns the solver status. */
 static skein_status trial_step(skein_sim *s, skein_sim_work *w, double dt)
 {
     size_t nz = unknowns_of(s);
