@@ -38,6 +38,7 @@ static const struct { const char *region, *label, *unit; } known[] = {
     {"wall_setup_dense", "wall factor (dense LU)", ""},
     {"block_build_lu", "block build + LU", "flops"},
     {"block_solve", "block solves", ""},
+    {"contact", "fibers in contact (grid, close pairs, steric)", "pairs"},
     {"gmres", "GMRES (Krylov, apply, precond)", ""},
     {"step_other", "step: fiber forces, updates, time control", ""},
     {"io", "I/O (frames, series, checkpoints)", ""},

@@ -216,12 +216,18 @@ static skein_status contact_pass(const skein_sim *s, skein_sim_work *w, skein_po
 static skein_status contact_setup(skein_sim *s, skein_sim_work *w)
 {
     skein_contact_grid g;
+    skein_status st = SKEIN_OK;
     w->steric_pairs = 0;
     if (s->set.count < 2)
         return SKEIN_OK;
+    skein_port_trace("contact", 1);
     g = contact_grid(s, w);
     skein_contact_bucket(&g);
-    return s->p.steric_strength > 0 ? contact_pass(s, w, steric_range_fn, &w->steric_pairs) : SKEIN_OK;
+    if (s->p.steric_strength > 0)
+        st = contact_pass(s, w, steric_range_fn, &w->steric_pairs);
+    skein_port_trace_work("contact", (double)w->steric_pairs);
+    skein_port_trace("contact", 0);
+    return st;
 }
 
 /* The close pairs' RPY correction to the fiber-fiber flow of fibers [b, e). */
@@ -238,8 +244,15 @@ static void rpy_range_fn(void *c, size_t b, size_t e, int worker)
 
 static skein_status close_pairs(skein_sim *s, skein_sim_work *w)
 {
+    skein_status st;
     w->close_pairs = 0;
-    return s->set.count < 2 ? SKEIN_OK : contact_pass(s, w, rpy_range_fn, &w->close_pairs);
+    if (s->set.count < 2)
+        return SKEIN_OK;
+    skein_port_trace("contact", 1);
+    st = contact_pass(s, w, rpy_range_fn, &w->close_pairs);
+    skein_port_trace_work("contact", (double)w->close_pairs);
+    skein_port_trace("contact", 0);
+    return st;
 }
 
 /* Flow at fiber i's nodes from every other fiber: two source ranges around fiber i, so the
