@@ -205,10 +205,13 @@ static skein_status contact_pass(const skein_sim *s, skein_sim_work *w, skein_po
     c.w = w;
     c.g = contact_grid(s, w);
     memset(c.pairs, 0, sizeof c.pairs);
+    skein_port_trace("contact", 1);
     st = skein_port_parallel_for((size_t)s->set.count, fn, &c);
     *pairs = 0;
     for (k = 0; k < SKEIN_MAX_THREADS; k++)
         *pairs += c.pairs[k];
+    skein_port_trace_work("contact", (double)*pairs);
+    skein_port_trace("contact", 0);
     return st;
 }
 
@@ -216,18 +219,14 @@ static skein_status contact_pass(const skein_sim *s, skein_sim_work *w, skein_po
 static skein_status contact_setup(skein_sim *s, skein_sim_work *w)
 {
     skein_contact_grid g;
-    skein_status st = SKEIN_OK;
     w->steric_pairs = 0;
     if (s->set.count < 2)
         return SKEIN_OK;
     skein_port_trace("contact", 1);
     g = contact_grid(s, w);
     skein_contact_bucket(&g);
-    if (s->p.steric_strength > 0)
-        st = contact_pass(s, w, steric_range_fn, &w->steric_pairs);
-    skein_port_trace_work("contact", (double)w->steric_pairs);
     skein_port_trace("contact", 0);
-    return st;
+    return s->p.steric_strength > 0 ? contact_pass(s, w, steric_range_fn, &w->steric_pairs) : SKEIN_OK;
 }
 
 /* The close pairs' RPY correction to the fiber-fiber flow of fibers [b, e). */
@@ -244,15 +243,8 @@ static void rpy_range_fn(void *c, size_t b, size_t e, int worker)
 
 static skein_status close_pairs(skein_sim *s, skein_sim_work *w)
 {
-    skein_status st;
     w->close_pairs = 0;
-    if (s->set.count < 2)
-        return SKEIN_OK;
-    skein_port_trace("contact", 1);
-    st = contact_pass(s, w, rpy_range_fn, &w->close_pairs);
-    skein_port_trace_work("contact", (double)w->close_pairs);
-    skein_port_trace("contact", 0);
-    return st;
+    return s->set.count < 2 ? SKEIN_OK : contact_pass(s, w, rpy_range_fn, &w->close_pairs);
 }
 
 /* Flow at fiber i's nodes from every other fiber: two source ranges around fiber i, so the

@@ -242,25 +242,6 @@ void skein_fiber_block_apply(const skein_fiber_disc *d, const skein_fiber_block 
     }
 }
 
-void skein_fiber_block_force(const skein_fiber_disc *d, const skein_fiber_block *b,
-                             const double *z, double *force)
-{
-    double ten[SKEIN_FIBER_NODES];
-    int n = b->n, j, k;
-    const double *w = z, *q = z + 3 * n;
-    apply_rows1(d->ten, n, q, ten);
-    for (j = 0; j < n; j++)
-        for (k = 0; k < 3; k++) {
-            double t = b->t[3 * j + k];
-            double fk = -b->e * w[3 * j + k] + q[j] * t + (ten[j] + b->tip_tension) * b->kappa[3 * j + k] + b->body[k];
-            if (!b->cargo_reaction)
-                fk -= b->sigma * t;
-            if (b->loaded)
-                fk += b->load[3 * j + k];
-            force[3 * j + k] = fk;
-        }
-}
-
 void skein_fiber_block_force_linear(const skein_fiber_disc *d, const skein_fiber_block *b,
                                     const double *z, double *force)
 {
@@ -271,6 +252,24 @@ void skein_fiber_block_force_linear(const skein_fiber_disc *d, const skein_fiber
     for (j = 0; j < n; j++)
         for (k = 0; k < 3; k++)
             force[3 * j + k] = -b->e * w[3 * j + k] + q[j] * b->t[3 * j + k] + ten[j] * b->kappa[3 * j + k];
+}
+
+/* The linear part plus the parts independent of z (when all of those are zero, the same bits
+ * as the linear part but for the sign of an exact zero). */
+void skein_fiber_block_force(const skein_fiber_disc *d, const skein_fiber_block *b,
+                             const double *z, double *force)
+{
+    int n = b->n, j, k;
+    skein_fiber_block_force_linear(d, b, z, force);
+    for (j = 0; j < n; j++)
+        for (k = 0; k < 3; k++) {
+            double fk = force[3 * j + k] + b->tip_tension * b->kappa[3 * j + k] + b->body[k];
+            if (!b->cargo_reaction)
+                fk -= b->sigma * b->t[3 * j + k];
+            if (b->loaded)
+                fk += b->load[3 * j + k];
+            force[3 * j + k] = fk;
+        }
 }
 
 int skein_fiber_block_force_is_affine(const skein_fiber_block *b)
