@@ -101,13 +101,19 @@ def main():
     made.append("fast_sum_speedup.svg")
     # section 1, the paper's scale (issue 14): the egg cell, 3000 fibers x 32, 8000 wall nodes
     _, c = table(a.data, "egg3000_twister_series.csv")
+    _, c2 = table(a.data, "egg3000_contact_series.csv")  # session 12: the close-pair kernel, from t = 0
     om = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c("omega_x"), c("omega_y"), c("omega_z"))]
+    om2 = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c2("omega_x"), c2("omega_y"), c2("omega_z"))]
     line_plot(out("egg3000_twister.svg"), "The egg cell at the paper's scale (3000 fibers x 32): the twister",
               "t (s)", "abs(Omega) (rad/s); rigid-rotation fraction / 100",
-              [("abs(Omega)", c("t"), om, None),
-               ("rigid fraction / 100", c("t"), [v / 100.0 for v in c("rigid_fraction")], None)], markers=True)
+              [("abs(Omega), session 12 (close-pair kernel)", c2("t"), om2, None),
+               ("rigid fraction / 100, session 12", c2("t"), [v / 100.0 for v in c2("rigid_fraction")], None),
+               ("abs(Omega), session 11 (stopped at t = 61.6)", c("t"), om, None),
+               ("rigid fraction / 100, session 11", c("t"), [v / 100.0 for v in c("rigid_fraction")], None)],
+              markers=True)
     line_plot(out("egg3000_energy.svg"), "The egg cell at the paper's scale: elastic energy of the bed", "t (s)",
-              "E (pN um, log scale)", [("3000 fibers x 32, 8000 wall nodes", c("t"), c("energy"), None)],
+              "E (pN um, log scale)", [("session 12 (close-pair kernel)", c2("t"), c2("energy"), None),
+                                       ("session 11 (plain kernel; stopped at t = 61.6)", c("t"), c("energy"), None)],
               markers=True, logy=True)
     made += ["egg3000_twister.svg", "egg3000_energy.svg"]
     # section 3: AR 1.5 from a straight bed
