@@ -96,43 +96,29 @@ static void store_forces(const skein_sim *s, skein_sim_work *w, size_t i, const 
     }
 }
 
-/* The fluid forces of z (skein_fiber_block_force), for fibers [b, e). */
-static void force_range(void *c, size_t b, size_t e, int worker)
-{
-    pass_ctx *p = c;
-    size_t i;
-    for (i = b; i < e; i++) {
-        double *f3 = p->w->force3[worker];
-        skein_fiber_block_force(&p->s->set.disc, &p->w->block[i], p->z + i * (size_t)(4 * nodes_of(p->s)), f3);
-        store_forces(p->s, p->w, i, f3);
-    }
-}
+enum force_part { FORCE_ALL, FORCE_LINEAR, FORCE_CONSTANT };
 
-/* Their part linear in z (the GMRES operator's), for fibers [b, e). */
-static void linear_force_range(void *c, size_t b, size_t e, int worker)
-{
-    pass_ctx *p = c;
-    size_t i;
-    for (i = b; i < e; i++) {
-        double *f3 = p->w->force3[worker];
-        skein_fiber_block_force_linear(&p->s->set.disc, &p->w->block[i], p->z + i * (size_t)(4 * nodes_of(p->s)),
-                                       f3);
-        store_forces(p->s, p->w, i, f3);
-    }
-}
-
-/* The rest, the force at z = 0, for fibers [b, e). */
-static void constant_force_range(void *c, size_t b, size_t e, int worker)
+/* The fluid forces of z for fibers [b, e): all of them (skein_fiber_block_force), their part
+ * linear in z (the GMRES operator's), or the rest (the force at z = 0). */
+static void forces_of(pass_ctx *p, size_t b, size_t e, int worker, int part)
 {
     static const double zero[SKEIN_FIBER_UNKNOWNS];
-    pass_ctx *p = c;
     size_t i;
     for (i = b; i < e; i++) {
         double *f3 = p->w->force3[worker];
-        skein_fiber_block_force(&p->s->set.disc, &p->w->block[i], zero, f3);
+        const skein_fiber_block *blk = &p->w->block[i];
+        if (part == FORCE_LINEAR)
+            skein_fiber_block_force_linear(&p->s->set.disc, blk, p->z + i * (size_t)(4 * nodes_of(p->s)), f3);
+        else
+            skein_fiber_block_force(&p->s->set.disc, blk,
+                                    part == FORCE_CONSTANT ? zero : p->z + i * (size_t)(4 * nodes_of(p->s)), f3);
         store_forces(p->s, p->w, i, f3);
     }
 }
+
+static void force_range(void *c, size_t b, size_t e, int worker) { forces_of(c, b, e, worker, FORCE_ALL); }
+static void linear_force_range(void *c, size_t b, size_t e, int worker) { forces_of(c, b, e, worker, FORCE_LINEAR); }
+static void constant_force_range(void *c, size_t b, size_t e, int worker) { forces_of(c, b, e, worker, FORCE_CONSTANT); }
 
 /* ---- fibers in contact (core/cell/contact.h) ---------------------------------------------- */
 
