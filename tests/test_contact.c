@@ -257,6 +257,29 @@ static int cholesky(double *m, int n)
 /* The grand mobility of 40 spheres of radius a packed closer than 2a (self I / (6 pi mu a)):
  * indefinite with the plain Stokeslet between them, positive definite with the blend. The
  * blended matrix is assembled column by column through skein_contact_rpy itself. */
+/* Column (q, l) of the pair-kernel correction: the flow u[k][p] at every node from a unit force
+ * along l at node q, through skein_contact_rpy on fibers 0 .. nf-1 (nf = 0: no correction). */
+static void blend_column(const skein_contact_grid *g, int nf, double a, double mself, const double *w, int q, int l,
+                         double u[3][NP])
+{
+    int p;
+    memset(u, 0, 3 * sizeof u[0]);
+    for (p = 0; p < (int)g->N; p++)
+        fx[p] = fy[p] = fz[p] = 0;
+    (l == 0 ? fx : l == 1 ? fy : fz)[q] = 1.0;
+    for (p = 0; p < nf; p++)
+        skein_contact_rpy(g, p, a, 1.0, mself, w, fx, fy, fz, u[0], u[1], u[2]);
+}
+
+/* Entry (k, l) of the plain Stokeslet (mu = 1) between nodes p and q (0 when they coincide, as
+ * the sums leave them). */
+static double stokeslet_entry(int p, int q, int k, int l)
+{
+    double e[3] = {px[p] - px[q], py[p] - py[q], pz[p] - pz[q]};
+    double r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    return r2 > 0 ? ((k == l) + e[k] * e[l] / r2) / (8 * PI * sqrt(r2)) : 0.0;
+}
+
 static int mobility_is_definite(int blended, unsigned long long seed, double box)
 {
     enum { M = 40, D = 3 * M };
@@ -268,28 +291,12 @@ static int mobility_is_definite(int blended, unsigned long long seed, double box
     g = grid_of(M, 1, 8 * a);
     for (q = 0; q < M; q++)
         for (l = 0; l < 3; l++) {
-            double u[D], ux[M], uy[M], uz[M];
-            memset(ux, 0, sizeof ux);
-            memset(uy, 0, sizeof uy);
-            memset(uz, 0, sizeof uz);
-            for (p = 0; p < M; p++)
-                fx[p] = fy[p] = fz[p] = 0;
-            (l == 0 ? fx : l == 1 ? fy : fz)[q] = 1.0;
-            for (p = 0; p < M; p++) {
-                skein_contact_rpy(&g, p, a, 1.0, SPHERES, unit_w, fx, fy, fz, ux, uy, uz);
-                u[3 * p] = ux[p];
-                u[3 * p + 1] = uy[p];
-                u[3 * p + 2] = uz[p];
-            }
+            double u[3][NP];
+            blend_column(&g, M, a, SPHERES, unit_w, q, l, u);
             for (p = 0; p < M; p++)
                 for (k = 0; k < 3; k++) {
-                    double e[3] = {px[p] - px[q], py[p] - py[q], pz[p] - pz[q]}, gs;
-                    double r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-                    if (p == q)
-                        gs = k == l ? 1.0 / (6 * PI * a) : 0.0;
-                    else
-                        gs = ((k == l) + e[k] * e[l] / r2) / (8 * PI * sqrt(r2));
-                    mob[(3 * p + k) * D + 3 * q + l] = gs + (blended && p != q ? u[3 * p + k] : 0.0);
+                    double gs = p == q ? (k == l ? 1.0 / (6 * PI * a) : 0.0) : stokeslet_entry(p, q, k, l);
+                    mob[(3 * p + k) * D + 3 * q + l] = gs + (blended && p != q ? u[k][p] : 0.0);
                 }
         }
     for (p = 0; p < D; p++) /* symmetric, as a mobility must be */
@@ -342,29 +349,16 @@ static int fiber_pair_definite(int n, int parallel, double gap, int blended)
     memset(mob, 0, sizeof mob);
     for (q = 0; q < N; q++)
         for (l = 0; l < 3; l++) {
-            double ux[NN], uy[NN], uz[NN];
-            memset(ux, 0, sizeof ux);
-            memset(uy, 0, sizeof uy);
-            memset(uz, 0, sizeof uz);
-            for (p = 0; p < N; p++)
-                fx[p] = fy[p] = fz[p] = 0;
-            (l == 0 ? fx : l == 1 ? fy : fz)[q] = 1.0;
-            if (blended)
-                for (p = 0; p < 2; p++)
-                    skein_contact_rpy(&g, p, fp.radius, 1.0, mself, d.w, fx, fy, fz, ux, uy, uz);
+            double u[3][NP];
+            blend_column(&g, blended ? 2 : 0, fp.radius, mself, d.w, q, l, u);
             for (p = 0; p < N; p++)
                 for (k = 0; k < 3; k++) {
                     double v = 0;
                     if (p == q) { /* t = z for fiber 0, y (parallel: z) for fiber 1 */
                         int tk = p < n || parallel ? 2 : 1;
                         v = ((k == l) * perp + (par - perp) * (k == tk) * (l == tk)) / d.w[p % n];
-                    } else if (p / n != q / n) {
-                        double e[3] = {px[p] - px[q], py[p] - py[q], pz[p] - pz[q]};
-                        double r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-                        if (r2 > 0)
-                            v = ((k == l) + e[k] * e[l] / r2) / (8 * PI * sqrt(r2));
-                        v += (k == 0 ? ux : k == 1 ? uy : uz)[p];
-                    }
+                    } else if (p / n != q / n)
+                        v = stokeslet_entry(p, q, k, l) + u[k][p];
                     mob[(3 * p + k) * D + 3 * q + l] = v;
                 }
         }
