@@ -171,6 +171,53 @@ static void trace_is_silent_inside_parallel_for(void **state)
     skein_port_set_threads(1);
 }
 
+/* A pass nested in a running one runs serially on the calling thread with that thread's own
+ * worker index (per-worker scratch is never shared by two threads), and the owner's nesting
+ * count survives: after many nested passes on 2 threads the hook still hears the caller. (A
+ * worker once wrote the count back unchanged, racing with the owner: it stuck at 4 and every
+ * later region of `skein run --profile` was lost.) */
+static int nested_bad;
+static void nested_inner(void *ctx, size_t b, size_t e, int worker)
+{
+    (void)b;
+    (void)e;
+    if (worker != *(const int *)ctx)
+        nested_bad++;
+}
+
+static void nested_outer(void *ctx, size_t b, size_t e, int worker)
+{
+    size_t i;
+    (void)ctx;
+    for (i = b; i < e; i++) {
+        skein_port_trace("inner", 1);
+        if (skein_port_parallel_for(3, nested_inner, &worker) != SKEIN_OK)
+            nested_bad++;
+        skein_port_trace("inner", 0);
+    }
+}
+
+static void nested_passes_keep_worker_and_trace(void **state)
+{
+    int threads, k;
+    (void)state;
+    for (threads = 1; threads <= 2; threads++) {
+        if (skein_port_set_threads(threads) != SKEIN_OK)
+            continue;
+        nested_bad = 0;
+        trace_calls = 0;
+        skein_port_set_trace(trace_cb, 0);
+        for (k = 0; k < 2000; k++)
+            assert_int_equal(skein_port_parallel_for(64, nested_outer, 0), SKEIN_OK);
+        skein_port_trace("after", 1);
+        skein_port_trace("after", 0);
+        skein_port_set_trace(0, 0);
+        assert_int_equal(nested_bad, 0);
+        assert_int_equal(trace_calls, 2);
+    }
+    skein_port_set_threads(1);
+}
+
 /* The cycle counter, where the CPU has one, moves forward (0 on other CPUs). */
 static void cycles_are_monotonic(void **state)
 {
@@ -198,6 +245,7 @@ int main(void)
         cmocka_unit_test(clock_is_monotonic),
         cmocka_unit_test(trace_hook_fires_and_can_be_removed),
         cmocka_unit_test(trace_is_silent_inside_parallel_for),
+        cmocka_unit_test(nested_passes_keep_worker_and_trace),
         cmocka_unit_test(cycles_are_monotonic),
     };
     return cmocka_run_group_tests_name("foundation", tests, 0, 0);

@@ -317,8 +317,11 @@ static skein_status fmm_setup(const skein_sim *s, skein_sim_work *w)
             return SKEIN_OK;
         {
             /* a skeleton past SKEIN_FMM_MAX_SKELETON (SKEIN_ERR_LIMIT): the treecode */
-            const skein_status st = skein_fmm_ops_build(&fp, w->fmm_mem, sizeof w->fmm_mem,
-                                                        w->tree, sizeof w->tree, &w->fmm);
+            skein_status st;
+            skein_port_trace("fmm_ops_build", 1);
+            st = skein_fmm_ops_build(&fp, w->fmm_mem, sizeof w->fmm_mem, w->tree, sizeof w->tree,
+                                     &w->fmm);
+            skein_port_trace("fmm_ops_build", 0);
             if (st == SKEIN_ERR_LIMIT) {
                 memset(&w->fmm, 0, sizeof w->fmm);
                 return SKEIN_OK;

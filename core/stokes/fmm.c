@@ -1127,13 +1127,17 @@ static int grow_bounds(size_t n, const double *x, const double *y, const double 
     return 1;
 }
 
-static skein_status run(fmm_plan *P, size_t n, skein_port_range_fn fn, void *ctx)
+/* Each pass is a profile region of its own (`skein run --profile` splits the FMM by them). */
+static skein_status run(fmm_plan *P, const char *region, size_t n, skein_port_range_fn fn,
+                        void *ctx)
 {
     int w;
     skein_status st;
     for (w = 0; w < SKEIN_MAX_THREADS; w++)
         P->st[w] = SKEIN_OK;
+    skein_port_trace(region, 1);
     st = skein_port_parallel_for(n, fn, ctx);
+    skein_port_trace(region, 0);
     if (st != SKEIN_OK)
         return st;
     for (w = 0; w < SKEIN_MAX_THREADS; w++)
@@ -1351,27 +1355,27 @@ skein_status skein_fmm_stokeslet_sum2(const skein_fmm_ops *ops, void *mem, size_
     }
 
     /* upward: leaves, then each coarser level */
-    st = run(P, P->lev[P->depth + 1] - P->lev[P->depth], p2m_range, P);
+    st = run(P, "fmm_p2m", P->lev[P->depth + 1] - P->lev[P->depth], p2m_range, P);
     for (l = P->depth - 1; st == SKEIN_OK && l >= 2; l--) {
         level_ctx lc;
         lc.P = P;
         lc.l = l;
-        st = run(P, P->lev[l + 1] - P->lev[l], m2m_range, &lc);
+        st = run(P, "fmm_m2m", P->lev[l + 1] - P->lev[l], m2m_range, &lc);
     }
     if (st == SKEIN_OK)
-        st = run(P, P->lev[P->depth + 1], equiv_range, P);
+        st = run(P, "fmm_equiv", P->lev[P->depth + 1], equiv_range, P);
     /* downward: each level's far field and its parent's, top down */
     for (l = 2; st == SKEIN_OK && l <= P->depth; l++) {
         level_ctx lc;
         lc.P = P;
         lc.l = l;
-        st = run(P, P->lev[l + 1] - P->lev[l], m2l_range, &lc);
+        st = run(P, "fmm_m2l", P->lev[l + 1] - P->lev[l], m2l_range, &lc);
         if (st == SKEIN_OK)
-            st = run(P, P->lev[l + 1] - P->lev[l], spread_range, &lc);
+            st = run(P, "fmm_spread", P->lev[l + 1] - P->lev[l], spread_range, &lc);
     }
     if (st == SKEIN_OK)
-        st = run(P, P->lev[P->depth + 1] - P->lev[P->depth], leaf_range, P);
+        st = run(P, "fmm_leaf", P->lev[P->depth + 1] - P->lev[P->depth], leaf_range, P);
     if (st == SKEIN_OK)
-        st = run(P, nt, scatter_range, P);
+        st = run(P, "fmm_scatter", nt, scatter_range, P);
     return st;
 }

@@ -36,11 +36,28 @@ static struct {
 static pthread_t trace_owner;
 static int owner_depth;
 
+/* Only the owner may touch owner_depth: a worker's `owner_depth += 0` is still a read and a
+ * write of it, racing with the owner's and losing its updates (seen: depth stuck at 4, every
+ * later trace event dropped on 2 threads). */
+/* The calling thread's worker index (0 for the caller of the outer pass): a nested pass runs
+ * serially on it with that index, so two workers nesting at once never share index 0's scratch. */
+static int self_worker(void)
+{
+    int i;
+    pthread_t me = pthread_self();
+    for (i = 1; i < pool.nthreads; i++)
+        if (pthread_equal(pool.tid[i], me))
+            return i;
+    return 0;
+}
+
 static void run_fn(skein_port_range_fn fn, void *ctx, size_t b, size_t e, int owner)
 {
-    owner_depth += owner;
-    fn(ctx, b, e, 0);
-    owner_depth -= owner;
+    if (owner)
+        owner_depth++;
+    fn(ctx, b, e, self_worker());
+    if (owner)
+        owner_depth--;
 }
 
 static void chunk_bounds(size_t n, int parts, int k, size_t *b, size_t *e)
