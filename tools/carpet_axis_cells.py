@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Recirculating cells of a carpet flow about its own rotation axis (standard library only).
+"""Recirculating cells of a carpet or fiber-model flow about its own rotation axis (standard
+library only).
 
     tools/carpet_axis_cells.py RUN_DIR [--skein PATH] [--axis x,y,z] [--ns N] [--nr N]
                                [--naz N] [-o GRID.csv] [--cells CELLS.csv]
@@ -264,7 +265,7 @@ def geometry(run):
     elif shape in ("spheroid", "ellipsoid"):
         semi = [float(v) for v in per["axes"].split()]
     else:
-        die("%s/run.ini: [periphery] shape %r: a carpet cell (sphere, spheroid, ellipsoid) expected"
+        die("%s/run.ini: [periphery] shape %r: a sphere, spheroid or ellipsoid cell expected"
             % (run, shape))
     semi = [off * v for v in semi]
     nuc = ini.get("nucleus", {})
@@ -282,7 +283,7 @@ def omega_at(run, t):
         die("%s: %s" % (path, e.strerror))
     head = lines[0].split(",")
     if "omega_x" not in head:
-        die("%s: no omega_x column (not a carpet run)" % path)
+        die("%s: no omega_x column (not a carpet or fiber-model run)" % path)
     it, ix = head.index("t"), head.index("omega_x")
     best = None
     for ln in lines[1:]:

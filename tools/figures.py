@@ -231,6 +231,16 @@ def main():
                      "Carpet, Figure 6 A, t = %s (%s): flow averaged about the rotation axis Omega" % (tt, res),
                      axis_label="s: along Omega through the centre, nucleus at s = 0.64, 0.05 off it")
         made.append(name + ".svg")
+    # section 7b: the fiber model's recirculating cells about its own axis, with and without a nucleus
+    for r, where in (("control", "no nucleus"), ("central", "nucleus at the centre"),
+                     ("posterior", "nucleus at x = 0.8 (s = -0.76, 0.26 off the axis)")):
+        path = os.path.join(a.data, "fibers_nucleus", "grid_%s.csv" % r)
+        if not os.path.isfile(path):
+            raise SystemExit("figures.py: %s: missing (docs/data/README.md lists the files)" % path)
+        meridian_svg(out("fibers_nucleus_cells_%s.svg" % r), path,
+                     "Fiber model, t = 120, %s: flow averaged about the rotation axis Omega" % where,
+                     axis_label="s: along Omega through the centre")
+        made.append("fibers_nucleus_cells_%s.svg" % r)
     print("figures: wrote %d SVGs in %s: %s" % (len(made), a.output, ", ".join(made)))
     print("figures: no data in the repository (kept as committed): %s" % ", ".join(NO_DATA))
 
