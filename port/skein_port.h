@@ -16,7 +16,8 @@
 typedef void (*skein_port_range_fn)(void *ctx, size_t begin, size_t end, int worker);
 
 /* Run fn over [0, n) in chunks on the port's workers; returns when all chunks are done.
- * Calls made from inside a running parallel_for run serially on the calling thread. */
+ * Calls made from inside a running parallel_for run serially on the calling thread, with that
+ * thread's worker index (0 on the thread that called the outermost pass). */
 skein_status skein_port_parallel_for(size_t n, skein_port_range_fn fn, void *ctx);
 
 /* ---- ranks (port/mpi): every rank runs the same replicated program ----------------------

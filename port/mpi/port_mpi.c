@@ -183,8 +183,10 @@ skein_status skein_port_parallel_gather(size_t n, skein_port_range_fn fn, void *
     for (i = 0; out->status && i < out->nstatus; i++)
         if (out->status[i] < st)
             st = out->status[i];
-    if (agree(CALL_GATHER, n, row_bytes, pass_id(fn), &st, 0) != SKEIN_OK)
+    if (agree(CALL_GATHER, n, row_bytes, pass_id(fn), &st, 0) != SKEIN_OK) {
+        skein_port_trace("mpi_gather", 0); /* every region a profile opens is closed */
         return SKEIN_ERR_PORT;
+    }
     if (st != SKEIN_OK)
         out->status[0] = st; /* some rank recorded it: every rank takes the same error path */
     for (a = 0; a < SKEIN_PORT_MAX_ROWS && out->row[a].base; a++) {
@@ -196,8 +198,10 @@ skein_status skein_port_parallel_gather(size_t n, skein_port_range_fn fn, void *
         }
         if (MPI_Iallgatherv(MPI_IN_PLACE, 0, MPI_BYTE, out->row[a].base, counts, displs, MPI_BYTE,
                             MPI_COMM_WORLD, &rq) != MPI_SUCCESS ||
-            wait_quietly(&rq) != SKEIN_OK)
+            wait_quietly(&rq) != SKEIN_OK) {
+            skein_port_trace("mpi_gather", 0);
             return SKEIN_ERR_PORT;
+        }
         skein_port_trace_work("mpi_gather", (double)(n - (share(n, my_rank + 1) - sc.first)) * (double)bytes);
     }
     skein_port_trace("mpi_gather", 0);

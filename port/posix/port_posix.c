@@ -36,9 +36,6 @@ static struct {
 static pthread_t trace_owner;
 static int owner_depth;
 
-/* Only the owner may touch owner_depth: a worker's `owner_depth += 0` is still a read and a
- * write of it, racing with the owner's and losing its updates (seen: depth stuck at 4, every
- * later trace event dropped on 2 threads). */
 /* The calling thread's worker index (0 for the caller of the outer pass): a nested pass runs
  * serially on it with that index, so two workers nesting at once never share index 0's scratch. */
 static int self_worker(void)
@@ -51,6 +48,9 @@ static int self_worker(void)
     return 0;
 }
 
+/* Only the owner may touch owner_depth: a worker's `owner_depth += 0` is still a read and a
+ * write of it, racing with the owner's and losing its updates (seen: depth stuck at 4, every
+ * later trace event dropped on 2 threads). */
 static void run_fn(skein_port_range_fn fn, void *ctx, size_t b, size_t e, int owner)
 {
     if (owner)

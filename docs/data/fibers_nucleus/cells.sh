@@ -3,7 +3,8 @@
 # rotation axis, with and without a nucleus, from each run's final checkpoint (t = 120).
 # usage: sh docs/data/fibers_nucleus/cells.sh SKEIN RUNS OUT [NS NR NAZ], RUNS holding the runs
 # control/, central/, posterior/ of results.md section 7b; the files here came from
-# sh cells.sh build/skein RUNS docs/data/fibers_nucleus, then again with 128 96 64.
+# sh docs/data/fibers_nucleus/cells.sh build/skein RUNS docs/data/fibers_nucleus, then again
+# with 128 96 64 (the grids of the figures are the same on either call).
 skein=$1 runs=$2 out=$3 ns=${4:-96} nr=${5:-64} naz=${6:-64}
 tool=$(dirname "$0")/../../../tools/carpet_axis_cells.py  # this folder is docs/data/fibers_nucleus
 mkdir -p "$out"
