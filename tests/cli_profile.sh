@@ -41,7 +41,10 @@ EOC
     done
     # the init's operator build is outside every step; the rest is named: `rest` (unmarked
     # driver and setup time) stays a small share (it was 0.93 when the regions were lost)
-    awk -F, -v t=$threads '$1 == "rest" { printf "  %s threads: rest %.1f%% of wall time\n", t, 100 * $4; exit !($4 < 0.3) }' "$p" \
-        || fail "$threads threads: rest holds >= 30% of the profiled run"
+    # (not under the sanitizers, SKEIN_TEST_SANITIZED: there the unmarked setup is many times slower)
+    if [ -z "${SKEIN_TEST_SANITIZED:-}" ]; then
+        awk -F, -v t=$threads '$1 == "rest" { printf "  %s threads: rest %.1f%% of wall time\n", t, 100 * $4; exit !($4 < 0.3) }' "$p" \
+            || fail "$threads threads: rest holds >= 30% of the profiled run"
+    fi
 done
 echo "profile: step_other = steps on 1 and 2 threads, FMM passes named"
