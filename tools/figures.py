@@ -22,7 +22,7 @@ NO_DATA = ["analysis_aspect_phi_vs_t.svg", "analysis_aspect_energy_vs_t.svg", "a
            "analysis_sphere_energy.svg", "analysis_sphere_phi.svg", "carpet_emergent.svg", "carpet_no_nucleus.svg",
            "carpet_nucleus_center.svg", "carpet_nucleus_offaxis.svg", "carpet_nucleus_panel_a.svg", "carpet_nucleus_posterior.svg",
            "demo_twister_axis_view.svg", "demo_twister_z_view.svg", "egg3000_axis_view.svg", "egg3000_z_view.svg",
-           "spheroid_ar1.5_end_x_view.svg",
+           "ooc3000_ar2_x_view.svg", "ooc3000_ar2_z_view.svg", "spheroid_ar1.5_end_x_view.svg",
            "spheroid_ar1.5_end_z_view.svg"]
 
 
@@ -121,6 +121,16 @@ def main():
     line_plot(out("spheroid_ar1.5_phi.svg"), "Prolate spheroid AR 1.5: axis relaxes to the long axis", "t (s)",
               "phi, rotation axis to long axis (deg)", [("phi", c("t"), c("phi_deg"), None)], markers=True)
     made.append("spheroid_ar1.5_phi.svg")
+    # section 3 at the paper's scale: 3000 fibers x 32 in an AR 2.0 spheroid (session 13)
+    _, c = table(a.data, "ooc3000_ar2_series.csv")
+    om = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c("omega_x"), c("omega_y"), c("omega_z"))]
+    line_plot(out("ooc3000_ar2.svg"), "AR 2.0 spheroid at the paper's scale (3000 fibers x 32): the twister",
+              "t (s)", "(1)", [("abs(Omega) x 100 (rad/s)", c("t"), [100.0 * v for v in om], None),
+                               ("rigid-rotation fraction", c("t"), c("rigid_fraction"), None),
+                               ("phi / 90 deg (flow axis to the long axis)", c("t"), [v / 90.0 for v in c("phi_deg")], None),
+                               ("E / 20 (pN um)", c("t"), [v / 20.0 for v in c("energy")], None)],
+              markers=True)
+    made.append("ooc3000_ar2.svg")
     # section 4: aspect sweep, lambda with its standard error
     rows, c = table(a.data, "aspect_sweep.csv")
     dec = [r["lambda_in_decay"] == "1" for r in rows]
