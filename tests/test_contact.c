@@ -254,9 +254,6 @@ static int cholesky(double *m, int n)
     return 0;
 }
 
-/* The grand mobility of 40 spheres of radius a packed closer than 2a (self I / (6 pi mu a)):
- * indefinite with the plain Stokeslet between them, positive definite with the blend. The
- * blended matrix is assembled column by column through skein_contact_rpy itself. */
 /* Column (q, l) of the pair-kernel correction: the flow u[k][p] at every node from a unit force
  * along l at node q, through skein_contact_rpy on fibers 0 .. nf-1 (nf = 0: no correction). */
 static void blend_column(const skein_contact_grid *g, int nf, double a, double mself, const double *w, int q, int l,
@@ -280,6 +277,9 @@ static double stokeslet_entry(int p, int q, int k, int l)
     return r2 > 0 ? ((k == l) + e[k] * e[l] / r2) / (8 * PI * sqrt(r2)) : 0.0;
 }
 
+/* The grand mobility of 40 spheres of radius a packed closer than 2a (self I / (6 pi mu a)):
+ * indefinite with the plain Stokeslet between them, positive definite with the blend. The
+ * blended matrix is assembled column by column through skein_contact_rpy itself. */
 static int mobility_is_definite(int blended, unsigned long long seed, double box)
 {
     enum { M = 40, D = 3 * M };

@@ -43,6 +43,11 @@ def table(data, name):
     return rows, col
 
 
+def omega_abs(c):
+    """abs(Omega) per row of a series read by table()."""
+    return [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c("omega_x"), c("omega_y"), c("omega_z"))]
+
+
 def seed_lambda_plot(data, stem, in_decay, path, title, note):
     """lambda +- s.e. of each of seeds 1-3 (rows of STEM.csv where in_decay(row)), the mean +- s.e.m.
     and the mean t(phi = 45) of STEM_summary.csv, against the aspect ratio."""
@@ -70,7 +75,7 @@ def main():
 
     # section 1: the demo (t <= 30, rerun by make demo) and the long run's table
     _, c = table(a.data, "demo_series.csv")
-    om = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c("omega_x"), c("omega_y"), c("omega_z"))]
+    om = omega_abs(c)
     line_plot(out("demo_series.svg"), "make demo (t <= 30 s): the bed buckles, the flow starts", "t (s)",
               "value (log scale)", [("elastic energy E (pN um)", c("t"), c("energy"), None),
                                     ("abs(Omega) (rad/s)", c("t"), om, None),
@@ -102,8 +107,8 @@ def main():
     # section 1, the paper's scale (issue 14): the egg cell, 3000 fibers x 32, 8000 wall nodes
     _, c = table(a.data, "egg3000_twister_series.csv")
     _, c2 = table(a.data, "egg3000_contact_series.csv")  # session 12: the close-pair kernel, from t = 0
-    om = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c("omega_x"), c("omega_y"), c("omega_z"))]
-    om2 = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c2("omega_x"), c2("omega_y"), c2("omega_z"))]
+    om = omega_abs(c)
+    om2 = omega_abs(c2)
     line_plot(out("egg3000_twister.svg"), "The egg cell at the paper's scale (3000 fibers x 32): the twister",
               "t (s)", "abs(Omega) (rad/s); rigid-rotation fraction / 100",
               [("abs(Omega), session 12 (close-pair kernel)", c2("t"), om2, None),
@@ -123,7 +128,7 @@ def main():
     made.append("spheroid_ar1.5_phi.svg")
     # section 3 at the paper's scale: 3000 fibers x 32 in an AR 2.0 spheroid (session 13)
     _, c = table(a.data, "ooc3000_ar2_series.csv")
-    om = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(c("omega_x"), c("omega_y"), c("omega_z"))]
+    om = omega_abs(c)
     line_plot(out("ooc3000_ar2.svg"), "AR 2.0 spheroid at the paper's scale (3000 fibers x 32): the twister",
               "t (s)", "(1)", [("abs(Omega) x 100 (rad/s)", c("t"), [100.0 * v for v in om], None),
                                ("rigid-rotation fraction", c("t"), c("rigid_fraction"), None),
@@ -230,8 +235,7 @@ def main():
     line_plot(out("carpet_panel_a_long.svg"), "Carpet, Figure 6 A to t = 150 (800 + 200 nodes): the axis settles",
               "time (1/k)", "(1)",
               [("phi / 30 deg (rotation axis to the long axis)", c("t"), [v / 30.0 for v in c("phi_deg")], None),
-               ("|Omega| / 0.5", c("t"), [math.sqrt(x * x + y * y + z * z) / 0.5 for x, y, z in
-                                          zip(c("omega_x"), c("omega_y"), c("omega_z"))], None),
+               ("|Omega| / 0.5", c("t"), [v / 0.5 for v in omega_abs(c)], None),
                ("non-axisymmetric energy fraction about x", c("t"), c("nonaxisymmetric_energy"), None)],
               markers=False, note="series.csv joined with the meridian summary, every other frame")
     made.append("carpet_panel_a_long.svg")
