@@ -149,6 +149,27 @@ python3 "$AXC" "$d/mf" --skein "$S" --ns 21 --nr 14 --naz 16 --axis 1,0,0 > "$d/
 [ "$(sed -n 's/^omega\.//p' "$d/ax2")" = "$(sed -n 's/^x\.//p' "$d/ax2")" ] || fail "axis cells: --axis 1,0,0 differs from x"
 python3 "$AXC" "$d/none" --skein "$S" > "$d/ax3" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "run.ini" "$d/ax3" || fail "axis cells on a missing run: exit $rc: $(cat "$d/ax3")"
+# tools/tracer_cells.py: closed-form paths (--selftest: none cross in an axisymmetric two-cell
+# flow, many once a transverse rotation is added). On the axisymmetric run (on-axis nucleus):
+# psi is constant on the paths of its swirl and meridional flow, so none cross and psi drifts
+# little over a swirl period, which a frame or grid mismatch between the sampled flow and psi
+# would break; starts have |psi| >= 0.25 max with psi of their sign; the same seed gives the
+# same paths; bad input exits 2
+TRC="$(dirname "$0")/../tools/tracer_cells.py"
+python3 "$TRC" --selftest > "$d/tr0" || fail "tracer selftest: $(cat "$d/tr0")"
+for k in 1 2; do
+    python3 "$TRC" "$d/mo" --skein "$S" --ns 21 --nr 14 --naz 16 --h 0.1 --tracers 3 --time 6 \
+        -o "$d/trc$k.csv" > "$d/tr$k" 2> /dev/null || fail "tracers: $(cat "$d/tr$k")"
+done
+cmp -s "$d/tr1" "$d/tr2" && cmp -s "$d/trc1.csv" "$d/trc2.csv" || fail "tracers: not repeatable"
+grep -q "^crossed_all.T = 0/6 = " "$d/tr1" && grep -q "^put_back: 0 of 6 tracers" "$d/tr1" &&
+    awk -v p="$(val psi_drift_max "$d/tr1")" 'BEGIN { exit !(p < 0.05) }' || fail "tracers, axisymmetric: $(cat "$d/tr1")"
+awk -F, -v m="$(val max_abs_psi "$d/tr1")" 'NR > 1 { n++; if ($1 * $2 < 0.25 * m * 0.999999) bad++ } END { exit !(n == 6 && !bad) }' \
+    "$d/trc1.csv" || fail "tracers: starts $(cat "$d/trc1.csv")"
+python3 "$TRC" "$d/mo" --skein "$S" --h 0 > "$d/tr3" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "h > 0" "$d/tr3" || fail "tracers with --h 0: exit $rc: $(cat "$d/tr3")"
+python3 "$TRC" "$d/none" --skein "$S" > "$d/tr4" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "run.ini" "$d/tr4" || fail "tracers on a missing run: exit $rc: $(cat "$d/tr4")"
 sed -e 's/nodes = 288/nodes = 200/' -e 's/t_final = 0.2/t_final = 0.05/' "$d/mer.ini" > "$d/m200.ini"
 "$S" run "$d/m200.ini" -o "$d/m2" --quiet > "$d/l10" 2>&1 || { cat "$d/l10"; fail "200-node run"; }
 python3 "$SPLAY" "$d/mf" "$d/m2" > "$d/sp4" 2>&1; rc=$?

@@ -308,23 +308,28 @@ def sample(skein, run, pts, out):
     return p.stderr
 
 
+def checkpoint_time(skein, run, semi, nucleus, d):
+    """The time of RUN's latest checkpoint, from a one-point `skein sample` call (which also
+    checks the run); d: a scratch directory."""
+    with open(os.path.join(d, "p0.csv"), "w") as f:
+        f.write("x,y,z\n0,0,0\n" if not nucleus or dot(nucleus[0], nucleus[0]) > nucleus[1] ** 2
+                else "x,y,z\n0,0,%.17g\n" % (-0.5 * semi[2]))
+    err = sample(skein, run, os.path.join(d, "p0.csv"), os.path.join(d, "o0.csv"))
+    m = re.search(r"at t = ([-0-9.eE+]+)", err)
+    if not m:
+        die("skein sample did not say the checkpoint's time: %s" % err.strip())
+    return float(m.group(1))
+
+
 def run_tool(a):
     semi, nucleus = geometry(a.run)
     d = tempfile.mkdtemp()
     try:
-        # first a one-point call to learn the checkpoint's time (and check the run)
-        with open(os.path.join(d, "p0.csv"), "w") as f:
-            f.write("x,y,z\n0,0,0\n" if not nucleus or dot(nucleus[0], nucleus[0]) > nucleus[1] ** 2
-                    else "x,y,z\n0,0,%.17g\n" % (-0.5 * semi[2]))
         t = None
         if a.axis:
             axis = [float(v) for v in a.axis.split(",")]
         else:
-            err = sample(a.skein, a.run, os.path.join(d, "p0.csv"), os.path.join(d, "o0.csv"))
-            m = re.search(r"at t = ([-0-9.eE+]+)", err)
-            if not m:
-                die("skein sample did not say the checkpoint's time: %s" % err.strip())
-            t = float(m.group(1))
+            t = checkpoint_time(a.skein, a.run, semi, nucleus, d)
             axis = omega_at(a.run, t)
         toward = nucleus[0] if nucleus else [1.0, 0.0, 0.0]
         res_all = {}

@@ -255,6 +255,24 @@ def main():
                      "Fiber model, t = 120, %s: flow averaged about the rotation axis Omega" % where,
                      axis_label="s: along Omega through the centre")
         made.append("fibers_nucleus_cells_%s.svg" % r)
+    # tracers over the cells about Omega (tools/tracer_cells.py; the flow frozen): the fiber
+    # run's paths (its swirl is slow), the carpet's Poincare section (its fast swirl about an
+    # Omega the cell is not round about would scribble over the plane)
+    for name, grid, tracks, kind, title, lab in (
+            ("fibers_nucleus_tracers_posterior", os.path.join("fibers_nucleus", "grid_posterior.csv"),
+             os.path.join("fibers_nucleus", "paths_posterior.csv"), "paths_csv",
+             "Fiber model, t = 120, nucleus at x = 0.8: tracer paths in the frozen flow, about Omega",
+             "s: along Omega through the centre"),
+            ("carpet_panel_a_tracers", "carpet_panel_a_axis_t150.csv", "carpet_panel_a_section.csv",
+             "section_csv",
+             "Carpet, Figure 6 A, t = 150 (800 + 200 nodes): tracers in the steady flow, about Omega",
+             "s: along Omega through the centre, nucleus at s = 0.63, 0.11 off it")):
+        for f in (grid, tracks):
+            if not os.path.isfile(os.path.join(a.data, f)):
+                raise SystemExit("figures.py: %s: missing (docs/data/README.md lists the files)" % os.path.join(a.data, f))
+        meridian_svg(out(name + ".svg"), os.path.join(a.data, grid), title, axis_label=lab,
+                     **{kind: os.path.join(a.data, tracks)})
+        made.append(name + ".svg")
     print("figures: wrote %d SVGs in %s: %s" % (len(made), a.output, ", ".join(made)))
     print("figures: no data in the repository (kept as committed): %s" % ", ".join(NO_DATA))
 

@@ -91,7 +91,20 @@ def canvas(xs, rs, title):
     return a, S, ML, H, X, Y, hx, hr, o
 
 
-def meridian_svg(path, csv_path, title, axis_label="x: long axis"):
+def read_paths(path):
+    """tools/tracer_cells.py --paths: {tracer: (sign, [(s, rho), ...])}."""
+    out = {}
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            k = int(r["tracer"])
+            out.setdefault(k, (int(r["sign"]), []))[1].append((float(r["s"]), float(r["rho"])))
+    return out
+
+
+def meridian_svg(path, csv_path, title, axis_label="x: long axis", paths_csv=None,
+                 section_csv=None):
+    """paths_csv: tracer paths (tracer_cells.py --paths) drawn over the upper half;
+    section_csv: their Poincare section (tracer_cells.py --section) as dots there."""
     xs, rs, psi, fluid = read_grid(csv_path)
     cells, pm = extrema(xs, rs, psi, fluid)
     a, S, ML, H, X, Y, hx, hr, o = canvas(xs, rs, title)
@@ -111,6 +124,18 @@ def meridian_svg(path, csv_path, title, axis_label="x: long axis"):
             o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="black" stroke-width="1.8"/>' %
                      (X(p[0]), Y(sgn * p[1]), X(q[0]), Y(sgn * q[1])))
     o.append('<line x1="%.1f" y1="%.1f" x2="%.1f" y2="%.1f" stroke="#888" stroke-dasharray="4 3"/>' % (X(-a), Y(0), X(a), Y(0)))
+    if paths_csv:
+        for k, (sg, pts) in sorted(read_paths(paths_csv).items()):
+            d = "M" + " L".join("%.1f %.1f" % (X(p[0]), Y(p[1])) for p in pts)
+            o.append('<path d="%s" fill="none" stroke="%s" stroke-width="0.8" stroke-opacity="0.8"/>' %
+                     (d, "#006400" if sg > 0 else "#8b008b"))
+            o.append('<circle cx="%.1f" cy="%.1f" r="2.5" fill="%s"/>' %
+                     (X(pts[0][0]), Y(pts[0][1]), "#006400" if sg > 0 else "#8b008b"))
+    if section_csv:
+        for k, (sg, pts) in sorted(read_paths(section_csv).items()):
+            for (p, q) in pts:
+                o.append('<circle cx="%.1f" cy="%.1f" r="1.3" fill="%s"/>' %
+                         (X(p), Y(q), "#006400" if sg > 0 else "#8b008b"))
     for (x, r, v) in cells:
         for sgn in (1, -1):
             o.append('<path d="M%.1f %.1fh10M%.1f %.1fv10" stroke="black" stroke-width="1.5"/>' %
@@ -119,6 +144,11 @@ def meridian_svg(path, csv_path, title, axis_label="x: long axis"):
     o += colorbar(ML, H - 40, 240, 12, pm, True, "psi (stream function of the axisymmetric flow)")
     o.append('<text x="%d" y="%d" font-size="11">%s (horizontal); %d cells; black: psi = 0</text>' %
              (ML + 270, H - 22, esc(axis_label), len(cells)))
+    if paths_csv or section_csv:
+        what = "tracer paths in (s, rho), dot = start" if paths_csv else \
+            "where tracer paths cross the half-plane through the nucleus (Poincare section)"
+        o.append('<text x="%d" y="%d" font-size="11">upper half: %s '
+                 '(green: started at psi &gt; 0, purple: psi &lt; 0)</text>' % (ML + 270, H - 8, what))
     o.append("</svg>")
     with open(path, "w") as f:
         f.write("\n".join(o) + "\n")
