@@ -144,11 +144,11 @@ def meridian_svg(path, csv_path, title, axis_label="x: long axis", paths_csv=Non
     o += colorbar(ML, H - 40, 240, 12, pm, True, "psi (stream function of the axisymmetric flow)")
     o.append('<text x="%d" y="%d" font-size="11">%s (horizontal); %d cells; black: psi = 0</text>' %
              (ML + 270, H - 22, esc(axis_label), len(cells)))
-    if paths_csv or section_csv:
+    if paths_csv or section_csv:  # under the title, where the margin has room
         what = "tracer paths in (s, rho), dot = start" if paths_csv else \
-            "where tracer paths cross the half-plane through the nucleus (Poincare section)"
-        o.append('<text x="%d" y="%d" font-size="11">upper half: %s '
-                 '(green: started at psi &gt; 0, purple: psi &lt; 0)</text>' % (ML + 270, H - 8, what))
+            "Poincare section through the nucleus"
+        o.append('<text x="%d" y="42" font-size="11">upper half: %s; green: tracers from psi '
+                 '&gt; 0, purple: from psi &lt; 0</text>' % (ML, what))
     o.append("</svg>")
     with open(path, "w") as f:
         f.write("\n".join(o) + "\n")
