@@ -96,6 +96,13 @@ class Psi:
     def __init__(self, s, rho, f, e3, label=None):
         self.s, self.rho, self.f, self.e3, self.label = s, rho, f, e3, label
         self.max = max(abs(v) for row in f for v in row)
+        self.ext = {}  # sign -> grid index (i, j) of the extremum of sign * psi (None if <= 0)
+        for sg in (1, -1):
+            best, self.ext[sg] = 0.0, None
+            for i in range(len(s)):
+                for j in range(len(rho)):
+                    if sg * f[i][j] > best:
+                        best, self.ext[sg] = sg * f[i][j], (i, j)
 
     def label_at(self, x):
         """Cell label at the grid point nearest to x (None without labels)."""
@@ -110,14 +117,8 @@ class Psi:
 
     def main_label(self, sign):
         """Label of the cell holding the grid's extremum of psi with this sign."""
-        if self.label is None:
-            return None
-        best, lab = 0.0, None
-        for i in range(len(self.s)):
-            for j in range(len(self.rho)):
-                if sign * self.f[i][j] > best:
-                    best, lab = sign * self.f[i][j], self.label[i][j]
-        return lab
+        ij = self.ext[sign]
+        return None if self.label is None or ij is None else self.label[ij[0]][ij[1]]
 
     def coords(self, x):
         s = axc.dot(x, self.e3)
@@ -129,16 +130,11 @@ class Psi:
 
     def centre(self, sign):
         """(s, rho) of the grid's extremum of psi with this sign."""
-        best, c = 0.0, (0.0, 1.0)
-        for i in range(len(self.s)):
-            for j in range(len(self.rho)):
-                if sign * self.f[i][j] > best:
-                    best, c = sign * self.f[i][j], (self.s[i], self.rho[j])
-        return c
+        ij = self.ext[sign]
+        return (0.0, 1.0) if ij is None else (self.s[ij[0]], self.rho[ij[1]])
 
     def strongest_rho(self):
         return self.centre(1 if self.max == max(v for row in self.f for v in row) else -1)[1]
-
 
 def read_grid(path, e3):
     try:
@@ -310,9 +306,9 @@ def track(field, psi, tracers, dt, T, walls, progress=False, paths=None, section
             if not walls.inside(x):
                 x = walls.project(x, 0.25 * field.h)
                 kicks += 1
-            if tc < 0 and sg * psi.at(x) <= -0.1 * psi.max:
-                tc = (n + 1) * dt
             sp, rp = psi.coords(x)
+            if tc < 0 and sg * axc.bilinear(psi.s, psi.rho, psi.f, sp, rp) <= -0.1 * psi.max:
+                tc = (n + 1) * dt
             a = math.atan2(rp - c[1], sp - c[0])
             turn += (a - ang + math.pi) % (2 * math.pi) - math.pi
             ang = a
