@@ -152,7 +152,7 @@ python3 "$AXC" "$d/none" --skein "$S" > "$d/ax3" 2>&1; rc=$?
 # tools/tracer_cells.py: closed-form paths (--selftest: none cross in an axisymmetric two-cell
 # flow, many once a transverse rotation is added). On the axisymmetric run (on-axis nucleus):
 # psi is constant on the paths of its swirl and meridional flow, so none cross and psi drifts
-# little over a swirl period, which a frame or grid mismatch between the sampled flow and psi
+# little over t = 6 (a fraction of a swirl period), which a frame or grid mismatch between the sampled flow and psi
 # would break; starts have |psi| >= 0.25 max with psi of their sign; the same seed gives the
 # same paths; bad input exits 2
 TRC="$(dirname "$0")/../tools/tracer_cells.py"

@@ -18,12 +18,12 @@ nodes beyond the no-slip wall or in the held nucleus next to fluid get minus the
 mirror image, so the field vanishes at those surfaces: see Walls). N tracers of each sign start at random fluid
 points where |psi| >= 0.25 max |psi| inside the main cell of that sign (the cell holding its
 extremum; the seed fixes them), and move by classical RK4 with dt = 0.25 H / max |u| for the
-time T. Default T: four "turnover scales", 2 pi r_c / (max |psi| / r_c^2) with r_c the
+time T. Default T (also for --time 0): four "turnover scales", 2 pi r_c / (max |psi| / r_c^2) with r_c the
 strongest cell's distance rho from the axis (a scale, not a measured period: the measured
 revolutions are printed). A tracer has crossed once psi at its position has the other sign and
 |psi| >= 0.1 max |psi| (a margin against the interpolation's noise at the border).
 
-Prints `key = value` lines: the time step, T, the fraction of tracers that have crossed by
+Prints `key = value` lines (and one `put_back: K of N tracers, F of all steps` line): the time step, T, the fraction of tracers that have crossed by
 T/8, T/4, T/2 and T (with a Wilson 95 % interval at T), for all tracers and by starting sign;
 how many tracers had steps that ended outside the fluid and were put back inside (and the
 fraction of all steps that were); for those that did not cross, the revolutions of their
@@ -33,7 +33,8 @@ fraction of all steps that were); for those that did not cross, the revolutions 
 TRACERS.csv: one row per tracer (start sign, psi at 0 and T, crossing time or -1, turns,
 steps put back). PATHS.csv: every tracer's (s, rho) about 1000 times along its path (tracer, sign, t,
 s, rho; for pictures: use few tracers). SECTION.csv: the same columns where each path crosses the
-half-plane of azimuth 0 about e3 (the plane of e3 and the nucleus centre, as in
+half-plane of azimuth 0 about e3 in the sense of increasing azimuth (crossings against the
+mean swirl are not recorded) (the plane of e3 and the nucleus centre, as in
 carpet_axis_cells.py): a Poincare section. Progress with an ETA goes to stderr every tenth of the
 tracers.
 --selftest: a closed-form axisymmetric two-cell flow about a tilted axis (no tracer may cross,
@@ -44,6 +45,7 @@ import argparse
 import math
 import os
 import random
+import re
 import subprocess
 import sys
 import tempfile
@@ -357,6 +359,14 @@ def write_rows(path, res):
             f.write("%d,%.6g,%.6g,%.6g,%.4g,%d\n" % r)
 
 
+def same_checkpoint(err, t):
+    """Stop unless `skein sample`'s report (err) names the checkpoint at time t."""
+    m = re.search(r"at t = ([-0-9.eE+]+)", err)
+    if not m or float(m.group(1)) != t:
+        die("skein sample read another checkpoint (%s) than the first call (t = %.10g): "
+            "run this tool on a stopped run" % (m.group(1) if m else "no time", t))
+
+
 def run_tool(a):
     semi, nucleus = axc.geometry(a.run)
     d = tempfile.mkdtemp()
@@ -387,12 +397,20 @@ def run_tool(a):
                 f.write("x,y,z\n")
                 for x in pts:
                     f.write("%.17g,%.17g,%.17g\n" % tuple(x))
-            axc.sample(a.skein, a.run, os.path.join(d, "p.csv"), os.path.join(d, "o.csv"))
+            same_checkpoint(axc.sample(a.skein, a.run, os.path.join(d, "p.csv"),
+                                       os.path.join(d, "o.csv")), t)
             vals = [ln for ln in open(os.path.join(d, "o.csv")).read().split("\n")[1:] if ln]
             if len(vals) != len(pts):
                 die("skein sample gave %d rows for %d points" % (len(vals), len(pts)))
             return [[float(c) for c in ln.split(",")[3:6]] for ln in vals]
         order, ghosts = fill(field, walls, u_at)
+        # the grid of psi was sampled between the first call and these: a checkpoint written
+        # meanwhile would put psi and the flow at different times
+        if axc.checkpoint_time(a.skein, a.run, semi, nucleus, d) != t:
+            die("%s wrote a new checkpoint while it was being sampled (at t = %.10g first): "
+                "run this tool on a stopped run" % (a.run, t))
+        if not order:
+            die("no grid node of spacing --h %g is inside the fluid" % a.h)
     finally:
         for f in os.listdir(d):
             os.remove(os.path.join(d, f))
@@ -505,8 +523,10 @@ def main():
         sys.exit(selftest())
     if not a.run:
         die("RUN_DIR missing")
-    if not (a.h > 0) or a.tracers < 1 or a.time < 0 or min(a.ns, a.nr, a.naz) < 4:
-        die("--h > 0, --tracers >= 1, --time >= 0 and --ns, --nr, --naz >= 4 expected")
+    if not (a.h > 0 and math.isfinite(a.h)) or a.tracers < 1 or \
+            not (a.time >= 0 and math.isfinite(a.time)) or min(a.ns, a.nr, a.naz) < 4:
+        die("--h > 0, --tracers >= 1, a finite --time >= 0 (0: four turnover scales) and "
+            "--ns, --nr, --naz >= 4 expected")
     run_tool(a)
 
 

@@ -19,5 +19,5 @@ python3 "$tools/tracer_cells.py" "$run" --skein "$skein" --ns 96 --nr 64 --naz 6
 # sign above, where they cross the half-plane through the nucleus
 if [ -z "$sfx" ]; then
     python3 "$tools/tracer_cells.py" "$run" --skein "$skein" --ns 96 --nr 64 --naz 64 --h "$h" \
-        --tracers 3 --section "$out/carpet_panel_a_section.csv" > /dev/null || exit 1
+        --tracers 3 --time "$T" --section "$out/carpet_panel_a_section.csv" > /dev/null || exit 1
 fi
