@@ -166,6 +166,12 @@ grep -q "^crossed_all.T = 0/6 = " "$d/tr1" && grep -q "^put_back: 0 of 6 tracers
     awk -v p="$(val psi_drift_max "$d/tr1")" 'BEGIN { exit !(p < 0.05) }' || fail "tracers, axisymmetric: $(cat "$d/tr1")"
 awk -F, -v m="$(val max_abs_psi "$d/tr1")" 'NR > 1 { n++; if ($1 * $2 < 0.25 * m * 0.999999) bad++ } END { exit !(n == 6 && !bad) }' \
     "$d/trc1.csv" || fail "tracers: starts $(cat "$d/trc1.csv")"
+# the same about +z (swirl_z, nucleus on z: its cells are about Omega, not the long axis x):
+# the tool must take the run's Omega (with x for the axis psi drifts by 20-40 %: measured)
+python3 "$TRC" "$d/bb" --skein "$S" --ns 21 --nr 14 --naz 16 --h 0.1 --tracers 3 --time 6 \
+    -o "$d/trz.csv" > "$d/trz" 2> /dev/null || fail "tracers about z: $(cat "$d/trz")"
+grep -q "^axis = 0.000000 0.000000 1.000000" "$d/trz" && grep -q "^crossed_all.T = 0/6 = " "$d/trz" &&
+    awk -v p="$(val psi_drift_max "$d/trz")" 'BEGIN { exit !(p < 0.05) }' || fail "tracers about z: $(cat "$d/trz")"
 python3 "$TRC" "$d/mo" --skein "$S" --h 0 > "$d/tr3" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "h > 0" "$d/tr3" || fail "tracers with --h 0: exit $rc: $(cat "$d/tr3")"
 python3 "$TRC" "$d/none" --skein "$S" > "$d/tr4" 2>&1; rc=$?
