@@ -246,6 +246,9 @@ typedef struct skein_sim_work {
     skein_fmm_ops fmm;                   /* built at init when the run's sums use the FMM
                                             (fmm.n3 == 0: they use the treecode) */
     double fmm_mem[SKEIN_SIM_FMM_OPS_DOUBLES];
+    /* the plain wall's double layer at the fiber nodes through coarse rings (skein_wall.h),
+       set up at init when the run's sums are fast (rings.levels == 0: the full sums) */
+    skein_wall_rings rings;
     /* fibers in contact (core/cell/contact.h): the frozen nodes in cells; the node pairs in
        range of the steric repulsion at the last blocks built, and of the RPY blend at the last
        fiber-fiber flow */

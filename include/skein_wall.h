@@ -227,6 +227,60 @@ skein_status skein_wall_flux(const skein_wall_geom *g, const double *vx, const d
 /* Bytes of the factor storage a setup of g with `method` actually uses (for reports). */
 size_t skein_wall_factor_bytes(const skein_wall_geom *g, int method);
 
+/* ---- the wall's field to a tolerance: coarse rings (core/wall/wall_rings.c) --------------
+ *
+ * On a ring grid (g->axisymmetric) a ring acts on a target through a trapezoidal sum in the
+ * azimuth. Its integrand is analytic in the azimuth, with singularities at an imaginary
+ * part beta = acosh(A / B), A = rho_t^2 + rho_r^2 + (x_t - x_r)^2, B = 2 rho_t rho_r (target
+ * t, ring r), so its Fourier modes fall like exp(-m beta). A target far from a ring (beta
+ * large) needs only the low modes: level l of the rings has N_l ~ n_az / 2^l nodes (whole
+ * lane blocks) at the azimuths 2 pi k / N_l, the ring's own positions and normals, weights
+ * times n_az / N_l, and the density's modes |m| < N_l / 2 there (filtered), which is exact
+ * to the tolerance where (N_l / 2 - 4) beta >= ln(1 / tol) + SKEIN_WALL_RING_MARGIN (4: the
+ * degree of the kernel's trigonometric factors; margin 0 leaves the 2-norm error ~tol / 100
+ * and the largest ~tol / 15 on a rough density, docs/validation.md). Each (target, ring) takes the coarsest level that holds; level 0 is the grid
+ * itself, so targets near a ring (the wall's own nodes, the fiber bases) are summed exactly
+ * as skein_wall_velocity sums them. Measured: docs/validation.md ("coarse rings"). */
+#define SKEIN_WALL_RING_LEVELS 5
+/* Nodes of all levels: a ring's level 0 (its grid nodes, padded with zero weights to whole
+ * lane blocks) and levels 1.. hold at most 2 n_az plus one lane block per level */
+#define SKEIN_WALL_RING_NODES                                                                \
+    (2 * SKEIN_MAX_WALL_NODES + 8 * SKEIN_WALL_RING_LEVELS * SKEIN_WALL_MAX_RINGS)
+#ifndef SKEIN_WALL_RING_MARGIN
+#define SKEIN_WALL_RING_MARGIN 0.0
+#endif
+
+typedef struct skein_wall_rings {
+    int levels;                              /* coarse levels in use (0: every sum exact) */
+    int n_rings;                             /* the grid it was set up for */
+    int n_az[SKEIN_WALL_RING_LEVELS];        /* nodes per ring at level l (0: the grid's) */
+    int len[SKEIN_WALL_RING_LEVELS];         /* stored per ring: n_az[l] in whole lane blocks */
+    double c_min[SKEIN_WALL_RING_LEVELS];    /* level l serves a (target, ring) with A >= c_min B */
+    size_t off[SKEIN_WALL_RING_LEVELS];      /* level l's first node in the arrays below */
+    /* the nodes of every level, ring-major per level (level 0: the grid's own, padded):
+     * position, normal times weight, the (filtered) density of the current call */
+    double x[SKEIN_WALL_RING_NODES], y[SKEIN_WALL_RING_NODES], z[SKEIN_WALL_RING_NODES];
+    double nwx[SKEIN_WALL_RING_NODES], nwy[SKEIN_WALL_RING_NODES], nwz[SKEIN_WALL_RING_NODES];
+    double qx[SKEIN_WALL_RING_NODES], qy[SKEIN_WALL_RING_NODES], qz[SKEIN_WALL_RING_NODES];
+    /* cos, sin 2 pi k / N_l per level */
+    double cs[SKEIN_WALL_RING_LEVELS][SKEIN_WALL_MAX_AZIMUTH];
+    double sn[SKEIN_WALL_RING_LEVELS][SKEIN_WALL_MAX_AZIMUTH];
+    double pairs;                            /* (target, node) pairs of the last call */
+} skein_wall_rings;
+
+/* Levels and coarse nodes of g for relative tolerance tol (> 0, < 1), once per geometry. A
+ * grid that is not a ring grid, or with fewer than 24 azimuths (no level of >= 16 nodes
+ * below it), gets levels = 0. SKEIN_ERR_ARG for NULL or a tolerance outside (0, 1). */
+skein_status skein_wall_rings_setup(const skein_wall_geom *g, double tol, skein_wall_rings *r);
+
+/* skein_wall_velocity (same arguments, accumulates, the same subtracted density) through
+ * the levels of r (r NULL or r->levels == 0: skein_wall_velocity itself). r holds the
+ * filtered density meanwhile (not thread-safe across concurrent calls with one r). */
+skein_status skein_wall_velocity_rings(const skein_wall_geom *g, skein_wall_rings *r,
+                                       const double *qx, const double *qy, const double *qz,
+                                       size_t nt, const double *tx, const double *ty,
+                                       const double *tz, double *ux, double *uy, double *uz);
+
 /* ---- near-wall accuracy (core/wall/wall_near.c, core/wall/wall_image.c) ------------------
  *
  * Two errors of the wall grid, both O(1) within one spacing h of the wall:

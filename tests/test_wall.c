@@ -753,6 +753,86 @@ static void threads_bit_identical(void **state)
         assert_true(isfinite(qx[i]));
 }
 
+/* Coarse rings (skein_wall_velocity_rings) against the full sum, on a sphere and an AR 2
+ * spheroid ring grid: a density with smooth and node-to-node random parts (every azimuthal
+ * mode present), targets through the interior, next to the wall (0.995 of the semi-axes)
+ * and on the axis. The 2-norm error over the targets must be below the tolerance and the
+ * largest below 10 tol of the largest speed; the levels must skip pairs; with a tolerance so
+ * small that no level is allowed the sums are the full ones bit for bit. */
+static skein_wall_rings rings;
+static double vx_[MAXN], vy_[MAXN], vz_[MAXN];
+
+static void coarse_rings_meet_tol(void **state)
+{
+    int shape;
+    (void)state;
+    for (shape = 0; shape < 2; shape++) {
+        const double a = shape ? 2.0 : 1.0, b = 1.0;
+        const int nt = 600;
+        double tol, e2 = 0, m2 = 0, emax = 0, umax = 0;
+        int nr, na;
+        size_t i;
+        if (shape)
+            grid_for(1, 3000, &nr, &na);
+        else
+            SKEIN_ASSERT_OK(skein_wall_ring_grid(3000, &nr, &na));
+        SKEIN_ASSERT_OK(skein_wall_geom_spheroid(&geom, 1.04 * a, 1.04 * b, nr, na));
+        rng_s = 7 + (unsigned long)shape;
+        for (i = 0; i < geom.n; i++) {
+            qx[i] = sin(2.0 * geom.x[i]) + 0.3 * (urand() - 0.5);
+            qy[i] = cos(geom.y[i] + geom.z[i]) + 0.3 * (urand() - 0.5);
+            qz[i] = geom.x[i] * geom.y[i] + 0.3 * (urand() - 0.5);
+        }
+        random_points(400, a, b, b, 0.99, px, py, pz);
+        for (i = 400; i < 550; i++) { /* next to the wall */
+            const double th = PI * urand(), ph = 2 * PI * urand();
+            px[i] = 0.995 * a * cos(th);
+            py[i] = 0.995 * b * sin(th) * cos(ph);
+            pz[i] = 0.995 * b * sin(th) * sin(ph);
+        }
+        for (i = 550; i < (size_t)nt; i++) { /* on and near the axis */
+            px[i] = a * (2.0 * urand() - 1.0) * 0.95;
+            py[i] = i % 2 ? 0.0 : 1e-3 * urand();
+            pz[i] = 0.0;
+        }
+        memset(ux, 0, sizeof ux); memset(uy, 0, sizeof uy); memset(uz, 0, sizeof uz);
+        memset(vx_, 0, sizeof vx_); memset(vy_, 0, sizeof vy_); memset(vz_, 0, sizeof vz_);
+        SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, (size_t)nt, px, py, pz, ux, uy, uz));
+        tol = 1e-7;
+        SKEIN_ASSERT_OK(skein_wall_rings_setup(&geom, tol, &rings));
+        assert_true(rings.levels >= 2);
+        SKEIN_ASSERT_OK(skein_wall_velocity_rings(&geom, &rings, qx, qy, qz, (size_t)nt, px, py,
+                                                  pz, vx_, vy_, vz_));
+        for (i = 0; i < (size_t)nt; i++) {
+            const double dx = vx_[i] - ux[i], dy = vy_[i] - uy[i], dz = vz_[i] - uz[i];
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            const double u2 = ux[i] * ux[i] + uy[i] * uy[i] + uz[i] * uz[i];
+            e2 += d2;
+            m2 += u2;
+            emax = fmax(emax, sqrt(d2));
+            umax = fmax(umax, sqrt(u2));
+        }
+        print_message("coarse rings, %s %d x %d, tol %.0e: levels %d, pairs %.3f of the full "
+                      "sum, error 2-norm %.2e, largest %.2e of max |u|\n",
+                      shape ? "spheroid AR 2" : "sphere", nr, na, tol, rings.levels,
+                      rings.pairs / ((double)nt * (double)geom.n), sqrt(e2 / m2), emax / umax);
+        assert_true(sqrt(e2 / m2) <= tol);
+        assert_true(emax <= 10 * tol * umax);
+        assert_true(rings.pairs < 0.8 * (double)nt * (double)geom.n);
+        /* no level allowed: the full sums, bit for bit (na is a multiple of the lanes) */
+        if (na % 8 == 0) {
+            SKEIN_ASSERT_OK(skein_wall_rings_setup(&geom, 1e-300, &rings));
+            memset(vx_, 0, sizeof vx_); memset(vy_, 0, sizeof vy_); memset(vz_, 0, sizeof vz_);
+            SKEIN_ASSERT_OK(skein_wall_velocity_rings(&geom, &rings, qx, qy, qz, (size_t)nt, px,
+                                                      py, pz, vx_, vy_, vz_));
+            assert_memory_equal(vx_, ux, (size_t)nt * sizeof *ux);
+            assert_memory_equal(vz_, uz, (size_t)nt * sizeof *uz);
+        }
+    }
+    assert_int_equal(skein_wall_rings_setup(&geom, 0.0, &rings), SKEIN_ERR_ARG);
+    assert_int_equal(skein_wall_rings_setup(NULL, 1e-7, &rings), SKEIN_ERR_ARG);
+}
+
 static int setup_threads(void **state)
 {
     (void)state;
@@ -775,6 +855,7 @@ int main(void)
         cmocka_unit_test(zero_flux_and_no_slip),
         cmocka_unit_test(axi_dense_gmres_agree),
         cmocka_unit_test(triaxial_ellipsoid_exact),
+        cmocka_unit_test(coarse_rings_meet_tol),
         cmocka_unit_test(threads_bit_identical),
     };
     return cmocka_run_group_tests_name("wall", tests, setup_threads, 0);

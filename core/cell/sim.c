@@ -438,7 +438,8 @@ static skein_status wall_response(skein_sim *s, skein_sim_work *w, int with_fibe
 
 /* u += the wall's field at nt targets: of the density q (and, near-wall, of the fine
  * density and images in f, img) */
-static skein_status wall_field(const skein_sim *s, const skein_wall_fine *f, size_t nimg,
+static skein_status wall_field(const skein_sim *s, skein_wall_rings *rings,
+                               const skein_wall_fine *f, size_t nimg,
                                const skein_wall_image *img, const double *qx, const double *qy,
                                const double *qz, const double *nq, size_t nt, const double *tx,
                                const double *ty, const double *tz, double *ux, double *uy, double *uz)
@@ -450,7 +451,7 @@ static skein_status wall_field(const skein_sim *s, const skein_wall_fine *f, siz
             return st;
     }
     if (!s->near)
-        return skein_wall_velocity(s->wall, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+        return skein_wall_velocity_rings(s->wall, rings, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
     st = skein_wall_velocity_near_images(s->wall, f, nimg, img, s->set.params.viscosity, qx, qy, qz,
                                          nt, tx, ty, tz, ux, uy, uz);
     if (st == SKEIN_OK)
@@ -467,7 +468,7 @@ static skein_status wall_at_nodes(skein_sim *s, skein_sim_work *w, double *ux, d
     size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
     skein_status st;
     if (!s->near || s->near->nimg != N || s->near->proxies.nfib != (size_t)s->set.count)
-        return wall_field(s, s->near ? &s->near->work : 0, s->near ? s->near->nimg : 0,
+        return wall_field(s, &w->rings, s->near ? &s->near->work : 0, s->near ? s->near->nimg : 0,
                           s->near ? s->near->img : 0, w->wqx, w->wqy, w->wqz, w->nq, N, w->x, w->y, w->z, ux,
                           uy, uz);
     st = skein_wall_velocity_near_images(s->wall, &s->near->work, s->near->nimg, s->near->img,
@@ -682,6 +683,21 @@ static skein_status finish_flow(skein_sim *s, skein_sim_work *w, const double *z
     return SKEIN_OK;
 }
 
+/* Coarse rings for the plain wall's double layer at the fiber nodes when the run's sums are
+ * fast (summation fast, or auto past the FMM's crossover), to the same tolerance; otherwise
+ * levels = 0 (the full sums). */
+static skein_status rings_setup(const skein_sim *s, skein_sim_work *w)
+{
+    const size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
+    const size_t nw = s->wall ? s->wall->n : 0;
+    w->rings.levels = 0;
+    if (!s->wall || s->near || s->p.summation == SKEIN_SUM_DIRECT ||
+        (s->p.summation == SKEIN_SUM_AUTO && !skein_sum_fmm_pays(N, N) &&
+         !skein_sum_fmm_pays(nw, N)))
+        return SKEIN_OK;
+    return skein_wall_rings_setup(s->wall, s->p.summation_tol, &w->rings);
+}
+
 /* ---- public ------------------------------------------------------------------------------ */
 
 void skein_sim_deinit(skein_sim *s)
@@ -767,6 +783,8 @@ static skein_status init_with(skein_sim *s, skein_sim_work *w, const skein_sim_p
     memset(s->w_prev2, 0, sizeof s->w_prev2);
     w->sim = s;
     st = fmm_setup(s, w);
+    if (st == SKEIN_OK)
+        st = rings_setup(s, w);
     if (st != SKEIN_OK)
         return st;
     return skein_sim_refresh_flow(s, w);
@@ -1336,7 +1354,7 @@ skein_status skein_sim_flow(const skein_sim *s, size_t nt, const double *tx, con
     if (st == SKEIN_OK && s->npf)
         st = skein_point_force_velocity(s->npf, s->pf, s->flow_t, mu, nt, tx, ty, tz, ux, uy, uz);
     if (st == SKEIN_OK && s->wall)
-        st = wall_field(s, s->near ? &s->near->flow : 0, s->near ? s->near->flow_nimg : 0,
+        st = wall_field(s, NULL, s->near ? &s->near->flow : 0, s->near ? s->near->flow_nimg : 0,
                         s->near ? s->near->flow_img : 0, s->qx, s->qy, s->qz, s->nq, nt, tx, ty, tz, ux, uy,
                         uz);
     for (k = 0; st == SKEIN_OK && s->nuc && k < nt; k++) {

@@ -11,6 +11,7 @@
 #include "skein_stokes.h"
 #include "skein_port.h"
 #include "../base/lanes.h"
+#include "stresslet_term.h"
 
 #define SK_PI 3.14159265358979323846
 
@@ -48,15 +49,9 @@ static inline void stokeslet_pair(const kernel_ctx *c, double x, double y, doubl
 static inline void stresslet_pair(const kernel_ctx *c, const double *t, const double *cq,
                                   size_t j, int k, double *vx, double *vy, double *vz)
 {
-    const double dx = t[0] - c->sx[j], dy = t[1] - c->sy[j], dz = t[2] - c->sz[j];
-    const double inv = skein_lanes_inv_r(fma(dz, dz, fma(dy, dy, dx * dx)));
-    const double inv2 = inv * inv;
-    const double rq = fma(dz, c->az[j] - cq[2], fma(dy, c->ay[j] - cq[1], dx * (c->ax[j] - cq[0])));
-    const double rn = fma(dz, c->nz[j], fma(dy, c->ny[j], dx * c->nx[j]));
-    const double s = rq * rn * (inv2 * inv2 * inv);
-    vx[k] = fma(dx, s, vx[k]);
-    vy[k] = fma(dy, s, vy[k]);
-    vz[k] = fma(dz, s, vz[k]);
+    skein_stresslet_term(t[0] - c->sx[j], t[1] - c->sy[j], t[2] - c->sz[j], c->ax[j] - cq[0],
+                         c->ay[j] - cq[1], c->az[j] - cq[2], c->nx[j], c->ny[j], c->nz[j], k,
+                         vx, vy, vz);
 }
 
 static inline void rotlet_pair(const kernel_ctx *c, double x, double y, double z, size_t j,
@@ -204,7 +199,7 @@ skein_status skein_stresslet_sum(size_t nt, const double *tx, const double *ty, 
     c.ax = qx; c.ay = qy; c.az = qz;
     c.nx = nwx; c.ny = nwy; c.nz = nwz;
     c.cx = cx; c.cy = cy; c.cz = cz;
-    c.scale = -3.0 / (4.0 * SK_PI);
+    c.scale = SKEIN_STRESSLET_SCALE;
     c.ux = ux; c.uy = uy; c.uz = uz;
     return run(&c, nt);
 }

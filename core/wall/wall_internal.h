@@ -261,4 +261,14 @@ static inline void skein_wall_blake_at(const skein_wall_blake *b, double tx, dou
     *uz = fma(b->pgz, A, fma(b->ez, B, -fma(Rz, D, b->pFz * R1i)));
 }
 
+/* Coarse rings (wall_rings.c): the density q filtered into r for every level, then the
+ * double layer of that q - c at m targets through the levels (u accumulates, without the
+ * added c); returns the (target, node) pairs summed. */
+void skein_wall_rings_filter(const skein_wall_geom *g, skein_wall_rings *r, const double *qx,
+                             const double *qy, const double *qz);
+double skein_wall_rings_sum(const skein_wall_geom *g, const skein_wall_rings *r, size_t m,
+                            const double *tx, const double *ty, const double *tz,
+                            const double *cx, const double *cy, const double *cz, double *ux,
+                            double *uy, double *uz);
+
 #endif

@@ -183,6 +183,8 @@ typedef struct near_ctx {
     double mu;
     const double *qx, *qy, *qz, *tx, *ty, *tz;
     double *ux, *uy, *uz;
+    const skein_wall_rings *rings; /* plain targets through coarse rings (NULL: all nodes) */
+    double pairs[SKEIN_MAX_THREADS];
     skein_status st[SKEIN_MAX_THREADS];
 } near_ctx;
 
@@ -1097,10 +1099,15 @@ static void plain_range(void *ctx, size_t b, size_t e, int worker)
             cy[i] = q[1];
             cz[i] = q[2];
         }
-        /* nested inside parallel_for: runs serially on this worker */
-        st = skein_stresslet_sum(m, c->tx + i0, c->ty + i0, c->tz + i0, g->n, g->x, g->y,
-                                 g->z, c->qx, c->qy, c->qz, g->nwx, g->nwy, g->nwz, cx, cy, cz,
-                                 c->ux + i0, c->uy + i0, c->uz + i0);
+        if (c->rings) {
+            c->pairs[worker] += skein_wall_rings_sum(g, c->rings, m, c->tx + i0, c->ty + i0,
+                                                     c->tz + i0, cx, cy, cz, c->ux + i0,
+                                                     c->uy + i0, c->uz + i0);
+            st = SKEIN_OK;
+        } else /* nested inside parallel_for: runs serially on this worker */
+            st = skein_stresslet_sum(m, c->tx + i0, c->ty + i0, c->tz + i0, g->n, g->x, g->y,
+                                     g->z, c->qx, c->qy, c->qz, g->nwx, g->nwy, g->nwz, cx, cy,
+                                     cz, c->ux + i0, c->uy + i0, c->uz + i0);
         if (st != SKEIN_OK) {
             c->st[worker] = st;
             return;
@@ -1115,7 +1122,8 @@ static void plain_range(void *ctx, size_t b, size_t e, int worker)
 
 /* Both public entries: check, fill the context, run over the targets in parallel. */
 static skein_status run_targets(const skein_wall_geom *g, const skein_wall_fine *f,
-                                size_t ni, const skein_wall_image *img, double mu,
+                                const skein_wall_rings *rings, double *pairs_out, size_t ni,
+                                const skein_wall_image *img, double mu,
                                 const double *qx, const double *qy, const double *qz,
                                 size_t nt, const double *tx, const double *ty,
                                 const double *tz, double *ux, double *uy, double *uz)
@@ -1138,10 +1146,17 @@ static skein_status run_targets(const skein_wall_geom *g, const skein_wall_fine 
     c.qx = qx; c.qy = qy; c.qz = qz;
     c.tx = tx; c.ty = ty; c.tz = tz;
     c.ux = ux; c.uy = uy; c.uz = uz;
+    c.rings = f ? NULL : rings;
     skein_port_trace(f ? "wall_velocity_near" : "wall_velocity", 1);
     st = skein_port_parallel_gather(nt, f ? near_range : plain_range, &c, SKEIN_PORT_OUT_ST(c.st, {ux, sizeof *ux}, {uy, sizeof *uy}, {uz, sizeof *uz}));
-    if (!f) /* the stresslet pairs of the plain pass (it runs them nested, unreported) */
-        skein_port_trace_work("wall_velocity", (double)nt * (double)g->n);
+    if (!f) { /* the stresslet pairs of the plain pass (it runs them nested, unreported) */
+        double pairs = 0.0;
+        for (w = 0; w < SKEIN_MAX_THREADS; w++)
+            pairs += c.pairs[w];
+        if (pairs_out)
+            *pairs_out = pairs;
+        skein_port_trace_work("wall_velocity", c.rings ? pairs : (double)nt * (double)g->n);
+    }
     skein_port_trace(f ? "wall_velocity_near" : "wall_velocity", 0);
     if (st != SKEIN_OK)
         return st;
@@ -1156,7 +1171,22 @@ skein_status skein_wall_velocity(const skein_wall_geom *g, const double *qx, con
                                  const double *ty, const double *tz, double *ux, double *uy,
                                  double *uz)
 {
-    return run_targets(g, NULL, 0, NULL, 1.0, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+    return run_targets(g, NULL, NULL, NULL, 0, NULL, 1.0, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+}
+
+skein_status skein_wall_velocity_rings(const skein_wall_geom *g, skein_wall_rings *r,
+                                       const double *qx, const double *qy, const double *qz,
+                                       size_t nt, const double *tx, const double *ty,
+                                       const double *tz, double *ux, double *uy, double *uz)
+{
+    if (!r || r->levels == 0 || nt == 0)
+        return skein_wall_velocity(g, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+    if (!g || !qx || !qy || !qz)
+        return SKEIN_ERR_ARG;
+    if (!g->axisymmetric || r->n_az[0] != g->n_az || r->n_rings != g->n_rings)
+        return SKEIN_ERR_STATE; /* set up for another grid */
+    skein_wall_rings_filter(g, r, qx, qy, qz);
+    return run_targets(g, NULL, r, &r->pairs, 0, NULL, 1.0, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
 }
 
 skein_status skein_wall_velocity_near(const skein_wall_geom *g, const skein_wall_fine *f,
@@ -1180,5 +1210,5 @@ skein_status skein_wall_velocity_near_images(const skein_wall_geom *g,
         return SKEIN_ERR_ARG;
     if (nt > 0 && f->n_rings != SKEIN_WALL_UPSAMPLE * g->n_rings)
         return SKEIN_ERR_STATE;
-    return run_targets(g, f, ni, img, mu, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
+    return run_targets(g, f, NULL, NULL, ni, img, mu, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
 }
