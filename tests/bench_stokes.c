@@ -157,6 +157,42 @@ static void wall_case(const char *label, long nodes, int method)
             tk = now() - t0;
             printf("  wall field at %d targets (%zu nodes): %.3f s, bare stresslet sum %.3f s (%.2fx)\n",
                    NTG, g.n, tv, tk, tv / tk);
+            {
+                /* the same field through coarse rings (summation = fast, tol 1e-7) on a bed's
+                   shell of targets 0.04 R .. 0.24 R inside the wall, against the full sum */
+                static skein_wall_rings rg;
+                double *u = malloc(3 * NTG * sizeof *u), e2 = 0, m2 = 0, tr;
+                if (u && skein_wall_rings_setup(&g, 1e-7, &rg) == SKEIN_OK) {
+                    for (j = 0; j < NTG; j++) {
+                        /* urand is uniform on [-1/2, 1/2) */
+                        const double ct = 2 * urand(), ph = 6.283185307179586 * (urand() + 0.5);
+                        const double r = 5.0 * (0.86 + 0.2 * urand()), st2 = sqrt(1 - ct * ct);
+                        t[j] = r * ct; t[NTG + j] = r * st2 * cos(ph); t[2 * NTG + j] = r * st2 * sin(ph);
+                    }
+                    memset(t + 3 * NTG, 0, 3 * NTG * sizeof *t);
+                    memset(u, 0, 3 * NTG * sizeof *u);
+                    skein_status s1, s2;
+                    t0 = now();
+                    s1 = skein_wall_velocity(&g, q, q + g.n, q + 2 * g.n, NTG, t, t + NTG,
+                                             t + 2 * NTG, t + 3 * NTG, t + 4 * NTG, t + 5 * NTG);
+                    tv = now() - t0;
+                    t0 = now();
+                    s2 = skein_wall_velocity_rings(&g, &rg, q, q + g.n, q + 2 * g.n, NTG, t,
+                                                   t + NTG, t + 2 * NTG, u, u + NTG, u + 2 * NTG);
+                    tr = now() - t0;
+                    if (s1 != SKEIN_OK || s2 != SKEIN_OK)
+                        printf("  coarse rings: %s / %s\n", skein_status_str(s1), skein_status_str(s2));
+                    for (j = 0; j < 3 * NTG; j++) {
+                        e2 += (u[j] - t[3 * NTG + j]) * (u[j] - t[3 * NTG + j]);
+                        m2 += t[3 * NTG + j] * t[3 * NTG + j];
+                    }
+                    printf("  coarse rings (tol 1e-7, %d levels) at %d shell targets: %.3f s against "
+                           "%.3f s full (%.2fx), %.2f of the pairs, error %.1e\n",
+                           rg.levels, NTG, tr, tv, tv / tr,
+                           rg.pairs / ((double)NTG * (double)g.n), sqrt(e2 / m2));
+                }
+                free(u);
+            }
             free(t);
         }
     }
