@@ -26,7 +26,7 @@
 /* A microcontroller-class target (e.g. a Cortex-M7 with 1 to 4 MB of RAM, serial null port):
  * 16 fibers x 24 nodes (the single-fiber flutter case needs 24), a 320-node wall (a sphere's
  * ring grid up to 12 x 24), 2 threads, the carpet, anchor table, analysis and tracking cut to
- * their smallest useful sizes. `skein info` totals every caller-owned struct: <= 4 MB. Every size
+ * their smallest useful sizes. `skein info` totals every caller-owned struct: <= 4 MiB. Every size
  * is given here (decimal literals: the ABI guard pastes them into a symbol name). */
 #define SKEIN_PRESET_NAME "tiny"
 #ifndef SKEIN_MAX_FIBERS

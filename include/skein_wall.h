@@ -243,16 +243,23 @@ size_t skein_wall_factor_bytes(const skein_wall_geom *g, int method);
  * as skein_wall_velocity sums them. Measured: docs/validation.md ("coarse rings"). */
 #define SKEIN_WALL_RING_LEVELS 5
 /* Nodes of all levels: a ring's level 0 (its grid nodes, padded with zero weights to whole
- * lane blocks) and levels 1.. hold at most 2 n_az plus one lane block per level */
+ * lane blocks) and levels 1.. hold at most 2 n_az plus one lane block per level. Builds for
+ * walls below 1024 nodes (preset tiny) keep no storage: no coarse level pays there, and every
+ * sum stays full (levels = 0). */
+#if SKEIN_MAX_WALL_NODES < 1024
+#define SKEIN_WALL_RING_NODES 1
+#else
 #define SKEIN_WALL_RING_NODES                                                                \
     (2 * SKEIN_MAX_WALL_NODES + 8 * SKEIN_WALL_RING_LEVELS * SKEIN_WALL_MAX_RINGS)
+#endif
 #ifndef SKEIN_WALL_RING_MARGIN
 #define SKEIN_WALL_RING_MARGIN 0.0
 #endif
 
 typedef struct skein_wall_rings {
     int levels;                              /* coarse levels in use (0: every sum exact) */
-    int n_rings;                             /* the grid it was set up for */
+    int n_rings;                             /* the grid it was set up for (with area) */
+    double area;
     int n_az[SKEIN_WALL_RING_LEVELS];        /* nodes per ring at level l (0: the grid's) */
     int len[SKEIN_WALL_RING_LEVELS];         /* stored per ring: n_az[l] in whole lane blocks */
     double c_min[SKEIN_WALL_RING_LEVELS];    /* level l serves a (target, ring) with A >= c_min B */
@@ -269,13 +276,16 @@ typedef struct skein_wall_rings {
 } skein_wall_rings;
 
 /* Levels and coarse nodes of g for relative tolerance tol (> 0, < 1), once per geometry. A
- * grid that is not a ring grid, or with fewer than 24 azimuths (no level of >= 16 nodes
- * below it), gets levels = 0. SKEIN_ERR_ARG for NULL or a tolerance outside (0, 1). */
+ * grid that is not a ring grid, with 16 azimuths or fewer (no level of >= 16 nodes below
+ * it), or larger than this build's storage gets levels = 0. SKEIN_ERR_ARG for NULL or a
+ * tolerance outside (0, 1). */
 skein_status skein_wall_rings_setup(const skein_wall_geom *g, double tol, skein_wall_rings *r);
 
 /* skein_wall_velocity (same arguments, accumulates, the same subtracted density) through
  * the levels of r (r NULL or r->levels == 0: skein_wall_velocity itself). r holds the
- * filtered density meanwhile (not thread-safe across concurrent calls with one r). */
+ * filtered density meanwhile (not thread-safe across concurrent calls with one r), and
+ * r->pairs the (target, node) pairs summed (this rank's share under the MPI port).
+ * SKEIN_ERR_STATE if r was set up for another grid (rings, azimuths or area differ). */
 skein_status skein_wall_velocity_rings(const skein_wall_geom *g, skein_wall_rings *r,
                                        const double *qx, const double *qy, const double *qz,
                                        size_t nt, const double *tx, const double *ty,

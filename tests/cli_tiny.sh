@@ -1,6 +1,6 @@
 #!/bin/sh
 # Preset tiny (microcontroller-class sizes, serial null port, reference algebra): the
-# footprint `skein info` reports is <= 4 MB, the single-fiber flutter example and the
+# footprint `skein info` reports is <= 4 MiB, the single-fiber flutter example and the
 # 16-fiber bed (docs/examples/tiny_bed.ini) run, and --profile accounts for the bed's time.
 . "$(dirname "$0")/lib_cli.sh"
 b=${SKEIN_BUILD:-build}/tiny
@@ -11,7 +11,7 @@ d=$(mktemp -d); trap 'rm -rf "$d"' EXIT
 grep -q '^preset *tiny' "$d/info" || fail "not the tiny preset: $(grep '^preset' "$d/info")"
 total=$(awk '$1 == "total" {print $2}' "$d/info")
 [ -n "$total" ] || fail "no total footprint in skein info"
-[ "$total" -le 4194304 ] || fail "tiny footprint $total bytes > 4 MB"
+[ "$total" -le 4194304 ] || fail "tiny footprint $total bytes > 4 MiB"
 echo "tiny footprint: $total bytes (<= 4194304)"
 
 "$T" run docs/examples/single_fiber_flutter.ini -o "$d/flutter" --quiet 2> "$d/flutter.err" || { cat "$d/flutter.err"; fail "flutter example failed"; }

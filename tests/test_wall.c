@@ -756,15 +756,18 @@ static void threads_bit_identical(void **state)
 /* Coarse rings (skein_wall_velocity_rings) against the full sum, on a sphere and an AR 2
  * spheroid ring grid: a density with smooth and node-to-node random parts (every azimuthal
  * mode present), targets through the interior, next to the wall (0.995 of the semi-axes)
- * and on the axis. The 2-norm error over the targets must be below the tolerance and the
- * largest below 10 tol of the largest speed; the levels must skip pairs; with a tolerance so
- * small that no level is allowed the sums are the full ones bit for bit. */
+ * and on the axis. The 2-norm error over the targets must be below tol / 10 and the largest
+ * below tol of the largest speed (measured ~tol / 500 and ~tol / 100: docs/validation.md);
+ * the levels must skip pairs; on a grid whose n_az is a multiple of the lanes, with a
+ * tolerance so small that no level serves an off-axis target, the sums are the full ones bit
+ * for bit; rings of another geometry are refused. */
 static skein_wall_rings rings;
 static double vx_[MAXN], vy_[MAXN], vz_[MAXN];
 
 static void coarse_rings_meet_tol(void **state)
 {
     int shape;
+    size_t i0;
     (void)state;
     for (shape = 0; shape < 2; shape++) {
         const double a = shape ? 2.0 : 1.0, b = 1.0;
@@ -816,19 +819,32 @@ static void coarse_rings_meet_tol(void **state)
                       "sum, error 2-norm %.2e, largest %.2e of max |u|\n",
                       shape ? "spheroid AR 2" : "sphere", nr, na, tol, rings.levels,
                       rings.pairs / ((double)nt * (double)geom.n), sqrt(e2 / m2), emax / umax);
-        assert_true(sqrt(e2 / m2) <= tol);
-        assert_true(emax <= 10 * tol * umax);
+        assert_true(sqrt(e2 / m2) <= 0.1 * tol);
+        assert_true(emax <= tol * umax);
         assert_true(rings.pairs < 0.8 * (double)nt * (double)geom.n);
-        /* no level allowed: the full sums, bit for bit (na is a multiple of the lanes) */
-        if (na % 8 == 0) {
-            SKEIN_ASSERT_OK(skein_wall_rings_setup(&geom, 1e-300, &rings));
-            memset(vx_, 0, sizeof vx_); memset(vy_, 0, sizeof vy_); memset(vz_, 0, sizeof vz_);
-            SKEIN_ASSERT_OK(skein_wall_velocity_rings(&geom, &rings, qx, qy, qz, (size_t)nt, px,
-                                                      py, pz, vx_, vy_, vz_));
-            assert_memory_equal(vx_, ux, (size_t)nt * sizeof *ux);
-            assert_memory_equal(vz_, uz, (size_t)nt * sizeof *uz);
-        }
     }
+    /* no level for an off-axis target: the full sums, bit for bit (n_az = 64, the first 550
+     * targets, none on the axis) */
+    SKEIN_ASSERT_OK(skein_wall_geom_spheroid(&geom, 2.08, 1.04, 32, 64));
+    for (i0 = 0; i0 < geom.n; i0++) {
+        qx[i0] = sin(geom.x[i0]) + 0.1 * (urand() - 0.5);
+        qy[i0] = cos(geom.y[i0]);
+        qz[i0] = geom.z[i0] + 0.1 * (urand() - 0.5);
+    }
+    memset(ux, 0, sizeof ux); memset(uy, 0, sizeof uy); memset(uz, 0, sizeof uz);
+    memset(vx_, 0, sizeof vx_); memset(vy_, 0, sizeof vy_); memset(vz_, 0, sizeof vz_);
+    SKEIN_ASSERT_OK(skein_wall_velocity(&geom, qx, qy, qz, 550, px, py, pz, ux, uy, uz));
+    SKEIN_ASSERT_OK(skein_wall_rings_setup(&geom, 1e-300, &rings));
+    assert_true(rings.levels >= 1);
+    SKEIN_ASSERT_OK(skein_wall_velocity_rings(&geom, &rings, qx, qy, qz, 550, px, py, pz, vx_, vy_,
+                                              vz_));
+    assert_memory_equal(vx_, ux, 550 * sizeof *ux);
+    assert_memory_equal(vy_, uy, 550 * sizeof *uy);
+    assert_memory_equal(vz_, uz, 550 * sizeof *uz);
+    /* rings of another geometry with the same grid */
+    SKEIN_ASSERT_OK(skein_wall_geom_spheroid(&geom, 2.0, 1.0, 32, 64));
+    assert_int_equal(skein_wall_velocity_rings(&geom, &rings, qx, qy, qz, 550, px, py, pz, vx_,
+                                               vy_, vz_), SKEIN_ERR_STATE);
     assert_int_equal(skein_wall_rings_setup(&geom, 0.0, &rings), SKEIN_ERR_ARG);
     assert_int_equal(skein_wall_rings_setup(NULL, 1e-7, &rings), SKEIN_ERR_ARG);
 }

@@ -683,17 +683,17 @@ static skein_status finish_flow(skein_sim *s, skein_sim_work *w, const double *z
     return SKEIN_OK;
 }
 
-/* Coarse rings for the plain wall's double layer at the fiber nodes when the run's sums are
- * fast (summation fast, or auto past the FMM's crossover), to the same tolerance; otherwise
- * levels = 0 (the full sums). */
+/* Coarse rings for the plain wall's double layer at the fiber nodes when the run's Stokeslet
+ * sums are fast (summation fast, or auto past the crossover of the method fmm_setup chose),
+ * to the same tolerance; otherwise levels = 0 (the full sums). Near-wall runs, attached after
+ * init, never use them (wall_field). */
 static skein_status rings_setup(const skein_sim *s, skein_sim_work *w)
 {
     const size_t N = (size_t)s->set.count * (size_t)nodes_of(s);
     const size_t nw = s->wall ? s->wall->n : 0;
+    const skein_sum_opts o = sum_opts(s, w);
     w->rings.levels = 0;
-    if (!s->wall || s->near || s->p.summation == SKEIN_SUM_DIRECT ||
-        (s->p.summation == SKEIN_SUM_AUTO && !skein_sum_fmm_pays(N, N) &&
-         !skein_sum_fmm_pays(nw, N)))
+    if (!s->wall || (!skein_sum_uses_tree(&o, N, N) && !skein_sum_uses_tree(&o, nw, N)))
         return SKEIN_OK;
     return skein_wall_rings_setup(s->wall, s->p.summation_tol, &w->rings);
 }

@@ -1183,7 +1183,8 @@ skein_status skein_wall_velocity_rings(const skein_wall_geom *g, skein_wall_ring
         return skein_wall_velocity(g, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);
     if (!g || !qx || !qy || !qz)
         return SKEIN_ERR_ARG;
-    if (!g->axisymmetric || r->n_az[0] != g->n_az || r->n_rings != g->n_rings)
+    if (!g->axisymmetric || r->n_az[0] != g->n_az || r->n_rings != g->n_rings ||
+        r->area != g->area)
         return SKEIN_ERR_STATE; /* set up for another grid */
     skein_wall_rings_filter(g, r, qx, qy, qz);
     return run_targets(g, NULL, r, &r->pairs, 0, NULL, 1.0, qx, qy, qz, nt, tx, ty, tz, ux, uy, uz);

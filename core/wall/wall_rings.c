@@ -26,15 +26,21 @@ skein_status skein_wall_rings_setup(const skein_wall_geom *g, double tol, skein_
     memset(r, 0, sizeof *r);
     r->n_az[0] = g->n_az;
     r->n_rings = g->n_rings;
+    r->area = g->area;
     r->c_min[0] = 1.0;
-    if (!g->axisymmetric || g->n_rings < 1)
+    if (!g->axisymmetric || g->n_rings < 1 ||
+        (size_t)g->n_rings * (size_t)(g->n_az + SKEIN_LANES) > SKEIN_WALL_RING_NODES)
         return SKEIN_OK;
     na = g->n_az;
     for (k = 0; k < na; k++) {
         r->cs[0][k] = skein_cos(2.0 * SK_PI * k / na);
         r->sn[0][k] = skein_sin(2.0 * SK_PI * k / na);
     }
+    /* at least 1: a tolerance next to 1 would otherwise let a target on a ring's circle take
+     * a coarse level (c_min rounding to 1) */
     need = -skein_log(tol) + SKEIN_WALL_RING_MARGIN;
+    if (need < 1.0)
+        need = 1.0;
     /* level 0: the grid's nodes, each ring padded with zero weights to whole lane blocks
      * (the same sums as the grid's when n_az is a multiple of the lanes) */
     r->len[0] = SKEIN_LANES * ((na + SKEIN_LANES - 1) / SKEIN_LANES);
