@@ -138,7 +138,9 @@ void skein_wall_rings_filter(const skein_wall_geom *g, skein_wall_rings *r, cons
     }
 }
 
-/* One run of len sources into the lane partials (each run starts at partial 0). */
+/* One run of len sources into the lane partials (each run starts at partial 0). len is a
+ * whole number of lane blocks at every level (setup pads level 0 and rounds the others), so
+ * there is no partial block. */
 static void ring_run(const double *t, const double *cq, size_t len, const double *x,
                      const double *y, const double *z, const double *qx, const double *qy,
                      const double *qz, const double *nx, const double *ny, const double *nz,
@@ -146,7 +148,7 @@ static void ring_run(const double *t, const double *cq, size_t len, const double
 {
     size_t j;
     int k;
-    for (j = 0; j + SKEIN_LANES <= len; j += SKEIN_LANES)
+    for (j = 0; j < len; j += SKEIN_LANES)
 #pragma omp simd
         for (k = 0; k < SKEIN_LANES; k++) {
             const size_t s = j + (size_t)k;
@@ -154,11 +156,6 @@ static void ring_run(const double *t, const double *cq, size_t len, const double
                                  qy[s] - cq[1], qz[s] - cq[2], nx[s], ny[s], nz[s], k, vx, vy,
                                  vz);
         }
-    for (k = 0; j + (size_t)k < len; k++) {
-        const size_t s = j + (size_t)k;
-        skein_stresslet_term(t[0] - x[s], t[1] - y[s], t[2] - z[s], qx[s] - cq[0],
-                             qy[s] - cq[1], qz[s] - cq[2], nx[s], ny[s], nz[s], k, vx, vy, vz);
-    }
 }
 
 double skein_wall_rings_sum(const skein_wall_geom *g, const skein_wall_rings *r, size_t m,
@@ -177,14 +174,13 @@ double skein_wall_rings_sum(const skein_wall_geom *g, const skein_wall_rings *r,
             const double rr = g->ring_rho[ring], dx = t[0] - g->ring_x[ring];
             const double A = rho2 + rr * rr + dx * dx, B = 2.0 * rho * rr;
             int l = r->levels;
+            size_t o;
             while (l > 0 && !(A >= r->c_min[l] * B))
                 l--;
-            {
-                const size_t nl = (size_t)r->len[l], o = r->off[l] + (size_t)ring * nl;
-                ring_run(t, cq, nl, r->x + o, r->y + o, r->z + o, r->qx + o, r->qy + o,
-                         r->qz + o, r->nwx + o, r->nwy + o, r->nwz + o, vx, vy, vz);
-                pairs += (double)r->n_az[l];
-            }
+            o = r->off[l] + (size_t)ring * (size_t)r->len[l];
+            ring_run(t, cq, (size_t)r->len[l], r->x + o, r->y + o, r->z + o, r->qx + o,
+                     r->qy + o, r->qz + o, r->nwx + o, r->nwy + o, r->nwz + o, vx, vy, vz);
+            pairs += (double)r->n_az[l];
         }
         ux[i] += SKEIN_STRESSLET_SCALE * skein_lanes_total(vx);
         uy[i] += SKEIN_STRESSLET_SCALE * skein_lanes_total(vy);
